@@ -40,6 +40,37 @@ find_package(nlohmann_json REQUIRED)
 find_package(assimp REQUIRED)
 
 add_compile_options(-Wall -Wextra)
+# Value-safe floating-point options that let loops over packet lanes become
+# SIMD code: no errno from sqrt (nothing reads it), and no assumption that a
+# float operation may trap (glanz never unmasks FP exceptions), which is what
+# stops the compiler from turning lane-wise branches into selects. Neither
+# changes a result; reassociation and FMA contraction stay off.
+add_compile_options(-fno-math-errno -fno-trapping-math -ffp-contract=off)
+
+# The lane loops of the shading code (16 lanes per packet) run as wide as the
+# CPU allows: glanz is built from source on the machine that runs it, so by
+# default it compiles for that CPU. The CPU is named explicitly (not
+# -march=native) so that a compiler cache never hands one CPU's objects to
+# another. Results do not depend on the vector width: FMA contraction is off
+# and no loop reassociates.
+option(GLANZ_NATIVE "Compile for the CPU of the building machine" ON)
+set(GLANZ_MARCH "x86-64")
+if(GLANZ_NATIVE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -march=native -Q --help=target
+                  OUTPUT_VARIABLE _gcc_target ERROR_QUIET RESULT_VARIABLE _gcc_rc)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -march=native -### -x c++ -c /dev/null
+                  ERROR_VARIABLE _clang_target OUTPUT_QUIET RESULT_VARIABLE _clang_rc)
+  if(_gcc_rc EQUAL 0 AND _gcc_target MATCHES "-march=[ \t]+([a-z0-9_-]+)")
+    set(GLANZ_MARCH "${CMAKE_MATCH_1}")
+  elseif(_clang_target MATCHES "\"-target-cpu\" \"([a-z0-9_-]+)\"")
+    set(GLANZ_MARCH "${CMAKE_MATCH_1}")
+  endif()
+  if(NOT GLANZ_MARCH STREQUAL "x86-64")
+    add_compile_options(-march=${GLANZ_MARCH})
+  endif()
+endif()
+message(STATUS "glanz: compiling for CPU ${GLANZ_MARCH}")
+add_compile_definitions(GLANZ_MARCH="${GLANZ_MARCH}")
 if(GLANZ_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -32,7 +32,8 @@ constexpr Color operator/(const Color& a, float s) { return {a.r / s, a.g / s, a
 constexpr float max_channel(const Color& c) { return std::max(c.r, std::max(c.g, c.b)); }
 constexpr float min_channel(const Color& c) { return std::min(c.r, std::min(c.g, c.b)); }
 constexpr bool is_black(const Color& c) { return c.r == 0 && c.g == 0 && c.b == 0; }
-inline bool is_finite(const Color& c) { return std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b); }
+// `&`, not `&&`: no branch, so that lane loops vectorise.
+inline bool is_finite(const Color& c) { return std::isfinite(c.r) & std::isfinite(c.g) & std::isfinite(c.b); }
 // Finite, whatever came in: NaN becomes 0 and ±Inf the largest float. The
 // lighting model's sums of accepted but extreme values (intensities up to
 // 3e38 over distances near zero) can overflow; an image must never hold

@@ -18,15 +18,19 @@ constexpr float pi = 3.14159265358979323846f;
 
 inline float radians(float deg) { return deg * (pi / 180.f); }
 
-inline bool is_finite(const vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+// `&`, not `&&`: no branch, so that lane loops vectorise.
+inline bool is_finite(const vec3& v) { return std::isfinite(v.x) & std::isfinite(v.y) & std::isfinite(v.z); }
+
+// c ? a : b per component: a select, not a branch, so that lane loops vectorise.
+inline vec3 select(bool c, const vec3& a, const vec3& b) { return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z}; }
 
 // Normalises v, or returns `fallback` when v has no usable direction (zero,
 // denormal under FTZ, or non-finite). Callers decide what a missing direction
 // means; nothing downstream ever sees a NaN.
 inline vec3 normalize_or(const vec3& v, const vec3& fallback) {
     const float len2 = glm::dot(v, v);
-    if (!(len2 > std::numeric_limits<float>::min()) || !std::isfinite(len2)) return fallback;
-    return v / std::sqrt(len2);
+    const bool usable = len2 > std::numeric_limits<float>::min() && len2 <= std::numeric_limits<float>::max();
+    return select(usable, v / std::sqrt(len2), fallback);
 }
 
 // Mirror direction of l about n (both unit, l pointing away from the surface):

@@ -23,12 +23,14 @@ constexpr float gamma_bound(int n) {
 
 // The next float above x (finite x), but never a denormal: render threads
 // run with denormals-are-zero, which would turn a step from 0 into no step.
+// Selects, not branches, so that lane loops vectorise.
 inline float step_up(float x) {
-    if (x >= 0 && x < std::numeric_limits<float>::min()) return std::numeric_limits<float>::min();
-    if (x < 0 && x > -std::numeric_limits<float>::min()) return 0.f;
-    std::uint32_t bits = std::bit_cast<std::uint32_t>(x);
-    bits = x > 0 ? bits + 1 : bits - 1;
-    return std::bit_cast<float>(bits);
+    constexpr float tiny = std::numeric_limits<float>::min();
+    const std::uint32_t bits = std::bit_cast<std::uint32_t>(x);
+    float r = std::bit_cast<float>(x > 0 ? bits + 1 : bits - 1);
+    r = x >= 0 && x < tiny ? tiny : r;
+    r = x < 0 && x > -tiny ? 0.f : r;
+    return r;
 }
 
 // Error of p = b0·v0 + b1·v1 + b2·v2 computed in float (barycentric interpolation).
@@ -46,14 +48,12 @@ inline vec3 offset_ray_origin(const vec3& p, const vec3& p_error, const vec3& n,
     // that order (γ₇ times the vertices' magnitude) — tighter than the box's
     // whole extent, which would leak contact shadows a few ulps thick.
     const float d = glm::dot(glm::abs(n), p_error) + std::max(p_error.x, std::max(p_error.y, p_error.z));
-    const vec3 side = glm::dot(w, n) < 0 ? -n : n;
+    const float sign = glm::dot(w, n) < 0 ? -1.f : 1.f;
+    const vec3 side = sign * n;
     vec3 po = p + d * side;
     // The addition itself rounds: step one more ulp along every axis the
     // normal has, so that po is strictly on the far side.
-    for (int i = 0; i < 3; ++i) {
-        if (side[i] > 0) po[i] = step_up(po[i]);
-        else if (side[i] < 0) po[i] = -step_up(-po[i]);
-    }
+    for (int i = 0; i < 3; ++i) po[i] = side[i] > 0 ? step_up(po[i]) : side[i] < 0 ? -step_up(-po[i]) : po[i];
     return po;
 }
 

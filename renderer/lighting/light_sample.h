@@ -30,14 +30,14 @@ inline float spot_factor(float cos_alpha, float cos_cutoff, float exponent) {
 }
 
 // Direction and distance to a light at q; false when p is at q (or so close
-// that the direction is lost, e.g. a squared distance flushed to zero).
+// that the direction is lost, e.g. a squared distance flushed to zero). On
+// false, l and d are not meaningful. No branches: see eval_falloff.
 inline bool direction_towards(const vec3& q, const vec3& p, vec3& l, float& d) {
     const vec3 v = q - p;
     const float d2 = glm::dot(v, v);
-    if (!(d2 > std::numeric_limits<float>::min()) || !std::isfinite(d2)) return false;
     d = std::sqrt(d2);
     l = v * (1.f / d);
-    return true;
+    return d2 > std::numeric_limits<float>::min() && d2 <= std::numeric_limits<float>::max();
 }
 
 // Each returns false when the light delivers nothing at p (outside the spot
@@ -45,11 +45,16 @@ inline bool direction_towards(const vec3& q, const vec3& p, vec3& l, float& d) {
 // direction and is the model's ra·Ia term).
 inline bool sample_light(const AmbientLight&, const vec3&, LightSample&) { return false; }
 
+// A point light at q with falloff coefficients k (falloff_coefficients).
+inline bool sample_point_light(const vec3& q, const Color& intensity, const vec3& k, const vec3& p, LightSample& out) {
+    const bool ok = direction_towards(q, p, out.l, out.distance);
+    out.intensity = intensity * eval_falloff(k, out.distance);
+    return ok & is_finite(out.intensity);
+}
+
 inline bool sample_light(const PointLight& pl, const vec3& p, LightSample& out) {
-    if (!direction_towards(pl.position, p, out.l, out.distance)) return false;
-    out.intensity = pl.intensity * eval_falloff(pl.falloff, out.distance);
     out.shadows = pl.shadows;
-    return is_finite(out.intensity);
+    return sample_point_light(pl.position, pl.intensity, falloff_coefficients(pl.falloff), p, out);
 }
 
 inline bool sample_light(const DirectionalLight& dl, const vec3&, LightSample& out) {

@@ -21,22 +21,32 @@ inline float lobe_power(float x, float p) {
 
 // The unit half vector of l and e, or false when l = −e (no half vector: the
 // highlight is then taken as zero, which is also its limit from n·l > 0).
+// On false, h is not meaningful; no branch, so that lane loops vectorise.
 inline bool half_vector(const vec3& l, const vec3& e, vec3& h) {
     const vec3 s = l + e;
     const float len2 = glm::dot(s, s);
-    if (!(len2 > 1e-12f)) return false;
     h = s / std::sqrt(len2);
-    return true;
+    return len2 > 1e-12f;
+}
+
+// The cosines the highlight raises to the shininess: r·e (Phong) and n·h
+// (Blinn-Phong), the latter 0 where l = −e leaves no half vector.
+inline float phong_cosine(const vec3& n, const vec3& l, const vec3& e) { return glm::dot(reflect_about(l, n), e); }
+inline float blinn_cosine(const vec3& n, const vec3& l, const vec3& e) {
+    vec3 h;
+    const bool ok = half_vector(l, e, h);
+    return ok ? glm::dot(n, h) : 0.f;
 }
 
 // `h` is the half vector when the caller knows it (it is the same for every
 // point of a directional light seen from infinitely far), else null.
+inline float specular_cosine(Highlight highlight, const vec3& n, const vec3& l, const vec3& e, const vec3* h = nullptr) {
+    if (highlight == Highlight::phong) return phong_cosine(n, l, e);
+    return h ? glm::dot(n, *h) : blinn_cosine(n, l, e);
+}
+
 inline float eval_specular(const Material& m, const vec3& n, const vec3& l, const vec3& e, const vec3* h = nullptr) {
-    if (m.highlight == Highlight::phong) return lobe_power(glm::dot(reflect_about(l, n), e), m.shininess);
-    if (h) return lobe_power(glm::dot(n, *h), m.shininess);
-    vec3 hv;
-    if (!half_vector(l, e, hv)) return 0.f;
-    return lobe_power(glm::dot(n, hv), m.shininess);
+    return lobe_power(specular_cosine(m.highlight, n, l, e, h), m.shininess);
 }
 
 // One light's term; `specular` false skips the highlight (the material, or
