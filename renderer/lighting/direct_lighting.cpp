@@ -5,6 +5,7 @@
 #include "core/ray_offset.h"
 #include "lighting/light_sample.h"
 #include "lighting/phong_model.h"
+#include "lighting/shade_lanes.h"
 
 namespace glanz {
 
@@ -12,64 +13,136 @@ namespace {
 
 constexpr int W = packet_width;
 
-// One light's terms at the active points, with its shadow rays as one
-// packet. Templated on the light type so that the lane loop has no type
-// dispatch in it.
+// Where light j reaches the packet: direction, distance and intensity per
+// lane, ok[i] = 0 where it delivers nothing.
+struct LightLanes {
+    Vec3Lanes l;
+    float distance[W];
+    ColorLanes intensity;
+    int ok[W];
+};
+
 template <class L>
-void add_light(const LightingContext& ctx, const L& light, const vec3* half, const ShadePoint* pts, const bool* active,
-               bool shadows, Color* out, Color* share, std::uint64_t& shadow_rays) {
-    Color term[W];
-    alignas(64) int valid[W];
-    RayPacket ray;
-    bool any_ray = false;
+void sample_lanes(const L& light, const ShadeLanes& s, LightLanes& out) {
     for (int i = 0; i < W; ++i) {
-        term[i] = Color(0.f);
-        valid[i] = 0;
-        if (!active[i]) continue;
-        const ShadePoint& sp = pts[i];
         LightSample ls;
-        if (!sample_light(light, sp.p, ls)) continue;
-        const Material& m = *sp.material;
-        term[i] = eval_light_term(m, sp.n, ls.l, sp.e, ls.intensity, ctx.specular && !is_black(m.specular), half);
-        if (is_black(term[i]) || !shadows || !ls.shadows) continue;
-        // A light behind the geometric surface is blocked by the surface
-        // itself, whatever the interpolated normal says; unless the shadow
-        // ray starts from the lifted point, which sees past the facet.
-        const bool front = glm::dot(sp.ng, ls.l) > 0;
-        if (!front && !sp.lifted) {
-            term[i] = Color(0.f);
-            continue;
-        }
-        // From a lifted point too the origin is pushed past the error of p
-        // (the lift itself adds only a few roundings of a small vector).
-        const vec3 o = offset_ray_origin(sp.p_shadow, sp.p_error, sp.ng, ls.l);
-        // Stop just short of a point light so that a surface through the
-        // light's position does not count as an occluder of itself.
-        vec3 dir = ls.l;
-        float tfar = ls.distance;
-        if (!std::isinf(ls.distance)) {
-            // Aim from the (offset, perhaps lifted) origin at the light itself.
-            const vec3 to_light = sp.p + ls.l * ls.distance - o;
-            const float len = glm::length(to_light);
-            dir = len > 0 ? to_light / len : ls.l;
-            tfar = len * (1 - 1e-6f);
-        }
-        ray.set(i, o, dir, 0.f, tfar);
-        valid[i] = -1;
-        any_ray = true;
+        const bool ok = sample_light(light, s.p[i], ls);
+        out.ok[i] = s.active[i] & ok;
+        out.l.set(i, ls.l);
+        out.distance[i] = ls.distance;
+        out.intensity.set(i, ls.intensity);
     }
-    if (any_ray) {
-        for (int i = 0; i < W; ++i)
-            if (!valid[i]) ray.set(i, vec3(0.f), vec3(0, 0, 1), 0.f, 0.f);
-        ctx.accel->occluded(valid, ray, ctx.coherent);
+}
+
+// Point lights, the common case, with the falloff's coefficients taken
+// once: the lane loop then has no branch.
+void sample_lanes(const PointLight& light, const ShadeLanes& s, LightLanes& out) {
+    const vec3 k = falloff_coefficients(light.falloff);
+    for (int i = 0; i < W; ++i) {
+        LightSample ls;
+        const bool ok = sample_point_light(light.position, light.intensity, k, s.p[i], ls);
+        out.ok[i] = s.active[i] & ok;
+        out.l.set(i, ls.l);
+        out.distance[i] = ls.distance;
+        out.intensity.set(i, ls.intensity);
+    }
+}
+
+// n·l and the highlight's cosine (r·e, or n·h with h from `half` when the
+// half vector is the same at every point, else per lane).
+template <bool fixed_half>
+void lane_cosines(const ShadeLanes& s, const LightLanes& ll, const vec3& half, float* ndotl, float* cosine) {
+    for (int i = 0; i < W; ++i) {
+        const vec3 n = s.n[i], l = ll.l[i], e = s.e[i];
+        ndotl[i] = ll.ok[i] ? glm::dot(n, l) : 0.f;
+        const float blinn = fixed_half ? glm::dot(n, half) : blinn_cosine(n, l, e);
+        cosine[i] = s.blinn[i] ? blinn : phong_cosine(n, l, e);
+    }
+}
+
+// One light's terms at the active points, with its shadow rays as one
+// packet. Templated on the light type so that the lane loops have no type
+// dispatch in them; each loop does one step for all lanes, with selects
+// instead of branches where it can, so that it becomes SIMD code.
+template <class L>
+void add_light(const LightingContext& ctx, const L& light, const vec3* half, const ShadeLanes& s, bool shadows,
+               Color* out, Color* share, std::uint64_t& shadow_rays) {
+    LightLanes ll;
+    sample_lanes(light, s, ll);
+
+    float ndotl[W], cosine[W];
+    if (half) lane_cosines<true>(s, ll, *half, ndotl, cosine);
+    else lane_cosines<false>(s, ll, vec3(0.f), ndotl, cosine);
+    // The power, one lane at a time: only where a highlight can show.
+    float spec[W];
+    for (int i = 0; i < W; ++i)
+        spec[i] = s.has_specular[i] && ndotl[i] > 0.f ? lobe_power(cosine[i], s.shininess[i]) : 0.f;
+
+    // (rd·n·l + rs·spec)·I, zero where the light is behind the shading normal
+    // (without a highlight rs is 0 and adds an exact 0).
+    ColorLanes term;
+    for (int i = 0; i < W; ++i) {
+        const bool lit = ndotl[i] > 0.f;
+        term.r[i] = lit ? (s.diffuse.r[i] * ndotl[i] + s.specular.r[i] * spec[i]) * ll.intensity.r[i] : 0.f;
+        term.g[i] = lit ? (s.diffuse.g[i] * ndotl[i] + s.specular.g[i] * spec[i]) * ll.intensity.g[i] : 0.f;
+        term.b[i] = lit ? (s.diffuse.b[i] * ndotl[i] + s.specular.b[i] * spec[i]) * ll.intensity.b[i] : 0.f;
+    }
+
+    if (shadows && light.shadows) {
+        alignas(64) int valid[W];
+        RayPacket ray;
+        int any_ray = 0;
         for (int i = 0; i < W; ++i) {
-            if (!valid[i]) continue;
-            ++shadow_rays;
-            if (ray.tfar[i] < 0) term[i] = Color(0.f);
+            const vec3 l = ll.l[i], ng = s.ng[i];
+            const bool nonzero = (term.r[i] != 0.f) | (term.g[i] != 0.f) | (term.b[i] != 0.f);
+            // A light behind the geometric surface is blocked by the surface
+            // itself, whatever the interpolated normal says; unless the shadow
+            // ray starts from the lifted point, which sees past the facet.
+            const bool behind = !(glm::dot(ng, l) > 0) & !s.lifted[i];
+            term.r[i] = behind ? 0.f : term.r[i];
+            term.g[i] = behind ? 0.f : term.g[i];
+            term.b[i] = behind ? 0.f : term.b[i];
+            const bool traced = nonzero & !behind;
+            valid[i] = traced ? -1 : 0;
+            any_ray |= valid[i];
+            // From a lifted point too the origin is pushed past the error of p
+            // (the lift itself adds only a few roundings of a small vector).
+            const vec3 o = offset_ray_origin(s.p_shadow[i], s.p_error[i], ng, l);
+            // Stop just short of a point light so that a surface through the
+            // light's position does not count as an occluder of itself: aim
+            // from the (offset, perhaps lifted) origin at the light itself.
+            const float dist = ll.distance[i];
+            const bool finite = dist <= std::numeric_limits<float>::max();
+            const vec3 to_light = s.p[i] + l * (finite ? dist : 0.f) - o;
+            const float len = glm::length(to_light);
+            const vec3 aim = to_light / len;
+            const bool aimed = finite & (len > 0);
+            ray.org_x[i] = traced ? o.x : 0.f;
+            ray.org_y[i] = traced ? o.y : 0.f;
+            ray.org_z[i] = traced ? o.z : 0.f;
+            ray.dir_x[i] = traced ? (aimed ? aim.x : l.x) : 0.f;
+            ray.dir_y[i] = traced ? (aimed ? aim.y : l.y) : 0.f;
+            ray.dir_z[i] = traced ? (aimed ? aim.z : l.z) : 1.f;
+            ray.tnear[i] = 0.f;
+            ray.time[i] = 0.f;
+            ray.tfar[i] = traced ? (finite ? len * (1 - 1e-6f) : dist) : 0.f;
+            ray.mask[i] = ~0u;
+            ray.id[i] = unsigned(i);
+            ray.flags[i] = 0;
+        }
+        if (any_ray) {
+            ctx.accel->occluded(valid, ray, ctx.coherent);
+            for (int i = 0; i < W; ++i) {
+                shadow_rays += valid[i] != 0;
+                const bool blocked = valid[i] && ray.tfar[i] < 0;
+                term.r[i] = blocked ? 0.f : term.r[i];
+                term.g[i] = blocked ? 0.f : term.g[i];
+                term.b[i] = blocked ? 0.f : term.b[i];
+            }
         }
     }
     for (int i = 0; i < W; ++i) {
-        if (!active[i]) continue;
+        if (!s.active[i]) continue;
         // A finite intensity times coefficients ≤ 3e38 can overflow to +inf
         // but never become NaN here; eval_lighting saturates the sums once.
         out[i] += term[i];
@@ -87,10 +160,10 @@ std::vector<vec3> make_constant_half_vectors(const std::vector<Light>& lights, c
     return out;
 }
 
-void eval_lighting(const LightingContext& ctx, const ShadePoint* pts, const bool* active, bool shadows,
-                   Color* out, Color* per_light, std::uint64_t& shadow_rays) {
+void eval_lighting(const LightingContext& ctx, const ShadeLanes& s, bool shadows, Color* out, Color* per_light,
+                   std::uint64_t& shadow_rays) {
     for (int i = 0; i < W; ++i)
-        if (active[i]) out[i] = pts[i].material->ambient * ctx.ambient;
+        if (s.active[i]) out[i] = s.material[i]->ambient * ctx.ambient;
 
     const std::vector<Light>& lights = ctx.scene->lights;
     for (std::size_t j = 0; j < lights.size(); ++j) {
@@ -102,12 +175,12 @@ void eval_lighting(const LightingContext& ctx, const ShadePoint* pts, const bool
                     // The integral over the emitter, with its own shadow-ray packets.
                     const AreaEvalOptions opt{packet_width, false, ctx.specular};
                     for (int i = 0; i < W; ++i) {
-                        if (!active[i]) {
+                        if (!s.active[i]) {
                             if (share) share[i] = Color(0.f);
                             continue;
                         }
-                        const std::uint32_t seed = make_area_seed(pts[i].pixel, pts[i].sample, std::uint32_t(j));
-                        const AreaResult r = eval_area_light(light, pts[i], seed, shadows ? ctx.accel : nullptr, opt);
+                        const std::uint32_t seed = make_area_seed(s.pixel[i], s.sample[i], std::uint32_t(j));
+                        const AreaResult r = eval_area_light(light, lane_point(s, i), seed, shadows ? ctx.accel : nullptr, opt);
                         const Color c = saturate_finite(r.color);
                         out[i] += c;
                         shadow_rays += r.shadow_rays;
@@ -116,11 +189,11 @@ void eval_lighting(const LightingContext& ctx, const ShadePoint* pts, const bool
                 } else if constexpr (std::is_same_v<L, AmbientLight>) {
                     if (share)
                         for (int i = 0; i < W; ++i)
-                            share[i] = active[i] ? saturate_finite(pts[i].material->ambient * light.intensity) : Color(0.f);
+                            share[i] = s.active[i] ? saturate_finite(s.material[i]->ambient * light.intensity) : Color(0.f);
                 } else {
                     const vec3* half = nullptr;
                     if (j < ctx.constant_half.size() && ctx.constant_half[j] != vec3(0.f)) half = &ctx.constant_half[j];
-                    add_light(ctx, light, half, pts, active, shadows, out, share, shadow_rays);
+                    add_light(ctx, light, half, s, shadows, out, share, shadow_rays);
                 }
             },
             lights[j]);
@@ -128,7 +201,16 @@ void eval_lighting(const LightingContext& ctx, const ShadePoint* pts, const bool
     // Sums of extreme but accepted values overflow to +inf; the image must
     // stay finite (and a later 0·inf must not make a NaN).
     for (int i = 0; i < W; ++i)
-        if (active[i]) out[i] = saturate_finite(out[i]);
+        if (s.active[i]) out[i] = saturate_finite(out[i]);
+}
+
+void eval_lighting(const LightingContext& ctx, const ShadePoint* pts, const bool* active, bool shadows,
+                   Color* out, Color* per_light, std::uint64_t& shadow_rays) {
+    ShadeLanes s;
+    clear_lanes(s);
+    for (int i = 0; i < W; ++i)
+        if (active[i]) set_lane(s, i, pts[i], ctx.specular);
+    eval_lighting(ctx, s, shadows, out, per_light, shadow_rays);
 }
 
 }  // namespace glanz

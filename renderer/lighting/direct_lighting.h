@@ -45,6 +45,8 @@ struct LightingContext {
 // the fixed view vector `e`, in the layout of LightingContext::constant_half.
 std::vector<vec3> make_constant_half_vectors(const std::vector<Light>& lights, const vec3& e);
 
+struct ShadeLanes;  // lighting/shade_lanes.h
+
 // Evaluates the model at the points whose active[i] is true. out[i] receives
 // the total; when per_light is not null, per_light[j·packet_width + i] gets
 // light j's share (the ambient light's share is ra·Ia). `shadows` false
@@ -52,5 +54,10 @@ std::vector<vec3> make_constant_half_vectors(const std::vector<Light>& lights, c
 // shadow_rays.
 void eval_lighting(const LightingContext& ctx, const ShadePoint* points, const bool* active, bool shadows,
                    Color* out, Color* per_light, std::uint64_t& shadow_rays);
+
+// The same at the active lanes of a packet laid out as arrays, which is how
+// the render loop hands over its hits.
+void eval_lighting(const LightingContext& ctx, const ShadeLanes& lanes, bool shadows, Color* out, Color* per_light,
+                   std::uint64_t& shadow_rays);
 
 }  // namespace glanz

@@ -2,6 +2,7 @@
 
 #include "core/fp_mode.h"
 #include "core/sequence.h"
+#include "lighting/shade_lanes.h"
 #include "render/camera.h"
 #include "shading/gouraud.h"
 #include "shading/phong_shading.h"
@@ -71,9 +72,26 @@ void shade_packet(const Frame& f, const RayHitPacket& rh, const int* valid, cons
                   std::uint32_t sample, SampleResult* res, Color* shares, std::uint64_t& shadow_rays) {
     constexpr int W = packet_width;
     const Scene& scene = f.scene;
-    ShadePoint pts[W];
-    bool lit[W] = {}, lit_centroid[W] = {};
+    const bool specular = f.lighting.specular;
     const std::size_t nl = f.plan.aov_lights ? scene.lights.size() : 0;
+
+    // The mesh hits first, all lanes at once.
+    MeshHit hits[W];
+    bool any_mesh = false;
+    for (int i = 0; i < W; ++i) {
+        hits[i].mesh = nullptr;
+        if (!valid[i] || rh.hit.geomID[i] == invalid_id) continue;
+        const GeometryRef& g = f.accel.geometry(rh.hit.geomID[i]);
+        if (g.kind != GeometryRef::Kind::mesh) continue;
+        const Mesh& m = scene.meshes[g.index];
+        hits[i] = {&m, rh.hit.primID[i], m.shading.algorithm != ShadingAlgorithm::phong || m.shading.normalize};
+        any_mesh = true;
+    }
+    ShadeLanes lanes;  // lanes[i] active: lit per pixel (Phong shading, spheres)
+    clear_lanes(lanes);
+    int back[W] = {};
+    if (any_mesh) make_mesh_lanes(hits, rh, lanes, back);
+    bool centroid[W] = {}, any_centroid = false;  // flat shading at the centroid
 
     for (int i = 0; i < W; ++i) {
         res[i].color = Color(0.f);
@@ -84,96 +102,98 @@ void shade_packet(const Frame& f, const RayHitPacket& rh, const int* valid, cons
             res[i].color = scene.image.background;
             continue;
         }
-        const vec3 o = rh.ray.origin(i), d = rh.ray.direction(i);
-        const float t = rh.ray.tfar[i];
-        const GeometryRef& g = f.accel.geometry(rh.hit.geomID[i]);
+        const vec3 d = rh.ray.direction(i);
         res[i].hit = true;
-        if (f.aovs) res[i].depth = t * glm::dot(d, f.camera.forward);
-        if (g.kind == GeometryRef::Kind::spheres) {
+        if (f.aovs) res[i].depth = rh.ray.tfar[i] * glm::dot(d, f.camera.forward);
+        const Material* material = nullptr;
+        if (!hits[i].mesh) {
             const Sphere& s = scene.spheres[rh.hit.primID[i]];
-            pts[i] = shade_point_on_sphere(s, o, d, t, scene.materials[s.material]);
-            pts[i].pixel = pixel[i];
-            pts[i].sample = sample;
+            material = &scene.materials[s.material];
+            ShadePoint sp = shade_point_on_sphere(s, rh.ray.origin(i), d, rh.ray.tfar[i], *material);
+            sp.pixel = pixel[i];
+            sp.sample = sample;
+            set_lane(lanes, i, sp, specular);
             if (f.aovs) res[i].object = float(s.object);
-            lit[i] = true;
         } else {
-            const Mesh& m = scene.meshes[g.index];
-            const uvec3 tri = m.triangles[rh.hit.primID[i]];
-            const Material& mat = scene.materials[m.material];
-            const Shading& sh = m.shading;
-            bool back = false;
-            make_shade_point_on_mesh(m, tri, rh.hit.u[i], rh.hit.v[i], d, mat,
-                                     sh.algorithm != ShadingAlgorithm::phong || sh.normalize, pts[i], back);
-            pts[i].pixel = pixel[i];
-            pts[i].sample = sample;
+            const Mesh& m = *hits[i].mesh;
+            const int mi = int(&m - scene.meshes.data());
+            const uvec3 tri = m.triangles[hits[i].prim];
+            material = &scene.materials[m.material];
+            set_lane_material(lanes, i, *material, specular);
+            lanes.pixel[i] = pixel[i];
+            lanes.sample[i] = sample;
             if (f.aovs) res[i].object = float(m.object);
+            const Shading& sh = m.shading;
             if (m.emitter >= 0) {
                 // The camera sees an area light's emitting side with its radiance.
                 const AreaLight& al = std::get<AreaLight>(scene.lights[m.emitter]);
-                res[i].color = !back || al.two_sided ? al.radiance : Color(0.f);
+                res[i].color = !back[i] || al.two_sided ? al.radiance : Color(0.f);
                 // The emitter's own layer holds what the camera sees of it.
                 for (std::size_t j = 0; j < nl; ++j) shares[j * W + i] = j == std::size_t(m.emitter) ? res[i].color : Color(0.f);
-                if (f.aovs) {
-                    res[i].normal = pts[i].n;
-                    res[i].position = pts[i].p;
-                    res[i].albedo = Color(0.f);
-                }
-                continue;
-            }
-            if (sh.algorithm == ShadingAlgorithm::phong) {
-                lit[i] = true;
+                material = nullptr;  // an emitter has no albedo
+            } else if (sh.algorithm == ShadingAlgorithm::phong) {
+                lanes.active[i] = 1;
             } else if (sh.algorithm == ShadingAlgorithm::gouraud) {
                 vec3 b = barycentrics(rh.hit.u[i], rh.hit.v[i]);
                 if (sh.interpolation == Interpolation::screen)
                     b = screen_barycentrics(f.camera, m.positions[tri.x], m.positions[tri.y], m.positions[tri.z],
                                             pix[i].x, pix[i].y, b);
                 VertexCache& vc = *f.vertex_cache;
-                const int mi = g.index;
-                res[i].color = saturate_finite(vc.color(mi, tri.x, back) * b.x + vc.color(mi, tri.y, back) * b.y +
-                                               vc.color(mi, tri.z, back) * b.z);
+                const bool bk = back[i] != 0;
+                res[i].color = saturate_finite(vc.color(mi, tri.x, bk) * b.x + vc.color(mi, tri.y, bk) * b.y +
+                                               vc.color(mi, tri.z, bk) * b.z);
                 for (std::size_t j = 0; j < nl; ++j)
-                    shares[j * W + i] = vc.share(mi, tri.x, back, j) * b.x + vc.share(mi, tri.y, back, j) * b.y +
-                                        vc.share(mi, tri.z, back, j) * b.z;
+                    shares[j * W + i] = vc.share(mi, tri.x, bk, j) * b.x + vc.share(mi, tri.y, bk, j) * b.y +
+                                        vc.share(mi, tri.z, bk, j) * b.z;
             } else if (sh.flat_at == FlatAt::centroid) {
-                // The model at the centroid with the face normal.
-                ShadePoint& sp = pts[i];
-                sp.p = (m.positions[tri.x] + m.positions[tri.y] + m.positions[tri.z]) / 3.f;
-                sp.p_shadow = sp.p;
-                sp.lifted = false;
-                sp.n = sp.ng;
-                sp.e = view_vector(f.camera, sp.p);
-                lit_centroid[i] = true;
+                // The model at the centroid with the face normal (set below,
+                // in a copy of the lanes, after the AOVs took the hit's own).
+                centroid[i] = any_centroid = true;
             } else {
                 // OpenGL's provoking vertex: the last one by default.
                 const unsigned v = sh.flat_at == FlatAt::last ? tri.z : tri.x;
-                res[i].color = f.vertex_cache->color(g.index, v, back);
-                for (std::size_t j = 0; j < nl; ++j) shares[j * W + i] = f.vertex_cache->share(g.index, v, back, j);
+                res[i].color = f.vertex_cache->color(mi, v, back[i] != 0);
+                for (std::size_t j = 0; j < nl; ++j) shares[j * W + i] = f.vertex_cache->share(mi, v, back[i] != 0, j);
             }
         }
         if (f.aovs) {
-            res[i].normal = pts[i].n;
-            res[i].position = pts[i].p;
-            res[i].albedo = pts[i].material->diffuse;
+            res[i].normal = lanes.n[i];
+            res[i].position = lanes.p[i];
+            res[i].albedo = material ? material->diffuse : Color(0.f);
         }
     }
 
-    auto light = [&](const bool* active, bool shadows) {
-        bool any = false;
-        for (int i = 0; i < W; ++i) any = any || active[i];
-        if (!any) return;
+    auto light = [&](const ShadeLanes& s, bool shadows) {
         Color col[W];
         // Per-light shares go straight to the packet's share buffer, whose
         // lanes that are not lit here stay as they are.
         std::vector<Color> lane_shares(nl ? nl * W : 0);
-        eval_lighting(f.lighting, pts, active, shadows, col, nl ? lane_shares.data() : nullptr, shadow_rays);
+        eval_lighting(f.lighting, s, shadows, col, nl ? lane_shares.data() : nullptr, shadow_rays);
         for (int i = 0; i < W; ++i) {
-            if (!active[i]) continue;
+            if (!s.active[i]) continue;
             res[i].color = col[i];
             for (std::size_t j = 0; j < nl; ++j) shares[j * W + i] = lane_shares[j * W + i];
         }
     };
-    if (f.plan.per_pixel_lighting) light(lit, f.plan.shadows);
-    light(lit_centroid, false);
+    bool any_lit = false;
+    for (int i = 0; i < W; ++i) any_lit = any_lit || lanes.active[i];
+    if (any_lit && f.plan.per_pixel_lighting) light(lanes, f.plan.shadows);
+    if (any_centroid) {
+        ShadeLanes c = lanes;
+        for (int i = 0; i < W; ++i) {
+            c.active[i] = centroid[i];
+            if (!centroid[i]) continue;
+            const Mesh& m = *hits[i].mesh;
+            const uvec3 tri = m.triangles[hits[i].prim];
+            const vec3 p = (m.positions[tri.x] + m.positions[tri.y] + m.positions[tri.z]) / 3.f;
+            c.p.set(i, p);
+            c.p_shadow.set(i, p);
+            c.lifted[i] = 0;
+            c.n.set(i, c.ng[i]);
+            c.e.set(i, view_vector(f.camera, p));
+        }
+        light(c, false);
+    }
 }
 
 void render_tile(const Frame& f, Film& film, int tx, int ty, std::uint64_t& primary, std::uint64_t& shadow) {

@@ -1,7 +1,5 @@
 #include "shading/surface.h"
 
-#include "core/ray_offset.h"
-#include "scene/normals.h"
 #include "shading/phong_shading.h"
 
 namespace glanz {
@@ -15,42 +13,96 @@ bool orient_to_viewer(bool two_sided, const vec3& view, vec3& ng, vec3& n) {
     return true;
 }
 
+namespace {
+
+// Hanika, "Hacking the shadow terminator" (Ray Tracing Gems II, 2021):
+// project p onto each vertex's tangent plane where it lies below it, and
+// interpolate the projections with the barycentrics:
+// p' = p − Σ bₖ·min(0, (p − vₖ)·nₖ)·nₖ. The normals face the side the
+// shading normal faces.
+vec3 lift_shadow_origin(const Mesh& m, const uvec3& t, float u, float v, const vec3& p, bool flipped) {
+    const float b[3] = {1.f - u - v, u, v};
+    const float side = flipped ? -1.f : 1.f;
+    vec3 lift(0.f);
+    for (int k = 0; k < 3; ++k) {
+        const vec3 nv = side * m.normals[t[k]];
+        lift -= b[k] * std::min(0.f, glm::dot(p - m.positions[t[k]], nv)) * nv;
+    }
+    return p + lift;
+}
+
+}  // namespace
+
 void make_shade_point_on_mesh(const Mesh& m, const uvec3& t, float u, float v, const vec3& d, const Material& mat,
                               bool normalize_normal, ShadePoint& sp, bool& back_face) {
-    const vec3 b = barycentrics(u, v);
-    const vec3& v0 = m.positions[t.x];
-    const vec3& v1 = m.positions[t.y];
-    const vec3& v2 = m.positions[t.z];
-    // The barycentric point lies on the triangle's plane up to a small,
-    // bounded rounding error; o + t·d would be off by far more.
-    sp.p = b.x * v0 + b.y * v1 + b.z * v2;
-    sp.p_error = barycentric_error(v0, v1, v2, b.x, b.y, b.z);
-    // The viewer direction: camera rays always have a usable direction.
-    sp.e = -d * (1.f / std::sqrt(glm::dot(d, d)));
-    const vec3 c = glm::cross(v1 - v0, v2 - v0);
-    const float c2 = glm::dot(c, c);
-    // A sliver whose normal is lost still gets a normal: the one facing the viewer.
-    sp.ng = c2 > std::numeric_limits<float>::min() && std::isfinite(c2) ? c * (1.f / std::sqrt(c2)) : sp.e;
-    sp.n = interpolate_normal(m, t, b, normalize_normal, sp.ng);
-    back_face = orient_to_viewer(m.two_sided, sp.e, sp.ng, sp.n);
+    const MeshHitFrame f = eval_mesh_hit(m.positions[t.x], m.positions[t.y], m.positions[t.z], m.normals[t.x],
+                                         m.normals[t.y], m.normals[t.z], u, v, d, normalize_normal, m.two_sided);
+    sp.p = f.p;
+    sp.p_error = f.p_error;
+    sp.e = f.e;
+    sp.ng = f.ng;
+    sp.n = f.n;
+    back_face = f.back;
     sp.material = &mat;
     sp.pixel = sp.sample = 0;  // the caller names the pixel sample
-    sp.p_shadow = sp.p;
-    sp.lifted = false;
-    if (m.terminator_offset) {
-        // Hanika, "Hacking the shadow terminator" (Ray Tracing Gems II, 2021):
-        // project p onto each vertex's tangent plane where it lies below it,
-        // and interpolate the projections with the barycentrics:
-        // p' = p − Σ bₖ·min(0, (p − vₖ)·nₖ)·nₖ. The normals face the side the
-        // shading normal faces.
-        const float side = back_face && m.two_sided ? -1.f : 1.f;
-        vec3 lift(0.f);
-        for (int k = 0; k < 3; ++k) {
-            const vec3 nv = side * m.normals[t[k]];
-            lift -= b[k] * std::min(0.f, glm::dot(sp.p - m.positions[t[k]], nv)) * nv;
+    sp.lifted = m.terminator_offset;
+    sp.p_shadow = m.terminator_offset ? lift_shadow_origin(m, t, u, v, f.p, f.back && m.two_sided) : f.p;
+}
+
+void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanes& lanes, int* back) {
+    constexpr int W = packet_width;
+    // Gathered one lane at a time (SSE has no gather), then one loop that
+    // computes every lane's frame with SIMD instructions.
+    Vec3Lanes v0, v1, v2, n0, n1, n2, d;
+    float u[W], v[W];
+    int normalize[W], two_sided[W];
+    bool any_lift = false;
+    for (int i = 0; i < W; ++i) {
+        if (!hits[i].mesh) {
+            // A unit right triangle facing +z, seen from above.
+            v0.set(i, vec3(0.f));
+            v1.set(i, vec3(1, 0, 0));
+            v2.set(i, vec3(0, 1, 0));
+            for (Vec3Lanes* n : {&n0, &n1, &n2}) n->set(i, vec3(0, 0, 1));
+            d.set(i, vec3(0, 0, -1));
+            u[i] = v[i] = 0.25f;
+            normalize[i] = two_sided[i] = 0;
+            continue;
         }
-        sp.p_shadow = sp.p + lift;
-        sp.lifted = true;
+        const Mesh& m = *hits[i].mesh;
+        const uvec3 t = m.triangles[hits[i].prim];
+        v0.set(i, m.positions[t.x]);
+        v1.set(i, m.positions[t.y]);
+        v2.set(i, m.positions[t.z]);
+        n0.set(i, m.normals[t.x]);
+        n1.set(i, m.normals[t.y]);
+        n2.set(i, m.normals[t.z]);
+        d.set(i, rh.ray.direction(i));
+        u[i] = rh.hit.u[i];
+        v[i] = rh.hit.v[i];
+        normalize[i] = hits[i].normalize_normal;
+        two_sided[i] = m.two_sided;
+        any_lift = any_lift || m.terminator_offset;
+    }
+    for (int i = 0; i < W; ++i) {
+        const MeshHitFrame f =
+            eval_mesh_hit(v0[i], v1[i], v2[i], n0[i], n1[i], n2[i], u[i], v[i], d[i], normalize[i], two_sided[i]);
+        lanes.p.set(i, f.p);
+        lanes.p_error.set(i, f.p_error);
+        lanes.e.set(i, f.e);
+        lanes.ng.set(i, f.ng);
+        lanes.n.set(i, f.n);
+        lanes.p_shadow.set(i, f.p);
+        lanes.lifted[i] = 0;
+        back[i] = f.back;
+    }
+    if (!any_lift) return;
+    for (int i = 0; i < W; ++i) {
+        if (!hits[i].mesh || !hits[i].mesh->terminator_offset) continue;
+        const Mesh& m = *hits[i].mesh;
+        lanes.p_shadow.set(i, lift_shadow_origin(m, m.triangles[hits[i].prim], rh.hit.u[i], rh.hit.v[i], lanes.p[i],
+                                                 back[i] && m.two_sided));
+        lanes.lifted[i] = 1;
     }
 }
 

@@ -1,7 +1,9 @@
 #pragma once
 // From a ray hit to the point the lighting model needs: position (with its
 // error bound), geometric and shading normals, viewer direction.
+#include "core/ray_offset.h"
 #include "lighting/direct_lighting.h"
+#include "lighting/shade_lanes.h"
 #include "render/camera.h"
 #include "scene/scene.h"
 
@@ -12,6 +14,61 @@ namespace glanz {
 // normals, so it is lit only by lights on its front, as OpenGL does with
 // two-sided lighting off. Returns true when the viewer sees the back face.
 bool orient_to_viewer(bool two_sided, const vec3& view, vec3& ng, vec3& n);
+
+// The geometry of a hit on the triangle (v0, v1, v2) with vertex normals
+// (n0, n1, n2) at Embree's (u, v), seen along ray direction d: the
+// barycentric point and its error bound, the viewer direction, the
+// geometric normal (the viewer direction for a sliver whose normal is lost)
+// and the interpolated shading normal, both flipped towards the viewer on a
+// two-sided surface seen from behind (`back`). Selects, no branches: one
+// function for the point-by-point path and the lane loop of make_mesh_lanes
+// (always inlined: a call in that loop would keep it scalar).
+struct MeshHitFrame {
+    vec3 p, p_error, e, ng, n;
+    bool back;
+};
+
+[[gnu::always_inline]] inline MeshHitFrame eval_mesh_hit(const vec3& v0, const vec3& v1, const vec3& v2, const vec3& n0, const vec3& n1,
+                                  const vec3& n2, float u, float v, const vec3& d, bool normalize_normal,
+                                  bool two_sided) {
+    MeshHitFrame f;
+    const float b0 = 1.f - u - v;
+    // The barycentric point lies on the triangle's plane up to a small,
+    // bounded rounding error; o + t·d would be off by far more.
+    f.p = b0 * v0 + u * v1 + v * v2;
+    f.p_error = barycentric_error(v0, v1, v2, b0, u, v);
+    // The viewer direction: camera rays always have a usable direction.
+    f.e = -d * (1.f / std::sqrt(glm::dot(d, d)));
+    const vec3 c = glm::cross(v1 - v0, v2 - v0);
+    const float c2 = glm::dot(c, c);
+    const bool has_normal = c2 > std::numeric_limits<float>::min() && c2 <= std::numeric_limits<float>::max();
+    const vec3 ng = select(has_normal, c * (1.f / std::sqrt(c2)), f.e);
+    // Phong shading: the vertex normals interpolated, renormalised unless
+    // asked not to (the shortened normal is what the lecture warns about: it
+    // darkens the middle of every triangle). A zero, NaN or cancelled normal
+    // falls back to ng.
+    const vec3 ni = b0 * n0 + u * n1 + v * n2;
+    const vec3 n = normalize_normal ? normalize_or(ni, ng) : select(is_finite(ni), ni, ng);
+    f.back = glm::dot(ng, f.e) < 0;
+    const bool flip = f.back & two_sided;
+    f.ng = select(flip, -ng, ng);
+    f.n = select(flip, -n, n);
+    return f;
+}
+
+// One lane's mesh hit, or mesh null for a lane without one.
+struct MeshHit {
+    const Mesh* mesh;
+    unsigned prim;
+    bool normalize_normal;
+};
+
+// The mesh hits of packet rh into `lanes` (p, p_error, ng, n, e, p_shadow,
+// lifted; with Hanika's terminator offset where the mesh asks for it) and
+// back[i]. Every lane is written, those without a mesh hit with a harmless
+// finite frame that the caller overwrites or leaves inactive; materials,
+// pixels and the active flags are the caller's.
+void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanes& lanes, int* back);
 
 // A hit on triangle t of mesh m at Embree's (u, v), seen along ray direction d,
 // written into `sp` (in place: this is the hot path of every pixel).
