@@ -285,12 +285,14 @@ struct Args {
     std::string scene = std::string(GLANZ_SOURCE_DIR) + "/scenes/bench_sphere_plane.json";
     std::string csv;
     ShadowRule rule = ShadowRule::glanz;
+    int profile = 0;  // > 0: one variant only, this many times (for a profiler)
+    int profile_variant = 0;  // glanz, raw1, raw8, raw16
 };
 
 [[noreturn]] void usage_error(const std::string& what) {
     std::fprintf(stderr,
                  "bench: %s\nusage: bench [--runs N] [--threads T] [--size WxH]... [--scene FILE] [--csv FILE] "
-                 "[--shadow-rule glanz|ng]\n",
+                 "[--shadow-rule glanz|ng] [--profile N [--variant glanz|raw1|raw8|raw16]]\n",
                  what.c_str());
     std::exit(2);
 }
@@ -324,6 +326,16 @@ Args parse_args(int argc, char** argv) {
             if (v == "glanz") a.rule = ShadowRule::glanz;
             else if (v == "ng") a.rule = ShadowRule::ng;
             else usage_error("--shadow-rule: expected glanz or ng, got \"" + v + "\"");
+        } else if (flag == "--profile") {
+            a.profile = std::atoi(value().c_str());
+            if (a.profile < 1 || a.profile > 100000) usage_error("--profile: expected an integer in [1, 100000]");
+        } else if (flag == "--variant") {
+            const std::string v = value();
+            const char* names[] = {"glanz", "raw1", "raw8", "raw16"};
+            a.profile_variant = -1;
+            for (int k = 0; k < 4; ++k)
+                if (v == names[k]) a.profile_variant = k;
+            if (a.profile_variant < 0) usage_error("--variant: expected glanz, raw1, raw8 or raw16, got \"" + v + "\"");
         } else if (flag == "--help" || flag == "-h") {
             usage_error("help");
         } else {
@@ -384,6 +396,13 @@ int run(const Args& a) {
             {"raw 8 (4x2 packets)", [&] { return raw_packets<8, 4>(rs); }},
             {"raw 16 (4x4 packets)", [&] { return raw_packets<16, 4>(rs); }},
         };
+        if (a.profile > 0) {
+            // One variant alone, so that a profiler sees only its work.
+            const Variant& v = variants[std::size_t(a.profile_variant)];
+            const std::vector<Result> rows = time_variants(size, {v}, a.profile);
+            std::printf("%-10s %-22s %10.2f %10.2f\n", size.c_str(), v.name.c_str(), rows[0].median_s * 1e3, rows[0].min_s * 1e3);
+            continue;
+        }
         const std::vector<Result> rows = time_variants(size, variants, a.runs);
 
         const Result* best = &rows[1];
