@@ -88,7 +88,7 @@ std::string input_error_of(F&& f) {
 // restored so that the other tests of the binary run unaffected.
 inline Film render_scene(const Scene& scene, RenderStats* stats_out = nullptr) {
     const unsigned int mxcsr = _mm_getcsr();
-    const Accel accel(scene);
+    const Accel accel(scene, accel_options(scene));
     const Plan plan = make_plan(scene);
     RenderStats stats;
     Film film = render(scene, accel, plan, RenderOptions{}, stats);

@@ -364,7 +364,7 @@ int run(const Args& a) {
         lo.overrides = {"image.width=" + std::to_string(w), "image.height=" + std::to_string(h), "image.spp=1"};
         const Scene scene = load_scene(a.scene, lo);
         const Plan plan = make_plan(scene);
-        const Accel accel(scene);
+        const Accel accel(scene, accel_options(scene));
         const std::string size = std::to_string(w) + "x" + std::to_string(h);
 
         RawScene rs;

@@ -3,9 +3,11 @@
 // its vertices and edge midpoints, where a triangle test that is not
 // watertight lets rays pass between neighbouring triangles. Each ray must hit.
 //
-// Measured with glanz's Accel (packets, as the renderer traces) in its robust
-// mode (RTC_SCENE_FLAG_ROBUST, the default) and without it, and with single
-// rays (rtcIntersect1) on the same Embree scene, so a packet-only effect shows.
+// Measured with glanz's Accel (packets, as the renderer traces) with three
+// triangle tests: Embree's robust mode (RTC_SCENE_FLAG_ROBUST, the default),
+// Embree's fast mode, and glanz's own watertight test (Options::watertight);
+// and with single rays (rtcIntersect1) on the same Embree scene, so a
+// packet-only effect shows.
 //
 //   holes [--segments U V] [--origins N] [--repeat R]
 #include "accel/accel.h"
@@ -138,15 +140,17 @@ int main(int argc, char** argv) {
                                     {"radius 1e-4 at the origin", vec3(0.f), 1e-4f}};
     std::printf("sphere %dx%d, %d origins, rays aimed at every vertex and edge midpoint, best of %d runs\n", u, v,
                 origins, repeat);
-    std::printf("%-30s %-7s %-7s %8s %16s %14s %8s\n", "placement", "robust", "query", "rays", "holes", "at vertices",
+    std::printf("%-30s %-7s %-7s %8s %16s %14s %8s\n", "placement", "test", "query", "rays", "holes", "at vertices",
                 "Mrays/s");
     for (const Placement& p : placements) {
         Scene scene;
         scene.materials.push_back(Material{});
         scene.meshes.push_back(make_uv_sphere(p.center, p.radius, u, v));
         const Rays rays = make_rays(scene.meshes[0], p.center, p.radius, origins);
-        for (bool robust : {true, false}) {
-            const Accel accel(scene, Accel::Options{robust});
+        for (const Accel::Options& options : {Accel::Options{true, false}, Accel::Options{false, false},
+                                              Accel::Options{true, true}}) {
+            const Accel accel(scene, options);
+            const char* test = options.watertight ? "glanz" : options.robust ? "robust" : "fast";
             for (int single = 0; single < 2; ++single) {
                 Result best;
                 best.seconds = 1e30;
@@ -154,7 +158,7 @@ int main(int argc, char** argv) {
                     const Result r = single ? trace_single(accel, rays) : trace_packets(accel, rays);
                     if (r.seconds < best.seconds) best = r;
                 }
-                std::printf("%-30s %-7s %-7s %8zu %6zu (%.1e) %14zu %8.2f\n", p.name, robust ? "yes" : "no",
+                std::printf("%-30s %-7s %-7s %8zu %6zu (%.1e) %14zu %8.2f\n", p.name, test,
                             single ? "1-wide" : (std::to_string(packet_width) + "-wide").c_str(), rays.org.size(),
                             best.holes, double(best.holes) / double(rays.org.size()), best.vertex_holes,
                             double(rays.org.size()) / best.seconds * 1e-6);

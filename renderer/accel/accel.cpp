@@ -6,8 +6,10 @@
 
 #include <cstddef>
 #include <cstring>
+#include <limits>
 #include <mutex>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 namespace glanz {
@@ -90,6 +92,108 @@ void sphere_occluded(const RTCOccludedFunctionNArguments* args) {
     }
 }
 
+// ---- watertight triangles as Embree user geometry ----------------------------
+//
+// Woop, Benthin and Wald, "Watertight Ray/Triangle Intersection" (JCGT 2013):
+// the vertices are moved into a space where the ray runs along +z from the
+// origin, and the edge functions are 2D orientations of the moved vertices.
+// A vertex moves the same way for every triangle it belongs to, and each
+// orientation is formed in double from float products, which are exact there,
+// so its sign is exact. The triangles of a closed mesh then cover the ray's
+// point (0, 0) without a gap, at edges and at vertices alike.
+
+struct RaySpace {
+    int kx, ky, kz;  // kz: the axis along which |d| is largest
+    float sx, sy, sz;
+};
+
+RaySpace make_ray_space(const vec3& d) {
+    const vec3 a = glm::abs(d);
+    const int kz = a.x >= a.y ? (a.x >= a.z ? 0 : 2) : (a.y >= a.z ? 1 : 2);
+    int kx = (kz + 1) % 3, ky = (kx + 1) % 3;
+    if (d[kz] < 0) std::swap(kx, ky);  // keeps the winding, so U, V, W keep their sign convention
+    const float sz = 1.0f / d[kz];
+    return {kx, ky, kz, d[kx] * sz, d[ky] * sz, sz};
+}
+
+// The hit distance t in [tnear, tfar] and Embree's barycentrics (u for p1,
+// v for p2), or t = -1.
+float intersect_triangle(const RaySpace& r, const vec3& o, const vec3& p0, const vec3& p1, const vec3& p2,
+                         float tnear, float tfar, float& u, float& v) {
+    const vec3 a = p0 - o, b = p1 - o, c = p2 - o;
+    const float ax = a[r.kx] - r.sx * a[r.kz], ay = a[r.ky] - r.sy * a[r.kz];
+    const float bx = b[r.kx] - r.sx * b[r.kz], by = b[r.ky] - r.sy * b[r.kz];
+    const float cx = c[r.kx] - r.sx * c[r.kz], cy = c[r.ky] - r.sy * c[r.kz];
+    const double U = double(cx) * by - double(cy) * bx;
+    const double V = double(ax) * cy - double(ay) * cx;
+    const double W = double(bx) * ay - double(by) * ax;
+    // On an edge or a vertex (a zero) both sides count, so nothing slips through.
+    if ((U < 0 || V < 0 || W < 0) && (U > 0 || V > 0 || W > 0)) return -1;
+    const double det = U + V + W;
+    if (det == 0) return -1;  // seen edge-on
+    const double T = U * double(r.sz * a[r.kz]) + V * double(r.sz * b[r.kz]) + W * double(r.sz * c[r.kz]);
+    const double t = T / det;
+    if (!(t >= tnear && t <= tfar)) return -1;
+    u = float(V / det);
+    v = float(W / det);
+    return float(t);
+}
+
+void triangle_bounds(const RTCBoundsFunctionArguments* args) {
+    const Mesh& m = *static_cast<const Mesh*>(args->geometryUserPtr);
+    const uvec3 t = m.triangles[args->primID];
+    const vec3 p0 = m.positions[t[0]], p1 = m.positions[t[1]], p2 = m.positions[t[2]];
+    // Embree's traversal of user geometry is not conservative: a few ulps of
+    // padding keep a ray through a shared vertex or edge inside every box.
+    const vec3 lo = glm::min(p0, glm::min(p1, p2)), hi = glm::max(p0, glm::max(p1, p2));
+    const vec3 pad = glm::max(glm::abs(lo), glm::abs(hi)) * 1e-6f + 1e-30f;
+    RTCBounds* b = args->bounds_o;
+    b->lower_x = lo.x - pad.x; b->lower_y = lo.y - pad.y; b->lower_z = lo.z - pad.z;
+    b->upper_x = hi.x + pad.x; b->upper_y = hi.y + pad.y; b->upper_z = hi.z + pad.z;
+}
+
+void triangle_intersect(const RTCIntersectFunctionNArguments* args) {
+    const Mesh& m = *static_cast<const Mesh*>(args->geometryUserPtr);
+    const uvec3 tri = m.triangles[args->primID];
+    const vec3 p0 = m.positions[tri[0]], p1 = m.positions[tri[1]], p2 = m.positions[tri[2]];
+    RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
+    RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, args->N);
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (args->valid[i] != -1) continue;
+        const vec3 o(RTCRayN_org_x(ray, args->N, i), RTCRayN_org_y(ray, args->N, i), RTCRayN_org_z(ray, args->N, i));
+        const vec3 d(RTCRayN_dir_x(ray, args->N, i), RTCRayN_dir_y(ray, args->N, i), RTCRayN_dir_z(ray, args->N, i));
+        float& tfar = RTCRayN_tfar(ray, args->N, i);
+        float u, v;
+        const float t = intersect_triangle(make_ray_space(d), o, p0, p1, p2, RTCRayN_tnear(ray, args->N, i), tfar, u, v);
+        if (!(t >= 0)) continue;
+        tfar = t;
+        const vec3 ng = glm::cross(p1 - p0, p2 - p0);
+        RTCHitN_Ng_x(hit, args->N, i) = ng.x;
+        RTCHitN_Ng_y(hit, args->N, i) = ng.y;
+        RTCHitN_Ng_z(hit, args->N, i) = ng.z;
+        RTCHitN_u(hit, args->N, i) = u;
+        RTCHitN_v(hit, args->N, i) = v;
+        RTCHitN_primID(hit, args->N, i) = args->primID;
+        RTCHitN_geomID(hit, args->N, i) = args->geomID;
+        RTCHitN_instID(hit, args->N, i, 0) = args->context->instID[0];
+    }
+}
+
+void triangle_occluded(const RTCOccludedFunctionNArguments* args) {
+    const Mesh& m = *static_cast<const Mesh*>(args->geometryUserPtr);
+    const uvec3 tri = m.triangles[args->primID];
+    const vec3 p0 = m.positions[tri[0]], p1 = m.positions[tri[1]], p2 = m.positions[tri[2]];
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (args->valid[i] != -1) continue;
+        const vec3 o(RTCRayN_org_x(args->ray, args->N, i), RTCRayN_org_y(args->ray, args->N, i), RTCRayN_org_z(args->ray, args->N, i));
+        const vec3 d(RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i), RTCRayN_dir_z(args->ray, args->N, i));
+        float& tfar = RTCRayN_tfar(args->ray, args->N, i);
+        float u, v;
+        if (intersect_triangle(make_ray_space(d), o, p0, p1, p2, RTCRayN_tnear(args->ray, args->N, i), tfar, u, v) >= 0)
+            tfar = -std::numeric_limits<float>::infinity();
+    }
+}
+
 }  // namespace
 
 struct Accel::Impl {
@@ -119,6 +223,20 @@ Accel::Accel(const Scene& s, Options options) : impl_(std::make_unique<Impl>()) 
 
     for (std::size_t mi = 0; mi < s.meshes.size(); ++mi) {
         const Mesh& mesh = s.meshes[mi];
+        if (options.watertight) {
+            RTCGeometry g = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_USER);
+            rtcSetGeometryUserPrimitiveCount(g, unsigned(mesh.triangles.size()));
+            rtcSetGeometryUserData(g, const_cast<Mesh*>(&mesh));
+            rtcSetGeometryBoundsFunction(g, triangle_bounds, nullptr);
+            rtcSetGeometryIntersectFunction(g, triangle_intersect);
+            rtcSetGeometryOccludedFunction(g, triangle_occluded);
+            rtcCommitGeometry(g);
+            const unsigned id = rtcAttachGeometry(m.scene, g);
+            rtcReleaseGeometry(g);
+            if (id != m.geometries.size()) throw std::runtime_error("unexpected Embree geometry id");
+            m.geometries.push_back({GeometryRef::Kind::mesh, int(mi)});
+            continue;
+        }
         RTCGeometry g = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
         // Embree-owned buffers: Embree reads vertex buffers 16 bytes at a time,
         // so it pads them itself.

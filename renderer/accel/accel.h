@@ -51,7 +51,13 @@ struct GeometryRef {
 class Accel {
 public:
     struct Options {
-        bool robust = true;  // watertight triangle test (RTC_SCENE_FLAG_ROBUST)
+        // Embree's robust mode (RTC_SCENE_FLAG_ROBUST): watertight along shared
+        // edges; a ray aimed exactly at a vertex still slips through at times.
+        bool robust = true;
+        // glanz's own triangle test instead of Embree's (accel.cpp), watertight
+        // at vertices too, at about 1.45 times the render time (README,
+        // Watertightness). Scenes choose with "triangles" (render/plan.h).
+        bool watertight = false;
     };
     // Builds the BVH over all meshes and exact spheres of `scene`, which must
     // outlive the Accel (the spheres are read during traversal).

@@ -66,6 +66,17 @@ Plan make_plan(const Scene& s) {
     return p;
 }
 
+Accel::Options accel_options(const Scene& s) {
+    switch (s.triangles) {
+        case TriangleTest::robust: return {true, false};
+        // With the robust flag, as measured (README, Watertightness); for glanz's
+        // test the padded boxes keep the traversal conservative (accel.cpp).
+        case TriangleTest::watertight: return {true, true};
+        case TriangleTest::fast: return {false, false};
+    }
+    return {};
+}
+
 std::string describe(const Scene& s, const Plan& p) {
     std::ostringstream os;
     auto yes = [](bool b) { return b ? "yes" : "no"; };
@@ -78,6 +89,11 @@ std::string describe(const Scene& s, const Plan& p) {
        << "lights:     " << p.ambient_lights << " ambient, " << p.point_lights << " point, " << p.directional_lights
        << " directional, " << p.spot_lights << " spot, " << p.goniometric_lights << " goniometric, " << p.area_lights << " area"
        << (p.area_lights ? " (" + std::to_string(p.area_samples) + " samples per shading point)" : std::string()) << "\n"
+       << "triangles:  "
+       << (s.triangles == TriangleTest::robust       ? "robust (Embree's robust test: watertight along edges)"
+           : s.triangles == TriangleTest::watertight ? "watertight (glanz's test: watertight at edges and vertices)"
+                                                     : "fast (Embree's fast test: not watertight)")
+       << "\n"
        << "shadows:    " << yes(p.shadows) << "\n"
        << "specular:   " << yes(p.specular) << "\n"
        << "lighting:   " << (p.per_pixel_lighting ? "per pixel (Phong, exact)" : "")

@@ -1,6 +1,7 @@
 #pragma once
 // What a scene needs, decided once before rendering. The render loop runs and
 // allocates only what the plan switches on, and `glanz info` prints it.
+#include "accel/accel.h"
 #include "scene/scene.h"
 
 #include <string>
@@ -23,6 +24,10 @@ struct Plan {
 };
 
 Plan make_plan(const Scene& scene);
+
+// The BVH's triangle test as the scene chooses it ("triangles"). Everything
+// that renders a loaded scene builds its Accel with these options.
+Accel::Options accel_options(const Scene& scene);
 
 // A human-readable account of the plan, for `glanz info`.
 std::string describe(const Scene& scene, const Plan& plan);

@@ -71,7 +71,7 @@ void run_render(const RunConfig& c) {
         for (const std::string& w : scene.warnings) std::fprintf(stderr, "glanz: warning: %s\n", w.c_str());
 
     t0 = Clock::now();
-    const Accel accel(scene);
+    const Accel accel(scene, accel_options(scene));
     t.bvh = seconds_since(t0);
 
     t0 = Clock::now();

@@ -86,12 +86,18 @@ struct Sphere {
     bool two_sided = true;
 };
 
+// How rays meet triangles ("triangles" in the scene file). Embree's robust
+// test is watertight along shared edges; glanz's own test also at shared
+// vertices, at about 1.45× the render time; the fast test is neither.
+enum class TriangleTest { robust, watertight, fast };
+
 struct Scene {
     std::string path;           // the scene file, for messages and metadata
     std::string settings_json;  // the effective scene after --set overrides
     Camera camera;
     ImageSettings image;
     OutputSettings output;
+    TriangleTest triangles = TriangleTest::robust;
     std::vector<Material> materials;
     std::vector<Mesh> meshes;
     std::vector<Sphere> spheres;

@@ -49,7 +49,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     scene.image.height = std::min(scene.image.height, 3);
     scene.image.spp = std::min(scene.image.spp, 4);
     const unsigned mxcsr = _mm_getcsr();
-    const glanz::Accel accel(scene);
+    const glanz::Accel accel(scene, glanz::accel_options(scene));
     const glanz::Plan plan = glanz::make_plan(scene);
     glanz::RenderStats stats;
     const glanz::Film film = glanz::render(scene, accel, plan, glanz::RenderOptions{}, stats);

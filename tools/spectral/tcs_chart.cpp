@@ -10,6 +10,7 @@
 // RGB, right spectral), cornell_rgb_vs_spectral.png, and prints the tables.
 #include "core/color_space.h"
 #include "render/image_output.h"
+#include "render/plan.h"
 #include "render/spectral.h"
 #include "scene/load_scene.h"
 
@@ -58,7 +59,7 @@ struct Timed {
 
 // The film and the best of `repeats` render times (the machine is shared).
 Timed render_timed(const Scene& scene, int repeats = 1) {
-    const Accel accel(scene);
+    const Accel accel(scene, accel_options(scene));
     const Plan plan = make_plan(scene);
     Timed t;
     t.seconds = 1e30;
