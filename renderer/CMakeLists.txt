@@ -20,6 +20,8 @@ add_library(glanz_core STATIC
   render/render.cpp
   render/run.cpp
   render/spectral.cpp
+  scene/gltf_check.cpp
+  scene/isolated_import.cpp
   scene/json_fields.cpp
   scene/load_scene.cpp
   scene/mesh_import.cpp

@@ -775,13 +775,15 @@ TEST(BadMeshes, OffWithAbsurdFaceCountIsAnInputError) {
 }
 
 // The file has a face with an index past the vertex count; Assimp's glTF
-// reader drops that face, so glanz's own index check never sees it. The
-// policy (README, "Meshes with bad data") is to reject the file. Known to
-// fail: disabled until glanz checks glTF accessors itself (README, Robustness).
-TEST(BadMeshes, DISABLED_IndexOutOfRangeGltfIsAnInputError) {
+// reader would drop that face with only a log warning, so glanz checks the
+// index accessors itself before Assimp reads the file (scene/gltf_check.h).
+// The policy (README, "Meshes with bad data") is to reject the file.
+TEST(BadMeshes, IndexOutOfRangeGltfIsAnInputError) {
     const fs::path f = "/usr/share/assimp/models/glTF2/IndexOutOfRange/IndexOutOfRange.gltf";
     if (!fs::exists(f)) GTEST_SKIP() << "assimp-testmodels is not installed";
-    input_error_of([&] { import_mesh_file(f, "s.json: objects[0].file"); });
+    const std::string e = input_error_of([&] { import_mesh_file(f, "s.json: objects[0].file"); });
+    EXPECT_EQ(e.rfind("s.json: objects[0].file: glTF " + f.string() + ": meshes[0].primitives[0].indices: index ", 0), 0u) << e;
+    EXPECT_NE(e.find("is out of range: the primitive has 24 vertices"), std::string::npos) << e;
 }
 
 // ---- 11. watertightness: rays from inside a closed sphere --------------------------
@@ -833,28 +835,71 @@ HoleCount sphere_holes(const Accel::Options& options, const vec3& center, float 
 TEST(Watertight, RaysFromInsideAClosedSphereFindNoHoles) {
     for (const auto& [c, r] : {std::pair{vec3(0.f), 1.f}, std::pair{vec3(1e3f, -2e3f, 5e2f), 3.f},
                                std::pair{vec3(0.f), 1e-4f}}) {
-        const HoleCount robust = sphere_holes(Accel::Options{true}, c, r);
-        const HoleCount fast = sphere_holes(Accel::Options{false}, c, r);
+        const HoleCount robust = sphere_holes(Accel::Options{true, false}, c, r);
+        const HoleCount fast = sphere_holes(Accel::Options{false, false}, c, r);
         EXPECT_GT(robust.rays, 39000u);
         // Watertight at shared edges: no ray aimed at an edge midpoint escapes.
         EXPECT_EQ(robust.holes - robust.vertex_holes, 0u) << "edge midpoints, centre " << c.x << ", radius " << r;
         // Rays aimed exactly at a vertex still slip through Embree 3.13's
-        // robust test at about 4e-4 of such rays (README, Robustness): measured
-        // here, judged in the disabled test below.
-        // The non-robust test is measured, not judged: tools/holes prints both.
+        // robust test, at about 3e-3 of such rays (README, Watertightness):
+        // measured, not judged; the test below judges glanz's own test.
         RecordProperty("holes_robust_r" + std::to_string(r), int(robust.holes));
         RecordProperty("holes_fast_r" + std::to_string(r), int(fast.holes));
     }
 }
 
-// The bound, 2e-5 of all rays, counting the rays aimed at vertices.
-// Known to fail with Embree 3.13.5 (about 3e-4); kept so that a fix shows.
-TEST(Watertight, DISABLED_RaysAimedAtVerticesStayUnder2e5) {
-    for (const auto& [c, r] : {std::pair{vec3(0.f), 1.f}, std::pair{vec3(1e3f, -2e3f, 5e2f), 3.f}}) {
-        const HoleCount robust = sphere_holes(Accel::Options{true}, c, r);
-        EXPECT_LE(double(robust.holes), 2e-5 * double(robust.rays))
-            << robust.vertex_holes << " of " << robust.vertex_rays << " rays aimed at vertices escape";
+// The bound of 2e-5 of all rays, counting the rays aimed at vertices. With
+// about 40 000 rays per sphere that allows no hole at all; Embree's robust
+// test leaves 17 to 36 (the figures above), glanz's watertight test none.
+TEST(Watertight, RaysAimedAtVerticesStayUnder2e5) {
+    for (const auto& [c, r] : {std::pair{vec3(0.f), 1.f}, std::pair{vec3(1e3f, -2e3f, 5e2f), 3.f},
+                               std::pair{vec3(0.f), 1e-4f}}) {
+        const HoleCount exact = sphere_holes(Accel::Options{true, true}, c, r);
+        EXPECT_GT(exact.vertex_rays, 9900u);
+        EXPECT_LE(double(exact.holes), 2e-5 * double(exact.rays))
+            << exact.vertex_holes << " of " << exact.vertex_rays << " rays aimed at vertices escape";
     }
+}
+
+// glanz's test must find what Embree's finds: the same triangle, the same
+// distance and barycentrics up to rounding, away from edges (where either
+// neighbour is right).
+TEST(Watertight, GlanzTestAgreesWithEmbreeAwayFromEdges) {
+    const Scene scene = scene_with({make_uv_sphere(vec3(0.2f, 0.1f, 0), 1, 64, 32), make_box(vec3(-3), vec3(3, -2, 3))}, {});
+    const Accel embree(scene, Accel::Options{true, false}), exact(scene, Accel::Options{true, true});
+    const RenderFpMode fp;
+    std::uint32_t state = 12345;
+    auto uniform = [&] { state = state * 1664525u + 1013904223u; return float(state >> 8) / float(1u << 24) * 2 - 1; };
+    int hits = 0, compared = 0;
+    for (int k = 0; k < 200; ++k) {
+        RayHitPacket a, b;
+        alignas(64) int valid[W];
+        for (int i = 0; i < W; ++i) {
+            valid[i] = -1;
+            const vec3 o(5 * uniform(), 5 * uniform(), 4 + uniform());
+            a.ray.set(i, o, 0.3f * vec3(uniform(), uniform(), uniform()) - o, 0.f, inf);
+        }
+        b.ray = a.ray;
+        embree.intersect(valid, a, false);
+        exact.intersect(valid, b, false);
+        for (int i = 0; i < W; ++i) {
+            ASSERT_EQ(a.hit.geomID[i] == invalid_id, b.hit.geomID[i] == invalid_id);
+            if (a.hit.geomID[i] == invalid_id) continue;
+            ++hits;
+            const float u = a.hit.u[i], v = a.hit.v[i];
+            if (std::min({u, v, 1 - u - v}) < 1e-3f) continue;  // near an edge
+            ++compared;
+            EXPECT_EQ(a.hit.geomID[i], b.hit.geomID[i]);
+            EXPECT_EQ(a.hit.primID[i], b.hit.primID[i]);
+            EXPECT_NEAR(a.ray.tfar[i], b.ray.tfar[i], 1e-4f * a.ray.tfar[i]);
+            EXPECT_NEAR(u, b.hit.u[i], 1e-4f);
+            EXPECT_NEAR(v, b.hit.v[i], 1e-4f);
+            const vec3 na(a.hit.Ng_x[i], a.hit.Ng_y[i], a.hit.Ng_z[i]), nb(b.hit.Ng_x[i], b.hit.Ng_y[i], b.hit.Ng_z[i]);
+            EXPECT_GT(glm::dot(glm::normalize(na), glm::normalize(nb)), 0.99999f);
+        }
+    }
+    EXPECT_GT(hits, 3000);
+    EXPECT_GT(compared, 2500);
 }
 
 // ---- 12. edge-case scenes --------------------------------------------------------

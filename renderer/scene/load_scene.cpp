@@ -179,7 +179,7 @@ Falloff read_falloff(const Field& f) {
 // An area light: the emitter's geometry, intensity I (L = I/A) or radiance L,
 // and how it is sampled. `visible` reports whether the camera sees it.
 AreaLight read_area_light(Object& o, const std::string& type, const std::filesystem::path& base_dir, bool& visible,
-                          const ColorReader& cr, Spectrum& spectrum) {
+                          const ColorReader& cr, Spectrum& spectrum, const MeshImportParams& mesh_import) {
     AreaLightParams p;
     const bool by_i = o.has("intensity"), by_l = o.has("radiance");
     if (by_i == by_l) o.self().fail("give exactly one of \"intensity\" (I, with L = I/A) and \"radiance\" (L)");
@@ -215,7 +215,7 @@ AreaLight read_area_light(Object& o, const std::string& type, const std::filesys
             Field sf = o["scale"];
             t.scale = sf.value.is_number() ? vec3(float(sf.number())) : sf.vector();
         }
-        const ImportedFile imp = import_mesh_file(base_dir / file.string(), file.file + ": " + file.path);
+        const ImportedFile imp = import_mesh_file(base_dir / file.string(), file.file + ": " + file.path, mesh_import);
         std::vector<AreaTriangle> tris;
         for (ImportedMesh im : imp.meshes) {
             apply_transform(im.mesh, t);
@@ -233,7 +233,7 @@ AreaLight read_area_light(Object& o, const std::string& type, const std::filesys
 
 // `spectrum` receives the spectrum of the light's colour (spectral mode).
 Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible, const ColorReader& cr,
-                 Spectrum& spectrum) {
+                 Spectrum& spectrum, const MeshImportParams& mesh_import) {
     visible = false;
     const std::string type = o["type"].string();
     auto shadows = [&] { return o.has("shadows") ? o["shadows"].boolean() : true; };
@@ -290,7 +290,7 @@ Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible,
         l.shadows = shadows();
         light = l;
     } else if (type == "quad" || type == "disk" || type == "triangle" || type == "mesh") {
-        light = read_area_light(o, type, base_dir, visible, cr, spectrum);
+        light = read_area_light(o, type, base_dir, visible, cr, spectrum, mesh_import);
         // The spectrum of L: the file's intensity spectrum divided by the area.
         const AreaLight& al = std::get<AreaLight>(light);
         if (cr.spectral && o.has("intensity")) spectrum = scale_spectrum(spectrum, 1.0 / al.area);
@@ -389,6 +389,7 @@ struct Loader {
     std::map<std::string, int> material_index;
     Shading default_shading;
     int default_material = -1;
+    MeshImportParams mesh_import;
 
     int fallback_material() {
         if (default_material < 0) {
@@ -483,7 +484,7 @@ struct Loader {
         } else if (shape == "mesh") {
             Field f = o["file"];
             const std::filesystem::path path = base_dir / f.string();
-            ImportedFile imp = import_mesh_file(path, file + ": " + f.path);
+            ImportedFile imp = import_mesh_file(path, file + ": " + f.path, mesh_import);
             if (imp.skipped_nonfinite)
                 scene.warnings.push_back(where + ": skipped " + std::to_string(imp.skipped_nonfinite) +
                                          " triangles with NaN or Inf vertices");
@@ -539,7 +540,7 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
         // checked by the parser, so it came from an override.
         throw InputError(label + ": a --set override contains text that is not valid UTF-8");
     }
-    Loader ld{label, base_dir, scene, {}, {}, -1};
+    Loader ld{label, base_dir, scene, {}, {}, -1, options.mesh_import};
     Object top(Field{j, "", label});
     if (top.has("description")) (void)top["description"].string();
     // The colour mode first: it decides how every colour below is read.
@@ -549,6 +550,7 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
     if (top.has("camera")) scene.camera = read_camera(top["camera"]);
     if (top.has("image")) scene.image = read_image(top["image"], cr);
     if (top.has("output")) scene.output = read_output(top["output"]);
+    if (top.has("triangles")) scene.triangles = TriangleTest(top["triangles"].choice({"robust", "watertight", "fast"}));
     if (top.has("shading")) ld.default_shading = read_shading(top["shading"]);
     if (top.has("materials")) {
         Object mats(top["materials"]);
@@ -569,7 +571,8 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
         for (std::size_t i = 0; i < f.value.size(); ++i) {
             bool visible = false;
             Spectrum spectrum;
-            scene.lights.push_back(read_light(Field{f.value[i], index_path(f.path, i), label}, base_dir, visible, cr, spectrum));
+            scene.lights.push_back(
+                read_light(Field{f.value[i], index_path(f.path, i), label}, base_dir, visible, cr, spectrum, options.mesh_import));
             if (spectral) spectral->lights.push_back(std::move(spectrum));
             if (const auto* al = std::get_if<AreaLight>(&scene.lights.back()); al && (visible || needs_emitter_in_accel(*al)))
                 ld.add_emitter(*al, int(i), visible);

@@ -1,6 +1,7 @@
 #pragma once
 // The scene file reader: JSON → Scene, strictly (see SCENE-FORMAT.md).
 #include "scene/json_fields.h"
+#include "scene/mesh_import.h"
 #include "scene/scene.h"
 
 #include <filesystem>
@@ -20,6 +21,7 @@ constexpr std::uintmax_t max_scene_file_bytes = 64u << 20;
 struct LoadOptions {
     std::vector<std::string> overrides;  // --set KEY=VALUE, in order
     std::optional<ShadingAlgorithm> shading;  // --shading: every object's algorithm
+    MeshImportParams mesh_import;             // how mesh files are read (in a child process by default)
 };
 
 // Reads, overrides, validates and prepares (vertex normals) a scene.

@@ -1,6 +1,8 @@
 #include "scene/mesh_import.h"
 
 #include "core/error.h"
+#include "scene/gltf_check.h"
+#include "scene/isolated_import.h"
 
 #include <assimp/Importer.hpp>
 #include <assimp/material.h>
@@ -169,17 +171,14 @@ void weld_vertices(Mesh& m) {
     m.normals = std::move(out_normals);
 }
 
-}  // namespace
-
-ImportedFile import_mesh_file(const std::filesystem::path& file, const std::string& where) {
+// Everything that touches the file's content: in the child process when
+// the import is isolated.
+ImportedFile import_in_process(const std::filesystem::path& file, const std::string& where) {
     auto fail = [&](const std::string& what) { throw InputError(where + ": " + what); };
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(file, ec)) fail("mesh file not found: " + file.string());
-    if (!std::ifstream(file).good()) fail("mesh file not readable: " + file.string());
-
     std::string ext = file.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
     check_counts_fit(file, fail);
+    check_gltf(file, where);
     Assimp::Importer importer;
     // As few of Assimp's own steps as possible: Debian builds it with its
     // assertions on, and a malformed file that slips past its readers can
@@ -239,6 +238,21 @@ ImportedFile import_mesh_file(const std::filesystem::path& file, const std::stri
     }
     if (out.meshes.empty()) fail("mesh " + file.string() + " contains no usable triangles");
     return out;
+}
+
+}  // namespace
+
+ImportedFile import_mesh_file(const std::filesystem::path& file, const std::string& where,
+                              const MeshImportParams& params) {
+    // The cheap checks stay in this process: no fork for a missing file.
+    auto fail = [&](const std::string& what) { throw InputError(where + ": " + what); };
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec)) fail("mesh file not found: " + file.string());
+    if (!std::ifstream(file).good()) fail("mesh file not readable: " + file.string());
+    if (!params.isolated) return import_in_process(file, where);
+    const double mib = double(std::filesystem::file_size(file, ec)) / double(1 << 20);
+    const double timeout = params.timeout > 0 ? params.timeout : 60 + mib;
+    return run_isolated([&] { return import_in_process(file, where); }, where, file.string(), timeout);
 }
 
 }  // namespace glanz

@@ -25,9 +25,22 @@ struct ImportedFile {
     std::size_t skipped_non_triangles = 0;  // points and lines
 };
 
+struct MeshImportParams {
+    // Assimp runs in a child process (see isolated_import.h): a crash or a
+    // memory error inside it becomes an InputError instead of ending glanz.
+    // Costs a fork: 1-3 ms per file, more when the process holds a large
+    // heap (README, "Robustness").
+    bool isolated = true;
+    // Seconds the child may take before it is stopped; 0: 60 s plus 1 s per
+    // MiB of the file, far more than Assimp needs (about 10 MiB/s on OBJ).
+    double timeout = 0;
+};
+
 // `where` names the scene location for messages ("scene.json: objects[3].file").
-// Throws InputError for unreadable files, files Assimp rejects, out-of-range
-// indices and files without triangles.
-ImportedFile import_mesh_file(const std::filesystem::path& file, const std::string& where);
+// Throws InputError for unreadable files, files Assimp rejects or crashes
+// on, glTF accessors outside their buffers, out-of-range indices and files
+// without triangles.
+ImportedFile import_mesh_file(const std::filesystem::path& file, const std::string& where,
+                              const MeshImportParams& params = {});
 
 }  // namespace glanz

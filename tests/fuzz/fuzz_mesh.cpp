@@ -43,7 +43,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     glanz::Json j = {{"objects", glanz::Json::array({{{"shape", "mesh"}, {"file", name}}})}};
     glanz::Scene scene;
     try {
-        scene = glanz::load_scene_json(std::move(j), "fuzz.json", dir, {});
+        // In-process, so that the fuzzer sees (and steers by) the coverage of
+        // Assimp and glanz's import; the isolated path that turns Assimp's
+        // own crashes into input errors is replayed by tools/ci_fuzz.sh.
+        glanz::LoadOptions options;
+        options.mesh_import.isolated = false;
+        scene = glanz::load_scene_json(std::move(j), "fuzz.json", dir, options);
     } catch (const glanz::InputError&) {
         return 0;
     }

@@ -1,0 +1,286 @@
+// Mesh import: the isolated (child process) path against the in-process
+// one, crashes and hangs of the importer, and glanz's own glTF checks.
+#include "scene/gltf_check.h"
+#include "scene/isolated_import.h"
+#include "scene/mesh_import.h"
+#include "test_util.h"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <limits>
+
+namespace glanz::test {
+namespace {
+
+const fs::path models = "/usr/share/assimp/models";
+const std::string where = "s.json: objects[0].file";
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+void expect_identical(const ImportedFile& a, const ImportedFile& b) {
+    ASSERT_EQ(a.meshes.size(), b.meshes.size());
+    for (std::size_t i = 0; i < a.meshes.size(); ++i) {
+        const Mesh &ma = a.meshes[i].mesh, &mb = b.meshes[i].mesh;
+        EXPECT_EQ(a.meshes[i].material_slot, b.meshes[i].material_slot);
+        EXPECT_TRUE(same_bits(ma.positions, mb.positions)) << "mesh " << i;
+        EXPECT_TRUE(same_bits(ma.normals, mb.normals)) << "mesh " << i;
+        EXPECT_TRUE(same_bits(ma.triangles, mb.triangles)) << "mesh " << i;
+    }
+    ASSERT_EQ(a.materials.size(), b.materials.size());
+    for (std::size_t i = 0; i < a.materials.size(); ++i) {
+        const Material &x = a.materials[i], &y = b.materials[i];
+        EXPECT_EQ(x.name, y.name);
+        EXPECT_TRUE(std::memcmp(&x.ambient, &y.ambient, sizeof(Color)) == 0 &&
+                    std::memcmp(&x.diffuse, &y.diffuse, sizeof(Color)) == 0 &&
+                    std::memcmp(&x.specular, &y.specular, sizeof(Color)) == 0 &&
+                    std::memcmp(&x.shininess, &y.shininess, sizeof(float)) == 0 && x.highlight == y.highlight)
+            << x.name;
+    }
+    EXPECT_EQ(a.skipped_nonfinite, b.skipped_nonfinite);
+    EXPECT_EQ(a.skipped_non_triangles, b.skipped_non_triangles);
+}
+
+TEST(IsolatedImport, RealFilesImportBitForBitAsInProcess) {
+    if (!fs::exists(models)) GTEST_SKIP() << "assimp-testmodels is not installed";
+    const fs::path files[] = {models / "PLY/cube.ply", models / "PLY/Wuson.ply", models / "OBJ/spider.obj",
+                              models / "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"};
+    std::size_t triangles = 0;
+    for (const fs::path& f : files) {
+        SCOPED_TRACE(f.string());
+        const ImportedFile in = import_mesh_file(f, where, {.isolated = false});
+        const ImportedFile iso = import_mesh_file(f, where, {.isolated = true});
+        expect_identical(in, iso);
+        for (const ImportedMesh& m : iso.meshes) triangles += m.mesh.triangles.size();
+    }
+    EXPECT_GE(triangles, 3732u);  // Wuson alone has 3732 faces
+}
+
+// A mesh larger than any pipe buffer, with bit patterns a text round trip
+// would change (negative zero, denormals, NaN payloads, the largest float),
+// in several meshes with materials.
+TEST(IsolatedImport, LargeResultArrivesBitForBit) {
+    ImportedFile f;
+    f.skipped_nonfinite = 7;
+    f.skipped_non_triangles = 1ull << 40;
+    Material m;
+    m.name = std::string("a name with \0 a NUL", 19);
+    m.diffuse = Color(0.25f, -0.f, std::numeric_limits<float>::denorm_min());
+    m.highlight = Highlight::blinn;
+    f.materials = {m, Material{}};
+    for (int k = 0; k < 3; ++k) {
+        ImportedMesh im;
+        im.material_slot = k - 1;
+        const unsigned n = k == 1 ? 600000u : 5u + unsigned(k);
+        for (unsigned i = 0; i < n; ++i) {
+            std::uint32_t bits[3] = {i * 2654435761u, 0x7fc00001u + i, 0x80000000u ^ i};
+            vec3 p;
+            std::memcpy(&p, bits, sizeof p);
+            im.mesh.positions.push_back(p);
+            if (k != 2) im.mesh.normals.push_back(vec3(std::numeric_limits<float>::max(), -0.f, float(i)));
+        }
+        for (unsigned i = 0; i + 2 < n; i += 3) im.mesh.triangles.push_back(uvec3(i, i + 1, i + 2));
+        f.meshes.push_back(std::move(im));
+    }
+    const ImportedFile got = run_isolated([&] { return f; }, where, "big.obj", 60);
+    expect_identical(f, got);
+}
+
+TEST(IsolatedImport, InputErrorsComeBackUnchangedOtherErrorsStayInternal) {
+    EXPECT_EQ(input_error_of([] { run_isolated([]() -> ImportedFile { throw InputError("a.json: b: exactly this"); },
+                                               where, "m.obj", 60); }),
+              "a.json: b: exactly this");
+    try {
+        run_isolated([]() -> ImportedFile { throw std::logic_error("internal"); }, where, "m.obj", 60);
+        ADD_FAILURE() << "nothing thrown";
+    } catch (const InputError& e) {
+        ADD_FAILURE() << "an internal error became an input error: " << e.what();
+    } catch (const std::runtime_error& e) {
+        EXPECT_STREQ(e.what(), "internal");
+    }
+}
+
+TEST(IsolatedImport, ACrashingImporterIsAnInputErrorNamingTheFile) {
+    const std::string e = input_error_of([] {
+        run_isolated([]() -> ImportedFile {
+            ::raise(SIGSEGV);
+            return {};
+        }, where, "broken.gltf", 60);
+    });
+    EXPECT_EQ(e.rfind(where + ": broken.gltf: the mesh importer crashed (signal " + std::to_string(SIGSEGV), 0), 0u) << e;
+    // An importer that gives up with a non-zero exit status (AddressSanitizer
+    // does after its report unless it aborts).
+    const std::string e2 = input_error_of([] {
+        run_isolated([]() -> ImportedFile { ::_exit(23); }, where, "broken.gltf", 60);
+    });
+    EXPECT_NE(e2.find("broken.gltf: the mesh importer failed (exit status 23)"), std::string::npos) << e2;
+}
+
+TEST(IsolatedImport, AHangingImporterIsStoppedAtTheTimeLimit) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::string e = input_error_of([] {
+        run_isolated([]() -> ImportedFile {
+            ::sleep(30);
+            return {};
+        }, where, "slow.ply", 0.3);
+    });
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_NE(e.find("slow.ply: the mesh importer did not finish within 0.3 s"), std::string::npos) << e;
+    EXPECT_GE(seconds, 0.3);
+    EXPECT_LT(seconds, 5.0);
+}
+
+// A reply that contradicts itself (a mesh naming a material that was not
+// sent) is rejected, not trusted.
+TEST(IsolatedImport, AnInconsistentReplyIsAnInputError) {
+    const std::string e = input_error_of([] {
+        run_isolated([] {
+            ImportedFile f;
+            f.meshes.resize(1);
+            f.meshes[0].material_slot = 3;
+            return f;
+        }, where, "odd.obj", 60);
+    });
+    EXPECT_NE(e.find("odd.obj: the mesh importer sent a malformed reply (a material slot out of range)"), std::string::npos) << e;
+}
+
+// Inputs on which Assimp itself overruns its heap. Each is a fuzz input:
+// the first byte picks the extension, the rest is the file.
+TEST(IsolatedImport, AssimpCrashReproducersAreInputErrors) {
+    const fs::path dir = fs::path(GLANZ_SOURCE_DIR) / "tests/fuzz/assimp_crashes";
+    static const char* const exts[] = {"obj", "ply", "gltf", "off", "stl", "glb"};
+    TempDir tmp;
+    int n = 0;
+    for (const auto& entry : fs::directory_iterator(dir)) {
+        if (entry.path().extension() == ".md") continue;
+        SCOPED_TRACE(entry.path().string());
+        const std::string bytes = read_bytes(entry.path());
+        ASSERT_FALSE(bytes.empty());
+        const fs::path file = tmp / (entry.path().filename().string() + "." + exts[std::uint8_t(bytes[0]) % 6]);
+        write_text(file, bytes.substr(1));
+        const std::string e = input_error_of([&] { import_mesh_file(file, where); });
+        EXPECT_EQ(e.rfind(where, 0), 0u) << e;
+        EXPECT_NE(e.find(file.string()), std::string::npos) << e;
+        ++n;
+    }
+    EXPECT_GE(n, 1);
+}
+
+// ---- glTF checks -------------------------------------------------------------------
+
+// A unit quad as glTF 2.0: 4 positions (float VEC3) and 6 unsigned short
+// indices in one buffer, the indices first.
+struct QuadGltf {
+    std::string buffer;
+    std::string json(const std::string& uri, std::size_t position_stride = 0) const {
+        const std::string stride = position_stride ? R"(, "byteStride": )" + std::to_string(position_stride) : "";
+        return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": 1}, "indices": 0, "mode": 4}]}],
+            "accessors": [
+              {"bufferView": 0, "componentType": 5123, "count": 6, "type": "SCALAR"},
+              {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3",
+               "min": [0, 0, 0], "max": [1, 1, 0]}],
+            "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 12},
+                            {"buffer": 0, "byteOffset": 12, "byteLength": 48)" + stride + R"(}],
+            "buffers": [{"byteLength": 60)" + (uri.empty() ? "" : R"(, "uri": ")" + uri + "\"") + "}]}";
+    }
+    explicit QuadGltf(std::uint16_t last_index) {
+        const std::uint16_t idx[6] = {0, 1, 2, 0, 2, last_index};
+        const float pos[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
+        buffer.append(reinterpret_cast<const char*>(idx), sizeof idx);
+        buffer.append(reinterpret_cast<const char*>(pos), sizeof pos);
+    }
+};
+
+std::string base64(const std::string& s) {
+    static const char* const digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (std::size_t i = 0; i < s.size(); i += 3) {
+        std::uint32_t v = std::uint32_t(std::uint8_t(s[i])) << 16;
+        if (i + 1 < s.size()) v |= std::uint32_t(std::uint8_t(s[i + 1])) << 8;
+        if (i + 2 < s.size()) v |= std::uint8_t(s[i + 2]);
+        out += digits[v >> 18 & 63];
+        out += digits[v >> 12 & 63];
+        out += i + 1 < s.size() ? digits[v >> 6 & 63] : '=';
+        out += i + 2 < s.size() ? digits[v & 63] : '=';
+    }
+    return out;
+}
+
+std::string glb(const std::string& json, const std::string& bin) {
+    std::string j = json, b = bin;
+    while (j.size() % 4) j += ' ';
+    while (b.size() % 4) b += '\0';
+    auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+    return "glTF" + u32(2) + u32(std::uint32_t(12 + 8 + j.size() + 8 + b.size())) + u32(std::uint32_t(j.size())) +
+           "JSON" + j + u32(std::uint32_t(b.size())) + std::string("BIN\0", 4) + b;
+}
+
+// The three places a glTF keeps its buffer: a data: URI, a .bin beside it,
+// the BIN chunk of a .glb. Index 3 (in range) loads, index 4 (one past the
+// last vertex) is an input error naming the file and the index.
+TEST(GltfCheck, AnIndexPastTheVertexCountIsAnInputErrorAndTheLastVertexIsNot) {
+    TempDir dir;
+    for (const std::uint16_t last : {std::uint16_t(3), std::uint16_t(4)}) {
+        const QuadGltf q(last);
+        const std::string tag = std::to_string(last);
+        write_text(dir / ("quad" + tag + ".bin"), q.buffer);
+        const fs::path files[] = {dir / ("embedded" + tag + ".gltf"), dir / ("external" + tag + ".gltf"),
+                                  dir / ("binary" + tag + ".glb")};
+        write_text(files[0], q.json("data:application/octet-stream;base64," + base64(q.buffer)));
+        write_text(files[1], q.json("quad" + tag + ".bin"));
+        write_text(files[2], glb(q.json(""), q.buffer));
+        for (const fs::path& f : files) {
+            SCOPED_TRACE(f.string());
+            if (last == 3) {
+                const ImportedFile imp = import_mesh_file(f, where);
+                ASSERT_EQ(imp.meshes.size(), 1u);
+                EXPECT_EQ(imp.meshes[0].mesh.triangles.size(), 2u);
+                EXPECT_EQ(imp.meshes[0].mesh.positions.size(), 4u);
+            } else {
+                const std::string e = input_error_of([&] { import_mesh_file(f, where); });
+                EXPECT_EQ(e.rfind(where + ": glTF " + f.string() + ": meshes[0].primitives[0].indices", 0), 0u) << e;
+                EXPECT_NE(e.find("index 4 in accessors[0] is out of range: the primitive has 4 vertices"), std::string::npos) << e;
+            }
+        }
+    }
+}
+
+// The shape of tests/fuzz/assimp_crashes/gltf_heap_overflow: a byte
+// stride that makes the positions run past their buffer view. 4 positions
+// 24 bytes apart need 3·24 + 12 = 84 bytes; the view has 48.
+TEST(GltfCheck, AnAccessorRunningPastItsBufferViewIsAnInputError) {
+    TempDir dir;
+    const QuadGltf q(3);
+    write_text(dir / "strided.glb", glb(q.json("", 24), q.buffer));
+    const std::string e = input_error_of([&] { check_gltf(dir / "strided.glb", where); });
+    EXPECT_NE(e.find("accessors[1]: 4 elements of 12 bytes, 24 apart, from byte 0 need 84 bytes, but bufferViews[1] has 48"),
+              std::string::npos) << e;
+    // A buffer that states more bytes than its data holds.
+    std::string json = q.json("data:application/octet-stream;base64," + base64(q.buffer.substr(0, 59)));
+    write_text(dir / "short.gltf", json);
+    const std::string e2 = input_error_of([&] { check_gltf(dir / "short.gltf", where); });
+    EXPECT_NE(e2.find("buffers[0]: byteLength is 60, but its data has 59 bytes"), std::string::npos) << e2;
+}
+
+// Files that are not glTF 2.0 are left to Assimp; valid glTF passes.
+TEST(GltfCheck, LeavesOtherFormatsAndValidFilesAlone) {
+    TempDir dir;
+    write_text(dir / "tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    check_gltf(dir / "tri.obj", where);
+    write_text(dir / "v1.gltf", R"({"asset": {"version": "1.0"}, "accessors": {"a": {"count": 99}}})");
+    check_gltf(dir / "v1.gltf", where);
+    if (!fs::exists(models)) GTEST_SKIP() << "assimp-testmodels is not installed";
+    for (const char* f : {"glTF2/BoxTextured-glTF/BoxTextured.gltf", "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb",
+                          "glTF2/BoxTextured-glTF-Embedded/BoxTextured.gltf",
+                          "glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb"})
+        check_gltf(models / f, where);
+}
+
+}  // namespace
+}  // namespace glanz::test
