@@ -38,9 +38,11 @@ inline bool is_finite(const Color& c) { return std::isfinite(c.r) & std::isfinit
 // lighting model's sums of accepted but extreme values (intensities up to
 // 3e38 over distances near zero) can overflow; an image must never hold
 // Inf or NaN.
+// Selects, not branches (std::clamp is two), so that lane loops vectorise.
 inline float saturate_finite(float x) {
-    if (!(x == x)) return 0.f;
-    return std::clamp(x, -3.4028234e38f, 3.4028234e38f);
+    constexpr float big = 3.4028234e38f;
+    const float c = x < -big ? -big : x > big ? big : x;
+    return x == x ? c : 0.f;
 }
 inline Color saturate_finite(const Color& c) {
     return {saturate_finite(c.r), saturate_finite(c.g), saturate_finite(c.b)};

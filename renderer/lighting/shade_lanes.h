@@ -90,4 +90,16 @@ inline ShadePoint lane_point(const ShadeLanes& s, int i) {
 // vector loops over all lanes compute nothing undefined.
 inline void clear_lanes(ShadeLanes& s) { s = ShadeLanes{}; }
 
+// The same for all but the geometry (p, p_error, ng, n, e, p_shadow,
+// lifted), for a caller that writes every lane of those itself.
+inline void clear_lane_materials(ShadeLanes& s) {
+    s.diffuse = s.specular = ColorLanes{};
+    for (int i = 0; i < packet_width; ++i) {
+        s.shininess[i] = 0;
+        s.active[i] = s.blinn[i] = s.has_specular[i] = 0;
+        s.material[i] = nullptr;
+        s.pixel[i] = s.sample[i] = 0;
+    }
+}
+
 }  // namespace glanz

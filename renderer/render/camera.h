@@ -3,7 +3,11 @@
 // vertical, aspect = width/height) or glOrtho with a view height. Pixel
 // coordinates have row 0 at the top; (x + 0.5, y + 0.5) is the centre of
 // pixel (x, y), where a rasterizer samples.
+#include "accel/accel.h"
 #include "scene/scene.h"
+
+#include <limits>
+#include <type_traits>
 
 namespace glanz {
 
@@ -17,25 +21,59 @@ struct CameraFrame {
 
 CameraFrame make_camera_frame(const Camera& c, int width, int height);
 
+// Normalised device coordinates of pixel position (px, py); y flips because
+// row 0 is the top.
+inline vec2 ndc_of(const CameraFrame& f, float px, float py) { return {px * f.ndc_x - 1.f, 1.f - py * f.ndc_y}; }
+
+inline void camera_ray_perspective(const CameraFrame& f, float px, float py, vec3& origin, vec3& dir) {
+    const vec2 q = ndc_of(f, px, py);
+    origin = f.eye;
+    dir = f.forward + (q.x * f.half_w) * f.right + (q.y * f.half_h) * f.up;
+}
+
+inline void camera_ray_orthographic(const CameraFrame& f, float px, float py, vec3& origin, vec3& dir) {
+    const vec2 q = ndc_of(f, px, py);
+    origin = f.eye + (q.x * f.half_w) * f.right + (q.y * f.half_h) * f.up;
+    dir = f.forward;
+}
+
 // The ray through the point (px, py) of the image plane, in pixel units.
 // Perspective rays start at the eye with forward·d = 1 (so t is eye-space
 // depth); orthographic rays start on the eye plane with d = forward.
 inline void camera_ray(const CameraFrame& f, float px, float py, vec3& origin, vec3& dir) {
-    // Normalised device coordinates; y flips because row 0 is the top.
-    const float x = px * f.ndc_x - 1.f;
-    const float y = 1.f - py * f.ndc_y;
-    if (f.type == CameraType::perspective) {
-        origin = f.eye;
-        dir = f.forward + (x * f.half_w) * f.right + (y * f.half_h) * f.up;
-    } else {
-        origin = f.eye + (x * f.half_w) * f.right + (y * f.half_h) * f.up;
-        dir = f.forward;
-    }
+    if (f.type == CameraType::perspective) camera_ray_perspective(f, px, py, origin, dir);
+    else camera_ray_orthographic(f, px, py, origin, dir);
 }
 
-// The unit vector from p towards the viewer: towards the eye for a
-// perspective camera, −forward everywhere for an orthographic one (the
-// viewer at infinity).
+// The camera rays through the image-plane points pix[i] (in pixels) into a
+// packet, with tfar = inf on the lanes whose valid[i] is set and an empty
+// ray (tfar = 0) elsewhere. One loop per camera type, without branches, so
+// that it compiles to SIMD code.
+inline void make_camera_rays(const CameraFrame& f, const vec2* pix, const int* valid, RayPacket& ray) {
+    constexpr float inf = std::numeric_limits<float>::infinity();
+    auto lanes = [&](auto perspective) {
+        for (int i = 0; i < packet_width; ++i) {
+            vec3 o, d;
+            if constexpr (perspective) camera_ray_perspective(f, pix[i].x, pix[i].y, o, d);
+            else camera_ray_orthographic(f, pix[i].x, pix[i].y, o, d);
+            ray.org_x[i] = o.x;
+            ray.org_y[i] = o.y;
+            ray.org_z[i] = o.z;
+            ray.dir_x[i] = d.x;
+            ray.dir_y[i] = d.y;
+            ray.dir_z[i] = d.z;
+            ray.tnear[i] = 0.f;
+            ray.time[i] = 0.f;
+            ray.tfar[i] = valid[i] ? inf : 0.f;
+            ray.mask[i] = ~0u;
+            ray.id[i] = unsigned(i);
+            ray.flags[i] = 0;
+        }
+    };
+    if (f.type == CameraType::perspective) lanes(std::true_type{});
+    else lanes(std::false_type{});
+}
+
 inline vec3 view_vector(const CameraFrame& f, const vec3& p) {
     if (f.type == CameraType::orthographic) return -f.forward;
     return normalize_or(f.eye - p, -f.forward);

@@ -88,9 +88,14 @@ void shade_packet(const Frame& f, const RayHitPacket& rh, const int* valid, cons
         any_mesh = true;
     }
     ShadeLanes lanes;  // lanes[i] active: lit per pixel (Phong shading, spheres)
-    clear_lanes(lanes);
     int back[W] = {};
-    if (any_mesh) make_mesh_lanes(hits, rh, lanes, back);
+    if (any_mesh) {
+        // The mesh frames fill every lane's geometry; the rest is cleared.
+        clear_lane_materials(lanes);
+        make_mesh_lanes(hits, rh, lanes, back);
+    } else {
+        clear_lanes(lanes);
+    }
     bool centroid[W] = {}, any_centroid = false;  // flat shading at the centroid
 
     for (int i = 0; i < W; ++i) {
@@ -222,15 +227,11 @@ void render_tile(const Frame& f, Film& film, int tx, int ty, std::uint64_t& prim
                 for (int i = 0; i < W; ++i) {
                     const int x = bx + i % block_w, y = by + i / block_w;
                     valid[i] = (x < x1 && y < y1) ? -1 : 0;
-                    vec3 o(0.f), d(0, 0, 1);
                     pixel[i] = std::uint32_t(y) * std::uint32_t(film.width) + std::uint32_t(x);
-                    if (valid[i]) {
-                        pix[i] = sample_position(f, x, y, s);
-                        camera_ray(f.camera, pix[i].x, pix[i].y, o, d);
-                        ++primary;
-                    }
-                    rh.ray.set(i, o, d, 0.f, valid[i] ? std::numeric_limits<float>::infinity() : 0.f);
+                    pix[i] = sample_position(f, x, y, s);
+                    primary += valid[i] != 0;
                 }
+                make_camera_rays(f.camera, pix, valid, rh.ray);
                 f.accel.intersect(valid, rh, true);
                 SampleResult res[W];
                 std::fill(shares.begin(), shares.end(), Color(0.f));
