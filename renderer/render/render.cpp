@@ -132,7 +132,7 @@ void shade_packet(const Frame& f, const RayHitPacket& rh, const int* valid, cons
             if (m.emitter >= 0) {
                 // The camera sees an area light's emitting side with its radiance.
                 const AreaLight& al = std::get<AreaLight>(scene.lights[m.emitter]);
-                res[i].color = !back[i] || al.two_sided ? al.radiance : Color(0.f);
+                res[i].color = !back[i] || al.two_sided ? saturate_finite(al.radiance) : Color(0.f);
                 // The emitter's own layer holds what the camera sees of it.
                 for (std::size_t j = 0; j < nl; ++j) shares[j * W + i] = j == std::size_t(m.emitter) ? res[i].color : Color(0.f);
                 material = nullptr;  // an emitter has no albedo
@@ -238,7 +238,9 @@ void render_tile(const Frame& f, Film& film, int tx, int ty, std::uint64_t& prim
                 shade_packet(f, rh, valid, pix, pixel, std::uint32_t(s), res, shares.data(), shadow);
                 for (int i = 0; i < W; ++i) {
                     if (!valid[i]) continue;
-                    acc_color[i] = saturate_finite(acc_color[i] + res[i].color);
+                    // Every sample's colour is finite (shade_packet saturates its
+                    // sums); only the sum over samples can overflow.
+                    acc_color[i] = s == 0 ? res[i].color : saturate_finite(acc_color[i] + res[i].color);
                     for (std::size_t j = 0; j < nl; ++j) acc_lights[j * W + i] += shares[j * W + i];
                     if (!f.aovs) continue;
                     if (res[i].hit) {
@@ -255,7 +257,7 @@ void render_tile(const Frame& f, Film& film, int tx, int ty, std::uint64_t& prim
                 const int x = bx + i % block_w, y = by + i / block_w;
                 if (x >= x1 || y >= y1) continue;
                 const std::size_t k = film.index(x, y);
-                film.color[k] = saturate_finite(spp == 1 ? acc_color[i] : acc_color[i] * inv_spp);
+                film.color[k] = spp == 1 ? acc_color[i] : acc_color[i] * inv_spp;  // finite times ≤ 1
                 for (std::size_t j = 0; j < nl; ++j) film.lights[j][k] = acc_lights[j * W + i] * inv_spp;
                 if (!f.aovs) continue;
                 const float inv_hits = hits[i] ? 1.f / float(hits[i]) : 0.f;
