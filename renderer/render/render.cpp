@@ -33,6 +33,8 @@ struct Frame {
     LightingContext lighting;
     VertexCache* vertex_cache = nullptr;
     int strata = 1;  // n, with spp = n·n
+    int sets = 1, set = 0;  // RenderOptions::sample_sets, sample_set
+    std::uint32_t set_seed = 0;
     bool jitter = false;
     bool aovs = false;  // any per-pixel AOV besides the lights layers
 };
@@ -69,7 +71,7 @@ void clear_aovs(SampleResult& r) {
 }
 
 void shade_packet(const Frame& f, const RayHitPacket& rh, const int* valid, const vec2* pix, const std::uint32_t* pixel,
-                  std::uint32_t sample, SampleResult* res, Color* shares, std::uint64_t& shadow_rays) {
+                  const std::uint32_t* sample, SampleResult* res, Color* shares, std::uint64_t& shadow_rays) {
     constexpr int W = packet_width;
     const Scene& scene = f.scene;
     const bool specular = f.lighting.specular;
@@ -116,7 +118,7 @@ void shade_packet(const Frame& f, const RayHitPacket& rh, const int* valid, cons
             material = &scene.materials[s.material];
             ShadePoint sp = shade_point_on_sphere(s, rh.ray.origin(i), d, rh.ray.tfar[i], *material);
             sp.pixel = pixel[i];
-            sp.sample = sample;
+            sp.sample = sample[i];
             set_lane(lanes, i, sp, specular);
             if (f.aovs) res[i].object = float(s.object);
         } else {
@@ -126,7 +128,7 @@ void shade_packet(const Frame& f, const RayHitPacket& rh, const int* valid, cons
             material = &scene.materials[m.material];
             set_lane_material(lanes, i, *material, specular);
             lanes.pixel[i] = pixel[i];
-            lanes.sample[i] = sample;
+            lanes.sample[i] = sample[i];
             if (f.aovs) res[i].object = float(m.object);
             const Shading& sh = m.shading;
             if (m.emitter >= 0) {
@@ -219,15 +221,26 @@ void render_tile(const Frame& f, Film& film, int tx, int ty, std::uint64_t& prim
                 for (SampleResult& a : acc) clear_aovs(a);
             std::vector<Color> acc_lights(nl * W, Color(0.f));
             int hits[W] = {};
-            for (int s = 0; s < spp; ++s) {
+            // Lane i takes sample first[i] + j·sets of its pixel: all samples
+            // (sets = 1), or those of set f.set.
+            int first[W];
+            for (int i = 0; i < W; ++i) {
+                const int x = bx + i % block_w, y = by + i / block_w;
+                const std::uint32_t p = std::uint32_t(y) * std::uint32_t(film.width) + std::uint32_t(x);
+                first[i] = f.sets == 1 ? 0 : ((f.set - sample_set_of(p, 0, f.sets, f.set_seed)) % f.sets + f.sets) % f.sets;
+            }
+            const int rounds = (spp + f.sets - 1) / f.sets;
+            for (int j = 0; j < rounds; ++j) {
                 RayHitPacket rh;
                 alignas(64) int valid[W];
                 vec2 pix[W];
-                std::uint32_t pixel[W];
+                std::uint32_t pixel[W], sample[W];
                 for (int i = 0; i < W; ++i) {
                     const int x = bx + i % block_w, y = by + i / block_w;
-                    valid[i] = (x < x1 && y < y1) ? -1 : 0;
+                    const int s = first[i] + j * f.sets;
+                    valid[i] = (x < x1 && y < y1 && s < spp) ? -1 : 0;
                     pixel[i] = std::uint32_t(y) * std::uint32_t(film.width) + std::uint32_t(x);
+                    sample[i] = std::uint32_t(s);
                     pix[i] = sample_position(f, x, y, s);
                     primary += valid[i] != 0;
                 }
@@ -235,12 +248,12 @@ void render_tile(const Frame& f, Film& film, int tx, int ty, std::uint64_t& prim
                 f.accel.intersect(valid, rh, true);
                 SampleResult res[W];
                 std::fill(shares.begin(), shares.end(), Color(0.f));
-                shade_packet(f, rh, valid, pix, pixel, std::uint32_t(s), res, shares.data(), shadow);
+                shade_packet(f, rh, valid, pix, pixel, sample, res, shares.data(), shadow);
                 for (int i = 0; i < W; ++i) {
                     if (!valid[i]) continue;
                     // Every sample's colour is finite (shade_packet saturates its
                     // sums); only the sum over samples can overflow.
-                    acc_color[i] = s == 0 ? res[i].color : saturate_finite(acc_color[i] + res[i].color);
+                    acc_color[i] = j == 0 ? res[i].color : saturate_finite(acc_color[i] + res[i].color);
                     for (std::size_t j = 0; j < nl; ++j) acc_lights[j * W + i] += shares[j * W + i];
                     if (!f.aovs) continue;
                     if (res[i].hit) {
@@ -250,7 +263,7 @@ void render_tile(const Frame& f, Film& film, int tx, int ty, std::uint64_t& prim
                         acc[i].position += res[i].position;
                         acc[i].albedo += res[i].albedo;
                     }
-                    if (s == 0) acc[i].object = res[i].object;
+                    if (j == 0) acc[i].object = res[i].object;
                 }
             }
             for (int i = 0; i < W; ++i) {
@@ -273,6 +286,10 @@ void render_tile(const Frame& f, Film& film, int tx, int ty, std::uint64_t& prim
 
 }  // namespace
 
+int sample_set_of(std::uint32_t pixel, int s, int sets, std::uint32_t seed) {
+    return int((hash_combine(hash_u32(pixel), seed) + std::uint32_t(s)) % std::uint32_t(sets));
+}
+
 void advise_huge_pages(void* data, std::size_t bytes) {
     constexpr std::uintptr_t huge = 2u << 20;
     const auto begin = (reinterpret_cast<std::uintptr_t>(data) + huge - 1) & ~(huge - 1);
@@ -291,6 +308,9 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
         f.lighting.constant_half = make_constant_half_vectors(scene.lights, -f.camera.forward);
     f.strata = int(std::lround(std::sqrt(double(scene.image.spp))));
     f.jitter = scene.image.jitter && f.strata > 1;
+    f.sets = std::max(1, options.sample_sets);
+    f.set = options.sample_set;
+    f.set_seed = options.sample_set_seed;
     f.aovs = plan.aov_depth || plan.aov_normal || plan.aov_position || plan.aov_albedo || plan.aov_object;
 
     VertexCache vertex_cache(scene, plan, f.lighting, f.camera);

@@ -63,34 +63,46 @@ void convert(std::vector<Color>& out, const std::vector<glm::dvec3>& xyz, const 
 }  // namespace
 
 std::vector<SpectralPass> make_spectral_passes(const WavelengthSampling& s) {
-    std::vector<double> lambda, weight;
+    std::vector<std::vector<double>> lambda, weight;  // per set
     if (s.kind == WavelengthSampling::Kind::bins) {
         const SpectralBins b = make_spectral_bins(s.step);
         double y_sum = 0;
         for (std::size_t i = 0; i < b.wavelengths.size(); ++i) y_sum += b.weights[i] * eval_cmf(b.wavelengths[i]).y;
-        lambda = b.wavelengths;
-        for (double w : b.weights) weight.push_back(w / y_sum);
+        lambda.push_back(b.wavelengths);
+        weight.emplace_back();
+        for (double w : b.weights) weight.back().push_back(w / y_sum);
     } else {
-        // The hero offset: one hash of the seed, the same for every pixel.
+        // The hero offset: one hash of the seed. Set g sits at (g + u)/sets
+        // of a stratum, so the sets together are stratified too.
         const std::uint32_t h = hash_combine(hash_combine(hash_u32(0x73706563u), std::uint32_t(s.seed)),
                                              std::uint32_t(s.seed >> 32));
         const double u = double(to_unit_float(h));
         const double range = lambda_max - lambda_min;
         const double w = range / s.count / cie_1931_observer().y_integral;
-        for (int i = 0; i < s.count; ++i) {
-            lambda.push_back(lambda_min + range * (i + u) / s.count);
-            weight.push_back(w);
+        const int sets = std::max(1, s.sets);
+        for (int g = 0; g < sets; ++g) {
+            const double offset = (g + u) / sets;
+            lambda.emplace_back();
+            weight.emplace_back();
+            for (int i = 0; i < s.count; ++i) {
+                lambda.back().push_back(lambda_min + range * (i + offset) / s.count);
+                weight.back().push_back(w);
+            }
         }
     }
     // Three per pass; a last incomplete pass is padded with weight 0.
     std::vector<SpectralPass> passes;
-    for (std::size_t i = 0; i < lambda.size(); i += 3) {
-        SpectralPass p;
-        for (std::size_t c = 0; c < 3; ++c) {
-            p.lambda[c] = i + c < lambda.size() ? lambda[i + c] : lambda.back();
-            p.weight[c] = i + c < lambda.size() ? weight[i + c] : 0.0;
+    for (std::size_t g = 0; g < lambda.size(); ++g) {
+        const std::vector<double>& l = lambda[g];
+        for (std::size_t i = 0; i < l.size(); i += 3) {
+            SpectralPass p;
+            p.set = int(g);
+            for (std::size_t c = 0; c < 3; ++c) {
+                p.lambda[c] = i + c < l.size() ? l[i + c] : l.back();
+                p.weight[c] = i + c < l.size() ? weight[g][i + c] : 0.0;
+            }
+            passes.push_back(p);
         }
-        passes.push_back(p);
     }
     return passes;
 }
@@ -113,6 +125,8 @@ SpectralFilm render_spectral_film(const Scene& scene, const Accel& accel, const 
     std::vector<std::vector<glm::dvec3>> lights;
     out.xyz.assign(n, glm::dvec3(0.0));
     Scene pass_scene = scene;  // one copy; each pass rewrites only its colours
+    const int sets = ss.wavelengths.kind == WavelengthSampling::Kind::stratified ? std::max(1, ss.wavelengths.sets) : 1;
+    const std::uint32_t set_seed = hash_combine(std::uint32_t(ss.wavelengths.seed), std::uint32_t(ss.wavelengths.seed >> 32));
     for (std::size_t k = 0; k < passes.size(); ++k) {
         const SpectralPass& p = passes[k];
         set_pass_wavelengths(pass_scene, ss, p.lambda);
@@ -120,6 +134,9 @@ SpectralFilm render_spectral_film(const Scene& scene, const Accel& accel, const 
         RenderOptions ro = options;
         if (options.progress)
             ro.progress = [&options, k, count = passes.size()](double f) { options.progress((double(k) + f) / double(count)); };
+        ro.sample_sets = sets;
+        ro.sample_set = p.set;
+        ro.sample_set_seed = set_seed;
         RenderStats rs;
         Film film = render(pass_scene, accel, pass_plan, ro, rs);
         stats.primary_rays += rs.primary_rays;
@@ -140,7 +157,19 @@ SpectralFilm render_spectral_film(const Scene& scene, const Accel& accel, const 
         }
         if (k == 0) out.rgb = std::move(film);  // keeps the geometric AOVs
     }
-    (void)plan;
+    if (sets > 1 && (plan.aov_depth || plan.aov_normal || plan.aov_position || plan.aov_object)) {
+        // The passes of a set see only that set's pixel samples; the
+        // geometric AOVs (no wavelength in them) come from one pass over all.
+        set_pass_wavelengths(pass_scene, ss, passes[0].lambda);
+        RenderOptions ro = options;
+        ro.progress = nullptr;
+        RenderStats rs;
+        Film film = render(pass_scene, accel, make_plan(pass_scene), ro, rs);
+        out.rgb.depth = std::move(film.depth);
+        out.rgb.normal = std::move(film.normal);
+        out.rgb.position = std::move(film.position);
+        out.rgb.object = std::move(film.object);
+    }
 
     const ColorSpace& cs = srgb_color_space();
     glm::dmat3 to_rgb = cs.xyz_to_rgb;

@@ -26,6 +26,7 @@ namespace glanz {
 struct SpectralPass {
     std::array<double, 3> lambda{};  // nm
     std::array<double, 3> weight{};  // integration weight / normaliser, 0 for padding
+    int set = 0;                     // the wavelength set (WavelengthSampling::sets) it belongs to
 };
 
 // bins: the wavelengths of make_spectral_bins(step), three per pass, with the
@@ -33,7 +34,10 @@ struct SpectralPass {
 // stratified: `count` wavelengths, one per stratum of [360, 830] nm at a
 // common offset u (the hero wavelength and its equidistant companions), u
 // drawn from `seed`; weight = (470 nm / count) / integral of ybar, the Monte
-// Carlo estimate of sampled_to_xyz. The same wavelengths serve every pixel.
+// Carlo estimate of sampled_to_xyz. With sets = G > 1 there are G such sets,
+// set g at offset (g + u)/G, its passes rendering only the pixel samples of
+// set g (RenderOptions::sample_sets): together the G·count wavelengths are
+// those of one frame of G·count stratified wavelengths at offset u.
 std::vector<SpectralPass> make_spectral_passes(const WavelengthSampling& sampling);
 
 struct SpectralFilm {

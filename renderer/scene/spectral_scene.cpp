@@ -143,6 +143,14 @@ std::optional<SpectralScene> read_color_mode(const Field& f) {
             ss.wavelengths.count = n.integer(3, 3 * 1024);
             if (ss.wavelengths.count % 3 != 0) n.fail("must be a multiple of 3 (three wavelengths per pass), got " + n.shown());
             if (w.has("seed")) ss.wavelengths.seed = std::uint64_t(w["seed"].integer(0, 1L << 53));
+            // Per pixel sample (the default) or one set for the whole frame.
+            const bool per_sample = !w.has("per") || w["per"].choice({"sample", "frame"}) == 0;
+            ss.wavelengths.sets = per_sample ? default_wavelength_sets : 1;
+            if (w.has("sets")) {
+                Field g = w["sets"];
+                if (!per_sample) g.fail("is only for \"per\": \"sample\"");
+                ss.wavelengths.sets = int(g.integer(1, 64));
+            }
         }
         w.finish();
     }

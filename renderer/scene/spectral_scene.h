@@ -29,11 +29,20 @@ struct Scene;
 enum class SpectrumRole { reflectance, emission };
 
 // `"wavelengths": {"bins": 5}` or `{"stratified": N, "seed": s}`.
+// Wavelength sets of "per": "sample" when the file gives no "sets": with
+// 4·k samples per pixel each pixel sees every set k times.
+constexpr int default_wavelength_sets = 4;
+
 struct WavelengthSampling {
     enum class Kind { bins, stratified } kind = Kind::bins;
     double step = 5;         // bins: 5 or 10 nm (96 or 48 wavelengths, 32 or 16 passes)
     int count = 12;          // stratified: wavelengths per frame, a multiple of 3
-    std::uint64_t seed = 0;  // stratified: picks the hero wavelength of the frame
+    std::uint64_t seed = 0;  // stratified: picks the hero wavelengths
+    // stratified: how many sets of `count` wavelengths, each at its own hero
+    // offset (jointly stratified: set g at (g + u)/sets of a stratum). Pixel
+    // sample s of pixel p uses set (hash(p) + s) mod sets, so neighbouring
+    // pixels and samples see different wavelengths. 1: one set for the frame.
+    int sets = 1;
 };
 
 struct SpectralMaterial {

@@ -168,33 +168,37 @@ int main(int argc, char** argv) {
             md << buf;
         }
         // One frame of stratified wavelengths (seeds 0 ... 7) against the 5 nm
-        // bins: the error of a frame, which is one colour shift for the whole
-        // image (the wavelengths are shared by all pixels).
-        md << "\nOne frame of stratified wavelengths against the 5 nm bins, ΔE2000 over the 14 patches and 8 seeds "
-              "(mean / max):\n\n| wavelengths | ";
+        // bins. Per frame the wavelengths are shared by all pixels: the error
+        // is one colour shift for the whole image. Per sample (4 sets) each
+        // pixel sample takes one of 4 sets, so a patch's mean averages them.
+        md << "\nOne frame of stratified wavelengths against the 5 nm bins, ΔE2000 of the patch means over the 14 "
+              "patches and 8 seeds (mean / max), 1 sample per pixel:\n\n| wavelengths | ";
         for (const std::string& il : illuminants) md << il << " | ";
         md << "\n|---|---|---|---|---|\n";
         for (int count : {6, 12, 48}) {
-            md << "| stratified " << count << " | ";
-            for (std::size_t k = 0; k < illuminants.size(); ++k) {
-                const Spectrum illum = normalize_luminance(make_cie_illuminant(illuminants[k]), bins);
-                const glm::dvec3 white = spectrum_to_xyz(illum, bins);
-                double sum = 0, top = 0;
-                for (int seed = 0; seed < 8; ++seed) {
-                    const std::string mode = R"({"mode": "spectral", "wavelengths": {"stratified": )" +
-                                             std::to_string(count) + R"(, "seed": )" + std::to_string(seed) + "}}";
-                    const Film f = render_timed(load(chart_json(mode, illuminants[k]))).film;
-                    for (int i = 0; i < 14; ++i) {
-                        const double d = delta_e_2000(lab_of_rgb(patch_mean(f, i), white),
-                                                      lab_of_rgb(patch_mean(spectral_films[k], i), white));
-                        sum += d / (14 * 8);
-                        top = std::max(top, d);
+            for (const char* per : {"frame", "sample"}) {
+                md << "| stratified " << count << ", per " << per << (per[0] == 's' ? " (4 sets)" : "") << " | ";
+                for (std::size_t k = 0; k < illuminants.size(); ++k) {
+                    const Spectrum illum = normalize_luminance(make_cie_illuminant(illuminants[k]), bins);
+                    const glm::dvec3 white = spectrum_to_xyz(illum, bins);
+                    double sum = 0, top = 0;
+                    for (int seed = 0; seed < 8; ++seed) {
+                        const std::string mode = R"({"mode": "spectral", "wavelengths": {"stratified": )" +
+                                                 std::to_string(count) + R"(, "seed": )" + std::to_string(seed) +
+                                                 R"(, "per": ")" + per + "\"}}";
+                        const Film f = render_timed(load(chart_json(mode, illuminants[k]))).film;
+                        for (int i = 0; i < 14; ++i) {
+                            const double d = delta_e_2000(lab_of_rgb(patch_mean(f, i), white),
+                                                          lab_of_rgb(patch_mean(spectral_films[k], i), white));
+                            sum += d / (14 * 8);
+                            top = std::max(top, d);
+                        }
                     }
+                    std::snprintf(buf, sizeof buf, "%.2f / %.2f | ", sum, top);
+                    md << buf;
                 }
-                std::snprintf(buf, sizeof buf, "%.2f / %.2f | ", sum, top);
-                md << buf;
+                md << "\n";
             }
-            md << "\n";
         }
         std::vector<std::pair<const Film*, const Film*>> pairs;
         for (std::size_t k = 0; k < illuminants.size(); ++k) pairs.push_back({&rgb_films[k], &spectral_films[k]});
@@ -208,13 +212,25 @@ int main(int argc, char** argv) {
         const std::vector<std::pair<std::string, std::string>> modes = {
             {"bins 10 nm", R"({"mode": "spectral", "wavelengths": {"bins": 10}})"},
             {"bins 5 nm", bins5},
-            {"stratified 6", R"({"mode": "spectral", "wavelengths": {"stratified": 6}})"},
-            {"stratified 12", R"({"mode": "spectral", "wavelengths": {"stratified": 12}})"}};
-        for (const auto& [name, mode] : modes) {
-            const Scene s = load(chart_json(mode, "F11", scale));
+            {"stratified 6, per frame", R"({"mode": "spectral", "wavelengths": {"stratified": 6, "per": "frame"}})"},
+            {"stratified 12, per frame", R"({"mode": "spectral", "wavelengths": {"stratified": 12, "per": "frame"}})"},
+            {"stratified 12, per sample (4 sets)", R"({"mode": "spectral", "wavelengths": {"stratified": 12}})"}};
+        // The same at 4 samples per pixel, where each pixel sees every set once
+        // and the sets cost what one frame's wavelengths cost.
+        auto with_spp4 = [](Scene s) {
+            s.image.spp = 4;
+            return s;
+        };
+        const Scene rgb_scene4 = with_spp4(rgb_scene);
+        std::vector<std::pair<std::string, std::string>> timed = modes;
+        timed.push_back({"stratified 12, per frame, spp 4", R"({"mode": "spectral", "wavelengths": {"stratified": 12, "per": "frame"}})"});
+        timed.push_back({"stratified 12, per sample (4 sets), spp 4", R"({"mode": "spectral", "wavelengths": {"stratified": 12}})"});
+        for (const auto& [name, mode] : timed) {
+            const bool spp4 = name.find("spp 4") != std::string::npos;
+            const Scene s = spp4 ? with_spp4(load(chart_json(mode, "F11", scale))) : load(chart_json(mode, "F11", scale));
             // The RGB frame is timed next to each spectral one: the machine's
             // load drifts between them otherwise.
-            const double t_rgb = render_timed(rgb_scene, 7).seconds;
+            const double t_rgb = render_timed(spp4 ? rgb_scene4 : rgb_scene, 7).seconds;
             const double t = render_timed(s, 5).seconds;
             const std::size_t passes = make_spectral_passes(s.spectral->wavelengths).size();
             std::snprintf(buf, sizeof buf, "| %s | %zu | %.1f | %.1f | %.1f | %.2f |\n", name.c_str(), passes,
