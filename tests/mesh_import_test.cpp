@@ -112,7 +112,12 @@ TEST(IsolatedImport, ACrashingImporterIsAnInputErrorNamingTheFile) {
             return {};
         }, where, "broken.gltf", 60);
     });
-    EXPECT_EQ(e.rfind(where + ": broken.gltf: the mesh importer crashed (signal " + std::to_string(SIGSEGV), 0), 0u) << e;
+    // SIGSEGV itself, or SIGABRT where AddressSanitizer catches the fault and
+    // aborts (its abort_on_error=1, as the sanitizer build runs).
+    const bool segv = e.rfind(where + ": broken.gltf: the mesh importer crashed (signal " + std::to_string(SIGSEGV), 0) == 0;
+    const bool abrt = e.rfind(where + ": broken.gltf: the mesh importer crashed (signal " + std::to_string(SIGABRT), 0) == 0;
+    EXPECT_TRUE(segv || abrt) << e;
+    EXPECT_NE(e.find("reading this file"), std::string::npos) << e;
     // An importer that gives up with a non-zero exit status (AddressSanitizer
     // does after its report unless it aborts).
     const std::string e2 = input_error_of([] {
