@@ -1058,6 +1058,23 @@ TEST(Limits, AbsurdSizesAreInputErrorsNamingTheKey) {
     EXPECT_EQ(scene_from_json(base, opt).spheres.size(), 1u);
 }
 
+// The scene's triangles together are bounded (2²⁶ by default) before a
+// tessellated sphere is made: with the limit lowered to 10 000, the third
+// 64×32 sphere (at most 2·64·32 triangles each) is rejected, named, while
+// exact spheres count nothing.
+TEST(Limits, TotalTriangleCountIsBoundedBeforeAllocation) {
+    const std::string three = R"({"objects": [{"shape": "sphere"}, {"shape": "sphere"}, {"shape": "sphere"}]})";
+    LoadOptions opt;
+    opt.max_triangles = 10000;
+    const std::string e = input_error_of([&] { scene_from_json(three, opt); });
+    EXPECT_NE(e.find("objects[2]"), std::string::npos) << e;
+    EXPECT_NE(e.find("12288 triangles, more than the limit of 10000"), std::string::npos) << e;
+    opt.overrides = {"objects.2.exact=true"};
+    EXPECT_EQ(scene_from_json(three, opt).meshes.size(), 2u);
+    // The default: 2²⁶, eight of the largest spheres.
+    EXPECT_EQ(max_scene_triangles, std::size_t(8) * 2 * std::size_t(max_sphere_segments));
+}
+
 // Found by fuzzing: an override whose key or value is not UTF-8 made the
 // loader throw the JSON library's own exception (exit 1, "internal error").
 TEST(Limits, OverrideThatIsNotUtf8IsAnInputError) {

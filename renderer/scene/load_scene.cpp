@@ -390,6 +390,8 @@ struct Loader {
     Shading default_shading;
     int default_material = -1;
     MeshImportParams mesh_import;
+    std::size_t max_triangles = max_scene_triangles;
+    std::size_t triangles = 0;  // so far, against max_triangles
 
     int fallback_material() {
         if (default_material < 0) {
@@ -401,7 +403,19 @@ struct Loader {
         return default_material;
     }
 
-    void add_mesh(Mesh m, const ObjectCommon& c, int material, bool has_file_normals, const std::string& where) {
+    // Counts n more triangles against the scene's limit, before they are
+    // made where that can be known (tessellated spheres), else right after
+    // a file is read (its size already bounds it).
+    void count_triangles(std::size_t n, const std::string& where) {
+        if (n > max_triangles - triangles)
+            throw InputError(where + ": the scene would have " + std::to_string(triangles + n) +
+                             " triangles, more than the limit of " + std::to_string(max_triangles));
+        triangles += n;
+    }
+
+    void add_mesh(Mesh m, const ObjectCommon& c, int material, bool has_file_normals, const std::string& where,
+                  bool counted = false) {
+        if (!counted) count_triangles(m.triangles.size(), where);
         apply_transform(m, c.transform);
         finish_mesh(m, c, has_file_normals, where, scene.warnings);
         if (m.triangles.empty()) return;
@@ -471,7 +485,9 @@ struct Loader {
                 sp.two_sided = c.two_sided;
                 scene.spheres.push_back(sp);
             } else {
-                add_mesh(make_uv_sphere(center, radius, u, v), c, material >= 0 ? material : fallback_material(), true, where);
+                count_triangles(2 * std::size_t(u) * std::size_t(v), where);  // an upper bound, before allocating
+                add_mesh(make_uv_sphere(center, radius, u, v), c, material >= 0 ? material : fallback_material(), true, where,
+                         true);
             }
         } else if (shape == "quad") {
             const vec3 corner = o["corner"].vector(), e1 = o["edge1"].vector(), e2 = o["edge2"].vector();
@@ -540,7 +556,7 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
         // checked by the parser, so it came from an override.
         throw InputError(label + ": a --set override contains text that is not valid UTF-8");
     }
-    Loader ld{label, base_dir, scene, {}, {}, -1, options.mesh_import};
+    Loader ld{label, base_dir, scene, {}, {}, -1, options.mesh_import, options.max_triangles};
     Object top(Field{j, "", label});
     if (top.has("description")) (void)top["description"].string();
     // The colour mode first: it decides how every colour below is read.

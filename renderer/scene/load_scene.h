@@ -16,12 +16,15 @@ constexpr int max_image_side = 32768;
 constexpr long max_image_pixels = 1L << 26;  // 67 M pixels: ~800 MB of film
 constexpr int max_spp = 4096;                // 64×64 strata
 constexpr long max_sphere_segments = 1L << 22;  // u·v, 8 M triangles
+// All the scene's triangles together: about 100 bytes each with the BVH, 7 GB.
+constexpr std::size_t max_scene_triangles = std::size_t(1) << 26;
 constexpr std::uintmax_t max_scene_file_bytes = 64u << 20;
 
 struct LoadOptions {
     std::vector<std::string> overrides;  // --set KEY=VALUE, in order
     std::optional<ShadingAlgorithm> shading;  // --shading: every object's algorithm
     MeshImportParams mesh_import;             // how mesh files are read (in a child process by default)
+    std::size_t max_triangles = max_scene_triangles;  // the scene's total (lower only to test the limit)
 };
 
 // Reads, overrides, validates and prepares (vertex normals) a scene.
