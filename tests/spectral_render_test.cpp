@@ -7,6 +7,7 @@
 #include "core/rgb_to_spectrum.h"
 #include "render/spectral.h"
 #include "scene/spectral_scene.h"
+#include "spectral_util.h"
 #include "test_util.h"
 
 #include <tbb/global_control.h>
@@ -28,15 +29,7 @@ const SpectralBins& bins5() {
     return b;
 }
 
-SpectralFilm render_spectral_scene(const Scene& scene, RenderStats* stats = nullptr) {
-    const unsigned int mxcsr = _mm_getcsr();
-    const Accel accel(scene);
-    RenderStats rs;
-    SpectralFilm f = render_spectral_film(scene, accel, make_plan(scene), RenderOptions{}, rs);
-    _mm_setcsr(mxcsr);
-    if (stats) *stats = rs;
-    return f;
-}
+using test::render_spectral_scene;
 
 // A unit quad facing an orthographic camera, lit head-on by a directional
 // light: every pixel is rd · I (n·l = 1). `color`, `light` and `diffuse`

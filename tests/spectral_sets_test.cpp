@@ -4,6 +4,7 @@
 // together are one frame of G·N stratified wavelengths; determinism.
 #include "render/spectral.h"
 #include "scene/spectral_scene.h"
+#include "spectral_util.h"
 #include "test_util.h"
 
 #include <tbb/global_control.h>
@@ -18,15 +19,7 @@ namespace {
 using test::input_error_of;
 using test::scene_from_json;
 
-SpectralFilm render_spectral_scene(const Scene& scene, RenderStats* stats = nullptr) {
-    const unsigned int mxcsr = _mm_getcsr();
-    const Accel accel(scene);
-    RenderStats rs;
-    SpectralFilm f = render_spectral_film(scene, accel, make_plan(scene), RenderOptions{}, rs);
-    _mm_setcsr(mxcsr);
-    if (stats) *stats = rs;
-    return f;
-}
+using test::render_spectral_scene;
 
 // A white card facing an orthographic camera, lit head-on by F11 (a line
 // spectrum, where the wavelengths matter most): every sample of every pixel

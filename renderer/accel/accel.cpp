@@ -53,9 +53,16 @@ void sphere_bounds(const RTCBoundsFunctionArguments* args) {
     b->upper_x = s.center.x + r + pad.x; b->upper_y = s.center.y + r + pad.y; b->upper_z = s.center.z + r + pad.z;
 }
 
-void sphere_intersect(const RTCIntersectFunctionNArguments* args) {
-    const auto& spheres = *static_cast<const std::vector<Sphere>*>(args->geometryUserPtr);
-    const Sphere& s = spheres[args->primID];
+// Embree's callbacks for user geometry, lane by lane: test(o, d, tnear, tfar,
+// hit) returns the distance of a hit in [tnear, tfar] (filling its normal and
+// barycentrics) or a negative number.
+struct UserHit {
+    vec3 ng{0.f};
+    float u = 0, v = 0;
+};
+
+template <class Test>
+void intersect_lanes(const RTCIntersectFunctionNArguments* args, const Test& test) {
     RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
     RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, args->N);
     for (unsigned i = 0; i < args->N; ++i) {
@@ -63,33 +70,45 @@ void sphere_intersect(const RTCIntersectFunctionNArguments* args) {
         const vec3 o(RTCRayN_org_x(ray, args->N, i), RTCRayN_org_y(ray, args->N, i), RTCRayN_org_z(ray, args->N, i));
         const vec3 d(RTCRayN_dir_x(ray, args->N, i), RTCRayN_dir_y(ray, args->N, i), RTCRayN_dir_z(ray, args->N, i));
         float& tfar = RTCRayN_tfar(ray, args->N, i);
-        vec3 n;
-        const float t = intersect_sphere(s, o, d, RTCRayN_tnear(ray, args->N, i), tfar, n);
+        UserHit h;
+        const float t = test(o, d, RTCRayN_tnear(ray, args->N, i), tfar, h);
         if (!(t >= 0)) continue;
         tfar = t;
-        RTCHitN_Ng_x(hit, args->N, i) = n.x;
-        RTCHitN_Ng_y(hit, args->N, i) = n.y;
-        RTCHitN_Ng_z(hit, args->N, i) = n.z;
-        RTCHitN_u(hit, args->N, i) = 0;
-        RTCHitN_v(hit, args->N, i) = 0;
+        RTCHitN_Ng_x(hit, args->N, i) = h.ng.x;
+        RTCHitN_Ng_y(hit, args->N, i) = h.ng.y;
+        RTCHitN_Ng_z(hit, args->N, i) = h.ng.z;
+        RTCHitN_u(hit, args->N, i) = h.u;
+        RTCHitN_v(hit, args->N, i) = h.v;
         RTCHitN_primID(hit, args->N, i) = args->primID;
         RTCHitN_geomID(hit, args->N, i) = args->geomID;
         RTCHitN_instID(hit, args->N, i, 0) = args->context->instID[0];
     }
 }
 
-void sphere_occluded(const RTCOccludedFunctionNArguments* args) {
-    const auto& spheres = *static_cast<const std::vector<Sphere>*>(args->geometryUserPtr);
-    const Sphere& s = spheres[args->primID];
+template <class Test>
+void occluded_lanes(const RTCOccludedFunctionNArguments* args, const Test& test) {
     for (unsigned i = 0; i < args->N; ++i) {
         if (args->valid[i] != -1) continue;
         const vec3 o(RTCRayN_org_x(args->ray, args->N, i), RTCRayN_org_y(args->ray, args->N, i), RTCRayN_org_z(args->ray, args->N, i));
         const vec3 d(RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i), RTCRayN_dir_z(args->ray, args->N, i));
         float& tfar = RTCRayN_tfar(args->ray, args->N, i);
-        vec3 n;
-        if (intersect_sphere(s, o, d, RTCRayN_tnear(args->ray, args->N, i), tfar, n) >= 0)
-            tfar = -std::numeric_limits<float>::infinity();
+        UserHit h;
+        if (test(o, d, RTCRayN_tnear(args->ray, args->N, i), tfar, h) >= 0) tfar = -std::numeric_limits<float>::infinity();
     }
+}
+
+float sphere_test(const Sphere& s, const vec3& o, const vec3& d, float tnear, float tfar, UserHit& h) {
+    return intersect_sphere(s, o, d, tnear, tfar, h.ng);
+}
+
+void sphere_intersect(const RTCIntersectFunctionNArguments* args) {
+    const Sphere& s = (*static_cast<const std::vector<Sphere>*>(args->geometryUserPtr))[args->primID];
+    intersect_lanes(args, [&](const vec3& o, const vec3& d, float tn, float tf, UserHit& h) { return sphere_test(s, o, d, tn, tf, h); });
+}
+
+void sphere_occluded(const RTCOccludedFunctionNArguments* args) {
+    const Sphere& s = (*static_cast<const std::vector<Sphere>*>(args->geometryUserPtr))[args->primID];
+    occluded_lanes(args, [&](const vec3& o, const vec3& d, float tn, float tf, UserHit& h) { return sphere_test(s, o, d, tn, tf, h); });
 }
 
 // ---- watertight triangles as Embree user geometry ----------------------------
@@ -152,47 +171,22 @@ void triangle_bounds(const RTCBoundsFunctionArguments* args) {
     b->upper_x = hi.x + pad.x; b->upper_y = hi.y + pad.y; b->upper_z = hi.z + pad.z;
 }
 
-void triangle_intersect(const RTCIntersectFunctionNArguments* args) {
+// The triangle primID of the mesh behind args, with glanz's watertight test.
+template <class Args>
+auto triangle_test(const Args* args) {
     const Mesh& m = *static_cast<const Mesh*>(args->geometryUserPtr);
     const uvec3 tri = m.triangles[args->primID];
     const vec3 p0 = m.positions[tri[0]], p1 = m.positions[tri[1]], p2 = m.positions[tri[2]];
-    RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
-    RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, args->N);
-    for (unsigned i = 0; i < args->N; ++i) {
-        if (args->valid[i] != -1) continue;
-        const vec3 o(RTCRayN_org_x(ray, args->N, i), RTCRayN_org_y(ray, args->N, i), RTCRayN_org_z(ray, args->N, i));
-        const vec3 d(RTCRayN_dir_x(ray, args->N, i), RTCRayN_dir_y(ray, args->N, i), RTCRayN_dir_z(ray, args->N, i));
-        float& tfar = RTCRayN_tfar(ray, args->N, i);
-        float u, v;
-        const float t = intersect_triangle(make_ray_space(d), o, p0, p1, p2, RTCRayN_tnear(ray, args->N, i), tfar, u, v);
-        if (!(t >= 0)) continue;
-        tfar = t;
-        const vec3 ng = glm::cross(p1 - p0, p2 - p0);
-        RTCHitN_Ng_x(hit, args->N, i) = ng.x;
-        RTCHitN_Ng_y(hit, args->N, i) = ng.y;
-        RTCHitN_Ng_z(hit, args->N, i) = ng.z;
-        RTCHitN_u(hit, args->N, i) = u;
-        RTCHitN_v(hit, args->N, i) = v;
-        RTCHitN_primID(hit, args->N, i) = args->primID;
-        RTCHitN_geomID(hit, args->N, i) = args->geomID;
-        RTCHitN_instID(hit, args->N, i, 0) = args->context->instID[0];
-    }
+    return [p0, p1, p2](const vec3& o, const vec3& d, float tnear, float tfar, UserHit& h) {
+        const float t = intersect_triangle(make_ray_space(d), o, p0, p1, p2, tnear, tfar, h.u, h.v);
+        if (t >= 0) h.ng = glm::cross(p1 - p0, p2 - p0);
+        return t;
+    };
 }
 
-void triangle_occluded(const RTCOccludedFunctionNArguments* args) {
-    const Mesh& m = *static_cast<const Mesh*>(args->geometryUserPtr);
-    const uvec3 tri = m.triangles[args->primID];
-    const vec3 p0 = m.positions[tri[0]], p1 = m.positions[tri[1]], p2 = m.positions[tri[2]];
-    for (unsigned i = 0; i < args->N; ++i) {
-        if (args->valid[i] != -1) continue;
-        const vec3 o(RTCRayN_org_x(args->ray, args->N, i), RTCRayN_org_y(args->ray, args->N, i), RTCRayN_org_z(args->ray, args->N, i));
-        const vec3 d(RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i), RTCRayN_dir_z(args->ray, args->N, i));
-        float& tfar = RTCRayN_tfar(args->ray, args->N, i);
-        float u, v;
-        if (intersect_triangle(make_ray_space(d), o, p0, p1, p2, RTCRayN_tnear(args->ray, args->N, i), tfar, u, v) >= 0)
-            tfar = -std::numeric_limits<float>::infinity();
-    }
-}
+void triangle_intersect(const RTCIntersectFunctionNArguments* args) { intersect_lanes(args, triangle_test(args)); }
+
+void triangle_occluded(const RTCOccludedFunctionNArguments* args) { occluded_lanes(args, triangle_test(args)); }
 
 }  // namespace
 
