@@ -15,7 +15,8 @@ using namespace glanz::test;
 
 namespace {
 
-bool same_bits(const std::vector<Color>& a, const std::vector<Color>& b) {
+template <class Layer>
+bool same_bits(const Layer& a, const Layer& b) {
     return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Color)) == 0;
 }
 

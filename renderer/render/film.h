@@ -4,13 +4,45 @@
 #include "core/color.h"
 #include "core/math.h"
 
+#include <memory>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace glanz {
 
+// An allocator whose default construction does nothing, for layers that the
+// render writes in full before anything reads them: the colour layer is not
+// filled first (a serial pass over megabytes that the parallel render would
+// overwrite). Valid for implicit-lifetime types such as Color (trivial copy
+// constructor and destructor): allocated storage holds such objects without
+// a constructor call.
+template <class T>
+struct UninitializedAllocator : std::allocator<T> {
+    template <class U>
+    struct rebind {
+        using other = UninitializedAllocator<U>;
+    };
+    UninitializedAllocator() = default;
+    template <class U>
+    UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
+    template <class U>
+    void construct(U*) noexcept {}
+    template <class U, class... A>
+    void construct(U* p, A&&... a) {
+        ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+    }
+};
+
+// The colour layer: every pixel is written by the render (or by the spectral
+// conversion) before it is read.
+static_assert(std::is_trivially_copyable_v<Color> && std::is_trivially_destructible_v<Color>,
+              "ColorLayer needs an implicit-lifetime Color");
+using ColorLayer = std::vector<Color, UninitializedAllocator<Color>>;
+
 struct Film {
     int width = 0, height = 0;
-    std::vector<Color> color;
+    ColorLayer color;
     std::vector<float> depth;      // eye-space distance along the view axis, 0 for background
     std::vector<vec3> normal;      // shading normal, world space
     std::vector<vec3> position;    // world space
@@ -26,12 +58,20 @@ void advise_huge_pages(void* data, std::size_t bytes);
 // Sizes a film layer to n values. A layer is megabytes that are written
 // once, so the kernel is asked for huge pages (where it gives them on
 // request): thousands of page faults become a handful.
-template <class T>
-void allocate_layer(std::vector<T>& layer, std::size_t n, const T& value) {
+template <class T, class A>
+void allocate_layer(std::vector<T, A>& layer, std::size_t n, const T& value) {
     layer.clear();
     layer.reserve(n);
     advise_huge_pages(layer.data(), n * sizeof(T));
     layer.assign(n, value);
+}
+
+// The same without a value: the render writes every pixel itself.
+inline void allocate_layer(ColorLayer& layer, std::size_t n) {
+    layer.clear();
+    layer.reserve(n);
+    advise_huge_pages(layer.data(), n * sizeof(Color));
+    layer.resize(n);
 }
 
 }  // namespace glanz

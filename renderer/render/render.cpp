@@ -320,7 +320,7 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
     film.width = scene.image.width;
     film.height = scene.image.height;
     const std::size_t n = std::size_t(film.width) * film.height;
-    allocate_layer(film.color, n, Color(0.f));
+    allocate_layer(film.color, n);  // every pixel is written by render_tile
     if (plan.aov_depth) allocate_layer(film.depth, n, 0.f);
     if (plan.aov_normal) allocate_layer(film.normal, n, vec3(0.f));
     if (plan.aov_position) allocate_layer(film.position, n, vec3(0.f));

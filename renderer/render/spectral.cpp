@@ -44,12 +44,14 @@ void for_each_pixel(std::size_t n, F&& f) {
 }
 
 // Accumulates one Color layer of each pass into XYZ.
-void accumulate(std::vector<glm::dvec3>& sum, const std::vector<Color>& layer, const PassMatrix& m) {
+template <class Layer>
+void accumulate(std::vector<glm::dvec3>& sum, const Layer& layer, const PassMatrix& m) {
     for_each_pixel(layer.size(), [&](std::size_t i) { sum[i] += apply(m, layer[i]); });
 }
 
 // XYZ layer -> linear sRGB layer with `to_rgb` (XYZ -> sRGB, white balance).
-void convert(std::vector<Color>& out, const std::vector<glm::dvec3>& xyz, const glm::dmat3& to_rgb) {
+template <class Layer>
+void convert(Layer& out, const std::vector<glm::dvec3>& xyz, const glm::dmat3& to_rgb) {
     out.resize(xyz.size());
     for_each_pixel(xyz.size(), [&](std::size_t i) {
         const glm::dvec3 rgb = to_rgb * xyz[i];
