@@ -200,6 +200,26 @@ struct Accel::Impl {
         std::lock_guard<std::mutex> lock(log.mutex);
         if (!log.first.empty()) throw std::runtime_error(std::string(what) + ": " + log.first);
     }
+    // Commits g, attaches it to the scene as geometry `ref` and releases it.
+    void attach(RTCGeometry g, GeometryRef ref) {
+        rtcCommitGeometry(g);
+        const unsigned id = rtcAttachGeometry(scene, g);
+        rtcReleaseGeometry(g);
+        if (id != geometries.size()) throw std::runtime_error("unexpected Embree geometry id");
+        geometries.push_back(ref);
+    }
+    // A user geometry of `count` primitives whose callbacks read `data`.
+    template <class Data>
+    void attach_user(unsigned count, const Data* data, RTCBoundsFunction bounds, RTCIntersectFunctionN intersect,
+                     RTCOccludedFunctionN occluded, GeometryRef ref) {
+        RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+        rtcSetGeometryUserPrimitiveCount(g, count);
+        rtcSetGeometryUserData(g, const_cast<Data*>(data));
+        rtcSetGeometryBoundsFunction(g, bounds, nullptr);
+        rtcSetGeometryIntersectFunction(g, intersect);
+        rtcSetGeometryOccludedFunction(g, occluded);
+        attach(g, ref);
+    }
     ~Impl() {
         if (scene) rtcReleaseScene(scene);
         if (device) rtcReleaseDevice(device);
@@ -217,18 +237,9 @@ Accel::Accel(const Scene& s, Options options) : impl_(std::make_unique<Impl>()) 
 
     for (std::size_t mi = 0; mi < s.meshes.size(); ++mi) {
         const Mesh& mesh = s.meshes[mi];
+        const GeometryRef ref{GeometryRef::Kind::mesh, int(mi)};
         if (options.watertight) {
-            RTCGeometry g = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_USER);
-            rtcSetGeometryUserPrimitiveCount(g, unsigned(mesh.triangles.size()));
-            rtcSetGeometryUserData(g, const_cast<Mesh*>(&mesh));
-            rtcSetGeometryBoundsFunction(g, triangle_bounds, nullptr);
-            rtcSetGeometryIntersectFunction(g, triangle_intersect);
-            rtcSetGeometryOccludedFunction(g, triangle_occluded);
-            rtcCommitGeometry(g);
-            const unsigned id = rtcAttachGeometry(m.scene, g);
-            rtcReleaseGeometry(g);
-            if (id != m.geometries.size()) throw std::runtime_error("unexpected Embree geometry id");
-            m.geometries.push_back({GeometryRef::Kind::mesh, int(mi)});
+            m.attach_user(unsigned(mesh.triangles.size()), &mesh, triangle_bounds, triangle_intersect, triangle_occluded, ref);
             continue;
         }
         RTCGeometry g = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -241,25 +252,11 @@ Accel::Accel(const Scene& s, Options options) : impl_(std::make_unique<Impl>()) 
         m.check("allocating mesh buffers");
         std::memcpy(v, mesh.positions.data(), mesh.positions.size() * sizeof(vec3));
         std::memcpy(t, mesh.triangles.data(), mesh.triangles.size() * sizeof(uvec3));
-        rtcCommitGeometry(g);
-        const unsigned id = rtcAttachGeometry(m.scene, g);
-        rtcReleaseGeometry(g);
-        if (id != m.geometries.size()) throw std::runtime_error("unexpected Embree geometry id");
-        m.geometries.push_back({GeometryRef::Kind::mesh, int(mi)});
+        m.attach(g, ref);
     }
-    if (!s.spheres.empty()) {
-        RTCGeometry g = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_USER);
-        rtcSetGeometryUserPrimitiveCount(g, unsigned(s.spheres.size()));
-        rtcSetGeometryUserData(g, const_cast<std::vector<Sphere>*>(&s.spheres));
-        rtcSetGeometryBoundsFunction(g, sphere_bounds, nullptr);
-        rtcSetGeometryIntersectFunction(g, sphere_intersect);
-        rtcSetGeometryOccludedFunction(g, sphere_occluded);
-        rtcCommitGeometry(g);
-        const unsigned id = rtcAttachGeometry(m.scene, g);
-        rtcReleaseGeometry(g);
-        if (id != m.geometries.size()) throw std::runtime_error("unexpected Embree geometry id");
-        m.geometries.push_back({GeometryRef::Kind::spheres, 0});
-    }
+    if (!s.spheres.empty())
+        m.attach_user(unsigned(s.spheres.size()), &s.spheres, sphere_bounds, sphere_intersect, sphere_occluded,
+                      {GeometryRef::Kind::spheres, 0});
     rtcCommitScene(m.scene);
     m.check("building the BVH");
 }
