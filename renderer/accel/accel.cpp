@@ -264,6 +264,7 @@ Accel::Accel(const Scene& s, Options options) : impl_(std::make_unique<Impl>()) 
 Accel::~Accel() = default;
 
 const GeometryRef& Accel::geometry(unsigned geom_id) const { return impl_->geometries[geom_id]; }
+unsigned Accel::geometry_count() const { return unsigned(impl_->geometries.size()); }
 
 void* Accel::native_scene() const { return impl_->scene; }
 

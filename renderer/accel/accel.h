@@ -75,6 +75,7 @@ public:
     void occluded(const int* valid, RayPacket& p, bool coherent) const;
 
     const GeometryRef& geometry(unsigned geom_id) const;
+    unsigned geometry_count() const;  // ids are 0 .. geometry_count() − 1
     // For benchmarks that compare against raw Embree calls: the RTCScene.
     void* native_scene() const;
 

@@ -45,33 +45,39 @@ inline void camera_ray(const CameraFrame& f, float px, float py, vec3& origin, v
     else camera_ray_orthographic(f, px, py, origin, dir);
 }
 
+namespace detail {
+// The frame by value: the compiler cannot tell that the packet's stores
+// leave a caller's frame alone, and would keep the loop scalar.
+template <bool perspective>
+void camera_ray_lanes(const CameraFrame f, const vec2* pix, const int* valid, RayPacket& ray) {
+    constexpr float inf = std::numeric_limits<float>::infinity();
+    for (int i = 0; i < packet_width; ++i) {
+        vec3 o, d;
+        if constexpr (perspective) camera_ray_perspective(f, pix[i].x, pix[i].y, o, d);
+        else camera_ray_orthographic(f, pix[i].x, pix[i].y, o, d);
+        ray.org_x[i] = o.x;
+        ray.org_y[i] = o.y;
+        ray.org_z[i] = o.z;
+        ray.dir_x[i] = d.x;
+        ray.dir_y[i] = d.y;
+        ray.dir_z[i] = d.z;
+        ray.tnear[i] = 0.f;
+        ray.time[i] = 0.f;
+        ray.tfar[i] = valid[i] ? inf : 0.f;
+        ray.mask[i] = ~0u;
+        ray.id[i] = unsigned(i);
+        ray.flags[i] = 0;
+    }
+}
+}  // namespace detail
+
 // The camera rays through the image-plane points pix[i] (in pixels) into a
 // packet, with tfar = inf on the lanes whose valid[i] is set and an empty
 // ray (tfar = 0) elsewhere. One loop per camera type, without branches, so
 // that it compiles to SIMD code.
 inline void make_camera_rays(const CameraFrame& f, const vec2* pix, const int* valid, RayPacket& ray) {
-    constexpr float inf = std::numeric_limits<float>::infinity();
-    auto lanes = [&](auto perspective) {
-        for (int i = 0; i < packet_width; ++i) {
-            vec3 o, d;
-            if constexpr (perspective) camera_ray_perspective(f, pix[i].x, pix[i].y, o, d);
-            else camera_ray_orthographic(f, pix[i].x, pix[i].y, o, d);
-            ray.org_x[i] = o.x;
-            ray.org_y[i] = o.y;
-            ray.org_z[i] = o.z;
-            ray.dir_x[i] = d.x;
-            ray.dir_y[i] = d.y;
-            ray.dir_z[i] = d.z;
-            ray.tnear[i] = 0.f;
-            ray.time[i] = 0.f;
-            ray.tfar[i] = valid[i] ? inf : 0.f;
-            ray.mask[i] = ~0u;
-            ray.id[i] = unsigned(i);
-            ray.flags[i] = 0;
-        }
-    };
-    if (f.type == CameraType::perspective) lanes(std::true_type{});
-    else lanes(std::false_type{});
+    if (f.type == CameraType::perspective) detail::camera_ray_lanes<true>(f, pix, valid, ray);
+    else detail::camera_ray_lanes<false>(f, pix, valid, ray);
 }
 
 inline vec3 view_vector(const CameraFrame& f, const vec3& p) {

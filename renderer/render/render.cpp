@@ -32,6 +32,7 @@ struct Frame {
     CameraFrame camera;
     LightingContext lighting;
     VertexCache* vertex_cache = nullptr;
+    std::vector<const Mesh*> mesh_of;  // by Embree geometry id; null for the spheres
     int strata = 1;  // n, with spp = n·n
     int sets = 1, set = 0;  // RenderOptions::sample_sets, sample_set
     std::uint32_t set_seed = 0;
@@ -81,13 +82,10 @@ void shade_packet(const Frame& f, const RayHitPacket& rh, const int* valid, cons
     MeshHit hits[W];
     bool any_mesh = false;
     for (int i = 0; i < W; ++i) {
-        hits[i].mesh = nullptr;
-        if (!valid[i] || rh.hit.geomID[i] == invalid_id) continue;
-        const GeometryRef& g = f.accel.geometry(rh.hit.geomID[i]);
-        if (g.kind != GeometryRef::Kind::mesh) continue;
-        const Mesh& m = scene.meshes[g.index];
-        hits[i] = {&m, rh.hit.primID[i], m.shading.algorithm != ShadingAlgorithm::phong || m.shading.normalize};
-        any_mesh = true;
+        const unsigned g = rh.hit.geomID[i];
+        const Mesh* m = valid[i] && g != invalid_id ? f.mesh_of[g] : nullptr;
+        hits[i] = {m, rh.hit.primID[i], m && (m->shading.algorithm != ShadingAlgorithm::phong || m->shading.normalize)};
+        any_mesh |= m != nullptr;
     }
     ShadeLanes lanes;  // lanes[i] active: lit per pixel (Phong shading, spheres)
     int back[W] = {};
@@ -124,7 +122,6 @@ void shade_packet(const Frame& f, const RayHitPacket& rh, const int* valid, cons
         } else {
             const Mesh& m = *hits[i].mesh;
             const int mi = int(&m - scene.meshes.data());
-            const uvec3 tri = m.triangles[hits[i].prim];
             material = &scene.materials[m.material];
             set_lane_material(lanes, i, *material, specular);
             lanes.pixel[i] = pixel[i];
@@ -141,6 +138,7 @@ void shade_packet(const Frame& f, const RayHitPacket& rh, const int* valid, cons
             } else if (sh.algorithm == ShadingAlgorithm::phong) {
                 lanes.active[i] = 1;
             } else if (sh.algorithm == ShadingAlgorithm::gouraud) {
+                const uvec3 tri = m.triangles[hits[i].prim];
                 vec3 b = barycentrics(rh.hit.u[i], rh.hit.v[i]);
                 if (sh.interpolation == Interpolation::screen)
                     b = screen_barycentrics(f.camera, m.positions[tri.x], m.positions[tri.y], m.positions[tri.z],
@@ -158,6 +156,7 @@ void shade_packet(const Frame& f, const RayHitPacket& rh, const int* valid, cons
                 centroid[i] = any_centroid = true;
             } else {
                 // OpenGL's provoking vertex: the last one by default.
+                const uvec3 tri = m.triangles[hits[i].prim];
                 const unsigned v = sh.flat_at == FlatAt::last ? tri.z : tri.x;
                 res[i].color = f.vertex_cache->color(mi, v, back[i] != 0);
                 for (std::size_t j = 0; j < nl; ++j) shares[j * W + i] = f.vertex_cache->share(mi, v, back[i] != 0, j);
@@ -299,7 +298,7 @@ void advise_huge_pages(void* data, std::size_t bytes) {
 
 Film render(const Scene& scene, const Accel& accel, const Plan& plan, const RenderOptions& options, RenderStats& stats) {
     const RenderFpMode fp_mode;
-    Frame f{scene, accel, plan, make_camera_frame(scene.camera, scene.image.width, scene.image.height), {}, {}, 1, false, false};
+    Frame f{scene, accel, plan, make_camera_frame(scene.camera, scene.image.width, scene.image.height), {}, {}, {}};
     f.lighting.scene = &scene;
     f.lighting.accel = &accel;
     f.lighting.ambient = plan.ambient;
@@ -312,6 +311,11 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
     f.set = options.sample_set;
     f.set_seed = options.sample_set_seed;
     f.aovs = plan.aov_depth || plan.aov_normal || plan.aov_position || plan.aov_albedo || plan.aov_object;
+
+    for (unsigned g = 0; g < accel.geometry_count(); ++g) {
+        const GeometryRef& ref = accel.geometry(g);
+        f.mesh_of.push_back(ref.kind == GeometryRef::Kind::mesh ? &scene.meshes[ref.index] : nullptr);
+    }
 
     VertexCache vertex_cache(scene, plan, f.lighting, f.camera);
     f.vertex_cache = &vertex_cache;

@@ -51,39 +51,43 @@ void make_shade_point_on_mesh(const Mesh& m, const uvec3& t, float u, float v, c
 
 void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanes& lanes, int* back) {
     constexpr int W = packet_width;
-    // Gathered one lane at a time (SSE has no gather), then one loop that
-    // computes every lane's frame with SIMD instructions.
+    // A lane without a mesh hit takes triangle 0 of the packet's first mesh
+    // at u = v = 1/4: some finite frame, and no branch in the gather.
+    const Mesh* first = nullptr;
+    for (int i = W - 1; i >= 0; --i) first = hits[i].mesh ? hits[i].mesh : first;
+    if (!first) return clear_lanes(lanes);
+    bool uniform = true;  // every hit on one mesh, as in most coherent packets
+    for (int i = 0; i < W; ++i) uniform &= !hits[i].mesh | (hits[i].mesh == first);
+
+    // Gathered one lane at a time, then one loop that computes every lane's
+    // frame with SIMD instructions. With one mesh its arrays are loaded once
+    // for the packet, not per lane.
     Vec3Lanes v0, v1, v2, n0, n1, n2, d;
     float u[W], v[W];
-    int normalize[W], two_sided[W];
-    bool any_lift = false;
-    for (int i = 0; i < W; ++i) {
-        if (!hits[i].mesh) {
-            // A unit right triangle facing +z, seen from above.
-            v0.set(i, vec3(0.f));
-            v1.set(i, vec3(1, 0, 0));
-            v2.set(i, vec3(0, 1, 0));
-            for (Vec3Lanes* n : {&n0, &n1, &n2}) n->set(i, vec3(0, 0, 1));
-            d.set(i, vec3(0, 0, -1));
-            u[i] = v[i] = 0.25f;
-            normalize[i] = two_sided[i] = 0;
-            continue;
+    int normalize[W], two_sided[W], lift[W];
+    auto gather = [&](auto mesh_of) {
+        for (int i = 0; i < W; ++i) {
+            const bool hit = hits[i].mesh != nullptr;
+            const Mesh& m = mesh_of(i);
+            const uvec3 t = m.triangles[hit ? hits[i].prim : 0u];
+            v0.set(i, m.positions[t.x]);
+            v1.set(i, m.positions[t.y]);
+            v2.set(i, m.positions[t.z]);
+            n0.set(i, m.normals[t.x]);
+            n1.set(i, m.normals[t.y]);
+            n2.set(i, m.normals[t.z]);
+            d.set(i, rh.ray.direction(i));
+            u[i] = hit ? rh.hit.u[i] : 0.25f;
+            v[i] = hit ? rh.hit.v[i] : 0.25f;
+            normalize[i] = hit & hits[i].normalize_normal;
+            two_sided[i] = hit & m.two_sided;
+            lift[i] = hit & m.terminator_offset;
         }
-        const Mesh& m = *hits[i].mesh;
-        const uvec3 t = m.triangles[hits[i].prim];
-        v0.set(i, m.positions[t.x]);
-        v1.set(i, m.positions[t.y]);
-        v2.set(i, m.positions[t.z]);
-        n0.set(i, m.normals[t.x]);
-        n1.set(i, m.normals[t.y]);
-        n2.set(i, m.normals[t.z]);
-        d.set(i, rh.ray.direction(i));
-        u[i] = rh.hit.u[i];
-        v[i] = rh.hit.v[i];
-        normalize[i] = hits[i].normalize_normal;
-        two_sided[i] = m.two_sided;
-        any_lift = any_lift || m.terminator_offset;
-    }
+    };
+    if (uniform) gather([&](int) -> const Mesh& { return *first; });
+    else gather([&](int i) -> const Mesh& { return hits[i].mesh ? *hits[i].mesh : *first; });
+    bool any_lift = false;
+    for (int i = 0; i < W; ++i) any_lift |= lift[i] != 0;
     for (int i = 0; i < W; ++i) {
         const MeshHitFrame f =
             eval_mesh_hit(v0[i], v1[i], v2[i], n0[i], n1[i], n2[i], u[i], v[i], d[i], normalize[i], two_sided[i]);
@@ -98,7 +102,7 @@ void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanes& la
     }
     if (!any_lift) return;
     for (int i = 0; i < W; ++i) {
-        if (!hits[i].mesh || !hits[i].mesh->terminator_offset) continue;
+        if (!lift[i]) continue;
         const Mesh& m = *hits[i].mesh;
         lanes.p_shadow.set(i, lift_shadow_origin(m, m.triangles[hits[i].prim], rh.hit.u[i], rh.hit.v[i], lanes.p[i],
                                                  back[i] && m.two_sided));

@@ -1,0 +1,112 @@
+// The packet path of mesh hits (make_mesh_lanes, with its one-mesh and
+// mixed-mesh gathers) against the point-by-point path
+// (make_shade_point_on_mesh): the same function on the same inputs, so
+// every lane must agree bit for bit.
+#include "shading/surface.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+namespace glanz {
+namespace {
+
+constexpr int W = packet_width;
+
+// A mesh of random triangles over random vertices with random unit normals.
+Mesh random_mesh(std::mt19937& rng, bool two_sided, bool terminator_offset) {
+    std::uniform_real_distribution<float> x(-2.f, 2.f);
+    Mesh m;
+    for (int k = 0; k < 12; ++k) {
+        m.positions.push_back({x(rng), x(rng), x(rng)});
+        m.normals.push_back(glm::normalize(vec3(x(rng), x(rng), x(rng))));
+    }
+    std::uniform_int_distribution<unsigned> v(0, 11);
+    for (int k = 0; k < 20; ++k) m.triangles.push_back({v(rng), v(rng), v(rng)});  // some degenerate
+    m.two_sided = two_sided;
+    m.terminator_offset = terminator_offset;
+    return m;
+}
+
+bool same_bits(const vec3& a, const vec3& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// Lane i of `hits` on packet `rh` through both paths.
+void expect_lanes_match_points(const MeshHit* hits, const RayHitPacket& rh) {
+    ShadeLanes lanes;
+    clear_lanes(lanes);
+    int back[W];
+    make_mesh_lanes(hits, rh, lanes, back);
+    const Material mat;
+    for (int i = 0; i < W; ++i) {
+        if (!hits[i].mesh) {
+            // Some finite frame, which the caller overwrites or leaves inactive.
+            for (const Vec3Lanes* a : {&lanes.p, &lanes.p_error, &lanes.ng, &lanes.n, &lanes.e, &lanes.p_shadow})
+                EXPECT_TRUE(is_finite((*a)[i])) << "lane " << i;
+            continue;
+        }
+        const Mesh& m = *hits[i].mesh;
+        ShadePoint sp;
+        bool bk = false;
+        make_shade_point_on_mesh(m, m.triangles[hits[i].prim], rh.hit.u[i], rh.hit.v[i], rh.ray.direction(i), mat,
+                                 hits[i].normalize_normal, sp, bk);
+        EXPECT_TRUE(same_bits(lanes.p[i], sp.p)) << "lane " << i;
+        EXPECT_TRUE(same_bits(lanes.p_error[i], sp.p_error)) << "lane " << i;
+        EXPECT_TRUE(same_bits(lanes.ng[i], sp.ng)) << "lane " << i;
+        EXPECT_TRUE(same_bits(lanes.n[i], sp.n)) << "lane " << i;
+        EXPECT_TRUE(same_bits(lanes.e[i], sp.e)) << "lane " << i;
+        EXPECT_TRUE(same_bits(lanes.p_shadow[i], sp.p_shadow)) << "lane " << i;
+        EXPECT_EQ(lanes.lifted[i] != 0, sp.lifted) << "lane " << i;
+        EXPECT_EQ(back[i] != 0, bk) << "lane " << i;
+    }
+}
+
+// Random hits on the packet: lane i on meshes[pick(i)] (null for a miss).
+template <class Pick>
+void random_packet(std::mt19937& rng, const Mesh* const* meshes, Pick pick, MeshHit* hits, RayHitPacket& rh) {
+    std::uniform_real_distribution<float> x(-1.f, 1.f), b(0.f, 1.f);
+    std::memset(&rh, 0, sizeof rh);
+    for (int i = 0; i < W; ++i) {
+        const Mesh* m = meshes[pick(i)];
+        const unsigned prim = m ? unsigned(rng() % m->triangles.size()) : 0u;
+        hits[i] = {m, prim, (rng() & 1) != 0};
+        float u = b(rng), v = b(rng);
+        if (u + v > 1) u = 1 - u, v = 1 - v;
+        rh.hit.u[i] = m ? u : std::nanf("");  // Embree leaves a miss's u, v alone
+        rh.hit.v[i] = m ? v : std::nanf("");
+        rh.ray.set(i, vec3(0.f), vec3(x(rng), x(rng), x(rng) - 2.f), 0.f, 1.f);
+    }
+}
+
+TEST(MeshLanes, OneMeshPacketEqualsPointByPoint) {
+    std::mt19937 rng(7);
+    const Mesh a = random_mesh(rng, true, false);
+    const Mesh* meshes[] = {&a};
+    for (int trial = 0; trial < 200; ++trial) {
+        MeshHit hits[W];
+        RayHitPacket rh;
+        random_packet(rng, meshes, [](int) { return 0; }, hits, rh);
+        expect_lanes_match_points(hits, rh);
+    }
+}
+
+TEST(MeshLanes, MixedPacketsWithMissesEqualPointByPoint) {
+    std::mt19937 rng(11);
+    const Mesh a = random_mesh(rng, true, false);
+    const Mesh b = random_mesh(rng, false, true);  // one-sided, lifted shadow origins
+    const Mesh c = random_mesh(rng, true, true);
+    const Mesh* meshes[] = {&a, &b, &c, nullptr};
+    for (int trial = 0; trial < 200; ++trial) {
+        MeshHit hits[W];
+        RayHitPacket rh;
+        // Every third packet has one mesh and misses only: the one-mesh
+        // gather with lanes that take the fallback triangle.
+        const bool one_mesh = trial % 3 == 0;
+        random_packet(rng, meshes, [&](int) { return one_mesh ? (rng() % 2 ? 1 : 3) : int(rng() % 4); }, hits, rh);
+        expect_lanes_match_points(hits, rh);
+    }
+}
+
+}  // namespace
+}  // namespace glanz
