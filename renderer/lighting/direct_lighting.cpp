@@ -66,7 +66,7 @@ void lane_cosines(const ShadeLanes& s, const LightLanes& ll, const vec3& half, f
 // instead of branches where it can, so that it becomes SIMD code.
 template <class L>
 void add_light(const LightingContext& ctx, const L& light, const vec3* half, const ShadeLanes& s, bool shadows,
-               Color* out, Color* share, std::uint64_t& shadow_rays) {
+               ColorLanes& out, Color* share, std::uint64_t& shadow_rays) {
     LightLanes ll;
     sample_lanes(light, s, ll);
 
@@ -141,13 +141,16 @@ void add_light(const LightingContext& ctx, const L& light, const vec3* half, con
             }
         }
     }
+    // The terms of inactive lanes are 0 (ll.ok is 0 there). A finite
+    // intensity times coefficients ≤ 3e38 can overflow to +inf but never
+    // become NaN here; eval_lighting saturates the sums once.
     for (int i = 0; i < W; ++i) {
-        if (!s.active[i]) continue;
-        // A finite intensity times coefficients ≤ 3e38 can overflow to +inf
-        // but never become NaN here; eval_lighting saturates the sums once.
-        out[i] += term[i];
-        if (share) share[i] = saturate_finite(term[i]);
+        out.r[i] += term.r[i];
+        out.g[i] += term.g[i];
+        out.b[i] += term.b[i];
     }
+    if (share)
+        for (int i = 0; i < W; ++i) share[i] = saturate_finite(term[i]);
 }
 
 }  // namespace
@@ -160,10 +163,14 @@ std::vector<vec3> make_constant_half_vectors(const std::vector<Light>& lights, c
     return out;
 }
 
-void eval_lighting(const LightingContext& ctx, const ShadeLanes& s, bool shadows, Color* out, Color* per_light,
+void eval_lighting(const LightingContext& ctx, const ShadeLanes& s, bool shadows, ColorLanes& out, Color* per_light,
                    std::uint64_t& shadow_rays) {
-    for (int i = 0; i < W; ++i)
-        if (s.active[i]) out[i] = s.material[i]->ambient * ctx.ambient;
+    const Color ia = ctx.ambient;
+    for (int i = 0; i < W; ++i) {
+        out.r[i] = s.active[i] ? s.ambient.r[i] * ia.r : 0.f;
+        out.g[i] = s.active[i] ? s.ambient.g[i] * ia.g : 0.f;
+        out.b[i] = s.active[i] ? s.ambient.b[i] * ia.b : 0.f;
+    }
 
     const std::vector<Light>& lights = ctx.scene->lights;
     for (std::size_t j = 0; j < lights.size(); ++j) {
@@ -182,14 +189,14 @@ void eval_lighting(const LightingContext& ctx, const ShadeLanes& s, bool shadows
                         const std::uint32_t seed = make_area_seed(s.pixel[i], s.sample[i], std::uint32_t(j));
                         const AreaResult r = eval_area_light(light, lane_point(s, i), seed, shadows ? ctx.accel : nullptr, opt);
                         const Color c = saturate_finite(r.color);
-                        out[i] += c;
+                        out.set(i, out[i] + c);
                         shadow_rays += r.shadow_rays;
                         if (share) share[i] = c;
                     }
                 } else if constexpr (std::is_same_v<L, AmbientLight>) {
                     if (share)
                         for (int i = 0; i < W; ++i)
-                            share[i] = s.active[i] ? saturate_finite(s.material[i]->ambient * light.intensity) : Color(0.f);
+                            share[i] = s.active[i] ? saturate_finite(s.ambient[i] * light.intensity) : Color(0.f);
                 } else {
                     const vec3* half = nullptr;
                     if (j < ctx.constant_half.size() && ctx.constant_half[j] != vec3(0.f)) half = &ctx.constant_half[j];
@@ -200,8 +207,11 @@ void eval_lighting(const LightingContext& ctx, const ShadeLanes& s, bool shadows
     }
     // Sums of extreme but accepted values overflow to +inf; the image must
     // stay finite (and a later 0·inf must not make a NaN).
-    for (int i = 0; i < W; ++i)
-        if (s.active[i]) out[i] = saturate_finite(out[i]);
+    for (int i = 0; i < W; ++i) {
+        out.r[i] = saturate_finite(out.r[i]);
+        out.g[i] = saturate_finite(out.g[i]);
+        out.b[i] = saturate_finite(out.b[i]);
+    }
 }
 
 void eval_lighting(const LightingContext& ctx, const ShadePoint* pts, const bool* active, bool shadows,
@@ -210,7 +220,10 @@ void eval_lighting(const LightingContext& ctx, const ShadePoint* pts, const bool
     clear_lanes(s);
     for (int i = 0; i < W; ++i)
         if (active[i]) set_lane(s, i, pts[i], ctx.specular);
-    eval_lighting(ctx, s, shadows, out, per_light, shadow_rays);
+    ColorLanes c;
+    eval_lighting(ctx, s, shadows, c, per_light, shadow_rays);
+    for (int i = 0; i < W; ++i)
+        if (active[i]) out[i] = c[i];
 }
 
 }  // namespace glanz

@@ -55,9 +55,11 @@ struct ShadeLanes;  // lighting/shade_lanes.h
 void eval_lighting(const LightingContext& ctx, const ShadePoint* points, const bool* active, bool shadows,
                    Color* out, Color* per_light, std::uint64_t& shadow_rays);
 
+struct ColorLanes;
+
 // The same at the active lanes of a packet laid out as arrays, which is how
-// the render loop hands over its hits.
-void eval_lighting(const LightingContext& ctx, const ShadeLanes& lanes, bool shadows, Color* out, Color* per_light,
-                   std::uint64_t& shadow_rays);
+// the render loop hands over its hits; the inactive lanes of `out` get 0.
+void eval_lighting(const LightingContext& ctx, const ShadeLanes& lanes, bool shadows, ColorLanes& out,
+                   Color* per_light, std::uint64_t& shadow_rays);
 
 }  // namespace glanz

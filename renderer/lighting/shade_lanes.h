@@ -30,9 +30,13 @@ struct ColorLanes {
     }
 };
 
+inline void set_all(ColorLanes& c, const Color& v) {
+    for (int i = 0; i < packet_width; ++i) c.set(i, v);
+}
+
 struct ShadeLanes {
     Vec3Lanes p, p_error, ng, n, e, p_shadow;  // as in ShadePoint
-    ColorLanes diffuse, specular;              // rd and rs of each lane's material
+    ColorLanes ambient, diffuse, specular;     // ra, rd and rs of each lane's material
     float shininess[packet_width];
     // Flags as ints (0 or 1): they mix with float lanes in vector code.
     int active[packet_width];
@@ -48,6 +52,7 @@ struct ShadeLanes {
 // that rd·n·l + rs·0 is rd·n·l exactly.
 inline void set_lane_material(ShadeLanes& s, int i, const Material& m, bool specular) {
     s.material[i] = &m;
+    s.ambient.set(i, m.ambient);
     s.diffuse.set(i, m.diffuse);
     s.has_specular[i] = specular && !is_black(m.specular);
     s.specular.set(i, s.has_specular[i] ? m.specular : Color(0.f));
@@ -93,7 +98,7 @@ inline void clear_lanes(ShadeLanes& s) { s = ShadeLanes{}; }
 // The same for all but the geometry (p, p_error, ng, n, e, p_shadow,
 // lifted), for a caller that writes every lane of those itself.
 inline void clear_lane_materials(ShadeLanes& s) {
-    s.diffuse = s.specular = ColorLanes{};
+    s.ambient = s.diffuse = s.specular = ColorLanes{};
     for (int i = 0; i < packet_width; ++i) {
         s.shininess[i] = 0;
         s.active[i] = s.blinn[i] = s.has_specular[i] = 0;

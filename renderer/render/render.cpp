@@ -170,7 +170,7 @@ void shade_packet(const Frame& f, const RayHitPacket& rh, const int* valid, cons
     }
 
     auto light = [&](const ShadeLanes& s, bool shadows) {
-        Color col[W];
+        ColorLanes col;
         // Per-light shares go straight to the packet's share buffer, whose
         // lanes that are not lit here stay as they are.
         std::vector<Color> lane_shares(nl ? nl * W : 0);
