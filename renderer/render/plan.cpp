@@ -56,12 +56,15 @@ Plan make_plan(const Scene& s) {
             case Aov::lights: p.aov_lights = true; break;
         }
     }
-    // Memory: meshes in our arrays and Embree's copy (~2× plus a BVH of about
-    // 40 bytes per triangle), the film and every AOV layer, the vertex cache.
+    // Memory: meshes in our arrays (positions, normals, indices), Embree's
+    // copy of positions and indices (none with glanz's watertight test, which
+    // reads our arrays), a BVH of about 40 bytes per triangle, the film and
+    // every AOV layer, the vertex cache.
     const std::size_t pixels = std::size_t(s.image.width) * s.image.height;
     std::size_t layers = 3 + (p.aov_depth ? 1 : 0) + (p.aov_normal ? 3 : 0) + (p.aov_position ? 3 : 0) +
                          (p.aov_albedo ? 3 : 0) + (p.aov_object ? 1 : 0) + (p.aov_lights ? 3 * s.lights.size() : 0);
-    p.memory_bytes = p.vertices * (2 * 12 + 12) + p.triangles * (2 * 12 + 40) + pixels * layers * 4 * 2;
+    const std::size_t copies = s.triangles == TriangleTest::watertight ? 1 : 2;
+    p.memory_bytes = p.vertices * (12 + copies * 12) + p.triangles * (copies * 12 + 40) + pixels * layers * 4 * 2;
     if (p.vertex_lighting) p.memory_bytes += p.vertices * 12 * 2 * (1 + (p.aov_lights ? s.lights.size() : 0));
     return p;
 }
