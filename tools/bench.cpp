@@ -292,7 +292,7 @@ struct Args {
 [[noreturn]] void usage_error(const std::string& what) {
     std::fprintf(stderr,
                  "bench: %s\nusage: bench [--runs N] [--threads T] [--size WxH]... [--scene FILE] [--csv FILE] "
-                 "[--shadow-rule glanz|ng] [--profile N [--variant glanz|raw1|raw8|raw16]]\n",
+                 "[--shadow-rule glanz|ng] [--profile N [--variant glanz|raw1|raw8|raw16|gouraud|flat]]\n",
                  what.c_str());
     std::exit(2);
 }
@@ -331,11 +331,12 @@ Args parse_args(int argc, char** argv) {
             if (a.profile < 1 || a.profile > 100000) usage_error("--profile: expected an integer in [1, 100000]");
         } else if (flag == "--variant") {
             const std::string v = value();
-            const char* names[] = {"glanz", "raw1", "raw8", "raw16"};
+            const char* names[] = {"glanz", "raw1", "raw8", "raw16", "gouraud", "flat"};
             a.profile_variant = -1;
-            for (int k = 0; k < 4; ++k)
+            for (int k = 0; k < 6; ++k)
                 if (v == names[k]) a.profile_variant = k;
-            if (a.profile_variant < 0) usage_error("--variant: expected glanz, raw1, raw8 or raw16, got \"" + v + "\"");
+            if (a.profile_variant < 0)
+                usage_error("--variant: expected glanz, raw1, raw8, raw16, gouraud or flat, got \"" + v + "\"");
         } else if (flag == "--help" || flag == "-h") {
             usage_error("help");
         } else {
@@ -398,7 +399,17 @@ int run(const Args& a) {
         };
         if (a.profile > 0) {
             // One variant alone, so that a profiler sees only its work.
-            const Variant& v = variants[std::size_t(a.profile_variant)];
+            // gouraud and flat: glanz on the same scene with that shading.
+            LoadOptions so = lo;
+            so.shading = a.profile_variant == 4 ? ShadingAlgorithm::gouraud : ShadingAlgorithm::flat;
+            const Scene shaded = a.profile_variant >= 4 ? load_scene(a.scene, so) : Scene{};
+            const Plan shaded_plan = make_plan(shaded);
+            const Variant alg{a.profile_variant == 4 ? "shading gouraud" : "shading flat", [&] {
+                                  RenderStats st;
+                                  const Film film = render(shaded, accel, shaded_plan, RenderOptions{}, st);
+                                  return Counts{st.primary_rays, st.shadow_rays, 0};
+                              }};
+            const Variant& v = a.profile_variant >= 4 ? alg : variants[std::size_t(a.profile_variant)];
             const std::vector<Result> rows = time_variants(size, {v}, a.profile);
             std::printf("%-10s %-22s %10.2f %10.2f\n", size.c_str(), v.name.c_str(), rows[0].median_s * 1e3, rows[0].min_s * 1e3);
             continue;

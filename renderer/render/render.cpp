@@ -202,7 +202,24 @@ void shade_packet(const Frame& f, const RayHitPacket& rh, const int* valid, cons
     }
 }
 
-void render_tile(const Frame& f, Film& film, int tx, int ty, std::uint64_t& primary, std::uint64_t& shadow) {
+// The pixel samples of one tile that wait for a packet, as arrays.
+struct SampleQueue {
+    int x[packet_width], y[packet_width], s[packet_width];
+    int n = 0;
+};
+
+// One tile's sums over each pixel's samples (the AOV sums only when the
+// plan has AOVs), indexed by the pixel's place in the tile.
+struct TileSums {
+    static constexpr int pixels = tile_size * tile_size;
+    Color color[pixels];
+    int samples[pixels] = {}, hits[pixels] = {};
+    SampleResult aov[pixels];
+    std::vector<Color> lights;  // [j · pixels + k], for the `lights` AOV
+};
+
+void render_tile(const Frame& f, Film& film, int tx, int ty, std::uint64_t& primary, std::uint64_t& packets,
+                 std::uint64_t& shadow) {
     constexpr int W = packet_width;
     const int x0 = tx * tile_size, y0 = ty * tile_size;
     const int x1 = std::min(x0 + tile_size, film.width), y1 = std::min(y0 + tile_size, film.height);
@@ -210,75 +227,101 @@ void render_tile(const Frame& f, Film& film, int tx, int ty, std::uint64_t& prim
     const float inv_spp = 1.f / float(spp);
     const std::size_t nl = f.plan.aov_lights ? f.scene.lights.size() : 0;
     std::vector<Color> shares(nl * W);
+    TileSums sums;
+    sums.lights.assign(nl * TileSums::pixels, Color(0.f));
+    if (f.aovs)
+        for (SampleResult& a : sums.aov) clear_aovs(a);
 
+    // Traces the queued samples as one packet and adds each to its pixel's
+    // sums, in the order of the pixel's samples (so the sums do not depend
+    // on how samples are packed).
+    SampleQueue q;
+    auto trace = [&] {
+        RayHitPacket rh;
+        alignas(64) int valid[W];
+        vec2 pix[W];
+        std::uint32_t pixel[W], sample[W];
+        for (int i = 0; i < W; ++i) {
+            // Lanes past the queue repeat its first sample, inactive.
+            const bool on = i < q.n;
+            const int x = on ? q.x[i] : q.x[0], y = on ? q.y[i] : q.y[0], s = on ? q.s[i] : q.s[0];
+            valid[i] = on ? -1 : 0;
+            pixel[i] = std::uint32_t(y) * std::uint32_t(film.width) + std::uint32_t(x);
+            sample[i] = std::uint32_t(s);
+            pix[i] = sample_position(f, x, y, s);
+        }
+        primary += std::uint64_t(q.n);
+        ++packets;
+        make_camera_rays(f.camera, pix, valid, rh.ray);
+        f.accel.intersect(valid, rh, true);
+        SampleResult res[W];
+        std::fill(shares.begin(), shares.end(), Color(0.f));
+        shade_packet(f, rh, valid, pix, pixel, sample, res, shares.data(), shadow);
+        for (int i = 0; i < q.n; ++i) {
+            const int k = (q.y[i] - y0) * tile_size + (q.x[i] - x0);
+            // Every sample's colour is finite (shade_packet saturates its
+            // sums); only the sum over samples can overflow.
+            const bool first = sums.samples[k]++ == 0;
+            sums.color[k] = first ? res[i].color : saturate_finite(sums.color[k] + res[i].color);
+            for (std::size_t j = 0; j < nl; ++j) sums.lights[j * TileSums::pixels + k] += shares[j * W + i];
+            if (!f.aovs) continue;
+            SampleResult& a = sums.aov[k];
+            if (res[i].hit) {
+                ++sums.hits[k];
+                a.depth += res[i].depth;
+                a.normal += res[i].normal;
+                a.position += res[i].position;
+                a.albedo += res[i].albedo;
+            }
+            if (first) a.object = res[i].object;
+        }
+        q.n = 0;
+    };
+
+    // Samples queue block by block (4×4 neighbours: coherent packets), and
+    // within a block round by round. Pixel p takes samples first + j·sets:
+    // all of them (sets = 1), or those of set f.set, which the queue packs
+    // into full packets although each block holds only some of them.
+    const int rounds = (spp + f.sets - 1) / f.sets;
     for (int by = y0; by < y1; by += block_h) {
         for (int bx = x0; bx < x1; bx += block_w) {
-            // Accumulators for the block's pixels over all samples.
-            Color acc_color[W];
-            SampleResult acc[W];  // the AOV sums, used only when the plan has AOVs
-            if (f.aovs)
-                for (SampleResult& a : acc) clear_aovs(a);
-            std::vector<Color> acc_lights(nl * W, Color(0.f));
-            int hits[W] = {};
-            // Lane i takes sample first[i] + j·sets of its pixel: all samples
-            // (sets = 1), or those of set f.set.
             int first[W];
             for (int i = 0; i < W; ++i) {
                 const int x = bx + i % block_w, y = by + i / block_w;
                 const std::uint32_t p = std::uint32_t(y) * std::uint32_t(film.width) + std::uint32_t(x);
                 first[i] = f.sets == 1 ? 0 : ((f.set - sample_set_of(p, 0, f.sets, f.set_seed)) % f.sets + f.sets) % f.sets;
             }
-            const int rounds = (spp + f.sets - 1) / f.sets;
             for (int j = 0; j < rounds; ++j) {
-                RayHitPacket rh;
-                alignas(64) int valid[W];
-                vec2 pix[W];
-                std::uint32_t pixel[W], sample[W];
                 for (int i = 0; i < W; ++i) {
-                    const int x = bx + i % block_w, y = by + i / block_w;
-                    const int s = first[i] + j * f.sets;
-                    valid[i] = (x < x1 && y < y1 && s < spp) ? -1 : 0;
-                    pixel[i] = std::uint32_t(y) * std::uint32_t(film.width) + std::uint32_t(x);
-                    sample[i] = std::uint32_t(s);
-                    pix[i] = sample_position(f, x, y, s);
-                    primary += valid[i] != 0;
-                }
-                make_camera_rays(f.camera, pix, valid, rh.ray);
-                f.accel.intersect(valid, rh, true);
-                SampleResult res[W];
-                std::fill(shares.begin(), shares.end(), Color(0.f));
-                shade_packet(f, rh, valid, pix, pixel, sample, res, shares.data(), shadow);
-                for (int i = 0; i < W; ++i) {
-                    if (!valid[i]) continue;
-                    // Every sample's colour is finite (shade_packet saturates its
-                    // sums); only the sum over samples can overflow.
-                    acc_color[i] = j == 0 ? res[i].color : saturate_finite(acc_color[i] + res[i].color);
-                    for (std::size_t j = 0; j < nl; ++j) acc_lights[j * W + i] += shares[j * W + i];
-                    if (!f.aovs) continue;
-                    if (res[i].hit) {
-                        ++hits[i];
-                        acc[i].depth += res[i].depth;
-                        acc[i].normal += res[i].normal;
-                        acc[i].position += res[i].position;
-                        acc[i].albedo += res[i].albedo;
-                    }
-                    if (j == 0) acc[i].object = res[i].object;
+                    const int x = bx + i % block_w, y = by + i / block_w, s = first[i] + j * f.sets;
+                    // Written at the queue's end either way; counted only when valid.
+                    q.x[q.n] = x;
+                    q.y[q.n] = y;
+                    q.s[q.n] = s;
+                    q.n += (x < x1) & (y < y1) & (s < spp);
+                    if (q.n == W) trace();
                 }
             }
-            for (int i = 0; i < W; ++i) {
-                const int x = bx + i % block_w, y = by + i / block_w;
-                if (x >= x1 || y >= y1) continue;
-                const std::size_t k = film.index(x, y);
-                film.color[k] = spp == 1 ? acc_color[i] : acc_color[i] * inv_spp;  // finite times ≤ 1
-                for (std::size_t j = 0; j < nl; ++j) film.lights[j][k] = acc_lights[j * W + i] * inv_spp;
-                if (!f.aovs) continue;
-                const float inv_hits = hits[i] ? 1.f / float(hits[i]) : 0.f;
-                if (!film.depth.empty()) film.depth[k] = acc[i].depth * inv_hits;
-                if (!film.normal.empty()) film.normal[k] = normalize_or(acc[i].normal, vec3(0.f));
-                if (!film.position.empty()) film.position[k] = acc[i].position * inv_hits;
-                if (!film.albedo.empty()) film.albedo[k] = acc[i].albedo * inv_hits;
-                if (!film.object.empty()) film.object[k] = acc[i].object;
-            }
+        }
+    }
+    if (q.n > 0) trace();
+
+    for (int y = y0; y < y1; ++y) {
+        for (int x = x0; x < x1; ++x) {
+            const int i = (y - y0) * tile_size + (x - x0);
+            const std::size_t k = film.index(x, y);
+            // A pixel without samples in this pass (another set's) stays black.
+            const Color c = sums.samples[i] ? sums.color[i] : Color(0.f);
+            film.color[k] = spp == 1 ? c : c * inv_spp;  // finite times ≤ 1
+            for (std::size_t j = 0; j < nl; ++j) film.lights[j][k] = sums.lights[j * TileSums::pixels + i] * inv_spp;
+            if (!f.aovs) continue;
+            const SampleResult& a = sums.aov[i];
+            const float inv_hits = sums.hits[i] ? 1.f / float(sums.hits[i]) : 0.f;
+            if (!film.depth.empty()) film.depth[k] = a.depth * inv_hits;
+            if (!film.normal.empty()) film.normal[k] = normalize_or(a.normal, vec3(0.f));
+            if (!film.position.empty()) film.position[k] = a.position * inv_hits;
+            if (!film.albedo.empty()) film.albedo[k] = a.albedo * inv_hits;
+            if (!film.object.empty()) film.object[k] = a.object;
         }
     }
 }
@@ -335,20 +378,22 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
     const int tiles_x = (film.width + tile_size - 1) / tile_size;
     const int tiles_y = (film.height + tile_size - 1) / tile_size;
     const int tiles = tiles_x * tiles_y;
-    std::atomic<std::uint64_t> primary{0}, shadow{0};
+    std::atomic<std::uint64_t> primary{0}, packets{0}, shadow{0};
     std::atomic<int> done{0};
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& r) {
         const RenderFpMode fp_mode;
-        std::uint64_t p = 0, s = 0;
+        std::uint64_t p = 0, k = 0, s = 0;
         for (int t = r.begin(); t != r.end(); ++t) {
-            render_tile(f, film, t % tiles_x, t / tiles_x, p, s);
+            render_tile(f, film, t % tiles_x, t / tiles_x, p, k, s);
             const int d = ++done;
             if (options.progress) options.progress(double(d) / tiles);
         }
         primary += p;
+        packets += k;
         shadow += s;
     });
     stats.primary_rays += primary;
+    stats.primary_packets += packets;
     stats.shadow_rays += shadow + vertex_cache.shadow_rays();
     stats.vertex_evaluations += vertex_cache.evaluations();
     return film;

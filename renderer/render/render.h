@@ -31,8 +31,17 @@ int sample_set_of(std::uint32_t pixel, int s, int sets, std::uint32_t seed);
 
 struct RenderStats {
     std::uint64_t primary_rays = 0;
+    std::uint64_t primary_packets = 0;  // packets of packet_width camera rays, some lanes perhaps inactive
     std::uint64_t shadow_rays = 0;
     std::uint64_t vertex_evaluations = 0;  // lighting-model evaluations at vertices (flat, Gouraud)
+
+    RenderStats& operator+=(const RenderStats& o) {
+        primary_rays += o.primary_rays;
+        primary_packets += o.primary_packets;
+        shadow_rays += o.shadow_rays;
+        vertex_evaluations += o.vertex_evaluations;
+        return *this;
+    }
 };
 
 // Renders `scene` (whose BVH is `accel`) as `plan` says. The number of

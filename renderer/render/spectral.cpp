@@ -141,9 +141,7 @@ SpectralFilm render_spectral_film(const Scene& scene, const Accel& accel, const 
         ro.sample_set_seed = set_seed;
         RenderStats rs;
         Film film = render(pass_scene, accel, pass_plan, ro, rs);
-        stats.primary_rays += rs.primary_rays;
-        stats.shadow_rays += rs.shadow_rays;
-        stats.vertex_evaluations += rs.vertex_evaluations;
+        stats += rs;
 
         const PassMatrix m = make_pass_matrix(p.lambda, p.weight);
         accumulate(out.xyz, film.color, m);
