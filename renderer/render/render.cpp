@@ -22,7 +22,8 @@ namespace glanz {
 namespace {
 
 constexpr int tile_size = 16;
-// A packet covers a 4×2 block of pixels: neighbours, so the rays are coherent.
+// Samples queue in blocks of 4 × (packet_width / 4) pixels: neighbours, so
+// that a packet's rays are coherent.
 constexpr int block_w = 4, block_h = packet_width / block_w;
 
 struct Frame {
