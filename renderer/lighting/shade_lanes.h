@@ -30,10 +30,6 @@ struct ColorLanes {
     }
 };
 
-inline void set_all(ColorLanes& c, const Color& v) {
-    for (int i = 0; i < packet_width; ++i) c.set(i, v);
-}
-
 struct ShadeLanes {
     Vec3Lanes p, p_error, ng, n, e, p_shadow;  // as in ShadePoint
     ColorLanes ambient, diffuse, specular;     // ra, rd and rs of each lane's material
