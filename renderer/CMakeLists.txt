@@ -38,5 +38,16 @@ target_link_libraries(glanz_core
   PUBLIC glm::glm nlohmann_json::nlohmann_json TBB::tbb
   PRIVATE embree OpenImageIO::OpenImageIO assimp::assimp)
 
+# The helper that imports one mesh file in a process of its own
+# (scene/isolated_import.h). --as-needed: it links only what the import uses
+# (Assimp), not the image libraries, so that it starts in milliseconds.
+add_executable(glanz-import cli/import_main.cpp)
+target_link_libraries(glanz-import PRIVATE glanz_core)
+target_link_options(glanz-import PRIVATE -Wl,--as-needed)
+# Where glanz_core looks for it when it is not beside the running program.
+set_source_files_properties(scene/isolated_import.cpp PROPERTIES
+  COMPILE_DEFINITIONS "GLANZ_IMPORT_HELPER=\"$<TARGET_FILE:glanz-import>\"")
+
 add_executable(glanz cli/main.cpp)
 target_link_libraries(glanz PRIVATE glanz_core)
+add_dependencies(glanz glanz-import)

@@ -7,6 +7,12 @@ target_compile_definitions(glanz_tests PRIVATE
   GLANZ_EXE="$<TARGET_FILE:glanz>"
   GLANZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(glanz_tests glanz)
+# A stand-in for glanz-import that crashes, hangs or lies on request.
+add_executable(fake_importer fake_importer.cpp)
+target_link_libraries(fake_importer PRIVATE glanz_core)
+target_link_options(fake_importer PRIVATE -Wl,--as-needed)
+target_compile_definitions(glanz_tests PRIVATE FAKE_IMPORTER_EXE="$<TARGET_FILE:fake_importer>")
+add_dependencies(glanz_tests fake_importer)
 include(GoogleTest)
 gtest_discover_tests(glanz_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 

@@ -1,5 +1,6 @@
 // Mesh import: the isolated (child process) path against the in-process
 // one, crashes and hangs of the importer, and glanz's own glTF checks.
+#include "fake_importer.h"
 #include "scene/gltf_check.h"
 #include "scene/isolated_import.h"
 #include "scene/mesh_import.h"
@@ -61,42 +62,21 @@ TEST(IsolatedImport, RealFilesImportBitForBitAsInProcess) {
     EXPECT_GE(triangles, 3732u);  // Wuson alone has 3732 faces
 }
 
-// A mesh larger than any pipe buffer, with bit patterns a text round trip
-// would change (negative zero, denormals, NaN payloads, the largest float),
-// in several meshes with materials.
+// The fake helper's reply for `mode`, as the scene loader would get it.
+ImportedFile fake(const std::string& mode, const std::string& file, double timeout = 60) {
+    std::optional<ImportedFile> f = run_isolated({FAKE_IMPORTER_EXE, mode}, where, file, timeout);
+    if (!f) throw std::runtime_error("cannot start " FAKE_IMPORTER_EXE);
+    return std::move(*f);
+}
+
 TEST(IsolatedImport, LargeResultArrivesBitForBit) {
-    ImportedFile f;
-    f.skipped_nonfinite = 7;
-    f.skipped_non_triangles = 1ull << 40;
-    Material m;
-    m.name = std::string("a name with \0 a NUL", 19);
-    m.diffuse = Color(0.25f, -0.f, std::numeric_limits<float>::denorm_min());
-    m.highlight = Highlight::blinn;
-    f.materials = {m, Material{}};
-    for (int k = 0; k < 3; ++k) {
-        ImportedMesh im;
-        im.material_slot = k - 1;
-        const unsigned n = k == 1 ? 600000u : 5u + unsigned(k);
-        for (unsigned i = 0; i < n; ++i) {
-            std::uint32_t bits[3] = {i * 2654435761u, 0x7fc00001u + i, 0x80000000u ^ i};
-            vec3 p;
-            std::memcpy(&p, bits, sizeof p);
-            im.mesh.positions.push_back(p);
-            if (k != 2) im.mesh.normals.push_back(vec3(std::numeric_limits<float>::max(), -0.f, float(i)));
-        }
-        for (unsigned i = 0; i + 2 < n; i += 3) im.mesh.triangles.push_back(uvec3(i, i + 1, i + 2));
-        f.meshes.push_back(std::move(im));
-    }
-    const ImportedFile got = run_isolated([&] { return f; }, where, "big.obj", 60);
-    expect_identical(f, got);
+    expect_identical(fake_big_file(), fake("big", "big.obj"));
 }
 
 TEST(IsolatedImport, InputErrorsComeBackUnchangedOtherErrorsStayInternal) {
-    EXPECT_EQ(input_error_of([] { run_isolated([]() -> ImportedFile { throw InputError("a.json: b: exactly this"); },
-                                               where, "m.obj", 60); }),
-              "a.json: b: exactly this");
+    EXPECT_EQ(input_error_of([] { fake("input-error", "m.obj"); }), "a.json: b: exactly this");
     try {
-        run_isolated([]() -> ImportedFile { throw std::logic_error("internal"); }, where, "m.obj", 60);
+        fake("internal-error", "m.obj");
         ADD_FAILURE() << "nothing thrown";
     } catch (const InputError& e) {
         ADD_FAILURE() << "an internal error became an input error: " << e.what();
@@ -106,12 +86,7 @@ TEST(IsolatedImport, InputErrorsComeBackUnchangedOtherErrorsStayInternal) {
 }
 
 TEST(IsolatedImport, ACrashingImporterIsAnInputErrorNamingTheFile) {
-    const std::string e = input_error_of([] {
-        run_isolated([]() -> ImportedFile {
-            ::raise(SIGSEGV);
-            return {};
-        }, where, "broken.gltf", 60);
-    });
+    const std::string e = input_error_of([] { fake("segv", "broken.gltf"); });
     // SIGSEGV itself, or SIGABRT where AddressSanitizer catches the fault and
     // aborts (its abort_on_error=1, as the sanitizer build runs).
     const bool segv = e.rfind(where + ": broken.gltf: the mesh importer crashed (signal " + std::to_string(SIGSEGV), 0) == 0;
@@ -120,20 +95,13 @@ TEST(IsolatedImport, ACrashingImporterIsAnInputErrorNamingTheFile) {
     EXPECT_NE(e.find("reading this file"), std::string::npos) << e;
     // An importer that gives up with a non-zero exit status (AddressSanitizer
     // does after its report unless it aborts).
-    const std::string e2 = input_error_of([] {
-        run_isolated([]() -> ImportedFile { ::_exit(23); }, where, "broken.gltf", 60);
-    });
+    const std::string e2 = input_error_of([] { fake("exit23", "broken.gltf"); });
     EXPECT_NE(e2.find("broken.gltf: the mesh importer failed (exit status 23)"), std::string::npos) << e2;
 }
 
 TEST(IsolatedImport, AHangingImporterIsStoppedAtTheTimeLimit) {
     const auto start = std::chrono::steady_clock::now();
-    const std::string e = input_error_of([] {
-        run_isolated([]() -> ImportedFile {
-            ::sleep(30);
-            return {};
-        }, where, "slow.ply", 0.3);
-    });
+    const std::string e = input_error_of([] { fake("hang", "slow.ply", 0.3); });
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     EXPECT_NE(e.find("slow.ply: the mesh importer did not finish within 0.3 s"), std::string::npos) << e;
     EXPECT_GE(seconds, 0.3);
@@ -141,17 +109,35 @@ TEST(IsolatedImport, AHangingImporterIsStoppedAtTheTimeLimit) {
 }
 
 // A reply that contradicts itself (a mesh naming a material that was not
-// sent) is rejected, not trusted.
+// sent), or is no reply at all, is rejected, not trusted.
 TEST(IsolatedImport, AnInconsistentReplyIsAnInputError) {
-    const std::string e = input_error_of([] {
-        run_isolated([] {
-            ImportedFile f;
-            f.meshes.resize(1);
-            f.meshes[0].material_slot = 3;
-            return f;
-        }, where, "odd.obj", 60);
-    });
+    const std::string e = input_error_of([] { fake("inconsistent", "odd.obj"); });
     EXPECT_NE(e.find("odd.obj: the mesh importer sent a malformed reply (a material slot out of range)"), std::string::npos) << e;
+    const std::string g = input_error_of([] { fake("garbage", "odd.obj"); });
+    EXPECT_NE(g.find("odd.obj: the mesh importer sent a malformed reply (it does not start with the reply header)"),
+              std::string::npos) << g;
+}
+
+// The helper is a program of its own: an import after a multithreaded
+// render starts no copy of this process (whose other threads may hold locks
+// the copy would wait on), and gives what the in-process import gives.
+TEST(IsolatedImport, TheHelperIsFoundAndRunsAfterARender) {
+    ASSERT_FALSE(import_helper_path().empty());
+    EXPECT_EQ(fs::path(import_helper_path()).filename(), "glanz-import");
+    TempDir dir;
+    write_text(dir / "tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    const std::string scene = R"({"camera": {"eye": [0, 0, 3], "target": [0, 0, 0], "fovy": 40},
+        "image": {"width": 64, "height": 64},
+        "objects": [{"shape": "mesh", "file": "tri.obj"}],
+        "lights": [{"type": "point", "position": [0, 0, 2], "intensity": 1}]})";
+    for (int round = 0; round < 20; ++round) {
+        const Scene s = scene_from_json(scene, {}, dir.path());
+        ASSERT_EQ(s.meshes.size(), 1u);
+        ASSERT_EQ(s.meshes[0].triangles.size(), 1u);
+        render_scene(s);
+    }
+    expect_identical(import_mesh_file(dir / "tri.obj", where, {.isolated = false}),
+                     import_mesh_file(dir / "tri.obj", where, {.isolated = true}));
 }
 
 // Inputs on which Assimp itself overruns its heap. Each is a fuzz input:

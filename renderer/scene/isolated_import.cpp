@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,20 +16,24 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 #include <type_traits>
+#include <vector>
+
+extern char** environ;
 
 namespace glanz {
 
 namespace {
 
 // The reply: magic, kind, then either a message or the meshes, then the end
-// marker, all in the host's byte order (parent and child are one program).
+// marker, all in the host's byte order (helper and caller are built together).
 constexpr std::uint32_t reply_magic = 0x315a4c47;  // "GLZ1"
 constexpr std::uint32_t end_magic = 0x2e444e45;    // "END."
 enum class Kind : std::uint32_t { meshes = 1, input_error = 2, internal_error = 3 };
 
-// ---- child: blocking writes ----------------------------------------------------
+// ---- helper: blocking writes ---------------------------------------------------
 
 struct Writer {
     int fd;
@@ -48,7 +53,7 @@ struct Writer {
         u64(s.size());
         bytes(s.data(), s.size());
     }
-    // Straight from the vector's storage: the child makes no copy either.
+    // Straight from the vector's storage: the helper makes no copy either.
     template <class T>
     void vec(const std::vector<T>& v) {
         static_assert(std::is_trivially_copyable_v<T>);
@@ -78,29 +83,6 @@ void write_file(Writer& w, const ImportedFile& f) {
         w.vec(im.mesh.normals);
         w.vec(im.mesh.triangles);
     }
-}
-
-[[noreturn]] void child_main(const std::function<ImportedFile()>& import, int fd) {
-    Writer w{fd};
-    w.u32(reply_magic);
-    try {
-        const ImportedFile f = import();
-        w.u32(std::uint32_t(Kind::meshes));
-        write_file(w, f);
-    } catch (const InputError& e) {
-        w.u32(std::uint32_t(Kind::input_error));
-        w.str(e.what());
-    } catch (const std::exception& e) {
-        w.u32(std::uint32_t(Kind::internal_error));
-        w.str(e.what());
-    } catch (...) {
-        w.u32(std::uint32_t(Kind::internal_error));
-        w.str("unknown exception in the mesh importer");
-    }
-    w.u32(end_magic);
-    // _exit, not exit: no atexit handlers, no flushing of stdio buffers the
-    // child inherited, no destructors of the parent's objects.
-    ::_exit(0);
 }
 
 // ---- parent: reads with a deadline -----------------------------------------------
@@ -145,7 +127,7 @@ struct Reader {
         return v;
     }
     // The storage grows only as fast as bytes arrive, so a garbage count
-    // from a damaged child cannot make the parent allocate what was never
+    // from a damaged helper cannot make the parent allocate what was never
     // sent; counts up to 1 GiB are reserved at once (virtual memory only
     // until written), so an ordinary mesh is read without reallocation.
     template <class T>
@@ -203,7 +185,7 @@ ImportedFile read_file(Reader& r) {
     return f;
 }
 
-// The child's exit status, waiting through EINTR.
+// The helper's exit status, waiting through EINTR.
 int reap(pid_t pid) {
     int status = 0;
     while (::waitpid(pid, &status, 0) < 0)
@@ -220,24 +202,67 @@ struct Fd {
 
 }  // namespace
 
-ImportedFile run_isolated(const std::function<ImportedFile()>& import, const std::string& where,
-                          const std::string& file, double timeout_seconds) {
+void serve_import(const std::function<ImportedFile()>& import, int fd) {
+    Writer w{fd};
+    w.u32(reply_magic);
+    try {
+        const ImportedFile f = import();
+        w.u32(std::uint32_t(Kind::meshes));
+        write_file(w, f);
+    } catch (const InputError& e) {
+        w.u32(std::uint32_t(Kind::input_error));
+        w.str(e.what());
+    } catch (const std::exception& e) {
+        w.u32(std::uint32_t(Kind::internal_error));
+        w.str(e.what());
+    } catch (...) {
+        w.u32(std::uint32_t(Kind::internal_error));
+        w.str("unknown exception in the mesh importer");
+    }
+    w.u32(end_magic);
+    // _exit, not exit: the reply is complete, and nothing else of the
+    // helper's (atexit handlers, a leak check) may delay or change its end.
+    ::_exit(0);
+}
+
+std::string import_helper_path() {
+    static const std::string path = [] {
+        auto usable = [](const std::filesystem::path& p) { return ::access(p.c_str(), X_OK) == 0; };
+        std::error_code ec;
+        const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+        if (!ec && usable(self.parent_path() / "glanz-import")) return (self.parent_path() / "glanz-import").string();
+        if (usable(GLANZ_IMPORT_HELPER)) return std::string(GLANZ_IMPORT_HELPER);
+        return std::string();
+    }();
+    return path;
+}
+
+std::optional<ImportedFile> run_isolated(const std::vector<std::string>& command, const std::string& where,
+                                         const std::string& file, double timeout_seconds) {
     const std::string prefix = where + ": " + file + ": the mesh importer ";
     int fds[2];
-    // O_CLOEXEC: a program that another thread starts meanwhile must not
+    // O_CLOEXEC: no program started meanwhile, the helper included, may
     // hold the write end open, or the parent would never see end of file.
-    if (::pipe2(fds, O_CLOEXEC) != 0) return import();  // no isolation possible: import in-process
+    if (command.empty() || ::pipe2(fds, O_CLOEXEC) != 0) return std::nullopt;
     Fd in{fds[0]}, out{fds[1]};
-    const pid_t pid = ::fork();
-    if (pid < 0) {
-        // Out of processes or memory for the page tables: import in-process,
-        // without the safety net, rather than refuse a good file.
-        return import();
-    }
-    if (pid == 0) {
-        ::close(fds[0]);
-        child_main(import, fds[1]);
-    }
+    // A new program, not a forked copy of this one: a fork of a process with
+    // other threads (the render's) inherits whatever locks they held, and
+    // the copy can wait on them forever (the allocator's, under
+    // AddressSanitizer). posix_spawn starts the helper without running any
+    // of this program's code in the child.
+    posix_spawn_file_actions_t actions;
+    if (::posix_spawn_file_actions_init(&actions) != 0) return std::nullopt;
+    ::posix_spawn_file_actions_adddup2(&actions, out.fd, STDOUT_FILENO);
+    ::posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+    std::vector<char*> argv;
+    for (const std::string& a : command) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    pid_t pid = -1;
+    const int spawned = ::posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+    ::posix_spawn_file_actions_destroy(&actions);
+    // Out of processes or memory: the caller imports in-process, without
+    // the safety net, rather than refuse a good file.
+    if (spawned != 0) return std::nullopt;
     ::close(out.fd);
     out.fd = -1;
 
@@ -267,7 +292,7 @@ ImportedFile run_isolated(const std::function<ImportedFile()>& import, const std
         bad = "it does not fit in memory";
     }
     if (!bad.empty() && bad != "it ended early") {
-        // The child is still writing nonsense: stop it. Its end is ours then,
+        // The helper is still writing nonsense: stop it. Its end is ours then,
         // not a crash.
         ::kill(pid, SIGKILL);
         killed = true;

@@ -11,7 +11,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <mutex>
+#include <optional>
 #include <functional>
 #include <unordered_map>
 #include <fstream>
@@ -244,7 +247,7 @@ ImportedFile import_in_process(const std::filesystem::path& file, const std::str
 
 ImportedFile import_mesh_file(const std::filesystem::path& file, const std::string& where,
                               const MeshImportParams& params) {
-    // The cheap checks stay in this process: no fork for a missing file.
+    // The cheap checks stay in this process: no helper for a missing file.
     auto fail = [&](const std::string& what) { throw InputError(where + ": " + what); };
     std::error_code ec;
     if (!std::filesystem::is_regular_file(file, ec)) fail("mesh file not found: " + file.string());
@@ -252,7 +255,16 @@ ImportedFile import_mesh_file(const std::filesystem::path& file, const std::stri
     if (!params.isolated) return import_in_process(file, where);
     const double mib = double(std::filesystem::file_size(file, ec)) / double(1 << 20);
     const double timeout = params.timeout > 0 ? params.timeout : 60 + mib;
-    return run_isolated([&] { return import_in_process(file, where); }, where, file.string(), timeout);
+    const std::string helper = import_helper_path();
+    if (!helper.empty())
+        if (std::optional<ImportedFile> f = run_isolated({helper, file.string(), where}, where, file.string(), timeout))
+            return std::move(*f);
+    // No helper to run (a glanz binary copied without it) or no process to
+    // run it in: the import goes ahead here, without the safety net.
+    static std::once_flag warned;
+    if (helper.empty())
+        std::call_once(warned, [] { std::fprintf(stderr, "glanz: warning: glanz-import not found; meshes are imported in-process\n"); });
+    return import_in_process(file, where);
 }
 
 }  // namespace glanz

@@ -26,10 +26,9 @@ struct ImportedFile {
 };
 
 struct MeshImportParams {
-    // Assimp runs in a child process (see isolated_import.h): a crash or a
+    // Assimp runs in a helper process (see isolated_import.h): a crash or a
     // memory error inside it becomes an InputError instead of ending glanz.
-    // Costs a fork: 1-3 ms per file, more when the process holds a large
-    // heap (README, "Robustness").
+    // Costs about 10 ms per file to start the helper (README, "Robustness").
     bool isolated = true;
     // Seconds the child may take before it is stopped; 0: 60 s plus 1 s per
     // MiB of the file, far more than Assimp needs (about 10 MiB/s on OBJ).
