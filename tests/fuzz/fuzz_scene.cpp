@@ -38,6 +38,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (j.is_discarded()) return 0;  // not JSON: the parser's own business
     glanz::LoadOptions opt;
     opt.overrides.assign(parts.begin() + 1, parts.end());
+    // Mesh files (the shipped scenes' own) import in-process, as in
+    // fuzz_mesh: libFuzzer sees no coverage of a helper process.
+    opt.mesh_import.isolated = false;
     glanz::Scene scene;
     try {
         scene = glanz::load_scene_json(std::move(j), "fuzz.json", GLANZ_SCENES_DIR, opt);
