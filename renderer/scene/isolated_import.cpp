@@ -231,7 +231,9 @@ std::string import_helper_path() {
         std::error_code ec;
         const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
         if (!ec && usable(self.parent_path() / "glanz-import")) return (self.parent_path() / "glanz-import").string();
+#ifdef GLANZ_IMPORT_HELPER  // set by renderer/CMakeLists.txt; not in builds without the helper (fuzzing)
         if (usable(GLANZ_IMPORT_HELPER)) return std::string(GLANZ_IMPORT_HELPER);
+#endif
         return std::string();
     }();
     return path;
