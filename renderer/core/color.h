@@ -33,7 +33,10 @@ constexpr float max_channel(const Color& c) { return std::max(c.r, std::max(c.g,
 constexpr float min_channel(const Color& c) { return std::min(c.r, std::min(c.g, c.b)); }
 constexpr bool is_black(const Color& c) { return c.r == 0 && c.g == 0 && c.b == 0; }
 // `&`, not `&&`: no branch, so that lane loops vectorise.
-inline bool is_finite(const Color& c) { return std::isfinite(c.r) & std::isfinite(c.g) & std::isfinite(c.b); }
+// (As ints: clang warns of `&` between bools.)
+inline bool is_finite(const Color& c) {
+    return (int(std::isfinite(c.r)) & int(std::isfinite(c.g)) & int(std::isfinite(c.b))) != 0;
+}
 // Finite, whatever came in: NaN becomes 0 and ±Inf the largest float. The
 // lighting model's sums of accepted but extreme values (intensities up to
 // 3e38 over distances near zero) can overflow; an image must never hold

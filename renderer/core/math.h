@@ -19,7 +19,10 @@ constexpr float pi = 3.14159265358979323846f;
 inline float radians(float deg) { return deg * (pi / 180.f); }
 
 // `&`, not `&&`: no branch, so that lane loops vectorise.
-inline bool is_finite(const vec3& v) { return std::isfinite(v.x) & std::isfinite(v.y) & std::isfinite(v.z); }
+// (As ints: clang warns of `&` between bools.)
+inline bool is_finite(const vec3& v) {
+    return (int(std::isfinite(v.x)) & int(std::isfinite(v.y)) & int(std::isfinite(v.z))) != 0;
+}
 
 // c ? a : b per component: a select, not a branch, so that lane loops vectorise.
 inline vec3 select(bool c, const vec3& a, const vec3& b) { return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z}; }
