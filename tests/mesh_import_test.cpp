@@ -1,4 +1,4 @@
-// Mesh import: the isolated (child process) path against the in-process
+// Mesh import: the isolated (helper process) path against the in-process
 // one, crashes and hangs of the importer, and glanz's own glTF checks.
 #include "fake_importer.h"
 #include "scene/gltf_check.h"
@@ -7,11 +7,9 @@
 #include "test_util.h"
 
 #include <signal.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cstring>
-#include <limits>
 
 namespace glanz::test {
 namespace {

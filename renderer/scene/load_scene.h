@@ -23,7 +23,7 @@ constexpr std::uintmax_t max_scene_file_bytes = 64u << 20;
 struct LoadOptions {
     std::vector<std::string> overrides;  // --set KEY=VALUE, in order
     std::optional<ShadingAlgorithm> shading;  // --shading: every object's algorithm
-    MeshImportParams mesh_import;             // how mesh files are read (in a child process by default)
+    MeshImportParams mesh_import;             // how mesh files are read (in a helper process by default)
     std::size_t max_triangles = max_scene_triangles;  // the scene's total (lower only to test the limit)
 };
 

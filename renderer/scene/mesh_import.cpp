@@ -174,7 +174,7 @@ void weld_vertices(Mesh& m) {
     m.normals = std::move(out_normals);
 }
 
-// Everything that touches the file's content: in the child process when
+// Everything that touches the file's content: in the helper process when
 // the import is isolated.
 ImportedFile import_in_process(const std::filesystem::path& file, const std::string& where) {
     auto fail = [&](const std::string& what) { throw InputError(where + ": " + what); };

@@ -30,7 +30,7 @@ struct MeshImportParams {
     // memory error inside it becomes an InputError instead of ending glanz.
     // Costs about 10 ms per file to start the helper (README, "Robustness").
     bool isolated = true;
-    // Seconds the child may take before it is stopped; 0: 60 s plus 1 s per
+    // Seconds the helper may take before it is stopped; 0: 60 s plus 1 s per
     // MiB of the file, far more than Assimp needs (about 10 MiB/s on OBJ).
     double timeout = 0;
 };
