@@ -21,11 +21,15 @@ constexpr float gamma_bound(int n) {
     return (n * u) / (1 - n * u);
 }
 
-// The next float above x (finite x), but never a denormal: render threads
-// run with denormals-are-zero, which would turn a step from 0 into no step.
-// Selects, not branches, so that lane loops vectorise.
+// The next float above x (finite x), but never below 2^-100 in magnitude:
+// render threads run with flush-to-zero and denormals-are-zero, and a ray
+// test multiplies the origin's offset by edge lengths and normal components
+// well below 1. A step from 0 to the smallest normal float (2^-126) then
+// underflows to no step at all, and a shadow ray leaving a vertex at the
+// origin hits the triangles around it; 2^-100 leaves 26 binary orders of
+// headroom. Selects, not branches, so that lane loops vectorise.
 inline float step_up(float x) {
-    constexpr float tiny = std::numeric_limits<float>::min();
+    constexpr float tiny = 0x1p-100f;
     const std::uint32_t bits = std::bit_cast<std::uint32_t>(x);
     float r = std::bit_cast<float>(x > 0 ? bits + 1 : bits - 1);
     r = x >= 0 && x < tiny ? tiny : r;
