@@ -6,14 +6,14 @@ add_library(glanz_core STATIC
   core/sequence.cpp
   core/spectrum.cpp
   lighting/area_estimators.cpp
-  lighting/area_light.cpp
+  scene/area_light.cpp
   lighting/direct_lighting.cpp
-  lighting/ies.cpp
-  lighting/ies_plot.cpp
+  scene/ies.cpp
+  render/ies_plot.cpp
   lighting/light_sample.cpp
   lighting/polygon_integral.cpp
   lighting/spherical_sampling.cpp
-  render/camera.cpp
+  scene/camera.cpp
   render/image_output.cpp
   render/plan.cpp
   render/progress.cpp

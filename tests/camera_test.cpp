@@ -1,7 +1,7 @@
 // Camera rays against OpenGL's definition: the ray through the centre of pixel
 // (x, y) is what gluUnProject gives for that window point at depths 0 and 1,
 // with gluLookAt and gluPerspective (or glOrtho), window y flipped.
-#include "render/camera.h"
+#include "scene/camera.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

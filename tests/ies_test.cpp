@@ -1,6 +1,6 @@
 // IES LM-63 parser, interpolation, lamp frame, flux and plot.
-#include "lighting/ies.h"
-#include "lighting/ies_plot.h"
+#include "scene/ies.h"
+#include "render/ies_plot.h"
 
 #include "core/error.h"
 

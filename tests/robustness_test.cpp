@@ -110,7 +110,7 @@ bool first_hit(const Scene& scene, const Accel& accel, const vec3& o, const vec3
 std::vector<Color> light_points(const Scene& scene, const Accel& accel, const std::vector<ShadePoint>& pts, bool shadows) {
     const RenderFpMode fp;
     LightingContext ctx;
-    ctx.scene = &scene;
+    ctx.lights = scene.lights;
     ctx.accel = &accel;
     for (const Light& l : scene.lights)
         if (const auto* a = std::get_if<AmbientLight>(&l)) ctx.ambient += a->intensity;
@@ -532,7 +532,7 @@ TEST(DegenerateLights, ZeroAndTinyDistancesGiveFiniteResults) {
                     sp.e = glm::normalize(vec3(0.2f, 1, 0));
                     sp.material = &scene.materials[0];
                     LightingContext ctx;
-                    ctx.scene = &scene;
+                    ctx.lights = scene.lights;
                     ctx.accel = &accel;
                     ctx.ambient = Color(0.1f);
                     bool active[W] = {true};

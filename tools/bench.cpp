@@ -15,7 +15,7 @@
 #include "core/error.h"
 #include "core/fp_mode.h"
 #include "core/ray_offset.h"
-#include "render/camera.h"
+#include "scene/camera.h"
 #include "render/plan.h"
 #include "render/render.h"
 #include "scene/load_scene.h"

@@ -2,9 +2,8 @@
 // The ray-tracing seam: Embree behind a small interface (build, intersect,
 // occluded), so nothing outside renderer/accel/ includes Embree's headers.
 //
-// Rays travel in packets of packet_width lanes, laid out exactly as Embree's
-// RTCRayHitN (checked at compile time in accel.cpp), because coherent packets
-// are what makes primary and point-light shadow rays fast.
+// Rays travel in packets (core/packet.h).
+#include "core/packet.h"
 #include "scene/scene.h"
 
 #include <cstdint>
@@ -12,35 +11,6 @@
 #include <string>
 
 namespace glanz {
-
-constexpr int packet_width = 16;
-constexpr unsigned invalid_id = 0xffffffffu;
-
-struct alignas(64) RayPacket {
-    float org_x[packet_width], org_y[packet_width], org_z[packet_width], tnear[packet_width];
-    float dir_x[packet_width], dir_y[packet_width], dir_z[packet_width], time[packet_width];
-    float tfar[packet_width];
-    unsigned mask[packet_width], id[packet_width], flags[packet_width];
-
-    void set(int i, const vec3& o, const vec3& d, float t_near, float t_far) {
-        org_x[i] = o.x; org_y[i] = o.y; org_z[i] = o.z; tnear[i] = t_near;
-        dir_x[i] = d.x; dir_y[i] = d.y; dir_z[i] = d.z; time[i] = 0;
-        tfar[i] = t_far; mask[i] = ~0u; id[i] = unsigned(i); flags[i] = 0;
-    }
-    vec3 origin(int i) const { return {org_x[i], org_y[i], org_z[i]}; }
-    vec3 direction(int i) const { return {dir_x[i], dir_y[i], dir_z[i]}; }
-};
-
-struct alignas(64) HitPacket {
-    float Ng_x[packet_width], Ng_y[packet_width], Ng_z[packet_width];
-    float u[packet_width], v[packet_width];
-    unsigned primID[packet_width], geomID[packet_width], instID[1][packet_width];
-};
-
-struct alignas(64) RayHitPacket {
-    RayPacket ray;
-    HitPacket hit;
-};
 
 // Which scene primitive a geomID names.
 struct GeometryRef {

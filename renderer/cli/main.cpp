@@ -1,7 +1,7 @@
 // The glanz command line: argument parsing only; the work is in the library.
 #include "core/error.h"
-#include "lighting/ies.h"
-#include "lighting/ies_plot.h"
+#include "scene/ies.h"
+#include "render/ies_plot.h"
 #include "render/image_output.h"
 #include "render/run.h"
 

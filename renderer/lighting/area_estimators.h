@@ -45,7 +45,7 @@
 // the shadow origin is lifted (ShadePoint::lifted): then the ray decides.
 // Shadow rays start at offset_ray_origin(p_shadow, p_error, ng, ω).
 #include "accel/accel.h"
-#include "lighting/area_light.h"
+#include "scene/area_light.h"
 #include "lighting/direct_lighting.h"
 
 #include <cstdint>

@@ -172,7 +172,7 @@ void eval_lighting(const LightingContext& ctx, const ShadeLanes& s, bool shadows
         out.b[i] = s.active[i] ? s.ambient.b[i] * ia.b : 0.f;
     }
 
-    const std::vector<Light>& lights = ctx.scene->lights;
+    const std::span<const Light> lights = ctx.lights;
     for (std::size_t j = 0; j < lights.size(); ++j) {
         Color* share = per_light ? per_light + j * W : nullptr;
         std::visit(

@@ -3,7 +3,7 @@
 // traced as one packet per light:
 //   I = ra·Ia + Σ_j (rd·max(0, n·l_j) + rs·spec_j) · I_j(p) · V_j(p)
 #include "accel/accel.h"
-#include "lighting/material.h"
+#include "scene/material.h"
 #include "scene/scene.h"
 
 #include <cstdint>
@@ -29,8 +29,8 @@ struct ShadePoint {
 };
 
 struct LightingContext {
-    const Scene* scene = nullptr;
-    const Accel* accel = nullptr;
+    std::span<const Light> lights;
+    const Accel* accel = nullptr;  // null: no shadows
     Color ambient{0.f};     // Σ Ia
     bool specular = true;   // plan: some material has rs > 0
     bool coherent = true;   // shadow packets from neighbouring pixels

@@ -1,5 +1,5 @@
 #pragma once
-#include "lighting/light.h"
+#include "scene/light.h"
 
 namespace glanz {
 

@@ -7,7 +7,7 @@
 // type once per light (std::visit) and sample many points without a branch
 // on the type per point.
 #include "lighting/falloff.h"
-#include "lighting/light.h"
+#include "scene/light.h"
 
 #include <cmath>
 

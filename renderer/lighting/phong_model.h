@@ -6,7 +6,7 @@
 // as in OpenGL. n, l, e are unit vectors; e points to the viewer.
 #include "core/color.h"
 #include "core/math.h"
-#include "lighting/material.h"
+#include "scene/material.h"
 
 namespace glanz {
 

@@ -3,7 +3,7 @@
 #include "core/fp_mode.h"
 #include "core/sequence.h"
 #include "lighting/shade_lanes.h"
-#include "render/camera.h"
+#include "scene/camera.h"
 #include "shading/gouraud.h"
 #include "shading/phong_shading.h"
 #include "shading/surface.h"
@@ -343,7 +343,7 @@ void advise_huge_pages(void* data, std::size_t bytes) {
 Film render(const Scene& scene, const Accel& accel, const Plan& plan, const RenderOptions& options, RenderStats& stats) {
     const RenderFpMode fp_mode;
     Frame f{scene, accel, plan, make_camera_frame(scene.camera, scene.image.width, scene.image.height), {}, {}, {}};
-    f.lighting.scene = &scene;
+    f.lighting.lights = scene.lights;
     f.lighting.accel = &accel;
     f.lighting.ambient = plan.ambient;
     f.lighting.specular = plan.specular;
@@ -361,7 +361,7 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
         f.mesh_of.push_back(ref.kind == GeometryRef::Kind::mesh ? &scene.meshes[ref.index] : nullptr);
     }
 
-    VertexCache vertex_cache(scene, plan, f.lighting, f.camera);
+    VertexCache vertex_cache(scene, f.lighting, f.camera, {plan.vertex_lighting, plan.shadows, plan.aov_lights});
     f.vertex_cache = &vertex_cache;
 
     Film film;

@@ -3,8 +3,9 @@
 // that the loader fills, `prepare` completes (normals), and the renderer reads.
 #include "core/color.h"
 #include "core/math.h"
-#include "lighting/light.h"
-#include "lighting/material.h"
+#include "scene/camera.h"
+#include "scene/light.h"
+#include "scene/material.h"
 
 #include <cstdint>
 #include <memory>
@@ -14,19 +15,6 @@
 namespace glanz {
 
 struct SpectralScene;  // scene/spectral_scene.h
-
-enum class CameraType { perspective, orthographic };
-
-// gluLookAt(eye, target, up) with gluPerspective(fovy, aspect) or, for the
-// orthographic camera, glOrtho with a view `height` and the image's aspect.
-struct Camera {
-    CameraType type = CameraType::perspective;
-    vec3 eye{0, 0, 5};
-    vec3 target{0, 0, 0};
-    vec3 up{0, 1, 0};
-    float fovy = 45;    // degrees, vertical
-    float height = 2;   // world units, orthographic only
-};
 
 struct ImageSettings {
     int width = 640;

@@ -1,7 +1,7 @@
 #pragma once
 // Gouraud shading's screen-space interpolation; the vertex colours come
 // from vertex_lighting.h.
-#include "render/camera.h"
+#include "scene/camera.h"
 
 #include <cmath>
 

@@ -4,7 +4,7 @@
 #include "core/ray_offset.h"
 #include "lighting/direct_lighting.h"
 #include "lighting/shade_lanes.h"
-#include "render/camera.h"
+#include "scene/camera.h"
 #include "scene/scene.h"
 
 namespace glanz {

@@ -15,15 +15,16 @@ bool needs_vertex_colors(const Mesh& m) {
 
 }  // namespace
 
-VertexCache::VertexCache(const Scene& scene, const Plan& plan, const LightingContext& ctx, const CameraFrame& camera)
+VertexCache::VertexCache(const Scene& scene, const LightingContext& ctx, const CameraFrame& camera,
+                         VertexCacheOptions options)
     : scene_(scene), ctx_(ctx), camera_(camera), meshes_(scene.meshes.size()) {
-    if (!plan.vertex_lighting) return;
-    lights_ = plan.aov_lights ? scene.lights.size() : 0;
+    if (!options.enabled) return;
+    lights_ = options.light_shares ? scene.lights.size() : 0;
     for (std::size_t mi = 0; mi < scene.meshes.size(); ++mi) {
         const Mesh& m = scene.meshes[mi];
         if (!needs_vertex_colors(m)) continue;
         MeshEntry& e = meshes_[mi];
-        e.shadows = m.shading.algorithm == ShadingAlgorithm::gouraud && m.shading.vertex_shadows && plan.shadows;
+        e.shadows = m.shading.algorithm == ShadingAlgorithm::gouraud && m.shading.vertex_shadows && options.shadows;
         e.clamp = m.shading.clamp_vertex_colors;
         const std::size_t nv = m.positions.size();
         for (int s = 0; s < (m.two_sided ? 2 : 1); ++s) {

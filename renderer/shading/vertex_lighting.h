@@ -7,8 +7,7 @@
 // depends on the vertex alone, so the image does not depend on which thread
 // computed it.
 #include "lighting/direct_lighting.h"
-#include "render/camera.h"
-#include "render/plan.h"
+#include "scene/camera.h"
 
 #include <atomic>
 #include <cstdint>
@@ -17,9 +16,16 @@
 
 namespace glanz {
 
+// What the frame asks of the cache (from the render's plan).
+struct VertexCacheOptions {
+    bool enabled = true;       // some mesh is flat or Gouraud shaded
+    bool shadows = true;       // shadow rays may be traced at all
+    bool light_shares = false; // keep each light's share (the `lights` AOV)
+};
+
 class VertexCache {
 public:
-    VertexCache(const Scene& scene, const Plan& plan, const LightingContext& ctx, const CameraFrame& camera);
+    VertexCache(const Scene& scene, const LightingContext& ctx, const CameraFrame& camera, VertexCacheOptions options);
 
     // Vertex v of mesh `mesh` lit on its front (the vertex normal) or, for a
     // two-sided mesh seen from behind, its back (−normal, as OpenGL's

@@ -1,4 +1,4 @@
-#include "lighting/ies.h"
+#include "scene/ies.h"
 
 #include "core/text_file.h"
 

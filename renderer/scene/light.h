@@ -2,8 +2,8 @@
 // The light types: a closed set, so a variant of plain value types.
 #include "core/color.h"
 #include "core/math.h"
-#include "lighting/area_light.h"
-#include "lighting/ies.h"
+#include "scene/area_light.h"
+#include "scene/ies.h"
 
 #include <memory>
 

@@ -5,7 +5,7 @@
 // right, C 270 left), with grid circles at quarters of a round scale value and
 // radial lines every 30 degrees. Labels are drawn when a font is found and
 // left out otherwise.
-#include "lighting/ies.h"
+#include "scene/ies.h"
 
 #include <string>
 

@@ -1,4 +1,4 @@
-#include "lighting/area_light.h"
+#include "scene/area_light.h"
 
 #include "core/error.h"
 

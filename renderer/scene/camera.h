@@ -3,14 +3,28 @@
 // vertical, aspect = width/height) or glOrtho with a view height. Pixel
 // coordinates have row 0 at the top; (x + 0.5, y + 0.5) is the centre of
 // pixel (x, y), where a rasterizer samples.
-#include "accel/accel.h"
-#include "scene/scene.h"
+#include "core/packet.h"
 
 #include <limits>
 #include <type_traits>
 
 namespace glanz {
 
+enum class CameraType { perspective, orthographic };
+
+// gluLookAt(eye, target, up) with gluPerspective(fovy, aspect) or, for the
+// orthographic camera, glOrtho with a view `height` and the image's aspect.
+struct Camera {
+    CameraType type = CameraType::perspective;
+    vec3 eye{0, 0, 5};
+    vec3 target{0, 0, 0};
+    vec3 up{0, 1, 0};
+    float fovy = 45;    // degrees, vertical
+    float height = 2;   // world units, orthographic only
+};
+
+// The camera as the renderer uses it: the gluLookAt basis and the image
+// plane's extents, derived once per frame.
 struct CameraFrame {
     CameraType type = CameraType::perspective;
     vec3 eye{0.f}, forward{0, 0, -1}, right{1, 0, 0}, up{0, 1, 0};

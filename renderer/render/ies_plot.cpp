@@ -1,4 +1,4 @@
-#include "lighting/ies_plot.h"
+#include "render/ies_plot.h"
 
 #include "core/atomic_file.h"
 #include "core/error.h"
