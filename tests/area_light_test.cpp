@@ -8,7 +8,7 @@
 // pdfs are checked in spherical_sampling_test.cpp and not repeated here.
 #include "lighting/area_estimators.h"
 
-#include "lighting/phong_model.h"
+#include "lighting/lighting_model.h"
 #include "lighting/polygon_integral.h"
 #include "test_util.h"
 

@@ -3,7 +3,7 @@
 // worked out by hand.
 #include "lighting/falloff.h"
 #include "lighting/light_sample.h"
-#include "lighting/phong_model.h"
+#include "lighting/lighting_model.h"
 
 #include <gtest/gtest.h>
 
@@ -13,6 +13,12 @@
 using namespace glanz;
 
 namespace {
+
+// The highlight alone, without the n·l rule of the term.
+float eval_specular(const Material& m, const vec3& n, const vec3& l, const vec3& e) {
+    return lobe_power(highlight_cosine(m.highlight == Highlight::blinn, n, l, e), m.shininess);
+}
+
 
 void expect_vec_near(const vec3& got, const glm::dvec3& want, double tol) {
     EXPECT_NEAR(got.x, want.x, tol);
@@ -33,14 +39,14 @@ Material phong_material(float p, Highlight h = Highlight::phong) {
 
 TEST(LightingModel, ReflectionVectorIsTwoNdotLTimesNMinusL) {
     // n = z, l = (0.6, 0, 0.8): n·l = 0.8, r = 1.6·z − l = (−0.6, 0, 0.8).
-    expect_vec_near(reflect_about({0.6f, 0, 0.8f}, {0, 0, 1}), {-0.6, 0, 0.8}, 1e-7);
+    expect_vec_near(reflect_about<vec3>({0.6f, 0, 0.8f}, {0, 0, 1}), {-0.6, 0, 0.8}, 1e-7);
     // n = y, l = (1, 1, 0)/√2: r = (−1, 1, 0)/√2.
     const float s = float(1 / std::sqrt(2.0));
-    expect_vec_near(reflect_about({s, s, 0}, {0, 1, 0}), {-1 / std::sqrt(2.0), 1 / std::sqrt(2.0), 0}, 1e-7);
+    expect_vec_near(reflect_about<vec3>({s, s, 0}, {0, 1, 0}), {-1 / std::sqrt(2.0), 1 / std::sqrt(2.0), 0}, 1e-7);
     // A tilted normal n = (0, 0.6, 0.8), l = x: n·l = 0, so r = −l.
-    expect_vec_near(reflect_about({1, 0, 0}, {0, 0.6f, 0.8f}), {-1, 0, 0}, 1e-7);
+    expect_vec_near(reflect_about<vec3>({1, 0, 0}, {0, 0.6f, 0.8f}), {-1, 0, 0}, 1e-7);
     // l = n reflects onto itself.
-    expect_vec_near(reflect_about({0, 0.6f, 0.8f}, {0, 0.6f, 0.8f}), {0, 0.6, 0.8}, 1e-7);
+    expect_vec_near(reflect_about<vec3>({0, 0.6f, 0.8f}, {0, 0.6f, 0.8f}), {0, 0.6, 0.8}, 1e-7);
 }
 
 TEST(LightingModel, HalfVectorIsNormalisedSum) {

@@ -12,7 +12,7 @@
 #include "core/ray_offset.h"
 #include "lighting/direct_lighting.h"
 #include "lighting/light_sample.h"
-#include "lighting/phong_model.h"
+#include "lighting/lighting_model.h"
 #include "scene/mesh_import.h"
 #include "scene/normals.h"
 #include "scene/shapes.h"

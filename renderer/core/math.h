@@ -38,7 +38,10 @@ inline vec3 normalize_or(const vec3& v, const vec3& fallback) {
 
 // Mirror direction of l about n (both unit, l pointing away from the surface):
 // r = 2(n·l)n − l, the lecture's reflection vector.
-inline vec3 reflect_about(const vec3& l, const vec3& n) { return 2.f * glm::dot(n, l) * n - l; }
+template <class V>
+V reflect_about(const V& l, const V& n) {
+    return typename V::value_type(2) * glm::dot(n, l) * n - l;
+}
 
 // An orthonormal basis around a unit vector n (Duff et al. 2017, branchless).
 inline void make_basis(const vec3& n, vec3& t, vec3& b) {

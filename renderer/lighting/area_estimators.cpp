@@ -2,6 +2,7 @@
 
 #include "core/ray_offset.h"
 #include "core/sequence.h"
+#include "lighting/lighting_model.h"
 #include "lighting/polygon_integral.h"
 #include "lighting/spherical_sampling.h"
 
@@ -103,15 +104,9 @@ struct Sampler {
     }
 };
 
-// max(0, x)^p, finite and in [0, 1] for every p ≥ 0, as lobe_power.
-double lobe(double x, double p) {
-    if (!(x > 0.0)) return 0.0;
-    if (x >= 1.0 || p == 0.0) return 1.0;
-    return std::pow(x, p);
-}
-
-// The unshadowed integrand at one shading point, split into the diffuse
-// weight max(0, n·ω) and the specular lobe.
+// The unshadowed integrand at one shading point: the lighting model's
+// weights of rd and rs (lighting_model.h) for light from direction ω, in
+// double. r, the reflection of e about n, is the axis of Arvo's moment.
 struct Integrand {
     dvec3 n, e, r;
     double exponent;
@@ -120,12 +115,8 @@ struct Integrand {
 
     double cosine(const dvec3& w) const { return glm::dot(n, w); }
     double spec(const dvec3& w) const {
-        if (!specular) return 0.0;
-        if (highlight == Highlight::phong) return lobe(glm::dot(w, r), exponent);
-        const dvec3 s = w + e;
-        const double len = glm::length(s);
-        if (!(len > 1e-12)) return 0.0;
-        return lobe(glm::dot(n, s / len), exponent);
+        const double ndotw = cosine(w);
+        return eval_lobe(ndotw, highlight_cosine(highlight == Highlight::blinn, n, w, e), exponent, specular);
     }
 };
 
@@ -275,7 +266,7 @@ AreaResult eval_area_light(const AreaLight& light, const ShadePoint& sp, std::ui
     Integrand f;
     f.n = glm::normalize(dvec3(sp.n));
     f.e = glm::normalize(dvec3(sp.e));
-    f.r = 2.0 * glm::dot(f.n, f.e) * f.n - f.e;
+    f.r = reflect_about(f.e, f.n);
     f.exponent = m.shininess;
     f.highlight = m.highlight;
     f.specular = options.specular && !is_black(m.specular);
@@ -301,7 +292,7 @@ AreaResult eval_area_light(const AreaLight& light, const ShadePoint& sp, std::ui
         if (f.specular && phong_exact) exact_s = exact_phong(light, p, f);
         // Unshadowed Phong needs no samples at all.
         if (!shadows && (phong_exact || !f.specular)) {
-            out.color = light.radiance * (m.diffuse * float(exact_d) + m.specular * float(exact_s));
+            out.color = eval_term(m.diffuse, m.specular, float(exact_d), float(exact_s), light.radiance);
             return out;
         }
     }
@@ -366,7 +357,7 @@ AreaResult eval_area_light(const AreaLight& light, const ShadePoint& sp, std::ui
         diffuse = shadows ? exact_d * ratio_d : exact_d;
         spec = phong_exact ? (shadows ? exact_s * ratio_s : exact_s) : sums.spec_lit / count;
     }
-    out.color = light.radiance * (m.diffuse * float(diffuse) + m.specular * float(spec));
+    out.color = eval_term(m.diffuse, m.specular, float(diffuse), float(spec), light.radiance);
     return out;
 }
 

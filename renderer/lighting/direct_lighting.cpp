@@ -4,7 +4,7 @@
 
 #include "core/ray_offset.h"
 #include "lighting/light_sample.h"
-#include "lighting/phong_model.h"
+#include "lighting/lighting_model.h"
 #include "lighting/shade_lanes.h"
 
 namespace glanz {
@@ -75,17 +75,14 @@ void add_light(const LightingContext& ctx, const L& light, const vec3* half, con
     else lane_cosines<false>(s, ll, vec3(0.f), ndotl, cosine);
     // The power, one lane at a time: only where a highlight can show.
     float spec[W];
-    for (int i = 0; i < W; ++i)
-        spec[i] = s.has_specular[i] && ndotl[i] > 0.f ? lobe_power(cosine[i], s.shininess[i]) : 0.f;
+    for (int i = 0; i < W; ++i) spec[i] = eval_lobe(ndotl[i], cosine[i], s.shininess[i], s.has_specular[i] != 0);
 
-    // (rd·n·l + rs·spec)·I, zero where the light is behind the shading normal
-    // (without a highlight rs is 0 and adds an exact 0).
+    // The term per channel (without a highlight rs is 0 and adds an exact 0).
     ColorLanes term;
     for (int i = 0; i < W; ++i) {
-        const bool lit = ndotl[i] > 0.f;
-        term.r[i] = lit ? (s.diffuse.r[i] * ndotl[i] + s.specular.r[i] * spec[i]) * ll.intensity.r[i] : 0.f;
-        term.g[i] = lit ? (s.diffuse.g[i] * ndotl[i] + s.specular.g[i] * spec[i]) * ll.intensity.g[i] : 0.f;
-        term.b[i] = lit ? (s.diffuse.b[i] * ndotl[i] + s.specular.b[i] * spec[i]) * ll.intensity.b[i] : 0.f;
+        term.r[i] = eval_term(s.diffuse.r[i], s.specular.r[i], ndotl[i], spec[i], ll.intensity.r[i]);
+        term.g[i] = eval_term(s.diffuse.g[i], s.specular.g[i], ndotl[i], spec[i], ll.intensity.g[i]);
+        term.b[i] = eval_term(s.diffuse.b[i], s.specular.b[i], ndotl[i], spec[i], ll.intensity.b[i]);
     }
 
     if (shadows && light.shadows) {

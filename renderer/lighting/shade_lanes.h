@@ -2,7 +2,7 @@
 // A packet of shade points as a structure of arrays: one array per
 // coordinate, so that a loop over the lanes compiles to SIMD instructions.
 // The point-like lights evaluate whole packets this way, applying the same
-// inline functions as the one-point code (light_sample.h, phong_model.h)
+// inline functions as the one-point code (light_sample.h, lighting_model.h)
 // lane by lane.
 #include "lighting/direct_lighting.h"
 
