@@ -1,6 +1,8 @@
 // Light sampling: geometry of the maps checked exactly, estimators checked
 // statistically. Statistical checks use a fixed seed and a bound of 4
-// standard errors (a correct sampler passes each with probability 99.994%).
+// standard errors, two-sided: a correct sampler fails each with probability
+// about 6e-5 (normal approximation); the seed is fixed, so the outcome is
+// deterministic anyway.
 #include "lighting/spherical_sampling.h"
 
 #include <gtest/gtest.h>
@@ -19,6 +21,11 @@ namespace {
 
 using glm::dvec3;
 constexpr double pi = std::numbers::pi;
+
+// The estimators' means are over enough samples that their standard error
+// is below 0.2% of the value (checked): the 4σ bound is then under 0.8%, and a
+// bias of 1% (a pdf off by 1%) fails.
+constexpr double max_relative_error = 0.002;
 
 struct Stats {
     double sum = 0, sum2 = 0;
@@ -149,7 +156,8 @@ TEST(SphericalRectangle, EstimatorsMatchAnalyticIntegrals) {
         dvec3 o(0.0), n = glm::normalize(r.corner + 0.5 * r.e1 + 0.5 * r.e2 + dvec3(0.3, -0.5, 0.2));
         auto sr = make_spherical_rectangle(o, r.corner, r.e1, r.e2);
         Stats one, cosine;
-        for (int k = 0; k < 4000; ++k) {
+        // 16000 samples: the largest standard error is 0.09% of the value.
+        for (int k = 0; k < 16000; ++k) {
             DirectionSample s = sample_spherical_rectangle(sr, u(rng), u(rng));
             one.add(1.0 / s.pdf);
             cosine.add(std::max(0.0, glm::dot(n, s.direction)) / s.pdf);
@@ -157,6 +165,7 @@ TEST(SphericalRectangle, EstimatorsMatchAnalyticIntegrals) {
         // f = 1: every sample gives Ω.
         EXPECT_NEAR(one.mean(), eval_polygon_solid_angle(quad(r)), 1e-12);
         double lambert = eval_polygon_cosine(quad(r), n);
+        EXPECT_LE(cosine.standard_error(), max_relative_error * lambert);
         EXPECT_NEAR(cosine.mean(), lambert, 4 * cosine.standard_error() + 1e-12);
     }
 }
@@ -221,7 +230,8 @@ TEST(SphericalTriangle, SamplesLieOnTheLightAndMatchLambert) {
         auto st = make_spherical_triangle({0, 0, 0}, t.v0, t.v1, t.v2);
         dvec3 n = glm::normalize((t.v0 + t.v1 + t.v2) / 3.0 + dvec3(0.4, 0.2, -0.3));
         Stats one, cosine;
-        for (int k = 0; k < 4000; ++k) {
+        // 40000 samples: the largest standard error is 0.12% of the value.
+        for (int k = 0; k < 40000; ++k) {
             DirectionSample s = sample_spherical_triangle(st, u(rng), u(rng));
             ASSERT_GT(s.pdf, 0.0);
             dvec3 b = barycentric(t, s.point);
@@ -234,7 +244,9 @@ TEST(SphericalTriangle, SamplesLieOnTheLightAndMatchLambert) {
         }
         std::array<dvec3, 3> v = {t.v0, t.v1, t.v2};
         EXPECT_NEAR(one.mean(), eval_polygon_solid_angle(v), 1e-12);
-        EXPECT_NEAR(cosine.mean(), eval_polygon_cosine(v, n), 4 * cosine.standard_error() + 1e-12);
+        const double lambert = eval_polygon_cosine(v, n);
+        EXPECT_LE(cosine.standard_error(), max_relative_error * lambert);
+        EXPECT_NEAR(cosine.mean(), lambert, 4 * cosine.standard_error() + 1e-12);
     }
 }
 
@@ -264,12 +276,14 @@ double estimate_error_in_sigmas(const std::function<AreaSample(double, double)>&
     std::mt19937_64 rng(77);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     Stats est;
-    for (int k = 0; k < 20000; ++k) {
+    // 200000 samples: the largest standard error (the disk's) is 0.14% of the value.
+    for (int k = 0; k < 200000; ++k) {
         DirectionSample s = to_solid_angle(sample(u(rng), u(rng)), origin);
         EXPECT_TRUE(on_light(s.point));
         EXPECT_GT(s.pdf, 0.0);
         est.add(std::max(0.0, glm::dot(n, s.direction)) / s.pdf);
     }
+    EXPECT_LE(est.standard_error(), max_relative_error * expected);
     return std::abs(est.mean() - expected) / est.standard_error();
 }
 
