@@ -2,9 +2,11 @@
 // integral, the ratio estimator with real shadow rays through an Accel, the
 // point-light limit, validation, determinism and independence of the seeds.
 //
-// Statistical checks use fixed seeds and a bound of 4 standard errors: a
-// correct estimator passes each one with probability 99.994% (normal
-// approximation; the means are over ≥ 1000 independent seeds). The maps'
+// Statistical checks use fixed seeds and a bound of 4 standard errors, two-
+// sided: a correct estimator fails each one with probability about 6e-5
+// (normal approximation; the means are over ≥ 1000 independent seeds), and
+// as the seeds are fixed the outcome is deterministic anyway. The standard
+// errors are held below 0.2% of the value, so a 1% bias fails. The maps'
 // pdfs are checked in spherical_sampling_test.cpp and not repeated here.
 #include "lighting/area_estimators.h"
 
@@ -17,6 +19,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -129,16 +132,38 @@ Color exact_value(const AreaLight& light, const ShadePoint& sp) {
     return eval_area_light(with_sampling(light, AreaSampling::analytic, 1), sp, 0, nullptr).color;
 }
 
-// Mean over `seeds` independent seeds, against `want`, per channel.
-void expect_mean_matches(const AreaLight& light, const ShadePoint& sp, const Accel* accel, const Color& want,
-                         int seeds, const std::string& what) {
+// Each mean below is over enough independent seeds that its standard error
+// is below 0.2% of its value (checked): the 4σ bound is then under 0.8%, so a
+// bias of 1% exceeds it by more than one standard error and fails. A pilot of
+// 1000 seeds measures the spread, and the run is extended to the count that
+// is expected to bring the standard error to 0.15% (6.7σ for a 1% bias),
+// capped at 400000 seeds.
+constexpr double max_relative_error = 0.002, aimed_relative_error = 0.0015;
+constexpr int pilot_seeds = 1000, max_seeds = 400000;
+
+// Mean over independent seeds (make_area_seed(i, 0, 7), i = 0, 1, …)
+// against `want`, per channel, allowing `slack` for the reference's own
+// error. A channel with want 0 must be 0 at every seed.
+Stats expect_mean_matches(const AreaLight& light, const ShadePoint& sp, const Accel* accel, const Color& want,
+                          const std::string& what, const Color& slack = Color(0.f)) {
     Stats s;
-    for (int i = 0; i < seeds; ++i) s.add(eval_area_light(light, sp, make_area_seed(i, 0, 7), accel).color);
+    auto run = [&](int seeds) {
+        while (s.n < seeds) s.add(eval_area_light(light, sp, make_area_seed(s.n, 0, 7), accel).color);
+    };
+    run(pilot_seeds);
+    double needed = 0;
+    for (int k = 0; k < 3; ++k)
+        if (channel(want, k) != 0)
+            needed = std::max(needed, s.n * std::pow(s.standard_error(k) / (aimed_relative_error * channel(want, k)), 2));
+    run(int(std::min<double>(max_seeds, needed)));
     for (int k = 0; k < 3; ++k) {
         const double w = channel(want, k);
-        EXPECT_NEAR(s.mean(k), w, 4 * s.standard_error(k) + 1e-6 * std::abs(w))
-            << what << " channel " << k << " (standard error " << s.standard_error(k) << ")";
+        EXPECT_LE(s.standard_error(k), max_relative_error * std::abs(w))
+            << what << " channel " << k << ": too noisy after " << s.n << " seeds";
+        EXPECT_NEAR(s.mean(k), w, 4 * s.standard_error(k) + 1e-6 * std::abs(w) + channel(slack, k))
+            << what << " channel " << k << " (standard error " << s.standard_error(k) << ", " << s.n << " seeds)";
     }
+    return s;
 }
 
 constexpr std::array<AreaSampling, 4> mc_strategies = {AreaSampling::uniform, AreaSampling::stratified,
@@ -157,6 +182,134 @@ const char* name_of(AreaSampling s) {
 // A scene that holds only occluders, for a real Accel.
 Scene occluder_scene(const std::string& objects) {
     return scene_from_json(R"({"objects": [)" + objects + "]}");
+}
+
+// --- An independent reference: the model of area_light.h integrated over a
+// quad emitter's area by Gauss-Legendre quadrature, in double, with its own
+// statement of the lobes and its own visibility test.
+
+// The two integrals of the model, per unit radiance: ∫max(0, n·ω)·V dω and
+// ∫spec(ω)·V dω (spec counted where n·ω > 0).
+struct Terms {
+    double diffuse = 0, spec = 0;
+};
+
+Color combine(const Material& m, const Color& radiance, const Terms& t) {
+    Color c(0.f);
+    for (int k = 0; k < 3; ++k) {
+        const double v = channel(radiance, k) * (channel(m.diffuse, k) * t.diffuse + channel(m.specular, k) * t.spec);
+        (k == 0 ? c.r : k == 1 ? c.g : c.b) = float(v);
+    }
+    return c;
+}
+
+// The shading point as the quadrature sees it.
+struct Receiver {
+    dvec3 p, n, e;
+    double exponent;
+    Highlight highlight;
+};
+
+Receiver receiver(const ShadePoint& sp) {
+    return {dvec3(sp.p), glm::normalize(dvec3(sp.n)), glm::normalize(dvec3(sp.e)), double(sp.material->shininess),
+            sp.material->highlight};
+}
+
+double spec_lobe(const Receiver& r, const dvec3& w) {
+    if (r.highlight == Highlight::phong) {
+        const dvec3 mirror = 2.0 * glm::dot(r.n, r.e) * r.n - r.e;
+        return std::pow(std::max(0.0, glm::dot(w, mirror)), r.exponent);
+    }
+    const dvec3 h = glm::normalize(w + r.e);
+    return std::pow(std::max(0.0, glm::dot(r.n, h)), r.exponent);
+}
+
+// Does the segment a → b pass through the box [lo, hi]? (slabs)
+bool segment_hits_box(const dvec3& a, const dvec3& b, const dvec3& lo, const dvec3& hi) {
+    double t0 = 0, t1 = 1;
+    for (int k = 0; k < 3; ++k) {
+        const double d = b[k] - a[k];
+        if (d == 0) {
+            if (a[k] < lo[k] || a[k] > hi[k]) return false;
+            continue;
+        }
+        double ta = (lo[k] - a[k]) / d, tb = (hi[k] - a[k]) / d;
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+        if (t0 > t1) return false;
+    }
+    return true;
+}
+
+// ∫ over the quad light (corner + s·edge1 + t·edge2) of the two terms times
+// V·cos θ_light/d² dA. The parameter square is cut into cells × cells, each
+// integrated by a 4 × 4 Gauss-Legendre rule. A cell whose probes (its 16
+// nodes and 4 corners) disagree on visibility is split in four, down to
+// `depth` levels; there it is kept with per-node visibility, and its whole
+// unshadowed integral is added to *unresolved, a bound on the error that
+// the cut cells can make. `visible` null: no occluder.
+struct QuadRule {
+    int cells = 32, depth = 0;
+};
+
+Terms integrate_quad_light(const AreaLight& light, const Receiver& r, const std::function<bool(const dvec3&)>& visible,
+                           QuadRule rule, Terms* unresolved = nullptr) {
+    static constexpr std::array<double, 4> x = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
+                                                0.8611363115940526};
+    static constexpr std::array<double, 4> wt = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
+                                                 0.3478548451374538};
+    const dvec3 cross = glm::cross(light.edge1, light.edge2);
+    const double area = glm::length(cross);
+    const dvec3 front = cross / area;
+    auto at = [&](double s, double t) { return light.corner + s * light.edge1 + t * light.edge2; };
+    Terms sum;
+    std::function<void(double, double, double, int)> cell = [&](double s0, double t0, double h, int level) {
+        Terms part, full;
+        int lit = 0, probes = 0;
+        for (int i = 0; i < 4; ++i)
+            for (int j = 0; j < 4; ++j) {
+                const dvec3 q = at(s0 + 0.5 * h * (1 + x[i]), t0 + 0.5 * h * (1 + x[j]));
+                const dvec3 v = q - r.p;
+                const double d2 = glm::dot(v, v);
+                const dvec3 w = v / std::sqrt(d2);
+                const double cos_light = -glm::dot(front, w), cos_n = glm::dot(r.n, w);
+                const bool seen = !visible || visible(q);
+                lit += seen;
+                ++probes;
+                if (!(cos_light > 0) || !(cos_n > 0)) continue;
+                const double jac = 0.25 * h * h * wt[i] * wt[j] * area * cos_light / d2;
+                full.diffuse += jac * cos_n;
+                full.spec += jac * spec_lobe(r, w);
+                if (seen) {
+                    part.diffuse += jac * cos_n;
+                    part.spec += jac * spec_lobe(r, w);
+                }
+            }
+        if (visible)
+            for (double cs : {s0, s0 + h})
+                for (double ct : {t0, t0 + h}) {
+                    lit += visible(at(cs, ct));
+                    ++probes;
+                }
+        const bool mixed = lit != 0 && lit != probes;
+        if (mixed && level < rule.depth) {
+            const double k = 0.5 * h;
+            for (double cs : {s0, s0 + k})
+                for (double ct : {t0, t0 + k}) cell(cs, ct, k, level + 1);
+            return;
+        }
+        if (mixed && unresolved) {
+            unresolved->diffuse += full.diffuse;
+            unresolved->spec += full.spec;
+        }
+        sum.diffuse += part.diffuse;
+        sum.spec += part.spec;
+    };
+    const double h = 1.0 / rule.cells;
+    for (int i = 0; i < rule.cells; ++i)
+        for (int j = 0; j < rule.cells; ++j) cell(i * h, j * h, h, 0);
+    return sum;
 }
 
 }  // namespace
@@ -213,63 +366,126 @@ TEST(AreaLight, MonteCarloMeansMatchTheExactIntegral) {
             const Color want = exact_value(c.light, sp);
             ASSERT_GT(max_channel(want), 0.f) << c.name;
             for (AreaSampling s : mc_strategies)
-                expect_mean_matches(with_sampling(c.light, s, 8), sp, nullptr, want, 1500,
+                expect_mean_matches(with_sampling(c.light, s, 32), sp, nullptr, want,
                                     c.name + " / " + name_of(s) + " / p " + std::to_string(m->shininess));
         }
 }
 
 TEST(AreaLight, BlinnPhongAnalyticSamplesTheHighlight) {
-    // No closed form: the diffuse term is exact, the highlight an unbiased
-    // estimate, checked against the mean of many uniform-sampling estimates.
-    const Material m = both_material(30.f, Highlight::blinn);
-    const ShadePoint sp = shade_point(m);
+    // No closed form: the diffuse term is exact and the highlight an unbiased
+    // estimate from the sobol samples. The reference is the quadrature above,
+    // with its own Blinn lobe; halving its cells changes it by < 1e-9
+    // relative, far below the standard errors of the means.
     const AreaLight light = configs()[0].light;
-    Stats ref;
-    for (int i = 0; i < 4000; ++i)
-        ref.add(eval_area_light(with_sampling(light, AreaSampling::solid_angle, 16), sp, make_area_seed(i, 1, 0),
-                                nullptr)
-                    .color);
-    Stats got;
-    for (int i = 0; i < 1000; ++i)
-        got.add(eval_area_light(with_sampling(light, AreaSampling::analytic, 16), sp, make_area_seed(i, 2, 0),
-                                nullptr)
-                    .color);
-    for (int k = 0; k < 3; ++k) {
-        const double se = std::hypot(ref.standard_error(k), got.standard_error(k));
-        EXPECT_NEAR(got.mean(k), ref.mean(k), 4 * se) << "channel " << k;
-        EXPECT_GT(got.standard_error(k), 0.0);  // it is an estimate, not a closed form
+    const Material highlight_only = [] {
+        Material m = phong_material(30.f);
+        m.highlight = Highlight::blinn;
+        return m;
+    }();
+    const Material both = both_material(30.f, Highlight::blinn);
+    for (const Material* m : {&highlight_only, &both}) {
+        const ShadePoint sp = shade_point(*m);
+        const Receiver r = receiver(sp);
+        const Terms fine = integrate_quad_light(light, r, nullptr, {64, 0});
+        const Terms coarse = integrate_quad_light(light, r, nullptr, {32, 0});
+        ASSERT_NEAR(coarse.diffuse, fine.diffuse, 1e-9 * fine.diffuse);
+        ASSERT_NEAR(coarse.spec, fine.spec, 1e-9 * fine.spec);
+        const Color want = combine(*m, light.radiance, fine);
+        const std::string what = is_black(m->diffuse) ? "highlight" : "both";
+        const Stats got =
+            expect_mean_matches(with_sampling(light, AreaSampling::analytic, 16), sp, nullptr, want, what);
+        EXPECT_GT(got.standard_error(1), 0.0);  // it is an estimate, not a closed form
+        for (AreaSampling s : mc_strategies)
+            expect_mean_matches(with_sampling(light, s, 16), sp, nullptr, want, what + " / " + name_of(s));
     }
 }
 
 TEST(AreaLight, ShadowedEstimatorsWithARealAccel) {
-    // An occluder at z = 1 over x < 0 hides exactly the half x < 0 of a light
-    // at z = 2 from the origin: the shadowed integral is the exact integral
-    // of the visible half.
-    const Scene scene = occluder_scene(R"({"shape": "quad", "corner": [-10, -10, 1], "edge1": [10, 0, 0], "edge2": [0, 20, 0]})");
+    // A box off the light's axis, between a 2 × 2 light at z = 2 and three
+    // shading points: one sees all of the light, one part of it (the shadow
+    // on the light is a slanted hexagon, symmetric about nothing), one none.
+    // The references integrate
+    // the model over the visible part of the light, visibility decided by the
+    // quadrature's own segment-box test.
+    const dvec3 lo(0.2, -0.4, 0.8), hi(1.4, 0.9, 1.2);
+    const Scene scene = occluder_scene(R"({"shape": "box", "min": [0.2, -0.4, 0.8], "max": [1.4, 0.9, 1.2]})");
     const Accel accel(scene);
     const AreaLight light = make_quad_light({-1, -1, 2}, {0, 2, 0}, {2, 0, 0}, params(AreaSampling::analytic, 1));
-    const AreaLight visible = make_quad_light({0, -1, 2}, {0, 2, 0}, {1, 0, 0}, params(AreaSampling::analytic, 1));
-    const Material m = both_material(12.f);
-    const ShadePoint sp = shade_point(m, {0, 0, 1}, glm::normalize(vec3(-0.4f, 0.1f, 1.f)));
-    const Color want = exact_value(visible, sp);
-    const Color unshadowed = exact_value(light, sp);
-    ASSERT_LT(max_channel(want), 0.8f * max_channel(unshadowed));
-    for (AreaSampling s : mc_strategies)
-        expect_mean_matches(with_sampling(light, s, 8), sp, &accel, want, 1000, std::string("shadowed ") + name_of(s));
-
-    // The ratio estimator is consistent: its error shrinks with N.
-    double error[2];
-    const int ns[2] = {4, 256};
-    for (int j = 0; j < 2; ++j) {
-        Stats r;
-        for (int i = 0; i < 400; ++i)
-            r.add(eval_area_light(with_sampling(light, AreaSampling::analytic, ns[j]), sp, make_area_seed(i, 3, 0),
-                                  &accel)
-                      .color);
-        error[j] = std::abs(r.mean(1) - want.g) + 4 * r.standard_error(1);
-    }
-    EXPECT_LT(error[1], 0.01 * want.g);
-    EXPECT_LT(error[1], 0.25 * error[0]);
+    struct Place {
+        std::string name;
+        vec3 p;
+    };
+    const std::array<Place, 3> places = {
+        Place{"lit", {-1.5f, 0.f, 0.f}}, Place{"penumbra", {0.f, 0.f, 0.f}}, Place{"umbra", {0.8f, 0.25f, 0.6f}}};
+    const Material diffuse = diffuse_material(), phong = phong_material(12.f);
+    for (const Place& place : places)
+        for (const Material* m : {&diffuse, &phong}) {
+            ShadePoint sp = shade_point(*m, {0, 0, 1}, glm::normalize(vec3(-0.4f, 0.1f, 1.f)));
+            sp.p = sp.p_shadow = place.p;
+            const std::string what = place.name + (m == &diffuse ? " diffuse" : " phong");
+            const Receiver r = receiver(sp);
+            auto visible = [&](const dvec3& q) { return !segment_hits_box(r.p, q, lo, hi); };
+            // Cells down to 1/16384 of the light's side along the shadow's
+            // edges; what those cut cells could still be wrong by (measured:
+            // at most 3e-4 of the penumbra's value) joins the tolerance.
+            // Depth 8 must agree with depth 9 within both bounds.
+            Terms unresolved, unresolved_coarse;
+            const Terms fine = integrate_quad_light(light, r, visible, {32, 9}, &unresolved);
+            const Terms coarse = integrate_quad_light(light, r, visible, {32, 8}, &unresolved_coarse);
+            const Terms all = integrate_quad_light(light, r, nullptr, {32, 0});
+            const bool spec = is_black(m->diffuse);
+            const double term = spec ? fine.spec : fine.diffuse, term_all = spec ? all.spec : all.diffuse;
+            const double bound = spec ? unresolved.spec : unresolved.diffuse;
+            EXPECT_LE(std::abs((spec ? coarse.spec : coarse.diffuse) - term),
+                      bound + (spec ? unresolved_coarse.spec : unresolved_coarse.diffuse))
+                << what;
+            if (place.name == "lit") {
+                EXPECT_EQ(term, term_all) << what;
+            } else if (place.name == "umbra") {
+                EXPECT_EQ(term, 0.0) << what;
+            } else {
+                EXPECT_GT(term, 0.2 * term_all) << what;
+                EXPECT_LT(term, 0.8 * term_all) << what;
+                EXPECT_LE(bound, 5e-4 * term) << what;
+            }
+            const Color want = combine(*m, light.radiance, fine);
+            const Color slack = combine(*m, light.radiance, unresolved);
+            for (AreaSampling s : mc_strategies)
+                expect_mean_matches(with_sampling(light, s, 32), sp, &accel, want, what + " / " + name_of(s), slack);
+            // The ratio estimator T·R, R = A/B with A = Σf·V/pdf, B = Σf/pdf
+            // over the same N sobol points: since R·B = A, E[R] − E[A]/E[B] =
+            // −Cov(R, B)/E[B], so its bias is at most SD(T·R)·CV(B)
+            // (Cauchy-Schwarz). Both spreads are measured over the seeds,
+            // B's from the unshadowed sobol estimate with the same N (one
+            // term per material, so it is T·B/N up to the factor rs·L or rd·L).
+            // Measured in the penumbra: at N = 4 the bias is 5% of the phong
+            // value (13.6σ), within its bound of 11%; at N = 64 the bound is
+            // 2.4e-4 of the value (0.3σ) and the standard error below 0.2%
+            // (checked), so a bias of 1% beyond the estimator's own fails.
+            for (int n : {4, 64}) {
+                const AreaLight ratio = with_sampling(light, AreaSampling::analytic, n);
+                const AreaLight sums = with_sampling(light, AreaSampling::sobol, n);
+                Stats est, b;
+                const int seeds = n == 4 ? 20000 : 4000;
+                for (int i = 0; i < seeds; ++i) {
+                    est.add(eval_area_light(ratio, sp, make_area_seed(i, 3, 0), &accel).color);
+                    b.add(eval_area_light(sums, sp, make_area_seed(i, 3, 0), nullptr).color);
+                }
+                for (int k = 0; k < 3; ++k) {
+                    const double w = channel(want, k);
+                    const double sd = est.standard_error(k) * std::sqrt(seeds - 1.0);
+                    const double cv_b = b.standard_error(k) * std::sqrt(seeds - 1.0) / b.mean(k);
+                    const double bias = sd * cv_b;
+                    if (n == 64) {
+                        EXPECT_LE(est.standard_error(k), max_relative_error * w) << what << " N " << n;
+                        EXPECT_LE(bias, 0.25 * max_relative_error * w) << what << " N " << n;
+                    }
+                    EXPECT_NEAR(est.mean(k), w, 4 * est.standard_error(k) + bias + 1e-6 * w + channel(slack, k))
+                        << what << " analytic N " << n << " channel " << k << " (standard error "
+                        << est.standard_error(k) << ", bias bound " << bias << ")";
+                }
+            }
+        }
 }
 
 TEST(AreaLight, SamplesBehindTheGeometricNormalAreBlocked) {
@@ -288,12 +504,12 @@ TEST(AreaLight, SamplesBehindTheGeometricNormalAreBlocked) {
     const Color want = light.radiance * m.diffuse * float(clipped);
     ASSERT_LT(max_channel(want), 0.95f * max_channel(exact_value(light, sp)));
     for (AreaSampling s : mc_strategies)
-        expect_mean_matches(with_sampling(light, s, 8), sp, &accel, want, 1000, std::string("ng ") + name_of(s));
+        expect_mean_matches(with_sampling(light, s, 32), sp, &accel, want, std::string("ng ") + name_of(s));
     // A lifted shadow origin (terminator offset) lets the ray decide: nothing
     // blocks it here, so the whole integral over n·ω > 0 comes back.
     sp.lifted = true;
     for (AreaSampling s : mc_strategies)
-        expect_mean_matches(with_sampling(light, s, 8), sp, &accel, exact_value(light, sp), 1000,
+        expect_mean_matches(with_sampling(light, s, 32), sp, &accel, exact_value(light, sp),
                             std::string("lifted ") + name_of(s));
 }
 
@@ -503,3 +719,4 @@ TEST(AreaLight, NeighbouringSeedsAreUncorrelated) {
         EXPECT_LT(std::abs(correlation([&](int i) { return next_light[i]; })), bound) << name_of(s) << " light";
     }
 }
+
