@@ -1,14 +1,21 @@
-// The lecture's lighting model at one point: reflection and half vectors,
-// Phong and Blinn-Phong lobes, the spot law and the falloffs, against values
-// worked out by hand.
+// The lecture's lighting model: at one point (reflection and half vectors,
+// Phong and Blinn-Phong lobes, the spot law and the falloffs) against values
+// worked out by hand, and eval_lighting, which the renderer calls, over a
+// packet of points against the model written out in double precision.
+#include "lighting/direct_lighting.h"
 #include "lighting/falloff.h"
 #include "lighting/light_sample.h"
 #include "lighting/phong_model.h"
+#include "lighting/shade_lanes.h"
+#include "scene/scene.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <memory>
 
 using namespace glanz;
 
@@ -289,4 +296,336 @@ TEST(Falloff, SampleAtDistanceZeroIsFalseNotNaN) {
     }
     // The ambient light has no direction.
     EXPECT_FALSE(sample_light(AmbientLight{Color(1.f)}, q, ls));
+}
+
+// ---- eval_lighting: the model the renderer evaluates ---------------------------
+//
+// A packet of points with different materials under one light of each
+// point-like kind, shadows off, against the model written out below in double
+// precision from the lights' and materials' parameters alone.
+
+namespace {
+
+using glm::dvec3;
+
+dvec3 to_d(const Color& c) { return {c.r, c.g, c.b}; }
+double channel(const Color& c, int k) { return k == 0 ? c.r : (k == 1 ? c.g : c.b); }
+
+// max(0, c)^p with the lobe taken as zero outside (c ≤ 0) also for p = 0.
+double ref_lobe(double c, double p) { return c > 0 ? std::pow(std::min(c, 1.0), p) : 0.0; }
+
+// I_j(p) and the unit direction to the light, or false where it delivers nothing.
+bool ref_light(const Light& light, const dvec3& p, dvec3& l, dvec3& I) {
+    auto falloff = [](const Falloff& f, double d) {
+        if (f.kind == Falloff::Kind::none) return 1.0;
+        if (f.kind == Falloff::Kind::inverse_square) return 1 / (d * d);
+        return 1 / (f.kc + f.kl * d + f.kq * d * d);
+    };
+    if (const auto* pl = std::get_if<PointLight>(&light)) {
+        const dvec3 v = dvec3(pl->position) - p;
+        const double d = glm::length(v);
+        l = v / d;
+        I = to_d(pl->intensity) * falloff(pl->falloff, d);
+        return true;
+    }
+    if (const auto* dl = std::get_if<DirectionalLight>(&light)) {
+        l = -glm::normalize(dvec3(dl->direction));
+        I = to_d(dl->intensity);
+        return true;
+    }
+    if (const auto* sl = std::get_if<SpotLight>(&light)) {
+        const dvec3 v = dvec3(sl->position) - p;
+        const double d = glm::length(v);
+        l = v / d;
+        const double cos_alpha = glm::dot(-l, glm::normalize(dvec3(sl->direction)));
+        if (cos_alpha < sl->cos_cutoff) return false;
+        I = to_d(sl->intensity) * std::pow(cos_alpha, double(sl->exponent)) * falloff(sl->falloff, d);
+        return true;
+    }
+    if (const auto* gl = std::get_if<GoniometricLight>(&light)) {
+        // The profile below: one C plane, candela linear in γ between 0°, 90° and 180°.
+        const dvec3 v = dvec3(gl->position) - p;
+        const double d = glm::length(v);
+        l = v / d;
+        const double gamma = std::acos(glm::dot(-l, glm::normalize(dvec3(gl->nadir)))) * 180 / M_PI;
+        const std::vector<double>& cd = gl->profile->candela;
+        const double cd_gamma = gamma <= 90 ? cd[0] + (cd[1] - cd[0]) * gamma / 90 : cd[1] + (cd[2] - cd[1]) * (gamma - 90) / 90;
+        I = to_d(gl->scale) * cd_gamma * falloff(gl->falloff, d);
+        return cd_gamma > 0;
+    }
+    return false;  // ambient: the ra·Ia term, no direction
+}
+
+// (rd·max(0, n·l) + rs·spec)·I_j, the highlight only where n·l > 0.
+dvec3 ref_term(const Light& light, const ShadePoint& sp) {
+    dvec3 l, I;
+    if (!ref_light(light, dvec3(sp.p), l, I)) return dvec3(0);
+    const dvec3 n(sp.n), e(sp.e);
+    const double ndotl = glm::dot(n, l);
+    if (!(ndotl > 0)) return dvec3(0);
+    const Material& m = *sp.material;
+    double c;
+    if (m.highlight == Highlight::phong) c = glm::dot(2 * ndotl * n - l, e);
+    else c = glm::dot(n, glm::normalize(l + e));
+    return (to_d(m.diffuse) * ndotl + to_d(m.specular) * ref_lobe(c, m.shininess)) * I;
+}
+
+// The scale of light j's term at a point: (rd + rs)·I_j(p), the bound the
+// tolerances are relative to.
+dvec3 ref_scale(const Light& light, const ShadePoint& sp) {
+    dvec3 l, I;
+    if (!ref_light(light, dvec3(sp.p), l, I)) return dvec3(0);
+    return (to_d(sp.material->diffuse) + to_d(sp.material->specular)) * I;
+}
+
+struct LightingFixture {
+    Scene scene;
+    std::vector<Material> materials;
+    ShadePoint points[packet_width];
+    bool active[packet_width];
+    Color ambient{0.f};  // Σ Ia
+
+    LightingFixture() {
+        auto material = [](Color rd, Color rs, float p, Highlight h, Color ra) {
+            Material m;
+            m.ambient = ra;
+            m.diffuse = rd;
+            m.specular = rs;
+            m.shininess = p;
+            m.highlight = h;
+            return m;
+        };
+        // Phong and Blinn, rs = 0 and > 0, shininess 0, 1 and 7.5.
+        materials = {
+            material({0.5f, 0.25f, 1.f}, {0, 0, 0}, 7.5f, Highlight::phong, {0.1f, 0.2f, 0.3f}),
+            material({0.5f, 0.25f, 1.f}, {0.2f, 0.4f, 0.6f}, 7.5f, Highlight::phong, {0.4f, 0.4f, 0.4f}),
+            material({0.3f, 0.6f, 0.2f}, {0.7f, 0.1f, 0.3f}, 7.5f, Highlight::blinn, {0.3f, 0.6f, 0.2f}),
+            material({0.3f, 0.6f, 0.2f}, {0.5f, 0.5f, 0.5f}, 1.f, Highlight::phong, {0.9f, 0.1f, 0.5f}),
+            material({0.8f, 0.7f, 0.6f}, {0.25f, 0.5f, 0.75f}, 1.f, Highlight::blinn, {0.2f, 0.2f, 0.2f}),
+            material({0.2f, 0.4f, 0.8f}, {0.6f, 0.3f, 0.1f}, 0.f, Highlight::phong, {0.5f, 0.5f, 0.5f}),
+            material({0.2f, 0.4f, 0.8f}, {0.3f, 0.6f, 0.9f}, 0.f, Highlight::blinn, {0.7f, 0.3f, 0.1f}),
+            material({0.6f, 0.6f, 0.6f}, {0, 0, 0}, 1.f, Highlight::blinn, {0.6f, 0.6f, 0.6f}),
+        };
+        auto profile = std::make_shared<IesProfile>();
+        profile->vertical_deg = {0, 90, 180};
+        profile->horizontal_deg = {0};
+        profile->candela = {50, 20, 0};
+        profile->symmetry = IesSymmetry::single_plane;
+
+        PointLight pl;
+        pl.position = {0.5f, 3, 1};
+        pl.intensity = Color(8, 4, 2);
+        DirectionalLight dl;
+        dl.direction = glm::normalize(vec3(-0.3f, -1, 0.5f));
+        dl.intensity = Color(0.7f, 0.9f, 1.1f);
+        SpotLight sl;
+        sl.position = {-1, 2.5f, 0};
+        sl.direction = glm::normalize(vec3(0.4f, -1, 0));
+        sl.cos_cutoff = float(std::cos(26 * M_PI / 180));  // lanes 0, 1, 13 and 15 outside
+        sl.exponent = 2.5f;
+        sl.intensity = Color(6, 9, 3);
+        sl.falloff = Falloff{Falloff::Kind::polynomial, 0.5f, 0.25f, 0.5f};
+        GoniometricLight gl;
+        gl.position = {1.5f, 2, -1};
+        gl.profile = profile;
+        gl.scale = Color(0.1f, 0.05f, 0.2f);
+        PointLight flat;  // no falloff, low: below many of the points' horizons
+        flat.position = {-2, 0.2f, -1};
+        flat.intensity = Color(0.5f, 1, 1.5f);
+        flat.falloff.kind = Falloff::Kind::none;
+        const AmbientLight amb{Color(0.05f, 0.1f, 0.15f)};
+        scene.lights = {pl, amb, dl, sl, gl, flat};
+        ambient = amb.intensity;
+
+        for (int i = 0; i < packet_width; ++i) {
+            const float t = float(i);
+            ShadePoint& sp = points[i];
+            sp.p = {-1.2f + 0.17f * t, 0.05f * t, 0.8f - 0.11f * t};
+            sp.n = glm::normalize(vec3(0.4f * std::sin(t), 1, 0.5f * std::cos(1.3f * t)));
+            sp.ng = sp.n;
+            sp.e = glm::normalize(vec3(std::cos(0.7f * t), 0.8f + 0.1f * t, std::sin(0.9f * t)));
+            sp.p_error = vec3(1e-7f);
+            sp.p_shadow = sp.p;
+            sp.lifted = false;
+            sp.material = &materials[i % materials.size()];
+            sp.pixel = std::uint32_t(i);
+            sp.sample = 0;
+            active[i] = i % 5 != 4;  // lanes 4, 9 and 14 inactive
+        }
+    }
+
+    LightingContext context() const {
+        LightingContext ctx;
+        ctx.scene = &scene;
+        ctx.accel = nullptr;  // never touched with shadows off
+        ctx.ambient = ambient;
+        return ctx;
+    }
+};
+
+// Compares totals and per-light shares with the model, lane by lane. Returns
+// the largest error as a fraction of the term's scale (rd + rs)·I_j.
+double check_lighting(const LightingFixture& f, const Color* out, const Color* per_light, bool check_inactive_out) {
+    const std::vector<Light>& lights = f.scene.lights;
+    double worst = 0;
+    for (int i = 0; i < packet_width; ++i) {
+        const ShadePoint& sp = f.points[i];
+        if (!f.active[i]) {
+            for (std::size_t j = 0; j < lights.size(); ++j)
+                EXPECT_EQ(per_light[j * packet_width + i], Color(0.f)) << "inactive lane " << i << " light " << j;
+            if (check_inactive_out) {
+                EXPECT_EQ(out[i], Color(0.f)) << "inactive lane " << i;
+            }
+            continue;
+        }
+        dvec3 total = to_d(sp.material->ambient) * to_d(f.ambient), scale(0);
+        for (std::size_t j = 0; j < lights.size(); ++j) {
+            const Color got = per_light[j * packet_width + i];
+            if (std::holds_alternative<AmbientLight>(lights[j])) {
+                // ra·Ia, one float product: exact.
+                EXPECT_EQ(got, sp.material->ambient * std::get<AmbientLight>(lights[j]).intensity) << "lane " << i;
+                continue;
+            }
+            const dvec3 want = ref_term(lights[j], sp), s = ref_scale(lights[j], sp);
+            total += want;
+            scale += s;
+            for (int k = 0; k < 3; ++k) {
+                EXPECT_NEAR(channel(got, k), want[k], 1e-5 * s[k]) << "lane " << i << " light " << j << " channel " << k;
+                if (s[k] > 0) worst = std::max(worst, std::abs(channel(got, k) - want[k]) / s[k]);
+            }
+        }
+        for (int k = 0; k < 3; ++k)
+            EXPECT_NEAR(channel(out[i], k), total[k], 1e-5 * (scale[k] + total[k])) << "lane " << i << " channel " << k;
+    }
+    return worst;
+}
+
+}  // namespace
+
+TEST(LightingModel, FixtureCoversTheCasesAwayFromTheirEdges) {
+    // The cases the eval_lighting tests rely on occur, and none sits so close
+    // to an edge (n·l = 0, the cone, a lobe at shininess 0) that float and
+    // double could fall on different sides of it.
+    const LightingFixture f;
+    int behind_with_lobe = 0, lit = 0, outside_cone = 0, inside_cone = 0;
+    for (int i = 0; i < packet_width; ++i) {
+        if (!f.active[i]) continue;
+        const ShadePoint& sp = f.points[i];
+        for (const Light& light : f.scene.lights) {
+            dvec3 l, I;
+            if (const auto* sl = std::get_if<SpotLight>(&light)) {
+                const dvec3 v = glm::normalize(dvec3(sl->position) - dvec3(sp.p));
+                const double ca = glm::dot(-v, dvec3(sl->direction));
+                ASSERT_GT(std::abs(ca - sl->cos_cutoff), 1e-3) << i;
+                ++(ca < sl->cos_cutoff ? outside_cone : inside_cone);
+            }
+            if (!ref_light(light, dvec3(sp.p), l, I)) continue;
+            const dvec3 n(sp.n), e(sp.e);
+            const double ndotl = glm::dot(n, l);
+            ASSERT_GT(std::abs(ndotl), 1e-3) << i;
+            const double c = sp.material->highlight == Highlight::phong ? glm::dot(2 * ndotl * n - l, e)
+                                                                        : glm::dot(n, glm::normalize(l + e));
+            if (sp.material->shininess == 0) {
+                ASSERT_GT(std::abs(c), 1e-3) << i;
+            }
+            if (ndotl > 0) ++lit;
+            else if (c > 0 && !is_black(sp.material->specular)) ++behind_with_lobe;
+        }
+    }
+    EXPECT_GE(behind_with_lobe, 2);  // the n·l > 0 rule removes a non-zero highlight
+    EXPECT_GE(lit, 40);
+    EXPECT_GE(outside_cone, 2);
+    EXPECT_GE(inside_cone, 2);
+}
+
+TEST(LightingModel, EvalLightingAtShadePointsMatchesTheModel) {
+    const LightingFixture f;
+    const LightingContext ctx = f.context();
+    Color out[packet_width], per_light[6 * packet_width];
+    std::fill(std::begin(per_light), std::end(per_light), Color(-1.f));
+    std::uint64_t rays = 0;
+    eval_lighting(ctx, f.points, f.active, false, out, per_light, rays);
+    EXPECT_EQ(rays, 0u);
+    const double worst = check_lighting(f, out, per_light, false);
+    std::printf("eval_lighting (points): largest error %.3g of (rd + rs)·I\n", worst);
+}
+
+TEST(LightingModel, EvalLightingOnLanesMatchesTheModel) {
+    const LightingFixture f;
+    const LightingContext ctx = f.context();
+    // Every lane holds a real point; the inactive ones must still give 0.
+    ShadeLanes s;
+    clear_lanes(s);
+    for (int i = 0; i < packet_width; ++i) {
+        set_lane(s, i, f.points[i], true);
+        s.active[i] = f.active[i];
+    }
+    ColorLanes out;
+    Color per_light[6 * packet_width];
+    std::fill(std::begin(per_light), std::end(per_light), Color(-1.f));
+    std::uint64_t rays = 0;
+    eval_lighting(ctx, s, false, out, per_light, rays);
+    EXPECT_EQ(rays, 0u);
+    Color totals[packet_width];
+    for (int i = 0; i < packet_width; ++i) totals[i] = out[i];
+    const double worst = check_lighting(f, totals, per_light, true);
+    std::printf("eval_lighting (lanes): largest error %.3g of (rd + rs)·I\n", worst);
+}
+
+TEST(LightingModel, EvalLightingWithoutHighlightsIsDiffuseOnly) {
+    // A plan without specular materials: rs counts as 0 everywhere.
+    LightingFixture f;
+    LightingContext ctx = f.context();
+    ctx.specular = false;
+    Color out[packet_width], per_light[6 * packet_width];
+    std::uint64_t rays = 0;
+    eval_lighting(ctx, f.points, f.active, false, out, per_light, rays);
+    for (Material& m : f.materials) m.specular = Color(0.f);
+    check_lighting(f, out, per_light, false);
+}
+
+TEST(LightingModel, EvalLightingWithAConstantHalfVector) {
+    // One viewer direction for every lane (an orthographic camera): the
+    // directional light's half vector, computed here, is given once.
+    LightingFixture f;
+    const vec3 e = glm::normalize(vec3(0.2f, 1, 0.4f));
+    for (ShadePoint& sp : f.points) sp.e = e;
+    LightingContext ctx = f.context();
+    const vec3 l = -std::get<DirectionalLight>(f.scene.lights[2]).direction;
+    ctx.constant_half.assign(f.scene.lights.size(), vec3(0.f));
+    ctx.constant_half[2] = vec3(glm::normalize(dvec3(l) + dvec3(e)));
+    Color out[packet_width], per_light[6 * packet_width];
+    std::uint64_t rays = 0;
+    eval_lighting(ctx, f.points, f.active, false, out, per_light, rays);
+    check_lighting(f, out, per_light, false);
+}
+
+TEST(LightingModel, EvalLightingAtTheLightsPositionIsAmbientOnly) {
+    // A point, spot and goniometric light exactly at the shaded point: no
+    // direction, so nothing but ra·Ia, and no NaN.
+    LightingFixture f;
+    const vec3 q = f.points[0].p;
+    PointLight pl;
+    pl.position = q;
+    PointLight pl_none = pl;
+    pl_none.falloff.kind = Falloff::Kind::none;
+    SpotLight sl;
+    sl.position = q;
+    sl.cos_cutoff = 0;
+    GoniometricLight gl = std::get<GoniometricLight>(f.scene.lights[4]);
+    gl.position = q;
+    f.scene.lights = {pl, AmbientLight{f.ambient}, pl_none, sl, gl};
+    bool active[packet_width] = {true};
+    Color out[packet_width], per_light[5 * packet_width];
+    std::uint64_t rays = 0;
+    const LightingContext ctx = f.context();
+    eval_lighting(ctx, f.points, active, false, out, per_light, rays);
+    EXPECT_EQ(out[0], f.points[0].material->ambient * f.ambient);
+    for (int j : {0, 2, 3, 4}) EXPECT_EQ(per_light[j * packet_width], Color(0.f)) << j;
+    ShadeLanes s;
+    clear_lanes(s);
+    set_lane(s, 0, f.points[0], true);
+    ColorLanes lanes;
+    eval_lighting(ctx, s, false, lanes, nullptr, rays);
+    EXPECT_EQ(lanes[0], f.points[0].material->ambient * f.ambient);
 }
