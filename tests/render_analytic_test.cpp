@@ -5,13 +5,18 @@
 #include "test_util.h"
 
 #include <tbb/global_control.h>
+#include <tbb/task_arena.h>
+#include <tbb/task_scheduler_observer.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <mutex>
 #include <optional>
+#include <set>
+#include <thread>
 
 using namespace glanz;
 using namespace glanz::test;
@@ -216,12 +221,16 @@ TEST(RenderAnalytic, PointLightAbovePlanePolynomialFalloff) {
     });
 }
 
-TEST(RenderAnalytic, SpotLightAbovePlane) {
-    // I·cosⁿα·cosθ/d² inside a 35° cone, 0 outside; pixels within 0.2° of the
-    // cone's edge are skipped (the image samples it at pixel centres).
+namespace {
+
+// I·cosⁿα·cosθ/d² inside a 35° cone, 0 outside; pixels within 0.2° of the
+// cone's edge are skipped (the image samples it at pixel centres).
+void check_spot_above_plane(double exponent) {
     LoadOptions lo;
-    lo.overrides = {R"(lights.0={"type": "spot", "position": [0.2, 2, 0.1], "direction": [0.1, -1, 0], "cutoff": 35, "exponent": 4, "intensity": [10, 20, 30]})"};
+    lo.overrides = {R"(lights.0={"type": "spot", "position": [0.2, 2, 0.1], "direction": [0.1, -1, 0], "cutoff": 35, "exponent": )" +
+                    std::to_string(exponent) + R"(, "intensity": [10, 20, 30]})"};
     const Scene scene = scene_from_json(plane_scene, lo);
+    ASSERT_EQ(std::get<SpotLight>(scene.lights[0]).exponent, float(exponent));
     const Film film = render_scene(scene);
     const dvec3 L(0.2, 2, 0.1), axis = glm::normalize(dvec3(0.1, -1, 0)), I(10, 20, 30), rd(0.7, 0.6, 0.5);
     const double cos_cut = std::cos(35 * M_PI / 180);
@@ -238,11 +247,23 @@ TEST(RenderAnalytic, SpotLightAbovePlane) {
             EXPECT_EQ(got, Color(0.f)) << x << "," << y;
         } else {
             ++inside;
-            expect_pixel(got, rd * I * std::pow(cos_alpha, 4) * cos_theta / (d * d), 1e-5, 0, x, y);
+            expect_pixel(got, rd * I * std::pow(cos_alpha, exponent) * cos_theta / (d * d), 1e-5, 0, x, y);
         }
     });
     EXPECT_GT(inside, 200);
     EXPECT_GT(outside, 200);
+}
+
+}  // namespace
+
+TEST(RenderAnalytic, SpotLightAbovePlane) { check_spot_above_plane(4); }
+
+TEST(RenderAnalytic, SpotLightWithFractionalExponents) {
+    // cos^0.5 and cos^2.5: std::pow, not a product of cosines.
+    for (double n : {0.5, 2.5}) {
+        SCOPED_TRACE(n);
+        check_spot_above_plane(n);
+    }
 }
 
 namespace {
@@ -336,9 +357,36 @@ const char* busy_scene = R"({
   ]
 })";
 
-Film render_with_threads(const Scene& scene, int threads) {
+// Counts the threads that enter an arena.
+class ThreadCounter : public tbb::task_scheduler_observer {
+public:
+    explicit ThreadCounter(tbb::task_arena& arena) : tbb::task_scheduler_observer(arena) { observe(true); }
+    ~ThreadCounter() override { observe(false); }
+    void on_scheduler_entry(bool) override {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        ids_.insert(std::this_thread::get_id());
+    }
+    int count() {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        return int(ids_.size());
+    }
+
+private:
+    std::mutex mutex_;
+    std::set<std::thread::id> ids_;
+};
+
+// Renders in an arena of `threads` slots; global_control lets TBB run more
+// threads than the machine has cores. `used` receives how many took part.
+Film render_with_threads(const Scene& scene, int threads, int* used = nullptr) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-    return render_scene(scene);
+    tbb::task_arena arena(threads);
+    arena.initialize();
+    ThreadCounter counter(arena);
+    Film film;
+    arena.execute([&] { film = render_scene(scene); });
+    if (used) *used = counter.count();
+    return film;
 }
 
 }  // namespace
@@ -376,5 +424,300 @@ TEST(RenderAnalytic, VertexLightingBitIdenticalForOneAndTwoThreads) {
         const Film two = render_with_threads(scene, 2);
         ASSERT_EQ(one.color.size(), two.color.size());
         EXPECT_EQ(0, std::memcmp(one.color.data(), two.color.data(), one.color.size() * sizeof(Color))) << shading;
+    }
+}
+
+// ---- the n·l clamp with shadows off -----------------------------------------------
+
+namespace {
+
+// A floor up to a wall at z = −2 that faces the camera, and a point light
+// 0.2 behind the wall, low: the floor sees it above, the wall has it behind
+// (n·l < 0), and above the light's height the wall's lobes still point to
+// the viewer (r·e > 0, n·h > 0). With shadows off nothing but the clamp and
+// the n·l > 0 rule keeps the wall at ra·Ia.
+const char* horizon_scene = R"({
+  "camera": {"eye": [0.2, 4, 5], "target": [0, 1, -1], "up": [0, 1, 0], "fovy": 50},
+  "image": {"width": 64, "height": 48},
+  "materials": {"floor": {"diffuse": [0.7, 0.6, 0.5], "ambient": 0.5},
+                "wall": {"diffuse": [0.3, 0.5, 0.7], "ambient": [0.4, 0.3, 0.2], "specular": 0.8, "shininess": 2}},
+  "objects": [
+    {"shape": "quad", "corner": [-20, 0, 10], "edge1": [40, 0, 0], "edge2": [0, 0, -12], "material": "floor"},
+    {"shape": "quad", "corner": [-20, 0, -2], "edge1": [40, 0, 0], "edge2": [0, 30, 0], "material": "wall"}
+  ],
+  "lights": [
+    {"type": "ambient", "intensity": [0.1, 0.2, 0.3]},
+    {"type": "point", "position": [0.3, 0.5, -2.2], "intensity": [10, 20, 30], "shadows": false}
+  ]
+})";
+
+}  // namespace
+
+TEST(RenderAnalytic, LightBehindAWallWithShadowsOffIsClampedToAmbient) {
+    for (const char* highlight : {"phong", "blinn"}) {
+        SCOPED_TRACE(highlight);
+        LoadOptions lo;
+        lo.overrides = {std::string("materials.wall.highlight=") + highlight};
+        const Scene scene = scene_from_json(horizon_scene, lo);
+        const Film film = render_scene(scene);
+        const dvec3 L(0.3, 0.5, -2.2), I(10, 20, 30), rd(0.7, 0.6, 0.5), Ia(0.1, 0.2, 0.3);
+        const Color wall_ambient = Color(0.4f, 0.3f, 0.2f) * Color(0.1f, 0.2f, 0.3f);  // ra·Ia as the renderer forms it
+        int wall = 0, wall_with_lobe = 0, floor = 0;
+        for (int y = 0; y < film.height; ++y)
+            for (int x = 0; x < film.width; ++x) {
+                const GlRay ray = gl_ray(scene.camera, film.width, film.height, x + 0.5, y + 0.5);
+                const Color got = film.color[film.index(x, y)];
+                const double t_wall = (-2 - ray.origin.z) / ray.dir.z;
+                const dvec3 pw = ray.origin + t_wall * ray.dir;
+                ASSERT_GT(t_wall, 0);
+                ASSERT_LT(std::abs(pw.x), 20);
+                ASSERT_LT(pw.y, 30) << "the wall must fill the image above the floor";
+                if (pw.y > 1e-3) {
+                    ++wall;
+                    EXPECT_EQ(got, wall_ambient) << "wall pixel " << x << "," << y;
+                    // Would the highlight show without the n·l > 0 rule?
+                    const dvec3 n(0, 0, 1), l = glm::normalize(L - pw), e = -ray.dir;
+                    const double lobe = std::string(highlight) == "blinn" ? glm::dot(n, glm::normalize(l + e))
+                                                                          : glm::dot(2 * glm::dot(n, l) * n - l, e);
+                    if (lobe > 0.05) ++wall_with_lobe;
+                } else if (pw.y < -1e-3) {
+                    ++floor;
+                    const dvec3 p = ray.origin - ray.origin.y / ray.dir.y * ray.dir;
+                    const dvec3 v = L - p;
+                    const double d = glm::length(v);
+                    expect_pixel(got, 0.5 * Ia + rd * I * (v.y / d) / (d * d), 1e-5, 0, x, y);
+                }
+            }
+        EXPECT_GT(wall, 600);
+        EXPECT_GT(wall_with_lobe, 100);
+        EXPECT_GT(floor, 600);
+    }
+}
+
+// ---- highlights on an exact sphere -------------------------------------------------
+
+namespace {
+
+// The sphere scene with a highlight; every pixel against
+// (rd·max(0, n·l) + rs·spec)·I with n the exact sphere's normal at the
+// pixel's hit, e = −d (orthographic: the same for every pixel) and
+// spec = max(0, r·e)^p or max(0, n·h)^q.
+// Rounding: the float normal and l are within a few ulps (~2e-7 with the
+// sphere's reprojection) of the exact ones, so each cosine c is within
+// δ = 1e-6 of its double value; the power turns that into at most
+// p·c^(p−1)·δ, and the products and sums add ~1e-6 relative. Bound per
+// channel: 1e-5·value + (rd + rs·p·c^(p−1))·I·δ.
+// Returns the number of pixels where the highlight exceeds half its peak.
+int check_sphere_highlight(const char* highlight, double shininess, double& worst) {
+    LoadOptions lo;
+    lo.overrides = {R"(materials.m={"diffuse": [0.5, 0.3, 0.2], "specular": [0.4, 0.5, 0.6], "shininess": )" +
+                        std::to_string(shininess) + R"(, "highlight": ")" + highlight + "\"}"};
+    const Scene scene = scene_from_json(sphere_scene, lo);
+    const Film film = render_scene(scene);
+    const dvec3 c(0.2, -0.1, 0.3);
+    const double radius = 0.9, delta = 1e-6;
+    const dvec3 l = -glm::normalize(dvec3(-1, -0.5, -2));
+    const dvec3 rd(0.5, 0.3, 0.2), rs(0.4, 0.5, 0.6), I(1, 2, 3);
+    const bool blinn = std::string(highlight) == "blinn";
+    int bright = 0;
+    worst = 0;
+    for (int y = 0; y < film.height; ++y)
+        for (int x = 0; x < film.width; ++x) {
+            const GlRay ray = gl_ray(scene.camera, film.width, film.height, x + 0.5, y + 0.5);
+            double margin = 0;
+            const auto t = hit_sphere(ray, c, radius, margin);
+            if (margin < 1e-4) continue;
+            const Color got = film.color[film.index(x, y)];
+            if (!t) {
+                EXPECT_EQ(got, Color(0.f)) << "background pixel " << x << "," << y;
+                continue;
+            }
+            const dvec3 n = (ray.origin + *t * ray.dir - c) / radius, e = -ray.dir;
+            const double ndotl = glm::dot(n, l);
+            if (std::abs(ndotl) < delta) continue;  // the terminator: either side is right
+            const double cs = blinn ? glm::dot(n, glm::normalize(l + e)) : glm::dot(2 * ndotl * n - l, e);
+            const double spec = ndotl > 0 && cs > 0 ? std::pow(cs, shininess) : 0.0;
+            const double slope = cs > 0 ? shininess * std::pow(cs, shininess - 1) : 0.0;
+            const dvec3 want = (rd * std::max(0.0, ndotl) + rs * spec) * I;
+            if (spec > 0.5) ++bright;
+            for (int k = 0; k < 3; ++k) {
+                const double tol = 1e-5 * want[k] + (rd[k] + rs[k] * slope) * I[k] * delta;
+                EXPECT_NEAR(channel(got, k), want[k], tol) << "pixel " << x << "," << y << " channel " << k;
+                worst = std::max(worst, std::abs(channel(got, k) - want[k]) / tol);
+            }
+        }
+    return bright;
+}
+
+}  // namespace
+
+TEST(RenderAnalytic, PhongHighlightOnExactSphere) {
+    double worst = 0;
+    EXPECT_GT(check_sphere_highlight("phong", 20, worst), 10);
+    std::printf("Phong highlight: largest error %.3g of the bound\n", worst);
+}
+
+TEST(RenderAnalytic, BlinnHighlightOnExactSphere) {
+    // With an orthographic camera and a directional light the half vector is
+    // the same at every pixel: the renderer computes it once per frame.
+    double worst = 0;
+    EXPECT_GT(check_sphere_highlight("blinn", 60, worst), 10);
+    std::printf("Blinn highlight: largest error %.3g of the bound\n", worst);
+}
+
+// ---- a light at the shaded point, a light on a surface ------------------------------
+
+TEST(RenderAnalytic, LightAtTheShadedPointGivesAmbientOnly) {
+    // The renderer's own hit point of one pixel (its position AOV) becomes the
+    // position of a point light with inverse-square falloff, one with
+    // 1/(kc + kl·d + kq·d²) at kc = 0 and a spot: at that pixel each light is at
+    // distance 0 and has no direction, so the pixel is exactly ra·Ia.
+    const char* text = R"({
+      "camera": {"eye": [0.3, 4, 3], "target": [0, 0, 0], "up": [0, 1, 0], "fovy": 40},
+      "image": {"width": 32, "height": 24},
+      "output": {"aovs": ["position"]},
+      "materials": {"floor": {"diffuse": [0.7, 0.6, 0.5], "ambient": 0.5, "specular": 0.3, "shininess": 4}},
+      "objects": [{"shape": "quad", "corner": [-10, 0, 10], "edge1": [20, 0, 0], "edge2": [0, 0, -20], "material": "floor"}],
+      "lights": [
+        {"type": "ambient", "intensity": [0.1, 0.2, 0.3]},
+        {"type": "point", "position": [0, 0, 0], "intensity": [10, 20, 30]},
+        {"type": "point", "position": [0, 0, 0], "intensity": [1, 2, 3], "falloff": [0, 0.5, 1]},
+        {"type": "spot", "position": [0, 0, 0], "direction": [0, -1, 0], "cutoff": 90, "intensity": [3, 2, 1]}
+      ]
+    })";
+    Scene scene = scene_from_json(text);
+    const int px = 13, py = 9;
+    const vec3 q = render_scene(scene).position[std::size_t(py) * 32 + px];
+    ASSERT_EQ(q.y, 0.f);  // on the quad (its vertices have y = 0)
+    auto place_lights = [&](const vec3& at) {
+        for (int j = 1; j <= 3; ++j)
+            std::visit([&](auto& l) {
+                if constexpr (requires { l.position; }) l.position = at;
+            }, scene.lights[j]);
+    };
+    place_lights(q);
+    const Film film = render_scene(scene);
+    ASSERT_EQ(film.position[film.index(px, py)], q);  // the same hit
+    // Every other pixel is on the plane through the lights, where n·l is
+    // exactly 0 (n = y exactly, l.y = 0/d): ra·Ia too.
+    const Color ambient_only = Color(0.5f) * Color(0.1f, 0.2f, 0.3f);
+    for (int y = 0; y < film.height; ++y)
+        for (int x = 0; x < film.width; ++x) EXPECT_EQ(film.color[film.index(x, y)], ambient_only) << x << "," << y;
+
+    // The same lights 0.5 above the point light it: n·l = 1, r = n, and
+    // I·(1/d² + 1/(0.5·d + d²)) + the spot's I/d² on the axis.
+    const double h = 0.5;
+    place_lights(q + vec3(0, h, 0));
+    const Film lit = render_scene(scene);
+    const dvec3 e = glm::normalize(dvec3(scene.camera.eye) - dvec3(q));
+    const dvec3 rd(0.7, 0.6, 0.5), I1(10, 20, 30), I2(1, 2, 3), I3(3, 2, 1);
+    const dvec3 want = 0.5 * dvec3(0.1, 0.2, 0.3) +
+                       (rd + dvec3(0.3 * std::pow(e.y, 4))) * (I1 / (h * h) + I2 / (0.5 * h + h * h) + I3 / (h * h));
+    expect_pixel(lit.color[lit.index(px, py)], want, 1e-5, 0, px, py);
+}
+
+TEST(RenderAnalytic, PointLightOnAWallDoesNotShadowThroughIt) {
+    // A point light exactly on a wall (the plane x = 0) above a floor, shadows
+    // on. Every shadow ray from the floor ends at the light, where it meets the
+    // wall; the wall must not count as an occluder there, so the whole floor,
+    // on both sides of the wall, is lit: rd·I·cosθ/d² + ra·Ia. The eye is in
+    // the wall's plane, so the wall is seen edge-on and hides nothing.
+    const char* text = R"({
+      "camera": {"eye": [0, 6, 3], "target": [0, 0, 0], "up": [0, 1, 0], "fovy": 50},
+      "image": {"width": 64, "height": 48},
+      "materials": {"m": {"diffuse": [0.7, 0.6, 0.5], "ambient": 0.5}},
+      "objects": [
+        {"shape": "quad", "corner": [-10, 0, 10], "edge1": [20, 0, 0], "edge2": [0, 0, -20], "material": "m"},
+        {"shape": "quad", "corner": [0, 0, 5], "edge1": [0, 0, -10], "edge2": [0, 3, 0], "material": "m"}
+      ],
+      "lights": [
+        {"type": "ambient", "intensity": [0.1, 0.2, 0.3]},
+        {"type": "point", "position": [0, 2, 0.25], "intensity": [10, 20, 30]}
+      ]
+    })";
+    const Scene scene = scene_from_json(text);
+    RenderStats stats;
+    const Film film = render_scene(scene, &stats);
+    EXPECT_EQ(stats.shadow_rays, std::uint64_t(film.width) * film.height);  // one per pixel: shadows are on
+    const dvec3 L(0, 2, 0.25), I(10, 20, 30), rd(0.7, 0.6, 0.5), Ia(0.1, 0.2, 0.3);
+    int left = 0, right = 0;
+    for (int y = 0; y < film.height; ++y)
+        for (int x = 0; x < film.width; ++x) {
+            const GlRay ray = gl_ray(scene.camera, film.width, film.height, x + 0.5, y + 0.5);
+            const dvec3 p = ray.origin - ray.origin.y / ray.dir.y * ray.dir;
+            ASSERT_LT(std::max(std::abs(p.x), std::abs(p.z)), 10) << "the floor must fill the image";
+            const dvec3 v = L - p;
+            const double d = glm::length(v);
+            ++(p.x < 0 ? left : right);
+            expect_pixel(film.color[film.index(x, y)], 0.5 * Ia + rd * I * (v.y / d) / (d * d), 1e-5, 0, x, y);
+        }
+    EXPECT_GT(left, 1000);
+    EXPECT_GT(right, 1000);
+}
+
+// ---- the depth AOV -------------------------------------------------------------------
+
+TEST(RenderAnalytic, PerspectiveDepthIsDistanceAlongTheViewAxis) {
+    // A tilted plane seen by a perspective camera: depth is (p − eye)·f, the
+    // eye-space distance along the view axis f, not the ray length |p − eye|
+    // (which is larger by 1/cos of the ray's angle to f, up to 8% here).
+    // The float hit distance is within a few ulps, hence 1e-5 relative.
+    const char* text = R"({
+      "camera": {"eye": [0.5, 3, 4], "target": [0, 0.2, -0.5], "up": [0, 1, 0], "fovy": 45},
+      "image": {"width": 64, "height": 48},
+      "output": {"aovs": ["depth"]},
+      "objects": [{"shape": "quad", "corner": [-10, -1, 10], "edge1": [20, 4, 0], "edge2": [0, 2, -20]}],
+      "lights": [{"type": "ambient", "intensity": 1}]
+    })";
+    const Scene scene = scene_from_json(text);
+    const Film film = render_scene(scene);
+    ASSERT_EQ(film.depth.size(), film.color.size());
+    const dvec3 corner(-10, -1, 10), n = glm::normalize(glm::cross(dvec3(20, 4, 0), dvec3(0, 2, -20)));
+    const dvec3 eye(scene.camera.eye), f = glm::normalize(dvec3(scene.camera.target) - eye);
+    double largest_ratio = 1;
+    for (int y = 0; y < film.height; ++y)
+        for (int x = 0; x < film.width; ++x) {
+            const GlRay ray = gl_ray(scene.camera, film.width, film.height, x + 0.5, y + 0.5);
+            const double t = glm::dot(n, corner - ray.origin) / glm::dot(n, ray.dir);
+            ASSERT_GT(t, 0) << "the plane must fill the image";
+            const dvec3 p = ray.origin + t * ray.dir;
+            ASSERT_LT(std::max(std::abs(p.x), std::abs(p.z - 0.5)), 9.5) << "the plane must fill the image";
+            const double want = glm::dot(p - eye, f);
+            EXPECT_NEAR(film.depth[film.index(x, y)], want, 1e-5 * want) << x << "," << y;
+            largest_ratio = std::max(largest_ratio, t / want);
+        }
+    EXPECT_GT(largest_ratio, 1.05);  // the ray length would fail the check
+}
+
+TEST(RenderAnalytic, BitIdenticalForOneTwoThreeAndSevenThreads) {
+    // Tiles are claimed in whatever order the threads get to them; each
+    // pixel's value must depend on the pixel alone. 7 threads oversubscribe
+    // the machine, so tiles also migrate between threads mid-render.
+    const std::vector<std::pair<const char*, std::vector<std::string>>> cases = {
+        {"phong", {}},
+        {"gouraud", {"shading=gouraud", "objects.1.segments=[48,24]"}},
+        {"area light", {R"(lights.3={"type": "quad", "corner": [-0.6, 3, -0.4], "edge1": [1.2, 0, 0], "edge2": [0, 0, 0.8], "intensity": 12, "samples": 4})"}},
+    };
+    for (const auto& [name, overrides] : cases) {
+        SCOPED_TRACE(name);
+        LoadOptions lo;
+        lo.overrides = overrides;
+        // 48 tiles, so that every thread finds work.
+        lo.overrides.insert(lo.overrides.end(), {"image.width=128", "image.height=96"});
+        const Scene scene = scene_from_json(busy_scene, lo);
+        int used = 0;
+        const Film one = render_with_threads(scene, 1, &used);
+        EXPECT_EQ(used, 1);
+        float hi = 0;
+        for (const Color& c : one.color) hi = std::max(hi, max_channel(c));
+        EXPECT_GT(hi, 0.5f);  // a lit image, not a blank one
+        for (int threads : {2, 3, 7}) {
+            const Film many = render_with_threads(scene, threads, &used);
+            std::printf("%s: %d threads asked, %d took part\n", name, threads, used);
+            EXPECT_LE(used, threads);
+            ASSERT_EQ(one.color.size(), many.color.size());
+            EXPECT_EQ(0, std::memcmp(one.color.data(), many.color.data(), one.color.size() * sizeof(Color)))
+                << threads << " threads";
+        }
     }
 }
