@@ -5,11 +5,14 @@
 #include "test_util.h"
 
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_scheduler_observer.h>
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -377,14 +380,26 @@ private:
 };
 
 // Renders in an arena of `threads` slots; global_control lets TBB run more
-// threads than the machine has cores. `used` receives how many took part.
+// threads than the machine has cores. On a busy machine workers wake late and
+// a short render can be over before they join, so the arena's threads first
+// meet at a barrier (given up after 5 s, a hang guard), which leaves them in
+// the arena, looking for work, when the render starts. `used` receives how
+// many threads entered the arena.
 Film render_with_threads(const Scene& scene, int threads, int* used = nullptr) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
     tbb::task_arena arena(threads);
     arena.initialize();
     ThreadCounter counter(arena);
     Film film;
-    arena.execute([&] { film = render_scene(scene); });
+    arena.execute([&] {
+        std::atomic<int> arrived{0};
+        const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+        tbb::parallel_for(0, threads, [&](int) {
+            ++arrived;
+            while (arrived < threads && std::chrono::steady_clock::now() < give_up) std::this_thread::yield();
+        }, tbb::simple_partitioner());
+        film = render_scene(scene);
+    });
     if (used) *used = counter.count();
     return film;
 }
@@ -571,7 +586,9 @@ TEST(RenderAnalytic, LightAtTheShadedPointGivesAmbientOnly) {
     // The renderer's own hit point of one pixel (its position AOV) becomes the
     // position of a point light with inverse-square falloff, one with
     // 1/(kc + kl·d + kq·d²) at kc = 0 and a spot: at that pixel each light is at
-    // distance 0 and has no direction, so the pixel is exactly ra·Ia.
+    // distance 0 and has no direction, so the pixel is exactly ra·Ia. With
+    // shadows on and off: with them, a light behind the surface is also
+    // dropped by the shadow test, which would hide a NaN direction.
     const char* text = R"({
       "camera": {"eye": [0.3, 4, 3], "target": [0, 0, 0], "up": [0, 1, 0], "fovy": 40},
       "image": {"width": 32, "height": 24},
@@ -585,35 +602,41 @@ TEST(RenderAnalytic, LightAtTheShadedPointGivesAmbientOnly) {
         {"type": "spot", "position": [0, 0, 0], "direction": [0, -1, 0], "cutoff": 90, "intensity": [3, 2, 1]}
       ]
     })";
-    Scene scene = scene_from_json(text);
-    const int px = 13, py = 9;
-    const vec3 q = render_scene(scene).position[std::size_t(py) * 32 + px];
-    ASSERT_EQ(q.y, 0.f);  // on the quad (its vertices have y = 0)
-    auto place_lights = [&](const vec3& at) {
+    for (bool shadows : {true, false}) {
+        SCOPED_TRACE(shadows);
+        LoadOptions lo;
         for (int j = 1; j <= 3; ++j)
-            std::visit([&](auto& l) {
-                if constexpr (requires { l.position; }) l.position = at;
-            }, scene.lights[j]);
-    };
-    place_lights(q);
-    const Film film = render_scene(scene);
-    ASSERT_EQ(film.position[film.index(px, py)], q);  // the same hit
-    // Every other pixel is on the plane through the lights, where n·l is
-    // exactly 0 (n = y exactly, l.y = 0/d): ra·Ia too.
-    const Color ambient_only = Color(0.5f) * Color(0.1f, 0.2f, 0.3f);
-    for (int y = 0; y < film.height; ++y)
-        for (int x = 0; x < film.width; ++x) EXPECT_EQ(film.color[film.index(x, y)], ambient_only) << x << "," << y;
+            lo.overrides.push_back("lights." + std::to_string(j) + ".shadows=" + (shadows ? "true" : "false"));
+        Scene scene = scene_from_json(text, lo);
+        const int px = 13, py = 9;
+        const vec3 q = render_scene(scene).position[std::size_t(py) * 32 + px];
+        ASSERT_EQ(q.y, 0.f);  // on the quad (its vertices have y = 0)
+        auto place_lights = [&](const vec3& at) {
+            for (int j = 1; j <= 3; ++j)
+                std::visit([&](auto& l) {
+                    if constexpr (requires { l.position; }) l.position = at;
+                }, scene.lights[j]);
+        };
+        place_lights(q);
+        const Film film = render_scene(scene);
+        ASSERT_EQ(film.position[film.index(px, py)], q);  // the same hit
+        // Every other pixel is on the plane through the lights, where n·l is
+        // exactly 0 (n = y exactly, l.y = 0/d): ra·Ia too.
+        const Color ambient_only = Color(0.5f) * Color(0.1f, 0.2f, 0.3f);
+        for (int y = 0; y < film.height; ++y)
+            for (int x = 0; x < film.width; ++x) EXPECT_EQ(film.color[film.index(x, y)], ambient_only) << x << "," << y;
 
-    // The same lights 0.5 above the point light it: n·l = 1, r = n, and
-    // I·(1/d² + 1/(0.5·d + d²)) + the spot's I/d² on the axis.
-    const double h = 0.5;
-    place_lights(q + vec3(0, h, 0));
-    const Film lit = render_scene(scene);
-    const dvec3 e = glm::normalize(dvec3(scene.camera.eye) - dvec3(q));
-    const dvec3 rd(0.7, 0.6, 0.5), I1(10, 20, 30), I2(1, 2, 3), I3(3, 2, 1);
-    const dvec3 want = 0.5 * dvec3(0.1, 0.2, 0.3) +
-                       (rd + dvec3(0.3 * std::pow(e.y, 4))) * (I1 / (h * h) + I2 / (0.5 * h + h * h) + I3 / (h * h));
-    expect_pixel(lit.color[lit.index(px, py)], want, 1e-5, 0, px, py);
+        // The same lights 0.5 above the point light it: n·l = 1, r = n, and
+        // I·(1/d² + 1/(0.5·d + d²)) + the spot's I/d² on the axis.
+        const double h = 0.5;
+        place_lights(q + vec3(0, h, 0));
+        const Film lit = render_scene(scene);
+        const dvec3 e = glm::normalize(dvec3(scene.camera.eye) - dvec3(q));
+        const dvec3 rd(0.7, 0.6, 0.5), I1(10, 20, 30), I2(1, 2, 3), I3(3, 2, 1);
+        const dvec3 want = 0.5 * dvec3(0.1, 0.2, 0.3) +
+                           (rd + dvec3(0.3 * std::pow(e.y, 4))) * (I1 / (h * h) + I2 / (0.5 * h + h * h) + I3 / (h * h));
+        expect_pixel(lit.color[lit.index(px, py)], want, 1e-5, 0, px, py);
+    }
 }
 
 TEST(RenderAnalytic, PointLightOnAWallDoesNotShadowThroughIt) {
@@ -713,8 +736,7 @@ TEST(RenderAnalytic, BitIdenticalForOneTwoThreeAndSevenThreads) {
         EXPECT_GT(hi, 0.5f);  // a lit image, not a blank one
         for (int threads : {2, 3, 7}) {
             const Film many = render_with_threads(scene, threads, &used);
-            std::printf("%s: %d threads asked, %d took part\n", name, threads, used);
-            EXPECT_LE(used, threads);
+            EXPECT_EQ(used, threads);
             ASSERT_EQ(one.color.size(), many.color.size());
             EXPECT_EQ(0, std::memcmp(one.color.data(), many.color.data(), one.color.size() * sizeof(Color)))
                 << threads << " threads";
