@@ -6,7 +6,9 @@
 #include "render/film.h"
 #include "scene/scene.h"
 
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,5 +32,13 @@ struct ImageMetadata {
 };
 
 void write_image(const Film& film, const Scene& scene, const std::filesystem::path& path, const ImageMetadata& meta);
+
+// A fault for testing the atomic write, never set in normal use: an EXR or PNG
+// is then written through a file that takes this many bytes and refuses the
+// rest, as a full disk does. It starts from GLANZ_WRITE_FAULT_AFTER_BYTES,
+// read once, so that the executable can be tested too. (OpenImageIO 2.4's
+// JPEG writer ignores such a file and its TIFF writer reads back what it
+// wrote, so those two formats are written as usual.)
+std::optional<std::uint64_t>& write_fault_after_bytes();
 
 }  // namespace glanz
