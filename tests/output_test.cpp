@@ -1,0 +1,288 @@
+// Writing images: the temporary file and rename when the writer fails part
+// way (through the byte-budget fault of image_output.h), and the 8-bit sRGB
+// encoding after each tonemap, read back with OpenImageIO.
+#include "test_util.h"
+
+#include "render/image_output.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <set>
+#include <vector>
+
+using namespace glanz;
+using namespace glanz::test;
+
+namespace {
+
+std::set<std::string> listing(const fs::path& dir) {
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+    return names;
+}
+
+// Sets the writer's fault for one scope, so that no other test sees it.
+struct WriteFault {
+    explicit WriteFault(std::uint64_t bytes) { write_fault_after_bytes() = bytes; }
+    ~WriteFault() { write_fault_after_bytes().reset(); }
+    WriteFault(const WriteFault&) = delete;
+    WriteFault& operator=(const WriteFault&) = delete;
+};
+
+Film flat_film(int width, int height, Color c) {
+    Film f;
+    f.width = width;
+    f.height = height;
+    f.color.assign(std::size_t(width) * height, c);
+    return f;
+}
+
+// A film whose pixels are all different, so that a file cut short anywhere
+// is a different file.
+Film varied_film(int width, int height) {
+    Film f = flat_film(width, height, Color(0));
+    for (std::size_t k = 0; k < f.color.size(); ++k)
+        f.color[k] = Color(float(k % 13) / 12.f, float(k % 7) / 6.f, float(k) / float(f.color.size()));
+    return f;
+}
+
+const ImageMetadata meta{{{"glanz:scene", "test.json"}, {"glanz:settings", "{}"}}};
+
+const Film& cut_film() {
+    static const Film film = varied_film(16, 8);
+    return film;
+}
+
+std::vector<float> read_float_pixels(const fs::path& file) {
+    auto in = OIIO::ImageInput::open(file.string());
+    if (!in) return {};
+    std::vector<float> px(std::size_t(in->spec().width) * in->spec().height * in->spec().nchannels);
+    if (!in->read_image(0, 0, 0, in->spec().nchannels, OIIO::TypeDesc::FLOAT, px.data())) return {};
+    return px;
+}
+
+// The size of the file that write_image makes of cut_film().
+std::uint64_t full_size(const std::string& ext) {
+    const TempDir dir;
+    write_image(cut_film(), Scene{}, dir / ("out" + ext), meta);
+    return fs::file_size(dir / ("out" + ext));
+}
+
+// For every budget n in [first, last) the write of cut_film() fails, the
+// earlier image keeps its bytes and nothing else is left in the directory;
+// with a budget of `enough` the new image is written (its pixels are those
+// of a write without the fault; the bytes differ in the header's time).
+void expect_cuts_fail_cleanly(const std::string& ext, std::uint64_t first, std::uint64_t last, std::uint64_t enough) {
+    const TempDir dir;
+    const fs::path out = dir / ("out" + ext), reference = dir / ("reference" + ext);
+    const Scene scene;
+    write_image(flat_film(16, 8, Color(0.25f, 0.5f, 0.75f)), scene, out, meta);
+    write_image(cut_film(), scene, reference, meta);
+    const std::string before = read_bytes(out);
+    const std::vector<float> expected = read_float_pixels(reference);
+    ASSERT_FALSE(expected.empty());
+    ASSERT_NE(read_float_pixels(out), expected);
+    fs::remove(reference);
+    const std::set<std::string> files = listing(dir.path());
+    int at_open = 0, later = 0;
+    for (std::uint64_t n = first; n < last; ++n) {
+        const WriteFault fault(n);
+        try {
+            write_image(cut_film(), scene, out, meta);
+            ADD_FAILURE() << ext << ": a write cut at byte " << n << " succeeded";
+        } catch (const InputError& e) {
+            // The header does not fit, so the file cannot be opened, as in an unwritable place.
+            EXPECT_NE(std::string(e.what()).find("cannot open for writing"), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find(out.string()), std::string::npos) << e.what();
+            ++at_open;
+        } catch (const std::runtime_error& e) {
+            EXPECT_NE(std::string(e.what()).find(out.string()), std::string::npos) << e.what();
+            ++later;
+        }
+        ASSERT_EQ(read_bytes(out), before) << ext << ", cut at byte " << n;
+        ASSERT_EQ(listing(dir.path()), files) << ext << ", cut at byte " << n;
+    }
+    std::printf("%s: cuts at [%llu, %llu): %d fail at open, %d later\n", ext.c_str(), (unsigned long long)first,
+                (unsigned long long)last, at_open, later);
+    const WriteFault fits(enough);
+    write_image(cut_film(), scene, out, meta);
+    EXPECT_EQ(read_float_pixels(out), expected);
+    EXPECT_EQ(listing(dir.path()), files);
+}
+
+// OpenEXR writes a table of chunk offsets (8 bytes per chunk) after the
+// header and writes it again with the real offsets when the file is closed:
+// a 16×8 ZIP image (16 scanlines per chunk) is one chunk, so the writer
+// writes the file's size plus 8 bytes.
+constexpr std::uint64_t exr_table_rewrite = 8;
+
+}  // namespace
+
+// Every cut in the header or the pixel data fails, in the open (header) or the write.
+TEST(AtomicWrite, ExrCutAtAnyByteKeepsTheEarlierImage) {
+    const std::uint64_t size = full_size(".exr");
+    expect_cuts_fail_cleanly(".exr", 0, size, size + exr_table_rewrite);
+}
+
+// A cut in the rewrite of the offset table is reported as success: OpenEXR
+// rewrites it as the file object is destroyed, where the error is dropped,
+// and the file is renamed into place with a table of zeros (which readers
+// that rebuild the table still read).
+TEST(AtomicWrite, DISABLED_ExrCutInTheOffsetTableKeepsTheEarlierImage) {
+    const std::uint64_t size = full_size(".exr");
+    expect_cuts_fail_cleanly(".exr", size, size + exr_table_rewrite, size + exr_table_rewrite);
+}
+
+// OpenImageIO 2.4's PNG writer records a short write in geterror() but
+// returns success from open, write_image and close, so write_image renames
+// the truncated file over the earlier image (an empty file when the budget
+// is 0). Run with --gtest_also_run_disabled_tests; it passes once
+// write_image also checks ImageOutput::has_error().
+TEST(AtomicWrite, DISABLED_PngCutAtAnyByteKeepsTheEarlierImage) {
+    const std::uint64_t size = full_size(".png");
+    expect_cuts_fail_cleanly(".png", 0, size, size);
+}
+
+namespace {
+
+// IEC 61966-2-1, in double precision.
+double srgb(double v) { return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055; }
+
+Color expected_tonemap(Color c, Tonemap mode) {
+    double x[3] = {c.r, c.g, c.b};
+    for (double& v : x) v = std::max(v, 0.0);
+    const double m = std::max({x[0], x[1], x[2]});
+    for (double& v : x) v = mode == Tonemap::preserve_hue && m > 1 ? v / m : std::min(v, 1.0);
+    return Color(float(x[0]), float(x[1]), float(x[2]));
+}
+
+// 255 · sRGB of a channel in [0, 1], before rounding.
+double code_of(float v) { return 255 * srgb(double(v)); }
+
+std::vector<std::uint8_t> read_rgb8(const fs::path& file, int width, int height) {
+    auto in = OIIO::ImageInput::open(file.string());
+    if (!in) {
+        ADD_FAILURE() << "cannot open " << file << ": " << OIIO::geterror();
+        return {};
+    }
+    EXPECT_EQ(in->spec().width, width);
+    EXPECT_EQ(in->spec().height, height);
+    EXPECT_EQ(in->spec().nchannels, 3);
+    std::vector<std::uint8_t> px(std::size_t(width) * height * 3);
+    EXPECT_TRUE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, px.data())) << in->geterror();
+    return px;
+}
+
+// Linear colours with every channel over [0, 2]: the first are chosen (an
+// orange at 4× the display range whose hue preserve-hue keeps, white, black,
+// values on the linear segment), the rest a sweep.
+Film test_colours(int width, int height) {
+    Film f = flat_film(width, height, Color(0));
+    const std::vector<Color> chosen = {{4, 2, 1},         {1, 1, 1},          {0, 0, 0},          {1.5f, 1.5f, 1.5f},
+                                       {0.001f, 0.002f, 0.003f}, {3, 0.3f, 0.03f}, {0.2f, 8, 0.5f}, {0.9f, 0.1f, 1}};
+    const std::size_t n = f.color.size();
+    for (std::size_t k = 0; k < n; ++k)
+        f.color[k] = k < chosen.size() ? chosen[k]
+                                       : Color(2.f * float(k) / float(n), 2.f * float(n - k) / float(n),
+                                               2.f * float((k * 7919) % n) / float(n));
+    return f;
+}
+
+}  // namespace
+
+// PNG is lossless, so each code is the rounded 255 · sRGB(tonemap(c)),
+// computed here in double. The library works in float: about six roundings
+// of relative size 2^-24 on a value ≤ 1 put its 255 · sRGB within about
+// 1e-4 of the double one, so a code may go either way only where the exact
+// value is within 2e-4 of a half; everywhere else it must match exactly.
+TEST(EightBitOutput, PngIsTheRoundedSrgbOfTheTonemap) {
+    const TempDir dir;
+    const Film film = test_colours(64, 64);
+    for (const Tonemap mode : {Tonemap::clamp, Tonemap::preserve_hue}) {
+        Scene scene;
+        scene.output.tonemap = mode;
+        const fs::path png = dir / "out.png";
+        write_image(film, scene, png, meta);
+        const std::vector<std::uint8_t> px = read_rgb8(png, 64, 64);
+        ASSERT_EQ(px.size(), film.color.size() * 3);
+        int near_half = 0;
+        for (std::size_t k = 0; k < film.color.size(); ++k) {
+            const Color t = expected_tonemap(film.color[k], mode);
+            for (int ch = 0; ch < 3; ++ch) {
+                const double x = code_of((&t.r)[ch]);
+                const int got = px[3 * k + ch];
+                if (std::abs(x - std::floor(x) - 0.5) < 2e-4) {
+                    ++near_half;
+                    EXPECT_TRUE(got == int(std::floor(x)) || got == int(std::ceil(x))) << k << "," << ch << ": " << x;
+                } else {
+                    ASSERT_EQ(got, int(std::lround(x))) << "pixel " << k << " channel " << ch << " linear "
+                                                        << (&film.color[k].r)[ch] << ", mode " << int(mode);
+                }
+            }
+        }
+        EXPECT_LT(near_half, 30);  // 12288 channels × 4e-4 ≈ 5 expected
+        std::printf("png, tonemap %d: %d of %zu channels within 2e-4 of a half code\n", int(mode), near_half,
+                    3 * film.color.size());
+    }
+    // The chosen colours by name: clamp turns the orange (4, 2, 1) white,
+    // preserve-hue keeps it orange at (1, 0.5, 0.25).
+    Scene scene;
+    scene.output.tonemap = Tonemap::preserve_hue;
+    write_image(film, scene, dir / "hue.png", meta);
+    std::vector<std::uint8_t> px = read_rgb8(dir / "hue.png", 64, 64);
+    EXPECT_EQ(px[0], 255);
+    EXPECT_EQ(px[1], std::lround(255 * srgb(0.5)));   // 188
+    EXPECT_EQ(px[2], std::lround(255 * srgb(0.25)));  // 137
+    scene.output.tonemap = Tonemap::clamp;
+    write_image(film, scene, dir / "clamp.png", meta);
+    px = read_rgb8(dir / "clamp.png", 64, 64);
+    EXPECT_EQ(px[0], 255);
+    EXPECT_EQ(px[1], 255);
+    EXPECT_EQ(px[2], 255);
+}
+
+// JPEG (quality 95) on flat 16×16 patches aligned to the 16×16 blocks of
+// 4:2:0 chroma subsampling: inside a patch only the DC coefficients are
+// non-zero, and only pixels at least 4 from a patch edge are compared, out
+// of reach of the decoder's chroma upsampling across patches. What remains:
+// Y, Cb, Cr rounded to integers (±0.5) plus the DC quantisation (step 2 at
+// quality 95 over a DC of 8 × the level: ±0.125), ±0.625 per component;
+// back to RGB the worst coefficient sum is B = Y + 1.772 Cb, 2.77 × 0.625 =
+// 1.73, and the final rounding adds 0.5: 2.23, so no channel may be off by
+// more than 2 codes from the exact sRGB code.
+TEST(EightBitOutput, JpegFlatPatchesAreWithinTwoCodes) {
+    const TempDir dir;
+    const int size = 16, cols = 8, rows = 4, width = cols * size, height = rows * size;
+    const Film colours = test_colours(cols, rows);
+    Film film = flat_film(width, height, Color(0));
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x)
+            film.color[std::size_t(y) * width + x] = colours.color[std::size_t(y / size) * cols + x / size];
+    for (const Tonemap mode : {Tonemap::clamp, Tonemap::preserve_hue}) {
+        Scene scene;
+        scene.output.tonemap = mode;
+        const fs::path jpg = dir / "out.jpg";
+        write_image(film, scene, jpg, meta);
+        const std::vector<std::uint8_t> px = read_rgb8(jpg, width, height);
+        ASSERT_EQ(px.size(), film.color.size() * 3);
+        double worst = 0;
+        for (int p = 0; p < cols * rows; ++p) {
+            const Color t = expected_tonemap(colours.color[p], mode);
+            for (int y = 4; y < size - 4; ++y)
+                for (int x = 4; x < size - 4; ++x) {
+                    const std::size_t k = std::size_t((p / cols) * size + y) * width + (p % cols) * size + x;
+                    for (int ch = 0; ch < 3; ++ch) {
+                        const double err = px[3 * k + ch] - std::lround(code_of((&t.r)[ch]));
+                        worst = std::max(worst, std::abs(err));
+                        ASSERT_LE(std::abs(err), 2) << "patch " << p << " channel " << ch << ", mode " << int(mode);
+                    }
+                }
+        }
+        std::printf("jpeg, tonemap %d: largest error %g codes\n", int(mode), worst);
+    }
+}
