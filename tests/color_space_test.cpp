@@ -6,8 +6,11 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <fstream>
+#include <string>
 #include <vector>
 
+#include "core/cie_data.h"
 #include "core/error.h"
 #include "core/rgb_to_spectrum.h"
 
@@ -35,6 +38,36 @@ struct SplitMix {
     }
 };
 
+// The CIE 1931 2-degree observer straight from colord-data's file, read here
+// rather than through cie_data.cpp: x, y, z at 360, 365, ..., 830 nm.
+using ObserverTable = std::array<std::vector<double>, 3>;
+ObserverTable read_observer_file() {
+    std::ifstream in(cie_data_dir() + "/cmf/CIE1931-2deg-XYZ.cmf");
+    std::string token;
+    while (in >> token && token != "BEGIN_DATA") {
+    }
+    ObserverTable o;
+    for (auto& row : o)
+        for (int i = 0; i < 95 && in >> token; ++i) row.push_back(std::stod(token));
+    return o;
+}
+
+// xy of Planck's law (c2 in m K) over [360, 830] nm: trapezoid rule at
+// 0.1 nm on the linearly interpolated 5 nm observer, whose own quadrature
+// error is ~1e-9 in xy here (1/2500 of that of 5 nm steps).
+glm::dvec2 planck_xy(double kelvin, const ObserverTable& o, double c2 = 1.438776877e-2) {
+    const int n = 4700;
+    glm::dvec3 sum(0);
+    for (int i = 0; i <= n; ++i) {
+        const double l = 360 + 470.0 * i / n, t = (l - 360) / 5;
+        const int k = std::min(int(t), 93);
+        const double f = t - k, m = l * 1e-9;
+        const double w = (i == 0 || i == n ? 0.5 : 1.0) / (m * m * m * m * m * std::expm1(c2 / (m * kelvin)));
+        for (int c = 0; c < 3; ++c) sum[c] += w * ((1 - f) * o[c][k] + f * o[c][k + 1]);
+    }
+    return xyz_to_xy(sum);
+}
+
 }  // namespace
 
 TEST(Colorimetry, EqualEnergyOnWhiteIsWhitePointE) {
@@ -51,7 +84,11 @@ TEST(Colorimetry, D65OnWhiteIsSrgbWhite) {
     const ColorSpace& cs = srgb_color_space();
     glm::dvec3 xyz = reflectance_to_xyz(make_constant_spectrum(1), cs.illuminant, bins5());
     glm::dvec3 rgb = xyz_to_rgb(cs, xyz);
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(rgb[k], xyz.y, 1e-3);
+    // The D65 table's white (0.31271, 0.32902 over 5 nm bins) is not the
+    // standard's rounded (0.3127, 0.3290), and the 4-digit matrix is not
+    // exact: together 9.3e-5 off 1 (in r), computed by hand from the same
+    // tables. 2e-4 leaves room for that and no more.
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(rgb[k], xyz.y, 2e-4);
 }
 
 TEST(Colorimetry, PublishedChromaticities) {
@@ -85,11 +122,23 @@ TEST(Colorimetry, PublishedChromaticities) {
 }
 
 TEST(Colorimetry, PlanckianLocusAt6504K) {
-    // Planckian locus, CIE 1931: (0.3135, 0.3236) at 6500 K; it moves by
-    // about 1e-5 per 4 K here.
+    // Against Planck's law with the CODATA 2018 c2 = hc/k, integrated in the
+    // test. The library's 5 nm bins differ from that by their trapezoid
+    // error, 3.7e-6 in x and 4.0e-6 in y (measured); 2e-5 leaves 5x room.
+    // The locus moves 9e-4 over 60 K here, and an older c2 = 1.4380e-2
+    // shifts it by 5.4e-5: both fail the bound, while 1e-4 would pass the
+    // second.
+    const ObserverTable o = read_observer_file();
+    ASSERT_EQ(o[2].size(), 95u);
+    glm::dvec2 ref = planck_xy(6504, o);
     glm::dvec2 xy = xy_of(make_blackbody_spectrum(6504));
-    EXPECT_NEAR(xy.x, 0.3135, 1e-3);
-    EXPECT_NEAR(xy.y, 0.3236, 1e-3);
+    EXPECT_NEAR(xy.x, ref.x, 2e-5);
+    EXPECT_NEAR(xy.y, ref.y, 2e-5);
+    // The reference itself: the published locus, (0.3135, 0.3236) at 6500 K
+    // (CIE 15:2004, c2 = 1.4388e-2), to its rounding and that c2.
+    glm::dvec2 published = planck_xy(6500, o, 1.4388e-2);
+    EXPECT_NEAR(published.x, 0.3135, 6e-5);
+    EXPECT_NEAR(published.y, 0.3236, 6e-5);
     // Lower temperatures are redder: x grows monotonically towards 2000 K.
     EXPECT_GT(xy_of(make_blackbody_spectrum(2000)).x, xy_of(make_blackbody_spectrum(3000)).x);
     EXPECT_GT(xy_of(make_blackbody_spectrum(3000)).x, xy.x);
