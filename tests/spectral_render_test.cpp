@@ -101,29 +101,35 @@ TEST(SpectralRender, EqualEnergyOnWhiteGivesTheWhitePointOfE) {
 
 // D65 (Y = 1, times scale) on white is sRGB white times the scale, and so is
 // a plain number, whose spectrum is the upsampled RGB grey (D65 shaped).
+// With 5 nm bins the D65 table's white is 9.3e-5 off the standard's (see
+// Colorimetry.D65OnWhiteIsSrgbWhite), 6.5e-5 at Y = 0.7: bound 2e-4. With
+// 10 nm bins the trapezoid error over the 5 nm table adds to it: 5.3e-4
+// measured (in b), bound 8e-4.
 TEST(SpectralRender, D65OnWhiteIsSrgbWhiteTimesY) {
     for (const char* light : {R"({"illuminant": "D65", "scale": 0.7})", "0.7"}) {
         for (const char* mode : {bins5_mode, R"({"mode": "spectral", "wavelengths": {"bins": 10}})"}) {
             const SpectralFilm f = render_spectral_scene(scene_from_json(white_card(mode, light)));
             const Color c = f.rgb.color[5];
             SCOPED_TRACE(std::string(light) + " " + mode);
-            EXPECT_NEAR(c.r, 0.7, 1e-3);
-            EXPECT_NEAR(c.g, 0.7, 1e-3);
-            EXPECT_NEAR(c.b, 0.7, 1e-3);
+            const double tol = mode == bins5_mode ? 2e-4 : 8e-4;
+            EXPECT_NEAR(c.r, 0.7, tol);
+            EXPECT_NEAR(c.g, 0.7, tol);
+            EXPECT_NEAR(c.b, 0.7, tol);
             EXPECT_NEAR(f.xyz[5].y, 0.7, 1e-4);
         }
     }
 }
 
 // Bradford white balance to illuminant A: a white card under A becomes sRGB
-// white; without it, it is the orange of A.
+// white; without it, it is the orange of A. The adaptation maps the white of
+// the same bins exactly, so only float rounding remains (0 measured).
 TEST(SpectralRender, WhiteBalanceMapsTheIlluminantsWhiteToWhite) {
     const std::string light = R"({"illuminant": "A", "scale": 0.5})";
     const Color balanced = render_spectral_scene(scene_from_json(white_card(
         R"({"mode": "spectral", "wavelengths": {"bins": 5}, "white_balance": "A"})", light))).rgb.color[0];
-    EXPECT_NEAR(balanced.r, 0.5, 1e-3);
-    EXPECT_NEAR(balanced.g, 0.5, 1e-3);
-    EXPECT_NEAR(balanced.b, 0.5, 1e-3);
+    EXPECT_NEAR(balanced.r, 0.5, 1e-6);
+    EXPECT_NEAR(balanced.g, 0.5, 1e-6);
+    EXPECT_NEAR(balanced.b, 0.5, 1e-6);
     const Color raw = render_spectral_scene(scene_from_json(white_card(bins5_mode, light))).rgb.color[0];
     EXPECT_GT(raw.r, 1.5 * raw.b);
 }
