@@ -3,11 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <string>
 
 #include "core/cie_data.h"
+#include "core/color_space.h"
 #include "core/error.h"
 
 using namespace glanz;
@@ -23,6 +25,66 @@ std::string input_error(F f) {
         return e.what();
     }
     return "";
+}
+
+// CIE 1960 UCS u, v.
+glm::dvec2 uv_of(glm::dvec3 xyz) {
+    const double d = xyz.x + 15 * xyz.y + 3 * xyz.z;
+    return {4 * xyz.x / d, 6 * xyz.y / d};
+}
+
+// The colour rendering index of CIE 13.3 (1995), computed here step by step:
+// R1 ... R14 of a test source, and its correlated colour temperature.
+struct Rendering {
+    double cct = 0;
+    std::array<double, 14> r{};
+    double ra() const {
+        double sum = 0;
+        for (int i = 0; i < 8; ++i) sum += r[i];
+        return sum / 8;
+    }
+};
+
+Rendering colour_rendering(const Spectrum& source) {
+    const SpectralBins bins = make_spectral_bins(5);
+    const Spectrum white = make_constant_spectrum(1);
+    const glm::dvec2 uv_k = uv_of(reflectance_to_xyz(white, source, bins));
+    // CCT: the black body nearest in uv, by golden-section search in mired.
+    auto distance = [&](double mired) {
+        return glm::length(uv_of(reflectance_to_xyz(white, make_blackbody_spectrum(1e6 / mired), bins)) - uv_k);
+    };
+    double lo = 1e6 / 25000, hi = 1e6 / 1000;
+    const double g = (std::sqrt(5.0) - 1) / 2;
+    for (int i = 0; i < 80; ++i) {
+        const double m1 = hi - g * (hi - lo), m2 = lo + g * (hi - lo);
+        if (distance(m1) < distance(m2)) hi = m2;
+        else lo = m1;
+    }
+    Rendering out;
+    out.cct = 2e6 / (lo + hi);
+    // The reference: a black body below 5000 K, CIE daylight from 5000 K.
+    const Spectrum ref = out.cct < 5000 ? make_blackbody_spectrum(out.cct) : make_daylight_spectrum(out.cct);
+    const glm::dvec2 uv_r = uv_of(reflectance_to_xyz(white, ref, bins));
+    auto cd = [](glm::dvec2 uv) {
+        return glm::dvec2((4 - uv.x - 10 * uv.y) / uv.y, (1.708 * uv.y + 0.404 - 1.481 * uv.x) / uv.y);
+    };
+    const glm::dvec2 cd_k = cd(uv_k), cd_r = cd(uv_r);
+    // CIE 1964 U*, V*, W* relative to the reference white.
+    auto uvw = [&](double y, glm::dvec2 uv) {
+        const double w = 25 * std::cbrt(100 * y) - 17;
+        return glm::dvec3(13 * w * (uv.x - uv_r.x), 13 * w * (uv.y - uv_r.y), w);
+    };
+    for (int i = 0; i < 14; ++i) {
+        const Spectrum tcs = make_tcs_spectrum(i + 1);
+        const glm::dvec3 k = reflectance_to_xyz(tcs, source, bins), r = reflectance_to_xyz(tcs, ref, bins);
+        // Von Kries adaptation of the sample under the test source (in c, d).
+        const glm::dvec2 ci = cd(uv_of(k));
+        const double c = cd_r.x / cd_k.x * ci.x, d = cd_r.y / cd_k.y * ci.y;
+        const double den = 16.518 + 1.481 * c - d;
+        const glm::dvec2 adapted((10.872 + 0.404 * c - 4 * d) / den, 5.520 / den);
+        out.r[i] = 100 - 4.6 * glm::length(uvw(k.y, adapted) - uvw(r.y, uv_of(r)));
+    }
+    return out;
 }
 
 }  // namespace
@@ -170,6 +232,58 @@ TEST(Tcs, FifteenSamplesAreReflectances) {
         }
     }
     EXPECT_THROW(make_tcs_spectrum(16), InputError);
+}
+
+TEST(Tcs, GeneralColourRenderingIndexOfTheFluorescentIlluminants) {
+    // CIE 15:2004, table T.8.2: CCT and Ra (CIE 13.3, rounded to integers)
+    // of F1 ... F12. Ra depends on TCS01 ... TCS08 only, R9 ... R14 not at
+    // all; a sample row missing, shifted or rescaled moves Ra by several.
+    // colord-data gives the samples to 2 decimals where CIE 13.3 has 3:
+    // Ra here is 0.05 ... 0.45 off the printed integers (F8 the most), within
+    // their rounding of 0.5.
+    const std::array<std::array<double, 2>, 12> published = {{{6430, 76}, {4230, 64}, {3450, 57}, {2940, 51},
+                                                               {6350, 72}, {4150, 59}, {6500, 90}, {5000, 95},
+                                                               {4150, 90}, {5000, 81}, {4000, 83}, {3000, 83}}};
+    for (int i = 0; i < 12; ++i) {
+        std::string name = "F";
+        name += std::to_string(i + 1);
+        const Rendering r = colour_rendering(make_cie_illuminant(name));
+        // The table rounds CCT to 10 K (F8 and F10 are near 4990 K).
+        EXPECT_NEAR(r.cct, published[i][0], 15) << name;
+        EXPECT_NEAR(r.ra(), published[i][1], 0.5) << name;
+    }
+}
+
+TEST(Tcs, MunsellNotationsOfCie133) {
+    // CIE 13.3 (1995), table 1, names each sample by its (approximate)
+    // Munsell notation: TCS01 7.5 R 6/4, 02 5 Y 6/4, 03 5 GY 6/8, 04 2.5 G
+    // 6/6, 05 10 BG 6/4, 06 5 PB 6/8, 07 2.5 P 6/8, 08 10 P 6/8, 09 4.5 R
+    // 4/13, 10 5 Y 8/10, 11 4.5 G 5/8, 12 3 PB 3/11, 13 5 YR 8/4, 14 5 GY 4/4.
+    // The value V from Y under D65 (ASTM D1535's polynomial for Y(V), in %)
+    // is within 0.17 of the notation for all 14 (measured), so 0.25.
+    const int value[14] = {6, 6, 6, 6, 6, 6, 6, 6, 4, 8, 5, 3, 8, 4};
+    const SpectralBins bins = make_spectral_bins(5);
+    const Spectrum d65 = make_cie_illuminant(CieIlluminant::D65);
+    const glm::dvec3 white = reflectance_to_xyz(make_constant_spectrum(1), d65, bins);
+    auto munsell_y = [](double v) {
+        return v * (1.1914 + v * (-0.22533 + v * (0.23352 + v * (-0.020484 + v * 0.00081939))));
+    };
+    double last_hue = 0;
+    for (int i = 0; i < 14; ++i) {
+        const glm::dvec3 xyz = reflectance_to_xyz(make_tcs_spectrum(i + 1), d65, bins);
+        double lo = 0, hi = 10;  // Y(V) increases on [0, 10]
+        for (int k = 0; k < 60; ++k) (munsell_y(0.5 * (lo + hi)) < 100 * xyz.y ? lo : hi) = 0.5 * (lo + hi);
+        EXPECT_NEAR(0.5 * (lo + hi), value[i], 0.25) << "TCS" << i + 1;
+        // TCS01 ... TCS08 go once round the hue circle, from red through
+        // yellow, green and blue to purple: their CIELAB hue angles increase.
+        if (i < 8) {
+            const glm::dvec3 lab = xyz_to_lab(xyz, white);
+            double hue = std::atan2(lab.z, lab.y) * 180 / 3.14159265358979323846;
+            if (hue < 0) hue += 360;
+            EXPECT_GT(hue, last_hue) << "TCS" << i + 1;
+            last_hue = hue;
+        }
+    }
 }
 
 TEST(Bins, TrapezoidWeightsSpanTheRange) {
