@@ -236,11 +236,11 @@ TEST(Tcs, FifteenSamplesAreReflectances) {
 
 TEST(Tcs, GeneralColourRenderingIndexOfTheFluorescentIlluminants) {
     // CIE 15:2004, table T.8.2: CCT and Ra (CIE 13.3, rounded to integers)
-    // of F1 ... F12. Ra depends on TCS01 ... TCS08 only, R9 ... R14 not at
-    // all; a sample row missing, shifted or rescaled moves Ra by several.
-    // colord-data gives the samples to 2 decimals where CIE 13.3 has 3:
-    // Ra here is 0.05 ... 0.45 off the printed integers (F8 the most), within
-    // their rounding of 0.5.
+    // of F1 ... F12. Ra depends on TCS01 ... TCS08 only (their order not at
+    // all: MunsellNotationsOfCie133 checks that); reading each sample's
+    // neighbour instead moves Ra by 0.6 ... 13 here. colord-data gives the
+    // samples to 2 decimals where CIE 13.3 has 3: Ra here is 0.05 ... 0.45
+    // off the printed integers (F8 the most), within their rounding of 0.5.
     const std::array<std::array<double, 2>, 12> published = {{{6430, 76}, {4230, 64}, {3450, 57}, {2940, 51},
                                                                {6350, 72}, {4150, 59}, {6500, 90}, {5000, 95},
                                                                {4150, 90}, {5000, 81}, {4000, 83}, {3000, 83}}};
