@@ -384,6 +384,21 @@ TEST(SpectralScene, ColorModeDefaults) {
     EXPECT_TRUE(s.spectral->white_balance);
 }
 
+// The seed takes every integer a JSON number holds exactly, [0, 2^53], not
+// only those of an int: seeds past 2^31 stay distinct.
+TEST(SpectralScene, SeedsBeyondIntRange) {
+    auto seed_of = [](const std::string& seed) {
+        return scene_from_json(white_card(R"({"mode": "spectral", "wavelengths": {"stratified": 3, "seed": )" + seed + "}}",
+                                          "1")).spectral->wavelengths.seed;
+    };
+    EXPECT_EQ(seed_of("2147483648"), 2147483648u);
+    EXPECT_EQ(seed_of("1099511627776"), 1099511627776u);
+    EXPECT_EQ(seed_of("9007199254740992"), 9007199254740992u);
+    EXPECT_EQ(seed_of("1e6"), 1000000u);
+    for (const char* bad : {"9007199254740994", "-1", "2.5"})
+        EXPECT_NE(input_error_of([&] { seed_of(bad); }).find("color.wavelengths.seed"), std::string::npos) << bad;
+}
+
 TEST(SpectralScene, BadInputNamesTheJsonPath) {
     TempDir dir;
     auto error = [&](const std::string& text) {

@@ -5,6 +5,7 @@
 #include "scene/scene.h"
 
 #include <algorithm>
+#include <cmath>
 #include <variant>
 
 namespace glanz {
@@ -142,7 +143,15 @@ std::optional<SpectralScene> read_color_mode(const Field& f) {
             ss.wavelengths.kind = WavelengthSampling::Kind::stratified;
             ss.wavelengths.count = n.integer(3, 3 * 1024);
             if (ss.wavelengths.count % 3 != 0) n.fail("must be a multiple of 3 (three wavelengths per pass), got " + n.shown());
-            if (w.has("seed")) ss.wavelengths.seed = std::uint64_t(w["seed"].integer(0, 1L << 53));
+            if (w.has("seed")) {
+                // Any integer a JSON number holds exactly; Field::integer
+                // returns an int, which cannot hold most of them.
+                const Field g = w["seed"];
+                const double seed = g.number();
+                if (!(seed >= 0 && seed <= 0x1p53 && std::floor(seed) == seed))
+                    g.fail("must be an integer in [0, 9007199254740992], got " + g.shown());
+                ss.wavelengths.seed = std::uint64_t(seed);
+            }
             // Per pixel sample (the default) or one set for the whole frame.
             const bool per_sample = !w.has("per") || w["per"].choice({"sample", "frame"}) == 0;
             ss.wavelengths.sets = per_sample ? default_wavelength_sets : 1;
