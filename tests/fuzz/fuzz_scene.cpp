@@ -5,18 +5,25 @@
 // folder. A scene either loads or is rejected with an InputError; anything
 // else escaping (another exception, a crash, a sanitizer report) is a bug.
 // A scene that loads is rendered at a few pixels when it is small enough,
-// and its image must be free of NaN, Inf and negative values.
+// and its image must be free of NaN, Inf and negative values. Spectral
+// scenes ("color": {"mode": "spectral"}) go through the spectral render with
+// at most 4 passes (10 nm bins become 12 stratified wavelengths), so that
+// the spectra of every colour are evaluated without making runs slow.
 #include "accel/accel.h"
 #include "core/error.h"
 #include "render/plan.h"
 #include "render/render.h"
+#include "render/spectral.h"
 #include "scene/load_scene.h"
+#include "scene/spectral_scene.h"
 
 #include <xmmintrin.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -51,15 +58,45 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     scene.image.width = std::min(scene.image.width, 4);
     scene.image.height = std::min(scene.image.height, 3);
     scene.image.spp = std::min(scene.image.spp, 4);
+    if (scene.spectral) {
+        // 32 or 16 passes of bins, or up to 1024 / 3 · 64 of stratified
+        // wavelengths, would dominate the run: at most 4 passes, with the
+        // input's seed and (up to 4) sets.
+        auto spectral = std::make_shared<glanz::SpectralScene>(*scene.spectral);
+        glanz::WavelengthSampling& w = spectral->wavelengths;
+        if (w.kind == glanz::WavelengthSampling::Kind::bins) {
+            w.kind = glanz::WavelengthSampling::Kind::stratified;
+            w.count = 12;
+        }
+        w.sets = std::min(w.sets, 4);
+        w.count = std::max(3, std::min(w.count, 12 / w.sets / 3 * 3));
+        scene.spectral = spectral;
+    }
     const unsigned mxcsr = _mm_getcsr();
     const glanz::Accel accel(scene, glanz::accel_options(scene));
     const glanz::Plan plan = glanz::make_plan(scene);
     glanz::RenderStats stats;
-    const glanz::Film film = glanz::render(scene, accel, plan, glanz::RenderOptions{}, stats);
+    glanz::Film film;
+    std::vector<glm::dvec3> xyz;
+    if (scene.spectral) {
+        glanz::SpectralFilm f = glanz::render_spectral_film(scene, accel, plan, glanz::RenderOptions{}, stats);
+        film = std::move(f.rgb);
+        xyz = std::move(f.xyz);
+    } else {
+        film = glanz::render(scene, accel, plan, glanz::RenderOptions{}, stats);
+    }
     _mm_setcsr(mxcsr);
+    // Spectral: linear sRGB may be negative outside its gamut, but XYZ (a
+    // sum of radiance times the non-negative colour matching functions)
+    // may not.
     for (const glanz::Color& c : film.color)
-        if (!glanz::is_finite(c) || glanz::min_channel(c) < 0) {
+        if (!glanz::is_finite(c) || (!scene.spectral && glanz::min_channel(c) < 0)) {
             std::fprintf(stderr, "bad pixel value %g %g %g\n", c.r, c.g, c.b);
+            std::abort();
+        }
+    for (const glm::dvec3& v : xyz)
+        if (!(v.x >= 0 && v.y >= 0 && v.z >= 0) || !std::isfinite(v.x + v.y + v.z)) {
+            std::fprintf(stderr, "bad XYZ %g %g %g\n", v.x, v.y, v.z);
             std::abort();
         }
     return 0;
