@@ -2,6 +2,9 @@
 file(GLOB GLANZ_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(glanz_tests ${GLANZ_TEST_SOURCES})
 target_link_libraries(glanz_tests PRIVATE glanz_core OpenImageIO::OpenImageIO GTest::gtest_main)
+# SKIP_WITHOUT (a skip that fails under CI=true) in every test source, so
+# that a test which needs an optional package can use it without more.
+target_compile_options(glanz_tests PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/ci_skip.h)
 # Tests that run the command line need the executable and the shipped files.
 target_compile_definitions(glanz_tests PRIVATE
   GLANZ_EXE="$<TARGET_FILE:glanz>"
@@ -18,8 +21,8 @@ gtest_discover_tests(glanz_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY
 
 # gl_reference: OpenGL's own flat / Gouraud / Phong images through Mesa's
 # OSMesa, for the comparison test. Built only when OSMesa and the GL headers
-# are there; the test skips itself otherwise. libOSMesa must come before any
-# libGL (see gl_reference/README.md).
+# are there; the test skips itself otherwise (and fails under CI=true).
+# libOSMesa must come before any libGL (see gl_reference/README.md).
 find_package(PkgConfig QUIET)
 if(PkgConfig_FOUND)
   pkg_check_modules(OSMESA QUIET IMPORTED_TARGET osmesa)

@@ -46,7 +46,7 @@ void expect_identical(const ImportedFile& a, const ImportedFile& b) {
 }
 
 TEST(IsolatedImport, RealFilesImportBitForBitAsInProcess) {
-    if (!fs::exists(models)) GTEST_SKIP() << "assimp-testmodels is not installed";
+    if (!fs::exists(models)) SKIP_WITHOUT("assimp-testmodels", models);
     const fs::path files[] = {models / "PLY/cube.ply", models / "PLY/Wuson.ply", models / "OBJ/spider.obj",
                               models / "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"};
     std::size_t triangles = 0;
@@ -264,7 +264,7 @@ TEST(GltfCheck, LeavesOtherFormatsAndValidFilesAlone) {
     check_gltf(dir / "tri.obj", where);
     write_text(dir / "v1.gltf", R"({"asset": {"version": "1.0"}, "accessors": {"a": {"count": 99}}})");
     check_gltf(dir / "v1.gltf", where);
-    if (!fs::exists(models)) GTEST_SKIP() << "assimp-testmodels is not installed";
+    if (!fs::exists(models)) SKIP_WITHOUT("assimp-testmodels", models);
     for (const char* f : {"glTF2/BoxTextured-glTF/BoxTextured.gltf", "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb",
                           "glTF2/BoxTextured-glTF-Embedded/BoxTextured.gltf",
                           "glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb"})

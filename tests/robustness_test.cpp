@@ -738,7 +738,7 @@ TEST(BadMeshes, OutOfRangeIndicesRejectTheFile) {
 // an InputError or a mesh with only finite data, never a crash.
 TEST(BadMeshes, AssimpsBrokenTestModels) {
     const fs::path root = "/usr/share/assimp/models";
-    if (!fs::exists(root / "invalid")) GTEST_SKIP() << "assimp-testmodels is not installed";
+    if (!fs::exists(root / "invalid")) SKIP_WITHOUT("assimp-testmodels", root / "invalid");
     std::vector<fs::path> files;
     for (const auto& e : fs::directory_iterator(root / "invalid"))
         // OutOfMemory.off states 353535235358 faces; it has a test of its own.
@@ -770,7 +770,7 @@ TEST(BadMeshes, AssimpsBrokenTestModels) {
 // glanz checks the counts against the file size first.
 TEST(BadMeshes, OffWithAbsurdFaceCountIsAnInputError) {
     const fs::path f = "/usr/share/assimp/models/invalid/OutOfMemory.off";
-    if (!fs::exists(f)) GTEST_SKIP() << "assimp-testmodels is not installed";
+    if (!fs::exists(f)) SKIP_WITHOUT("assimp-testmodels", f);
     input_error_of([&] { import_mesh_file(f, "s.json: objects[0].file"); });
 }
 
@@ -780,7 +780,7 @@ TEST(BadMeshes, OffWithAbsurdFaceCountIsAnInputError) {
 // The policy (README, "Meshes with bad data") is to reject the file.
 TEST(BadMeshes, IndexOutOfRangeGltfIsAnInputError) {
     const fs::path f = "/usr/share/assimp/models/glTF2/IndexOutOfRange/IndexOutOfRange.gltf";
-    if (!fs::exists(f)) GTEST_SKIP() << "assimp-testmodels is not installed";
+    if (!fs::exists(f)) SKIP_WITHOUT("assimp-testmodels", f);
     const std::string e = input_error_of([&] { import_mesh_file(f, "s.json: objects[0].file"); });
     EXPECT_EQ(e.rfind("s.json: objects[0].file: glTF " + f.string() + ": meshes[0].primitives[0].indices: index ", 0), 0u) << e;
     EXPECT_NE(e.find("is out of range: the primitive has 24 vertices"), std::string::npos) << e;
