@@ -1,8 +1,11 @@
 // glanz's flat, Gouraud and Phong images against a real rasterizer: the same
 // mesh scene rendered by tests/gl_reference (OpenGL through Mesa's OSMesa:
 // fixed-function flat and Gouraud, a GLSL Blinn-Phong fragment shader) in the
-// same conventions. Pixels next to a silhouette are left out, since coverage
-// along edges is decided differently by a ray tracer and a rasterizer.
+// same conventions, both in 32-bit float and compared without clamping. A
+// backdrop shows the camera its back side, so GL's two-sided lighting is
+// compared too. Pixels next to a silhouette are left out, since coverage along
+// edges is decided differently by a ray tracer and a rasterizer.
+#include "ci_skip.h"
 #include "test_util.h"
 
 #include <OpenImageIO/imageio.h>
@@ -16,7 +19,7 @@ namespace {
 constexpr int width = 200, height = 150;
 
 // The numbers of the scene, written once and used for both renderers.
-constexpr const char* eye = "[0, 2.5, 6]", *target = "[0, 0.8, 0]";
+constexpr dvec3 eye{0, 2.5, 6}, target{0, 0.8, 0}, up{0, 1, 0};
 constexpr double fovy = 40;
 constexpr const char* light_position = "[2.5, 3, 2]", *light_color = "[6, 6, 6]";
 constexpr const char* attenuation = "[0.4, 0.3, 0.25]";
@@ -24,6 +27,13 @@ constexpr const char* ambient = "[0.05, 0.05, 0.05]";
 constexpr const char* ma = "[0.7, 0.5, 0.3]", *md = "[0.8, 0.5, 0.3]", *ms = "[0.5, 0.5, 0.5]";
 constexpr double shininess = 32;
 constexpr const char* background = "[0.1, 0.1, 0.15]";
+
+std::string json3(const dvec3& v) {
+    std::ostringstream s;
+    s.precision(17);
+    s << '[' << v.x << ", " << v.y << ", " << v.z << ']';
+    return s.str();
+}
 
 // A ground square y = 0 over [−3, 3]², 4 × 4 quads, normal +y, wound
 // counter-clockwise seen from above.
@@ -40,20 +50,50 @@ std::string ground_obj() {
     return s.str();
 }
 
+// Behind the sphere, a piece of a larger sphere about the same centre
+// (radius 2.8, azimuth ±60° about −z, elevation −15° to 35°), 8 × 4 quads
+// with smooth normals. Normals and winding face outward, away from the
+// camera: what the camera sees is its back side, lit (two-sided) with the
+// negated normal, and the light is on that side.
+constexpr dvec3 backdrop_centre{0, 1, 0};
+constexpr double backdrop_radius = 2.8;
+std::string backdrop_obj() {
+    constexpr int nu = 8, nv = 4;
+    std::ostringstream s;
+    s.precision(17);
+    for (int j = 0; j <= nv; ++j)
+        for (int i = 0; i <= nu; ++i) {
+            const double az = (-60 + 120.0 * i / nu) * M_PI / 180, el = (-15 + 50.0 * j / nv) * M_PI / 180;
+            const dvec3 n{std::cos(el) * std::sin(az), std::sin(el), -std::cos(el) * std::cos(az)};
+            const dvec3 p = backdrop_centre + backdrop_radius * n;
+            s << "v " << p.x << ' ' << p.y << ' ' << p.z << "\nvn " << n.x << ' ' << n.y << ' ' << n.z << '\n';
+        }
+    for (int j = 0; j < nv; ++j)
+        for (int i = 0; i < nu; ++i) {
+            // a → b is +azimuth, a → d +elevation; (d − a) × (c − a) points outward.
+            const int a = 1 + j * (nu + 1) + i, b = a + 1, c = a + nu + 2, d = a + nu + 1;
+            s << "f " << a << "//" << a << ' ' << d << "//" << d << ' ' << c << "//" << c << '\n';
+            s << "f " << a << "//" << a << ' ' << c << "//" << c << ' ' << b << "//" << b << '\n';
+        }
+    return s.str();
+}
+
 std::string glanz_scene(const std::string& shading) {
-    return std::string(R"({"camera": {"eye": )") + eye + R"(, "target": )" + target + R"(, "fovy": )" +
-           std::to_string(fovy) + R"(},
+    return std::string(R"({"camera": {"eye": )") + json3(eye) + R"(, "target": )" + json3(target) + R"(, "up": )" +
+           json3(up) + R"(, "fovy": )" + std::to_string(fovy) + R"(},
         "image": {"width": )" + std::to_string(width) + R"(, "height": )" + std::to_string(height) +
            R"(, "background": )" + background + R"(},
         "output": {"aovs": ["object"]}, "shading": ")" + shading + R"(",
         "materials": {"m": {"ambient": )" + ma + R"(, "diffuse": )" + md + R"(, "specular": )" + ms +
            R"(, "shininess": )" + std::to_string(shininess) + R"(, "highlight": "blinn"}},
         "objects": [{"shape": "sphere", "center": [0, 1, 0], "radius": 1, "segments": [24, 12], "material": "m"},
-                    {"shape": "mesh", "file": "ground.obj", "material": "m"}],
+                    {"shape": "mesh", "file": "ground.obj", "material": "m"},
+                    {"shape": "mesh", "file": "backdrop.obj", "material": "m", "two_sided": true}],
         "lights": [{"type": "ambient", "intensity": )" + ambient + R"(},
                    {"type": "point", "position": )" + light_position + R"(, "intensity": )" + light_color +
            R"(, "falloff": )" + attenuation + R"(, "shadows": false}]})";
 }
+constexpr float backdrop_object = 2;  // its index in "objects"
 
 // gl_reference's input: glanz's own meshes (after loading, so the vertex
 // order, normals and triangle order are the ones glanz renders), one mesh.
@@ -79,7 +119,7 @@ std::string gl_input(const Scene& s, const std::string& mode) {
         base += unsigned(m.positions.size());
     }
     return std::string(R"({"width": )") + std::to_string(width) + R"(, "height": )" + std::to_string(height) +
-           R"(, "camera": {"eye": )" + eye + R"(, "target": )" + target + R"(, "up": [0, 1, 0], "fovy": )" +
+           R"(, "camera": {"eye": )" + json3(eye) + R"(, "target": )" + json3(target) + R"(, "up": )" + json3(up) + R"(, "fovy": )" +
            std::to_string(fovy) + R"(, "near": 0.1, "far": 100},
         "light": {"position": )" + light_position + R"(, "color": )" + light_color + R"(, "attenuation": )" +
            attenuation + R"(},
@@ -91,24 +131,67 @@ std::string gl_input(const Scene& s, const std::string& mode) {
            idx.str() + "]}}";
 }
 
+// The image as stored: gl_reference writes OSMesa's 32-bit float buffer, and
+// a file in any other format would hide the differences this test measures.
 std::vector<float> read_rgb(const fs::path& file, int w, int h) {
     auto in = OIIO::ImageInput::open(file.string());
     EXPECT_TRUE(in) << "cannot open " << file;
     if (!in) return {};
     EXPECT_EQ(in->spec().width, w);
     EXPECT_EQ(in->spec().height, h);
+    EXPECT_EQ(in->spec().format, OIIO::TypeDesc::FLOAT);
     std::vector<float> px(std::size_t(w) * h * 3);
     EXPECT_TRUE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::FLOAT, px.data()));
     return px;
 }
 
+// The window position (x right, y down, pixel centres at k + 0.5) of a world
+// point, by gluLookAt and gluPerspective written out in double: the camera
+// model both renderers are meant to share.
+dvec3 to_window(const dvec3& p) {
+    const dvec3 f = glm::normalize(target - eye), r = glm::normalize(glm::cross(f, up)), u = glm::cross(r, f);
+    const dvec3 q = p - eye;
+    const double depth = glm::dot(q, f), scale = 1 / std::tan(fovy * M_PI / 360);
+    return {(1 + scale * double(height) / width * glm::dot(q, r) / depth) * width / 2,
+            (1 - scale * glm::dot(q, u) / depth) * height / 2, depth};
+}
+
+// Pixels whose centre lies within `tol` pixels of some triangle's edge, in
+// front of the camera or hidden. There, flat shading's colour jumps, and a ray
+// tracer and a rasterizer may pick different sides of the edge.
+std::vector<char> near_edges(const Scene& s, double tol) {
+    std::vector<char> near(std::size_t(width) * height, 0);
+    for (const Mesh& m : s.meshes)
+        for (const uvec3& t : m.triangles)
+            for (int e = 0; e < 3; ++e) {
+                const dvec3 a = to_window(dvec3(m.positions[t[e]])), b = to_window(dvec3(m.positions[t[(e + 1) % 3]]));
+                const glm::dvec2 ab(b.x - a.x, b.y - a.y);
+                const int x0 = std::max(0, int(std::floor(std::min(a.x, b.x) - tol - 0.5)));
+                const int x1 = std::min(width - 1, int(std::ceil(std::max(a.x, b.x) + tol)));
+                const int y0 = std::max(0, int(std::floor(std::min(a.y, b.y) - tol - 0.5)));
+                const int y1 = std::min(height - 1, int(std::ceil(std::max(a.y, b.y) + tol)));
+                for (int y = y0; y <= y1; ++y)
+                    for (int x = x0; x <= x1; ++x) {
+                        const glm::dvec2 ap(x + 0.5 - a.x, y + 0.5 - a.y);
+                        const double along = std::clamp(glm::dot(ap, ab) / glm::dot(ab, ab), 0.0, 1.0);
+                        if (glm::length(ap - along * ab) <= tol) near[std::size_t(y) * width + x] = 1;
+                    }
+            }
+    return near;
+}
+
 struct Agreement {
-    int compared = 0, within = 0;
-    double max_diff = 0, max_diff_all = 0;
-    int worst_x = -1, worst_y = -1;  // the interior pixel of max_diff
+    int compared = 0, back = 0;  // interior pixels; of them, on the backdrop's back side
+    int excused = 0;             // of them, next to an edge (flat only)
+    double max_diff = 0;         // over the compared pixels that are not excused
+    double max_diff_excused = 0;
+    double max_diff_back = 0;    // over the back-side pixels that are not excused
+    int worst_x = -1, worst_y = -1;  // the pixel of max_diff
 };
 
-Agreement compare(const Film& g, const std::vector<float>& ref, const Color& bg) {
+// The largest difference per channel between glanz's and GL's float values,
+// unclamped, over interior pixels; pixels marked in `excuse` are counted apart.
+Agreement compare(const Film& g, const std::vector<float>& ref, const Color& bg, const std::vector<char>& excuse) {
     const int w = g.width, h = g.height;
     auto ref_is_bg = [&](int x, int y) {
         const float* p = &ref[3 * g.index(x, y)];
@@ -122,15 +205,19 @@ Agreement compare(const Film& g, const std::vector<float>& ref, const Color& bg)
             for (int dy = -1; dy <= 1 && interior; ++dy)
                 for (int dx = -1; dx <= 1 && interior; ++dx)
                     interior = g.object[g.index(x + dx, y + dy)] == id && !ref_is_bg(x + dx, y + dy);
-            const Color c = clamp01(g.color[g.index(x, y)]);
+            if (!interior) continue;
+            const Color& c = g.color[g.index(x, y)];
             const float* r = &ref[3 * g.index(x, y)];
             double d = 0;
-            for (int k = 0; k < 3; ++k)
-                d = std::max(d, std::abs(double((&c.r)[k]) - std::clamp(double(r[k]), 0.0, 1.0)));
-            a.max_diff_all = std::max(a.max_diff_all, d);
-            if (!interior) continue;
+            for (int k = 0; k < 3; ++k) d = std::max(d, std::abs(double((&c.r)[k]) - double(r[k])));
             ++a.compared;
-            a.within += d <= 1.5 / 255 ? 1 : 0;
+            a.back += id == backdrop_object;
+            if (excuse[g.index(x, y)]) {
+                ++a.excused;
+                a.max_diff_excused = std::max(a.max_diff_excused, d);
+                continue;
+            }
+            if (id == backdrop_object) a.max_diff_back = std::max(a.max_diff_back, d);
             if (d > a.max_diff) {
                 a.max_diff = d;
                 a.worst_x = x;
@@ -141,12 +228,19 @@ Agreement compare(const Film& g, const std::vector<float>& ref, const Color& bg)
 }
 
 TEST(GlReference, FlatGouraudPhongMatchOpenGL) {
-    if (std::string(GL_REFERENCE_EXE).empty()) GTEST_SKIP() << "gl_reference was not built (no OSMesa)";
+    if (std::string(GL_REFERENCE_EXE).empty())
+        SKIP_WITHOUT("OSMesa (libosmesa6-dev)", "gl_reference was not built");
     TempDir dir;
     write_text(dir / "ground.obj", ground_obj());
+    write_text(dir / "backdrop.obj", backdrop_obj());
     for (const std::string mode : {"flat", "gouraud", "phong"}) {
         const Scene s = scene_from_json(glanz_scene(mode), {}, dir.path());
-        ASSERT_EQ(s.meshes.size(), 2u);
+        ASSERT_EQ(s.meshes.size(), 3u);
+        // Every backdrop triangle turns its back to the camera (winding, as GL decides).
+        for (const uvec3& t : s.meshes[2].triangles) {
+            const dvec3 p0(s.meshes[2].positions[t.x]), p1(s.meshes[2].positions[t.y]), p2(s.meshes[2].positions[t.z]);
+            ASSERT_LT(glm::dot(glm::cross(p1 - p0, p2 - p0), eye - p0), 0);
+        }
         write_text(dir / "gl.json", gl_input(s, mode));
         const fs::path out = dir / ("gl_" + mode + ".exr");
         const std::string cmd = std::string("'") + GL_REFERENCE_EXE + "' " + quoted(dir / "gl.json") + " " + quoted(out) +
@@ -155,13 +249,24 @@ TEST(GlReference, FlatGouraudPhongMatchOpenGL) {
         const std::vector<float> ref = read_rgb(out, width, height);
         ASSERT_FALSE(ref.empty());
         const Film g = render_scene(s);
-        const Agreement a = compare(g, ref, s.image.background);
-        const double fraction = double(a.within) / a.compared;
-        std::cout << "[ gl_reference ] " << mode << ": " << a.within << " of " << a.compared
-                  << " interior pixels within 1.5/255 (" << 100 * fraction << " %), max |diff| " << a.max_diff
-                  << " (" << a.max_diff * 255 << "/255) at pixel (" << a.worst_x << ", " << a.worst_y << "); over all pixels " << a.max_diff_all << "\n";
+        // Flat shading only: a pixel centre within 1e-3 px of an edge may take
+        // either side's colour.
+        const std::vector<char> excuse =
+            mode == "flat" ? near_edges(s, 1e-3) : std::vector<char>(std::size_t(width) * height, 0);
+        const Agreement a = compare(g, ref, s.image.background, excuse);
+        std::cout << "[ gl_reference ] " << mode << ": " << a.compared << " interior pixels, max |diff| " << a.max_diff << " at pixel ("
+                  << a.worst_x << ", " << a.worst_y << "); " << a.back << " on a back side, max |diff| there "
+                  << a.max_diff_back << "; " << a.excused << " pixels next to an edge, max |diff| there " << a.max_diff_excused << "\n";
         EXPECT_GT(a.compared, width * height / 3) << mode;
-        EXPECT_GE(fraction, 0.999) << mode;
+        EXPECT_GT(a.back, 2000) << mode;
+        // Float against float, nothing clamped after lighting; values reach
+        // 2.04 in the highlight. Measured (Mesa 22.3.6, llvmpipe): flat 1.1e-6,
+        // Gouraud 4.5e-6, Phong 6.0e-6 (at the highlight: 25 ulps of 2.04, as
+        // the exponent 32 multiplies the rounding of n·h). Flat is one
+        // vertex's lit colour, without interpolation, hence its smaller bound.
+        // Both are about twice the measured maximum.
+        const double bound = mode == "flat" ? 2e-6 : 1e-5;
+        EXPECT_LE(a.max_diff, bound) << mode << " at pixel (" << a.worst_x << ", " << a.worst_y << ")";
     }
 }
 
