@@ -250,7 +250,9 @@ TEST(GlReference, FlatGouraudPhongMatchOpenGL) {
         ASSERT_FALSE(ref.empty());
         const Film g = render_scene(s);
         // Flat shading only: a pixel centre within 1e-3 px of an edge may take
-        // either side's colour.
+        // either side's colour. The two pixels where the renderers pick
+        // different sides lie 1.5e-4 and 7.0e-4 px from an edge; without the
+        // allowance they differ by 0.37 and 0.25.
         const std::vector<char> excuse =
             mode == "flat" ? near_edges(s, 1e-3) : std::vector<char>(std::size_t(width) * height, 0);
         const Agreement a = compare(g, ref, s.image.background, excuse);
