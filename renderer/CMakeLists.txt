@@ -30,8 +30,12 @@ add_library(glanz_core STATIC
   scene/shapes.cpp
   scene/spectral_scene.cpp
   scene/transform.cpp
+  shading/flat.cpp
+  shading/gouraud.cpp
+  shading/phong.cpp
+  shading/shade.cpp
   shading/surface.cpp
-  shading/vertex_lighting.cpp
+  shading/vertex_cache.cpp
 )
 target_include_directories(glanz_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(glanz_core

@@ -2,12 +2,9 @@
 
 #include "core/fp_mode.h"
 #include "core/sequence.h"
-#include "lighting/shade_lanes.h"
 #include "scene/camera.h"
-#include "shading/gouraud.h"
-#include "shading/phong_shading.h"
-#include "shading/surface.h"
-#include "shading/vertex_lighting.h"
+#include "shading/shade.h"
+#include "shading/vertex_cache.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -31,14 +28,12 @@ struct Frame {
     const Accel& accel;
     const Plan& plan;
     CameraFrame camera;
-    LightingContext lighting;
-    VertexCache* vertex_cache = nullptr;
+    ShadeFrame shade;
     std::vector<const Mesh*> mesh_of;  // by Embree geometry id; null for the spheres
     int strata = 1;  // n, with spp = n·n
     int sets = 1, set = 0;  // RenderOptions::sample_sets, sample_set
     std::uint32_t set_seed = 0;
     bool jitter = false;
-    bool aovs = false;  // any per-pixel AOV besides the lights layers
 };
 
 // Position of sample s of pixel (x, y) on the image plane, in pixels.
@@ -54,155 +49,6 @@ vec2 sample_position(const Frame& f, int x, int y, int s) {
     return {x + (sx + jx) / f.strata, y + (sy + jy) / f.strata};
 }
 
-// Accumulators for one pixel sample.
-// Only color and hit are always set; the AOV fields are written (and read)
-// only when the plan has AOVs, so arrays of these need no zeroing.
-struct SampleResult {
-    Color color;
-    bool hit;
-    float depth, object;
-    vec3 normal, position;
-    Color albedo;
-};
-
-void clear_aovs(SampleResult& r) {
-    r.depth = 0;
-    r.object = -1;
-    r.normal = r.position = vec3(0.f);
-    r.albedo = Color(0.f);
-}
-
-void shade_packet(const Frame& f, const RayHitPacket& rh, const int* valid, const vec2* pix, const std::uint32_t* pixel,
-                  const std::uint32_t* sample, SampleResult* res, Color* shares, std::uint64_t& shadow_rays) {
-    constexpr int W = packet_width;
-    const Scene& scene = f.scene;
-    const bool specular = f.lighting.specular;
-    const std::size_t nl = f.plan.aov_lights ? scene.lights.size() : 0;
-
-    // The mesh hits first, all lanes at once.
-    MeshHit hits[W];
-    bool any_mesh = false;
-    for (int i = 0; i < W; ++i) {
-        const unsigned g = rh.hit.geomID[i];
-        const Mesh* m = valid[i] && g != invalid_id ? f.mesh_of[g] : nullptr;
-        hits[i] = {m, rh.hit.primID[i], m && (m->shading.algorithm != ShadingAlgorithm::phong || m->shading.normalize)};
-        any_mesh |= m != nullptr;
-    }
-    ShadeLanes lanes;  // lanes[i] active: lit per pixel (Phong shading, spheres)
-    int back[W] = {};
-    if (any_mesh) {
-        // The mesh frames fill every lane's geometry; the rest is cleared.
-        clear_lane_materials(lanes);
-        make_mesh_lanes(hits, rh, lanes, back);
-    } else {
-        clear_lanes(lanes);
-    }
-    bool centroid[W] = {}, any_centroid = false;  // flat shading at the centroid
-
-    for (int i = 0; i < W; ++i) {
-        res[i].color = Color(0.f);
-        res[i].hit = false;
-        if (f.aovs) clear_aovs(res[i]);
-        if (!valid[i]) continue;
-        if (rh.hit.geomID[i] == invalid_id) {
-            res[i].color = scene.image.background;
-            continue;
-        }
-        const vec3 d = rh.ray.direction(i);
-        res[i].hit = true;
-        if (f.aovs) res[i].depth = rh.ray.tfar[i] * glm::dot(d, f.camera.forward);
-        const Material* material = nullptr;
-        if (!hits[i].mesh) {
-            const Sphere& s = scene.spheres[rh.hit.primID[i]];
-            material = &scene.materials[s.material];
-            ShadePoint sp = shade_point_on_sphere(s, rh.ray.origin(i), d, rh.ray.tfar[i], *material);
-            sp.pixel = pixel[i];
-            sp.sample = sample[i];
-            set_lane(lanes, i, sp, specular);
-            if (f.aovs) res[i].object = float(s.object);
-        } else {
-            const Mesh& m = *hits[i].mesh;
-            const int mi = int(&m - scene.meshes.data());
-            material = &scene.materials[m.material];
-            set_lane_material(lanes, i, *material, specular);
-            lanes.pixel[i] = pixel[i];
-            lanes.sample[i] = sample[i];
-            if (f.aovs) res[i].object = float(m.object);
-            const Shading& sh = m.shading;
-            if (m.emitter >= 0) {
-                // The camera sees an area light's emitting side with its radiance.
-                const AreaLight& al = std::get<AreaLight>(scene.lights[m.emitter]);
-                res[i].color = !back[i] || al.two_sided ? saturate_finite(al.radiance) : Color(0.f);
-                // The emitter's own layer holds what the camera sees of it.
-                for (std::size_t j = 0; j < nl; ++j) shares[j * W + i] = j == std::size_t(m.emitter) ? res[i].color : Color(0.f);
-                material = nullptr;  // an emitter has no albedo
-            } else if (sh.algorithm == ShadingAlgorithm::phong) {
-                lanes.active[i] = 1;
-            } else if (sh.algorithm == ShadingAlgorithm::gouraud) {
-                const uvec3 tri = m.triangles[hits[i].prim];
-                vec3 b = barycentrics(rh.hit.u[i], rh.hit.v[i]);
-                if (sh.interpolation == Interpolation::screen)
-                    b = screen_barycentrics(f.camera, m.positions[tri.x], m.positions[tri.y], m.positions[tri.z],
-                                            pix[i].x, pix[i].y, b);
-                VertexCache& vc = *f.vertex_cache;
-                const bool bk = back[i] != 0;
-                res[i].color = saturate_finite(vc.color(mi, tri.x, bk) * b.x + vc.color(mi, tri.y, bk) * b.y +
-                                               vc.color(mi, tri.z, bk) * b.z);
-                for (std::size_t j = 0; j < nl; ++j)
-                    shares[j * W + i] = vc.share(mi, tri.x, bk, j) * b.x + vc.share(mi, tri.y, bk, j) * b.y +
-                                        vc.share(mi, tri.z, bk, j) * b.z;
-            } else if (sh.flat_at == FlatAt::centroid) {
-                // The model at the centroid with the face normal (set below,
-                // in a copy of the lanes, after the AOVs took the hit's own).
-                centroid[i] = any_centroid = true;
-            } else {
-                // OpenGL's provoking vertex: the last one by default.
-                const uvec3 tri = m.triangles[hits[i].prim];
-                const unsigned v = sh.flat_at == FlatAt::last ? tri.z : tri.x;
-                res[i].color = f.vertex_cache->color(mi, v, back[i] != 0);
-                for (std::size_t j = 0; j < nl; ++j) shares[j * W + i] = f.vertex_cache->share(mi, v, back[i] != 0, j);
-            }
-        }
-        if (f.aovs) {
-            res[i].normal = lanes.n[i];
-            res[i].position = lanes.p[i];
-            res[i].albedo = material ? material->diffuse : Color(0.f);
-        }
-    }
-
-    auto light = [&](const ShadeLanes& s, bool shadows) {
-        ColorLanes col;
-        // Per-light shares go straight to the packet's share buffer, whose
-        // lanes that are not lit here stay as they are.
-        std::vector<Color> lane_shares(nl ? nl * W : 0);
-        eval_lighting(f.lighting, s, shadows, col, nl ? lane_shares.data() : nullptr, shadow_rays);
-        for (int i = 0; i < W; ++i) {
-            if (!s.active[i]) continue;
-            res[i].color = col[i];
-            for (std::size_t j = 0; j < nl; ++j) shares[j * W + i] = lane_shares[j * W + i];
-        }
-    };
-    bool any_lit = false;
-    for (int i = 0; i < W; ++i) any_lit = any_lit || lanes.active[i];
-    if (any_lit && f.plan.per_pixel_lighting) light(lanes, f.plan.shadows);
-    if (any_centroid) {
-        ShadeLanes c = lanes;
-        for (int i = 0; i < W; ++i) {
-            c.active[i] = centroid[i];
-            if (!centroid[i]) continue;
-            const Mesh& m = *hits[i].mesh;
-            const uvec3 tri = m.triangles[hits[i].prim];
-            const vec3 p = (m.positions[tri.x] + m.positions[tri.y] + m.positions[tri.z]) / 3.f;
-            c.p.set(i, p);
-            c.p_shadow.set(i, p);
-            c.lifted[i] = 0;
-            c.n.set(i, c.ng[i]);
-            c.e.set(i, view_vector(f.camera, p));
-        }
-        light(c, false);
-    }
-}
-
 // The pixel samples of one tile that wait for a packet, as arrays.
 struct SampleQueue {
     int x[packet_width], y[packet_width], s[packet_width];
@@ -213,83 +59,80 @@ struct SampleQueue {
 // plan has AOVs), indexed by the pixel's place in the tile.
 struct TileSums {
     static constexpr int pixels = tile_size * tile_size;
+    int x0 = 0, y0 = 0;  // the tile's first pixel
     Color color[pixels];
     int samples[pixels] = {}, hits[pixels] = {};
-    SampleResult aov[pixels];
+    ShadedSample aov[pixels];
     std::vector<Color> lights;  // [j · pixels + k], for the `lights` AOV
 };
 
-void render_tile(const Frame& f, Film& film, int tx, int ty, std::uint64_t& primary, std::uint64_t& packets,
-                 std::uint64_t& shadow) {
+struct RayCounts {
+    std::uint64_t primary = 0, packets = 0, shadow = 0;
+};
+
+// Traces the queued samples as one packet, shades it, and adds each sample
+// to its pixel's sums in the order of the pixel's samples (so the sums do
+// not depend on how samples are packed). Empties the queue.
+void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Color>& shares, RayCounts& counts) {
     constexpr int W = packet_width;
-    const int x0 = tx * tile_size, y0 = ty * tile_size;
-    const int x1 = std::min(x0 + tile_size, film.width), y1 = std::min(y0 + tile_size, film.height);
+    const std::size_t nl = f.shade.light_shares;
+    RayHitPacket rh;
+    alignas(64) int valid[W];
+    vec2 pix[W];
+    std::uint32_t pixel[W], sample[W];
+    for (int i = 0; i < W; ++i) {
+        // Lanes past the queue repeat its first sample, inactive.
+        const bool on = i < q.n;
+        const int x = on ? q.x[i] : q.x[0], y = on ? q.y[i] : q.y[0], s = on ? q.s[i] : q.s[0];
+        valid[i] = on ? -1 : 0;
+        pixel[i] = std::uint32_t(y) * std::uint32_t(f.camera.width) + std::uint32_t(x);
+        sample[i] = std::uint32_t(s);
+        pix[i] = sample_position(f, x, y, s);
+    }
+    counts.primary += std::uint64_t(q.n);
+    ++counts.packets;
+    make_camera_rays(f.camera, pix, valid, rh.ray);
+    f.accel.intersect(valid, rh, true);
+    ShadedSample res[W];
+    std::fill(shares.begin(), shares.end(), Color(0.f));
+    shade(f.shade, {&rh, valid, pix, pixel, sample}, res, shares.data(), counts.shadow);
+    for (int i = 0; i < q.n; ++i) {
+        const int k = (q.y[i] - sums.y0) * tile_size + (q.x[i] - sums.x0);
+        // Every sample's colour is finite (shade saturates its sums); only
+        // the sum over samples can overflow.
+        const bool first = sums.samples[k]++ == 0;
+        sums.color[k] = first ? res[i].color : saturate_finite(sums.color[k] + res[i].color);
+        for (std::size_t j = 0; j < nl; ++j) sums.lights[j * TileSums::pixels + k] += shares[j * W + i];
+        if (!f.shade.aovs) continue;
+        ShadedSample& a = sums.aov[k];
+        if (res[i].hit) {
+            ++sums.hits[k];
+            a.depth += res[i].depth;
+            a.normal += res[i].normal;
+            a.position += res[i].position;
+            a.albedo += res[i].albedo;
+        }
+        if (first) a.object = res[i].object;
+    }
+    q.n = 0;
+}
+
+// Queues the tile's pixel samples block by block (4×4 neighbours: coherent
+// packets), and within a block round by round, tracing each full packet.
+// Pixel p takes samples first + j·sets: all of them (sets = 1), or those of
+// set f.set, which the queue packs into full packets although each block
+// holds only some of them.
+void queue_samples(const Frame& f, int x1, int y1, TileSums& sums, std::vector<Color>& shares, RayCounts& counts) {
+    constexpr int W = packet_width;
     const int spp = f.strata * f.strata;
-    const float inv_spp = 1.f / float(spp);
-    const std::size_t nl = f.plan.aov_lights ? f.scene.lights.size() : 0;
-    std::vector<Color> shares(nl * W);
-    TileSums sums;
-    sums.lights.assign(nl * TileSums::pixels, Color(0.f));
-    if (f.aovs)
-        for (SampleResult& a : sums.aov) clear_aovs(a);
-
-    // Traces the queued samples as one packet and adds each to its pixel's
-    // sums, in the order of the pixel's samples (so the sums do not depend
-    // on how samples are packed).
-    SampleQueue q;
-    auto trace = [&] {
-        RayHitPacket rh;
-        alignas(64) int valid[W];
-        vec2 pix[W];
-        std::uint32_t pixel[W], sample[W];
-        for (int i = 0; i < W; ++i) {
-            // Lanes past the queue repeat its first sample, inactive.
-            const bool on = i < q.n;
-            const int x = on ? q.x[i] : q.x[0], y = on ? q.y[i] : q.y[0], s = on ? q.s[i] : q.s[0];
-            valid[i] = on ? -1 : 0;
-            pixel[i] = std::uint32_t(y) * std::uint32_t(film.width) + std::uint32_t(x);
-            sample[i] = std::uint32_t(s);
-            pix[i] = sample_position(f, x, y, s);
-        }
-        primary += std::uint64_t(q.n);
-        ++packets;
-        make_camera_rays(f.camera, pix, valid, rh.ray);
-        f.accel.intersect(valid, rh, true);
-        SampleResult res[W];
-        std::fill(shares.begin(), shares.end(), Color(0.f));
-        shade_packet(f, rh, valid, pix, pixel, sample, res, shares.data(), shadow);
-        for (int i = 0; i < q.n; ++i) {
-            const int k = (q.y[i] - y0) * tile_size + (q.x[i] - x0);
-            // Every sample's colour is finite (shade_packet saturates its
-            // sums); only the sum over samples can overflow.
-            const bool first = sums.samples[k]++ == 0;
-            sums.color[k] = first ? res[i].color : saturate_finite(sums.color[k] + res[i].color);
-            for (std::size_t j = 0; j < nl; ++j) sums.lights[j * TileSums::pixels + k] += shares[j * W + i];
-            if (!f.aovs) continue;
-            SampleResult& a = sums.aov[k];
-            if (res[i].hit) {
-                ++sums.hits[k];
-                a.depth += res[i].depth;
-                a.normal += res[i].normal;
-                a.position += res[i].position;
-                a.albedo += res[i].albedo;
-            }
-            if (first) a.object = res[i].object;
-        }
-        q.n = 0;
-    };
-
-    // Samples queue block by block (4×4 neighbours: coherent packets), and
-    // within a block round by round. Pixel p takes samples first + j·sets:
-    // all of them (sets = 1), or those of set f.set, which the queue packs
-    // into full packets although each block holds only some of them.
     const int rounds = (spp + f.sets - 1) / f.sets;
-    for (int by = y0; by < y1; by += block_h) {
-        for (int bx = x0; bx < x1; bx += block_w) {
+    SampleQueue q;
+    for (int by = sums.y0; by < y1; by += block_h) {
+        for (int bx = sums.x0; bx < x1; bx += block_w) {
             int first[W];
             for (int i = 0; i < W; ++i) {
                 const int x = bx + i % block_w, y = by + i / block_w;
-                const std::uint32_t p = std::uint32_t(y) * std::uint32_t(film.width) + std::uint32_t(x);
+                const std::uint32_t p = std::uint32_t(y) * std::uint32_t(f.camera.width) + std::uint32_t(x);
                 first[i] = f.sets == 1 ? 0 : ((f.set - sample_set_of(p, 0, f.sets, f.set_seed)) % f.sets + f.sets) % f.sets;
             }
             for (int j = 0; j < rounds; ++j) {
@@ -300,23 +143,30 @@ void render_tile(const Frame& f, Film& film, int tx, int ty, std::uint64_t& prim
                     q.y[q.n] = y;
                     q.s[q.n] = s;
                     q.n += (x < x1) & (y < y1) & (s < spp);
-                    if (q.n == W) trace();
+                    if (q.n == W) trace(f, q, sums, shares, counts);
                 }
             }
         }
     }
-    if (q.n > 0) trace();
+    if (q.n > 0) trace(f, q, sums, shares, counts);
+}
 
-    for (int y = y0; y < y1; ++y) {
-        for (int x = x0; x < x1; ++x) {
-            const int i = (y - y0) * tile_size + (x - x0);
+// The tile's sums become its pixels: the box filter's average, and the AOVs
+// averaged over the samples that hit something.
+void resolve(const Frame& f, const TileSums& sums, int x1, int y1, Film& film) {
+    const std::size_t nl = f.shade.light_shares;
+    const int spp = f.strata * f.strata;
+    const float inv_spp = 1.f / float(spp);
+    for (int y = sums.y0; y < y1; ++y) {
+        for (int x = sums.x0; x < x1; ++x) {
+            const int i = (y - sums.y0) * tile_size + (x - sums.x0);
             const std::size_t k = film.index(x, y);
             // A pixel without samples in this pass (another set's) stays black.
             const Color c = sums.samples[i] ? sums.color[i] : Color(0.f);
             film.color[k] = spp == 1 ? c : c * inv_spp;  // finite times ≤ 1
             for (std::size_t j = 0; j < nl; ++j) film.lights[j][k] = sums.lights[j * TileSums::pixels + i] * inv_spp;
-            if (!f.aovs) continue;
-            const SampleResult& a = sums.aov[i];
+            if (!f.shade.aovs) continue;
+            const ShadedSample& a = sums.aov[i];
             const float inv_hits = sums.hits[i] ? 1.f / float(sums.hits[i]) : 0.f;
             if (!film.depth.empty()) film.depth[k] = a.depth * inv_hits;
             if (!film.normal.empty()) film.normal[k] = normalize_or(a.normal, vec3(0.f));
@@ -325,6 +175,20 @@ void render_tile(const Frame& f, Film& film, int tx, int ty, std::uint64_t& prim
             if (!film.object.empty()) film.object[k] = a.object;
         }
     }
+}
+
+void render_tile(const Frame& f, Film& film, int tx, int ty, RayCounts& counts) {
+    TileSums sums;
+    sums.x0 = tx * tile_size;
+    sums.y0 = ty * tile_size;
+    const int x1 = std::min(sums.x0 + tile_size, film.width), y1 = std::min(sums.y0 + tile_size, film.height);
+    const std::size_t nl = f.shade.light_shares;
+    std::vector<Color> shares(nl * packet_width);
+    sums.lights.assign(nl * TileSums::pixels, Color(0.f));
+    if (f.shade.aovs)
+        for (ShadedSample& a : sums.aov) clear_aovs(a);
+    queue_samples(f, x1, y1, sums, shares, counts);
+    resolve(f, sums, x1, y1, film);
 }
 
 }  // namespace
@@ -342,27 +206,34 @@ void advise_huge_pages(void* data, std::size_t bytes) {
 
 Film render(const Scene& scene, const Accel& accel, const Plan& plan, const RenderOptions& options, RenderStats& stats) {
     const RenderFpMode fp_mode;
-    Frame f{scene, accel, plan, make_camera_frame(scene.camera, scene.image.width, scene.image.height), {}, {}, {}};
-    f.lighting.lights = scene.lights;
-    f.lighting.accel = &accel;
-    f.lighting.ambient = plan.ambient;
-    f.lighting.specular = plan.specular;
+    Frame f{scene, accel, plan, make_camera_frame(scene.camera, scene.image.width, scene.image.height), {}, {}};
+    LightingContext& lighting = f.shade.lighting;
+    lighting.lights = scene.lights;
+    lighting.accel = &accel;
+    lighting.ambient = plan.ambient;
+    lighting.specular = plan.specular;
     if (options.constant_half_vectors && f.camera.type == CameraType::orthographic)
-        f.lighting.constant_half = make_constant_half_vectors(scene.lights, -f.camera.forward);
+        lighting.constant_half = make_constant_half_vectors(scene.lights, -f.camera.forward);
     f.strata = int(std::lround(std::sqrt(double(scene.image.spp))));
     f.jitter = scene.image.jitter && f.strata > 1;
     f.sets = std::max(1, options.sample_sets);
     f.set = options.sample_set;
     f.set_seed = options.sample_set_seed;
-    f.aovs = plan.aov_depth || plan.aov_normal || plan.aov_position || plan.aov_albedo || plan.aov_object;
 
     for (unsigned g = 0; g < accel.geometry_count(); ++g) {
         const GeometryRef& ref = accel.geometry(g);
         f.mesh_of.push_back(ref.kind == GeometryRef::Kind::mesh ? &scene.meshes[ref.index] : nullptr);
     }
-
-    VertexCache vertex_cache(scene, f.lighting, f.camera, {plan.vertex_lighting, plan.shadows, plan.aov_lights});
-    f.vertex_cache = &vertex_cache;
+    VertexCache vertex_cache(scene, lighting, f.camera, {plan.vertex_lighting, plan.shadows, plan.aov_lights});
+    ShadeFrame& sf = f.shade;
+    sf.scene = &scene;
+    sf.camera = f.camera;
+    sf.vertex_cache = &vertex_cache;
+    sf.mesh_of = f.mesh_of;
+    sf.shadows = plan.shadows;
+    sf.per_pixel_lighting = plan.per_pixel_lighting;
+    sf.aovs = plan.aov_depth || plan.aov_normal || plan.aov_position || plan.aov_albedo || plan.aov_object;
+    sf.light_shares = plan.aov_lights ? scene.lights.size() : 0;
 
     Film film;
     film.width = scene.image.width;
@@ -383,15 +254,15 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
     std::atomic<int> done{0};
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& r) {
         const RenderFpMode fp_mode;
-        std::uint64_t p = 0, k = 0, s = 0;
+        RayCounts counts;
         for (int t = r.begin(); t != r.end(); ++t) {
-            render_tile(f, film, t % tiles_x, t / tiles_x, p, k, s);
+            render_tile(f, film, t % tiles_x, t / tiles_x, counts);
             const int d = ++done;
             if (options.progress) options.progress(double(d) / tiles);
         }
-        primary += p;
-        packets += k;
-        shadow += s;
+        primary += counts.primary;
+        packets += counts.packets;
+        shadow += counts.shadow;
     });
     stats.primary_rays += primary;
     stats.primary_packets += packets;

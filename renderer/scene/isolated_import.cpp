@@ -102,7 +102,9 @@ struct Reader {
     void bytes(void* data, std::size_t n) {
         char* p = static_cast<char*>(data);
         while (n > 0) {
-            const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+            // Rounded up: a deadline less than 1 ms away is still waited for,
+            // so the helper is never stopped before its time.
+            const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - Clock::now()).count();
             if (left <= 0) throw TimedOut{};
             pollfd pfd{fd, POLLIN, 0};
             const int r = ::poll(&pfd, 1, int(std::min<long long>(left, 1000 * 1000)));

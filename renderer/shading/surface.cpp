@@ -1,6 +1,5 @@
 #include "shading/surface.h"
 
-#include "shading/phong_shading.h"
 
 namespace glanz {
 

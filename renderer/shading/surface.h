@@ -56,6 +56,9 @@ struct MeshHitFrame {
     return f;
 }
 
+// Barycentrics of Embree's (u, v): p = (1−u−v)·v0 + u·v1 + v·v2.
+inline vec3 barycentrics(float u, float v) { return {1.f - u - v, u, v}; }
+
 // One lane's mesh hit, or mesh null for a lane without one.
 struct MeshHit {
     const Mesh* mesh;

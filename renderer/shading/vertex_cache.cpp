@@ -1,4 +1,4 @@
-#include "shading/vertex_lighting.h"
+#include "shading/vertex_cache.h"
 
 #include "core/ray_offset.h"
 

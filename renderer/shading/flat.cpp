@@ -1,0 +1,37 @@
+#include "shading/flat.h"
+
+#include "lighting/shade_lanes.h"
+#include "shading/phong.h"
+#include "shading/surface.h"
+
+namespace glanz {
+
+void shade_flat_vertex(const ShadeFrame& frame, const Mesh& m, int mi, unsigned prim, bool back, ShadedSample& out,
+                       Color* shares, int lane) {
+    const uvec3 tri = m.triangles[prim];
+    const unsigned v = m.shading.flat_at == FlatAt::last ? tri.z : tri.x;
+    out.color = frame.vertex_cache->color(mi, v, back);
+    for (std::size_t j = 0; j < frame.light_shares; ++j)
+        shares[j * packet_width + lane] = frame.vertex_cache->share(mi, v, back, j);
+}
+
+void shade_flat_centroid(const ShadeFrame& frame, const ShadeLanes& lanes, const MeshHit* hits, const bool* centroid,
+                         ShadedSample* out, Color* shares, std::uint64_t& shadow_rays) {
+    ShadeLanes c = lanes;
+    for (int i = 0; i < packet_width; ++i) {
+        c.active[i] = centroid[i];
+        if (!centroid[i]) continue;
+        const Mesh& m = *hits[i].mesh;
+        const uvec3 tri = m.triangles[hits[i].prim];
+        const vec3 p = (m.positions[tri.x] + m.positions[tri.y] + m.positions[tri.z]) / 3.f;
+        c.p.set(i, p);
+        c.p_shadow.set(i, p);
+        c.lifted[i] = 0;
+        c.n.set(i, c.ng[i]);
+        c.e.set(i, view_vector(frame.camera, p));
+    }
+    // The same evaluation as a Phong-shaded point, at the centroid's.
+    shade_phong(frame, c, false, out, shares, shadow_rays);
+}
+
+}  // namespace glanz

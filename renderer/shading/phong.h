@@ -1,0 +1,17 @@
+#pragma once
+// Phong shading: the lighting model at every pixel sample's own point, with
+// the shading normal interpolated from the vertex normals and renormalised
+// (eval_mesh_hit in shading/surface.h). Exact spheres are lit the same way
+// with their exact normal.
+#include "shading/shade.h"
+
+namespace glanz {
+
+struct ShadeLanes;  // lighting/shade_lanes.h
+
+// The model at the active lanes of `lanes` (whose geometry and materials are
+// set) into out[i].color and their shares; `shadows` false skips visibility.
+void shade_phong(const ShadeFrame& frame, const ShadeLanes& lanes, bool shadows, ShadedSample* out, Color* shares,
+                 std::uint64_t& shadow_rays);
+
+}  // namespace glanz

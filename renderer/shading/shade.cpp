@@ -1,0 +1,106 @@
+#include "shading/shade.h"
+
+#include "lighting/shade_lanes.h"
+#include "shading/emitter.h"
+#include "shading/flat.h"
+#include "shading/gouraud.h"
+#include "shading/phong.h"
+#include "shading/surface.h"
+
+namespace glanz {
+
+void clear_aovs(ShadedSample& s) {
+    s.depth = 0;
+    s.object = -1;
+    s.normal = s.position = vec3(0.f);
+    s.albedo = Color(0.f);
+}
+
+void shade(const ShadeFrame& f, const PacketHits& h, ShadedSample* res, Color* shares, std::uint64_t& shadow_rays) {
+    constexpr int W = packet_width;
+    const Scene& scene = *f.scene;
+    const RayHitPacket& rh = *h.rh;
+    const bool specular = f.lighting.specular;
+
+    // The mesh hits first, all lanes at once.
+    MeshHit hits[W];
+    bool any_mesh = false;
+    for (int i = 0; i < W; ++i) {
+        const unsigned g = rh.hit.geomID[i];
+        const Mesh* m = h.valid[i] && g != invalid_id ? f.mesh_of[g] : nullptr;
+        hits[i] = {m, rh.hit.primID[i], m && (m->shading.algorithm != ShadingAlgorithm::phong || m->shading.normalize)};
+        any_mesh |= m != nullptr;
+    }
+    ShadeLanes lanes;  // lanes[i] active: lit per pixel (Phong shading, spheres)
+    int back[W] = {};
+    if (any_mesh) {
+        // The mesh frames fill every lane's geometry; the rest is cleared.
+        clear_lane_materials(lanes);
+        make_mesh_lanes(hits, rh, lanes, back);
+    } else {
+        clear_lanes(lanes);
+    }
+    bool centroid[W] = {}, any_centroid = false;
+
+    // Each lane to its algorithm; those that read the vertex cache or show
+    // an emitter are done here, lane by lane.
+    for (int i = 0; i < W; ++i) {
+        res[i].color = Color(0.f);
+        res[i].hit = false;
+        if (f.aovs) clear_aovs(res[i]);
+        if (!h.valid[i]) continue;
+        if (rh.hit.geomID[i] == invalid_id) {
+            res[i].color = scene.image.background;
+            continue;
+        }
+        const vec3 d = rh.ray.direction(i);
+        res[i].hit = true;
+        if (f.aovs) res[i].depth = rh.ray.tfar[i] * glm::dot(d, f.camera.forward);
+        const Material* material = nullptr;
+        if (!hits[i].mesh) {
+            const Sphere& s = scene.spheres[rh.hit.primID[i]];
+            material = &scene.materials[s.material];
+            ShadePoint sp = shade_point_on_sphere(s, rh.ray.origin(i), d, rh.ray.tfar[i], *material);
+            sp.pixel = h.pixel[i];
+            sp.sample = h.sample[i];
+            set_lane(lanes, i, sp, specular);
+            if (f.aovs) res[i].object = float(s.object);
+        } else {
+            const Mesh& m = *hits[i].mesh;
+            const int mi = int(&m - scene.meshes.data());
+            material = &scene.materials[m.material];
+            set_lane_material(lanes, i, *material, specular);
+            lanes.pixel[i] = h.pixel[i];
+            lanes.sample[i] = h.sample[i];
+            if (f.aovs) res[i].object = float(m.object);
+            const Shading& sh = m.shading;
+            if (m.emitter >= 0) {
+                shade_emitter(f, m, back[i] != 0, res[i], shares, i);
+                material = nullptr;  // an emitter has no albedo
+            } else if (sh.algorithm == ShadingAlgorithm::phong) {
+                lanes.active[i] = 1;
+            } else if (sh.algorithm == ShadingAlgorithm::gouraud) {
+                shade_gouraud(f, m, mi, hits[i].prim, rh.hit.u[i], rh.hit.v[i], h.pix[i], back[i] != 0, res[i],
+                              shares, i);
+            } else if (sh.flat_at == FlatAt::centroid) {
+                // Lit below, in a copy of the lanes, after the AOVs took the
+                // hit's own geometry.
+                centroid[i] = any_centroid = true;
+            } else {
+                shade_flat_vertex(f, m, mi, hits[i].prim, back[i] != 0, res[i], shares, i);
+            }
+        }
+        if (f.aovs) {
+            res[i].normal = lanes.n[i];
+            res[i].position = lanes.p[i];
+            res[i].albedo = material ? material->diffuse : Color(0.f);
+        }
+    }
+
+    bool any_lit = false;
+    for (int i = 0; i < W; ++i) any_lit = any_lit || lanes.active[i];
+    if (any_lit && f.per_pixel_lighting) shade_phong(f, lanes, f.shadows, res, shares, shadow_rays);
+    if (any_centroid) shade_flat_centroid(f, lanes, hits, centroid, res, shares, shadow_rays);
+}
+
+}  // namespace glanz

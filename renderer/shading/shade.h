@@ -1,0 +1,64 @@
+#pragma once
+// The shading algorithms' seam: where the lighting model is evaluated for a
+// packet of camera-ray hits, and how its values reach the pixels.
+//   Phong    per pixel, with the vertex normals interpolated (phong.h; also
+//            exact spheres, which have no vertices)
+//   Gouraud  at the vertices, with the colours interpolated (gouraud.h)
+//   flat     once per triangle: at its provoking vertex or its centroid (flat.h)
+//   emitter  the visible side of an area light shows its radiance (emitter.h)
+// The per-vertex values come from the vertex cache (vertex_cache.h). The
+// render loop (render/) makes the rays and the film; it calls shade() once
+// per packet and knows nothing of the algorithms.
+#include "core/packet.h"
+#include "lighting/direct_lighting.h"
+#include "scene/camera.h"
+#include "scene/scene.h"
+#include "shading/vertex_cache.h"
+
+#include <cstdint>
+#include <span>
+
+namespace glanz {
+
+// What every algorithm reads, fixed for a frame.
+struct ShadeFrame {
+    const Scene* scene = nullptr;
+    CameraFrame camera;
+    LightingContext lighting;
+    VertexCache* vertex_cache = nullptr;
+    std::span<const Mesh* const> mesh_of;  // by Embree geometry id; null for the spheres
+    bool shadows = false;                 // the plan traces shadow rays at all
+    bool per_pixel_lighting = false;      // some surface is Phong shaded or exact
+    bool aovs = false;                    // any per-pixel AOV besides the lights layers
+    std::size_t light_shares = 0;         // lights with a layer of their own (the `lights` AOV), else 0
+};
+
+// One packet of camera rays after intersection.
+struct PacketHits {
+    const RayHitPacket* rh = nullptr;
+    const int* valid = nullptr;            // Embree's mask: -1 active, 0 not
+    const vec2* pix = nullptr;             // the rays' image-plane points, in pixels
+    const std::uint32_t* pixel = nullptr;  // pixel index and sample index: the seeds
+    const std::uint32_t* sample = nullptr; // of everything stochastic
+};
+
+// What one camera sample gives. Only color and hit are always set; the AOV
+// fields are written (and read) only when the frame has AOVs, so arrays of
+// these need no zeroing.
+struct ShadedSample {
+    Color color;
+    bool hit;
+    float depth, object;
+    vec3 normal, position;
+    Color albedo;
+};
+
+void clear_aovs(ShadedSample& s);
+
+// Shades the valid lanes of `hits` into out[i], and light j's share into
+// shares[j·packet_width + i] (for frame.light_shares lights; the caller
+// zeroes them). Adds the shadow rays it traced to shadow_rays.
+void shade(const ShadeFrame& frame, const PacketHits& hits, ShadedSample* out, Color* shares,
+           std::uint64_t& shadow_rays);
+
+}  // namespace glanz
