@@ -193,9 +193,13 @@ TEST(TriangleTestOption, RenderUsesAndRecordsTheOverride) {
 // and barycentrics up to rounding elsewhere, so the two images agree to
 // rounding everywhere but where a ray meets a vertex or an edge exactly (Embree
 // may let it through, or either neighbour is hit) or a shadow ray grazes the
-// terminator, where rounding decides occlusion. A handful of such pixels is
-// allowed; measured: none of the 9216 differs by more than 2.2·10⁻⁶ (relative),
-// 6929 are bit-identical.
+// terminator, where rounding decides occlusion. No such pixel turns up here:
+// none of the 9216 differs by more than 2.2·10⁻⁶ (relative, measured), 6922
+// are bit-identical. The bound 3·10⁻⁶ is that figure with a little room: a
+// pixel is a handful of float operations on values up to 1, each rounding
+// by 6·10⁻⁸, and the two tests' barycentrics differ by a few such steps;
+// a ray that slipped through or hit another surface changes a pixel by far
+// more, so no outlier is allowed.
 TEST(TriangleTestOption, WatertightRendersWhatRobustRenders) {
     const Scene robust = scene_from_json(lit_sphere(R"(, "triangles": "robust")"));
     const Scene watertight = scene_from_json(lit_sphere(R"(, "triangles": "watertight")"));
@@ -210,7 +214,7 @@ TEST(TriangleTestOption, WatertightRendersWhatRobustRenders) {
         lit += max_channel(a.color[i]) > 0.1f;
         identical += a.color[i] == b.color[i];
         largest = std::max(largest, diff / scale);
-        if (diff > 1e-5f * scale) {
+        if (diff > 3e-6f * scale) {
             ++differ;
             worst = std::max(worst, diff);
         }
@@ -222,7 +226,7 @@ TEST(TriangleTestOption, WatertightRendersWhatRobustRenders) {
     RecordProperty("worst_difference_x1e6", int(std::lround(worst * 1e6f)));
     RecordProperty("bit_identical_pixels", identical);
     RecordProperty("largest_relative_difference_x1e9", int(std::lround(largest * 1e9f)));
-    EXPECT_LE(differ, 4) << "worst difference " << worst;
+    EXPECT_EQ(differ, 0) << "worst difference " << worst;
     // Not the same bits everywhere: the second render did run glanz's test.
     EXPECT_LT(identical, int(a.color.size()));
 }
