@@ -568,7 +568,77 @@ TEST(IesErrors, MissingFile) {
 // ---------------------------------------------------------------- shipped files
 
 namespace {
-const std::filesystem::path ies_dir = std::filesystem::path(__FILE__).parent_path().parent_path() / "scenes" / "ies";
+
+const std::filesystem::path ies_dir = std::filesystem::path(GLANZ_SOURCE_DIR) / "scenes" / "ies";
+
+// The flux of the bilinear interpolant of the table, integrated here in
+// closed form. On a panel [C0, C1] × [γ0, γ1] the interpolant is linear in
+// C, so the trapezoid rule in C is exact; in γ it is I0 + (I1 − I0)·t with
+// t = (γ − γ0)/h, and ∫ sin γ dγ = cos γ0 − cos γ1,
+// ∫ t sin γ dγ = (sin γ1 − sin γ0)/h − cos γ1.
+double closed_form_lumens(const IesProfile& p) {
+    const std::size_t nv = p.vertical_deg.size(), nh = p.horizontal_deg.size();
+    const double rad = pi_d / 180;
+    // ∫ I(γ) sin γ dγ over the vertical range for horizontal plane h.
+    auto gamma_integral = [&](std::size_t h) {
+        double sum = 0;
+        for (std::size_t j = 0; j + 1 < nv; ++j) {
+            const double g0 = p.vertical_deg[j] * rad, g1 = p.vertical_deg[j + 1] * rad, len = g1 - g0;
+            const double w1 = (std::sin(g1) - std::sin(g0)) / len - std::cos(g1);
+            const double w0 = std::cos(g0) - std::cos(g1) - w1;
+            sum += w0 * p.candela[h * nv + j] + w1 * p.candela[h * nv + j + 1];
+        }
+        return sum;
+    };
+    if (nh == 1) return 2 * pi_d * gamma_integral(0);  // the same in every plane
+    double over_c = 0;
+    for (std::size_t i = 0; i + 1 < nh; ++i)
+        over_c += 0.5 * (p.horizontal_deg[i + 1] - p.horizontal_deg[i]) * rad * (gamma_integral(i) + gamma_integral(i + 1));
+    // The unfolding: a quadrant table (C 0..90) is mirrored into four, a
+    // half table (0..180 or 90..270) into two; a full one that stops short
+    // of 360 closes the gap towards C 0 linearly.
+    switch (p.symmetry) {
+        case IesSymmetry::quadrant: return 4 * over_c;
+        case IesSymmetry::half:
+        case IesSymmetry::half_90_270: return 2 * over_c;
+        case IesSymmetry::full:
+            return over_c + 0.5 * (360 - p.horizontal_deg.back()) * rad * (gamma_integral(nh - 1) + gamma_integral(0));
+        case IesSymmetry::single_plane: break;
+    }
+    ADD_FAILURE() << "unexpected symmetry";
+    return 0;
+}
+
+}  // namespace
+
+// The shipped profiles' flux against the closed form above. The library's
+// Gauss-Legendre rule integrates sin γ over panels of at most 10° with an
+// error below 1e-12 relative; 1e-9 leaves room for the summation order.
+TEST(IesFiles, ShippedProfilesFluxMatchesTheClosedForm) {
+    int files = 0;
+    for (const auto& e : std::filesystem::directory_iterator(ies_dir)) {
+        if (e.path().extension() != ".ies") continue;
+        ++files;
+        const IesProfile p = load_ies(e.path().string());
+        const double want = closed_form_lumens(p);
+        EXPECT_GT(want, 0) << e.path().filename();
+        EXPECT_NEAR(total_lumens(p), want, 1e-9 * want) << e.path().filename();
+    }
+    EXPECT_EQ(files, 3);
+}
+
+// The closed form itself, on tables whose flux is known: a constant table
+// over the whole sphere (4πI) in every symmetry, and the one-panel ramp.
+TEST(IesFiles, ClosedFormOfKnownTables) {
+    for (const auto& hs : {h_single, h_quadrant, h_half, h_half90, h_full, h_full_gap}) {
+        const IesProfile p = parse(constant_spec({0, 20, 45, 90, 130, 180}, hs, 250));
+        EXPECT_NEAR(closed_form_lumens(p), 4 * pi_d * 250, 1e-12 * 4 * pi_d * 250);
+    }
+    Spec ramp;
+    ramp.v = {0, 90};
+    ramp.h = {0, 90};
+    ramp.cd = {1000, 0, 1000, 0};
+    EXPECT_NEAR(closed_form_lumens(parse(ramp)), (2 * pi_d - 4) * 1000, 1e-12 * 1000);
 }
 
 TEST(IesFiles, ShippedProfilesParse) {
