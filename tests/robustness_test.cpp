@@ -18,6 +18,10 @@
 #include "scene/shapes.h"
 #include "shading/surface.h"
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <tbb/global_control.h>
 
 #include <algorithm>
@@ -27,6 +31,8 @@
 #include <limits>
 #include <map>
 #include <set>
+
+extern char** environ;
 
 namespace glanz::test {
 namespace {
@@ -260,6 +266,41 @@ TEST(PlaneShadowRays, TranslatedBy1e5MatchesUntranslatedWithinFloatSpacing) {
     RecordProperty("boundary_pixels", edge);
 }
 
+// A vertex exactly at the world origin has a rounding bound of zero, so its
+// shadow ray starts one step off 0 along the normal. Under flush-to-zero that
+// step must survive the ray test's products with edge lengths and normal
+// components: a step to the smallest normal float (2⁻¹²⁶) underflowed to no
+// step, and the fan of triangles around the vertex shadowed it.
+TEST(PlaneShadowRays, VertexAtTheOriginIsNotShadowedByItsFan) {
+    // Eight triangles around (0, 0, 0) in the plane y = 0, facing up.
+    std::ostringstream obj;
+    obj << "v 0 0 0\n";
+    const int rim[8][2] = {{1, 0}, {1, -1}, {0, -1}, {-1, -1}, {-1, 0}, {-1, 1}, {0, 1}, {1, 1}};
+    for (const auto& r : rim) obj << "v " << r[0] << " 0 " << r[1] << "\n";
+    for (int k = 0; k < 8; ++k) obj << "f 1 " << 2 + k << " " << 2 + (k + 1) % 8 << "\n";
+    TempDir dir;
+    write_text(dir / "fan.obj", obj.str());
+    // Seen from straight above (orthographic, 9×9): the middle pixel's centre
+    // is on the view axis, which goes through the vertex.
+    Scene s = scene_from_json(R"({
+      "camera": {"type": "orthographic", "eye": [0, 5, 0], "target": [0, 0, 0], "up": [0, 0, -1], "height": 1},
+      "image": {"width": 9, "height": 9},
+      "output": {"aovs": ["position", "lights", "object"]},
+      "materials": {"m": {"diffuse": 1, "ambient": 0, "specular": 0}},
+      "objects": [{"shape": "mesh", "file": "fan.obj", "material": "m"}],
+      "lights": [{"type": "directional", "direction": [0, -1, 0], "intensity": 1}]
+    })",
+                              {}, dir.path());
+    ASSERT_EQ(s.meshes.size(), 1u);
+    ASSERT_EQ(s.meshes[0].triangles.size(), 8u);
+    const Film f = render_scene(s);
+    const std::size_t mid = f.index(4, 4);
+    ASSERT_EQ(f.object[mid], 0.f);
+    ASSERT_EQ(f.position[mid], vec3(0.f)) << "the pixel must hit the vertex itself";
+    // n·l = 1 with rd = 1: fully lit, at the vertex and everywhere else.
+    for (std::size_t k = 0; k < f.color.size(); ++k) EXPECT_EQ(f.color[k], Color(1.f)) << "pixel " << k;
+}
+
 // ---- 2. a coplanar tessellated grid ------------------------------------------
 
 // n×n quads as 2n² triangles spanning corner + [0,1]·a + [0,1]·b, its
@@ -477,7 +518,9 @@ TerminatorStep terminator_step(const std::vector<std::string>& overrides, float 
 // edge is a hard step from the smooth value to black.
 TEST(Terminator, CoarseSmoothSphereShowsTheFacetedStep) {
     const TerminatorStep st = terminator_step({}, 1.f / 255);
-    EXPECT_GT(st.pixels, 0);
+    // 564 pixels (README): a band along the facet edges the terminator
+    // crosses; 400 leaves room for rounding to move a few of them.
+    EXPECT_GE(st.pixels, 400);
     // The step is as high as n·l gets where the face turns away: at most
     // cos 75° ≈ 0.26 at that vertex (less off the equator).
     EXPECT_GT(st.largest, 0.1f);
@@ -493,11 +536,13 @@ TEST(Terminator, CoarseSmoothSphereShowsTheFacetedStep) {
 // terminator then follows the smooth normals: no black pixel whose unshadowed
 // value is clearly visible (0.05). The object option is "terminator": "offset".
 TEST(Terminator, TerminatorOffsetRemovesTheStep) {
-    const TerminatorStep st = terminator_step({"objects.0.terminator=offset"}, 0.05f);
+    // Not one black pixel whose smooth value would show in an 8-bit image
+    // (1/255), where the same scene without the offset has hundreds.
+    const TerminatorStep st = terminator_step({"objects.0.terminator=offset"}, 1.f / 255);
     EXPECT_EQ(st.pixels, 0) << "largest blacked-out value " << st.largest;
-    const TerminatorStep faint = terminator_step({"objects.0.terminator=offset"}, 1.f / 255);
-    RecordProperty("step_pixels_with_offset", faint.pixels);
-    RecordProperty("largest_step_with_offset", std::to_string(faint.largest));
+    const TerminatorStep without = terminator_step({}, 1.f / 255);
+    EXPECT_GE(without.pixels, 400);
+    RecordProperty("largest_step_with_offset", std::to_string(st.largest));
 }
 
 // ---- 5. a light at (almost) zero distance ---------------------------------------
@@ -734,8 +779,9 @@ TEST(BadMeshes, OutOfRangeIndicesRejectTheFile) {
     EXPECT_NE(e2.find("s.json: objects[0].file"), std::string::npos) << e2;
 }
 
-// Debian's assimp-testmodels: files that are broken on purpose. Each gives
-// an InputError or a mesh with only finite data, never a crash.
+// Debian's assimp-testmodels: files that are broken on purpose. Each has its
+// outcome here: it loads and renders (finite, non-negative), or it is an
+// InputError whose message names the file and says why. Never a crash.
 TEST(BadMeshes, AssimpsBrokenTestModels) {
     const fs::path root = "/usr/share/assimp/models";
     if (!fs::exists(root / "invalid")) GTEST_SKIP() << "assimp-testmodels is not installed";
@@ -747,22 +793,55 @@ TEST(BadMeshes, AssimpsBrokenTestModels) {
     files.push_back(root / "glTF2/BoxBadNormals-glTF-Binary/BoxBadNormals.glb");
     files.push_back(root / "glTF2/IndexOutOfRange/IndexOutOfRange.gltf");
     files.push_back(root / "glTF2/IndexOutOfRange/AllIndicesOutOfRange.gltf");
-    std::sort(files.begin(), files.end());
-    int rejected = 0, loaded = 0;
+    // nullptr: renders; otherwise a fragment of the InputError's message.
+    const std::map<std::string, const char*> expected = {
+        {"empty.3ds", "StreamReader: File is empty or EOF is already reached"},
+        {"empty.ase", "File is empty"},
+        {"empty.lwo", "LWO: The file is too small to contain the IFF header"},
+        {"empty.md5mesh", "Failed to read valid contents out of this MD5* file"},
+        {"empty.obj", "OBJ-file is too small."},
+        {"empty.off", "File is empty"},
+        {"empty.ply", "is empty."},
+        {"empty.raw", "File is empty"},
+        {"empty.smd", "File is empty"},
+        {"empty.x", "XFile is too small."},
+        {"emptyIrrMesh.xml", "IRRMESH: Unable to read a mesh from this file"},
+        {"malformed.obj", "OBJ: Invalid face index."},
+        {"malformed2.obj", nullptr},
+        // Every triangle has a non-finite vertex; they are dropped.
+        {"BoxWithInfinites.glb", "contains no usable triangles"},
+        // Its normals are replaced by the loader (see BadNormals).
+        {"BoxBadNormals.glb", nullptr},
+        // glanz's own index check (scene/gltf_check.h), before Assimp reads them.
+        {"IndexOutOfRange.gltf", "index 255 in accessors[0] is out of range: the primitive has 24 vertices"},
+        {"AllIndicesOutOfRange.gltf", "index 65535 in accessors[0] is out of range: the primitive has 24 vertices"},
+    };
+    EXPECT_EQ(files.size(), expected.size());
     for (const fs::path& f : files) {
         SCOPED_TRACE(f.string());
-        try {
-            const Scene s = scene_from_json(R"({"objects": [{"shape": "mesh", "file": ")" + f.string() + "\"}]}", {}, "/");
-            expect_usable_mesh(s);
-            ++loaded;
-        } catch (const InputError& e) {
-            EXPECT_NE(std::string(e.what()).find(f.filename().string()), std::string::npos) << e.what();
-            ++rejected;
+        const auto it = expected.find(f.filename().string());
+        if (it == expected.end()) {
+            ADD_FAILURE() << "no expected outcome for " << f.filename();
+            continue;
         }
+        const char* error = it->second;
+        std::string got;
+        try {
+            Scene s = scene_from_json(R"({"objects": [{"shape": "mesh", "file": ")" + f.string() + "\"}]}", {}, "/");
+            expect_usable_mesh(s);
+            s.image.width = s.image.height = 16;
+            s.lights = {PointLight{s.camera.eye, Color(9.f), {}, true}};
+            EXPECT_EQ(bad_pixels(render_scene(s)), 0);
+        } catch (const InputError& e) {
+            got = e.what();
+        }
+        if (!error) {
+            EXPECT_EQ(got, "") << "expected to render";
+            continue;
+        }
+        EXPECT_NE(got.find(f.filename().string()), std::string::npos) << got;
+        EXPECT_NE(got.find(error), std::string::npos) << "expected \"" << error << "\", got: " << got;
     }
-    EXPECT_EQ(rejected + loaded, int(files.size()));
-    RecordProperty("rejected", rejected);
-    RecordProperty("loaded", loaded);
 }
 
 // Assimp's OFF reader reserves memory for the face count the header states
@@ -771,7 +850,15 @@ TEST(BadMeshes, AssimpsBrokenTestModels) {
 TEST(BadMeshes, OffWithAbsurdFaceCountIsAnInputError) {
     const fs::path f = "/usr/share/assimp/models/invalid/OutOfMemory.off";
     if (!fs::exists(f)) GTEST_SKIP() << "assimp-testmodels is not installed";
-    input_error_of([&] { import_mesh_file(f, "s.json: objects[0].file"); });
+    const auto start = std::chrono::steady_clock::now();
+    const std::string e = input_error_of([&] { import_mesh_file(f, "s.json: objects[0].file"); });
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_EQ(e, "s.json: objects[0].file: mesh " + f.string() +
+                     ": its header promises more vertices and faces than its " + std::to_string(fs::file_size(f)) +
+                     " bytes can hold");
+    // A hang guard, not a timing: the check reads the header only, where
+    // Assimp itself takes half a minute.
+    EXPECT_LT(seconds, 10.0);
 }
 
 // The file has a face with an index past the vertex count; Assimp's glTF
@@ -832,7 +919,7 @@ HoleCount sphere_holes(const Accel::Options& options, const vec3& center, float 
     return hc;
 }
 
-TEST(Watertight, RaysFromInsideAClosedSphereFindNoHoles) {
+TEST(Watertight, RobustTestLetsNoRayThroughAnEdgeMidpoint) {
     for (const auto& [c, r] : {std::pair{vec3(0.f), 1.f}, std::pair{vec3(1e3f, -2e3f, 5e2f), 3.f},
                                std::pair{vec3(0.f), 1e-4f}}) {
         const HoleCount robust = sphere_holes(Accel::Options{true, false}, c, r);
@@ -871,6 +958,7 @@ TEST(Watertight, GlanzTestAgreesWithEmbreeAwayFromEdges) {
     std::uint32_t state = 12345;
     auto uniform = [&] { state = state * 1664525u + 1013904223u; return float(state >> 8) / float(1u << 24) * 2 - 1; };
     int hits = 0, compared = 0;
+    double worst = 0;  // the largest normal angle, as a fraction of its bound
     for (int k = 0; k < 200; ++k) {
         RayHitPacket a, b;
         alignas(64) int valid[W];
@@ -894,10 +982,27 @@ TEST(Watertight, GlanzTestAgreesWithEmbreeAwayFromEdges) {
             EXPECT_NEAR(a.ray.tfar[i], b.ray.tfar[i], 1e-4f * a.ray.tfar[i]);
             EXPECT_NEAR(u, b.hit.u[i], 1e-4f);
             EXPECT_NEAR(v, b.hit.v[i], 1e-4f);
-            const vec3 na(a.hit.Ng_x[i], a.hit.Ng_y[i], a.hit.Ng_z[i]), nb(b.hit.Ng_x[i], b.hit.Ng_y[i], b.hit.Ng_z[i]);
-            EXPECT_GT(glm::dot(glm::normalize(na), glm::normalize(nb)), 0.99999f);
+            // The normals: cross products of edges. Each edge is the
+            // difference of two vertices, rounded after the test moves them
+            // by the ray origin (magnitude ≤ M), so it is off by at most
+            // 4u·M (u = 2⁻²⁴), which turns the normal by at most
+            // 4u·M·(|e1| + |e2|)/|e1 × e2|; the two normals differ by twice that.
+            const Mesh& m = scene.meshes[embree.geometry(a.hit.geomID[i]).index];
+            const uvec3 t = m.triangles[a.hit.primID[i]];
+            const dvec3 o(a.ray.origin(i));
+            const dvec3 p0(m.positions[t.x]), p1(m.positions[t.y]), p2(m.positions[t.z]);
+            const double big = std::max({glm::length(p0 - o), glm::length(p1 - o), glm::length(p2 - o),
+                                         glm::length(p0), glm::length(p1), glm::length(p2)});
+            const dvec3 e1 = p1 - p0, e2 = p2 - p0;
+            const double bound = 8 * std::ldexp(1.0, -24) * big * (glm::length(e1) + glm::length(e2)) /
+                                 glm::length(glm::cross(e1, e2));
+            const dvec3 na(a.hit.Ng_x[i], a.hit.Ng_y[i], a.hit.Ng_z[i]), nb(b.hit.Ng_x[i], b.hit.Ng_y[i], b.hit.Ng_z[i]);
+            const double angle = std::atan2(glm::length(glm::cross(na, nb)), glm::dot(na, nb));
+            EXPECT_LE(angle, bound) << "ray " << k << "." << i;
+            worst = std::max(worst, angle / bound);
         }
     }
+    RecordProperty("largest_normal_angle_of_bound_x1000", int(std::lround(worst * 1000)));
     EXPECT_GT(hits, 3000);
     EXPECT_GT(compared, 2500);
 }
@@ -1022,6 +1127,95 @@ TEST(Invariants, LargestAcceptedIntensitiesStayFinite) {
 
 // ---- resource limits: clear errors before any allocation ---------------------------
 
+// "Before any allocation" is checked by memory: the scene is loaded in a
+// fresh process (this binary, running the probe below) and its peak
+// resident size compared with that of a process loading a trivial scene.
+// Each rejected input below would take 64 MiB or more if it were allocated
+// before the check; the bound allows 16 MiB for the loader's own work.
+struct ProbeResult {
+    std::string error;  // the InputError's message, "" if the scene loaded
+    long peak_kib = 0;  // ru_maxrss of the probe process
+};
+
+ProbeResult probe_load(const std::string& scene, std::size_t max_triangles = max_scene_triangles,
+                       const fs::path& file = {}) {
+    TempDir dir;
+    const fs::path message = dir / "message.txt";
+    std::vector<std::string> env = {"GLANZ_PROBE_SCENE=" + scene, "GLANZ_PROBE_FILE=" + file.string(),
+                                    "GLANZ_PROBE_MESSAGE=" + message.string(),
+                                    "GLANZ_PROBE_MAX_TRIANGLES=" + std::to_string(max_triangles)};
+    std::vector<char*> envp;
+    for (char** e = environ; *e; ++e)
+        if (std::strncmp(*e, "GLANZ_PROBE_", 12) != 0) envp.push_back(*e);
+    for (std::string& e : env) envp.push_back(e.data());
+    envp.push_back(nullptr);
+    std::string exe = "/proc/self/exe", filter = "--gtest_filter=LimitsProbe.DISABLED_LoadScene",
+                also = "--gtest_also_run_disabled_tests", quiet = "--gtest_brief=1";
+    char* argv[] = {exe.data(), filter.data(), also.data(), quiet.data(), nullptr};
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+    pid_t pid = 0;
+    ProbeResult r;
+    const int spawned = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv, envp.data());
+    posix_spawn_file_actions_destroy(&actions);
+    if (spawned != 0) {
+        ADD_FAILURE() << "cannot run the probe";
+        return r;
+    }
+    int status = 0;
+    rusage usage{};
+    EXPECT_EQ(wait4(pid, &status, 0, &usage), pid);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "probe status " << status;
+    r.error = read_bytes(message);
+    r.peak_kib = usage.ru_maxrss;
+    return r;
+}
+
+// Run only by probe_load, in its own process.
+TEST(LimitsProbe, DISABLED_LoadScene) {
+    const char* message = std::getenv("GLANZ_PROBE_MESSAGE");
+    if (!message) GTEST_SKIP() << "run by the Limits tests";
+    LoadOptions opt;
+    opt.max_triangles = std::stoull(std::getenv("GLANZ_PROBE_MAX_TRIANGLES"));
+    const std::string file = std::getenv("GLANZ_PROBE_FILE");
+    std::string error;
+    try {
+        if (file.empty()) scene_from_json(std::getenv("GLANZ_PROBE_SCENE"), opt);
+        else load_scene(file, opt);
+    } catch (const InputError& e) {
+        error = e.what();
+    }
+    write_text(message, error);
+}
+
+void expect_rejected_unallocated(const ProbeResult& r, const ProbeResult& baseline, const std::string& part) {
+    EXPECT_NE(r.error.find(part), std::string::npos) << r.error;
+    testing::Test::RecordProperty("peak_kib_over_baseline: " + part, int(r.peak_kib - baseline.peak_kib));
+    EXPECT_LT(r.peak_kib - baseline.peak_kib, 16 * 1024) << "peak " << r.peak_kib << " KiB, a trivial scene "
+                                                          << baseline.peak_kib << " KiB";
+}
+
+TEST(Limits, RejectedSizesAllocateNothing) {
+    const ProbeResult baseline = probe_load(R"({"objects": [{"shape": "sphere", "segments": [8, 4]}]})");
+    ASSERT_EQ(baseline.error, "");
+    ASSERT_GT(baseline.peak_kib, 0);
+    // 4096×2048 segments: 2²⁴ triangles, 200 MB of indices alone.
+    expect_rejected_unallocated(probe_load(R"({"objects": [{"shape": "sphere", "segments": [4096, 2048]}]})"),
+                                baseline, "exceeds the limit of 4194304");
+    // The largest accepted sphere (2²³ triangles, some 300 MB) against a
+    // scene limit of 2²⁰: refused before it is made.
+    expect_rejected_unallocated(probe_load(R"({"objects": [{"shape": "sphere", "segments": [2048, 2048]}]})", 1 << 20),
+                                baseline, "more than the limit of 1048576");
+    // A scene file of 64 MiB + 1 (sparse), refused unread.
+    TempDir dir;
+    const fs::path huge = dir / "huge.json";
+    write_text(huge, "{}");
+    fs::resize_file(huge, max_scene_file_bytes + 1);
+    expect_rejected_unallocated(probe_load("", max_scene_triangles, huge), baseline, "64 MiB");
+}
+
+
 TEST(Limits, AbsurdSizesAreInputErrorsNamingTheKey) {
     const std::string base = R"({"objects": [{"shape": "sphere"}]})";
     struct Case {
@@ -1073,6 +1267,30 @@ TEST(Limits, TotalTriangleCountIsBoundedBeforeAllocation) {
     EXPECT_EQ(scene_from_json(three, opt).meshes.size(), 2u);
     // The default: 2²⁶, eight of the largest spheres.
     EXPECT_EQ(max_scene_triangles, std::size_t(8) * 2 * std::size_t(max_sphere_segments));
+}
+
+// A mesh file is counted against the same limit right after it is read (its
+// size bounds what the reader can allocate). One 14-sided polygon in a PLY
+// file becomes a fan of 12 triangles: a limit of 12 takes it, 11 does not.
+TEST(Limits, MeshFileWithMoreTrianglesThanTheLimitIsAnInputError) {
+    TempDir dir;
+    std::ostringstream ply;
+    ply << "ply\nformat ascii 1.0\nelement vertex 14\nproperty float x\nproperty float y\nproperty float z\n"
+           "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    for (int k = 0; k < 14; ++k) ply << std::cos(k * 2 * M_PI / 14) << " " << std::sin(k * 2 * M_PI / 14) << " 0\n";
+    ply << "14";
+    for (int k = 0; k < 14; ++k) ply << " " << k;
+    ply << "\n";
+    write_text(dir / "polygon.ply", ply.str());
+    const std::string text = R"({"objects": [{"shape": "sphere", "exact": true}, {"shape": "mesh", "file": "polygon.ply"}]})";
+    LoadOptions opt;
+    opt.max_triangles = 12;
+    const Scene s = scene_from_json(text, opt, dir.path());
+    ASSERT_EQ(s.meshes.size(), 1u);
+    EXPECT_EQ(s.meshes[0].triangles.size(), 12u);
+    opt.max_triangles = 11;
+    EXPECT_EQ(input_error_of([&] { scene_from_json(text, opt, dir.path()); }),
+              "test.json: objects[1]: the scene would have 12 triangles, more than the limit of 11");
 }
 
 // Found by fuzzing: an override whose key or value is not UTF-8 made the
