@@ -623,6 +623,7 @@ TEST(IesFiles, ShippedProfilesFluxMatchesTheClosedForm) {
         const double want = closed_form_lumens(p);
         EXPECT_GT(want, 0) << e.path().filename();
         EXPECT_NEAR(total_lumens(p), want, 1e-9 * want) << e.path().filename();
+        testing::Test::RecordProperty(e.path().filename().string(), std::to_string(want));
     }
     EXPECT_EQ(files, 3);
 }
