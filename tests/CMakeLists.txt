@@ -2,9 +2,6 @@
 file(GLOB GLANZ_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(glanz_tests ${GLANZ_TEST_SOURCES})
 target_link_libraries(glanz_tests PRIVATE glanz_core OpenImageIO::OpenImageIO GTest::gtest_main)
-# SKIP_WITHOUT (a skip that fails under CI=true) in every test source, so
-# that a test which needs an optional package can use it without more.
-target_compile_options(glanz_tests PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/ci_skip.h)
 # Tests that run the command line need the executable and the shipped files.
 target_compile_definitions(glanz_tests PRIVATE
   GLANZ_EXE="$<TARGET_FILE:glanz>"

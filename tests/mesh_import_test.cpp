@@ -4,6 +4,7 @@
 #include "scene/gltf_check.h"
 #include "scene/isolated_import.h"
 #include "scene/mesh_import.h"
+#include "ci_skip.h"
 #include "test_util.h"
 
 #include <signal.h>
