@@ -27,6 +27,7 @@ add_library(glanz_core STATIC
   scene/mesh_import.cpp
   scene/normals.cpp
   scene/overrides.cpp
+  scene/prepare.cpp
   scene/shapes.cpp
   scene/spectral_scene.cpp
   scene/transform.cpp

@@ -348,36 +348,20 @@ ObjectCommon read_common(Object& o, const std::map<std::string, int>& materials)
     return c;
 }
 
-// Drops triangles that a transform pushed out of the representable range and
-// makes the normals usable; reports what it did.
-void finish_mesh(Mesh& m, const ObjectCommon& c, bool has_file_normals, const std::string& where,
-                 std::vector<std::string>& warnings) {
-    const double limit = max_coordinate * 1e2;
-    std::size_t dropped = 0;
-    std::vector<uvec3> kept;
-    kept.reserve(m.triangles.size());
-    for (const uvec3& t : m.triangles) {
-        bool ok = true;
-        for (int k = 0; k < 3; ++k) {
-            const vec3& p = m.positions[t[k]];
-            ok = ok && is_finite(p) && std::abs(p.x) < limit && std::abs(p.y) < limit && std::abs(p.z) < limit;
-        }
-        if (ok) kept.push_back(t);
-        else ++dropped;
-    }
-    m.triangles = std::move(kept);
-    if (dropped) warnings.push_back(where + ": skipped " + std::to_string(dropped) + " triangles outside the representable range");
-
-    const NormalSource src = c.normals.value_or(has_file_normals ? NormalSource::file : NormalSource::average);
+// How the mesh's normals are to be made (prepare() makes them), and what the
+// object's keys leave unused.
+void set_normal_recipe(Mesh& m, const ObjectCommon& c, bool has_file_normals, const std::string& where,
+                       std::vector<std::string>& warnings) {
+    NormalSource src = c.normals.value_or(has_file_normals ? NormalSource::file : NormalSource::average);
     if (src == NormalSource::file && !has_file_normals) {
         warnings.push_back(where + ": the file has no normals; using averaged normals");
+        src = NormalSource::average;
     }
-    if (c.crease < 180 && src == NormalSource::file && has_file_normals)
+    if (c.crease < 180 && src == NormalSource::file)
         warnings.push_back(where + ": crease is unused: the normals come from the file (set \"normals\": \"average\")");
-    if (src == NormalSource::face) make_face_normals(m);
-    else if (src == NormalSource::average || !has_file_normals) average_normals(m, c.weighting, c.crease);
-    else if (const std::size_t bad = repair_normals(m))
-        warnings.push_back(where + ": replaced " + std::to_string(bad) + " zero or non-finite normals from the file");
+    m.normal_recipe = {src, c.weighting, c.crease};
+    if (src != NormalSource::file) m.normals.clear();
+    m.label = where;
     m.two_sided = c.two_sided;
     m.terminator_offset = c.terminator_offset;
 }
@@ -417,8 +401,7 @@ struct Loader {
                   bool counted = false) {
         if (!counted) count_triangles(m.triangles.size(), where);
         apply_transform(m, c.transform);
-        finish_mesh(m, c, has_file_normals, where, scene.warnings);
-        if (m.triangles.empty()) return;
+        set_normal_recipe(m, c, has_file_normals, where, scene.warnings);
         m.material = material;
         m.object = scene.object_count;
         m.shading = c.shading.value_or(default_shading);
@@ -435,7 +418,8 @@ struct Loader {
             m.positions.insert(m.positions.end(), {vec3(t.v0), vec3(t.v1), vec3(t.v2)});
             m.triangles.push_back({base, base + 1, base + 2});
         }
-        make_face_normals(m);
+        m.normal_recipe.source = NormalSource::face;
+        m.label = file + ": lights[" + std::to_string(index) + "]";
         m.material = fallback_material();
         m.object = -1;
         m.two_sided = light.two_sided;
@@ -613,6 +597,8 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
                              "); give \"sets\" that divides it or \"per\": \"frame\"");
         scene.spectral = std::make_shared<const SpectralScene>(std::move(*spectral));
     }
+
+    prepare(scene, {options.max_triangles});
 
     std::vector<bool> used(scene.materials.size(), false);
     for (const Mesh& m : scene.meshes) used[m.material] = true;

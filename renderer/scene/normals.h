@@ -4,9 +4,6 @@
 
 namespace glanz {
 
-enum class NormalSource { file, average, face };
-enum class NormalWeighting { uniform, area, angle };
-
 // The unnormalised face normal (v1−v0)×(v2−v0): its length is twice the area.
 inline vec3 face_normal_raw(const Mesh& m, const uvec3& t) {
     const vec3 a = m.positions[t.x], b = m.positions[t.y], c = m.positions[t.z];

@@ -46,12 +46,25 @@ struct Shading {
     bool normalize = true;
 };
 
+// How prepare() (scene/prepare.h) makes a mesh's vertex normals: keep the
+// file's (repairing unusable ones), average the faces', or one per face.
+enum class NormalSource { file, average, face };
+enum class NormalWeighting { uniform, area, angle };
+struct NormalRecipe {
+    NormalSource source = NormalSource::average;
+    NormalWeighting weighting = NormalWeighting::angle;
+    float crease = 180;  // degrees; 180 averages across every edge
+};
+
 // A triangle mesh in world space with one material. Triangles wind
 // counter-clockwise seen from the front, as OpenGL's default front face.
 struct Mesh {
     std::vector<vec3> positions;
-    std::vector<vec3> normals;  // one per position, unit length
+    std::vector<vec3> normals;  // one per position, unit length (after prepare)
     std::vector<uvec3> triangles;
+    NormalRecipe normal_recipe;
+    bool prepared = false;  // prepare() has made its normals
+    std::string label;      // names it in messages ("scene.json: objects[2]"); empty: "meshes[i]"
     int material = 0;
     int object = 0;  // index of the scene object it came from
     Shading shading;
