@@ -35,9 +35,7 @@ bool same_bits(const vec3& a, const vec3& b) { return std::memcmp(&a, &b, sizeof
 // Lane i of `hits` on packet `rh` through both paths.
 void expect_lanes_match_points(const MeshHit* hits, const RayHitPacket& rh) {
     ShadeLanes lanes;
-    clear_lanes(lanes);
-    int back[W];
-    make_mesh_lanes(hits, rh, lanes, back);
+    make_mesh_lanes(hits, rh, lanes);
     const Material mat;
     for (int i = 0; i < W; ++i) {
         if (!hits[i].mesh) {
@@ -57,8 +55,9 @@ void expect_lanes_match_points(const MeshHit* hits, const RayHitPacket& rh) {
         EXPECT_TRUE(same_bits(lanes.n[i], sp.n)) << "lane " << i;
         EXPECT_TRUE(same_bits(lanes.e[i], sp.e)) << "lane " << i;
         EXPECT_TRUE(same_bits(lanes.p_shadow[i], sp.p_shadow)) << "lane " << i;
-        EXPECT_EQ(lanes.lifted[i] != 0, sp.lifted) << "lane " << i;
-        EXPECT_EQ(back[i] != 0, bk) << "lane " << i;
+        EXPECT_EQ(lanes.lifted[i], sp.lifted) << "lane " << i;
+        EXPECT_EQ(lanes.back[i] != 0, bk) << "lane " << i;
+        EXPECT_EQ(sp.back != 0, bk) << "lane " << i;
     }
 }
 

@@ -3,6 +3,7 @@
 // traced as one packet per light:
 //   I = ra·Ia + Σ_j (rd·max(0, n·l_j) + rs·spec_j) · I_j(p) · V_j(p)
 #include "accel/accel.h"
+#include "lighting/shade_point.h"
 #include "scene/material.h"
 #include "scene/scene.h"
 
@@ -10,23 +11,6 @@
 #include <vector>
 
 namespace glanz {
-
-// A point where the model is evaluated.
-// No default member values: arrays of these sit on the hot path, and every
-// maker (shading/surface.h, the vertex cache) sets every field.
-struct ShadePoint {
-    vec3 p;        // position
-    vec3 p_error;  // bound on the rounding error of p (see core/ray_offset.h)
-    vec3 ng;       // geometric normal, on the viewer's side for two-sided surfaces
-    vec3 n;        // shading normal (unit)
-    vec3 e;        // unit vector towards the viewer
-    vec3 p_shadow; // where shadow rays start (p, or p lifted by the terminator offset)
-    bool lifted;   // p_shadow is lifted: let the shadow ray, not ng, decide the light's side
-    const Material* material;
-    // Which pixel (or vertex) and sample this point is: the seed of area-light
-    // sampling, so random numbers depend on these alone.
-    std::uint32_t pixel, sample;
-};
 
 struct LightingContext {
     std::span<const Light> lights;

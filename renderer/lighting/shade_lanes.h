@@ -5,11 +5,21 @@
 // inline functions as the one-point code (light_sample.h, lighting_model.h)
 // lane by lane.
 #include "lighting/direct_lighting.h"
+#include "lighting/shade_point.h"
+
+#include <array>
+#include <cstring>
+#include <type_traits>
 
 namespace glanz {
 
+// Lanes whose default construction writes nothing: a packet's geometry is
+// written in full, every lane, by make_mesh_lanes or clear_lanes, and
+// zeroing it first costs a measurable share of a frame.
 struct Vec3Lanes {
     float x[packet_width], y[packet_width], z[packet_width];
+
+    Vec3Lanes() {}
 
     vec3 operator[](int i) const { return {x[i], y[i], z[i]}; }
     void set(int i, const vec3& v) {
@@ -30,18 +40,42 @@ struct ColorLanes {
     }
 };
 
-struct ShadeLanes {
-    Vec3Lanes p, p_error, ng, n, e, p_shadow;  // as in ShadePoint
-    ColorLanes ambient, diffuse, specular;     // ra, rd and rs of each lane's material
-    float shininess[packet_width];
-    // Flags as ints (0 or 1): they mix with float lanes in vector code.
-    int active[packet_width];
-    int lifted[packet_width];
-    int blinn[packet_width];         // Blinn-Phong highlight, else Phong
-    int has_specular[packet_width];  // the plan has specular and this rs > 0
-    const Material* material[packet_width];
-    std::uint32_t pixel[packet_width], sample[packet_width];
+template <class T>
+struct LaneArray {
+    T v[packet_width];
+
+    LaneArray() {}
+    T& operator[](int i) { return v[i]; }
+    const T& operator[](int i) const { return v[i]; }
 };
+
+// The lanes of one field: Vec3Lanes for vectors, an array for the rest.
+template <class T>
+struct LanesOf {
+    using type = LaneArray<T>;
+};
+template <>
+struct LanesOf<vec3> {
+    using type = Vec3Lanes;
+};
+template <class T>
+using Lanes = typename LanesOf<T>::type;
+
+// Each lane's material as numbers, and whether the lane is lit: zero (all
+// lanes inactive) until set_lane_material and the shading algorithm say
+// otherwise. Flags are ints (0 or 1): they mix with float lanes in vector code.
+struct LaneMaterials {
+    ColorLanes ambient{}, diffuse{}, specular{};  // ra, rd and rs of each lane's material
+    std::array<float, packet_width> shininess{};
+    std::array<int, packet_width> active{};
+    std::array<int, packet_width> blinn{};         // Blinn-Phong highlight, else Phong
+    std::array<int, packet_width> has_specular{};  // the plan has specular and this rs > 0
+};
+
+// A packet of shade points (written in full before use: see Vec3Lanes)
+// with their materials (zero by default).
+struct ShadeLanes : ShadeFields<Lanes>, LaneMaterials {};
+static_assert(std::is_trivially_copyable_v<ShadeLanes>, "clear_lanes zeroes ShadeLanes bytewise");
 
 // The material's part of lane i. `specular` false (the plan has no
 // highlight) clears has_specular; without a highlight rs is stored as 0, so
@@ -56,51 +90,30 @@ inline void set_lane_material(ShadeLanes& s, int i, const Material& m, bool spec
     s.blinn[i] = m.highlight == Highlight::blinn;
 }
 
+// Lane i's fields become those of sp (not its activity or material numbers).
+[[gnu::always_inline]] inline void set_lane_point(ShadeLanes& s, int i, const ShadePoint& sp) {
+    zip_fields(s, sp, [i](auto& lanes, const auto& value) {
+        if constexpr (requires { lanes.set(i, value); }) lanes.set(i, value);
+        else lanes[i] = value;
+    });
+}
+
 // Lane i becomes the point sp, active.
 inline void set_lane(ShadeLanes& s, int i, const ShadePoint& sp, bool specular) {
+    set_lane_point(s, i, sp);
     s.active[i] = 1;
-    s.p.set(i, sp.p);
-    s.p_error.set(i, sp.p_error);
-    s.ng.set(i, sp.ng);
-    s.n.set(i, sp.n);
-    s.e.set(i, sp.e);
-    s.p_shadow.set(i, sp.p_shadow);
-    s.lifted[i] = sp.lifted;
-    s.pixel[i] = sp.pixel;
-    s.sample[i] = sp.sample;
     set_lane_material(s, i, *sp.material, specular);
 }
 
 // Lane i as one point, for the code that works point by point.
 inline ShadePoint lane_point(const ShadeLanes& s, int i) {
     ShadePoint sp;
-    sp.p = s.p[i];
-    sp.p_error = s.p_error[i];
-    sp.ng = s.ng[i];
-    sp.n = s.n[i];
-    sp.e = s.e[i];
-    sp.p_shadow = s.p_shadow[i];
-    sp.lifted = s.lifted[i] != 0;
-    sp.material = s.material[i];
-    sp.pixel = s.pixel[i];
-    sp.sample = s.sample[i];
+    zip_fields(sp, s, [i](auto& value, const auto& lanes) { value = lanes[i]; });
     return sp;
 }
 
 // All lanes inactive, with every number a finite one (zeros), so that
 // vector loops over all lanes compute nothing undefined.
-inline void clear_lanes(ShadeLanes& s) { s = ShadeLanes{}; }
-
-// The same for all but the geometry (p, p_error, ng, n, e, p_shadow,
-// lifted), for a caller that writes every lane of those itself.
-inline void clear_lane_materials(ShadeLanes& s) {
-    s.ambient = s.diffuse = s.specular = ColorLanes{};
-    for (int i = 0; i < packet_width; ++i) {
-        s.shininess[i] = 0;
-        s.active[i] = s.blinn[i] = s.has_specular[i] = 0;
-        s.material[i] = nullptr;
-        s.pixel[i] = s.sample[i] = 0;
-    }
-}
+inline void clear_lanes(ShadeLanes& s) { std::memset(static_cast<void*>(&s), 0, sizeof s); }
 
 }  // namespace glanz

@@ -6,15 +6,6 @@
 
 namespace glanz {
 
-void shade_flat_vertex(const ShadeFrame& frame, const Mesh& m, int mi, unsigned prim, bool back, ShadedSample& out,
-                       Color* shares, int lane) {
-    const uvec3 tri = m.triangles[prim];
-    const unsigned v = m.shading.flat_at == FlatAt::last ? tri.z : tri.x;
-    out.color = frame.vertex_cache->color(mi, v, back);
-    for (std::size_t j = 0; j < frame.light_shares; ++j)
-        shares[j * packet_width + lane] = frame.vertex_cache->share(mi, v, back, j);
-}
-
 void shade_flat_centroid(const ShadeFrame& frame, const ShadeLanes& lanes, const MeshHit* hits, const bool* centroid,
                          ShadedSample* out, Color* shares, std::uint64_t& shadow_rays) {
     ShadeLanes c = lanes;

@@ -11,8 +11,15 @@ struct ShadeLanes;  // lighting/shade_lanes.h
 
 // Lane `lane`: a hit on triangle `prim` of mesh `mesh` (index mi), seen
 // from the back side when `back`, takes its provoking vertex's colour.
-void shade_flat_vertex(const ShadeFrame& frame, const Mesh& mesh, int mi, unsigned prim, bool back,
-                       ShadedSample& out, Color* shares, int lane);
+// Inline: it runs per lane.
+inline void shade_flat_vertex(const ShadeFrame& frame, const Mesh& m, int mi, unsigned prim, bool back, ShadedSample& out,
+                       Color* shares, int lane) {
+    const uvec3 tri = m.triangles[prim];
+    const unsigned v = m.shading.flat_at == FlatAt::last ? tri.z : tri.x;
+    out.color = frame.vertex_cache->color(mi, v, back);
+    for (std::size_t j = 0; j < frame.light_shares; ++j)
+        shares[j * packet_width + lane] = frame.vertex_cache->share(mi, v, back, j);
+}
 
 // The lanes whose centroid[i] is set: the model at the triangle's centroid
 // with its geometric normal, viewed from the centroid, unshadowed. `lanes`

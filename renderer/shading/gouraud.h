@@ -4,6 +4,7 @@
 // perspective-correct as OpenGL's default or linear in window coordinates
 // (`noperspective`).
 #include "shading/shade.h"
+#include "shading/surface.h"
 
 namespace glanz {
 
@@ -16,7 +17,20 @@ vec3 screen_barycentrics(const CameraFrame& f, const vec3& v0, const vec3& v1, c
 // Lane `lane` of a packet: a hit on triangle `prim` of mesh `mesh` (index
 // mi) at Embree's (u, v), image-plane point `pix`, seen from the back side
 // when `back`. Writes out.color and the lane's shares.
-void shade_gouraud(const ShadeFrame& frame, const Mesh& mesh, int mi, unsigned prim, float u, float v, vec2 pix,
-                   bool back, ShadedSample& out, Color* shares, int lane);
+inline void shade_gouraud(const ShadeFrame& frame, const Mesh& m, int mi, unsigned prim, float u, float v, vec2 pix,
+                   bool back, ShadedSample& out, Color* shares, int lane) {
+    constexpr int W = packet_width;
+    const uvec3 tri = m.triangles[prim];
+    vec3 b = barycentrics(u, v);
+    if (m.shading.interpolation == Interpolation::screen)
+        b = screen_barycentrics(frame.camera, m.positions[tri.x], m.positions[tri.y], m.positions[tri.z], pix.x, pix.y,
+                                b);
+    VertexCache& vc = *frame.vertex_cache;
+    out.color = saturate_finite(vc.color(mi, tri.x, back) * b.x + vc.color(mi, tri.y, back) * b.y +
+                                vc.color(mi, tri.z, back) * b.z);
+    for (std::size_t j = 0; j < frame.light_shares; ++j)
+        shares[j * W + lane] = vc.share(mi, tri.x, back, j) * b.x + vc.share(mi, tri.y, back, j) * b.y +
+                               vc.share(mi, tri.z, back, j) * b.z;
+}
 
 }  // namespace glanz

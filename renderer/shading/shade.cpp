@@ -32,14 +32,9 @@ void shade(const ShadeFrame& f, const PacketHits& h, ShadedSample* res, Color* s
         any_mesh |= m != nullptr;
     }
     ShadeLanes lanes;  // lanes[i] active: lit per pixel (Phong shading, spheres)
-    int back[W] = {};
-    if (any_mesh) {
-        // The mesh frames fill every lane's geometry; the rest is cleared.
-        clear_lane_materials(lanes);
-        make_mesh_lanes(hits, rh, lanes, back);
-    } else {
-        clear_lanes(lanes);
-    }
+    // The mesh frames fill every lane's geometry, else it is cleared.
+    if (any_mesh) make_mesh_lanes(hits, rh, lanes);
+    else clear_lanes(lanes);
     bool centroid[W] = {}, any_centroid = false;
 
     // Each lane to its algorithm; those that read the vertex cache or show
@@ -75,19 +70,19 @@ void shade(const ShadeFrame& f, const PacketHits& h, ShadedSample* res, Color* s
             if (f.aovs) res[i].object = float(m.object);
             const Shading& sh = m.shading;
             if (m.emitter >= 0) {
-                shade_emitter(f, m, back[i] != 0, res[i], shares, i);
+                shade_emitter(f, m, lanes.back[i] != 0, res[i], shares, i);
                 material = nullptr;  // an emitter has no albedo
             } else if (sh.algorithm == ShadingAlgorithm::phong) {
                 lanes.active[i] = 1;
             } else if (sh.algorithm == ShadingAlgorithm::gouraud) {
-                shade_gouraud(f, m, mi, hits[i].prim, rh.hit.u[i], rh.hit.v[i], h.pix[i], back[i] != 0, res[i],
+                shade_gouraud(f, m, mi, hits[i].prim, rh.hit.u[i], rh.hit.v[i], h.pix[i], lanes.back[i] != 0, res[i],
                               shares, i);
             } else if (sh.flat_at == FlatAt::centroid) {
                 // Lit below, in a copy of the lanes, after the AOVs took the
                 // hit's own geometry.
                 centroid[i] = any_centroid = true;
             } else {
-                shade_flat_vertex(f, m, mi, hits[i].prim, back[i] != 0, res[i], shares, i);
+                shade_flat_vertex(f, m, mi, hits[i].prim, lanes.back[i] != 0, res[i], shares, i);
             }
         }
         if (f.aovs) {

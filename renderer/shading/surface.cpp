@@ -34,21 +34,15 @@ vec3 lift_shadow_origin(const Mesh& m, const uvec3& t, float u, float v, const v
 
 void make_shade_point_on_mesh(const Mesh& m, const uvec3& t, float u, float v, const vec3& d, const Material& mat,
                               bool normalize_normal, ShadePoint& sp, bool& back_face) {
-    const MeshHitFrame f = eval_mesh_hit(m.positions[t.x], m.positions[t.y], m.positions[t.z], m.normals[t.x],
-                                         m.normals[t.y], m.normals[t.z], u, v, d, normalize_normal, m.two_sided);
-    sp.p = f.p;
-    sp.p_error = f.p_error;
-    sp.e = f.e;
-    sp.ng = f.ng;
-    sp.n = f.n;
-    back_face = f.back;
-    sp.material = &mat;
-    sp.pixel = sp.sample = 0;  // the caller names the pixel sample
+    sp = eval_mesh_hit(m.positions[t.x], m.positions[t.y], m.positions[t.z], m.normals[t.x], m.normals[t.y],
+                       m.normals[t.z], u, v, d, normalize_normal, m.two_sided);
+    back_face = sp.back != 0;
+    sp.material = &mat;  // the caller names the pixel sample
     sp.lifted = m.terminator_offset;
-    sp.p_shadow = m.terminator_offset ? lift_shadow_origin(m, t, u, v, f.p, f.back && m.two_sided) : f.p;
+    if (m.terminator_offset) sp.p_shadow = lift_shadow_origin(m, t, u, v, sp.p, back_face && m.two_sided);
 }
 
-void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanes& lanes, int* back) {
+void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanes& lanes) {
     constexpr int W = packet_width;
     // A lane without a mesh hit takes triangle 0 of the packet's first mesh
     // at u = v = 1/4: some finite frame, and no branch in the gather.
@@ -88,23 +82,16 @@ void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanes& la
     bool any_lift = false;
     for (int i = 0; i < W; ++i) any_lift |= lift[i] != 0;
     for (int i = 0; i < W; ++i) {
-        const MeshHitFrame f =
-            eval_mesh_hit(v0[i], v1[i], v2[i], n0[i], n1[i], n2[i], u[i], v[i], d[i], normalize[i], two_sided[i]);
-        lanes.p.set(i, f.p);
-        lanes.p_error.set(i, f.p_error);
-        lanes.e.set(i, f.e);
-        lanes.ng.set(i, f.ng);
-        lanes.n.set(i, f.n);
-        lanes.p_shadow.set(i, f.p);
-        lanes.lifted[i] = 0;
-        back[i] = f.back;
+        set_lane_point(lanes, i,
+                       eval_mesh_hit(v0[i], v1[i], v2[i], n0[i], n1[i], n2[i], u[i], v[i], d[i], normalize[i],
+                                     two_sided[i]));
     }
     if (!any_lift) return;
     for (int i = 0; i < W; ++i) {
         if (!lift[i]) continue;
         const Mesh& m = *hits[i].mesh;
         lanes.p_shadow.set(i, lift_shadow_origin(m, m.triangles[hits[i].prim], rh.hit.u[i], rh.hit.v[i], lanes.p[i],
-                                                 back[i] && m.two_sided));
+                                                 lanes.back[i] && m.two_sided));
         lanes.lifted[i] = 1;
     }
 }
@@ -121,11 +108,9 @@ ShadePoint shade_point_on_sphere(const Sphere& s, const vec3& o, const vec3& d, 
     sp.ng = vec3(radial);
     sp.n = sp.ng;
     sp.e = normalize_or(-d, vec3(0, 0, 1));
-    orient_to_viewer(s.two_sided, sp.e, sp.ng, sp.n);
-    sp.material = &mat;
-    sp.pixel = sp.sample = 0;  // the caller names the pixel sample
+    sp.back = orient_to_viewer(s.two_sided, sp.e, sp.ng, sp.n);
+    sp.material = &mat;  // the caller names the pixel sample
     sp.p_shadow = sp.p;
-    sp.lifted = false;
     return sp;
 }
 

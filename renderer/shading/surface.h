@@ -20,18 +20,14 @@ bool orient_to_viewer(bool two_sided, const vec3& view, vec3& ng, vec3& n);
 // barycentric point and its error bound, the viewer direction, the
 // geometric normal (the viewer direction for a sliver whose normal is lost)
 // and the interpolated shading normal, both flipped towards the viewer on a
-// two-sided surface seen from behind (`back`). Selects, no branches: one
+// two-sided surface seen from behind (`back`); shadow rays start at p. The
+// material and the pixel sample are the caller's. Selects, no branches: one
 // function for the point-by-point path and the lane loop of make_mesh_lanes
 // (always inlined: a call in that loop would keep it scalar).
-struct MeshHitFrame {
-    vec3 p, p_error, e, ng, n;
-    bool back;
-};
-
-[[gnu::always_inline]] inline MeshHitFrame eval_mesh_hit(const vec3& v0, const vec3& v1, const vec3& v2, const vec3& n0, const vec3& n1,
-                                  const vec3& n2, float u, float v, const vec3& d, bool normalize_normal,
-                                  bool two_sided) {
-    MeshHitFrame f;
+[[gnu::always_inline]] inline ShadePoint eval_mesh_hit(const vec3& v0, const vec3& v1, const vec3& v2, const vec3& n0,
+                                                        const vec3& n1, const vec3& n2, float u, float v,
+                                                        const vec3& d, bool normalize_normal, bool two_sided) {
+    ShadePoint f;
     const float b0 = 1.f - u - v;
     // The barycentric point lies on the triangle's plane up to a small,
     // bounded rounding error; o + t·d would be off by far more.
@@ -49,10 +45,12 @@ struct MeshHitFrame {
     // falls back to ng.
     const vec3 ni = b0 * n0 + u * n1 + v * n2;
     const vec3 n = normalize_normal ? normalize_or(ni, ng) : select(is_finite(ni), ni, ng);
-    f.back = glm::dot(ng, f.e) < 0;
-    const bool flip = f.back & two_sided;
+    const bool back = glm::dot(ng, f.e) < 0;
+    f.back = back;
+    const bool flip = back & two_sided;
     f.ng = select(flip, -ng, ng);
     f.n = select(flip, -n, n);
+    f.p_shadow = f.p;
     return f;
 }
 
@@ -66,12 +64,12 @@ struct MeshHit {
     bool normalize_normal;
 };
 
-// The mesh hits of packet rh into `lanes` (p, p_error, ng, n, e, p_shadow,
-// lifted; with Hanika's terminator offset where the mesh asks for it) and
-// back[i]. Every lane is written, those without a mesh hit with a harmless
-// finite frame that the caller overwrites or leaves inactive; materials,
-// pixels and the active flags are the caller's.
-void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanes& lanes, int* back);
+// The mesh hits of packet rh into `lanes` (the fields eval_mesh_hit sets;
+// with Hanika's terminator offset where the mesh asks for it). Every lane is
+// written, those without a mesh hit with a harmless finite frame that the
+// caller overwrites or leaves inactive; materials, pixels and the active
+// flags are the caller's.
+void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanes& lanes);
 
 // A hit on triangle t of mesh m at Embree's (u, v), seen along ray direction d,
 // written into `sp` (in place: this is the hot path of every pixel).
