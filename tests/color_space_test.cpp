@@ -103,9 +103,11 @@ TEST(Colorimetry, PublishedChromaticities) {
     EXPECT_NEAR(d50.x, 0.34567, 1e-4);
     EXPECT_NEAR(d50.y, 0.35850, 1e-4);
     // The fluorescent illuminants (CIE 15:2004, table T.8.2). colord's F
-    // tables give y about 2e-4 lower than published for all twelve, hence the
-    // wider tolerance; for F10 y is 1.1e-3 low (0.35875, which is F8's y), a
-    // discrepancy of the colord-data table that this test pins down.
+    // tables give x within 1.1e-4 of the published values and y lower by
+    // 1.6e-4 to 2.2e-4 for eleven of the twelve (the tables' own rounding,
+    // measured): x is held to 1.5e-4 and y to [−2.5e-4, 0] below it. F10's y
+    // is 1.1e-3 low in colord-data (it is F8's y): that discrepancy is pinned
+    // exactly, 0.358752 over 5 nm bins, so a change of the table shows.
     const std::array<std::array<double, 2>, 12> f = {{{0.31310, 0.33727}, {0.37208, 0.37529},
                                                       {0.40910, 0.39430}, {0.44018, 0.40329},
                                                       {0.31379, 0.34531}, {0.37790, 0.38835},
@@ -116,8 +118,13 @@ TEST(Colorimetry, PublishedChromaticities) {
         std::string name = "F";  // built by append: GCC 12 warns falsely on "F" + std::string
         name += std::to_string(i + 1);
         glm::dvec2 xy = xy_of(make_cie_illuminant(name));
-        EXPECT_NEAR(xy.x, f[i][0], 5e-4) << "F" << i + 1;
-        EXPECT_NEAR(xy.y, f[i][1], i + 1 == 10 ? 1.2e-3 : 5e-4) << "F" << i + 1;
+        EXPECT_NEAR(xy.x, f[i][0], 1.5e-4) << "F" << i + 1;
+        if (i + 1 == 10) {
+            EXPECT_NEAR(xy.y, 0.358752, 1e-6) << "F10";
+        } else {
+            EXPECT_LE(xy.y, f[i][1]) << "F" << i + 1;
+            EXPECT_GE(xy.y, f[i][1] - 2.5e-4) << "F" << i + 1;
+        }
     }
 }
 

@@ -178,10 +178,12 @@ TEST(TriangleTestOption, RenderUsesAndRecordsTheOverride) {
     EXPECT_EQ(j["image"]["width"], 32);
 
     // The same image to rounding, but not the same bits: the two tests round
-    // their barycentrics differently, so the second render did use glanz's test.
+    // their barycentrics differently, so the second render did use glanz's
+    // test. 3e-6 relative, as WatertightRendersWhatRobustRenders measures
+    // (2.2e-6 at most).
     std::size_t identical = 0;
     for (std::size_t i = 0; i < a.rgb.size(); ++i) {
-        EXPECT_NEAR(a.rgb[i], b.rgb[i], 1e-5f * std::max(1.f, a.rgb[i])) << "value " << i;
+        EXPECT_NEAR(a.rgb[i], b.rgb[i], 3e-6f * std::max(1.f, a.rgb[i])) << "value " << i;
         identical += a.rgb[i] == b.rgb[i];
     }
     EXPECT_LT(identical, a.rgb.size());
