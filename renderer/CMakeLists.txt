@@ -6,6 +6,8 @@ add_library(glanz_core STATIC
   core/sequence.cpp
   core/spectrum.cpp
   lighting/area_estimators.cpp
+  lighting/emitter_shapes.cpp
+  lighting/visibility.cpp
   scene/area_light.cpp
   lighting/direct_lighting.cpp
   scene/ies.cpp

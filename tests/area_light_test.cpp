@@ -259,10 +259,11 @@ Terms integrate_quad_light(const AreaLight& light, const Receiver& r, const std:
                                                 0.8611363115940526};
     static constexpr std::array<double, 4> wt = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
                                                  0.3478548451374538};
-    const dvec3 cross = glm::cross(light.edge1, light.edge2);
+    const QuadEmitter& q = std::get<QuadEmitter>(light.shape);
+    const dvec3 cross = glm::cross(q.edge1, q.edge2);
     const double area = glm::length(cross);
     const dvec3 front = cross / area;
-    auto at = [&](double s, double t) { return light.corner + s * light.edge1 + t * light.edge2; };
+    auto at = [&](double s, double t) { return q.corner + s * q.edge1 + t * q.edge2; };
     Terms sum;
     std::function<void(double, double, double, int)> cell = [&](double s0, double t0, double h, int level) {
         Terms part, full;
@@ -498,8 +499,9 @@ TEST(AreaLight, SamplesBehindTheGeometricNormalAreBlocked) {
     ShadePoint sp = shade_point(m, glm::normalize(vec3(0.f, 0.6f, 1.f)));
     sp.ng = vec3(0, 0, 1);
     const AreaLight light = configs()[1].light;  // stands on the horizon z = 0
-    const dvec3 c = light.corner;
-    const std::array<dvec3, 4> v = {c, c + light.edge1, c + light.edge1 + light.edge2, c + light.edge2};
+    const QuadEmitter& q = std::get<QuadEmitter>(light.shape);
+    const dvec3 c = q.corner;
+    const std::array<dvec3, 4> v = {c, c + q.edge1, c + q.edge1 + q.edge2, c + q.edge2};
     const double clipped = eval_polygon_moment(v, dvec3(sp.n), 1, dvec3(sp.ng));
     const Color want = light.radiance * m.diffuse * float(clipped);
     ASSERT_LT(max_channel(want), 0.95f * max_channel(exact_value(light, sp)));
@@ -590,7 +592,7 @@ TEST(AreaLight, ZeroAreaEmittersAreRejected) {
     // A mesh keeps its triangles with area and drops the others.
     const std::vector<AreaTriangle> mixed = {{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, {{0, 0, 0}, {2, 0, 0}, {0, 1, 0}}};
     const AreaLight mesh = make_mesh_light(mixed, p);
-    EXPECT_EQ(mesh.triangles.size(), 1u);
+    EXPECT_EQ(std::get<MeshEmitter>(mesh.shape).triangles.size(), 1u);
     EXPECT_DOUBLE_EQ(mesh.area, 1.0);
     // Intensity becomes radiance I / A.
     AreaLightParams by_i = p;
@@ -608,7 +610,7 @@ TEST(AreaLight, EmitterGeometry) {
     for (const AreaTriangle& t : fan) {
         const dvec3 n = glm::cross(t.v1 - t.v0, t.v2 - t.v0);
         area += 0.5 * glm::length(n);
-        EXPECT_GT(glm::dot(n, disk.normal), 0.0);  // counter-clockwise seen from the front
+        EXPECT_GT(glm::dot(n, std::get<DiskEmitter>(disk.shape).normal), 0.0);  // counter-clockwise seen from the front
     }
     EXPECT_NEAR(area, disk.area, 1e-12);
     const AreaLight quad = make_quad_light({0, 0, 1}, {1, 0, 0}, {0, 1, 0}, p);

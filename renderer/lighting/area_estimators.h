@@ -40,10 +40,12 @@
 // bias of order 2^-24 that is ignored above.
 //
 // Mesh emitters pick a triangle with probability proportional to its area.
-// Visibility: with shadows, a sample behind the geometric normal ng is
-// blocked by the surface itself (V = 0, no ray), as for point lights, unless
-// the shadow origin is lifted (ShadePoint::lifted): then the ray decides.
-// Shadow rays start at offset_ray_origin(p_shadow, p_error, ng, ω).
+// Each shape's sampling and exact integrals are in emitter_shapes.h.
+// Visibility is the point-like lights' (visibility.h): with shadows, a
+// sample behind the geometric normal ng is blocked by the surface itself
+// (V = 0, no ray) unless the shadow origin is lifted (ShadePoint::lifted):
+// then the ray decides. Shadow rays start at shadow_origin and end short of
+// the sampled point by segment_to_area_point's gap.
 #include "accel/accel.h"
 #include "scene/area_light.h"
 #include "lighting/direct_lighting.h"
@@ -73,13 +75,19 @@ struct AreaResult {
 };
 
 // The light's contribution at `sp` (every field set). `accel` null (or
-// light.shadows false) means unshadowed. Shadow rays aim from their origin
-// at the sampled point and stop short of it by 1e-4 of its distance plus
-// 2^-18 of its largest coordinate divided by |cos θ_light|, a bound on where
-// the emitter's own float triangles can lie along the ray. So a planar
-// emitter that is in the Accel (to be seen) never shadows itself, and
-// occluders closer to the emitter than that gap are ignored.
+// light.shadows false) means unshadowed. A planar emitter that is in the
+// Accel (to be seen) never shadows itself (see segment_to_area_point).
 AreaResult eval_area_light(const AreaLight& light, const ShadePoint& sp, std::uint32_t seed, const Accel* accel,
                            const AreaEvalOptions& options = {});
+
+// The same at every active lane of `lanes` at once, lane i with seeds[i],
+// into out[i] (0 at the inactive lanes), adding the shadow rays traced to
+// shadow_rays. The lanes take their samples in step, so that the shadow rays
+// of sample k of all lanes share packets; each lane's sums are accumulated
+// in its own sample order, so out[i] has the bits eval_area_light gives at
+// that lane's point alone. Only the material of lanes.material is read, not
+// the lanes' copies of its coefficients.
+void eval_area_light(const AreaLight& light, const ShadeLanes& lanes, const std::uint32_t* seeds, const Accel* accel,
+                     const AreaEvalOptions& options, ColorLanes& out, std::uint64_t& shadow_rays);
 
 }  // namespace glanz

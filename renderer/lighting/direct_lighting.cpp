@@ -2,10 +2,10 @@
 
 #include "lighting/area_estimators.h"
 
-#include "core/ray_offset.h"
 #include "lighting/light_sample.h"
 #include "lighting/lighting_model.h"
 #include "lighting/shade_lanes.h"
+#include "lighting/visibility.h"
 
 namespace glanz {
 
@@ -86,57 +86,24 @@ void add_light(const LightingContext& ctx, const L& light, const vec3* half, con
     }
 
     if (shadows && light.shadows) {
-        alignas(64) int valid[W];
-        RayPacket ray;
-        int any_ray = 0;
+        ShadowPacket packet;
         for (int i = 0; i < W; ++i) {
             const vec3 l = ll.l[i], ng = s.ng[i];
             const bool nonzero = (term.r[i] != 0.f) | (term.g[i] != 0.f) | (term.b[i] != 0.f);
-            // A light behind the geometric surface is blocked by the surface
-            // itself, whatever the interpolated normal says; unless the shadow
-            // ray starts from the lifted point, which sees past the facet.
-            const bool behind = !(glm::dot(ng, l) > 0) & !s.lifted[i];
+            const bool behind = blocked_by_surface(ng, l, s.lifted[i] != 0);
             term.r[i] = behind ? 0.f : term.r[i];
             term.g[i] = behind ? 0.f : term.g[i];
             term.b[i] = behind ? 0.f : term.b[i];
-            const bool traced = nonzero & !behind;
-            valid[i] = traced ? -1 : 0;
-            any_ray |= valid[i];
-            // From a lifted point too the origin is pushed past the error of p
-            // (the lift itself adds only a few roundings of a small vector).
-            const vec3 o = offset_ray_origin(s.p_shadow[i], s.p_error[i], ng, l);
-            // Stop just short of a point light so that a surface through the
-            // light's position does not count as an occluder of itself: aim
-            // from the (offset, perhaps lifted) origin at the light itself.
-            const float dist = ll.distance[i];
-            const bool finite = dist <= std::numeric_limits<float>::max();
-            const vec3 to_light = s.p[i] + l * (finite ? dist : 0.f) - o;
-            const float len = glm::length(to_light);
-            const vec3 aim = to_light / len;
-            const bool aimed = finite & (len > 0);
-            ray.org_x[i] = traced ? o.x : 0.f;
-            ray.org_y[i] = traced ? o.y : 0.f;
-            ray.org_z[i] = traced ? o.z : 0.f;
-            ray.dir_x[i] = traced ? (aimed ? aim.x : l.x) : 0.f;
-            ray.dir_y[i] = traced ? (aimed ? aim.y : l.y) : 0.f;
-            ray.dir_z[i] = traced ? (aimed ? aim.z : l.z) : 1.f;
-            ray.tnear[i] = 0.f;
-            ray.time[i] = 0.f;
-            ray.tfar[i] = traced ? (finite ? len * (1 - 1e-6f) : dist) : 0.f;
-            ray.mask[i] = ~0u;
-            ray.id[i] = unsigned(i);
-            ray.flags[i] = 0;
+            const vec3 o = shadow_origin(s.p_shadow[i], s.p_error[i], ng, l);
+            packet.set(i, nonzero & !behind, o, segment_to_light(s.p[i], l, ll.distance[i], o));
         }
-        if (any_ray) {
-            ctx.accel->occluded(valid, ray, ctx.coherent);
+        if (packet.trace(*ctx.accel, ctx.coherent, shadow_rays))
             for (int i = 0; i < W; ++i) {
-                shadow_rays += valid[i] != 0;
-                const bool blocked = valid[i] && ray.tfar[i] < 0;
+                const bool blocked = packet.blocked(i);
                 term.r[i] = blocked ? 0.f : term.r[i];
                 term.g[i] = blocked ? 0.f : term.g[i];
                 term.b[i] = blocked ? 0.f : term.b[i];
             }
-        }
     }
     // The terms of inactive lanes are 0 (ll.ok is 0 there). A finite
     // intensity times coefficients ≤ 3e38 can overflow to +inf but never
@@ -176,19 +143,20 @@ void eval_lighting(const LightingContext& ctx, const ShadeLanes& s, bool shadows
             [&](const auto& light) {
                 using L = std::decay_t<decltype(light)>;
                 if constexpr (std::is_same_v<L, AreaLight>) {
-                    // The integral over the emitter, with its own shadow-ray packets.
+                    // The integral over the emitter at all lanes at once.
                     const AreaEvalOptions opt{packet_width, false, ctx.specular};
+                    std::uint32_t seeds[W];
+                    for (int i = 0; i < W; ++i) seeds[i] = make_area_seed(s.pixel[i], s.sample[i], std::uint32_t(j));
+                    ColorLanes c;
+                    eval_area_light(light, s, seeds, shadows ? ctx.accel : nullptr, opt, c, shadow_rays);
                     for (int i = 0; i < W; ++i) {
                         if (!s.active[i]) {
                             if (share) share[i] = Color(0.f);
                             continue;
                         }
-                        const std::uint32_t seed = make_area_seed(s.pixel[i], s.sample[i], std::uint32_t(j));
-                        const AreaResult r = eval_area_light(light, lane_point(s, i), seed, shadows ? ctx.accel : nullptr, opt);
-                        const Color c = saturate_finite(r.color);
-                        out.set(i, out[i] + c);
-                        shadow_rays += r.shadow_rays;
-                        if (share) share[i] = c;
+                        const Color ci = saturate_finite(c[i]);
+                        out.set(i, out[i] + ci);
+                        if (share) share[i] = ci;
                     }
                 } else if constexpr (std::is_same_v<L, AmbientLight>) {
                     if (share)

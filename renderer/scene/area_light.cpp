@@ -60,6 +60,28 @@ void disk_frame(const dvec3& n, dvec3& t1, dvec3& t2) {
     t2 = glm::cross(n, t1);
 }
 
+// The disk as a fan of `segments` triangles whose polygon has its area.
+std::vector<AreaTriangle> disk_fan(const DiskEmitter& disk, int segments) {
+    dvec3 t1, t2;
+    disk_frame(disk.normal, t1, t2);
+    const double r = disk.radius * disk_polygon_scale(segments);
+    auto rim = [&](int k) {
+        const double phi = 2.0 * std::numbers::pi * (k % segments) / segments;
+        return disk.center + r * (std::cos(phi) * t1 + std::sin(phi) * t2);
+    };
+    std::vector<AreaTriangle> out;
+    for (int k = 0; k < segments; ++k) out.push_back({disk.center, rim(k), rim(k + 1)});
+    return out;
+}
+
+std::vector<AreaTriangle> emitter_triangles(const QuadEmitter& q, int) {
+    const dvec3 c = q.corner, a = c + q.edge1, b = a + q.edge2, d = c + q.edge2;
+    return {AreaTriangle{c, a, b}, AreaTriangle{c, b, d}};
+}
+std::vector<AreaTriangle> emitter_triangles(const DiskEmitter& d, int segments) { return disk_fan(d, segments); }
+std::vector<AreaTriangle> emitter_triangles(const TriangleEmitter& t, int) { return {t.triangle}; }
+std::vector<AreaTriangle> emitter_triangles(const MeshEmitter& m, int) { return m.triangles; }
+
 }  // namespace
 
 AreaLight make_quad_light(const dvec3& corner, const dvec3& edge1, const dvec3& edge2, const AreaLightParams& params) {
@@ -67,10 +89,7 @@ AreaLight make_quad_light(const dvec3& corner, const dvec3& edge1, const dvec3& 
     check_point(edge1, "edge1");
     check_point(edge2, "edge2");
     AreaLight light;
-    light.shape = AreaShape::quad;
-    light.corner = corner;
-    light.edge1 = edge1;
-    light.edge2 = edge2;
+    light.shape = QuadEmitter{corner, edge1, edge2};
     light.area = parallelogram_area(edge1, edge2);
     if (light.area == 0.0)
         throw InputError("edge1 " + show(edge1) + " and edge2 " + show(edge2) +
@@ -86,15 +105,13 @@ AreaLight make_disk_light(const dvec3& center, const dvec3& normal, double radiu
     if (!(len > 0.0) || !std::isfinite(len)) throw InputError("normal: must not be zero, got " + show(normal));
     if (!std::isfinite(radius) || !(radius > 0.0))
         throw InputError("radius: must be > 0 (a disk of radius " + std::to_string(radius) + " has no area)");
+    DiskEmitter disk{center, normal / len, radius, {}};
+    disk.fan = disk_fan(disk, disk_polygon_segments);
     AreaLight light;
-    light.shape = AreaShape::disk;
-    light.center = center;
-    light.normal = normal / len;
-    light.radius = radius;
     light.area = std::numbers::pi * radius * radius;
     if (!(light.area > 0.0) || !std::isfinite(light.area))
         throw InputError("radius: " + std::to_string(radius) + " gives no usable area");
-    light.triangles = make_emitter_triangles(light, disk_polygon_segments);
+    light.shape = std::move(disk);
     apply_params(light, params);
     return light;
 }
@@ -104,33 +121,33 @@ AreaLight make_triangle_light(const dvec3& v0, const dvec3& v1, const dvec3& v2,
     check_point(v1, "vertices[1]");
     check_point(v2, "vertices[2]");
     AreaLight light;
-    light.shape = AreaShape::triangle;
     light.area = 0.5 * parallelogram_area(v1 - v0, v2 - v0);
     if (light.area == 0.0)
         throw InputError("the vertices " + show(v0) + ", " + show(v1) + ", " + show(v2) +
                          " are collinear: the light has no area");
-    light.triangles = {AreaTriangle{v0, v1, v2}};
+    light.shape = TriangleEmitter{{v0, v1, v2}};
     apply_params(light, params);
     return light;
 }
 
 AreaLight make_mesh_light(std::span<const AreaTriangle> triangles, const AreaLightParams& params) {
-    AreaLight light;
-    light.shape = AreaShape::mesh;
+    MeshEmitter mesh;
     double total = 0.0;
     for (const AreaTriangle& t : triangles) {
         if (!finite(t.v0) || !finite(t.v1) || !finite(t.v2)) throw InputError("mesh: a vertex is not finite");
         const double a = 0.5 * parallelogram_area(t.v1 - t.v0, t.v2 - t.v0);
         if (a == 0.0) continue;
-        light.triangles.push_back(t);
+        mesh.triangles.push_back(t);
         total += a;
-        light.cdf.push_back(total);
+        mesh.cdf.push_back(total);
     }
-    if (light.triangles.empty())
+    if (mesh.triangles.empty())
         throw InputError("mesh: none of its " + std::to_string(triangles.size()) +
                          " triangles has an area: the light has no area");
-    for (double& c : light.cdf) c /= total;
-    light.cdf.back() = 1.0;
+    for (double& c : mesh.cdf) c /= total;
+    mesh.cdf.back() = 1.0;
+    AreaLight light;
+    light.shape = std::move(mesh);
     light.area = total;
     apply_params(light, params);
     return light;
@@ -142,35 +159,16 @@ double disk_polygon_scale(int segments) {
 }
 
 std::vector<AreaTriangle> make_emitter_triangles(const AreaLight& light, int disk_segments) {
-    switch (light.shape) {
-        case AreaShape::quad: {
-            const dvec3 c = light.corner, a = c + light.edge1, b = a + light.edge2, d = c + light.edge2;
-            return {AreaTriangle{c, a, b}, AreaTriangle{c, b, d}};
-        }
-        case AreaShape::disk: {
-            dvec3 t1, t2;
-            disk_frame(light.normal, t1, t2);
-            const double r = light.radius * disk_polygon_scale(disk_segments);
-            auto rim = [&](int k) {
-                const double phi = 2.0 * std::numbers::pi * (k % disk_segments) / disk_segments;
-                return light.center + r * (std::cos(phi) * t1 + std::sin(phi) * t2);
-            };
-            std::vector<AreaTriangle> out;
-            for (int k = 0; k < disk_segments; ++k) out.push_back({light.center, rim(k), rim(k + 1)});
-            return out;
-        }
-        case AreaShape::triangle:
-        case AreaShape::mesh: return light.triangles;
-    }
-    return {};
+    return std::visit([&](const auto& shape) { return emitter_triangles(shape, disk_segments); }, light.shape);
 }
 
 bool needs_emitter_in_accel(const AreaLight& light) {
-    if (light.shape != AreaShape::mesh) return false;
-    const AreaTriangle& t0 = light.triangles.front();
+    const auto* mesh = std::get_if<MeshEmitter>(&light.shape);
+    if (!mesh) return false;
+    const AreaTriangle& t0 = mesh->triangles.front();
     const dvec3 n = glm::normalize(glm::cross(t0.v1 - t0.v0, t0.v2 - t0.v0));
     const double size = std::sqrt(light.area);
-    for (const AreaTriangle& t : light.triangles)
+    for (const AreaTriangle& t : mesh->triangles)
         for (const dvec3& v : {t.v0, t.v1, t.v2})
             if (std::abs(glm::dot(n, v - t0.v0)) > 1e-9 * size) return true;
     return false;

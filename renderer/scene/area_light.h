@@ -18,11 +18,10 @@
 
 #include <cstdint>
 #include <span>
+#include <variant>
 #include <vector>
 
 namespace glanz {
-
-enum class AreaShape { quad, disk, triangle, mesh };
 
 // How the integral over the emitter is estimated (see area_estimators.h).
 enum class AreaSampling { uniform, stratified, solid_angle, sobol, analytic };
@@ -31,19 +30,38 @@ struct AreaTriangle {
     glm::dvec3 v0{0.0}, v1{0.0}, v2{0.0};  // counter-clockwise seen from the front
 };
 
-struct AreaLight {
-    AreaShape shape = AreaShape::quad;
-    // quad: corner + s·edge1 + t·edge2, s, t in [0, 1]; front = edge1 × edge2.
+// The shapes, a closed set: each one's sampling and exact integrals are
+// overloads in lighting/emitter_shapes.h.
+
+// corner + s·edge1 + t·edge2, s, t in [0, 1]; front = edge1 × edge2.
+struct QuadEmitter {
     glm::dvec3 corner{0.0}, edge1{1, 0, 0}, edge2{0, 1, 0};
-    // disk: front = normal (unit).
+};
+
+// front = normal (unit). `fan` is its area-preserving polygon of
+// disk_polygon_segments sides as triangles around the centre, which
+// `analytic` integrates (set once here, not per point).
+struct DiskEmitter {
     glm::dvec3 center{0.0}, normal{0, 0, 1};
     double radius = 1.0;
-    // triangle (one entry) and mesh: triangles with non-zero area only.
-    // disk: the fan of its area-preserving polygon of disk_polygon_segments
-    // sides, which `analytic` integrates (set once here, not per point).
+    std::vector<AreaTriangle> fan;
+};
+
+struct TriangleEmitter {
+    AreaTriangle triangle;  // with non-zero area
+};
+
+// Triangles with non-zero area only; cdf[i] = (area of triangles 0 … i) /
+// area, cdf.back() == 1.
+struct MeshEmitter {
     std::vector<AreaTriangle> triangles;
-    // mesh: cdf[i] = (area of triangles 0 … i) / area, cdf.back() == 1.
     std::vector<double> cdf;
+};
+
+using EmitterShape = std::variant<QuadEmitter, DiskEmitter, TriangleEmitter, MeshEmitter>;
+
+struct AreaLight {
+    EmitterShape shape;
     double area = 1.0;  // of one side
     Color radiance{1.f};  // L
     bool two_sided = false;  // emit from the back side too (each side with L)

@@ -1,0 +1,203 @@
+#include "lighting/emitter_shapes.h"
+
+#include "lighting/polygon_integral.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <span>
+
+namespace glanz {
+namespace {
+
+using glm::dvec3;
+
+// Integer Phong exponents up to this use Arvo's closed form, whose cost grows
+// with p; larger or fractional ones use the edge quadrature.
+constexpr double max_closed_form_exponent = 1024;
+
+Direction from_light_sample(const DirectionSample& s, const dvec3& light_normal, double pdf_factor) {
+    Direction d;
+    if (!(s.pdf > 0.0)) return d;
+    d.point = s.point;
+    d.direction = s.direction;
+    d.light_normal = light_normal;
+    d.pdf = s.pdf * pdf_factor;
+    return d;
+}
+
+Direction from_area_sample(const AreaSample& a, const dvec3& origin, double pdf_factor) {
+    return from_light_sample(to_solid_angle(a, origin), a.normal, pdf_factor);
+}
+
+dvec3 triangle_normal(const AreaTriangle& t) { return glm::normalize(glm::cross(t.v1 - t.v0, t.v2 - t.v0)); }
+
+Direction sample_triangle_of(const AreaTriangle& t, const SphericalTriangle* st, const dvec3& origin, double u1,
+                             double u2, double factor) {
+    if (st) return from_light_sample(sample_spherical_triangle(*st, u1, u2), triangle_normal(t), factor);
+    return from_area_sample(sample_triangle(t.v0, t.v1, t.v2, u1, u2), origin, factor);
+}
+
+bool front_faces(const dvec3& normal, const dvec3& on_plane, const dvec3& p) {
+    return glm::dot(normal, p - on_plane) > 0.0;
+}
+bool triangle_faces(const AreaTriangle& t, const dvec3& p) { return front_faces(glm::cross(t.v1 - t.v0, t.v2 - t.v0), t.v0, p); }
+
+// Calls f(span of vertices relative to the origin) for every polygon of the
+// emitter whose emitting side faces the origin.
+template <class F>
+void for_each_polygon(const QuadEmitter& q, bool two_sided, const dvec3& origin, F&& f) {
+    if (!two_sided && !faces(q, origin)) return;
+    const dvec3 c = q.corner - origin;
+    const std::array<dvec3, 4> v = {c, c + q.edge1, c + q.edge1 + q.edge2, c + q.edge2};
+    f(std::span<const dvec3>(v));
+}
+
+template <class F>
+void for_each_polygon(const DiskEmitter& d, bool two_sided, const dvec3& origin, F&& f) {
+    if (!two_sided && !faces(d, origin)) return;
+    // The polygon's fan, as polygons of `piece` edges that fit the
+    // integrals' vertex limit (the inner edges cancel).
+    constexpr int piece = 14;
+    static_assert(disk_polygon_segments % piece == 0 && piece + 2 <= int(max_polygon_vertices));
+    const std::vector<AreaTriangle>& fan = d.fan;
+    for (std::size_t k = 0; k + piece <= fan.size(); k += piece) {
+        std::array<dvec3, piece + 2> v;
+        v[0] = d.center - origin;
+        for (int j = 0; j < piece; ++j) v[j + 1] = fan[k + j].v1 - origin;
+        v[piece + 1] = fan[k + piece - 1].v2 - origin;
+        f(std::span<const dvec3>(v));
+    }
+}
+
+template <class F>
+void for_each_triangle_polygon(std::span<const AreaTriangle> triangles, bool two_sided, const dvec3& origin, F&& f) {
+    for (const AreaTriangle& t : triangles) {
+        if (!two_sided && !triangle_faces(t, origin)) continue;
+        const std::array<dvec3, 3> v = {t.v0 - origin, t.v1 - origin, t.v2 - origin};
+        f(std::span<const dvec3>(v));
+    }
+}
+
+template <class F>
+void for_each_polygon(const TriangleEmitter& t, bool two_sided, const dvec3& origin, F&& f) {
+    for_each_triangle_polygon(std::span<const AreaTriangle>(&t.triangle, 1), two_sided, origin, f);
+}
+
+template <class F>
+void for_each_polygon(const MeshEmitter& m, bool two_sided, const dvec3& origin, F&& f) {
+    for_each_triangle_polygon(m.triangles, two_sided, origin, f);
+}
+
+template <class Shape>
+double cosine_of(const Shape& shape, bool two_sided, const dvec3& p, const dvec3& n) {
+    double sum = 0.0;
+    for_each_polygon(shape, two_sided, p, [&](std::span<const dvec3> v) { sum += eval_polygon_cosine(v, n); });
+    return sum;
+}
+
+template <class Shape>
+double moment_of(const Shape& shape, bool two_sided, const dvec3& p, const dvec3& axis, double m, const dvec3& n) {
+    const bool closed = m == std::floor(m) && m <= max_closed_form_exponent;
+    double sum = 0.0;
+    for_each_polygon(shape, two_sided, p, [&](std::span<const dvec3> v) {
+        sum += closed ? eval_polygon_moment(v, axis, int(m), n) : eval_polygon_moment_fractional(v, axis, m, n);
+    });
+    return sum;
+}
+
+}  // namespace
+
+QuadSampler make_sampler(const QuadEmitter& q, const dvec3& origin, bool by_solid_angle) {
+    QuadSampler s{&q, origin, {}, false};
+    if (!by_solid_angle) return s;
+    s.rect = make_spherical_rectangle(origin, q.corner, q.edge1, q.edge2);
+    s.rect_ok = is_stable(s.rect);
+    return s;
+}
+
+DiskSampler make_sampler(const DiskEmitter& d, const dvec3& origin, bool) { return {&d, origin}; }
+
+TriangleSampler make_sampler(const TriangleEmitter& t, const dvec3& origin, bool by_solid_angle) {
+    TriangleSampler s{&t, origin, {}, false};
+    if (!by_solid_angle) return s;
+    const AreaTriangle& v = t.triangle;
+    s.tri = make_spherical_triangle(origin, v.v0, v.v1, v.v2);
+    s.tri_ok = is_stable(s.tri);
+    return s;
+}
+
+MeshSampler make_sampler(const MeshEmitter& m, const dvec3& origin, bool by_solid_angle) {
+    return {&m, origin, by_solid_angle};
+}
+
+Direction sample(const QuadSampler& s, double u1, double u2) {
+    const QuadEmitter& q = *s.quad;
+    if (s.rect_ok)
+        return from_light_sample(sample_spherical_rectangle(s.rect, u1, u2), glm::normalize(glm::cross(q.edge1, q.edge2)),
+                                 1.0);
+    return from_area_sample(sample_parallelogram(q.corner, q.edge1, q.edge2, u1, u2), s.origin, 1.0);
+}
+
+Direction sample(const DiskSampler& s, double u1, double u2) {
+    const DiskEmitter& d = *s.disk;
+    return from_area_sample(sample_disk(d.center, d.normal, d.radius, u1, u2), s.origin, 1.0);
+}
+
+Direction sample(const TriangleSampler& s, double u1, double u2) {
+    return sample_triangle_of(s.triangle->triangle, s.tri_ok ? &s.tri : nullptr, s.origin, u1, u2, 1.0);
+}
+
+Direction sample(const MeshSampler& s, double u1, double u2) {
+    const MeshEmitter& m = *s.mesh;
+    // u1 picks a triangle in proportion to its area and is then stretched
+    // back to [0, 1), which keeps its strata.
+    const auto it = std::upper_bound(m.cdf.begin(), m.cdf.end(), u1);
+    const std::size_t i = std::min<std::size_t>(it - m.cdf.begin(), m.cdf.size() - 1);
+    const double lo = i == 0 ? 0.0 : m.cdf[i - 1], hi = m.cdf[i];
+    const double chosen = hi - lo;
+    const double v = std::clamp((u1 - lo) / chosen, 0.0, 1.0 - 0x1p-53);
+    const AreaTriangle& t = m.triangles[i];
+    if (s.by_solid_angle) {
+        const SphericalTriangle st = make_spherical_triangle(s.origin, t.v0, t.v1, t.v2);
+        if (is_stable(st)) return sample_triangle_of(t, &st, s.origin, v, u2, chosen);
+    }
+    return sample_triangle_of(t, nullptr, s.origin, v, u2, chosen);
+}
+
+bool faces(const QuadEmitter& q, const dvec3& p) { return front_faces(glm::cross(q.edge1, q.edge2), q.corner, p); }
+bool faces(const DiskEmitter& d, const dvec3& p) { return front_faces(d.normal, d.center, p); }
+bool faces(const TriangleEmitter& t, const dvec3& p) { return triangle_faces(t.triangle, p); }
+bool faces(const MeshEmitter&, const dvec3&) { return true; }
+
+double exact_cosine(const QuadEmitter& q, bool two_sided, const dvec3& p, const dvec3& n) {
+    return cosine_of(q, two_sided, p, n);
+}
+double exact_cosine(const DiskEmitter& d, bool two_sided, const dvec3& p, const dvec3& n) {
+    return cosine_of(d, two_sided, p, n);
+}
+double exact_cosine(const TriangleEmitter& t, bool two_sided, const dvec3& p, const dvec3& n) {
+    return cosine_of(t, two_sided, p, n);
+}
+double exact_cosine(const MeshEmitter& m, bool two_sided, const dvec3& p, const dvec3& n) {
+    return cosine_of(m, two_sided, p, n);
+}
+
+double exact_moment(const QuadEmitter& q, bool two_sided, const dvec3& p, const dvec3& axis, double exponent,
+                    const dvec3& n) {
+    return moment_of(q, two_sided, p, axis, exponent, n);
+}
+double exact_moment(const DiskEmitter& d, bool two_sided, const dvec3& p, const dvec3& axis, double exponent,
+                    const dvec3& n) {
+    return moment_of(d, two_sided, p, axis, exponent, n);
+}
+double exact_moment(const TriangleEmitter& t, bool two_sided, const dvec3& p, const dvec3& axis, double exponent,
+                    const dvec3& n) {
+    return moment_of(t, two_sided, p, axis, exponent, n);
+}
+double exact_moment(const MeshEmitter& m, bool two_sided, const dvec3& p, const dvec3& axis, double exponent,
+                    const dvec3& n) {
+    return moment_of(m, two_sided, p, axis, exponent, n);
+}
+
+}  // namespace glanz

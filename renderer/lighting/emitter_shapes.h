@@ -1,0 +1,88 @@
+#pragma once
+// Each emitter shape's part of the area-light estimators (area_estimators.h),
+// one overload per shape of scene/area_light.h, so that the estimators
+// dispatch on the shape once (std::visit) and then run shape-specific code:
+//   make_sampler, sample   a direction towards the light, by solid angle or
+//                          by area (spherical_sampling.h);
+//   faces                  the one-sided emitter's front faces a point;
+//   exact_cosine,          the exact unshadowed integrals over the polygons
+//   exact_moment           whose emitting side faces the point.
+// All in double precision (see area_light.h).
+#include "lighting/spherical_sampling.h"
+#include "scene/area_light.h"
+
+namespace glanz {
+
+// One direction towards the light, with what the shadow ray needs.
+struct Direction {
+    glm::dvec3 point{0.0}, direction{0.0}, light_normal{0.0};
+    double pdf = 0.0;  // solid angle; 0: no sample
+};
+
+// A shape's sampler at one shading point: the spherical maps are set up once
+// and reused for every sample. By solid angle where the map is stable
+// (is_stable), else by area: a disk always by area, a sheared
+// parallelogram too.
+struct QuadSampler {
+    const QuadEmitter* quad = nullptr;
+    glm::dvec3 origin{0.0};
+    SphericalRectangle rect;
+    bool rect_ok = false;
+};
+struct DiskSampler {
+    const DiskEmitter* disk = nullptr;
+    glm::dvec3 origin{0.0};
+};
+struct TriangleSampler {
+    const TriangleEmitter* triangle = nullptr;
+    glm::dvec3 origin{0.0};
+    SphericalTriangle tri;
+    bool tri_ok = false;
+};
+// A mesh picks a triangle in proportion to its area; its spherical triangle
+// is set up per sample.
+struct MeshSampler {
+    const MeshEmitter* mesh = nullptr;
+    glm::dvec3 origin{0.0};
+    bool by_solid_angle = false;
+};
+
+QuadSampler make_sampler(const QuadEmitter& q, const glm::dvec3& origin, bool by_solid_angle);
+DiskSampler make_sampler(const DiskEmitter& d, const glm::dvec3& origin, bool by_solid_angle);
+TriangleSampler make_sampler(const TriangleEmitter& t, const glm::dvec3& origin, bool by_solid_angle);
+MeshSampler make_sampler(const MeshEmitter& m, const glm::dvec3& origin, bool by_solid_angle);
+
+// The direction for (u1, u2) in [0, 1)²; pdf 0 where there is none.
+Direction sample(const QuadSampler& s, double u1, double u2);
+Direction sample(const DiskSampler& s, double u1, double u2);
+Direction sample(const TriangleSampler& s, double u1, double u2);
+Direction sample(const MeshSampler& s, double u1, double u2);
+
+// The front of the planar emitter faces p (p strictly on its front side).
+// A mesh, which need not be planar, faces every point: its triangles are
+// tested one by one where it matters.
+bool faces(const QuadEmitter& q, const glm::dvec3& p);
+bool faces(const DiskEmitter& d, const glm::dvec3& p);
+bool faces(const TriangleEmitter& t, const glm::dvec3& p);
+bool faces(const MeshEmitter& m, const glm::dvec3& p);
+
+// ∫ max(0, n·ω) dω over the directions in which p sees an emitting side (the
+// front, or both when two_sided). n unit.
+double exact_cosine(const QuadEmitter& q, bool two_sided, const glm::dvec3& p, const glm::dvec3& n);
+double exact_cosine(const DiskEmitter& d, bool two_sided, const glm::dvec3& p, const glm::dvec3& n);
+double exact_cosine(const TriangleEmitter& t, bool two_sided, const glm::dvec3& p, const glm::dvec3& n);
+double exact_cosine(const MeshEmitter& m, bool two_sided, const glm::dvec3& p, const glm::dvec3& n);
+
+// Arvo's moment ∫ max(0, axis·ω)^exponent dω over the same directions with
+// n·ω > 0: the closed form for integer exponents up to 1024, else the edge
+// quadrature (polygon_integral.h). axis, n unit.
+double exact_moment(const QuadEmitter& q, bool two_sided, const glm::dvec3& p, const glm::dvec3& axis,
+                    double exponent, const glm::dvec3& n);
+double exact_moment(const DiskEmitter& d, bool two_sided, const glm::dvec3& p, const glm::dvec3& axis,
+                    double exponent, const glm::dvec3& n);
+double exact_moment(const TriangleEmitter& t, bool two_sided, const glm::dvec3& p, const glm::dvec3& axis,
+                    double exponent, const glm::dvec3& n);
+double exact_moment(const MeshEmitter& m, bool two_sided, const glm::dvec3& p, const glm::dvec3& axis,
+                    double exponent, const glm::dvec3& n);
+
+}  // namespace glanz
