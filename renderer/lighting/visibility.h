@@ -9,6 +9,8 @@
 #include "core/packet.h"
 #include "core/ray_offset.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 
@@ -60,7 +62,15 @@ inline ShadowSegment segment_to_light(const vec3& p, const vec3& l, float distan
 // Accel (to be seen) never shadows itself, and occluders closer to the
 // emitter than that gap are ignored. Seen edge-on, or from the point
 // itself, there is nothing to trace (tfar ≤ 0).
-ShadowSegment segment_to_area_point(const glm::dvec3& point, const glm::dvec3& light_normal, const vec3& o);
+inline ShadowSegment segment_to_area_point(const glm::dvec3& point, const glm::dvec3& light_normal, const vec3& o) {
+    const glm::dvec3 v = point - glm::dvec3(o);
+    const double dist = glm::length(v);
+    if (!(dist > 0.0)) return {vec3(0.f), 0.f};
+    const double cos_light = std::abs(glm::dot(light_normal, v / dist));
+    const double extent = std::max({std::abs(point.x), std::abs(point.y), std::abs(point.z)});
+    const double gap = 1e-4 * dist + (cos_light > 0.0 ? 0x1p-18 * extent / cos_light : dist);
+    return {vec3(v / dist), float(dist - gap)};
+}
 
 // Up to packet_width shadow rays, traced as one packet.
 struct ShadowPacket {
