@@ -12,6 +12,7 @@
 
 #include "lighting/lighting_model.h"
 #include "lighting/polygon_integral.h"
+#include "lighting/shade_lanes.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>
@@ -676,6 +677,69 @@ TEST(AreaLight, DeterministicAndIndependentOfThePacketWidth) {
         }
     EXPECT_NE(make_area_seed(1, 0, 0), make_area_seed(0, 1, 0));
     EXPECT_NE(make_area_seed(1, 0, 0), make_area_seed(0, 0, 1));
+}
+
+TEST(AreaLight, PacketLanesAreIndependentOfEachOther) {
+    // eval_lighting takes an area light's samples at all lanes in step and
+    // packs their shadow rays together. Each lane must still get exactly
+    // what its point alone gets: the same bits, whatever its neighbours'
+    // points, materials, seeds, or whether they are active at all, and the
+    // same shadow-ray count in total. The occluder (the half-space x < 0 at
+    // z = 0.8) shadows some lanes fully, some partly, some not at all.
+    const Scene scene = occluder_scene(R"({"shape": "quad", "corner": [-10, -10, 0.8], "edge1": [10, 0, 0], "edge2": [0, 20, 0]})");
+    const Accel accel(scene);
+    const std::array<Material, 4> materials = {diffuse_material(), both_material(9.f), both_material(20.f, Highlight::blinn),
+                                               both_material(7.5f)};
+    for (const Config& c : configs())
+        for (AreaSampling s : {AreaSampling::uniform, AreaSampling::stratified, AreaSampling::solid_angle,
+                               AreaSampling::sobol, AreaSampling::analytic})
+            for (bool two_sided : {false, true}) {
+                AreaLight light = with_sampling(c.light, s, 13);
+                light.two_sided = two_sided;
+                ShadeLanes lanes;
+                clear_lanes(lanes);
+                for (int i = 0; i < packet_width; ++i) {
+                    if (i == 5 || i == 11) continue;  // inactive
+                    ShadePoint sp = shade_point(materials[i % 4], glm::normalize(vec3(0.05f * (i % 5), 0.f, 1.f)));
+                    sp.p = sp.p_shadow = vec3(0.12f * (i - 8), 0.05f * (i % 3), i == 14 ? 2.f : 0.f);  // 14: above the light
+                    sp.lifted = i == 7;
+                    if (i == 7) sp.ng = glm::normalize(vec3(0.9f, 0.f, 0.3f));
+                    sp.pixel = 100u + unsigned(i);
+                    sp.sample = unsigned(i % 4);
+                    set_lane(lanes, i, sp, true);
+                }
+                LightingContext ctx;
+                const std::vector<Light> lights = {AmbientLight{}, light};
+                ctx.lights = lights;
+                ctx.accel = &accel;
+                ColorLanes out;
+                std::vector<Color> shares(2 * packet_width);
+                std::uint64_t rays = 0;
+                eval_lighting(ctx, lanes, true, out, shares.data(), rays);
+
+                // Not a vacuous comparison: rays were traced, and most lanes
+                // receive light.
+                int lit = 0;
+                for (int i = 0; i < packet_width; ++i) lit += max_channel(out[i]) > 0.f;
+                EXPECT_GT(rays, 0u);
+                EXPECT_GE(lit, 8);
+
+                std::uint64_t want_rays = 0;
+                const std::string what = c.name + " " + name_of(s) + (two_sided ? " two-sided" : "");
+                for (int i = 0; i < packet_width; ++i) {
+                    Color want(0.f);
+                    if (lanes.active[i]) {
+                        const AreaResult r = eval_area_light(light, lane_point(lanes, i),
+                                                             make_area_seed(lanes.pixel[i], lanes.sample[i], 1), &accel);
+                        want = saturate_finite(r.color);
+                        want_rays += r.shadow_rays;
+                    }
+                    const Color got = out[i];
+                    EXPECT_EQ(std::memcmp(&got, &want, sizeof(Color)), 0) << what << " lane " << i;
+                    EXPECT_EQ(std::memcmp(&shares[packet_width + i], &want, sizeof(Color)), 0) << what << " lane " << i;
+                }
+                EXPECT_EQ(rays, want_rays) << what;
+            }
 }
 
 TEST(AreaLight, NeighbouringSeedsAreUncorrelated) {
