@@ -111,7 +111,7 @@ double disk_polygon_scale(int segments);
 // True when the emitter's own triangles must be in the Accel for its shadows
 // to be right: a non-planar mesh can hide part of itself from a point. A
 // planar emitter never blocks its own light, and shadow rays stop short of
-// the sampled point (see area_estimators.h), so putting it in the Accel
+// the sampled point (see lighting/visibility.h), so putting it in the Accel
 // (to make it visible) changes nothing.
 bool needs_emitter_in_accel(const AreaLight& light);
 

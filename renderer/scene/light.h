@@ -61,7 +61,7 @@ struct GoniometricLight {
     bool shadows = true;
 };
 
-// AreaLight (lighting/area_light.h): quad, disk, triangle and mesh emitters.
+// AreaLight (scene/area_light.h): an emitter shape (quad, disk, triangle or mesh) of constant radiance.
 using Light = std::variant<AmbientLight, PointLight, DirectionalLight, SpotLight, GoniometricLight, AreaLight>;
 
 inline bool casts_shadows(const Light& light) {
