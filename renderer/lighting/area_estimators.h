@@ -63,8 +63,9 @@ struct AreaEvalOptions {
     // not depend on it (the same bits), only the speed does.
     int lanes = packet_width;
     // Embree's coherent traversal was measured slower (by a third, on the
-    // ray part) for these packets, whose lanes share an origin but fan out
-    // over the light, so it is off by default.
+    // ray part) for packets of one point's samples, whose lanes share an
+    // origin but fan out over the light, and no faster for the render's
+    // packets of neighbouring points' samples, so it is off by default.
     bool coherent = false;
     bool specular = true;  // plan: false when no material has rs > 0
 };
