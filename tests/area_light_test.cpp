@@ -12,6 +12,7 @@
 
 #include "lighting/lighting_model.h"
 #include "lighting/polygon_integral.h"
+#include "lighting/shade_lanes.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>
@@ -259,10 +260,11 @@ Terms integrate_quad_light(const AreaLight& light, const Receiver& r, const std:
                                                 0.8611363115940526};
     static constexpr std::array<double, 4> wt = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
                                                  0.3478548451374538};
-    const dvec3 cross = glm::cross(light.edge1, light.edge2);
+    const QuadEmitter& q = std::get<QuadEmitter>(light.shape);
+    const dvec3 cross = glm::cross(q.edge1, q.edge2);
     const double area = glm::length(cross);
     const dvec3 front = cross / area;
-    auto at = [&](double s, double t) { return light.corner + s * light.edge1 + t * light.edge2; };
+    auto at = [&](double s, double t) { return q.corner + s * q.edge1 + t * q.edge2; };
     Terms sum;
     std::function<void(double, double, double, int)> cell = [&](double s0, double t0, double h, int level) {
         Terms part, full;
@@ -498,8 +500,9 @@ TEST(AreaLight, SamplesBehindTheGeometricNormalAreBlocked) {
     ShadePoint sp = shade_point(m, glm::normalize(vec3(0.f, 0.6f, 1.f)));
     sp.ng = vec3(0, 0, 1);
     const AreaLight light = configs()[1].light;  // stands on the horizon z = 0
-    const dvec3 c = light.corner;
-    const std::array<dvec3, 4> v = {c, c + light.edge1, c + light.edge1 + light.edge2, c + light.edge2};
+    const QuadEmitter& q = std::get<QuadEmitter>(light.shape);
+    const dvec3 c = q.corner;
+    const std::array<dvec3, 4> v = {c, c + q.edge1, c + q.edge1 + q.edge2, c + q.edge2};
     const double clipped = eval_polygon_moment(v, dvec3(sp.n), 1, dvec3(sp.ng));
     const Color want = light.radiance * m.diffuse * float(clipped);
     ASSERT_LT(max_channel(want), 0.95f * max_channel(exact_value(light, sp)));
@@ -590,7 +593,7 @@ TEST(AreaLight, ZeroAreaEmittersAreRejected) {
     // A mesh keeps its triangles with area and drops the others.
     const std::vector<AreaTriangle> mixed = {{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, {{0, 0, 0}, {2, 0, 0}, {0, 1, 0}}};
     const AreaLight mesh = make_mesh_light(mixed, p);
-    EXPECT_EQ(mesh.triangles.size(), 1u);
+    EXPECT_EQ(std::get<MeshEmitter>(mesh.shape).triangles.size(), 1u);
     EXPECT_DOUBLE_EQ(mesh.area, 1.0);
     // Intensity becomes radiance I / A.
     AreaLightParams by_i = p;
@@ -608,7 +611,7 @@ TEST(AreaLight, EmitterGeometry) {
     for (const AreaTriangle& t : fan) {
         const dvec3 n = glm::cross(t.v1 - t.v0, t.v2 - t.v0);
         area += 0.5 * glm::length(n);
-        EXPECT_GT(glm::dot(n, disk.normal), 0.0);  // counter-clockwise seen from the front
+        EXPECT_GT(glm::dot(n, std::get<DiskEmitter>(disk.shape).normal), 0.0);  // counter-clockwise seen from the front
     }
     EXPECT_NEAR(area, disk.area, 1e-12);
     const AreaLight quad = make_quad_light({0, 0, 1}, {1, 0, 0}, {0, 1, 0}, p);
@@ -674,6 +677,69 @@ TEST(AreaLight, DeterministicAndIndependentOfThePacketWidth) {
         }
     EXPECT_NE(make_area_seed(1, 0, 0), make_area_seed(0, 1, 0));
     EXPECT_NE(make_area_seed(1, 0, 0), make_area_seed(0, 0, 1));
+}
+
+TEST(AreaLight, PacketLanesAreIndependentOfEachOther) {
+    // eval_lighting takes an area light's samples at all lanes in step and
+    // packs their shadow rays together. Each lane must still get exactly
+    // what its point alone gets: the same bits, whatever its neighbours'
+    // points, materials, seeds, or whether they are active at all, and the
+    // same shadow-ray count in total. The occluder (the half-space x < 0 at
+    // z = 0.8) shadows some lanes fully, some partly, some not at all.
+    const Scene scene = occluder_scene(R"({"shape": "quad", "corner": [-10, -10, 0.8], "edge1": [10, 0, 0], "edge2": [0, 20, 0]})");
+    const Accel accel(scene);
+    const std::array<Material, 4> materials = {diffuse_material(), both_material(9.f), both_material(20.f, Highlight::blinn),
+                                               both_material(7.5f)};
+    for (const Config& c : configs())
+        for (AreaSampling s : {AreaSampling::uniform, AreaSampling::stratified, AreaSampling::solid_angle,
+                               AreaSampling::sobol, AreaSampling::analytic})
+            for (bool two_sided : {false, true}) {
+                AreaLight light = with_sampling(c.light, s, 13);
+                light.two_sided = two_sided;
+                ShadeLanes lanes;
+                clear_lanes(lanes);
+                for (int i = 0; i < packet_width; ++i) {
+                    if (i == 5 || i == 11) continue;  // inactive
+                    ShadePoint sp = shade_point(materials[i % 4], glm::normalize(vec3(0.05f * (i % 5), 0.f, 1.f)));
+                    sp.p = sp.p_shadow = vec3(0.12f * (i - 8), 0.05f * (i % 3), i == 14 ? 2.f : 0.f);  // 14: above the light
+                    sp.lifted = i == 7;
+                    if (i == 7) sp.ng = glm::normalize(vec3(0.9f, 0.f, 0.3f));
+                    sp.pixel = 100u + unsigned(i);
+                    sp.sample = unsigned(i % 4);
+                    set_lane(lanes, i, sp, true);
+                }
+                LightingContext ctx;
+                const std::vector<Light> lights = {AmbientLight{}, light};
+                ctx.lights = lights;
+                ctx.accel = &accel;
+                ColorLanes out;
+                std::vector<Color> shares(2 * packet_width);
+                std::uint64_t rays = 0;
+                eval_lighting(ctx, lanes, true, out, shares.data(), rays);
+
+                // Not a vacuous comparison: rays were traced, and most lanes
+                // receive light.
+                int lit = 0;
+                for (int i = 0; i < packet_width; ++i) lit += max_channel(out[i]) > 0.f;
+                EXPECT_GT(rays, 0u);
+                EXPECT_GE(lit, 8);
+
+                std::uint64_t want_rays = 0;
+                const std::string what = c.name + " " + name_of(s) + (two_sided ? " two-sided" : "");
+                for (int i = 0; i < packet_width; ++i) {
+                    Color want(0.f);
+                    if (lanes.active[i]) {
+                        const AreaResult r = eval_area_light(light, lane_point(lanes, i),
+                                                             make_area_seed(lanes.pixel[i], lanes.sample[i], 1), &accel);
+                        want = saturate_finite(r.color);
+                        want_rays += r.shadow_rays;
+                    }
+                    const Color got = out[i];
+                    EXPECT_EQ(std::memcmp(&got, &want, sizeof(Color)), 0) << what << " lane " << i;
+                    EXPECT_EQ(std::memcmp(&shares[packet_width + i], &want, sizeof(Color)), 0) << what << " lane " << i;
+                }
+                EXPECT_EQ(rays, want_rays) << what;
+            }
 }
 
 TEST(AreaLight, NeighbouringSeedsAreUncorrelated) {
