@@ -714,14 +714,14 @@ TEST(AreaLight, PacketLanesAreIndependentOfEachOther) {
                 ctx.accel = &accel;
                 ColorLanes out;
                 std::vector<Color> shares(2 * packet_width);
-                std::uint64_t rays = 0;
-                eval_lighting(ctx, lanes, true, out, shares.data(), rays);
+                LightingCounts counts;
+                eval_lighting(ctx, lanes, true, out, shares.data(), counts);
 
                 // Not a vacuous comparison: rays were traced, and most lanes
                 // receive light.
                 int lit = 0;
                 for (int i = 0; i < packet_width; ++i) lit += max_channel(out[i]) > 0.f;
-                EXPECT_GT(rays, 0u);
+                EXPECT_GT(counts.shadow_rays, 0u);
                 EXPECT_GE(lit, 8);
 
                 std::uint64_t want_rays = 0;
@@ -738,7 +738,7 @@ TEST(AreaLight, PacketLanesAreIndependentOfEachOther) {
                     EXPECT_EQ(std::memcmp(&got, &want, sizeof(Color)), 0) << what << " lane " << i;
                     EXPECT_EQ(std::memcmp(&shares[packet_width + i], &want, sizeof(Color)), 0) << what << " lane " << i;
                 }
-                EXPECT_EQ(rays, want_rays) << what;
+                EXPECT_EQ(counts.shadow_rays, want_rays) << what;
             }
 }
 

@@ -549,9 +549,9 @@ TEST(LightingModel, EvalLightingAtShadePointsMatchesTheModel) {
     const LightingContext ctx = f.context();
     Color out[packet_width], per_light[6 * packet_width];
     std::fill(std::begin(per_light), std::end(per_light), Color(-1.f));
-    std::uint64_t rays = 0;
-    eval_lighting(ctx, f.points, f.active, false, out, per_light, rays);
-    EXPECT_EQ(rays, 0u);
+    LightingCounts counts;
+    eval_lighting(ctx, f.points, f.active, false, out, per_light, counts);
+    EXPECT_EQ(counts.shadow_rays, 0u);
     const double worst = check_lighting(f, out, per_light, false);
     std::printf("eval_lighting (points): largest error %.3g of (rd + rs)·I\n", worst);
 }
@@ -569,9 +569,9 @@ TEST(LightingModel, EvalLightingOnLanesMatchesTheModel) {
     ColorLanes out;
     Color per_light[6 * packet_width];
     std::fill(std::begin(per_light), std::end(per_light), Color(-1.f));
-    std::uint64_t rays = 0;
-    eval_lighting(ctx, s, false, out, per_light, rays);
-    EXPECT_EQ(rays, 0u);
+    LightingCounts counts;
+    eval_lighting(ctx, s, false, out, per_light, counts);
+    EXPECT_EQ(counts.shadow_rays, 0u);
     Color totals[packet_width];
     for (int i = 0; i < packet_width; ++i) totals[i] = out[i];
     const double worst = check_lighting(f, totals, per_light, true);
@@ -584,8 +584,8 @@ TEST(LightingModel, EvalLightingWithoutHighlightsIsDiffuseOnly) {
     LightingContext ctx = f.context();
     ctx.specular = false;
     Color out[packet_width], per_light[6 * packet_width];
-    std::uint64_t rays = 0;
-    eval_lighting(ctx, f.points, f.active, false, out, per_light, rays);
+    LightingCounts counts;
+    eval_lighting(ctx, f.points, f.active, false, out, per_light, counts);
     for (Material& m : f.materials) m.specular = Color(0.f);
     check_lighting(f, out, per_light, false);
 }
@@ -601,8 +601,8 @@ TEST(LightingModel, EvalLightingWithAConstantHalfVector) {
     ctx.constant_half.assign(f.scene.lights.size(), vec3(0.f));
     ctx.constant_half[2] = vec3(glm::normalize(dvec3(l) + dvec3(e)));
     Color out[packet_width], per_light[6 * packet_width];
-    std::uint64_t rays = 0;
-    eval_lighting(ctx, f.points, f.active, false, out, per_light, rays);
+    LightingCounts counts;
+    eval_lighting(ctx, f.points, f.active, false, out, per_light, counts);
     check_lighting(f, out, per_light, false);
 }
 
@@ -623,15 +623,15 @@ TEST(LightingModel, EvalLightingAtTheLightsPositionIsAmbientOnly) {
     f.scene.lights = {pl, AmbientLight{f.ambient}, pl_none, sl, gl};
     bool active[packet_width] = {true};
     Color out[packet_width], per_light[5 * packet_width];
-    std::uint64_t rays = 0;
+    LightingCounts counts;
     const LightingContext ctx = f.context();
-    eval_lighting(ctx, f.points, active, false, out, per_light, rays);
+    eval_lighting(ctx, f.points, active, false, out, per_light, counts);
     EXPECT_EQ(out[0], f.points[0].material->ambient * f.ambient);
     for (int j : {0, 2, 3, 4}) EXPECT_EQ(per_light[j * packet_width], Color(0.f)) << j;
     ShadeLanes s;
     clear_lanes(s);
     set_lane(s, 0, f.points[0], true);
     ColorLanes lanes;
-    eval_lighting(ctx, s, false, lanes, nullptr, rays);
+    eval_lighting(ctx, s, false, lanes, nullptr, counts);
     EXPECT_EQ(lanes[0], f.points[0].material->ambient * f.ambient);
 }

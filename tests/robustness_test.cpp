@@ -122,7 +122,7 @@ std::vector<Color> light_points(const Scene& scene, const Accel& accel, const st
     for (const Light& l : scene.lights)
         if (const auto* a = std::get_if<AmbientLight>(&l)) ctx.ambient += a->intensity;
     std::vector<Color> out(pts.size());
-    std::uint64_t rays = 0;
+    LightingCounts counts;
     for (std::size_t b = 0; b < pts.size(); b += W) {
         ShadePoint p[W]{};
         bool active[W] = {};
@@ -131,7 +131,7 @@ std::vector<Color> light_points(const Scene& scene, const Accel& accel, const st
             p[i] = pts[b + i];
             active[i] = true;
         }
-        eval_lighting(ctx, p, active, shadows, col, nullptr, rays);
+        eval_lighting(ctx, p, active, shadows, col, nullptr, counts);
         for (int i = 0; i < W && b + i < pts.size(); ++i) out[b + i] = col[i];
     }
     return out;
@@ -586,12 +586,12 @@ TEST(DegenerateLights, ZeroAndTinyDistancesGiveFiniteResults) {
                     pts[0] = sp;
                     for (int i = 1; i < W; ++i) pts[i] = sp;
                     Color out[W];
-                    std::uint64_t rays = 0;
+                    LightingCounts counts;
                     const unsigned saved = _mm_getcsr();
                     if (ftz) _mm_setcsr(saved | 0x8040);  // FTZ | DAZ
                     else _mm_setcsr(saved & ~0x8040u);
                     for (bool shadows : {true, false}) {
-                        eval_lighting(ctx, pts, active, shadows, out, nullptr, rays);
+                        eval_lighting(ctx, pts, active, shadows, out, nullptr, counts);
                         ++evaluated;
                         if (!finite_nonnegative(out[0]) || !(out[0].r >= 0.1f)) {  // ambient is always there
                             if (failed < 6) {

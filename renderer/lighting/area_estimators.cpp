@@ -88,7 +88,7 @@ private:
 // taken before sample k + 1, so that their shadow rays share packets.
 template <class Shape>
 void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanes& s, const std::uint32_t* seeds,
-                const Accel* accel, const AreaEvalOptions& options, ColorLanes& out, std::uint64_t& shadow_rays) {
+                const Accel* accel, const AreaEvalOptions& options, ColorLanes& out, LightingCounts& counts) {
     const bool shadows = accel && light.shadows;
     const bool analytic = light.sampling == AreaSampling::analytic;
     // The sample points in [0, 1)².
@@ -144,7 +144,7 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanes& s,
         sampled[i] = true;
     }
 
-    ShadowBatch batch(accel, options, sums, shadow_rays);
+    ShadowBatch batch(accel, options, sums, counts.shadow_rays);
     for (int k = 0; k < count; ++k)
         for (int i = 0; i < W; ++i) {
             if (!sampled[i]) continue;
@@ -156,6 +156,7 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanes& s,
             const double c = f[i].cosine(d.direction);
             if (!(c > 0.0)) continue;
             const double wd = c / d.pdf, ws = f[i].spec(d.direction) / d.pdf;
+            counts.highlights += f[i].specular;
             sums[i].diffuse_all += wd;
             sums[i].spec_all += ws;
             if (!shadows) {
@@ -198,8 +199,8 @@ std::uint32_t make_area_seed(std::uint32_t pixel, std::uint32_t sample, std::uin
 }
 
 void eval_area_light(const AreaLight& light, const ShadeLanes& lanes, const std::uint32_t* seeds, const Accel* accel,
-                     const AreaEvalOptions& options, ColorLanes& out, std::uint64_t& shadow_rays) {
-    std::visit([&](const auto& shape) { eval_shape(light, shape, lanes, seeds, accel, options, out, shadow_rays); },
+                     const AreaEvalOptions& options, ColorLanes& out, LightingCounts& counts) {
+    std::visit([&](const auto& shape) { eval_shape(light, shape, lanes, seeds, accel, options, out, counts); },
                light.shape);
 }
 
@@ -211,8 +212,10 @@ AreaResult eval_area_light(const AreaLight& light, const ShadePoint& sp, std::ui
     std::uint32_t seeds[W] = {seed};
     ColorLanes out;
     AreaResult r;
-    eval_area_light(light, lanes, seeds, accel, options, out, r.shadow_rays);
+    LightingCounts counts;
+    eval_area_light(light, lanes, seeds, accel, options, out, counts);
     r.color = out[0];
+    r.shadow_rays = counts.shadow_rays;
     return r;
 }
 

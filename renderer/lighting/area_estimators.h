@@ -89,6 +89,6 @@ AreaResult eval_area_light(const AreaLight& light, const ShadePoint& sp, std::ui
 // that lane's point alone. Only the material of lanes.material is read, not
 // the lanes' copies of its coefficients.
 void eval_area_light(const AreaLight& light, const ShadeLanes& lanes, const std::uint32_t* seeds, const Accel* accel,
-                     const AreaEvalOptions& options, ColorLanes& out, std::uint64_t& shadow_rays);
+                     const AreaEvalOptions& options, ColorLanes& out, LightingCounts& counts);
 
 }  // namespace glanz

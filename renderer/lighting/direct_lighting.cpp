@@ -66,7 +66,7 @@ void lane_cosines(const ShadeLanes& s, const LightLanes& ll, const vec3& half, f
 // instead of branches where it can, so that it becomes SIMD code.
 template <class L>
 void add_light(const LightingContext& ctx, const L& light, const vec3* half, const ShadeLanes& s, bool shadows,
-               ColorLanes& out, Color* share, std::uint64_t& shadow_rays) {
+               ColorLanes& out, Color* share, LightingCounts& counts) {
     LightLanes ll;
     sample_lanes(light, s, ll);
 
@@ -76,6 +76,7 @@ void add_light(const LightingContext& ctx, const L& light, const vec3* half, con
     // The power, one lane at a time: only where a highlight can show.
     float spec[W];
     for (int i = 0; i < W; ++i) spec[i] = eval_lobe(ndotl[i], cosine[i], s.shininess[i], s.has_specular[i] != 0);
+    for (int i = 0; i < W; ++i) counts.highlights += std::uint64_t((s.has_specular[i] != 0) & (ndotl[i] > 0.f));
 
     // The term per channel (without a highlight rs is 0 and adds an exact 0).
     ColorLanes term;
@@ -97,7 +98,7 @@ void add_light(const LightingContext& ctx, const L& light, const vec3* half, con
             const vec3 o = shadow_origin(s.p_shadow[i], s.p_error[i], ng, l);
             packet.set(i, nonzero & !behind, o, segment_to_light(s.p[i], l, ll.distance[i], o));
         }
-        if (packet.trace(*ctx.accel, ctx.coherent, shadow_rays))
+        if (packet.trace(*ctx.accel, ctx.coherent, counts.shadow_rays))
             for (int i = 0; i < W; ++i) {
                 const bool blocked = packet.blocked(i);
                 term.r[i] = blocked ? 0.f : term.r[i];
@@ -128,7 +129,7 @@ std::vector<vec3> make_constant_half_vectors(const std::vector<Light>& lights, c
 }
 
 void eval_lighting(const LightingContext& ctx, const ShadeLanes& s, bool shadows, ColorLanes& out, Color* per_light,
-                   std::uint64_t& shadow_rays) {
+                   LightingCounts& counts) {
     const Color ia = ctx.ambient;
     for (int i = 0; i < W; ++i) {
         out.r[i] = s.active[i] ? s.ambient.r[i] * ia.r : 0.f;
@@ -148,7 +149,7 @@ void eval_lighting(const LightingContext& ctx, const ShadeLanes& s, bool shadows
                     std::uint32_t seeds[W];
                     for (int i = 0; i < W; ++i) seeds[i] = make_area_seed(s.pixel[i], s.sample[i], std::uint32_t(j));
                     ColorLanes c;
-                    eval_area_light(light, s, seeds, shadows ? ctx.accel : nullptr, opt, c, shadow_rays);
+                    eval_area_light(light, s, seeds, shadows ? ctx.accel : nullptr, opt, c, counts);
                     for (int i = 0; i < W; ++i) {
                         if (!s.active[i]) {
                             if (share) share[i] = Color(0.f);
@@ -165,7 +166,7 @@ void eval_lighting(const LightingContext& ctx, const ShadeLanes& s, bool shadows
                 } else {
                     const vec3* half = nullptr;
                     if (j < ctx.constant_half.size() && ctx.constant_half[j] != vec3(0.f)) half = &ctx.constant_half[j];
-                    add_light(ctx, light, half, s, shadows, out, share, shadow_rays);
+                    add_light(ctx, light, half, s, shadows, out, share, counts);
                 }
             },
             lights[j]);
@@ -180,13 +181,13 @@ void eval_lighting(const LightingContext& ctx, const ShadeLanes& s, bool shadows
 }
 
 void eval_lighting(const LightingContext& ctx, const ShadePoint* pts, const bool* active, bool shadows,
-                   Color* out, Color* per_light, std::uint64_t& shadow_rays) {
+                   Color* out, Color* per_light, LightingCounts& counts) {
     ShadeLanes s;
     clear_lanes(s);
     for (int i = 0; i < W; ++i)
         if (active[i]) set_lane(s, i, pts[i], ctx.specular);
     ColorLanes c;
-    eval_lighting(ctx, s, shadows, c, per_light, shadow_rays);
+    eval_lighting(ctx, s, shadows, c, per_light, counts);
     for (int i = 0; i < W; ++i)
         if (active[i]) out[i] = c[i];
 }

@@ -12,6 +12,20 @@
 
 namespace glanz {
 
+// What the lighting model did, for the stats: the shadow rays it traced, and
+// the highlight lobes it evaluated (only for surfaces with rs > 0 lit from in
+// front: a scene without specular evaluates none).
+struct LightingCounts {
+    std::uint64_t shadow_rays = 0;
+    std::uint64_t highlights = 0;
+
+    LightingCounts& operator+=(const LightingCounts& o) {
+        shadow_rays += o.shadow_rays;
+        highlights += o.highlights;
+        return *this;
+    }
+};
+
 struct LightingContext {
     std::span<const Light> lights;
     const Accel* accel = nullptr;  // null: no shadows
@@ -34,16 +48,15 @@ struct ShadeLanes;  // lighting/shade_lanes.h
 // Evaluates the model at the points whose active[i] is true. out[i] receives
 // the total; when per_light is not null, per_light[j·packet_width + i] gets
 // light j's share (the ambient light's share is ra·Ia). `shadows` false
-// skips visibility (as a rasterizer does). Adds the shadow rays it traced to
-// shadow_rays.
+// skips visibility (as a rasterizer does). Adds what it did to `counts`.
 void eval_lighting(const LightingContext& ctx, const ShadePoint* points, const bool* active, bool shadows,
-                   Color* out, Color* per_light, std::uint64_t& shadow_rays);
+                   Color* out, Color* per_light, LightingCounts& counts);
 
 struct ColorLanes;
 
 // The same at the active lanes of a packet laid out as arrays, which is how
 // the render loop hands over its hits; the inactive lanes of `out` get 0.
 void eval_lighting(const LightingContext& ctx, const ShadeLanes& lanes, bool shadows, ColorLanes& out,
-                   Color* per_light, std::uint64_t& shadow_rays);
+                   Color* per_light, LightingCounts& counts);
 
 }  // namespace glanz

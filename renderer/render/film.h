@@ -55,6 +55,14 @@ struct Film {
 
 void advise_huge_pages(void* data, std::size_t bytes);
 
+// The bytes the film's layers hold.
+inline std::size_t film_bytes(const Film& f) {
+    std::size_t n = f.color.size() * sizeof(Color) + f.depth.size() * sizeof(float) + f.normal.size() * sizeof(vec3) +
+                    f.position.size() * sizeof(vec3) + f.albedo.size() * sizeof(Color) + f.object.size() * sizeof(float);
+    for (const auto& l : f.lights) n += l.size() * sizeof(Color);
+    return n;
+}
+
 // Sizes a film layer to n values. A layer is megabytes that are written
 // once, so the kernel is asked for huge pages (where it gives them on
 // request): thousands of page faults become a handful.

@@ -67,7 +67,8 @@ struct TileSums {
 };
 
 struct RayCounts {
-    std::uint64_t primary = 0, packets = 0, shadow = 0;
+    std::uint64_t primary = 0, packets = 0;
+    LightingCounts lighting;
 };
 
 // Traces the queued samples as one packet, shades it, and adds each sample
@@ -95,7 +96,7 @@ void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Color>& s
     f.accel.intersect(valid, rh, true);
     ShadedSample res[W];
     std::fill(shares.begin(), shares.end(), Color(0.f));
-    shade(f.shade, {&rh, valid, pix, pixel, sample}, res, shares.data(), counts.shadow);
+    shade(f.shade, {&rh, valid, pix, pixel, sample}, res, shares.data(), counts.lighting);
     for (int i = 0; i < q.n; ++i) {
         const int k = (q.y[i] - sums.y0) * tile_size + (q.x[i] - sums.x0);
         // Every sample's colour is finite (shade saturates its sums); only
@@ -250,7 +251,7 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
     const int tiles_x = (film.width + tile_size - 1) / tile_size;
     const int tiles_y = (film.height + tile_size - 1) / tile_size;
     const int tiles = tiles_x * tiles_y;
-    std::atomic<std::uint64_t> primary{0}, packets{0}, shadow{0};
+    std::atomic<std::uint64_t> primary{0}, packets{0}, shadow{0}, highlights{0};
     std::atomic<int> done{0};
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& r) {
         const RenderFpMode fp_mode;
@@ -262,12 +263,15 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
         }
         primary += counts.primary;
         packets += counts.packets;
-        shadow += counts.shadow;
+        shadow += counts.lighting.shadow_rays;
+        highlights += counts.lighting.highlights;
     });
     stats.primary_rays += primary;
     stats.primary_packets += packets;
     stats.shadow_rays += shadow + vertex_cache.shadow_rays();
     stats.vertex_evaluations += vertex_cache.evaluations();
+    stats.highlights += highlights + vertex_cache.highlights();
+    stats.film_bytes += film_bytes(film);
     return film;
 }
 

@@ -34,12 +34,16 @@ struct RenderStats {
     std::uint64_t primary_packets = 0;  // packets of packet_width camera rays, some lanes perhaps inactive
     std::uint64_t shadow_rays = 0;
     std::uint64_t vertex_evaluations = 0;  // lighting-model evaluations at vertices (flat, Gouraud)
+    std::uint64_t highlights = 0;          // highlight lobes evaluated (rs > 0, lit from in front)
+    std::uint64_t film_bytes = 0;          // the film's layers: only those the plan asks for
 
     RenderStats& operator+=(const RenderStats& o) {
         primary_rays += o.primary_rays;
         primary_packets += o.primary_packets;
         shadow_rays += o.shadow_rays;
         vertex_evaluations += o.vertex_evaluations;
+        highlights += o.highlights;
+        film_bytes += o.film_bytes;
         return *this;
     }
 };

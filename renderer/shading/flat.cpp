@@ -7,7 +7,7 @@
 namespace glanz {
 
 void shade_flat_centroid(const ShadeFrame& frame, const ShadeLanes& lanes, const MeshHit* hits, const bool* centroid,
-                         ShadedSample* out, Color* shares, std::uint64_t& shadow_rays) {
+                         ShadedSample* out, Color* shares, LightingCounts& counts) {
     ShadeLanes c = lanes;
     for (int i = 0; i < packet_width; ++i) {
         c.active[i] = centroid[i];
@@ -22,7 +22,7 @@ void shade_flat_centroid(const ShadeFrame& frame, const ShadeLanes& lanes, const
         c.e.set(i, view_vector(frame.camera, p));
     }
     // The same evaluation as a Phong-shaded point, at the centroid's.
-    shade_phong(frame, c, false, out, shares, shadow_rays);
+    shade_phong(frame, c, false, out, shares, counts);
 }
 
 }  // namespace glanz

@@ -25,6 +25,6 @@ inline void shade_flat_vertex(const ShadeFrame& frame, const Mesh& m, int mi, un
 // with its geometric normal, viewed from the centroid, unshadowed. `lanes`
 // holds the hits' own geometry and materials (left unchanged).
 void shade_flat_centroid(const ShadeFrame& frame, const ShadeLanes& lanes, const MeshHit* hits, const bool* centroid,
-                         ShadedSample* out, Color* shares, std::uint64_t& shadow_rays);
+                         ShadedSample* out, Color* shares, LightingCounts& counts);
 
 }  // namespace glanz

@@ -5,14 +5,14 @@
 namespace glanz {
 
 void shade_phong(const ShadeFrame& frame, const ShadeLanes& lanes, bool shadows, ShadedSample* out, Color* shares,
-                 std::uint64_t& shadow_rays) {
+                 LightingCounts& counts) {
     constexpr int W = packet_width;
     const std::size_t nl = frame.light_shares;
     ColorLanes col;
     // The shares of the lit lanes only: the other lanes' entries in the
     // packet's share buffer belong to other algorithms.
     std::vector<Color> lane_shares(nl * W);
-    eval_lighting(frame.lighting, lanes, shadows, col, nl ? lane_shares.data() : nullptr, shadow_rays);
+    eval_lighting(frame.lighting, lanes, shadows, col, nl ? lane_shares.data() : nullptr, counts);
     for (int i = 0; i < W; ++i) {
         if (!lanes.active[i]) continue;
         out[i].color = col[i];

@@ -12,6 +12,6 @@ struct ShadeLanes;  // lighting/shade_lanes.h
 // The model at the active lanes of `lanes` (whose geometry and materials are
 // set) into out[i].color and their shares; `shadows` false skips visibility.
 void shade_phong(const ShadeFrame& frame, const ShadeLanes& lanes, bool shadows, ShadedSample* out, Color* shares,
-                 std::uint64_t& shadow_rays);
+                 LightingCounts& counts);
 
 }  // namespace glanz

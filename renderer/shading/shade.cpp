@@ -16,7 +16,7 @@ void clear_aovs(ShadedSample& s) {
     s.albedo = Color(0.f);
 }
 
-void shade(const ShadeFrame& f, const PacketHits& h, ShadedSample* res, Color* shares, std::uint64_t& shadow_rays) {
+void shade(const ShadeFrame& f, const PacketHits& h, ShadedSample* res, Color* shares, LightingCounts& counts) {
     constexpr int W = packet_width;
     const Scene& scene = *f.scene;
     const RayHitPacket& rh = *h.rh;
@@ -94,8 +94,8 @@ void shade(const ShadeFrame& f, const PacketHits& h, ShadedSample* res, Color* s
 
     bool any_lit = false;
     for (int i = 0; i < W; ++i) any_lit = any_lit || lanes.active[i];
-    if (any_lit && f.per_pixel_lighting) shade_phong(f, lanes, f.shadows, res, shares, shadow_rays);
-    if (any_centroid) shade_flat_centroid(f, lanes, hits, centroid, res, shares, shadow_rays);
+    if (any_lit && f.per_pixel_lighting) shade_phong(f, lanes, f.shadows, res, shares, counts);
+    if (any_centroid) shade_flat_centroid(f, lanes, hits, centroid, res, shares, counts);
 }
 
 }  // namespace glanz

@@ -57,8 +57,8 @@ void clear_aovs(ShadedSample& s);
 
 // Shades the valid lanes of `hits` into out[i], and light j's share into
 // shares[j·packet_width + i] (for frame.light_shares lights; the caller
-// zeroes them). Adds the shadow rays it traced to shadow_rays.
+// zeroes them). Adds what the lighting model did to `counts`.
 void shade(const ShadeFrame& frame, const PacketHits& hits, ShadedSample* out, Color* shares,
-           std::uint64_t& shadow_rays);
+           LightingCounts& counts);
 
 }  // namespace glanz

@@ -80,12 +80,13 @@ void VertexCache::light(int mesh, unsigned v, int s) {
     sp.sample = std::uint32_t(mesh);
     Color col[packet_width];
     std::vector<Color> shares(lights_ * packet_width);
-    std::uint64_t rays = 0;
-    eval_lighting(ctx_, pts, active, e.shadows, col, lights_ ? shares.data() : nullptr, rays);
+    LightingCounts counts;
+    eval_lighting(ctx_, pts, active, e.shadows, col, lights_ ? shares.data() : nullptr, counts);
     e.side[s].color[v] = e.clamp ? clamp01(col[0]) : col[0];
     for (std::size_t j = 0; j < lights_; ++j) e.side[s].shares[v * lights_ + j] = shares[j * packet_width];
     ++evaluations_;
-    if (rays) shadow_rays_ += rays;
+    if (counts.shadow_rays) shadow_rays_ += counts.shadow_rays;
+    if (counts.highlights) highlights_ += counts.highlights;
 }
 
 }  // namespace glanz

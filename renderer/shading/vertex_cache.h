@@ -36,6 +36,7 @@ public:
 
     std::uint64_t evaluations() const { return evaluations_; }
     std::uint64_t shadow_rays() const { return shadow_rays_; }
+    std::uint64_t highlights() const { return highlights_; }
 
 private:
     struct Side {
@@ -58,7 +59,7 @@ private:
     const CameraFrame& camera_;
     std::size_t lights_ = 0;  // shares per vertex, 0 without the `lights` AOV
     std::vector<MeshEntry> meshes_;
-    std::atomic<std::uint64_t> evaluations_{0}, shadow_rays_{0};
+    std::atomic<std::uint64_t> evaluations_{0}, shadow_rays_{0}, highlights_{0};
 };
 
 }  // namespace glanz
