@@ -4,7 +4,7 @@
 // mesh files, watertightness, edge-case scenes and resource limits.
 //
 // Every test states the correct result; where glanz's policy decides it (the
-// README's "Conventions and policies"), the comment says which policy.
+// docs/conventions.md and docs/robustness.md), the comment says which policy.
 #include "ci_skip.h"
 #include "test_util.h"
 
@@ -514,12 +514,12 @@ TerminatorStep terminator_step(const std::vector<std::string>& overrides, float 
     return r;
 }
 
-// What glanz does now (README, "Shading normal versus geometric normal"): a
+// What glanz does now (docs/conventions.md, "Surfaces"): a
 // light behind the geometric normal is blocked, so each facet's terminator
 // edge is a hard step from the smooth value to black.
 TEST(Terminator, CoarseSmoothSphereShowsTheFacetedStep) {
     const TerminatorStep st = terminator_step({}, 1.f / 255);
-    // 564 pixels (README): a band along the facet edges the terminator
+    // 564 pixels (docs/robustness.md): a band along the facet edges the terminator
     // crosses; 400 leaves room for rounding to move a few of them.
     EXPECT_GE(st.pixels, 400);
     // The step is as high as n·l gets where the face turns away: at most
@@ -664,7 +664,7 @@ TEST(DegenerateLights, LightOppositeTheViewerHasNoHighlight) {
     // A one-sided quad seen from behind (its normal points away from the
     // orthographic camera) and a directional light from behind it, towards
     // the camera: l = −e exactly at every pixel. n·l = 1, so each pixel is
-    // rd·I, and the highlight, with no half vector, is 0 (README).
+    // rd·I, and the highlight, with no half vector, is 0 (docs/robustness.md).
     for (const char* hl : {"blinn", "phong"}) {
         const std::string text = std::string(R"({
           "camera": {"type": "orthographic", "eye": [0, 0, 5], "target": [0, 0, 0], "height": 1},
@@ -730,7 +730,7 @@ TEST(BadNormals, ZeroAndNaNFileNormalsFallBackToTheAveragedNormal) {
 TEST(BadNormals, AveragedNormalsThatCancelFallBackToTheFaceNormal) {
     // A sheet made of the same triangle twice, once per winding: the face
     // normals at every vertex cancel exactly. The fallback is the first
-    // non-degenerate face's normal (README), here +z.
+    // non-degenerate face's normal (docs/robustness.md), here +z.
     const LoadedMesh lm = load_mesh_text("cancel.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 3 2\n",
                                          R"(, "normals": "average")");
     expect_usable_mesh(lm.scene);
@@ -865,7 +865,7 @@ TEST(BadMeshes, OffWithAbsurdFaceCountIsAnInputError) {
 // The file has a face with an index past the vertex count; Assimp's glTF
 // reader would drop that face with only a log warning, so glanz checks the
 // index accessors itself before Assimp reads the file (scene/gltf_check.h).
-// The policy (README, "Meshes with bad data") is to reject the file.
+// The policy (docs/robustness.md, "Meshes with bad data") is to reject the file.
 TEST(BadMeshes, IndexOutOfRangeGltfIsAnInputError) {
     const fs::path f = "/usr/share/assimp/models/glTF2/IndexOutOfRange/IndexOutOfRange.gltf";
     if (!fs::exists(f)) SKIP_WITHOUT("assimp-testmodels", f);
@@ -929,7 +929,7 @@ TEST(Watertight, RobustTestLetsNoRayThroughAnEdgeMidpoint) {
         // Watertight at shared edges: no ray aimed at an edge midpoint escapes.
         EXPECT_EQ(robust.holes - robust.vertex_holes, 0u) << "edge midpoints, centre " << c.x << ", radius " << r;
         // Rays aimed exactly at a vertex still slip through Embree 3.13's
-        // robust test, at about 3e-3 of such rays (README, Watertightness):
+        // robust test, at about 3e-3 of such rays (docs/robustness.md, Watertightness):
         // measured, not judged; the test below judges glanz's own test.
         RecordProperty("holes_robust_r" + std::to_string(r), int(robust.holes));
         RecordProperty("holes_fast_r" + std::to_string(r), int(fast.holes));

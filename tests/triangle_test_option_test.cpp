@@ -237,7 +237,7 @@ TEST(TriangleTestOption, WatertightRendersWhatRobustRenders) {
 // hit it. 12 origins × 1106 vertices of a 48×24 sphere: with the watertight
 // choice none escapes; with the fast one many do (1878), which shows that the
 // choice, not luck, closes them. Embree 3.13's robust test lets 20 through,
-// recorded, not judged (README, Watertightness).
+// recorded, not judged (docs/robustness.md, Watertightness).
 TEST(TriangleTestOption, WatertightChoiceClosesTheVertices) {
     auto holes = [](const char* name, std::size_t& rays) {
         const Scene s = scene_from_json(lit_sphere(std::string(", \"triangles\": \"") + name + "\""));

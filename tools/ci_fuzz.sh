@@ -44,7 +44,7 @@ for target in scene mesh; do
         tail -n 60 "$build/fuzz_$target.log"
         # A memory error or abort whose innermost known frame is inside
         # Assimp is Assimp's (Debian's 5.2.4), not glanz's: reported, kept
-        # under artifacts/, and listed in the README; it does not fail CI.
+        # under artifacts/, and listed in docs/robustness.md; it does not fail CI.
         # Anything else does.
         first=$(sed -n '/ERROR: /,$p' "$build/fuzz_$target.log" | grep -m1 -oE 'in glanz::|libassimp' || true)
         if [ "$first" = "libassimp" ]; then

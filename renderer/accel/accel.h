@@ -25,8 +25,8 @@ public:
         // edges; a ray aimed exactly at a vertex still slips through at times.
         bool robust = true;
         // glanz's own triangle test instead of Embree's (accel.cpp), watertight
-        // at vertices too, at about 1.45 times the render time (README,
-        // Watertightness). Scenes choose with "triangles" (render/plan.h).
+        // at vertices too, and slower (docs/robustness.md, Watertightness;
+        // docs/performance.md). Scenes choose with "triangles" (render/plan.h).
         bool watertight = false;
     };
     // Builds the BVH over all meshes and exact spheres of `scene`, which must

@@ -72,7 +72,7 @@ Plan make_plan(const Scene& s) {
 Accel::Options accel_options(const Scene& s) {
     switch (s.triangles) {
         case TriangleTest::robust: return {true, false};
-        // With the robust flag, as measured (README, Watertightness); for glanz's
+        // With the robust flag, as measured (docs/robustness.md, Watertightness); for glanz's
         // test the padded boxes keep the traversal conservative (accel.cpp).
         case TriangleTest::watertight: return {true, true};
         case TriangleTest::fast: return {false, false};

@@ -1,5 +1,5 @@
 #pragma once
-// The scene file reader: JSON → Scene, strictly (see SCENE-FORMAT.md).
+// The scene file reader: JSON → Scene, strictly (see docs/scene-format.md).
 #include "scene/json_fields.h"
 #include "scene/mesh_import.h"
 #include "scene/prepare.h"

@@ -28,7 +28,7 @@ struct ImportedFile {
 struct MeshImportParams {
     // Assimp runs in a helper process (see isolated_import.h): a crash or a
     // memory error inside it becomes an InputError instead of ending glanz.
-    // Costs about 10 ms per file to start the helper (README, "Robustness").
+    // Starting the helper costs per file (docs/robustness.md, mesh import).
     bool isolated = true;
     // Seconds the helper may take before it is stopped; 0: 60 s plus 1 s per
     // MiB of the file, far more than Assimp needs (about 10 MiB/s on OBJ).

@@ -36,7 +36,7 @@ enum class ShadingAlgorithm { flat, gouraud, phong };
 enum class FlatAt { last, first, centroid };
 enum class Interpolation { perspective, screen };
 
-// A shading algorithm and its options (see SCENE-FORMAT.md, "shading").
+// A shading algorithm and its options (see docs/scene-format.md, "shading").
 struct Shading {
     ShadingAlgorithm algorithm = ShadingAlgorithm::phong;
     FlatAt flat_at = FlatAt::last;

@@ -73,7 +73,7 @@ struct SpectralColor {
 // Reads a colour: a number or an RGB triple (upsampled after Jakob & Hanika
 // when spectral), or one of {"illuminant": name}, {"blackbody": kelvin},
 // {"file": path}, {"tcs": i}, each with an optional "scale". Throws
-// InputError naming the file and JSON path. See docs/spectral/README-section.md.
+// InputError naming the file and JSON path. See docs/scene-format.md, "Spectra".
 SpectralColor read_spectral_color(const Field& f, SpectrumRole role, bool spectral,
                                   const std::filesystem::path& base_dir);
 
