@@ -311,6 +311,9 @@ TEST(Cli, StatsJson) {
     EXPECT_EQ(j["height"], 30);
     EXPECT_EQ(j["spp"], 4);
     EXPECT_EQ(j["threads"], 1);
+    // The film holds only the colour layer (no AOV asked for): 12 bytes a pixel.
+    EXPECT_EQ(j["film_bytes"], 40 * 30 * 12);
+    ASSERT_TRUE(j["highlights"].is_number_integer());
     // No temporary stats or image file is left beside them.
     EXPECT_EQ(listing(w.dir.path()), (std::set<std::string>{"scene.json", "out.exr", "stats.json"}));
 }

@@ -36,6 +36,8 @@ void write_stats(const std::filesystem::path& path, const Timings& t, const Rend
     j["spp"] = scene.image.spp;
     j["threads"] = threads;
     j["vertex_evaluations"] = rs.vertex_evaluations;
+    j["highlights"] = rs.highlights;
+    j["film_bytes"] = rs.film_bytes;
     j["warnings"] = scene.warnings;
     const std::filesystem::path tmp = temporary_path_for(path);
     {
