@@ -25,6 +25,7 @@ add_library(glanz_core STATIC
   scene/gltf_check.cpp
   scene/isolated_import.cpp
   scene/json_fields.cpp
+  scene/json_text.cpp
   scene/load_scene.cpp
   scene/mesh_import.cpp
   scene/normals.cpp

@@ -468,3 +468,62 @@ TEST(SceneLoaderErrors, DuplicateKeysAreRejected) {
 
 }  // namespace
 }  // namespace glanz::test
+
+namespace glanz::test {
+namespace {
+
+TEST(SceneJsonText, NestingDeeperThanTheLimitIsAnInputErrorNamingThePath) {
+    const TempDir dir;
+    // 65 000 levels crashed the loader (recursive destruction and dump).
+    write_text(dir / "deep.json", R"({"description": "x", "materials": {"m": {"diffuse": )" + std::string(65000, '[') +
+                                      std::string(65000, ']') + "}}}");
+    const std::string msg = input_error_of([&] { load_scene(dir / "deep.json"); });
+    EXPECT_NE(msg.find("deep.json: materials.m.diffuse[0][0]"), std::string::npos) << msg.substr(0, 200);
+    EXPECT_NE(msg.find("nested deeper than 256 levels"), std::string::npos) << msg.substr(0, 200);
+    EXPECT_LT(msg.size(), 200u);  // the path is shortened
+    // 256 levels parse (and are then the wrong type for a colour).
+    write_text(dir / "ok.json", R"({"materials": {"m": {"diffuse": )" + std::string(253, '[') + std::string(253, ']') + "}}}");
+    const std::string wrong = input_error_of([&] { load_scene(dir / "ok.json"); });
+    EXPECT_EQ(wrong.find("nested"), std::string::npos) << wrong.substr(0, 200);
+    EXPECT_NE(wrong.find("materials.m.diffuse"), std::string::npos) << wrong.substr(0, 200);
+    // A --set value is checked alike.
+    write_text(dir / "s.json", "{}");
+    LoadOptions o;
+    o.overrides = {"image=" + std::string(300, '[') + std::string(300, ']')};
+    EXPECT_NE(input_error_of([&] { load_scene(dir / "s.json", o); }).find("--set image: [0]"), std::string::npos);
+}
+
+TEST(SceneJsonText, DuplicateKeysNameTheirJsonPath) {
+    const TempDir dir;
+    write_text(dir / "dup.json", R"({"objects": [{"shape": "sphere"}, {"shape": "sphere", "radius": 1, "radius": 2}]})");
+    EXPECT_EQ(input_error_of([&] { load_scene(dir / "dup.json"); }),
+              (dir / "dup.json").string() + ": objects[1].radius: the key \"radius\" is given twice");
+    write_text(dir / "s.json", "{}");
+    LoadOptions o;
+    o.overrides = {R"(image={"width": 3, "width": 4})"};
+    EXPECT_EQ(input_error_of([&] { load_scene(dir / "s.json", o); }),
+              "--set image: width: the key \"width\" is given twice");
+}
+
+TEST(SceneJsonText, LoadingIsLinearInTheMembersOfOneObject) {
+    // 100 000 materials took about 60 s when parsing was quadratic (the parse
+    // callback's bookkeeping per member); linear, it is well under a second.
+    // A hang guard, not a timing.
+    const TempDir dir;
+    std::string text = R"({"materials": {)";
+    for (int i = 0; i < 100000; ++i) {
+        text += i ? ",\"m" : "\"m";
+        text += std::to_string(i);
+        text += R"(": {"diffuse": 0.5})";
+    }
+    text += "}}";
+    write_text(dir / "many.json", text);
+    const auto start = std::chrono::steady_clock::now();
+    const Scene s = load_scene(dir / "many.json");
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_EQ(s.materials.size(), 100000u);
+    EXPECT_LT(seconds, 10.0);
+}
+
+}  // namespace
+}  // namespace glanz::test

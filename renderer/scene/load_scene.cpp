@@ -1,6 +1,7 @@
 #include "scene/load_scene.h"
 
 #include "core/text_file.h"
+#include "scene/json_text.h"
 #include "scene/mesh_import.h"
 #include "scene/normals.h"
 #include "scene/overrides.h"
@@ -610,38 +611,9 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
 
 Scene load_scene(const std::filesystem::path& file, const LoadOptions& options) {
     const std::string text = read_text_file(file, "scene file", max_scene_file_bytes);
-    Json j;
-    try {
-        // A key given twice in one object would silently keep the last
-        // value: as much a typo as an unknown key, so it is an error too.
-        std::vector<std::set<std::string>> keys;
-        std::string duplicate;
-        j = Json::parse(text, [&](int depth, Json::parse_event_t event, Json& parsed) {
-            if (event == Json::parse_event_t::object_start) keys.emplace_back();
-            else if (event == Json::parse_event_t::object_end && !keys.empty()) keys.pop_back();
-            else if (event == Json::parse_event_t::key && !keys.empty() && duplicate.empty() &&
-                     !keys.back().insert(parsed.get<std::string>()).second)
-                duplicate = parsed.get<std::string>() + "\" (in an object at depth " + std::to_string(depth) + ")";
-            return true;
-        });
-        if (!duplicate.empty()) throw InputError(file.string() + ": the key \"" + duplicate + " is given twice");
-    } catch (const Json::parse_error& e) {
-        std::string what = e.what();
-        if (const auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-        throw InputError(file.string() + ": invalid JSON: " + what);
-    } catch (const Json::out_of_range& e) {
-        // A number too large for a double (1e999): the parser names the
-        // token but not its place, so find the place.
-        std::string what = e.what(), where;
-        const auto q0 = what.find('\''), q1 = what.rfind('\'');
-        if (q0 != std::string::npos && q1 > q0) {
-            const auto at = text.find(what.substr(q0 + 1, q1 - q0 - 1));
-            if (at != std::string::npos)
-                where = "line " + std::to_string(1 + std::count(text.begin(), text.begin() + long(at), '\n')) + ": ";
-        }
-        if (const auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-        throw InputError(file.string() + ": invalid JSON: " + where + what + " (numbers must be finite)");
-    }
+    // A key given twice in one object would silently keep the last value:
+    // as much a typo as an unknown key, so it is an error too.
+    Json j = parse_json_text(text, file.string());
     return load_scene_json(std::move(j), file.string(), file.parent_path(), options);
 }
 

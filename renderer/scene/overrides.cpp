@@ -1,5 +1,7 @@
 #include "scene/overrides.h"
 
+#include "scene/json_text.h"
+
 #include <charconv>
 
 namespace glanz {
@@ -11,8 +13,9 @@ void apply_override(Json& scene, const std::string& assignment) {
     const std::string key = assignment.substr(0, eq);
     const std::string text = assignment.substr(eq + 1);
 
-    Json value = Json::parse(text, nullptr, false);
-    if (value.is_discarded()) value = text;
+    // JSON, checked as the scene file is (depth, duplicate keys), or else a
+    // plain string.
+    Json value = is_json_text(text) ? parse_json_text(text, "--set " + key) : Json(text);
 
     Json* node = &scene;
     std::string walked;

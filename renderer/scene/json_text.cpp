@@ -1,0 +1,116 @@
+#include "scene/json_text.h"
+
+#include <algorithm>
+#include <set>
+#include <vector>
+
+namespace glanz {
+
+namespace {
+
+// The pre-pass: depth, duplicate keys, and where in the document it is.
+class Checker : public nlohmann::json_sax<Json> {
+public:
+    std::string problem;  // empty: none found (a syntax error is left to the DOM parser)
+
+    bool null() override { return value(); }
+    bool boolean(bool) override { return value(); }
+    bool number_integer(number_integer_t) override { return value(); }
+    bool number_unsigned(number_unsigned_t) override { return value(); }
+    bool number_float(number_float_t, const string_t&) override { return value(); }
+    bool string(string_t&) override { return value(); }
+    bool binary(binary_t&) override { return value(); }
+    bool start_object(std::size_t) override { return open(true); }
+    bool start_array(std::size_t) override { return open(false); }
+    bool end_object() override { return close(); }
+    bool end_array() override { return close(); }
+    bool key(string_t& k) override {
+        Frame& f = frames_.back();
+        f.key = k;
+        if (!f.keys.insert(k).second) {
+            problem = path_here() + ": the key \"" + k + "\" is given twice";
+            return false;
+        }
+        return true;
+    }
+    bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override { return false; }
+
+private:
+    struct Frame {
+        bool object;
+        std::set<std::string> keys;
+        std::string key;      // the member being read (objects)
+        std::size_t next = 0; // the index of the next element (arrays)
+        std::size_t index = 0;
+    };
+    std::vector<Frame> frames_;
+
+    // A value starts: in an array it takes the next index.
+    void place() {
+        if (!frames_.empty() && !frames_.back().object) frames_.back().index = frames_.back().next++;
+    }
+    bool value() {
+        place();
+        return true;
+    }
+    bool open(bool object) {
+        place();
+        if (int(frames_.size()) >= max_json_depth) {
+            problem = path_here() + ": nested deeper than " + std::to_string(max_json_depth) + " levels";
+            return false;
+        }
+        frames_.push_back({object, {}, {}, 0, 0});
+        return true;
+    }
+    bool close() {
+        frames_.pop_back();
+        return true;
+    }
+    // The JSON path of the current place, as the loader's messages write it
+    // (lights[2].cutoff).
+    std::string path_here() const {
+        std::string p;
+        for (const Frame& f : frames_) p = f.object ? join_path(p, f.key) : index_path(p, f.index);
+        if (p.empty()) return "(top level)";
+        // A path hundreds of levels deep says nothing more than its start.
+        return p.size() > 80 ? p.substr(0, 77) + "..." : p;
+    }
+};
+
+Json dom_parse(std::string_view text, const std::string& label) {
+    try {
+        return Json::parse(text);
+    } catch (const Json::parse_error& e) {
+        std::string what = e.what();
+        if (const auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
+        throw InputError(label + ": invalid JSON: " + what);
+    } catch (const Json::out_of_range& e) {
+        // A number too large for a double (1e999): the parser names the
+        // token but not its place, so find the place.
+        std::string what = e.what(), where;
+        const auto q0 = what.find('\''), q1 = what.rfind('\'');
+        if (q0 != std::string::npos && q1 > q0) {
+            const auto at = text.find(what.substr(q0 + 1, q1 - q0 - 1));
+            if (at != std::string::npos)
+                where = "line " + std::to_string(1 + std::count(text.begin(), text.begin() + long(at), '\n')) + ": ";
+        }
+        if (const auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
+        throw InputError(label + ": invalid JSON: " + where + what + " (numbers must be finite)");
+    }
+}
+
+}  // namespace
+
+Json parse_json_text(std::string_view text, const std::string& label) {
+    Checker c;
+    Json::sax_parse(text, &c, nlohmann::detail::input_format_t::json, true, false);
+    if (!c.problem.empty()) throw InputError(label + ": " + c.problem);
+    return dom_parse(text, label);
+}
+
+bool is_json_text(std::string_view text) {
+    Checker c;
+    return Json::sax_parse(text, &c, nlohmann::detail::input_format_t::json, true, false) || !c.problem.empty();
+}
+
+}  // namespace glanz
