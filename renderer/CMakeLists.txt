@@ -1,5 +1,6 @@
 add_library(glanz_core STATIC
   accel/accel.cpp
+  core/atomic_file.cpp
   core/cie_data.cpp
   core/color_space.cpp
   core/rgb_to_spectrum.cpp
@@ -16,6 +17,7 @@ add_library(glanz_core STATIC
   lighting/polygon_integral.cpp
   lighting/spherical_sampling.cpp
   scene/camera.cpp
+  render/image_file.cpp
   render/image_output.cpp
   render/plan.cpp
   render/progress.cpp

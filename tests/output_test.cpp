@@ -3,6 +3,7 @@
 // encoding after each tonemap, read back with OpenImageIO.
 #include "test_util.h"
 
+#include "render/image_file.h"
 #include "render/image_output.h"
 
 #include <OpenImageIO/imageio.h>
@@ -12,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <set>
 #include <vector>
 
@@ -26,12 +28,16 @@ std::set<std::string> listing(const fs::path& dir) {
     return names;
 }
 
-// Sets the writer's fault for one scope, so that no other test sees it.
+// Sets one of the writer's faults for one scope, so that no other test sees it.
 struct WriteFault {
-    explicit WriteFault(std::uint64_t bytes) { write_fault_after_bytes() = bytes; }
-    ~WriteFault() { write_fault_after_bytes().reset(); }
+    WriteFault(std::optional<std::uint64_t>& seam, std::uint64_t bytes) : seam_(seam) { seam_ = bytes; }
+    explicit WriteFault(std::uint64_t bytes) : WriteFault(write_fault_after_bytes(), bytes) {}
+    ~WriteFault() { seam_.reset(); }
     WriteFault(const WriteFault&) = delete;
     WriteFault& operator=(const WriteFault&) = delete;
+
+private:
+    std::optional<std::uint64_t>& seam_;
 };
 
 Film flat_film(int width, int height, Color c) {
@@ -73,11 +79,18 @@ std::uint64_t full_size(const std::string& ext) {
     return fs::file_size(dir / ("out" + ext));
 }
 
-// For every budget n in [first, last) the write of cut_film() fails, the
+void expect_no_space_error(const InputError& e, const fs::path& out) {
+    const std::string expected = out.string() + ": no space left on device";
+    EXPECT_EQ(std::string(e.what()), expected);
+}
+
+// For every budget n in [first, last) of `seam` the write of cut_film()
+// fails as on a full disk (InputError "OUT: no space left on device"), the
 // earlier image keeps its bytes and nothing else is left in the directory;
 // with a budget of `enough` the new image is written (its pixels are those
-// of a write without the fault; the bytes differ in the header's time).
-void expect_cuts_fail_cleanly(const std::string& ext, std::uint64_t first, std::uint64_t last, std::uint64_t enough) {
+// of a write without the fault; the bytes may differ in the header's time).
+void expect_cuts_fail_cleanly(std::optional<std::uint64_t>& seam, const std::string& ext, std::uint64_t first,
+                              std::uint64_t last, std::uint64_t enough) {
     const TempDir dir;
     const fs::path out = dir / ("out" + ext), reference = dir / ("reference" + ext);
     const Scene scene;
@@ -89,27 +102,18 @@ void expect_cuts_fail_cleanly(const std::string& ext, std::uint64_t first, std::
     ASSERT_NE(read_float_pixels(out), expected);
     fs::remove(reference);
     const std::set<std::string> files = listing(dir.path());
-    int at_open = 0, later = 0;
     for (std::uint64_t n = first; n < last; ++n) {
-        const WriteFault fault(n);
+        const WriteFault fault(seam, n);
         try {
             write_image(cut_film(), scene, out, meta);
             ADD_FAILURE() << ext << ": a write cut at byte " << n << " succeeded";
         } catch (const InputError& e) {
-            // The header does not fit, so the file cannot be opened, as in an unwritable place.
-            EXPECT_NE(std::string(e.what()).find("cannot open for writing"), std::string::npos) << e.what();
-            EXPECT_NE(std::string(e.what()).find(out.string()), std::string::npos) << e.what();
-            ++at_open;
-        } catch (const std::runtime_error& e) {
-            EXPECT_NE(std::string(e.what()).find(out.string()), std::string::npos) << e.what();
-            ++later;
+            expect_no_space_error(e, out);
         }
         ASSERT_EQ(read_bytes(out), before) << ext << ", cut at byte " << n;
         ASSERT_EQ(listing(dir.path()), files) << ext << ", cut at byte " << n;
     }
-    std::printf("%s: cuts at [%llu, %llu): %d fail at open, %d later\n", ext.c_str(), (unsigned long long)first,
-                (unsigned long long)last, at_open, later);
-    const WriteFault fits(enough);
+    const WriteFault fits(seam, enough);
     write_image(cut_film(), scene, out, meta);
     EXPECT_EQ(read_float_pixels(out), expected);
     EXPECT_EQ(listing(dir.path()), files);
@@ -117,35 +121,50 @@ void expect_cuts_fail_cleanly(const std::string& ext, std::uint64_t first, std::
 
 // OpenEXR writes a table of chunk offsets (8 bytes per chunk) after the
 // header and writes it again with the real offsets when the file is closed:
-// a 16×8 ZIP image (16 scanlines per chunk) is one chunk, so the writer
+// a 16×8 ZIP image (16 scanlines per chunk) is one chunk, so the encoder
 // writes the file's size plus 8 bytes.
 constexpr std::uint64_t exr_table_rewrite = 8;
 
 }  // namespace
 
-// Every cut in the header or the pixel data fails, in the open (header) or the write.
+// Every cut of the file on the disk, for each format, fails and keeps the
+// earlier image. (OpenImageIO 2.4's PNG writer reported a short write only
+// in geterror(), its JPEG writer ended the process, and TIFF went unchecked.)
 TEST(AtomicWrite, ExrCutAtAnyByteKeepsTheEarlierImage) {
     const std::uint64_t size = full_size(".exr");
-    expect_cuts_fail_cleanly(".exr", 0, size, size + exr_table_rewrite);
+    expect_cuts_fail_cleanly(write_fault_after_bytes(), ".exr", 0, size, size);
 }
 
-// A cut in the rewrite of the offset table is reported as success: OpenEXR
-// rewrites it as the file object is destroyed, where the error is dropped,
-// and the file is renamed into place with a table of zeros (which readers
-// that rebuild the table still read).
-TEST(AtomicWrite, DISABLED_ExrCutInTheOffsetTableKeepsTheEarlierImage) {
-    const std::uint64_t size = full_size(".exr");
-    expect_cuts_fail_cleanly(".exr", size, size + exr_table_rewrite, size + exr_table_rewrite);
-}
-
-// OpenImageIO 2.4's PNG writer records a short write in geterror() but
-// returns success from open, write_image and close, so write_image renames
-// the truncated file over the earlier image (an empty file when the budget
-// is 0). Run with --gtest_also_run_disabled_tests; it passes once
-// write_image also checks ImageOutput::has_error().
-TEST(AtomicWrite, DISABLED_PngCutAtAnyByteKeepsTheEarlierImage) {
+TEST(AtomicWrite, PngCutAtAnyByteKeepsTheEarlierImage) {
     const std::uint64_t size = full_size(".png");
-    expect_cuts_fail_cleanly(".png", 0, size, size);
+    expect_cuts_fail_cleanly(write_fault_after_bytes(), ".png", 0, size, size);
+}
+
+TEST(AtomicWrite, JpegCutAtAnyByteKeepsTheEarlierImage) {
+    const std::uint64_t size = full_size(".jpg");
+    expect_cuts_fail_cleanly(write_fault_after_bytes(), ".jpg", 0, size, size);
+}
+
+TEST(AtomicWrite, TiffCutAtAnyByteKeepsTheEarlierImage) {
+    const std::uint64_t size = full_size(".tif");
+    expect_cuts_fail_cleanly(write_fault_after_bytes(), ".tif", 0, size, size);
+}
+
+// A cut in the encoder's rewrite of the offset table at close is an error
+// too: OpenEXR rewrites it as its file object is destroyed, where the error
+// was dropped (and the file renamed into place with a table of zeros), so
+// the bytes are taken only after the writer is gone and a refused write is
+// checked then.
+TEST(AtomicWrite, ExrCutInTheOffsetTableKeepsTheEarlierImage) {
+    const std::uint64_t size = full_size(".exr");
+    expect_cuts_fail_cleanly(encoder_fault_after_bytes(), ".exr", size, size + exr_table_rewrite,
+                             size + exr_table_rewrite);
+}
+
+// The same through the encoder's stream, at every byte of a PNG.
+TEST(AtomicWrite, PngEncoderCutAtAnyByteKeepsTheEarlierImage) {
+    const std::uint64_t size = full_size(".png");
+    expect_cuts_fail_cleanly(encoder_fault_after_bytes(), ".png", 0, size, size);
 }
 
 namespace {

@@ -5,6 +5,7 @@
 #include "render/image_output.h"
 #include "render/run.h"
 
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -36,7 +37,8 @@ render options:
                         or a plain string. May be repeated; applied in order
   --threads N           render threads (default: all cores); the image is
                         bit-identical for every N
-  --stats FILE.json     write timings and ray counts as JSON
+  --stats FILE.json     write timings and ray counts as JSON ('-': to
+                        standard output); not the image or the scene file
   --quiet               no progress bar and no warnings on stderr
 
 ies prints an IES LM-63 file's summary (version, symmetry, angles, peak
@@ -46,7 +48,12 @@ writes its polar candela plot (C 0/180 red, C 90/270 blue, nadir down).
 info prints what the scene needs and what the renderer will therefore run:
 geometry and light counts, shadows, specular, supersampling, AOVs, memory.
 
-Exit status: 0 success, 2 bad input (scene, files, arguments), 1 internal failure.
+Outputs are written whole or not at all: an earlier file stays as it was
+when a write fails. A symbolic link is written through; FIFOs and devices
+are refused.
+
+Exit status: 0 success, 2 bad input (scene, files, arguments) or an output
+that cannot be written (a full disk, an unwritable place), 1 internal failure.
 )";
 
 struct UsageError {
@@ -74,7 +81,10 @@ int run_ies(int argc, char** argv) {
     std::string file, plot;
     for (int i = 2; i < argc; ++i) {
         const std::string_view a = argv[i];
-        if (a == "-o" || a == "--output") plot = std::string(take_value(argc, argv, i));
+        if (a == "-o" || a == "--output") {
+            if (!plot.empty()) throw UsageError{std::string(a) + " given twice"};
+            plot = std::string(take_value(argc, argv, i));
+        }
         else if (!a.empty() && a[0] == '-') throw UsageError{"unknown option \"" + std::string(a) + "\" for ies"};
         else if (file.empty()) file = std::string(a);
         else throw UsageError{"unexpected argument \"" + std::string(a) + "\""};
@@ -109,7 +119,8 @@ int run(int argc, char** argv) {
     bool have_scene = false, have_output = false;
     for (int i = 2; i < argc; ++i) {
         const std::string_view a = argv[i];
-        if (a == "-o" || a == "--output") {
+        if ((a == "-o" || a == "--output") && cmd == "render") {
+            if (have_output) throw UsageError{std::string(a) + " given twice"};
             c.output = std::string(take_value(argc, argv, i));
             have_output = true;
         } else if (a == "--spp") {
@@ -125,6 +136,7 @@ int run(int argc, char** argv) {
         } else if (a == "--threads" && cmd == "render") {
             c.threads = parse_int(a, take_value(argc, argv, i), 1, 4096);
         } else if (a == "--stats" && cmd == "render") {
+            if (c.stats) throw UsageError{"--stats given twice"};
             c.stats = std::string(take_value(argc, argv, i));
         } else if (a == "--quiet" && cmd == "render") {
             c.quiet = true;
@@ -149,9 +161,18 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
+// What was printed must have reached standard output (a full disk, a closed pipe).
+int flush_standard_output(int status) {
+    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+        if (status == 0) std::fprintf(stderr, "glanz: error: standard output: %s\n", std::strerror(errno));
+        return status == 0 ? 2 : status;
+    }
+    return status;
+}
+
 int main(int argc, char** argv) {
     try {
-        return run(argc, argv);
+        return flush_standard_output(run(argc, argv));
     } catch (const UsageError& e) {
         std::fprintf(stderr, "glanz: %s\nRun 'glanz --help' for usage.\n", e.what.c_str());
         return 2;

@@ -1,34 +1,53 @@
 #pragma once
 // Files are written under a temporary name beside their target and renamed
 // into place when complete, so a failure never leaves a half-written file or
-// destroys an earlier one.
+// destroys an earlier one. glanz writes the bytes itself (write(2), fsync,
+// close, each checked), because the image libraries drop some write errors.
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
+#include <optional>
+#include <span>
 #include <string>
-#include <system_error>
-#include <unistd.h>
 
 namespace glanz {
 
-// ".NAME.tmpPID.EXT" in the target's directory; the extension stays last so
-// that writers which choose the format by extension still see it.
-inline std::filesystem::path temporary_path_for(const std::filesystem::path& target) {
-    std::string name = ".";
-    name += target.stem().string();
-    name += ".tmp";
-    name += std::to_string(::getpid());
-    name += target.extension().string();
-    return target.parent_path() / name;
-}
+// Where a write to `path` lands: the final target of a chain of symbolic
+// links (the links stay), or `path` itself. A target that exists and is not
+// a regular file (FIFO, device, socket, directory) is an InputError, as is a
+// missing directory.
+std::filesystem::path resolve_output_target(const std::filesystem::path& path);
 
-// Renames tmp over target; on failure removes tmp and returns the error.
-inline std::error_code commit_temporary(const std::filesystem::path& tmp, const std::filesystem::path& target) {
-    std::error_code ec;
-    std::filesystem::rename(tmp, target, ec);
-    if (ec) {
-        std::error_code ignored;
-        std::filesystem::remove(tmp, ignored);
-    }
-    return ec;
-}
+// ".NAME.tmpPID.EXT" in the target's directory; the extension stays last so
+// that the name says what the file is. When that name would exceed NAME_MAX
+// the stem is cut and a hash of the whole name added, so that every valid
+// target name has a valid temporary name.
+std::filesystem::path temporary_path_for(const std::filesystem::path& target);
+
+// Removes temporary files of the naming above beside `target` that a dead
+// process left: their PID is not running, or they are older than a day.
+void remove_stale_temporaries(const std::filesystem::path& target);
+
+// Writes `bytes` to `path` (through symbolic links) by way of a temporary
+// file: every write(2), the fsync and the close are checked, then the file
+// is renamed into place. Any failure removes the temporary file and throws
+// InputError "PATH: reason" (a full disk or an unwritable place is the
+// environment's, like a bad path); the earlier file stays as it was. The
+// temporary file is removed on SIGINT, SIGTERM and SIGHUP too.
+void write_file_atomically(const std::filesystem::path& path, std::span<const unsigned char> bytes);
+
+// Writes `bytes` to standard output with write(2), checked; the name in an
+// error is "standard output".
+void write_standard_output(std::span<const unsigned char> bytes);
+
+// Faults for testing, never set in normal use. The file that
+// write_file_atomically writes takes this many bytes and then fails with
+// ENOSPC, as a full disk does (GLANZ_WRITE_FAULT_AFTER_BYTES, read once, so
+// that the executable can be tested too).
+std::optional<std::uint64_t>& write_fault_after_bytes();
+// The write stops for up to 10 s once this many bytes are in the temporary
+// file, so that a test can send a signal at a known moment
+// (GLANZ_WRITE_PAUSE_AFTER_BYTES).
+std::optional<std::uint64_t>& write_pause_after_bytes();
 
 }  // namespace glanz

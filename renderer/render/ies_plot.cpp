@@ -1,7 +1,7 @@
 #include "render/ies_plot.h"
 
-#include "core/atomic_file.h"
 #include "core/error.h"
+#include "render/image_file.h"
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -9,8 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <system_error>
+#include <vector>
 
 namespace glanz {
 namespace {
@@ -136,20 +135,14 @@ void write_ies_polar_plot(const IesProfile& p, const std::string& output_path, c
         text(big - m, m, "gamma 0 down", ink, OIIO::ImageBufAlgo::TextAlignX::Right);
     }
 
-    // 4. Filter down and write through a temporary file.
+    // 4. Filter down and write through a temporary file (render/image_file.h).
     ImageBuf out = IBA::resize(buf, "box", 1.0f, OIIO::ROI(0, size, 0, size, 0, 1, 0, 3), 1);
     if (out.has_error()) throw InputError(output_path + ": cannot make the plot: " + out.geterror());
-    namespace fs = std::filesystem;
-    const fs::path target(output_path);
-    const fs::path tmp = temporary_path_for(target);
-    if (!out.write(tmp.string(), OIIO::TypeDesc::UINT8)) {
-        const std::string err = out.geterror();
-        std::error_code ec;
-        fs::remove(tmp, ec);
-        throw InputError(output_path + ": cannot write the plot: " + err);
-    }
-    if (const std::error_code ec = commit_temporary(tmp, target))
-        throw InputError(output_path + ": cannot write the plot: " + ec.message());
+    std::vector<unsigned char> pixels(std::size_t(size) * size * 3);
+    if (!out.get_pixels(OIIO::ROI(0, size, 0, size, 0, 1, 0, 3), OIIO::TypeDesc::UINT8, pixels.data()))
+        throw InputError(output_path + ": cannot make the plot: " + out.geterror());
+    write_image_file(output_path, OIIO::ImageSpec(size, size, 3, OIIO::TypeDesc::UINT8), OIIO::TypeDesc::UINT8,
+                     pixels.data());
 }
 
 }  // namespace glanz

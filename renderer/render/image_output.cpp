@@ -2,8 +2,8 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "render/image_file.h"
 
-#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -25,10 +25,7 @@ ImageFormat check_output_path(const std::filesystem::path& path) {
     else if (ext == ".jpg" || ext == ".jpeg") f = ImageFormat::jpeg;
     else if (ext == ".tif" || ext == ".tiff") f = ImageFormat::tiff;
     else throw InputError(path.string() + ": unsupported output format \"" + ext + "\" (use .exr, .png, .jpg or .tif)");
-    const std::filesystem::path dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
-    std::error_code ec;
-    if (!std::filesystem::is_directory(dir, ec)) throw InputError(path.string() + ": directory " + dir.string() + " does not exist");
-    if (std::filesystem::is_directory(path, ec)) throw InputError(path.string() + ": is a directory");
+    (void)resolve_output_target(path);  // a missing directory, a FIFO or a device
     return f;
 }
 
@@ -45,34 +42,7 @@ float srgb_encode(float v) {
     return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.f / 2.4f) - 0.055f;
 }
 
-std::optional<std::uint64_t>& write_fault_after_bytes() {
-    static std::optional<std::uint64_t> bytes = []() -> std::optional<std::uint64_t> {
-        const char* v = std::getenv("GLANZ_WRITE_FAULT_AFTER_BYTES");
-        if (!v || !*v) return std::nullopt;
-        return std::strtoull(v, nullptr, 10);
-    }();
-    return bytes;
-}
-
 namespace {
-
-// A file that accepts a budget of bytes and then writes short, as on a full disk.
-class FaultyFile final : public OIIO::Filesystem::IOFile {
-public:
-    FaultyFile(const std::string& name, std::uint64_t budget) : IOFile(name, Write), budget_(budget) {}
-    std::size_t write(const void* buf, std::size_t size) override { return IOFile::write(buf, take(size)); }
-    std::size_t pwrite(const void* buf, std::size_t size, std::int64_t offset) override {
-        return IOFile::pwrite(buf, take(size), offset);
-    }
-
-private:
-    std::size_t take(std::size_t size) {
-        const std::size_t n = std::size_t(std::min<std::uint64_t>(size, budget_));
-        budget_ -= n;
-        return n;
-    }
-    std::uint64_t budget_;
-};
 
 // Builds the interleaved channels and their names for an EXR.
 void exr_channels(const Film& film, const Scene& scene, std::vector<std::string>& names, std::vector<float>& data) {
@@ -107,15 +77,6 @@ void exr_channels(const Film& film, const Scene& scene, std::vector<std::string>
 
 void write_image(const Film& film, const Scene& scene, const std::filesystem::path& path, const ImageMetadata& meta) {
     const ImageFormat format = check_output_path(path);
-    const std::filesystem::path tmp = temporary_path_for(path);
-    // Made before the writer, which may still write to it as it is destroyed.
-    std::unique_ptr<FaultyFile> faulty;
-    if (write_fault_after_bytes() && (format == ImageFormat::exr || format == ImageFormat::png))
-        faulty = std::make_unique<FaultyFile>(tmp.string(), *write_fault_after_bytes());
-    auto out = OIIO::ImageOutput::create(path.string());
-    if (!out) throw std::runtime_error(path.string() + ": OpenImageIO cannot write this format: " + OIIO::geterror());
-    if (faulty) out->set_ioproxy(faulty.get());
-
     OIIO::ImageSpec spec;
     std::vector<float> fdata;
     std::vector<std::uint8_t> bdata;
@@ -138,25 +99,8 @@ void write_image(const Film& film, const Scene& scene, const std::filesystem::pa
         }
     }
     spec.attribute("Software", "glanz");
-
-    auto fail = [&](const std::string& what) {
-        std::error_code ec;
-        std::filesystem::remove(tmp, ec);
-        throw std::runtime_error(path.string() + ": " + what);
-    };
-    if (!out->open(tmp.string(), spec)) {
-        // An unwritable place is the user's to fix, like a bad path.
-        const std::string why = out->geterror();
-        std::error_code ec;
-        std::filesystem::remove(tmp, ec);
-        throw InputError(path.string() + ": cannot open for writing: " + why);
-    }
-    const bool ok = format == ImageFormat::exr ? out->write_image(OIIO::TypeDesc::FLOAT, fdata.data())
-                                               : out->write_image(OIIO::TypeDesc::UINT8, bdata.data());
-    if (!ok) fail("write failed: " + out->geterror());
-    if (!out->close()) fail("close failed: " + out->geterror());
-    if (const std::error_code ec = commit_temporary(tmp, path))
-        throw std::runtime_error(path.string() + ": cannot rename the finished image into place: " + ec.message());
+    if (format == ImageFormat::exr) write_image_file(path, spec, OIIO::TypeDesc::FLOAT, fdata.data());
+    else write_image_file(path, spec, OIIO::TypeDesc::UINT8, bdata.data());
 }
 
 }  // namespace glanz

@@ -14,8 +14,9 @@
 
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <memory>
+#include <span>
+#include <system_error>
 
 namespace glanz {
 
@@ -37,15 +38,29 @@ void write_stats(const std::filesystem::path& path, const Timings& t, const Rend
     j["threads"] = threads;
     j["vertex_evaluations"] = rs.vertex_evaluations;
     j["warnings"] = scene.warnings;
-    const std::filesystem::path tmp = temporary_path_for(path);
-    {
-        std::ofstream out(tmp);
-        if (!out) throw InputError(path.string() + ": cannot write the stats file");
-        out << j.dump(2) << "\n";
-        if (!out) throw InputError(path.string() + ": cannot write the stats file");
-    }
-    if (const std::error_code ec = commit_temporary(tmp, path))
-        throw InputError(path.string() + ": cannot write the stats file: " + ec.message());
+    const std::string text = j.dump(2) + "\n";
+    const std::span<const unsigned char> bytes(reinterpret_cast<const unsigned char*>(text.data()), text.size());
+    if (path == "-") write_standard_output(bytes);
+    else write_file_atomically(path, bytes);
+}
+
+// Whether two paths name one file: the same inode when both exist, else the
+// same place once links are followed.
+bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
+    std::error_code ec;
+    if (std::filesystem::equivalent(a, b, ec)) return true;
+    std::error_code ea, eb;
+    const auto ca = std::filesystem::weakly_canonical(a, ea), cb = std::filesystem::weakly_canonical(b, eb);
+    return !ea && !eb && ca == cb;
+}
+
+// The stats file may not replace the image or the scene; "-" is standard output.
+void check_stats_path(const RunConfig& c) {
+    const std::filesystem::path& s = *c.stats;
+    if (s == "-") return;
+    (void)resolve_output_target(s);  // a missing directory, a FIFO or a device
+    if (same_file(s, c.output)) throw InputError("--stats " + s.string() + ": is the -o image " + c.output.string());
+    if (same_file(s, c.scene)) throw InputError("--stats " + s.string() + ": is the scene file " + c.scene.string());
 }
 
 }  // namespace
@@ -53,11 +68,7 @@ void write_stats(const std::filesystem::path& path, const Timings& t, const Rend
 void run_render(const RunConfig& c) {
     const auto t_start = Clock::now();
     check_output_path(c.output);  // fail before the work, not after
-    if (c.stats) {
-        std::error_code ec;
-        const auto dir = c.stats->parent_path().empty() ? std::filesystem::path(".") : c.stats->parent_path();
-        if (!std::filesystem::is_directory(dir, ec)) throw InputError(c.stats->string() + ": directory does not exist");
-    }
+    if (c.stats) check_stats_path(c);
     std::unique_ptr<tbb::global_control> limit;
     if (c.threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, c.threads);
     const int threads = c.threads > 0 ? c.threads : tbb::info::default_concurrency();

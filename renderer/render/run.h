@@ -14,7 +14,7 @@ struct RunConfig {
     std::filesystem::path output;
     LoadOptions load;
     int threads = 0;  // 0: all cores
-    std::optional<std::filesystem::path> stats;
+    std::optional<std::filesystem::path> stats;  // "-": standard output; never the image or the scene
     bool quiet = false;
 };
 
@@ -22,7 +22,8 @@ struct Timings {
     double load = 0, bvh = 0, render = 0, write = 0, total = 0;
 };
 
-// Throws InputError for bad input; other exceptions are internal failures.
+// Throws InputError for bad input, a full disk or an unwritable place;
+// other exceptions are internal failures.
 void run_render(const RunConfig& config);
 
 // `glanz info`: the plan of a scene as text.

@@ -1,0 +1,293 @@
+#include "core/atomic_file.h"
+
+#include "core/error.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <climits>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <mutex>
+#include <system_error>
+
+namespace glanz {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string reason(int err) {
+    std::string s = std::strerror(err);
+    if (!s.empty()) s[0] = char(std::tolower((unsigned char)s[0]));
+    return s;
+}
+
+[[noreturn]] void fail(const fs::path& shown, const std::string& what) { throw InputError(shown.string() + ": " + what); }
+
+std::optional<std::uint64_t> from_env(const char* name) {
+    const char* v = std::getenv(name);
+    if (!v || !*v) return std::nullopt;
+    return std::strtoull(v, nullptr, 10);
+}
+
+// The temporary files that exist now, for the signal handler: fixed storage
+// and atomic flags, since the handler may only call async-signal-safe code.
+constexpr int temp_slots = 8;
+struct TempSlot {
+    std::atomic<bool> used{false};
+    char path[PATH_MAX];
+};
+TempSlot temp_registry[temp_slots];
+constexpr int cleanup_signals[] = {SIGINT, SIGTERM, SIGHUP};
+struct sigaction previous_action[std::size(cleanup_signals)];
+
+extern "C" void remove_temporaries_and_reraise(int sig) {
+    for (TempSlot& s : temp_registry)
+        if (s.used.load()) ::unlink(s.path);
+    for (std::size_t k = 0; k < std::size(cleanup_signals); ++k)
+        if (cleanup_signals[k] == sig) ::sigaction(sig, &previous_action[k], nullptr);
+    // Delivered when the handler returns, with the earlier action (the
+    // default ends the process, so its status says which signal).
+    ::raise(sig);
+}
+
+void install_handlers() {
+    static std::once_flag once;
+    std::call_once(once, [] {
+        for (std::size_t k = 0; k < std::size(cleanup_signals); ++k) {
+            struct sigaction old {};
+            ::sigaction(cleanup_signals[k], nullptr, &old);
+            if (old.sa_handler == SIG_IGN) continue;  // e.g. SIGHUP under nohup stays ignored
+            previous_action[k] = old;
+            struct sigaction sa {};
+            sa.sa_handler = remove_temporaries_and_reraise;
+            sigemptyset(&sa.sa_mask);
+            for (int s : cleanup_signals) sigaddset(&sa.sa_mask, s);
+            ::sigaction(cleanup_signals[k], &sa, nullptr);
+        }
+    });
+}
+
+// Holds a temporary path in the registry while it may exist.
+class RegisteredTemp {
+public:
+    RegisteredTemp(const fs::path& tmp, const fs::path& shown) {
+        install_handlers();
+        const std::string& s = tmp.native();
+        if (s.size() >= PATH_MAX) fail(shown, "the path is too long");
+        static std::mutex m;  // slots are claimed under a lock, released atomically
+        const std::lock_guard lock(m);
+        for (TempSlot& t : temp_registry)
+            if (!t.used.load()) {
+                std::memcpy(t.path, s.c_str(), s.size() + 1);
+                t.used.store(true);
+                slot_ = &t;
+                return;
+            }
+        throw std::runtime_error(shown.string() + ": too many files are being written at once");
+    }
+    ~RegisteredTemp() { slot_->used.store(false); }
+    RegisteredTemp(const RegisteredTemp&) = delete;
+    RegisteredTemp& operator=(const RegisteredTemp&) = delete;
+
+private:
+    TempSlot* slot_ = nullptr;
+};
+
+// FNV-1a, 64 bits: only to make cut names distinct, not for security.
+std::string hash_hex(const std::string& s) {
+    std::uint64_t h = 14695981039346656037ull;
+    for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", (unsigned long long)h);
+    return buf;
+}
+
+constexpr std::size_t name_max = NAME_MAX;  // 255 on Linux
+constexpr std::size_t pid_digits = 10;      // the longest PID (pid_t is 32 bits)
+
+struct TempNaming {
+    std::string prefix;  // ".STEM.tmp"; the PID and the suffix follow
+    std::string suffix;  // the target's extension, when it fits
+};
+
+TempNaming naming_for(const fs::path& target) {
+    const std::string stem = target.stem().string(), ext = target.extension().string();
+    TempNaming n;
+    n.suffix = ext.size() <= 32 ? ext : "";
+    const std::size_t fixed = 1 + 4 + pid_digits + n.suffix.size();  // "." ".tmp" PID EXT
+    // Built by appending: GCC 12 warns (wrongly) about "." + a temporary string.
+    n.prefix.assign(1, '.');
+    if (fixed + stem.size() <= name_max && n.suffix == ext) {
+        n.prefix += stem;
+    } else {
+        std::string h = "~";
+        h += hash_hex(target.filename().string());
+        const std::size_t room = name_max - fixed - h.size();
+        n.prefix += stem.substr(0, std::min(room, stem.size()));
+        n.prefix += h;
+    }
+    n.prefix += ".tmp";
+    return n;
+}
+
+bool process_running(long pid) {
+    if (pid <= 0 || pid > INT_MAX) return false;
+    return ::kill(pid_t(pid), 0) == 0 || errno == EPERM;
+}
+
+const char* special_kind(mode_t m) {
+    if (S_ISDIR(m)) return "a directory";
+    if (S_ISFIFO(m)) return "a FIFO";
+    if (S_ISCHR(m)) return "a character device";
+    if (S_ISBLK(m)) return "a block device";
+    if (S_ISSOCK(m)) return "a socket";
+    return "not a regular file";
+}
+
+void write_all(int fd, std::span<const unsigned char> bytes, const fs::path& shown) {
+    constexpr std::uint64_t none = UINT64_MAX;
+    std::uint64_t budget = write_fault_after_bytes().value_or(none);
+    std::uint64_t pause = write_pause_after_bytes().value_or(none);
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+        if (done == pause) {
+            for (int k = 0; k < 1000; ++k) ::usleep(10000);  // 10 s in steps, for a signal to arrive
+            pause = none;
+        }
+        if (budget == 0) fail(shown, reason(ENOSPC));
+        std::uint64_t n = bytes.size() - done;
+        n = std::min({n, budget, pause > done ? pause - done : n});
+        const ssize_t w = ::write(fd, bytes.data() + done, std::size_t(n));
+        if (w < 0) {
+            if (errno == EINTR) continue;
+            fail(shown, reason(errno));
+        }
+        if (w == 0) fail(shown, reason(ENOSPC));  // write(2) makes no progress only when the device is full
+        done += std::size_t(w);
+        if (budget != none) budget -= std::uint64_t(w);
+    }
+}
+
+}  // namespace
+
+std::optional<std::uint64_t>& write_fault_after_bytes() {
+    static std::optional<std::uint64_t> bytes = from_env("GLANZ_WRITE_FAULT_AFTER_BYTES");
+    return bytes;
+}
+
+std::optional<std::uint64_t>& write_pause_after_bytes() {
+    static std::optional<std::uint64_t> bytes = from_env("GLANZ_WRITE_PAUSE_AFTER_BYTES");
+    return bytes;
+}
+
+fs::path resolve_output_target(const fs::path& path) {
+    fs::path p = path;
+    for (int hops = 0; hops < 40; ++hops) {
+        struct stat st {};
+        if (::lstat(p.c_str(), &st) != 0) {
+            if (errno != ENOENT) fail(path, reason(errno));
+            const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+            std::error_code ec;
+            if (!fs::is_directory(dir, ec)) fail(path, "directory " + dir.string() + " does not exist");
+            return p;
+        }
+        if (S_ISREG(st.st_mode)) return p;
+        if (!S_ISLNK(st.st_mode))
+            fail(path, std::string("is ") + special_kind(st.st_mode) + "; glanz writes only regular files");
+        std::error_code ec;
+        const fs::path link = fs::read_symlink(p, ec);
+        if (ec) fail(path, reason(ec.value()));
+        p = link.is_absolute() ? link : p.parent_path() / link;
+    }
+    fail(path, reason(ELOOP));
+}
+
+fs::path temporary_path_for(const fs::path& target) {
+    const TempNaming n = naming_for(target);
+    return target.parent_path() / (n.prefix + std::to_string(::getpid()) + n.suffix);
+}
+
+void remove_stale_temporaries(const fs::path& target) {
+    const TempNaming n = naming_for(target);
+    const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+    std::error_code ec;
+    fs::directory_iterator it(dir, ec), end;
+    const std::time_t day_ago = std::time(nullptr) - 24 * 3600;
+    for (; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (name.size() <= n.prefix.size() + n.suffix.size() || name.compare(0, n.prefix.size(), n.prefix) != 0 ||
+            name.compare(name.size() - n.suffix.size(), n.suffix.size(), n.suffix) != 0)
+            continue;
+        const std::string digits = name.substr(n.prefix.size(), name.size() - n.prefix.size() - n.suffix.size());
+        if (digits.empty() || digits.size() > pid_digits ||
+            !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+            continue;
+        const long pid = std::strtol(digits.c_str(), nullptr, 10);
+        if (pid == ::getpid()) continue;
+        struct stat st {};
+        if (::lstat(it->path().c_str(), &st) != 0 || !S_ISREG(st.st_mode)) continue;
+        if (!process_running(pid) || st.st_mtime < day_ago) ::unlink(it->path().c_str());
+    }
+}
+
+void write_file_atomically(const fs::path& path, std::span<const unsigned char> bytes) {
+    const fs::path target = resolve_output_target(path);
+    remove_stale_temporaries(target);
+    const fs::path tmp = temporary_path_for(target);
+    const RegisteredTemp registered(tmp, path);
+    ::unlink(tmp.c_str());  // a leftover of an earlier process with this PID
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW, 0666);
+    if (fd < 0) {
+        const fs::path dir = tmp.parent_path().empty() ? fs::path(".") : tmp.parent_path();
+        fail(path, "cannot create a file in " + dir.string() + ": " + reason(errno));
+    }
+    try {
+        // A replaced file keeps its permissions.
+        struct stat st {};
+        if (::stat(target.c_str(), &st) == 0) (void)::fchmod(fd, st.st_mode & 07777);
+        write_all(fd, bytes, path);
+        if (::fsync(fd) != 0 && errno != EINVAL) fail(path, reason(errno));
+    } catch (...) {
+        ::close(fd);
+        ::unlink(tmp.c_str());
+        throw;
+    }
+    if (::close(fd) != 0) {
+        const int err = errno;
+        ::unlink(tmp.c_str());
+        fail(path, reason(err));
+    }
+    if (::rename(tmp.c_str(), target.c_str()) != 0) {
+        const int err = errno;
+        ::unlink(tmp.c_str());
+        fail(path, "cannot rename the finished file into place: " + reason(err));
+    }
+    // The rename itself reaches the disk with the directory (best effort:
+    // the file is in place whatever this says).
+    const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+    const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd >= 0) {
+        (void)::fsync(dfd);
+        ::close(dfd);
+    }
+}
+
+void write_standard_output(std::span<const unsigned char> bytes) {
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+        const ssize_t w = ::write(STDOUT_FILENO, bytes.data() + done, bytes.size() - done);
+        if (w < 0 && errno == EINTR) continue;
+        if (w <= 0) fail("standard output", reason(w < 0 ? errno : ENOSPC));
+        done += std::size_t(w);
+    }
+}
+
+}  // namespace glanz

@@ -1,0 +1,253 @@
+// core/atomic_file.h: a real full disk, targets that are links or special
+// files, names at NAME_MAX, and the removal of temporary files that dead
+// processes left.
+#include "test_util.h"
+
+#include "core/atomic_file.h"
+#include "render/image_output.h"
+
+#include <gtest/gtest.h>
+
+#include <sys/mount.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+#include <set>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <utime.h>
+
+using namespace glanz;
+using namespace glanz::test;
+
+namespace {
+
+std::set<std::string> listing(const fs::path& dir) {
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+    return names;
+}
+
+std::span<const unsigned char> bytes_of(const std::string& s) {
+    return {reinterpret_cast<const unsigned char*>(s.data()), s.size()};
+}
+
+// The InputError message of write_file_atomically(path, text), or "".
+std::string write_error(const fs::path& path, const std::string& text) {
+    return input_error_of([&] { write_file_atomically(path, bytes_of(text)); });
+}
+
+void expect_contains(const std::string& text, const std::string& part) {
+    EXPECT_NE(text.find(part), std::string::npos) << "no \"" << part << "\" in: " << text;
+}
+
+// The PID of a process that has ended (a child, reaped); the kernel does not
+// hand a PID out again until the PID space wraps, far beyond a test's span.
+pid_t dead_pid() {
+    const pid_t child = ::fork();
+    if (child == 0) ::_exit(0);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    return child;
+}
+
+void set_age(const fs::path& file, std::time_t seconds) {
+    struct utimbuf t;
+    t.actime = t.modtime = std::time(nullptr) - seconds;
+    ASSERT_EQ(::utime(file.c_str(), &t), 0);
+}
+
+// A tmpfs of 64 KiB mounted for one test, or a reason why none could be.
+class SmallDisk {
+public:
+    SmallDisk() {
+        if (::mount("tmpfs", dir_.path().c_str(), "tmpfs", 0, "size=64k") == 0) mounted_ = true;
+        else why_ = std::string("cannot mount a tmpfs (") + std::strerror(errno) + "; needs root or CAP_SYS_ADMIN)";
+    }
+    ~SmallDisk() {
+        if (mounted_) ::umount2(dir_.path().c_str(), MNT_DETACH);
+    }
+    bool mounted() const { return mounted_; }
+    const std::string& why() const { return why_; }
+    fs::path operator/(const std::string& name) const { return dir_ / name; }
+    const fs::path& path() const { return dir_.path(); }
+
+private:
+    TempDir dir_;
+    bool mounted_ = false;
+    std::string why_;
+};
+
+Film noise_film(int width, int height, unsigned seed) {
+    Film f;
+    f.width = width;
+    f.height = height;
+    f.color.resize(std::size_t(width) * height);
+    unsigned x = seed;
+    auto next = [&] {
+        x = x * 1664525u + 1013904223u;
+        return float(x >> 8) / float(1 << 24);
+    };
+    for (Color& c : f.color) c = Color(next(), next(), next());
+    return f;
+}
+
+}  // namespace
+
+// A real full disk, for every format and for a plain file: the write fails
+// with the system's ENOSPC message, the earlier file stays and no temporary
+// file is left. Noise hardly compresses, so a 160×160 image (75 KiB of 8-bit
+// data; as JPEG at quality 95 still over 24 KiB) does not fit beside a
+// 40 KiB filler.
+TEST(AtomicFile, RealFullDiskKeepsTheEarlierFile) {
+    const SmallDisk disk;
+    if (!disk.mounted()) GTEST_SKIP() << disk.why();
+    const Scene scene;
+    const ImageMetadata meta;
+    for (const char* ext : {".exr", ".png", ".jpg", ".tif"}) {
+        const fs::path out = disk / (std::string("out") + ext);
+        write_image(noise_film(8, 8, 1), scene, out, meta);
+        const std::string before = read_bytes(out);
+        ASSERT_FALSE(before.empty());
+        {
+            std::ofstream fill(disk / "fill", std::ios::binary);
+            fill << std::string(40 * 1024, 'x');
+        }
+        const std::set<std::string> files = listing(disk.path());
+        const std::string err =
+            input_error_of([&] { write_image(noise_film(160, 160, 2), scene, out, meta); });
+        EXPECT_EQ(err, out.string() + ": no space left on device") << ext;
+        EXPECT_TRUE(read_bytes(out) == before) << ext;
+        EXPECT_EQ(listing(disk.path()), files) << ext;
+        fs::remove(disk / "fill");
+        fs::remove(out);
+    }
+    const fs::path text = disk / "stats.json";
+    write_file_atomically(text, bytes_of("{}\n"));
+    EXPECT_EQ(write_error(text, std::string(80 * 1024, ' ')), text.string() + ": no space left on device");
+    EXPECT_EQ(read_bytes(text), "{}\n");
+    EXPECT_EQ(listing(disk.path()), (std::set<std::string>{"stats.json"}));
+}
+
+// Through a symbolic link (and a link to a link) the target is replaced and
+// the links stay; the temporary file is made beside the target, in its
+// directory, and none is left in either.
+TEST(AtomicFile, WritesThroughSymbolicLinks) {
+    const TempDir links, real;
+    write_text(real / "target.json", "old");
+    fs::create_symlink(real / "target.json", links / "link.json");
+    fs::create_symlink("link.json", links / "link2.json");  // relative, resolved from its directory
+    write_file_atomically(links / "link2.json", bytes_of("new"));
+    EXPECT_TRUE(fs::is_symlink(links / "link.json"));
+    EXPECT_TRUE(fs::is_symlink(links / "link2.json"));
+    EXPECT_EQ(read_bytes(real / "target.json"), "new");
+    EXPECT_EQ(listing(links.path()), (std::set<std::string>{"link.json", "link2.json"}));
+    EXPECT_EQ(listing(real.path()), (std::set<std::string>{"target.json"}));
+    // A dangling link makes its target, as a shell's > does.
+    fs::create_symlink(real / "fresh.json", links / "dangling.json");
+    write_file_atomically(links / "dangling.json", bytes_of("made"));
+    EXPECT_TRUE(fs::is_symlink(links / "dangling.json"));
+    EXPECT_EQ(read_bytes(real / "fresh.json"), "made");
+    // A loop is an error, not a hang.
+    fs::create_symlink("loop_b", links / "loop_a");
+    fs::create_symlink("loop_a", links / "loop_b");
+    expect_contains(write_error(links / "loop_a", "x"), "too many levels of symbolic links");
+}
+
+// FIFOs, devices, sockets and directories are refused before anything is
+// written, and stay what they were; check_output_path refuses them too, so
+// that a render fails before it starts.
+TEST(AtomicFile, RefusesSpecialFiles) {
+    const TempDir dir;
+    ASSERT_EQ(::mkfifo((dir / "fifo.png").c_str(), 0600), 0);
+    expect_contains(write_error(dir / "fifo.png", "x"), "is a FIFO");
+    expect_contains(input_error_of([&] { check_output_path(dir / "fifo.png"); }), "is a FIFO");
+    EXPECT_TRUE(fs::is_fifo(dir / "fifo.png"));
+    expect_contains(write_error("/dev/null", "x"), "/dev/null: is a character device");
+    EXPECT_TRUE(fs::is_character_file("/dev/null"));
+    fs::create_symlink("/dev/null", dir / "null.png");
+    expect_contains(input_error_of([&] { check_output_path(dir / "null.png"); }), "is a character device");
+    EXPECT_TRUE(fs::is_symlink(dir / "null.png"));
+    fs::create_directory(dir / "sub.png");
+    expect_contains(write_error(dir / "sub.png", "x"), "is a directory");
+    const int sock = ::socket(AF_UNIX, SOCK_STREAM, 0);
+    ASSERT_GE(sock, 0);
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    const std::string sp = (dir / "s.json").string();
+    ASSERT_LT(sp.size(), sizeof addr.sun_path);
+    std::memcpy(addr.sun_path, sp.c_str(), sp.size() + 1);
+    ASSERT_EQ(::bind(sock, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+    expect_contains(write_error(dir / "s.json", "x"), "is a socket");
+    ::close(sock);
+    EXPECT_EQ(listing(dir.path()), (std::set<std::string>{"fifo.png", "null.png", "sub.png", "s.json"}));
+    expect_contains(write_error(dir / "nodir" / "x.json", "x"), "does not exist");
+}
+
+// A name of 250 characters (NAME_MAX is 255) is written, though
+// ".NAME.tmpPID.EXT" would be too long: the temporary name is cut to 255
+// with a hash of the whole name, and distinct long names get distinct ones.
+TEST(AtomicFile, LongestNamesWork) {
+    const TempDir dir;
+    const std::string a = std::string(246, 'a') + ".png", b = std::string(245, 'a') + "b.png";
+    ASSERT_EQ(a.size(), 250u);
+    for (std::size_t len : {std::size_t(255), a.size()}) {
+        const fs::path out = dir / (std::string(len - 4, 'c') + ".png");
+        write_image(noise_film(4, 4, 3), Scene{}, out, ImageMetadata{});
+        EXPECT_TRUE(fs::is_regular_file(out));
+        fs::remove(out);
+    }
+    const fs::path ta = temporary_path_for(dir / a), tb = temporary_path_for(dir / b);
+    EXPECT_LE(ta.filename().string().size(), 255u);
+    EXPECT_NE(ta, tb);
+    EXPECT_EQ(ta.extension(), ".png");
+    EXPECT_EQ(ta.filename().string()[0], '.');
+    // Short names keep the readable form.
+    EXPECT_EQ(temporary_path_for(dir / "out.png").filename().string(), ".out.tmp" + std::to_string(::getpid()) + ".png");
+    EXPECT_EQ(listing(dir.path()), std::set<std::string>{});
+}
+
+// Temporary files of this naming beside the target are removed when their
+// PID is not running or they are older than a day; fresh ones of running
+// processes (PID 1, the parent), another target's and other files stay.
+TEST(AtomicFile, RemovesStaleTemporaryFiles) {
+    const TempDir dir;
+    const std::string dead = std::to_string(dead_pid());
+    const std::string long_name = std::string(246, 'l') + ".png";
+    const std::string long_tmp = temporary_path_for(dir / long_name).filename().string();
+    const std::string mine = std::to_string(::getpid()), parent = std::to_string(::getppid());
+    const std::string long_dead = long_tmp.substr(0, long_tmp.size() - mine.size() - 4) + dead + ".png";
+    for (const std::string& name : std::vector<std::string>{".out.tmp" + dead + ".png", ".out.tmp1.png", ".out.tmp1x.png",
+                                    ".out.tmp" + dead + ".exr", ".other.tmp" + dead + ".png", "out.tmp" + dead + ".png",
+                                    ".out.tmp" + parent + ".png", long_dead})
+        write_text(dir / name, "stale");
+    write_text(dir / ".old.tmp1.png", "stale");  // PID 1 runs, but the file is two days old
+    set_age(dir / ".old.tmp1.png", 2 * 24 * 3600);
+    write_text(dir / ".young.tmp1.png", "kept");  // an hour old and PID 1 runs
+    set_age(dir / ".young.tmp1.png", 3600);
+    write_file_atomically(dir / "out.png", bytes_of("a"));
+    write_file_atomically(dir / "old.png", bytes_of("b"));
+    write_file_atomically(dir / "young.png", bytes_of("c"));
+    write_file_atomically(dir / long_name, bytes_of("d"));
+    EXPECT_EQ(listing(dir.path()),
+              (std::set<std::string>{"out.png", "old.png", "young.png", long_name, ".out.tmp1.png", ".out.tmp1x.png",
+                                     ".out.tmp" + dead + ".exr", ".other.tmp" + dead + ".png", "out.tmp" + dead + ".png",
+                                     ".out.tmp" + parent + ".png", ".young.tmp1.png"}));
+}
+
+// A replaced file keeps its permission bits.
+TEST(AtomicFile, KeepsThePermissionsOfTheFileItReplaces) {
+    const TempDir dir;
+    write_text(dir / "x.json", "old");
+    fs::permissions(dir / "x.json", fs::perms(0640));
+    write_file_atomically(dir / "x.json", bytes_of("new"));
+    EXPECT_EQ(fs::status(dir / "x.json").permissions() & fs::perms::all, fs::perms(0640));
+}
