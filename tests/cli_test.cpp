@@ -7,11 +7,20 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <set>
 #include <vector>
+
+extern char** environ;
 
 using namespace glanz;
 using namespace glanz::test;
@@ -70,21 +79,28 @@ std::vector<float> read_exr_pixels(const fs::path& file, int& channels) {
     return px;
 }
 
-// Sets the writer's fault (GLANZ_WRITE_FAULT_AFTER_BYTES, render/image_output.h)
-// for the glanz processes started in one scope.
-struct WriteFaultEnv {
-    explicit WriteFaultEnv(std::size_t bytes) { ::setenv("GLANZ_WRITE_FAULT_AFTER_BYTES", std::to_string(bytes).c_str(), 1); }
-    ~WriteFaultEnv() { ::unsetenv("GLANZ_WRITE_FAULT_AFTER_BYTES"); }
-    WriteFaultEnv(const WriteFaultEnv&) = delete;
-    WriteFaultEnv& operator=(const WriteFaultEnv&) = delete;
+// Sets an environment variable for the glanz processes started in one scope
+// (GLANZ_WRITE_FAULT_AFTER_BYTES, GLANZ_WRITE_PAUSE_AFTER_BYTES: core/atomic_file.h).
+struct ScopedEnv {
+    ScopedEnv(const char* name, std::size_t value) : name_(name) { ::setenv(name, std::to_string(value).c_str(), 1); }
+    ~ScopedEnv() { ::unsetenv(name_); }
+    ScopedEnv(const ScopedEnv&) = delete;
+    ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+private:
+    const char* name_;
 };
 
-// A write cut short in the pixel data is not bad input: exit 1 with an
-// internal-error message naming the file. Where the format's writer fails
-// its open when the header does not fit (EXR), glanz reports an unwritable
-// place (exit 2). Either way the earlier image keeps its bytes and no
+struct WriteFaultEnv : ScopedEnv {
+    explicit WriteFaultEnv(std::size_t bytes) : ScopedEnv("GLANZ_WRITE_FAULT_AFTER_BYTES", bytes) {}
+};
+
+// A file that cannot be written whole (a full disk) is the environment's
+// fault, like an unwritable place: exit 2 with "glanz: error: OUT: no space
+// left on device", whatever byte the write stops at (here the first and
+// three quarters in; output_test.cpp cuts at every byte in-process). The earlier image keeps its bytes and no
 // temporary file is left.
-void expect_write_faults_fail_cleanly(const std::string& ext, bool header_cut_fails_open) {
+void expect_write_faults_fail_cleanly(const std::string& ext) {
     const Workspace w;
     const fs::path out = w.dir / ("out" + ext);
     const std::string render = "render " + quoted(w.scene) + " -o " + quoted(out) + " --quiet";
@@ -92,30 +108,48 @@ void expect_write_faults_fail_cleanly(const std::string& ext, bool header_cut_fa
     const std::string before = read_bytes(out);
     const std::set<std::string> files = listing(w.dir.path());
     const std::string changed = render + " --set image.background=0.5";
-    {
-        const WriteFaultEnv fault(before.size() - before.size() / 4);
+    for (const std::size_t cut : {std::size_t(0), before.size() - before.size() / 4}) {
+        const WriteFaultEnv fault(cut);
         const CliResult r = run_glanz(changed);
-        EXPECT_EQ(r.exit_code, 1) << r.err;
-        EXPECT_EQ(r.err.rfind("glanz: internal error: ", 0), 0u) << r.err;
-        expect_contains(r.err, out.string());
-        expect_contains(r.err, "write failed");
-        EXPECT_EQ(read_bytes(out), before);
-        EXPECT_EQ(listing(w.dir.path()), files);
-    }
-    if (header_cut_fails_open) {
-        const WriteFaultEnv fault(0);
-        const CliResult r = run_glanz(changed);
-        EXPECT_EQ(r.exit_code, 2) << r.err;
-        EXPECT_EQ(r.err.rfind("glanz: error: ", 0), 0u) << r.err;
-        expect_contains(r.err, out.string());
-        expect_contains(r.err, "cannot open for writing");
-        EXPECT_EQ(read_bytes(out), before);
+        EXPECT_EQ(r.exit_code, 2) << ext << " cut at " << cut << ": " << r.err;
+        EXPECT_EQ(r.err, "glanz: error: " + out.string() + ": no space left on device\n");
+        EXPECT_TRUE(read_bytes(out) == before) << ext << " cut at " << cut;
         EXPECT_EQ(listing(w.dir.path()), files);
     }
     // The fault is all that stopped it.
     ASSERT_EQ(run_glanz(changed).exit_code, 0);
     EXPECT_NE(read_bytes(out), before);
     EXPECT_EQ(listing(w.dir.path()), files);
+}
+
+// Runs build/glanz with `args` and standard output on /dev/full (a full
+// disk): the exit code and standard error.
+CliResult run_glanz_into_full_stdout(const std::string& args) {
+    TempDir capture;
+    const fs::path err = capture / "stderr.txt";
+    const std::string cmd = std::string("'") + GLANZ_EXE + "' " + args + " >/dev/full 2>'" + err.string() + "'";
+    const int status = std::system(cmd.c_str());
+    CliResult r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.err = read_bytes(err);
+    return r;
+}
+
+// Starts build/glanz with `args`, its output discarded; returns the PID.
+pid_t spawn_glanz(const std::vector<std::string>& args) {
+    std::vector<std::string> all = {GLANZ_EXE};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+    pid_t pid = -1;
+    const int rc = posix_spawn(&pid, GLANZ_EXE, &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    return rc == 0 ? pid : -1;
 }
 
 // IEC 61966-2-1 and rounding to nearest, in double precision.
@@ -247,13 +281,59 @@ TEST(Cli, FailedRenderLeavesTheEarlierImageIntact) {
     EXPECT_EQ(listing(w.dir.path()), expected);
 }
 
-TEST(Cli, ExrWriteFaultExitsOneAndKeepsTheEarlierImage) { expect_write_faults_fail_cleanly(".exr", true); }
+TEST(Cli, ExrWriteFaultExitsTwoAndKeepsTheEarlierImage) { expect_write_faults_fail_cleanly(".exr"); }
+TEST(Cli, PngWriteFaultExitsTwoAndKeepsTheEarlierImage) { expect_write_faults_fail_cleanly(".png"); }
+TEST(Cli, JpegWriteFaultExitsTwoAndKeepsTheEarlierImage) { expect_write_faults_fail_cleanly(".jpg"); }
+TEST(Cli, TiffWriteFaultExitsTwoAndKeepsTheEarlierImage) { expect_write_faults_fail_cleanly(".tif"); }
 
-// OpenImageIO 2.4's PNG writer reports success after a short write (see
-// AtomicWrite in output_test.cpp): glanz exits 0 and renames the truncated
-// file over the earlier image. Passes once write_image also checks
-// ImageOutput::has_error().
-TEST(Cli, DISABLED_PngWriteFaultExitsOneAndKeepsTheEarlierImage) { expect_write_faults_fail_cleanly(".png", false); }
+// SIGINT, SIGTERM or SIGHUP while the image is being written (the write
+// stopped after 64 bytes by GLANZ_WRITE_PAUSE_AFTER_BYTES) removes the
+// temporary file and ends glanz by that signal; the earlier image stays.
+TEST(Cli, SignalDuringTheWriteRemovesTheTemporaryFile) {
+    const Workspace w;
+    const fs::path out = w.dir / "out.png";
+    ASSERT_EQ(run_glanz("render " + quoted(w.scene) + " -o " + quoted(out) + " --quiet").exit_code, 0);
+    const std::string before = read_bytes(out);
+    const std::set<std::string> files = listing(w.dir.path());
+    const ScopedEnv pause("GLANZ_WRITE_PAUSE_AFTER_BYTES", 64);
+    for (const int sig : {SIGINT, SIGTERM, SIGHUP}) {
+        const pid_t pid = spawn_glanz({"render", w.scene.string(), "-o", out.string(), "--quiet",
+                                       "--set", "image.background=0.5"});
+        ASSERT_GT(pid, 0);
+        const fs::path tmp = w.dir / (".out.tmp" + std::to_string(pid) + ".png");
+        // Up to 5 s for the render and the first 64 bytes (a hang guard; it takes milliseconds).
+        std::error_code ec;
+        for (int k = 0; k < 1000 && !(fs::exists(tmp, ec) && fs::file_size(tmp, ec) == 64); ++k) ::usleep(5000);
+        EXPECT_EQ(fs::file_size(tmp, ec), 64u) << "no paused temporary file " << tmp;
+        ::kill(pid, sig);
+        int status = 0;
+        ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+        EXPECT_TRUE(WIFSIGNALED(status)) << "signal " << sig << ": status " << status;
+        if (WIFSIGNALED(status)) EXPECT_EQ(WTERMSIG(status), sig);
+        EXPECT_EQ(listing(w.dir.path()), files) << "signal " << sig;
+        EXPECT_TRUE(read_bytes(out) == before) << "signal " << sig;
+    }
+}
+
+// A temporary file that a killed glanz left (SIGKILL cannot be caught) is
+// removed by the next write beside it.
+TEST(Cli, StaleTemporaryFileOfAKilledRunIsRemoved) {
+    const Workspace w;
+    const fs::path out = w.dir / "out.png";
+    const ScopedEnv pause("GLANZ_WRITE_PAUSE_AFTER_BYTES", 64);
+    const pid_t pid = spawn_glanz({"render", w.scene.string(), "-o", out.string(), "--quiet"});
+    ASSERT_GT(pid, 0);
+    const fs::path tmp = w.dir / (".out.tmp" + std::to_string(pid) + ".png");
+    std::error_code ec;
+    for (int k = 0; k < 1000 && !(fs::exists(tmp, ec) && fs::file_size(tmp, ec) == 64); ++k) ::usleep(5000);
+    ::kill(pid, SIGKILL);
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(fs::exists(tmp)) << "SIGKILL leaves the temporary file";
+    ::unsetenv("GLANZ_WRITE_PAUSE_AFTER_BYTES");
+    ASSERT_EQ(run_glanz("render " + quoted(w.scene) + " -o " + quoted(out) + " --quiet").exit_code, 0);
+    EXPECT_EQ(listing(w.dir.path()), (std::set<std::string>{"scene.json", "out.png"}));
+}
 
 // The scene's tonemap reaches the 8-bit writers: a background of (4, 2, 1),
 // four times the display range, is white after clamp and the orange
@@ -313,6 +393,129 @@ TEST(Cli, StatsJson) {
     EXPECT_EQ(j["threads"], 1);
     // No temporary stats or image file is left beside them.
     EXPECT_EQ(listing(w.dir.path()), (std::set<std::string>{"scene.json", "out.exr", "stats.json"}));
+}
+
+// --stats checks its writes like the image: /dev/full is refused as a
+// device before the render, "-" writes the JSON to standard output, and a
+// full standard output is an error.
+TEST(Cli, StatsToDevicesAndStandardOutput) {
+    const Workspace w;
+    const fs::path out = w.dir / "out.png";
+    const std::string render = "render " + quoted(w.scene) + " -o " + quoted(out) + " --quiet --stats ";
+    CliResult r = run_glanz(render + "/dev/full");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    expect_contains(r.err, "/dev/full: is a character device");
+    EXPECT_FALSE(fs::exists(out));  // refused before the render
+    r = run_glanz(render + "-");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["width"], 40);
+    r = run_glanz_into_full_stdout(render + "-");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(r.err, "glanz: error: standard output: no space left on device\n");
+}
+
+// A stats write cut short keeps the earlier stats file and exits 2.
+TEST(Cli, StatsWriteFaultKeepsTheEarlierFile) {
+    const Workspace w;
+    const fs::path out = w.dir / "out.png", stats = w.dir / "stats.json";
+    // 4×3 pixels: a PNG much smaller than the stats.
+    const std::string render = "render " + quoted(w.scene) + " -o " + quoted(out) +
+                               " --quiet --set image.width=4 --set image.height=3 --stats " + quoted(stats);
+    ASSERT_EQ(run_glanz(render).exit_code, 0);
+    const std::string before = read_bytes(stats);
+    // A budget that the PNG fits in and the stats do not.
+    const std::size_t png = fs::file_size(out);
+    ASSERT_LT(png, before.size());
+    const WriteFaultEnv fault(png);
+    const CliResult r = run_glanz(render);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(r.err, "glanz: error: " + stats.string() + ": no space left on device\n");
+    EXPECT_EQ(read_bytes(stats), before);
+    EXPECT_EQ(listing(w.dir.path()), (std::set<std::string>{"scene.json", "out.png", "stats.json"}));
+}
+
+// --stats naming the image or the scene (also by another path to it) is an
+// input error before anything is written.
+TEST(Cli, StatsMayNotReplaceTheImageOrTheScene) {
+    const Workspace w;
+    const fs::path out = w.dir / "out.png";
+    ASSERT_EQ(run_glanz("render " + quoted(w.scene) + " -o " + quoted(out) + " --quiet").exit_code, 0);
+    const std::string image = read_bytes(out);
+    fs::create_symlink("scene.json", w.dir / "alias.json");
+    const std::string render = "render " + quoted(w.scene) + " -o " + quoted(out) + " --quiet --set image.background=1 --stats ";
+    struct Case {
+        fs::path stats;
+        std::string part;
+    };
+    for (const Case& c : {Case{w.dir / "." / "out.png", "is the -o image"},
+                          Case{w.scene, "is the scene file"}, Case{w.dir / "alias.json", "is the scene file"}}) {
+        const CliResult r = run_glanz(render + quoted(c.stats));
+        EXPECT_EQ(r.exit_code, 2) << c.stats << ": " << r.err;
+        expect_contains(r.err, "--stats " + c.stats.string());
+        expect_contains(r.err, c.part);
+    }
+    EXPECT_TRUE(read_bytes(out) == image);
+    EXPECT_EQ(read_bytes(w.scene), good_scene);
+}
+
+// A second -o (or --stats) and -o for info are input errors naming the option.
+TEST(Cli, RepeatedOrMisplacedOutputOptionsExitTwo) {
+    const Workspace w;
+    const std::string a = quoted(w.dir / "a.png"), b = quoted(w.dir / "b.png");
+    struct Case {
+        std::string args, part;
+    };
+    const std::vector<Case> cases = {
+        {"render " + quoted(w.scene) + " -o " + a + " -o " + b, "-o given twice"},
+        {"render " + quoted(w.scene) + " --output " + a + " -o " + b, "-o given twice"},
+        {"render " + quoted(w.scene) + " -o " + a + " --stats x.json --stats y.json", "--stats given twice"},
+        {"info " + quoted(w.scene) + " -o " + a, "unknown option \"-o\" for info"},
+        {"ies x.ies -o " + a + " -o " + b, "-o given twice"},
+    };
+    for (const Case& c : cases) {
+        const CliResult r = run_glanz(c.args);
+        EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.err;
+        expect_contains(r.err, c.part);
+    }
+    EXPECT_EQ(listing(w.dir.path()), (std::set<std::string>{"scene.json"}));
+}
+
+// A FIFO as -o is refused before the render (writing it would block, and
+// replacing it would destroy it); a link is written through.
+TEST(Cli, SpecialAndLinkedOutputs) {
+    const Workspace w;
+    ASSERT_EQ(::mkfifo((w.dir / "fifo.png").c_str(), 0600), 0);
+    const CliResult r = run_glanz("render " + quoted(w.scene) + " -o " + quoted(w.dir / "fifo.png") + " --quiet");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    expect_contains(r.err, "fifo.png: is a FIFO");
+    EXPECT_TRUE(fs::is_fifo(w.dir / "fifo.png"));
+    fs::create_directory(w.dir / "real");
+    fs::create_symlink("real/target.png", w.dir / "link.png");
+    ASSERT_EQ(run_glanz("render " + quoted(w.scene) + " -o " + quoted(w.dir / "link.png") + " --quiet").exit_code, 0);
+    EXPECT_TRUE(fs::is_symlink(w.dir / "link.png"));
+    EXPECT_EQ(read_rgb8(w.dir / "real" / "target.png").size(), std::size_t(40 * 30 * 3));
+}
+
+// The IES plot is written the same way: a cut write exits 2 and keeps the
+// earlier plot; a full standard output for the summary is an error too.
+TEST(Cli, IesPlotWriteFaultKeepsTheEarlierPlot) {
+    const Workspace w;
+    const fs::path plot = w.dir / "plot.png";
+    const std::string ies = "ies " + quoted(fs::path(GLANZ_SOURCE_DIR) / "scenes/ies/narrow_downlight.ies") + " -o " + quoted(plot);
+    ASSERT_EQ(run_glanz(ies).exit_code, 0);
+    const std::string before = read_bytes(plot);
+    write_text(plot, "earlier");
+    {
+        const WriteFaultEnv fault(before.size() / 2);
+        const CliResult r = run_glanz(ies);
+        EXPECT_EQ(r.exit_code, 2) << r.err;
+        EXPECT_EQ(r.err, "glanz: error: " + plot.string() + ": no space left on device\n");
+        EXPECT_EQ(read_bytes(plot), "earlier");
+    }
+    const CliResult r = run_glanz_into_full_stdout(ies);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    expect_contains(r.err, "glanz: error: standard output: no space left on device");
+    EXPECT_EQ(listing(w.dir.path()), (std::set<std::string>{"scene.json", "plot.png"}));
 }
 
 TEST(Cli, ThreadCountDoesNotChangeTheImage) {

@@ -5,6 +5,7 @@
 #include "render/image_output.h"
 #include "render/run.h"
 
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -164,7 +165,9 @@ int run(int argc, char** argv) {
 // What was printed must have reached standard output (a full disk, a closed pipe).
 int flush_standard_output(int status) {
     if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
-        if (status == 0) std::fprintf(stderr, "glanz: error: standard output: %s\n", std::strerror(errno));
+        std::string why = std::strerror(errno);
+        why[0] = char(std::tolower((unsigned char)why[0]));
+        if (status == 0) std::fprintf(stderr, "glanz: error: standard output: %s\n", why.c_str());
         return status == 0 ? 2 : status;
     }
     return status;
