@@ -11,11 +11,13 @@
 #include <sys/mount.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/un.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <set>
@@ -171,11 +173,20 @@ TEST(AtomicFile, RefusesSpecialFiles) {
     expect_contains(write_error(dir / "fifo.png", "x"), "is a FIFO");
     expect_contains(input_error_of([&] { check_output_path(dir / "fifo.png"); }), "is a FIFO");
     EXPECT_TRUE(fs::is_fifo(dir / "fifo.png"));
-    expect_contains(write_error("/dev/null", "x"), "/dev/null: is a character device");
-    EXPECT_TRUE(fs::is_character_file("/dev/null"));
-    fs::create_symlink("/dev/null", dir / "null.png");
-    expect_contains(input_error_of([&] { check_output_path(dir / "null.png"); }), "is a character device");
-    EXPECT_TRUE(fs::is_symlink(dir / "null.png"));
+    // A device node of its own (the null device's numbers), never a system
+    // one: a writer that replaced its target would destroy it.
+    std::set<std::string> made = {"fifo.png", "sub.png", "s.json"};
+    if (::mknod((dir / "null.json").c_str(), S_IFCHR | 0600, makedev(1, 3)) == 0) {
+        expect_contains(write_error(dir / "null.json", "x"), "null.json: is a character device");
+        EXPECT_TRUE(fs::is_character_file(dir / "null.json"));
+        fs::create_symlink("null.json", dir / "null.png");
+        expect_contains(input_error_of([&] { check_output_path(dir / "null.png"); }), "is a character device");
+        EXPECT_TRUE(fs::is_symlink(dir / "null.png"));
+        EXPECT_TRUE(fs::is_character_file(dir / "null.json"));
+        made.insert({"null.json", "null.png"});
+    } else {
+        std::printf("no device node case: mknod failed (%s)\n", std::strerror(errno));
+    }
     fs::create_directory(dir / "sub.png");
     expect_contains(write_error(dir / "sub.png", "x"), "is a directory");
     const int sock = ::socket(AF_UNIX, SOCK_STREAM, 0);
@@ -188,7 +199,7 @@ TEST(AtomicFile, RefusesSpecialFiles) {
     ASSERT_EQ(::bind(sock, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
     expect_contains(write_error(dir / "s.json", "x"), "is a socket");
     ::close(sock);
-    EXPECT_EQ(listing(dir.path()), (std::set<std::string>{"fifo.png", "null.png", "sub.png", "s.json"}));
+    EXPECT_EQ(listing(dir.path()), made);
     expect_contains(write_error(dir / "nodir" / "x.json", "x"), "does not exist");
 }
 

@@ -11,6 +11,7 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -395,17 +396,24 @@ TEST(Cli, StatsJson) {
     EXPECT_EQ(listing(w.dir.path()), (std::set<std::string>{"scene.json", "out.exr", "stats.json"}));
 }
 
-// --stats checks its writes like the image: /dev/full is refused as a
-// device before the render, "-" writes the JSON to standard output, and a
-// full standard output is an error.
+// --stats checks its writes like the image: a device (a full device node
+// of the test's own, never /dev/full itself, which a writer that replaced
+// its target would destroy) is refused before the render, "-" writes the
+// JSON to standard output, and a full standard output is an error.
 TEST(Cli, StatsToDevicesAndStandardOutput) {
     const Workspace w;
-    const fs::path out = w.dir / "out.png";
+    const fs::path out = w.dir / "out.png", full = w.dir / "full.json";
     const std::string render = "render " + quoted(w.scene) + " -o " + quoted(out) + " --quiet --stats ";
-    CliResult r = run_glanz(render + "/dev/full");
-    EXPECT_EQ(r.exit_code, 2) << r.err;
-    expect_contains(r.err, "/dev/full: is a character device");
-    EXPECT_FALSE(fs::exists(out));  // refused before the render
+    CliResult r;
+    if (::mknod(full.c_str(), S_IFCHR | 0600, makedev(1, 7)) == 0) {
+        r = run_glanz(render + quoted(full));
+        EXPECT_EQ(r.exit_code, 2) << r.err;
+        expect_contains(r.err, full.string() + ": is a character device");
+        EXPECT_FALSE(fs::exists(out));  // refused before the render
+        EXPECT_TRUE(fs::is_character_file(full));
+    } else {
+        std::printf("no device node case: mknod failed (%s)\n", std::strerror(errno));
+    }
     r = run_glanz(render + "-");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(nlohmann::json::parse(r.out)["width"], 40);
@@ -468,7 +476,7 @@ TEST(Cli, RepeatedOrMisplacedOutputOptionsExitTwo) {
     const std::vector<Case> cases = {
         {"render " + quoted(w.scene) + " -o " + a + " -o " + b, "-o given twice"},
         {"render " + quoted(w.scene) + " --output " + a + " -o " + b, "-o given twice"},
-        {"render " + quoted(w.scene) + " -o " + a + " --stats x.json --stats y.json", "--stats given twice"},
+        {"render " + quoted(w.scene) + " -o " + a + " --stats " + quoted(w.dir / "x.json") + " --stats " + quoted(w.dir / "y.json"), "--stats given twice"},
         {"info " + quoted(w.scene) + " -o " + a, "unknown option \"-o\" for info"},
         {"ies x.ies -o " + a + " -o " + b, "-o given twice"},
     };
