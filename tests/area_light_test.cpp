@@ -713,14 +713,14 @@ TEST(AreaLight, PacketLanesAreIndependentOfEachOther) {
                 ctx.lights = lights;
                 ctx.accel = &accel;
                 ColorLanes out;
-                std::vector<Color> shares(2 * packet_width);
+                std::vector<Channels<3>> shares(2 * packet_width);
                 LightingCounts counts;
                 eval_lighting(ctx, lanes, true, out, shares.data(), counts);
 
                 // Not a vacuous comparison: rays were traced, and most lanes
                 // receive light.
                 int lit = 0;
-                for (int i = 0; i < packet_width; ++i) lit += max_channel(out[i]) > 0.f;
+                for (int i = 0; i < packet_width; ++i) lit += max_channel(to_color(out[i])) > 0.f;
                 EXPECT_GT(counts.shadow_rays, 0u);
                 EXPECT_GE(lit, 8);
 
@@ -734,9 +734,9 @@ TEST(AreaLight, PacketLanesAreIndependentOfEachOther) {
                         want = saturate_finite(r.color);
                         want_rays += r.shadow_rays;
                     }
-                    const Color got = out[i];
+                    const Color got = to_color(out[i]), share = to_color(shares[packet_width + i]);
                     EXPECT_EQ(std::memcmp(&got, &want, sizeof(Color)), 0) << what << " lane " << i;
-                    EXPECT_EQ(std::memcmp(&shares[packet_width + i], &want, sizeof(Color)), 0) << what << " lane " << i;
+                    EXPECT_EQ(std::memcmp(&share, &want, sizeof(Color)), 0) << what << " lane " << i;
                 }
                 EXPECT_EQ(counts.shadow_rays, want_rays) << what;
             }

@@ -8,6 +8,7 @@
 #include "lighting/lighting_model.h"
 #include "lighting/shade_lanes.h"
 #include "scene/scene.h"
+#include "test_util.h"
 
 #include <gtest/gtest.h>
 
@@ -550,7 +551,7 @@ TEST(LightingModel, EvalLightingAtShadePointsMatchesTheModel) {
     Color out[packet_width], per_light[6 * packet_width];
     std::fill(std::begin(per_light), std::end(per_light), Color(-1.f));
     LightingCounts counts;
-    eval_lighting(ctx, f.points, f.active, false, out, per_light, counts);
+    test::eval_lighting_rgb(ctx, f.points, f.active, false, out, per_light, counts);
     EXPECT_EQ(counts.shadow_rays, 0u);
     const double worst = check_lighting(f, out, per_light, false);
     std::printf("eval_lighting (points): largest error %.3g of (rd + rs)·I\n", worst);
@@ -567,13 +568,14 @@ TEST(LightingModel, EvalLightingOnLanesMatchesTheModel) {
         s.active[i] = f.active[i];
     }
     ColorLanes out;
-    Color per_light[6 * packet_width];
-    std::fill(std::begin(per_light), std::end(per_light), Color(-1.f));
+    Channels<3> shares[6 * packet_width];
+    std::fill(std::begin(shares), std::end(shares), Channels<3>(-1.f));
     LightingCounts counts;
-    eval_lighting(ctx, s, false, out, per_light, counts);
+    eval_lighting(ctx, s, false, out, shares, counts);
     EXPECT_EQ(counts.shadow_rays, 0u);
-    Color totals[packet_width];
-    for (int i = 0; i < packet_width; ++i) totals[i] = out[i];
+    Color totals[packet_width], per_light[6 * packet_width];
+    for (int i = 0; i < packet_width; ++i) totals[i] = to_color(out[i]);
+    for (int k = 0; k < 6 * packet_width; ++k) per_light[k] = to_color(shares[k]);
     const double worst = check_lighting(f, totals, per_light, true);
     std::printf("eval_lighting (lanes): largest error %.3g of (rd + rs)·I\n", worst);
 }
@@ -585,7 +587,7 @@ TEST(LightingModel, EvalLightingWithoutHighlightsIsDiffuseOnly) {
     ctx.specular = false;
     Color out[packet_width], per_light[6 * packet_width];
     LightingCounts counts;
-    eval_lighting(ctx, f.points, f.active, false, out, per_light, counts);
+    test::eval_lighting_rgb(ctx, f.points, f.active, false, out, per_light, counts);
     for (Material& m : f.materials) m.specular = Color(0.f);
     check_lighting(f, out, per_light, false);
 }
@@ -602,7 +604,7 @@ TEST(LightingModel, EvalLightingWithAConstantHalfVector) {
     ctx.constant_half[2] = vec3(glm::normalize(dvec3(l) + dvec3(e)));
     Color out[packet_width], per_light[6 * packet_width];
     LightingCounts counts;
-    eval_lighting(ctx, f.points, f.active, false, out, per_light, counts);
+    test::eval_lighting_rgb(ctx, f.points, f.active, false, out, per_light, counts);
     check_lighting(f, out, per_light, false);
 }
 
@@ -625,7 +627,7 @@ TEST(LightingModel, EvalLightingAtTheLightsPositionIsAmbientOnly) {
     Color out[packet_width], per_light[5 * packet_width];
     LightingCounts counts;
     const LightingContext ctx = f.context();
-    eval_lighting(ctx, f.points, active, false, out, per_light, counts);
+    test::eval_lighting_rgb(ctx, f.points, active, false, out, per_light, counts);
     EXPECT_EQ(out[0], f.points[0].material->ambient * f.ambient);
     for (int j : {0, 2, 3, 4}) EXPECT_EQ(per_light[j * packet_width], Color(0.f)) << j;
     ShadeLanes s;
@@ -633,5 +635,5 @@ TEST(LightingModel, EvalLightingAtTheLightsPositionIsAmbientOnly) {
     set_lane(s, 0, f.points[0], true);
     ColorLanes lanes;
     eval_lighting(ctx, s, false, lanes, nullptr, counts);
-    EXPECT_EQ(lanes[0], f.points[0].material->ambient * f.ambient);
+    EXPECT_EQ(to_color(lanes[0]), f.points[0].material->ambient * f.ambient);
 }

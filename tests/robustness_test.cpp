@@ -131,7 +131,7 @@ std::vector<Color> light_points(const Scene& scene, const Accel& accel, const st
             p[i] = pts[b + i];
             active[i] = true;
         }
-        eval_lighting(ctx, p, active, shadows, col, nullptr, counts);
+        eval_lighting_rgb(ctx, p, active, shadows, col, nullptr, counts);
         for (int i = 0; i < W && b + i < pts.size(); ++i) out[b + i] = col[i];
     }
     return out;
@@ -591,7 +591,7 @@ TEST(DegenerateLights, ZeroAndTinyDistancesGiveFiniteResults) {
                     if (ftz) _mm_setcsr(saved | 0x8040);  // FTZ | DAZ
                     else _mm_setcsr(saved & ~0x8040u);
                     for (bool shadows : {true, false}) {
-                        eval_lighting(ctx, pts, active, shadows, out, nullptr, counts);
+                        eval_lighting_rgb(ctx, pts, active, shadows, out, nullptr, counts);
                         ++evaluated;
                         if (!finite_nonnegative(out[0]) || !(out[0].r >= 0.1f)) {  // ambient is always there
                             if (failed < 6) {

@@ -3,6 +3,7 @@
 // renders, temporary directories, and running the glanz executable.
 #include "accel/accel.h"
 #include "core/error.h"
+#include "lighting/direct_lighting.h"
 #include "render/film.h"
 #include "render/plan.h"
 #include "render/render.h"
@@ -25,6 +26,22 @@
 namespace glanz::test {
 
 namespace fs = std::filesystem;
+
+// eval_lighting in RGB on arrays of Color, in which the tests keep their
+// expectations: packet_width totals and, unless null, ctx.lights.size() ×
+// packet_width shares. Every entry goes in and comes back, so one the call
+// does not write keeps its value.
+inline void eval_lighting_rgb(const LightingContext& ctx, const ShadePoint* points, const bool* active, bool shadows,
+                              Color* out, Color* per_light, LightingCounts& counts) {
+    const std::size_t n = per_light ? ctx.lights.size() * packet_width : 0;
+    Channels<3> c[packet_width];
+    std::vector<Channels<3>> shares(n);
+    for (int i = 0; i < packet_width; ++i) c[i] = to_channels(out[i]);
+    for (std::size_t k = 0; k < n; ++k) shares[k] = to_channels(per_light[k]);
+    eval_lighting(ctx, points, active, shadows, c, per_light ? shares.data() : nullptr, counts);
+    for (int i = 0; i < packet_width; ++i) out[i] = to_color(c[i]);
+    for (std::size_t k = 0; k < n; ++k) per_light[k] = to_color(shares[k]);
+}
 
 // A fresh directory under the system's temporary directory, removed with
 // everything in it when the object goes out of scope.

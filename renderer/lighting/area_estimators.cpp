@@ -86,9 +86,9 @@ private:
 // The estimate at every active lane for one shape (see eval_area_light):
 // per lane the same steps as for a single point, with sample k of all lanes
 // taken before sample k + 1, so that their shadow rays share packets.
-template <class Shape>
-void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanes& s, const std::uint32_t* seeds,
-                const Accel* accel, const AreaEvalOptions& options, ColorLanes& out, LightingCounts& counts) {
+template <class Shape, int N>
+void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>& s, const std::uint32_t* seeds,
+                const Accel* accel, const AreaEvalOptions& options, ChannelLanes<N>& out, LightingCounts& counts) {
     const bool shadows = accel && light.shadows;
     const bool analytic = light.sampling == AreaSampling::analytic;
     // The sample points in [0, 1)².
@@ -113,7 +113,7 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanes& s,
     bool phong_exact[W], sampled[W];
     Sums sums[W];
     for (int i = 0; i < W; ++i) {
-        out.set(i, Color(0.f));
+        out.set(i, Channels<N>(0.f));
         sampled[i] = false;
         if (!s.active[i]) continue;
         const Material& m = *s.material[i];
@@ -136,7 +136,9 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanes& s,
                 exact_s[i] = exact_moment(shape, light.two_sided, p, f[i].r, f[i].exponent, f[i].n);
             // Unshadowed Phong needs no samples at all.
             if (!shadows && (phong_exact[i] || !f[i].specular)) {
-                out.set(i, eval_term(m.diffuse, m.specular, float(exact_d[i]), float(exact_s[i]), light.radiance));
+                const MaterialChannels<N> mc = material_channels(m, s, i);
+                out.set(i, eval_term(mc.diffuse, mc.specular, float(exact_d[i]), float(exact_s[i]),
+                                     light_channels(light.radiance, s, i)));
                 continue;
             }
         }
@@ -188,7 +190,8 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanes& s,
             diffuse = shadows ? exact_d[i] * ratio_d : exact_d[i];
             spec = phong_exact[i] ? (shadows ? exact_s[i] * ratio_s : exact_s[i]) : sum.spec_lit / count;
         }
-        out.set(i, eval_term(m.diffuse, m.specular, float(diffuse), float(spec), light.radiance));
+        const MaterialChannels<N> mc = material_channels(m, s, i);
+        out.set(i, eval_term(mc.diffuse, mc.specular, float(diffuse), float(spec), light_channels(light.radiance, s, i)));
     }
 }
 
@@ -198,11 +201,15 @@ std::uint32_t make_area_seed(std::uint32_t pixel, std::uint32_t sample, std::uin
     return hash_combine(make_sequence_seed(pixel, light), sample);
 }
 
-void eval_area_light(const AreaLight& light, const ShadeLanes& lanes, const std::uint32_t* seeds, const Accel* accel,
-                     const AreaEvalOptions& options, ColorLanes& out, LightingCounts& counts) {
+template <int N>
+void eval_area_light(const AreaLight& light, const ShadeLanesN<N>& lanes, const std::uint32_t* seeds,
+                     const Accel* accel, const AreaEvalOptions& options, ChannelLanes<N>& out,
+                     LightingCounts& counts) {
     std::visit([&](const auto& shape) { eval_shape(light, shape, lanes, seeds, accel, options, out, counts); },
                light.shape);
 }
+template void eval_area_light<3>(const AreaLight&, const ShadeLanesN<3>&, const std::uint32_t*, const Accel*,
+                                 const AreaEvalOptions&, ChannelLanes<3>&, LightingCounts&);
 
 AreaResult eval_area_light(const AreaLight& light, const ShadePoint& sp, std::uint32_t seed, const Accel* accel,
                            const AreaEvalOptions& options) {
@@ -214,7 +221,7 @@ AreaResult eval_area_light(const AreaLight& light, const ShadePoint& sp, std::ui
     AreaResult r;
     LightingCounts counts;
     eval_area_light(light, lanes, seeds, accel, options, out, counts);
-    r.color = out[0];
+    r.color = to_color(out[0]);
     r.shadow_rays = counts.shadow_rays;
     return r;
 }

@@ -88,7 +88,10 @@ AreaResult eval_area_light(const AreaLight& light, const ShadePoint& sp, std::ui
 // in its own sample order, so out[i] has the bits eval_area_light gives at
 // that lane's point alone. Only the material of lanes.material is read, not
 // the lanes' copies of its coefficients.
-void eval_area_light(const AreaLight& light, const ShadeLanes& lanes, const std::uint32_t* seeds, const Accel* accel,
-                     const AreaEvalOptions& options, ColorLanes& out, LightingCounts& counts);
+// In N channels; instantiated for N = 3 (RGB).
+template <int N>
+void eval_area_light(const AreaLight& light, const ShadeLanesN<N>& lanes, const std::uint32_t* seeds,
+                     const Accel* accel, const AreaEvalOptions& options, ChannelLanes<N>& out,
+                     LightingCounts& counts);
 
 }  // namespace glanz

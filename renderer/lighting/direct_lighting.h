@@ -3,11 +3,13 @@
 // traced as one packet per light:
 //   I = ra·Ia + Σ_j (rd·max(0, n·l_j) + rs·spec_j) · I_j(p) · V_j(p)
 #include "accel/accel.h"
+#include "core/channels.h"
 #include "lighting/shade_point.h"
 #include "scene/material.h"
 #include "scene/scene.h"
 
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace glanz {
@@ -43,20 +45,29 @@ struct LightingContext {
 // the fixed view vector `e`, in the layout of LightingContext::constant_half.
 std::vector<vec3> make_constant_half_vectors(const std::vector<Light>& lights, const vec3& e);
 
-struct ShadeLanes;  // lighting/shade_lanes.h
+// lighting/shade_lanes.h: a packet's points with their materials in N
+// colour channels, and N channels per lane; RGB is N = 3.
+template <int N>
+struct ShadeLanesN;
+template <int N>
+struct ChannelLanes;
+using ShadeLanes = ShadeLanesN<3>;
+using ColorLanes = ChannelLanes<3>;
 
-// Evaluates the model at the points whose active[i] is true. out[i] receives
-// the total; when per_light is not null, per_light[j·packet_width + i] gets
-// light j's share (the ambient light's share is ra·Ia). `shadows` false
-// skips visibility (as a rasterizer does). Adds what it did to `counts`.
+// Evaluates the model in N channels at the points whose active[i] is true.
+// out[i] receives the total; when per_light is not null,
+// per_light[j·packet_width + i] gets light j's share (the ambient light's
+// share is ra·Ia). `shadows` false skips visibility (as a rasterizer does).
+// Adds what it did to `counts`. Instantiated for N = 3 (RGB); N is taken
+// from `out` (per_light may be a plain nullptr).
+template <int N>
 void eval_lighting(const LightingContext& ctx, const ShadePoint* points, const bool* active, bool shadows,
-                   Color* out, Color* per_light, LightingCounts& counts);
-
-struct ColorLanes;
+                   Channels<N>* out, std::type_identity_t<Channels<N>>* per_light, LightingCounts& counts);
 
 // The same at the active lanes of a packet laid out as arrays, which is how
 // the render loop hands over its hits; the inactive lanes of `out` get 0.
-void eval_lighting(const LightingContext& ctx, const ShadeLanes& lanes, bool shadows, ColorLanes& out,
-                   Color* per_light, LightingCounts& counts);
+template <int N>
+void eval_lighting(const LightingContext& ctx, const ShadeLanesN<N>& lanes, bool shadows, ChannelLanes<N>& out,
+                   std::type_identity_t<Channels<N>>* per_light, LightingCounts& counts);
 
 }  // namespace glanz

@@ -10,6 +10,7 @@
 // SIMD code, hence no branches), the vertex cache (through the same lanes),
 // and the area-light integrands in double (lighting/area_estimators.cpp).
 // They are templates on the scalar (float or double) for that last reason.
+#include "core/channels.h"
 #include "core/color.h"
 #include "core/math.h"
 #include "scene/material.h"
@@ -83,6 +84,14 @@ T eval_term(T rd, T rs, T ndotl, T spec, T intensity) {
 inline Color eval_term(const Color& rd, const Color& rs, float ndotl, float spec, const Color& intensity) {
     return {eval_term(rd.r, rs.r, ndotl, spec, intensity.r), eval_term(rd.g, rs.g, ndotl, spec, intensity.g),
             eval_term(rd.b, rs.b, ndotl, spec, intensity.b)};
+}
+
+template <int N>
+Channels<N> eval_term(const Channels<N>& rd, const Channels<N>& rs, float ndotl, float spec,
+                      const Channels<N>& intensity) {
+    Channels<N> out;
+    for (int k = 0; k < N; ++k) out.c[k] = eval_term(rd.c[k], rs.c[k], ndotl, spec, intensity.c[k]);
+    return out;
 }
 
 // One light's term at one point. `specular` false skips the highlight (the

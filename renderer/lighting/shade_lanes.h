@@ -4,6 +4,7 @@
 // The point-like lights evaluate whole packets this way, applying the same
 // inline functions as the one-point code (light_sample.h, lighting_model.h)
 // lane by lane.
+#include "core/channels.h"
 #include "lighting/direct_lighting.h"
 #include "lighting/shade_point.h"
 
@@ -29,14 +30,18 @@ struct Vec3Lanes {
     }
 };
 
-struct ColorLanes {
-    float r[packet_width], g[packet_width], b[packet_width];
+// N colour channels per lane, one array per channel.
+template <int N>
+struct ChannelLanes {
+    float c[N][packet_width];
 
-    Color operator[](int i) const { return {r[i], g[i], b[i]}; }
-    void set(int i, const Color& c) {
-        r[i] = c.r;
-        g[i] = c.g;
-        b[i] = c.b;
+    Channels<N> operator[](int i) const {
+        Channels<N> out;
+        for (int k = 0; k < N; ++k) out.c[k] = c[k][i];
+        return out;
+    }
+    void set(int i, const Channels<N>& v) {
+        for (int k = 0; k < N; ++k) c[k][i] = v.c[k];
     }
 };
 
@@ -64,8 +69,9 @@ using Lanes = typename LanesOf<T>::type;
 // Each lane's material as numbers, and whether the lane is lit: zero (all
 // lanes inactive) until set_lane_material and the shading algorithm say
 // otherwise. Flags are ints (0 or 1): they mix with float lanes in vector code.
+template <int N>
 struct LaneMaterials {
-    ColorLanes ambient{}, diffuse{}, specular{};  // ra, rd and rs of each lane's material
+    ChannelLanes<N> ambient{}, diffuse{}, specular{};  // ra, rd and rs of each lane's material
     std::array<float, packet_width> shininess{};
     std::array<int, packet_width> active{};
     std::array<int, packet_width> blinn{};         // Blinn-Phong highlight, else Phong
@@ -73,25 +79,51 @@ struct LaneMaterials {
 };
 
 // A packet of shade points (written in full before use: see Vec3Lanes)
-// with their materials (zero by default).
-struct ShadeLanes : ShadeFields<Lanes>, LaneMaterials {};
+// with their materials in N channels (zero by default).
+template <int N>
+struct ShadeLanesN : ShadeFields<Lanes>, LaneMaterials<N> {};
 static_assert(std::is_trivially_copyable_v<ShadeLanes>, "clear_lanes zeroes ShadeLanes bytewise");
+
+// Where the lanes' colours come from: a material's ra, rd, rs and a light's
+// intensity or radiance at lane i's channels. For RGB (N = 3) these are the
+// scene's colours; a spectral pass supplies the values at the lane's
+// wavelengths here, and nowhere else.
+template <int N>
+struct MaterialChannels {
+    Channels<N> ambient, diffuse, specular;
+};
+template <int N>
+    requires(N == 3)
+MaterialChannels<N> material_channels(const Material& m, const ShadeLanesN<N>&, int) {
+    return {to_channels(m.ambient), to_channels(m.diffuse), to_channels(m.specular)};
+}
+// `rgb` is an emitted colour: what a light delivers (its intensity with the
+// spot factor and falloff applied, LightSample::intensity; an area light's
+// radiance; the ambient Ia), or the background.
+template <int N>
+    requires(N == 3)
+Channels<N> light_channels(const Color& rgb, const ShadeLanesN<N>&, int) {
+    return to_channels(rgb);
+}
 
 // The material's part of lane i. `specular` false (the plan has no
 // highlight) clears has_specular; without a highlight rs is stored as 0, so
 // that rd·n·l + rs·0 is rd·n·l exactly.
-inline void set_lane_material(ShadeLanes& s, int i, const Material& m, bool specular) {
+template <int N>
+void set_lane_material(ShadeLanesN<N>& s, int i, const Material& m, bool specular) {
+    const MaterialChannels<N> mc = material_channels(m, s, i);
     s.material[i] = &m;
-    s.ambient.set(i, m.ambient);
-    s.diffuse.set(i, m.diffuse);
+    s.ambient.set(i, mc.ambient);
+    s.diffuse.set(i, mc.diffuse);
     s.has_specular[i] = specular && !is_black(m.specular);
-    s.specular.set(i, s.has_specular[i] ? m.specular : Color(0.f));
+    s.specular.set(i, s.has_specular[i] ? mc.specular : Channels<N>(0.f));
     s.shininess[i] = m.shininess;
     s.blinn[i] = m.highlight == Highlight::blinn;
 }
 
 // Lane i's fields become those of sp (not its activity or material numbers).
-[[gnu::always_inline]] inline void set_lane_point(ShadeLanes& s, int i, const ShadePoint& sp) {
+template <int N>
+[[gnu::always_inline]] inline void set_lane_point(ShadeLanesN<N>& s, int i, const ShadePoint& sp) {
     zip_fields(s, sp, [i](auto& lanes, const auto& value) {
         if constexpr (requires { lanes.set(i, value); }) lanes.set(i, value);
         else lanes[i] = value;
@@ -99,14 +131,16 @@ inline void set_lane_material(ShadeLanes& s, int i, const Material& m, bool spec
 }
 
 // Lane i becomes the point sp, active.
-inline void set_lane(ShadeLanes& s, int i, const ShadePoint& sp, bool specular) {
+template <int N>
+void set_lane(ShadeLanesN<N>& s, int i, const ShadePoint& sp, bool specular) {
     set_lane_point(s, i, sp);
     s.active[i] = 1;
     set_lane_material(s, i, *sp.material, specular);
 }
 
 // Lane i as one point, for the code that works point by point.
-inline ShadePoint lane_point(const ShadeLanes& s, int i) {
+template <int N>
+ShadePoint lane_point(const ShadeLanesN<N>& s, int i) {
     ShadePoint sp;
     zip_fields(sp, s, [i](auto& value, const auto& lanes) { value = lanes[i]; });
     return sp;
@@ -114,6 +148,7 @@ inline ShadePoint lane_point(const ShadeLanes& s, int i) {
 
 // All lanes inactive, with every number a finite one (zeros), so that
 // vector loops over all lanes compute nothing undefined.
-inline void clear_lanes(ShadeLanes& s) { std::memset(static_cast<void*>(&s), 0, sizeof s); }
+template <int N>
+void clear_lanes(ShadeLanesN<N>& s) { std::memset(static_cast<void*>(&s), 0, sizeof s); }
 
 }  // namespace glanz

@@ -55,15 +55,16 @@ struct SampleQueue {
     int n = 0;
 };
 
-// One tile's sums over each pixel's samples (the AOV sums only when the
-// plan has AOVs), indexed by the pixel's place in the tile.
+// One tile's sums over each pixel's samples in N colour channels (the AOV
+// sums only when the plan has AOVs), indexed by the pixel's place in the tile.
+template <int N>
 struct TileSums {
     static constexpr int pixels = tile_size * tile_size;
     int x0 = 0, y0 = 0;  // the tile's first pixel
-    Color color[pixels];
+    Channels<N> color[pixels];
     int samples[pixels] = {}, hits[pixels] = {};
-    ShadedSample aov[pixels];
-    std::vector<Color> lights;  // [j · pixels + k], for the `lights` AOV
+    ShadedSampleN<N> aov[pixels];
+    std::vector<Channels<N>> lights;  // [j · pixels + k], for the `lights` AOV
 };
 
 struct RayCounts {
@@ -74,7 +75,8 @@ struct RayCounts {
 // Traces the queued samples as one packet, shades it, and adds each sample
 // to its pixel's sums in the order of the pixel's samples (so the sums do
 // not depend on how samples are packed). Empties the queue.
-void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Color>& shares, RayCounts& counts) {
+template <int N>
+void trace(const Frame& f, SampleQueue& q, TileSums<N>& sums, std::vector<Channels<N>>& shares, RayCounts& counts) {
     constexpr int W = packet_width;
     const std::size_t nl = f.shade.light_shares;
     RayHitPacket rh;
@@ -94,8 +96,8 @@ void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Color>& s
     ++counts.packets;
     make_camera_rays(f.camera, pix, valid, rh.ray);
     f.accel.intersect(valid, rh, true);
-    ShadedSample res[W];
-    std::fill(shares.begin(), shares.end(), Color(0.f));
+    ShadedSampleN<N> res[W];
+    std::fill(shares.begin(), shares.end(), Channels<N>(0.f));
     shade(f.shade, {&rh, valid, pix, pixel, sample}, res, shares.data(), counts.lighting);
     for (int i = 0; i < q.n; ++i) {
         const int k = (q.y[i] - sums.y0) * tile_size + (q.x[i] - sums.x0);
@@ -103,9 +105,9 @@ void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Color>& s
         // the sum over samples can overflow.
         const bool first = sums.samples[k]++ == 0;
         sums.color[k] = first ? res[i].color : saturate_finite(sums.color[k] + res[i].color);
-        for (std::size_t j = 0; j < nl; ++j) sums.lights[j * TileSums::pixels + k] += shares[j * W + i];
+        for (std::size_t j = 0; j < nl; ++j) sums.lights[j * TileSums<N>::pixels + k] += shares[j * W + i];
         if (!f.shade.aovs) continue;
-        ShadedSample& a = sums.aov[k];
+        ShadedSampleN<N>& a = sums.aov[k];
         if (res[i].hit) {
             ++sums.hits[k];
             a.depth += res[i].depth;
@@ -123,7 +125,9 @@ void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Color>& s
 // Pixel p takes samples first + j·sets: all of them (sets = 1), or those of
 // set f.set, which the queue packs into full packets although each block
 // holds only some of them.
-void queue_samples(const Frame& f, int x1, int y1, TileSums& sums, std::vector<Color>& shares, RayCounts& counts) {
+template <int N>
+void queue_samples(const Frame& f, int x1, int y1, TileSums<N>& sums, std::vector<Channels<N>>& shares,
+                   RayCounts& counts) {
     constexpr int W = packet_width;
     const int spp = f.strata * f.strata;
     const int rounds = (spp + f.sets - 1) / f.sets;
@@ -153,8 +157,8 @@ void queue_samples(const Frame& f, int x1, int y1, TileSums& sums, std::vector<C
 }
 
 // The tile's sums become its pixels: the box filter's average, and the AOVs
-// averaged over the samples that hit something.
-void resolve(const Frame& f, const TileSums& sums, int x1, int y1, Film& film) {
+// averaged over the samples that hit something. The film is RGB (N = 3).
+void resolve(const Frame& f, const TileSums<3>& sums, int x1, int y1, Film& film) {
     const std::size_t nl = f.shade.light_shares;
     const int spp = f.strata * f.strata;
     const float inv_spp = 1.f / float(spp);
@@ -163,9 +167,10 @@ void resolve(const Frame& f, const TileSums& sums, int x1, int y1, Film& film) {
             const int i = (y - sums.y0) * tile_size + (x - sums.x0);
             const std::size_t k = film.index(x, y);
             // A pixel without samples in this pass (another set's) stays black.
-            const Color c = sums.samples[i] ? sums.color[i] : Color(0.f);
-            film.color[k] = spp == 1 ? c : c * inv_spp;  // finite times ≤ 1
-            for (std::size_t j = 0; j < nl; ++j) film.lights[j][k] = sums.lights[j * TileSums::pixels + i] * inv_spp;
+            const Channels<3> c = sums.samples[i] ? sums.color[i] : Channels<3>(0.f);
+            film.color[k] = to_color(spp == 1 ? c : c * inv_spp);  // finite times ≤ 1
+            for (std::size_t j = 0; j < nl; ++j)
+                film.lights[j][k] = to_color(sums.lights[j * TileSums<3>::pixels + i] * inv_spp);
             if (!f.shade.aovs) continue;
             const ShadedSample& a = sums.aov[i];
             const float inv_hits = sums.hits[i] ? 1.f / float(sums.hits[i]) : 0.f;
@@ -178,16 +183,17 @@ void resolve(const Frame& f, const TileSums& sums, int x1, int y1, Film& film) {
     }
 }
 
+template <int N>
 void render_tile(const Frame& f, Film& film, int tx, int ty, RayCounts& counts) {
-    TileSums sums;
+    TileSums<N> sums;
     sums.x0 = tx * tile_size;
     sums.y0 = ty * tile_size;
     const int x1 = std::min(sums.x0 + tile_size, film.width), y1 = std::min(sums.y0 + tile_size, film.height);
     const std::size_t nl = f.shade.light_shares;
-    std::vector<Color> shares(nl * packet_width);
-    sums.lights.assign(nl * TileSums::pixels, Color(0.f));
+    std::vector<Channels<N>> shares(nl * packet_width);
+    sums.lights.assign(nl * TileSums<N>::pixels, Channels<N>(0.f));
     if (f.shade.aovs)
-        for (ShadedSample& a : sums.aov) clear_aovs(a);
+        for (ShadedSampleN<N>& a : sums.aov) clear_aovs(a);
     queue_samples(f, x1, y1, sums, shares, counts);
     resolve(f, sums, x1, y1, film);
 }
@@ -257,7 +263,7 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
         const RenderFpMode fp_mode;
         RayCounts counts;
         for (int t = r.begin(); t != r.end(); ++t) {
-            render_tile(f, film, t % tiles_x, t / tiles_x, counts);
+            render_tile<3>(f, film, t % tiles_x, t / tiles_x, counts);
             const int d = ++done;
             if (options.progress) options.progress(double(d) / tiles);
         }

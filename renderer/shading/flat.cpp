@@ -6,9 +6,10 @@
 
 namespace glanz {
 
-void shade_flat_centroid(const ShadeFrame& frame, const ShadeLanes& lanes, const MeshHit* hits, const bool* centroid,
-                         ShadedSample* out, Color* shares, LightingCounts& counts) {
-    ShadeLanes c = lanes;
+template <int N>
+void shade_flat_centroid(const ShadeFrame& frame, const ShadeLanesN<N>& lanes, const MeshHit* hits,
+                         const bool* centroid, ShadedSampleN<N>* out, Channels<N>* shares, LightingCounts& counts) {
+    ShadeLanesN<N> c = lanes;
     for (int i = 0; i < packet_width; ++i) {
         c.active[i] = centroid[i];
         if (!centroid[i]) continue;
@@ -24,5 +25,8 @@ void shade_flat_centroid(const ShadeFrame& frame, const ShadeLanes& lanes, const
     // The same evaluation as a Phong-shaded point, at the centroid's.
     shade_phong(frame, c, false, out, shares, counts);
 }
+
+template void shade_flat_centroid<3>(const ShadeFrame&, const ShadeLanesN<3>&, const MeshHit*, const bool*,
+                                     ShadedSampleN<3>*, Channels<3>*, LightingCounts&);
 
 }  // namespace glanz

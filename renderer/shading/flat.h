@@ -6,25 +6,26 @@
 
 namespace glanz {
 
-struct MeshHit;     // shading/surface.h
-struct ShadeLanes;  // lighting/shade_lanes.h
+struct MeshHit;  // shading/surface.h
 
 // Lane `lane`: a hit on triangle `prim` of mesh `mesh` (index mi), seen
 // from the back side when `back`, takes its provoking vertex's colour.
-// Inline: it runs per lane.
+// Inline: it runs per lane. RGB only, as the vertex cache.
 inline void shade_flat_vertex(const ShadeFrame& frame, const Mesh& m, int mi, unsigned prim, bool back, ShadedSample& out,
-                       Color* shares, int lane) {
+                       Channels<3>* shares, int lane) {
     const uvec3 tri = m.triangles[prim];
     const unsigned v = m.shading.flat_at == FlatAt::last ? tri.z : tri.x;
-    out.color = frame.vertex_cache->color(mi, v, back);
+    out.color = to_channels(frame.vertex_cache->color(mi, v, back));
     for (std::size_t j = 0; j < frame.light_shares; ++j)
-        shares[j * packet_width + lane] = frame.vertex_cache->share(mi, v, back, j);
+        shares[j * packet_width + lane] = to_channels(frame.vertex_cache->share(mi, v, back, j));
 }
 
 // The lanes whose centroid[i] is set: the model at the triangle's centroid
 // with its geometric normal, viewed from the centroid, unshadowed. `lanes`
 // holds the hits' own geometry and materials (left unchanged).
-void shade_flat_centroid(const ShadeFrame& frame, const ShadeLanes& lanes, const MeshHit* hits, const bool* centroid,
-                         ShadedSample* out, Color* shares, LightingCounts& counts);
+// Instantiated for N = 3 (RGB).
+template <int N>
+void shade_flat_centroid(const ShadeFrame& frame, const ShadeLanesN<N>& lanes, const MeshHit* hits,
+                         const bool* centroid, ShadedSampleN<N>* out, Channels<N>* shares, LightingCounts& counts);
 
 }  // namespace glanz

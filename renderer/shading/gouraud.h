@@ -2,7 +2,7 @@
 // Gouraud shading: the lighting model at the triangle's three vertices (from
 // the vertex cache), the colours interpolated across the triangle,
 // perspective-correct as OpenGL's default or linear in window coordinates
-// (`noperspective`).
+// (`noperspective`). RGB only, as the vertex cache.
 #include "shading/shade.h"
 #include "shading/surface.h"
 
@@ -18,7 +18,7 @@ vec3 screen_barycentrics(const CameraFrame& f, const vec3& v0, const vec3& v1, c
 // mi) at Embree's (u, v), image-plane point `pix`, seen from the back side
 // when `back`. Writes out.color and the lane's shares.
 inline void shade_gouraud(const ShadeFrame& frame, const Mesh& m, int mi, unsigned prim, float u, float v, vec2 pix,
-                   bool back, ShadedSample& out, Color* shares, int lane) {
+                   bool back, ShadedSample& out, Channels<3>* shares, int lane) {
     constexpr int W = packet_width;
     const uvec3 tri = m.triangles[prim];
     vec3 b = barycentrics(u, v);
@@ -26,11 +26,11 @@ inline void shade_gouraud(const ShadeFrame& frame, const Mesh& m, int mi, unsign
         b = screen_barycentrics(frame.camera, m.positions[tri.x], m.positions[tri.y], m.positions[tri.z], pix.x, pix.y,
                                 b);
     VertexCache& vc = *frame.vertex_cache;
-    out.color = saturate_finite(vc.color(mi, tri.x, back) * b.x + vc.color(mi, tri.y, back) * b.y +
-                                vc.color(mi, tri.z, back) * b.z);
+    out.color = to_channels(saturate_finite(vc.color(mi, tri.x, back) * b.x + vc.color(mi, tri.y, back) * b.y +
+                                            vc.color(mi, tri.z, back) * b.z));
     for (std::size_t j = 0; j < frame.light_shares; ++j)
-        shares[j * W + lane] = vc.share(mi, tri.x, back, j) * b.x + vc.share(mi, tri.y, back, j) * b.y +
-                               vc.share(mi, tri.z, back, j) * b.z;
+        shares[j * W + lane] = to_channels(vc.share(mi, tri.x, back, j) * b.x + vc.share(mi, tri.y, back, j) * b.y +
+                                           vc.share(mi, tri.z, back, j) * b.z);
 }
 
 }  // namespace glanz

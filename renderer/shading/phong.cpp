@@ -4,14 +4,15 @@
 
 namespace glanz {
 
-void shade_phong(const ShadeFrame& frame, const ShadeLanes& lanes, bool shadows, ShadedSample* out, Color* shares,
-                 LightingCounts& counts) {
+template <int N>
+void shade_phong(const ShadeFrame& frame, const ShadeLanesN<N>& lanes, bool shadows, ShadedSampleN<N>* out,
+                 Channels<N>* shares, LightingCounts& counts) {
     constexpr int W = packet_width;
     const std::size_t nl = frame.light_shares;
-    ColorLanes col;
+    ChannelLanes<N> col;
     // The shares of the lit lanes only: the other lanes' entries in the
     // packet's share buffer belong to other algorithms.
-    std::vector<Color> lane_shares(nl * W);
+    std::vector<Channels<N>> lane_shares(nl * W);
     eval_lighting(frame.lighting, lanes, shadows, col, nl ? lane_shares.data() : nullptr, counts);
     for (int i = 0; i < W; ++i) {
         if (!lanes.active[i]) continue;
@@ -19,5 +20,8 @@ void shade_phong(const ShadeFrame& frame, const ShadeLanes& lanes, bool shadows,
         for (std::size_t j = 0; j < nl; ++j) shares[j * W + i] = lane_shares[j * W + i];
     }
 }
+
+template void shade_phong<3>(const ShadeFrame&, const ShadeLanesN<3>&, bool, ShadedSampleN<3>*, Channels<3>*,
+                             LightingCounts&);
 
 }  // namespace glanz

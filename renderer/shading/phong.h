@@ -7,11 +7,11 @@
 
 namespace glanz {
 
-struct ShadeLanes;  // lighting/shade_lanes.h
-
 // The model at the active lanes of `lanes` (whose geometry and materials are
 // set) into out[i].color and their shares; `shadows` false skips visibility.
-void shade_phong(const ShadeFrame& frame, const ShadeLanes& lanes, bool shadows, ShadedSample* out, Color* shares,
-                 LightingCounts& counts);
+// Instantiated for N = 3 (RGB).
+template <int N>
+void shade_phong(const ShadeFrame& frame, const ShadeLanesN<N>& lanes, bool shadows, ShadedSampleN<N>* out,
+                 Channels<N>* shares, LightingCounts& counts);
 
 }  // namespace glanz

@@ -9,14 +9,9 @@
 
 namespace glanz {
 
-void clear_aovs(ShadedSample& s) {
-    s.depth = 0;
-    s.object = -1;
-    s.normal = s.position = vec3(0.f);
-    s.albedo = Color(0.f);
-}
-
-void shade(const ShadeFrame& f, const PacketHits& h, ShadedSample* res, Color* shares, LightingCounts& counts) {
+template <int N>
+void shade(const ShadeFrame& f, const PacketHits& h, ShadedSampleN<N>* res, Channels<N>* shares,
+           LightingCounts& counts) {
     constexpr int W = packet_width;
     const Scene& scene = *f.scene;
     const RayHitPacket& rh = *h.rh;
@@ -31,7 +26,7 @@ void shade(const ShadeFrame& f, const PacketHits& h, ShadedSample* res, Color* s
         hits[i] = {m, rh.hit.primID[i], m && (m->shading.algorithm != ShadingAlgorithm::phong || m->shading.normalize)};
         any_mesh |= m != nullptr;
     }
-    ShadeLanes lanes;  // lanes[i] active: lit per pixel (Phong shading, spheres)
+    ShadeLanesN<N> lanes;  // lanes[i] active: lit per pixel (Phong shading, spheres)
     // The mesh frames fill every lane's geometry, else it is cleared.
     if (any_mesh) make_mesh_lanes(hits, rh, lanes);
     else clear_lanes(lanes);
@@ -40,12 +35,12 @@ void shade(const ShadeFrame& f, const PacketHits& h, ShadedSample* res, Color* s
     // Each lane to its algorithm; those that read the vertex cache or show
     // an emitter are done here, lane by lane.
     for (int i = 0; i < W; ++i) {
-        res[i].color = Color(0.f);
+        res[i].color = Channels<N>(0.f);
         res[i].hit = false;
         if (f.aovs) clear_aovs(res[i]);
         if (!h.valid[i]) continue;
         if (rh.hit.geomID[i] == invalid_id) {
-            res[i].color = scene.image.background;
+            res[i].color = light_channels(scene.image.background, lanes, i);
             continue;
         }
         const vec3 d = rh.ray.direction(i);
@@ -70,7 +65,7 @@ void shade(const ShadeFrame& f, const PacketHits& h, ShadedSample* res, Color* s
             if (f.aovs) res[i].object = float(m.object);
             const Shading& sh = m.shading;
             if (m.emitter >= 0) {
-                shade_emitter(f, m, lanes.back[i] != 0, res[i], shares, i);
+                shade_emitter(f, m, lanes.back[i] != 0, lanes, res[i], shares, i);
                 material = nullptr;  // an emitter has no albedo
             } else if (sh.algorithm == ShadingAlgorithm::phong) {
                 lanes.active[i] = 1;
@@ -97,5 +92,7 @@ void shade(const ShadeFrame& f, const PacketHits& h, ShadedSample* res, Color* s
     if (any_lit && f.per_pixel_lighting) shade_phong(f, lanes, f.shadows, res, shares, counts);
     if (any_centroid) shade_flat_centroid(f, lanes, hits, centroid, res, shares, counts);
 }
+
+template void shade<3>(const ShadeFrame&, const PacketHits&, ShadedSampleN<3>*, Channels<3>*, LightingCounts&);
 
 }  // namespace glanz

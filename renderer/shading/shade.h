@@ -42,23 +42,33 @@ struct PacketHits {
     const std::uint32_t* sample = nullptr; // of everything stochastic
 };
 
-// What one camera sample gives. Only color and hit are always set; the AOV
-// fields are written (and read) only when the frame has AOVs, so arrays of
-// these need no zeroing.
-struct ShadedSample {
-    Color color;
+// What one camera sample gives, its colour in N channels (the AOVs in RGB).
+// Only color and hit are always set; the AOV fields are written (and read)
+// only when the frame has AOVs, so arrays of these need no zeroing.
+template <int N>
+struct ShadedSampleN {
+    Channels<N> color;
     bool hit;
     float depth, object;
     vec3 normal, position;
     Color albedo;
 };
+using ShadedSample = ShadedSampleN<3>;
 
-void clear_aovs(ShadedSample& s);
+template <int N>
+void clear_aovs(ShadedSampleN<N>& s) {
+    s.depth = 0;
+    s.object = -1;
+    s.normal = s.position = vec3(0.f);
+    s.albedo = Color(0.f);
+}
 
 // Shades the valid lanes of `hits` into out[i], and light j's share into
 // shares[j·packet_width + i] (for frame.light_shares lights; the caller
-// zeroes them). Adds what the lighting model did to `counts`.
-void shade(const ShadeFrame& frame, const PacketHits& hits, ShadedSample* out, Color* shares,
+// zeroes them). Adds what the lighting model did to `counts`. Instantiated
+// for N = 3: the vertex cache (flat, Gouraud) holds RGB.
+template <int N>
+void shade(const ShadeFrame& frame, const PacketHits& hits, ShadedSampleN<N>* out, Channels<N>* shares,
            LightingCounts& counts);
 
 }  // namespace glanz

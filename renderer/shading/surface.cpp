@@ -42,7 +42,8 @@ void make_shade_point_on_mesh(const Mesh& m, const uvec3& t, float u, float v, c
     if (m.terminator_offset) sp.p_shadow = lift_shadow_origin(m, t, u, v, sp.p, back_face && m.two_sided);
 }
 
-void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanes& lanes) {
+template <int N>
+void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanesN<N>& lanes) {
     constexpr int W = packet_width;
     // A lane without a mesh hit takes triangle 0 of the packet's first mesh
     // at u = v = 1/4: some finite frame, and no branch in the gather.
@@ -95,6 +96,8 @@ void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanes& la
         lanes.lifted[i] = 1;
     }
 }
+
+template void make_mesh_lanes<3>(const MeshHit*, const RayHitPacket&, ShadeLanesN<3>&);
 
 ShadePoint shade_point_on_sphere(const Sphere& s, const vec3& o, const vec3& d, float t, const Material& mat) {
     ShadePoint sp;

@@ -68,8 +68,9 @@ struct MeshHit {
 // with Hanika's terminator offset where the mesh asks for it). Every lane is
 // written, those without a mesh hit with a harmless finite frame that the
 // caller overwrites or leaves inactive; materials, pixels and the active
-// flags are the caller's.
-void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanes& lanes);
+// flags are the caller's. Instantiated for N = 3 (RGB).
+template <int N>
+void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanesN<N>& lanes);
 
 // A hit on triangle t of mesh m at Embree's (u, v), seen along ray direction d,
 // written into `sp` (in place: this is the hot path of every pixel).

@@ -78,12 +78,13 @@ void VertexCache::light(int mesh, unsigned v, int s) {
     sp.material = &scene_.materials[m.material];
     sp.pixel = v;  // area lights sample per vertex, the same at every frame
     sp.sample = std::uint32_t(mesh);
-    Color col[packet_width];
-    std::vector<Color> shares(lights_ * packet_width);
+    Channels<3> col[packet_width];
+    std::vector<Channels<3>> shares(lights_ * packet_width);
     LightingCounts counts;
     eval_lighting(ctx_, pts, active, e.shadows, col, lights_ ? shares.data() : nullptr, counts);
-    e.side[s].color[v] = e.clamp ? clamp01(col[0]) : col[0];
-    for (std::size_t j = 0; j < lights_; ++j) e.side[s].shares[v * lights_ + j] = shares[j * packet_width];
+    const Color c = to_color(col[0]);
+    e.side[s].color[v] = e.clamp ? clamp01(c) : c;
+    for (std::size_t j = 0; j < lights_; ++j) e.side[s].shares[v * lights_ + j] = to_color(shares[j * packet_width]);
     ++evaluations_;
     if (counts.shadow_rays) shadow_rays_ += counts.shadow_rays;
     if (counts.highlights) highlights_ += counts.highlights;
