@@ -97,9 +97,13 @@ void add_light(const LightingContext& ctx, const L& light, const vec3* half, con
             const vec3 o = shadow_origin(s.p_shadow[i], s.p_error[i], ng, l);
             packet.set(i, nonzero & !behind, o, segment_to_light(s.p[i], l, ll.distance[i], o));
         }
-        if (packet.trace(*ctx.accel, ctx.coherent, counts.shadow_rays))
+        if (packet.trace(*ctx.accel, ctx.coherent, counts.shadow_rays)) {
+            // The mask first: a per-lane test inside the channel loop keeps it scalar.
+            int blocked[W];
+            for (int i = 0; i < W; ++i) blocked[i] = packet.blocked(i);
             for (int c = 0; c < N; ++c)
-                for (int i = 0; i < W; ++i) term.c[c][i] = packet.blocked(i) ? 0.f : term.c[c][i];
+                for (int i = 0; i < W; ++i) term.c[c][i] = blocked[i] ? 0.f : term.c[c][i];
+        }
     }
     // The terms of inactive lanes are 0 (ll.ok is 0 there). A finite
     // intensity times coefficients ≤ 3e38 can overflow to +inf but never
@@ -123,11 +127,11 @@ std::vector<vec3> make_constant_half_vectors(const std::vector<Light>& lights, c
 template <int N>
 void eval_lighting(const LightingContext& ctx, const ShadeLanesN<N>& s, bool shadows, ChannelLanes<N>& out,
                    std::type_identity_t<Channels<N>>* per_light, LightingCounts& counts) {
-    for (int c = 0; c < N; ++c)
-        for (int i = 0; i < W; ++i) {
-            const float ia = light_channels(ctx.ambient, s, i).c[c];
-            out.c[c][i] = s.active[i] ? s.ambient.c[c][i] * ia : 0.f;
-        }
+    // Lane by lane, the channels inside: each lane's Ia is taken once.
+    for (int i = 0; i < W; ++i) {
+        const Channels<N> ia = light_channels(ctx.ambient, s, i);
+        for (int c = 0; c < N; ++c) out.c[c][i] = s.active[i] ? s.ambient.c[c][i] * ia.c[c] : 0.f;
+    }
 
     const std::span<const Light> lights = ctx.lights;
     for (std::size_t j = 0; j < lights.size(); ++j) {
