@@ -136,9 +136,8 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
                 exact_s[i] = exact_moment(shape, light.two_sided, p, f[i].r, f[i].exponent, f[i].n);
             // Unshadowed Phong needs no samples at all.
             if (!shadows && (phong_exact[i] || !f[i].specular)) {
-                const MaterialChannels<N> mc = material_channels(m, s, i);
-                out.set(i, eval_term(mc.diffuse, mc.specular, float(exact_d[i]), float(exact_s[i]),
-                                     light_channels(light.radiance, s, i)));
+                out.set(i, eval_term(material_channels(m, m.diffuse, s, i), material_channels(m, m.specular, s, i),
+                                     float(exact_d[i]), float(exact_s[i]), light_channels(light.radiance, s, i)));
                 continue;
             }
         }
@@ -190,8 +189,8 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
             diffuse = shadows ? exact_d[i] * ratio_d : exact_d[i];
             spec = phong_exact[i] ? (shadows ? exact_s[i] * ratio_s : exact_s[i]) : sum.spec_lit / count;
         }
-        const MaterialChannels<N> mc = material_channels(m, s, i);
-        out.set(i, eval_term(mc.diffuse, mc.specular, float(diffuse), float(spec), light_channels(light.radiance, s, i)));
+        out.set(i, eval_term(material_channels(m, m.diffuse, s, i), material_channels(m, m.specular, s, i),
+                             float(diffuse), float(spec), light_channels(light.radiance, s, i)));
     }
 }
 

@@ -84,18 +84,15 @@ template <int N>
 struct ShadeLanesN : ShadeFields<Lanes>, LaneMaterials<N> {};
 static_assert(std::is_trivially_copyable_v<ShadeLanes>, "clear_lanes zeroes ShadeLanes bytewise");
 
-// Where the lanes' colours come from: a material's ra, rd, rs and a light's
-// intensity or radiance at lane i's channels. For RGB (N = 3) these are the
-// scene's colours; a spectral pass supplies the values at the lane's
-// wavelengths here, and nowhere else.
-template <int N>
-struct MaterialChannels {
-    Channels<N> ambient, diffuse, specular;
-};
+// Where the lanes' colours come from: a material's ra, rd or rs (`rgb`, one
+// of m's coefficients) and a light's intensity or radiance at lane i's
+// channels. For RGB (N = 3) these are the scene's colours; a spectral pass
+// supplies the values at the lane's wavelengths here, and nowhere else.
+// One coefficient per call: at N = 3 each becomes three plain copies.
 template <int N>
     requires(N == 3)
-MaterialChannels<N> material_channels(const Material& m, const ShadeLanesN<N>&, int) {
-    return {to_channels(m.ambient), to_channels(m.diffuse), to_channels(m.specular)};
+Channels<N> material_channels(const Material&, const Color& rgb, const ShadeLanesN<N>&, int) {
+    return to_channels(rgb);
 }
 // `rgb` is an emitted colour: what a light delivers (its intensity with the
 // spot factor and falloff applied, LightSample::intensity; an area light's
@@ -111,12 +108,11 @@ Channels<N> light_channels(const Color& rgb, const ShadeLanesN<N>&, int) {
 // that rd·n·l + rs·0 is rd·n·l exactly.
 template <int N>
 void set_lane_material(ShadeLanesN<N>& s, int i, const Material& m, bool specular) {
-    const MaterialChannels<N> mc = material_channels(m, s, i);
     s.material[i] = &m;
-    s.ambient.set(i, mc.ambient);
-    s.diffuse.set(i, mc.diffuse);
+    s.ambient.set(i, material_channels(m, m.ambient, s, i));
+    s.diffuse.set(i, material_channels(m, m.diffuse, s, i));
     s.has_specular[i] = specular && !is_black(m.specular);
-    s.specular.set(i, s.has_specular[i] ? mc.specular : Channels<N>(0.f));
+    s.specular.set(i, s.has_specular[i] ? material_channels(m, m.specular, s, i) : Channels<N>(0.f));
     s.shininess[i] = m.shininess;
     s.blinn[i] = m.highlight == Highlight::blinn;
 }
