@@ -116,6 +116,45 @@ TEST(LightingModel, LightTermIsDiffusePlusSpecularTimesIntensity) {
     EXPECT_NEAR(d.b, 1.0 * 0.8 * 4, 1e-6);
 }
 
+TEST(LightingModel, TermInChannelsIsTheTermOfEachChannel) {
+    // Five channels, a count the RGB renderer never instantiates, each with
+    // its own rd, rs and I. Every value is a multiple of 2^-5 with few bits,
+    // so each product and sum is exact in float and the comparison is exact.
+    Channels<5> rd, rs, intensity;
+    for (int k = 0; k < 5; ++k) {
+        rd[k] = 0.25f * float(k + 1);
+        rs[k] = 0.125f * float(5 - k);
+        intensity[k] = float(2 + k);
+    }
+    const Channels<5> t = eval_term(rd, rs, 0.5f, 0.25f, intensity);
+    for (int k = 0; k < 5; ++k)
+        EXPECT_EQ(double(t[k]), (0.25 * (k + 1) * 0.5 + 0.125 * (5 - k) * 0.25) * (2 + k)) << "channel " << k;
+    // Behind the normal every channel is exactly 0, even with an infinite I.
+    const Channels<5> behind = eval_term(rd, rs, -0.5f, 0.25f, Channels<5>(INFINITY));
+    for (int k = 0; k < 5; ++k) EXPECT_EQ(behind[k], 0.f) << "channel " << k;
+}
+
+TEST(LightingModel, ChannelLanesHoldChannelKOfLaneIAtCKI) {
+    // The lane loops index c[k][i] directly; set and [] must agree with that.
+    ChannelLanes<4> lanes{};
+    for (int i = 0; i < packet_width; ++i) {
+        Channels<4> v;
+        for (int k = 0; k < 4; ++k) v[k] = float(100 * i + k);
+        lanes.set(i, v);
+    }
+    for (int i = 0; i < packet_width; ++i)
+        for (int k = 0; k < 4; ++k) {
+            EXPECT_EQ(lanes.c[k][i], float(100 * i + k)) << i << " " << k;
+            EXPECT_EQ(lanes[i][k], float(100 * i + k)) << i << " " << k;
+        }
+    // RGB is channels 0, 1, 2, both ways.
+    const Channels<3> c = to_channels(Color(1, 2, 3));
+    EXPECT_EQ(c[0], 1.f);
+    EXPECT_EQ(c[1], 2.f);
+    EXPECT_EQ(c[2], 3.f);
+    EXPECT_EQ(to_color(c), Color(1, 2, 3));
+}
+
 TEST(LightingModel, SpecularCountsOnlyWhereTheLightIsInFront) {
     // The lobes themselves are non-zero in each case; the n·l > 0 rule removes them.
     for (Highlight hl : {Highlight::phong, Highlight::blinn}) {
