@@ -1,9 +1,7 @@
 #pragma once
-// Linear RGB colour, a type of its own so that colours and vectors never mix.
-//
-// The lighting model and the shading algorithms use only the operations here
-// (sums, products, scaling, max_channel), never the channels by index, so a
-// sampled-spectrum type with the same operations can replace it.
+// Linear RGB colour, a type of its own so that colours and vectors never mix:
+// the colour of scenes, films and the vertex cache. The lighting model's
+// lanes carry Channels<N> (core/channels.h), of which RGB is N = 3.
 #include <algorithm>
 #include <cmath>
 
