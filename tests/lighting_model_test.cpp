@@ -8,6 +8,7 @@
 #include "lighting/lighting_model.h"
 #include "lighting/shade_lanes.h"
 #include "scene/scene.h"
+#include "test_util.h"
 
 #include <gtest/gtest.h>
 
@@ -113,6 +114,45 @@ TEST(LightingModel, LightTermIsDiffusePlusSpecularTimesIntensity) {
     EXPECT_NEAR(d.r, 0.5 * 0.8 * 2, 1e-6);
     EXPECT_NEAR(d.g, 0.25 * 0.8 * 3, 1e-6);
     EXPECT_NEAR(d.b, 1.0 * 0.8 * 4, 1e-6);
+}
+
+TEST(LightingModel, TermInChannelsIsTheTermOfEachChannel) {
+    // Five channels, a count the RGB renderer never instantiates, each with
+    // its own rd, rs and I. Every value is a multiple of 2^-5 with few bits,
+    // so each product and sum is exact in float and the comparison is exact.
+    Channels<5> rd, rs, intensity;
+    for (int k = 0; k < 5; ++k) {
+        rd[k] = 0.25f * float(k + 1);
+        rs[k] = 0.125f * float(5 - k);
+        intensity[k] = float(2 + k);
+    }
+    const Channels<5> t = eval_term(rd, rs, 0.5f, 0.25f, intensity);
+    for (int k = 0; k < 5; ++k)
+        EXPECT_EQ(double(t[k]), (0.25 * (k + 1) * 0.5 + 0.125 * (5 - k) * 0.25) * (2 + k)) << "channel " << k;
+    // Behind the normal every channel is exactly 0, even with an infinite I.
+    const Channels<5> behind = eval_term(rd, rs, -0.5f, 0.25f, Channels<5>(INFINITY));
+    for (int k = 0; k < 5; ++k) EXPECT_EQ(behind[k], 0.f) << "channel " << k;
+}
+
+TEST(LightingModel, ChannelLanesHoldChannelKOfLaneIAtCKI) {
+    // The lane loops index c[k][i] directly; set and [] must agree with that.
+    ChannelLanes<4> lanes{};
+    for (int i = 0; i < packet_width; ++i) {
+        Channels<4> v;
+        for (int k = 0; k < 4; ++k) v[k] = float(100 * i + k);
+        lanes.set(i, v);
+    }
+    for (int i = 0; i < packet_width; ++i)
+        for (int k = 0; k < 4; ++k) {
+            EXPECT_EQ(lanes.c[k][i], float(100 * i + k)) << i << " " << k;
+            EXPECT_EQ(lanes[i][k], float(100 * i + k)) << i << " " << k;
+        }
+    // RGB is channels 0, 1, 2, both ways.
+    const Channels<3> c = to_channels(Color(1, 2, 3));
+    EXPECT_EQ(c[0], 1.f);
+    EXPECT_EQ(c[1], 2.f);
+    EXPECT_EQ(c[2], 3.f);
+    EXPECT_EQ(to_color(c), Color(1, 2, 3));
 }
 
 TEST(LightingModel, SpecularCountsOnlyWhereTheLightIsInFront) {
@@ -550,7 +590,7 @@ TEST(LightingModel, EvalLightingAtShadePointsMatchesTheModel) {
     Color out[packet_width], per_light[6 * packet_width];
     std::fill(std::begin(per_light), std::end(per_light), Color(-1.f));
     LightingCounts counts;
-    eval_lighting(ctx, f.points, f.active, false, out, per_light, counts);
+    test::eval_lighting_rgb(ctx, f.points, f.active, false, out, per_light, counts);
     EXPECT_EQ(counts.shadow_rays, 0u);
     const double worst = check_lighting(f, out, per_light, false);
     std::printf("eval_lighting (points): largest error %.3g of (rd + rs)·I\n", worst);
@@ -567,13 +607,14 @@ TEST(LightingModel, EvalLightingOnLanesMatchesTheModel) {
         s.active[i] = f.active[i];
     }
     ColorLanes out;
-    Color per_light[6 * packet_width];
-    std::fill(std::begin(per_light), std::end(per_light), Color(-1.f));
+    Channels<3> shares[6 * packet_width];
+    std::fill(std::begin(shares), std::end(shares), Channels<3>(-1.f));
     LightingCounts counts;
-    eval_lighting(ctx, s, false, out, per_light, counts);
+    eval_lighting(ctx, s, false, out, shares, counts);
     EXPECT_EQ(counts.shadow_rays, 0u);
-    Color totals[packet_width];
-    for (int i = 0; i < packet_width; ++i) totals[i] = out[i];
+    Color totals[packet_width], per_light[6 * packet_width];
+    for (int i = 0; i < packet_width; ++i) totals[i] = to_color(out[i]);
+    for (int k = 0; k < 6 * packet_width; ++k) per_light[k] = to_color(shares[k]);
     const double worst = check_lighting(f, totals, per_light, true);
     std::printf("eval_lighting (lanes): largest error %.3g of (rd + rs)·I\n", worst);
 }
@@ -585,7 +626,7 @@ TEST(LightingModel, EvalLightingWithoutHighlightsIsDiffuseOnly) {
     ctx.specular = false;
     Color out[packet_width], per_light[6 * packet_width];
     LightingCounts counts;
-    eval_lighting(ctx, f.points, f.active, false, out, per_light, counts);
+    test::eval_lighting_rgb(ctx, f.points, f.active, false, out, per_light, counts);
     for (Material& m : f.materials) m.specular = Color(0.f);
     check_lighting(f, out, per_light, false);
 }
@@ -602,7 +643,7 @@ TEST(LightingModel, EvalLightingWithAConstantHalfVector) {
     ctx.constant_half[2] = vec3(glm::normalize(dvec3(l) + dvec3(e)));
     Color out[packet_width], per_light[6 * packet_width];
     LightingCounts counts;
-    eval_lighting(ctx, f.points, f.active, false, out, per_light, counts);
+    test::eval_lighting_rgb(ctx, f.points, f.active, false, out, per_light, counts);
     check_lighting(f, out, per_light, false);
 }
 
@@ -625,7 +666,7 @@ TEST(LightingModel, EvalLightingAtTheLightsPositionIsAmbientOnly) {
     Color out[packet_width], per_light[5 * packet_width];
     LightingCounts counts;
     const LightingContext ctx = f.context();
-    eval_lighting(ctx, f.points, active, false, out, per_light, counts);
+    test::eval_lighting_rgb(ctx, f.points, active, false, out, per_light, counts);
     EXPECT_EQ(out[0], f.points[0].material->ambient * f.ambient);
     for (int j : {0, 2, 3, 4}) EXPECT_EQ(per_light[j * packet_width], Color(0.f)) << j;
     ShadeLanes s;
@@ -633,5 +674,5 @@ TEST(LightingModel, EvalLightingAtTheLightsPositionIsAmbientOnly) {
     set_lane(s, 0, f.points[0], true);
     ColorLanes lanes;
     eval_lighting(ctx, s, false, lanes, nullptr, counts);
-    EXPECT_EQ(lanes[0], f.points[0].material->ambient * f.ambient);
+    EXPECT_EQ(to_color(lanes[0]), f.points[0].material->ambient * f.ambient);
 }
