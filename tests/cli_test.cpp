@@ -61,12 +61,6 @@ void expect_contains(const std::string& text, const std::string& part) {
     EXPECT_NE(text.find(part), std::string::npos) << "no \"" << part << "\" in: " << text;
 }
 
-std::set<std::string> listing(const fs::path& dir) {
-    std::set<std::string> names;
-    for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
-    return names;
-}
-
 std::vector<float> read_exr_pixels(const fs::path& file, int& channels) {
     auto in = OIIO::ImageInput::open(file.string());
     if (!in) {

@@ -22,12 +22,6 @@ using namespace glanz::test;
 
 namespace {
 
-std::set<std::string> listing(const fs::path& dir) {
-    std::set<std::string> names;
-    for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
-    return names;
-}
-
 // Sets one of the writer's faults for one scope, so that no other test sees it.
 struct WriteFault {
     WriteFault(std::optional<std::uint64_t>& seam, std::uint64_t bytes) : seam_(seam) { seam_ = bytes; }

@@ -20,6 +20,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -72,6 +73,14 @@ inline void write_text(const fs::path& file, const std::string& text) {
     std::ofstream out(file, std::ios::binary);
     out << text;
     ASSERT_TRUE(out.good()) << "cannot write " << file;
+}
+
+// The names in a directory, to check that nothing (no temporary file) is
+// left beside an output.
+inline std::set<std::string> listing(const fs::path& dir) {
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+    return names;
 }
 
 inline std::string read_bytes(const fs::path& file) {
