@@ -89,22 +89,6 @@ void for_each_polygon(const MeshEmitter& m, bool two_sided, const dvec3& origin,
     for_each_triangle_polygon(m.triangles, two_sided, origin, f);
 }
 
-template <class Shape>
-double cosine_of(const Shape& shape, bool two_sided, const dvec3& p, const dvec3& n) {
-    double sum = 0.0;
-    for_each_polygon(shape, two_sided, p, [&](std::span<const dvec3> v) { sum += eval_polygon_cosine(v, n); });
-    return sum;
-}
-
-template <class Shape>
-double moment_of(const Shape& shape, bool two_sided, const dvec3& p, const dvec3& axis, double m, const dvec3& n) {
-    const bool closed = m == std::floor(m) && m <= max_closed_form_exponent;
-    double sum = 0.0;
-    for_each_polygon(shape, two_sided, p, [&](std::span<const dvec3> v) {
-        sum += closed ? eval_polygon_moment(v, axis, int(m), n) : eval_polygon_moment_fractional(v, axis, m, n);
-    });
-    return sum;
-}
 
 }  // namespace
 
@@ -170,34 +154,31 @@ bool faces(const DiskEmitter& d, const dvec3& p) { return front_faces(d.normal, 
 bool faces(const TriangleEmitter& t, const dvec3& p) { return triangle_faces(t.triangle, p); }
 bool faces(const MeshEmitter&, const dvec3&) { return true; }
 
-double exact_cosine(const QuadEmitter& q, bool two_sided, const dvec3& p, const dvec3& n) {
-    return cosine_of(q, two_sided, p, n);
-}
-double exact_cosine(const DiskEmitter& d, bool two_sided, const dvec3& p, const dvec3& n) {
-    return cosine_of(d, two_sided, p, n);
-}
-double exact_cosine(const TriangleEmitter& t, bool two_sided, const dvec3& p, const dvec3& n) {
-    return cosine_of(t, two_sided, p, n);
-}
-double exact_cosine(const MeshEmitter& m, bool two_sided, const dvec3& p, const dvec3& n) {
-    return cosine_of(m, two_sided, p, n);
+template <class Shape>
+double exact_cosine(const Shape& shape, bool two_sided, const dvec3& p, const dvec3& n) {
+    double sum = 0.0;
+    for_each_polygon(shape, two_sided, p, [&](std::span<const dvec3> v) { sum += eval_polygon_cosine(v, n); });
+    return sum;
 }
 
-double exact_moment(const QuadEmitter& q, bool two_sided, const dvec3& p, const dvec3& axis, double exponent,
-                    const dvec3& n) {
-    return moment_of(q, two_sided, p, axis, exponent, n);
+template <class Shape>
+double exact_moment(const Shape& shape, bool two_sided, const dvec3& p, const dvec3& axis, double m, const dvec3& n) {
+    const bool closed = m == std::floor(m) && m <= max_closed_form_exponent;
+    double sum = 0.0;
+    for_each_polygon(shape, two_sided, p, [&](std::span<const dvec3> v) {
+        sum += closed ? eval_polygon_moment(v, axis, int(m), n) : eval_polygon_moment_fractional(v, axis, m, n);
+    });
+    return sum;
 }
-double exact_moment(const DiskEmitter& d, bool two_sided, const dvec3& p, const dvec3& axis, double exponent,
-                    const dvec3& n) {
-    return moment_of(d, two_sided, p, axis, exponent, n);
-}
-double exact_moment(const TriangleEmitter& t, bool two_sided, const dvec3& p, const dvec3& axis, double exponent,
-                    const dvec3& n) {
-    return moment_of(t, two_sided, p, axis, exponent, n);
-}
-double exact_moment(const MeshEmitter& m, bool two_sided, const dvec3& p, const dvec3& axis, double exponent,
-                    const dvec3& n) {
-    return moment_of(m, two_sided, p, axis, exponent, n);
-}
+
+// The shapes' instances; the templates need the polygon walks above.
+#define GLANZ_EXACT_INTEGRALS(Shape)                                                                     \
+    template double exact_cosine(const Shape&, bool, const dvec3&, const dvec3&);                        \
+    template double exact_moment(const Shape&, bool, const dvec3&, const dvec3&, double, const dvec3&);
+GLANZ_EXACT_INTEGRALS(QuadEmitter)
+GLANZ_EXACT_INTEGRALS(DiskEmitter)
+GLANZ_EXACT_INTEGRALS(TriangleEmitter)
+GLANZ_EXACT_INTEGRALS(MeshEmitter)
+#undef GLANZ_EXACT_INTEGRALS
 
 }  // namespace glanz

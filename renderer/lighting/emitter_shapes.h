@@ -68,21 +68,16 @@ bool faces(const MeshEmitter& m, const glm::dvec3& p);
 
 // ∫ max(0, n·ω) dω over the directions in which p sees an emitting side (the
 // front, or both when two_sided). n unit.
-double exact_cosine(const QuadEmitter& q, bool two_sided, const glm::dvec3& p, const glm::dvec3& n);
-double exact_cosine(const DiskEmitter& d, bool two_sided, const glm::dvec3& p, const glm::dvec3& n);
-double exact_cosine(const TriangleEmitter& t, bool two_sided, const glm::dvec3& p, const glm::dvec3& n);
-double exact_cosine(const MeshEmitter& m, bool two_sided, const glm::dvec3& p, const glm::dvec3& n);
+// One per shape (QuadEmitter, DiskEmitter, TriangleEmitter, MeshEmitter),
+// instantiated in emitter_shapes.cpp.
+template <class Shape>
+double exact_cosine(const Shape& shape, bool two_sided, const glm::dvec3& p, const glm::dvec3& n);
 
 // Arvo's moment ∫ max(0, axis·ω)^exponent dω over the same directions with
 // n·ω > 0: the closed form for integer exponents up to 1024, else the edge
 // quadrature (polygon_integral.h). axis, n unit.
-double exact_moment(const QuadEmitter& q, bool two_sided, const glm::dvec3& p, const glm::dvec3& axis,
-                    double exponent, const glm::dvec3& n);
-double exact_moment(const DiskEmitter& d, bool two_sided, const glm::dvec3& p, const glm::dvec3& axis,
-                    double exponent, const glm::dvec3& n);
-double exact_moment(const TriangleEmitter& t, bool two_sided, const glm::dvec3& p, const glm::dvec3& axis,
-                    double exponent, const glm::dvec3& n);
-double exact_moment(const MeshEmitter& m, bool two_sided, const glm::dvec3& p, const glm::dvec3& axis,
-                    double exponent, const glm::dvec3& n);
+template <class Shape>
+double exact_moment(const Shape& shape, bool two_sided, const glm::dvec3& p, const glm::dvec3& axis, double exponent,
+                    const glm::dvec3& n);
 
 }  // namespace glanz
