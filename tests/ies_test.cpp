@@ -710,3 +710,28 @@ TEST(IesPlot, WritesPngWithNadirAtTheBottom) {
     EXPECT_THROW(write_ies_polar_plot(p, (dir / "missing" / "x.png").string(), params), InputError);
     fs::remove_all(dir);
 }
+
+// Counts that promise more than the file holds, or a table beyond the limit,
+// are input errors before the table is allocated (a 1e6 x 1e6 table would
+// be 8 TB).
+TEST(IesErrors, CountsCheckedBeforeAllocating) {
+    const std::string text = make_ies(good_spec());
+    // 1e6 x 1e6 (each count at its own maximum): the product is over the limit.
+    expect_error_at(replace_line(text, 5, "1 1000 1 1000000 1000000 1 2 0.1 0.2 0"), 5,
+                    "1000000 vertical x 1000000 horizontal angles = 1000000000000 candela values, more than the limit of 4194304");
+    // 2048 x 2048 = 2^22 is at the limit: accepted by the limit, then short of values.
+    expect_error_at(replace_line(text, 5, "1 1000 1 2048 2048 1 2 0.1 0.2 0"), 10,
+                    "file ends early: the counts (line 5) say 2048 vertical and 2048 horizontal angles after 8 more fields, "
+                    "but only 19 values follow");
+    // 2049 x 2048 is one column over.
+    expect_error_at(replace_line(text, 5, "1 1000 1 2049 2048 1 2 0.1 0.2 0"), 5, "more than the limit of 4194304");
+    // Angles that are all there, the table short: 3 vertical angles x 2
+    // horizontal promise 6 values, 5 follow.
+    expect_error_at(replace_line(text, 10, "100 200"), 10,
+                    "file ends early: the counts (line 5) say 3 vertical x 2 horizontal angles, 6 candela values, but only 5 values follow");
+    // A TILT block with a count of 1e6 and two values.
+    Spec s = good_spec();
+    s.tilt = "TILT=INCLUDE";
+    s.tilt_block = "1\n1000000\n0 1";
+    expect_error_at(make_ies(s), 13, "file ends early: the number of TILT angles is 1000000, an angle and a factor each, but only 26 values follow");
+}

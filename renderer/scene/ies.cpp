@@ -123,6 +123,12 @@ public:
         int line;
         return whole(what, min_value, line);
     }
+    // At least n values are still to come, or the file ends early: checked
+    // before a count sizes anything.
+    void need(std::size_t n, const std::string& what) const {
+        const std::size_t left = tokens_.size() - pos_;
+        if (n > left) fail(last_line_, "file ends early: " + what + ", but only " + std::to_string(left) + " values follow");
+    }
     void expect_end(const std::string& counts) const {
         if (pos_ < tokens_.size())
             fail(tokens_[pos_].line, "unexpected value '" + std::string(tokens_[pos_].text) +
@@ -235,7 +241,9 @@ IesProfile parse_ies(std::string_view text, const std::string& name) {
         if (p.tilt_lamp_geometry > 3)
             in.fail(line, "the TILT lamp-to-luminaire geometry must be 1, 2 or 3, got " +
                               std::to_string(p.tilt_lamp_geometry));
-        const int n = in.whole("the number of TILT angles", 0);
+        const int n = in.whole("the number of TILT angles", 0, line);
+        // An angle and a factor each, there before anything is sized by the count.
+        in.need(2 * std::size_t(n), "the number of TILT angles is " + std::to_string(n) + ", an angle and a factor each");
         std::vector<int> angle_lines;
         p.tilt_angles = read_increasing(in, n, "TILT angle", 0, 180, angle_lines);
         for (int i = 0; i < n; ++i) {
@@ -254,8 +262,19 @@ IesProfile parse_ies(std::string_view text, const std::string& name) {
     p.candela_multiplier = in.number("the candela multiplier", line);
     if (!(p.candela_multiplier > 0))
         in.fail(line, "the candela multiplier must be positive, got " + fmt(p.candela_multiplier));
-    const int nv = in.whole("the number of vertical angles", 2);
+    int counts_line;
+    const int nv = in.whole("the number of vertical angles", 2, counts_line);
     const int nh = in.whole("the number of horizontal angles", 1);
+    // The counts size the table: the product is checked against the limit
+    // here, and against the values the file holds before the table is made.
+    const std::size_t values = std::size_t(nv) * std::size_t(nh);
+    if (values > max_ies_values)
+        in.fail(counts_line, "the counts say " + std::to_string(nv) + " vertical x " + std::to_string(nh) +
+                                 " horizontal angles = " + std::to_string(values) +
+                                 " candela values, more than the limit of " + std::to_string(max_ies_values));
+    in.need(8 + std::size_t(nv) + std::size_t(nh), "the counts (line " + std::to_string(counts_line) + ") say " +
+                                                       std::to_string(nv) + " vertical and " + std::to_string(nh) +
+                                                       " horizontal angles after 8 more fields");
     p.photometric_type = in.whole("the photometric type", 1, line);
     if (p.photometric_type == 2 || p.photometric_type == 3)
         in.fail(line, std::string("photometric type ") + (p.photometric_type == 2 ? "B (2)" : "A (3)") +
@@ -281,7 +300,9 @@ IesProfile parse_ies(std::string_view text, const std::string& name) {
     p.symmetry = horizontal_symmetry(in, p.horizontal_deg, h_lines);
 
     const double factor = p.candela_multiplier * p.ballast_factor * p.ballast_lamp_factor;
-    p.candela.resize(size_t(nv) * nh);
+    in.need(values, "the counts (line " + std::to_string(counts_line) + ") say " + std::to_string(nv) + " vertical x " +
+                        std::to_string(nh) + " horizontal angles, " + std::to_string(values) + " candela values");
+    p.candela.resize(values);
     for (int h = 0; h < nh; ++h) {
         for (int v = 0; v < nv; ++v) {
             const std::string where = "horizontal angle " + fmt(p.horizontal_deg[h]) + ", vertical angle " +

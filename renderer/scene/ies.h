@@ -34,6 +34,7 @@
 // Errors are glanz::InputError with "<file>:<line>: <what is wrong>".
 #include "core/math.h"
 
+#include <cstddef>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -84,6 +85,11 @@ struct IesProfile {
     std::vector<double> candela;
     IesSymmetry symmetry = IesSymmetry::single_plane;
 };
+
+// The most candela values a table may hold (vertical x horizontal angles):
+// 2^22, 32 MiB of doubles, 64 times a 1-degree grid over the sphere
+// (181 x 361); more is an input error before anything is allocated.
+constexpr std::size_t max_ies_values = std::size_t(1) << 22;
 
 // Parses the text of an IES file; `name` is used in messages.
 IesProfile parse_ies(std::string_view text, const std::string& name);
