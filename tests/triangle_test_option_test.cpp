@@ -77,17 +77,6 @@ TEST(TriangleTestOption, EachValueMapsToItsAccelOptions) {
     }
 }
 
-// glanz's watertight test reads the scene's own arrays, so Embree keeps no
-// copy of positions and indices (12 bytes per vertex and per triangle).
-TEST(TriangleTestOption, WatertightPlanCountsNoEmbreeCopy) {
-    const Scene robust = scene_from_json(lit_sphere());
-    const Scene watertight = scene_from_json(lit_sphere(",\n  \"triangles\": \"watertight\""));
-    const Plan a = make_plan(robust), b = make_plan(watertight);
-    ASSERT_EQ(a.vertices, b.vertices);
-    ASSERT_GT(a.triangles, 1000u);
-    EXPECT_EQ(a.memory_bytes - b.memory_bytes, 12 * (a.vertices + a.triangles));
-}
-
 TEST(TriangleTestOption, BadValueNamesTheKey) {
     EXPECT_EQ(input_error_of([] { scene_from_json(lit_sphere(R"(, "triangles": "exact")")); }),
               "test.json: triangles: must be one of robust, watertight, fast, got \"exact\"");

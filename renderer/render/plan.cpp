@@ -56,15 +56,23 @@ Plan make_plan(const Scene& s) {
             case Aov::lights: p.aov_lights = true; break;
         }
     }
-    // Memory: meshes in our arrays (positions, normals, indices), Embree's
-    // copy of positions and indices (none with glanz's watertight test, which
-    // reads our arrays), a BVH of about 40 bytes per triangle, the film and
-    // every AOV layer, the vertex cache.
+    // Memory, as the peak resident size of a render measured by
+    // /usr/bin/time (docs/performance.md): the process itself (libraries,
+    // threads, a trivial scene: 138 MiB), the meshes in our arrays
+    // (positions and normals, indices), Embree's copy of positions and
+    // indices (none with glanz's watertight test, which reads our arrays),
+    // the BVH at the peak of its build (94 bytes per triangle for Embree's
+    // triangles, 136 for the watertight test's user geometry with its
+    // padded boxes), the film and every AOV layer with the image's copy and
+    // encoding in memory (2.25 times the layers, as measured for EXR with
+    // every AOV), the vertex cache.
     const std::size_t pixels = std::size_t(s.image.width) * s.image.height;
     std::size_t layers = 3 + (p.aov_depth ? 1 : 0) + (p.aov_normal ? 3 : 0) + (p.aov_position ? 3 : 0) +
                          (p.aov_albedo ? 3 : 0) + (p.aov_object ? 1 : 0) + (p.aov_lights ? 3 * s.lights.size() : 0);
-    const std::size_t copies = s.triangles == TriangleTest::watertight ? 1 : 2;
-    p.memory_bytes = p.vertices * (12 + copies * 12) + p.triangles * (copies * 12 + 40) + pixels * layers * 4 * 2;
+    const bool watertight = s.triangles == TriangleTest::watertight;
+    const std::size_t copies = watertight ? 0 : 1, bvh = watertight ? 136 : 94;
+    p.memory_bytes = (std::size_t(138) << 20) + p.vertices * (24 + copies * 12) + p.triangles * (12 + copies * 12 + bvh) +
+                     pixels * layers * 4 * 9 / 4;
     if (p.vertex_lighting) p.memory_bytes += p.vertices * 12 * 2 * (1 + (p.aov_lights ? s.lights.size() : 0));
     return p;
 }
