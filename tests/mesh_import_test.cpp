@@ -272,5 +272,87 @@ TEST(GltfCheck, LeavesOtherFormatsAndValidFilesAlone) {
         check_gltf(models / f, where);
 }
 
+
+// ---- formats that make geometry from a parameter --------------------------------
+
+// The message of the import's InputError, in-process and through the helper
+// alike (the checks run before Assimp, wherever the import runs).
+std::string import_error(const fs::path& f, bool isolated) {
+    return input_error_of([&] { import_mesh_file(f, where, {.isolated = isolated}); });
+}
+
+// NFF's `tess t` makes every sphere an icosphere of 20·4^t triangles: tess
+// 10 from an 18-byte file made Assimp allocate 3.7 GB. Above the bound of 8
+// the file is refused before Assimp reads it; tess 8 itself is read, and
+// the sphere has 20·4^8 triangles (every subdivision splits each of the 20
+// faces of the icosahedron in four).
+TEST(ImportExpansion, NffTessellationIsBounded) {
+    TempDir dir;
+    write_text(dir / "t10.nff", "tess 10\ns 0 0 0 1\n");
+    write_text(dir / "t8.nff", "tess 8\ns 0 0 0 1\n");
+    write_text(dir / "huge.nff", "tess 4294967295\ns 0 0 0 1\n");
+    for (bool isolated : {false, true}) {
+        EXPECT_EQ(import_error(dir / "t10.nff", isolated),
+                  where + ": NFF file " + (dir / "t10.nff").string() +
+                      ":1: tess 10 exceeds the limit of 8 (a sphere of tess t has 20·4^t triangles)");
+        EXPECT_NE(import_error(dir / "huge.nff", isolated).find("tess 4294967295 exceeds the limit of 8"), std::string::npos);
+    }
+    const ImportedFile f = import_mesh_file(dir / "t8.nff", where);
+    std::size_t triangles = 0;
+    for (const ImportedMesh& m : f.meshes) triangles += m.mesh.triangles.size();
+    EXPECT_EQ(triangles, 20u << 16);
+}
+
+// Counts that size Assimp's arrays before the lines they count are read: an
+// NFF polygon of 4e9 vertices (48 GB of positions) and AC3D's numvert,
+// numsurf and refs; AC3D's subdivision levels above 4.
+TEST(ImportExpansion, CountsBeyondTheFileAndDeepSubdivisionAreRefused) {
+    TempDir dir;
+    write_text(dir / "p.nff", "p 4000000000\n0 0 0\n1 0 0\n0 1 0\n");
+    EXPECT_EQ(import_error(dir / "p.nff", false),
+              where + ": NFF file " + (dir / "p.nff").string() + ":1: the polygon has 4000000000 vertices, but only 3 lines follow");
+    write_text(dir / "pp.nff", "pp 3\n0 0 0 0 0 1\n1 0 0 0 0 1\n");
+    EXPECT_NE(import_error(dir / "pp.nff", false).find(":1: the polygon has 3 vertices, but only 2 lines follow"), std::string::npos);
+    const std::string ac = "AC3D\nMATERIAL \"m\" rgb 1 1 1  amb 0.2 0.2 0.2  emis 0 0 0  spec 0 0 0  shi 10  trans 0\n"
+                           "OBJECT world\nkids 1\nOBJECT poly\nSUBDIV\nnumvert 4\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n"
+                           "numsurf 1\nSURF 0x10\nmat 0\nrefs 4\n0 0 0\n1 1 0\n2 1 1\n3 0 1\nkids 0\n";
+    auto ac_with = [&](const std::string& from, const std::string& to) {
+        std::string t = ac;
+        t.replace(t.find(from), from.size(), to);
+        return t;
+    };
+    write_text(dir / "ok.ac", ac_with("SUBDIV\n", "subdiv 4\n"));
+    EXPECT_FALSE(import_mesh_file(dir / "ok.ac", where).meshes.empty());
+    write_text(dir / "s5.ac", ac_with("SUBDIV\n", "subdiv 5\n"));
+    EXPECT_EQ(import_error(dir / "s5.ac", false),
+              where + ": AC3D file " + (dir / "s5.ac").string() +
+                  ":6: subdiv 5 exceeds the limit of 4 (each level of subdivision makes four times the faces)");
+    write_text(dir / "v.ac", ac_with("numvert 4", "numvert 4000000000"));
+    EXPECT_NE(import_error(dir / "v.ac", false).find(":7: numvert 4000000000 counts more than the 13 lines that follow"),
+              std::string::npos);
+    write_text(dir / "s.ac", ac_with("numsurf 1", "numsurf 4000000000"));
+    EXPECT_NE(import_error(dir / "s.ac", false).find(":12: numsurf 4000000000 counts more than the"), std::string::npos);
+    write_text(dir / "r.ac", ac_with("refs 4", "refs 4000000000"));
+    EXPECT_NE(import_error(dir / "r.ac", true).find(":15: refs 4000000000 counts more than the 5 lines that follow"),
+              std::string::npos);
+}
+
+// What no check catches meets the helper's memory limit (1 GiB + 64 times
+// the file): an NFF2 object that announces 3e7 vertices makes Assimp
+// reserve 1.6 GB for them before it reads one (and fill 1.6 GB without the
+// limit). The limit turns that into an input error naming the limit.
+// Not under AddressSanitizer, where the helper has no memory limit.
+TEST(ImportExpansion, TheHelperStopsAtItsMemoryLimit) {
+#if defined(__SANITIZE_ADDRESS__)
+    GTEST_SKIP() << "the helper has no memory limit under AddressSanitizer";
+#endif
+    TempDir dir;
+    write_text(dir / "v.nff", "nff\nversion 2.0\nobj\n30000000\n0 0 0\n1 0 0\n0 1 0\n1\n3 0 1 2\n");
+    const std::string e = import_error(dir / "v.nff", true);
+    EXPECT_EQ(e, where + ": " + (dir / "v.nff").string() + ": the mesh importer needs more memory than its limit of " +
+                     std::to_string((import_memory_limit(fs::file_size(dir / "v.nff"))) >> 20) +
+                     " MiB for this file (1 GiB + 64 times its size)");
+    EXPECT_EQ(import_memory_limit(fs::file_size(dir / "v.nff")) >> 20, 1024u);
+}
 }  // namespace
 }  // namespace glanz::test

@@ -3,15 +3,51 @@
 // checks and writes the meshes, or the input error (its location named by
 // WHERE), to standard output in the reply format that glanz reads. Not meant
 // to be run by hand.
+#include "core/error.h"
 #include "scene/isolated_import.h"
 
-#include <cstdio>
+#include <sys/resource.h>
 #include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <new>
+#include <string>
+
+#if defined(__SANITIZE_ADDRESS__)
+#define GLANZ_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define GLANZ_ASAN 1
+#endif
+#endif
 
 int main(int argc, char** argv) {
     if (argc != 3) {
         std::fprintf(stderr, "usage: glanz-import FILE WHERE (run by glanz to read a mesh file)\n");
         return 2;
     }
-    glanz::serve_import([&] { return glanz::import_mesh_file(argv[1], argv[2], {.isolated = false}); }, STDOUT_FILENO);
+    // RLIMIT_DATA, not RLIMIT_AS: it counts what the process allocates (the
+    // heap and private writable mappings, where every allocation of
+    // Assimp's lands) and not the libraries' code or reserved address
+    // space, so the limit means the same whatever the program links.
+    // AddressSanitizer maps terabytes of shadow memory, which either limit
+    // would refuse: there the sanitizer's own checks stand in.
+    std::error_code ec;
+    const std::uintmax_t limit = glanz::import_memory_limit(std::filesystem::file_size(argv[1], ec));
+#ifndef GLANZ_ASAN
+    const rlimit rl{rlim_t(limit), rlim_t(limit)};
+    ::setrlimit(RLIMIT_DATA, &rl);
+#endif
+    glanz::serve_import(
+        [&] {
+            try {
+                return glanz::import_mesh_file(argv[1], argv[2], {.isolated = false});
+            } catch (const std::bad_alloc&) {
+                throw glanz::InputError(std::string(argv[2]) + ": " + argv[1] +
+                                        ": the mesh importer needs more memory than its limit of " +
+                                        std::to_string(limit >> 20) + " MiB for this file (1 GiB + 64 times its size)");
+            }
+        },
+        STDOUT_FILENO);
 }

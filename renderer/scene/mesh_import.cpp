@@ -10,6 +10,7 @@
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -132,6 +133,64 @@ void check_counts_fit(const std::filesystem::path& file, const std::function<voi
              " bytes can hold");
 }
 
+// The lines of a text file, lowercased, for check_expansion.
+std::vector<std::string> read_lines(const std::filesystem::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);) {
+        std::transform(line.begin(), line.end(), line.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
+        lines.push_back(std::move(line));
+    }
+    return lines;
+}
+
+// Some of Assimp's readers make geometry from a parameter rather than from
+// data: NFF's `tess t` gives every later sphere 20·4^t triangles (an
+// 18-byte file with tess 10 made Assimp allocate 3.7 GB), AC3D's `subdiv n`
+// subdivides an object n times (4^n times the faces), and counts in NFF
+// (`p n`) and AC3D (`numvert`, `numsurf`, `refs`) size arrays before the
+// lines they count are read. The parameters are bounded and each count must
+// not exceed the lines left in the file, before Assimp reads it. Told by the
+// extension, as Assimp picks these readers (AC3D also by its magic word).
+void check_expansion(const std::filesystem::path& file, const std::string& ext,
+                     const std::function<void(const std::string&)>& fail) {
+    std::string head(4, '\0');
+    std::ifstream(file, std::ios::binary).read(head.data(), 4);
+    const bool nff = ext == ".nff" || ext == ".enff";
+    const bool ac3d = ext == ".ac" || ext == ".acc" || ext == ".ac3d" || head == "AC3D";
+    if (!nff && !ac3d) return;
+    const std::vector<std::string> lines = read_lines(file);
+    const std::string name = (nff ? "NFF file " : "AC3D file ") + file.string();
+    auto at = [&](std::size_t i) { return name + ":" + std::to_string(i + 1) + ": "; };
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+        std::istringstream ls(lines[i]);
+        std::string word;
+        long double n = 0;
+        if (!(ls >> word)) continue;
+        const std::size_t left = lines.size() - i - 1;
+        // The NFF reader takes any line that starts with 'p' for a polygon,
+        // its count after the 'p' ("pp": after both; "tpp": after the word).
+        const std::string& l = lines[i];
+        if (nff && (l[0] == 'p' || l.rfind("tpp", 0) == 0)) {
+            std::istringstream cs(l.substr(l[0] == 't' ? 3 : l.size() > 1 && l[1] == 'p' ? 2 : 1));
+            if (cs >> n && n > (long double)left)
+                fail(at(i) + "the polygon has " + std::to_string((unsigned long long)n) + " vertices, but only " +
+                     std::to_string(left) + " lines follow");
+            continue;
+        }
+        if (!(ls >> n)) continue;
+        if (nff && word == "tess" && n > max_nff_tess)
+            fail(at(i) + "tess " + std::to_string((unsigned long long)std::min(n, 1e18L)) + " exceeds the limit of " +
+                 std::to_string(max_nff_tess) + " (a sphere of tess t has 20·4^t triangles)");
+        if (ac3d && word == "subdiv" && n > max_ac3d_subdiv)
+            fail(at(i) + "subdiv " + std::to_string((unsigned long long)std::min(n, 1e18L)) + " exceeds the limit of " +
+                 std::to_string(max_ac3d_subdiv) + " (each level of subdivision makes four times the faces)");
+        if (ac3d && (word == "numvert" || word == "numsurf" || word == "refs") && n > (long double)left)
+            fail(at(i) + word + " " + std::to_string((unsigned long long)std::min(n, 1e18L)) + " counts more than the " +
+                 std::to_string(left) + " lines that follow");
+    }
+}
+
 // Merges vertices with bit-identical position and normal (what a file
 // repeats per face, e.g. OBJ's v/vn pairs) so that averaged normals see the
 // faces around a vertex, and drops vertices no triangle uses.
@@ -181,6 +240,7 @@ ImportedFile import_in_process(const std::filesystem::path& file, const std::str
     std::string ext = file.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
     check_counts_fit(file, fail);
+    check_expansion(file, ext, fail);
     check_gltf(file, where);
     Assimp::Importer importer;
     // As few of Assimp's own steps as possible: Debian builds it with its
@@ -194,6 +254,9 @@ ImportedFile import_in_process(const std::filesystem::path& file, const std::str
     // - no normal generation: the scene chooses its normals.
     const unsigned flags = aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure;
     const aiScene* s = importer.ReadFile(file.string(), flags);
+    // Assimp turns an exception into its error text: out of memory (the
+    // helper's limit) is told apart, for the helper to report it as such.
+    if (!s && std::string(importer.GetErrorString()) == std::bad_alloc().what()) throw std::bad_alloc();
     if (!s) fail("cannot import mesh " + file.string() + ": " + importer.GetErrorString());
     if (s->mFlags & AI_SCENE_FLAGS_INCOMPLETE) fail("mesh file is incomplete: " + file.string());
 
@@ -243,7 +306,19 @@ ImportedFile import_in_process(const std::filesystem::path& file, const std::str
     return out;
 }
 
+std::atomic<std::size_t> imports_started{0};
+
 }  // namespace
+
+std::size_t mesh_imports_started() { return imports_started.load(); }
+
+// 10 s and 2 s per MiB: Assimp read OBJ, binary PLY and STL files of 13 to
+// 36 MB at 3.4 to 8 MiB/s on a loaded machine, so a file gets about seven
+// times what it needs; the peak sizes were 5.7 to 7 times the file, so the
+// memory limit leaves nine times that above 1 GiB.
+double import_time_limit(std::uintmax_t bytes) { return 10 + 2 * double(bytes) / double(1 << 20); }
+
+std::uintmax_t import_memory_limit(std::uintmax_t bytes) { return (std::uintmax_t(1) << 30) + 64 * bytes; }
 
 ImportedFile import_mesh_file(const std::filesystem::path& file, const std::string& where,
                               const MeshImportParams& params) {
@@ -252,9 +327,9 @@ ImportedFile import_mesh_file(const std::filesystem::path& file, const std::stri
     std::error_code ec;
     if (!std::filesystem::is_regular_file(file, ec)) fail("mesh file not found: " + file.string());
     if (!std::ifstream(file).good()) fail("mesh file not readable: " + file.string());
+    ++imports_started;
     if (!params.isolated) return import_in_process(file, where);
-    const double mib = double(std::filesystem::file_size(file, ec)) / double(1 << 20);
-    const double timeout = params.timeout > 0 ? params.timeout : 60 + mib;
+    const double timeout = params.timeout > 0 ? params.timeout : import_time_limit(std::filesystem::file_size(file, ec));
     const std::string helper = import_helper_path();
     if (!helper.empty())
         if (std::optional<ImportedFile> f = run_isolated({helper, file.string(), where}, where, file.string(), timeout))
@@ -265,6 +340,19 @@ ImportedFile import_mesh_file(const std::filesystem::path& file, const std::stri
     if (helper.empty())
         std::call_once(warned, [] { std::fprintf(stderr, "glanz: warning: glanz-import not found; meshes are imported in-process\n"); });
     return import_in_process(file, where);
+}
+
+}  // namespace glanz
+
+namespace glanz {
+
+const ImportedFile& MeshImportCache::get(const std::filesystem::path& file, const std::string& where) {
+    std::error_code ec;
+    const std::filesystem::path canonical = std::filesystem::canonical(file, ec);
+    // A path that does not resolve fails in the import, which names the error.
+    const auto key = std::make_tuple(ec ? file.string() : canonical.string(), params_.isolated, params_.timeout);
+    if (const auto it = files_.find(key); it != files_.end()) return it->second;
+    return files_.emplace(key, import_mesh_file(file, where, params_)).first->second;
 }
 
 }  // namespace glanz

@@ -7,8 +7,11 @@
 // (`normals: file | average | face`).
 #include "scene/scene.h"
 
+#include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace glanz {
@@ -30,9 +33,35 @@ struct MeshImportParams {
     // memory error inside it becomes an InputError instead of ending glanz.
     // Starting the helper costs per file (docs/robustness.md, mesh import).
     bool isolated = true;
-    // Seconds the helper may take before it is stopped; 0: 60 s plus 1 s per
-    // MiB of the file, far more than Assimp needs (about 10 MiB/s on OBJ).
+    // Seconds the helper may take before it is stopped; 0: import_time_limit.
     double timeout = 0;
+};
+
+// Bounds on the parameters that make geometry from nothing (checked before
+// Assimp reads the file): NFF's sphere tessellation (20·4^8 = 1.3 M
+// triangles a sphere) and AC3D's subdivision levels (256 times the faces).
+constexpr int max_nff_tess = 8;
+constexpr int max_ac3d_subdiv = 4;
+
+// What the import helper may take for a file of `bytes`, fitted to the file:
+// the time, and the memory it may allocate (RLIMIT_DATA, set by the helper
+// on itself; see docs/robustness.md for the measurements behind both).
+double import_time_limit(std::uintmax_t bytes);
+std::uintmax_t import_memory_limit(std::uintmax_t bytes);
+
+// Each distinct file (the same canonical path, read with the same
+// MeshImportParams) is imported once per scene: objects that use one file
+// copy its meshes from here instead of starting the import again.
+class MeshImportCache {
+public:
+    explicit MeshImportCache(const MeshImportParams& params) : params_(params) {}
+    // As import_mesh_file; `where` names the first use in messages.
+    const ImportedFile& get(const std::filesystem::path& file, const std::string& where);
+    void clear() { files_.clear(); }
+
+private:
+    MeshImportParams params_;
+    std::map<std::tuple<std::string, bool, double>, ImportedFile> files_;
 };
 
 // `where` names the scene location for messages ("scene.json: objects[3].file").
@@ -41,5 +70,9 @@ struct MeshImportParams {
 // without triangles.
 ImportedFile import_mesh_file(const std::filesystem::path& file, const std::string& where,
                               const MeshImportParams& params = {});
+
+// How many imports import_mesh_file has started in this process (each
+// starts a helper, when isolated): what MeshImportCache saves is counted.
+std::size_t mesh_imports_started();
 
 }  // namespace glanz
