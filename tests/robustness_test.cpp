@@ -1270,6 +1270,20 @@ TEST(Limits, TotalTriangleCountIsBoundedBeforeAllocation) {
     EXPECT_EQ(max_scene_triangles, std::size_t(8) * 2 * std::size_t(max_sphere_segments));
 }
 
+// Each sphere is within its own limit, together they are not: nine of the
+// largest (2²³ triangles each, 2²⁶ for eight) are refused at the ninth
+// before any is made (the first eight took 1.8 GB when the count ran
+// object by object).
+TEST(Limits, SpheresTogetherOverTheLimitAreRefusedBeforeAnyIsMade) {
+    const ProbeResult baseline = probe_load(R"({"objects": [{"shape": "sphere", "segments": [8, 4]}]})");
+    ASSERT_EQ(baseline.error, "");
+    std::string nine = R"({"objects": [)";
+    for (int i = 0; i < 9; ++i) nine += std::string(i ? ", " : "") + R"({"shape": "sphere", "segments": [2048, 2048]})";
+    nine += "]}";
+    const ProbeResult r = probe_load(nine);
+    expect_rejected_unallocated(r, baseline, "objects[8]: the scene would have 75497472 triangles, more than the limit of 67108864");
+}
+
 // A mesh file is counted against the same limit right after it is read (its
 // size bounds what the reader can allocate). One 14-sided polygon in a PLY
 // file becomes a fan of 12 triangles: a limit of 12 takes it, 11 does not.

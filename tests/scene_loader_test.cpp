@@ -2,12 +2,15 @@
 // file and the JSON path; --set overrides; the documented defaults; the
 // normals of the procedural shapes.
 #include "scene/overrides.h"
+#include "scene/mesh_import.h"
 #include "scene/shapes.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <variant>
 
 using namespace glanz;
@@ -525,5 +528,40 @@ TEST(SceneJsonText, LoadingIsLinearInTheMembersOfOneObject) {
     EXPECT_LT(seconds, 10.0);
 }
 
+
+// Objects that use one mesh file import it once, whatever the path's
+// spelling (./, .., a symbolic link) and whether an object or an area light
+// uses it; each object still gets its own copy, placed by its transform.
+// A second file is a second import. 2 600 objects of one OBJ took 32 s when
+// each started its own import helper.
+TEST(SceneLoaderMeshes, EachDistinctFileIsImportedOnce) {
+    const TempDir dir;
+    fs::create_directory(dir / "sub");
+    write_text(dir / "tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    write_text(dir / "other.obj", "v 0 0 0\nv 2 0 0\nv 0 2 0\nf 1 2 3\n");
+    fs::create_symlink(dir / "tri.obj", dir / "link.obj");
+    const char* spellings[] = {"tri.obj", "./tri.obj", "sub/../tri.obj", "link.obj"};
+    Json j = Json::parse(R"({"lights": [{"type": "mesh", "file": "tri.obj", "intensity": 1}]})");
+    const int n = 300;
+    for (int i = 0; i < n; ++i)
+        j["objects"].push_back({{"shape", "mesh"}, {"file", spellings[i % 4]}, {"translate", {i, 0, 0}}});
+    std::size_t before = mesh_imports_started();
+    const Scene s = load_scene_json(j, "test.json", dir.path());
+    EXPECT_EQ(mesh_imports_started() - before, 1u);
+    ASSERT_EQ(s.meshes.size(), std::size_t(n) + 1);  // and the emitter
+    for (int i = 0; i < n; ++i) {
+        const Mesh& m = s.meshes[i];
+        ASSERT_EQ(m.triangles.size(), 1u);
+        // The file's vertices moved by (i, 0, 0): small integers, exact in float.
+        std::vector<vec3> p = m.positions;
+        std::sort(p.begin(), p.end(), [](const vec3& a, const vec3& b) { return std::tie(a.x, a.y) < std::tie(b.x, b.y); });
+        EXPECT_EQ(p, (std::vector<vec3>{{float(i), 0, 0}, {float(i), 1, 0}, {float(i + 1), 0, 0}})) << i;
+    }
+    j["objects"][1]["file"] = "other.obj";
+    before = mesh_imports_started();
+    const Scene two = load_scene_json(j, "test.json", dir.path());
+    EXPECT_EQ(mesh_imports_started() - before, 2u);
+    EXPECT_EQ(two.meshes[1].positions.size(), 3u);
+}
 }  // namespace
 }  // namespace glanz::test

@@ -180,7 +180,7 @@ Falloff read_falloff(const Field& f) {
 // An area light: the emitter's geometry, intensity I (L = I/A) or radiance L,
 // and how it is sampled. `visible` reports whether the camera sees it.
 AreaLight read_area_light(Object& o, const std::string& type, const std::filesystem::path& base_dir, bool& visible,
-                          const ColorReader& cr, Spectrum& spectrum, const MeshImportParams& mesh_import) {
+                          const ColorReader& cr, Spectrum& spectrum, MeshImportCache& imports) {
     AreaLightParams p;
     const bool by_i = o.has("intensity"), by_l = o.has("radiance");
     if (by_i == by_l) o.self().fail("give exactly one of \"intensity\" (I, with L = I/A) and \"radiance\" (L)");
@@ -216,7 +216,7 @@ AreaLight read_area_light(Object& o, const std::string& type, const std::filesys
             Field sf = o["scale"];
             t.scale = sf.value.is_number() ? vec3(float(sf.number())) : sf.vector();
         }
-        const ImportedFile imp = import_mesh_file(base_dir / file.string(), file.file + ": " + file.path, mesh_import);
+        const ImportedFile& imp = imports.get(base_dir / file.string(), file.file + ": " + file.path);
         std::vector<AreaTriangle> tris;
         for (ImportedMesh im : imp.meshes) {
             apply_transform(im.mesh, t);
@@ -234,7 +234,7 @@ AreaLight read_area_light(Object& o, const std::string& type, const std::filesys
 
 // `spectrum` receives the spectrum of the light's colour (spectral mode).
 Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible, const ColorReader& cr,
-                 Spectrum& spectrum, const MeshImportParams& mesh_import) {
+                 Spectrum& spectrum, MeshImportCache& imports) {
     visible = false;
     const std::string type = o["type"].string();
     auto shadows = [&] { return o.has("shadows") ? o["shadows"].boolean() : true; };
@@ -291,7 +291,7 @@ Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible,
         l.shadows = shadows();
         light = l;
     } else if (type == "quad" || type == "disk" || type == "triangle" || type == "mesh") {
-        light = read_area_light(o, type, base_dir, visible, cr, spectrum, mesh_import);
+        light = read_area_light(o, type, base_dir, visible, cr, spectrum, imports);
         // The spectrum of L: the file's intensity spectrum divided by the area.
         const AreaLight& al = std::get<AreaLight>(light);
         if (cr.spectral && o.has("intensity")) spectrum = scale_spectrum(spectrum, 1.0 / al.area);
@@ -367,6 +367,20 @@ void set_normal_recipe(Mesh& m, const ObjectCommon& c, bool has_file_normals, co
     m.terminator_offset = c.terminator_offset;
 }
 
+// A sphere's [u, v] segments.
+std::pair<int, int> read_segments(Object& o, const std::string& file) {
+    int u = 64, v = 32;
+    if (o.has("segments")) {
+        Field f = o["segments"];
+        if (!f.value.is_array() || f.value.size() != 2) f.fail("must be [u, v], got " + f.shown());
+        u = Field{f.value[0], index_path(f.path, 0), file}.integer(3, 1 << 16);
+        v = Field{f.value[1], index_path(f.path, 1), file}.integer(2, 1 << 16);
+        if (long(u) * v > max_sphere_segments)
+            f.fail("u·v = " + std::to_string(long(u) * v) + " exceeds the limit of " + std::to_string(max_sphere_segments));
+    }
+    return {u, v};
+}
+
 struct Loader {
     std::string file;
     std::filesystem::path base_dir;
@@ -374,7 +388,7 @@ struct Loader {
     std::map<std::string, int> material_index;
     Shading default_shading;
     int default_material = -1;
-    MeshImportParams mesh_import;
+    MeshImportCache imports;
     std::size_t max_triangles = max_scene_triangles;
     std::size_t triangles = 0;  // so far, against max_triangles
 
@@ -396,6 +410,26 @@ struct Loader {
             throw InputError(where + ": the scene would have " + std::to_string(triangles + n) +
                              " triangles, more than the limit of " + std::to_string(max_triangles));
         triangles += n;
+    }
+
+    // Every tessellated sphere's triangles (2uv, an upper bound), counted
+    // before any object is made: each sphere may be within its own limit
+    // while together they are not. An object that cannot be read here is
+    // skipped: read_object rejects it before it tessellates anything.
+    void count_spheres(const Field& objects) {
+        for (std::size_t i = 0; i < objects.value.size(); ++i) {
+            const Field f{objects.value[i], index_path(objects.path, i), file};
+            std::size_t n = 0;
+            try {
+                Object o(f);
+                if (o["shape"].string() != "sphere" || (o.has("exact") && o["exact"].boolean())) continue;
+                const auto [u, v] = read_segments(o, file);
+                n = 2 * std::size_t(u) * std::size_t(v);
+            } catch (const InputError&) {
+                continue;
+            }
+            count_triangles(n, file + ": " + f.path);
+        }
     }
 
     void add_mesh(Mesh m, const ObjectCommon& c, int material, bool has_file_normals, const std::string& where,
@@ -445,15 +479,7 @@ struct Loader {
         if (shape == "sphere") {
             const vec3 center = o.has("center") ? o["center"].vector() : vec3(0.f);
             const float radius = o.has("radius") ? float(o["radius"].number(0, max_coordinate, true)) : 1.f;
-            int u = 64, v = 32;
-            if (o.has("segments")) {
-                Field f = o["segments"];
-                if (!f.value.is_array() || f.value.size() != 2) f.fail("must be [u, v], got " + f.shown());
-                u = Field{f.value[0], index_path(f.path, 0), file}.integer(3, 1 << 16);
-                v = Field{f.value[1], index_path(f.path, 1), file}.integer(2, 1 << 16);
-                if (long(u) * v > max_sphere_segments)
-                    f.fail("u·v = " + std::to_string(long(u) * v) + " exceeds the limit of " + std::to_string(max_sphere_segments));
-            }
+            const auto [u, v] = read_segments(o, file);
             // `segments` was read above even for an exact sphere: it may stay
             // when a sweep switches a sphere to exact with --set.
             const bool exact = o.has("exact") && o["exact"].boolean();
@@ -470,7 +496,7 @@ struct Loader {
                 sp.two_sided = c.two_sided;
                 scene.spheres.push_back(sp);
             } else {
-                count_triangles(2 * std::size_t(u) * std::size_t(v), where);  // an upper bound, before allocating
+                // Counted with the other spheres before any was made (count_spheres).
                 add_mesh(make_uv_sphere(center, radius, u, v), c, material >= 0 ? material : fallback_material(), true, where,
                          true);
             }
@@ -485,14 +511,14 @@ struct Loader {
         } else if (shape == "mesh") {
             Field f = o["file"];
             const std::filesystem::path path = base_dir / f.string();
-            ImportedFile imp = import_mesh_file(path, file + ": " + f.path, mesh_import);
+            const ImportedFile& imp = imports.get(path, file + ": " + f.path);
             if (imp.skipped_nonfinite)
                 scene.warnings.push_back(where + ": skipped " + std::to_string(imp.skipped_nonfinite) +
                                          " triangles with NaN or Inf vertices");
             if (imp.skipped_non_triangles)
                 scene.warnings.push_back(where + ": ignored " + std::to_string(imp.skipped_non_triangles) + " points and lines");
             std::vector<int> slot_material(imp.materials.size(), -1);
-            for (ImportedMesh& im : imp.meshes) {
+            for (const ImportedMesh& im : imp.meshes) {
                 int mat = material;
                 if (mat < 0 && im.material_slot >= 0) {
                     int& sm = slot_material[im.material_slot];
@@ -503,7 +529,7 @@ struct Loader {
                     mat = sm;
                 }
                 const bool has_normals = !im.mesh.normals.empty();
-                add_mesh(std::move(im.mesh), c, mat >= 0 ? mat : fallback_material(), has_normals, where);
+                add_mesh(im.mesh, c, mat >= 0 ? mat : fallback_material(), has_normals, where);
             }
         } else {
             o["shape"].fail("must be one of sphere, quad, box, mesh, got \"" + shape + "\"");
@@ -541,7 +567,7 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
         // checked by the parser, so it came from an override.
         throw InputError(label + ": a --set override contains text that is not valid UTF-8");
     }
-    Loader ld{label, base_dir, scene, {}, {}, -1, options.mesh_import, options.max_triangles};
+    Loader ld{label, base_dir, scene, {}, {}, -1, MeshImportCache(options.mesh_import), options.max_triangles};
     Object top(Field{j, "", label});
     if (top.has("description")) (void)top["description"].string();
     // The colour mode first: it decides how every colour below is read.
@@ -564,6 +590,7 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
     if (top.has("objects")) {
         Field f = top["objects"];
         if (!f.value.is_array()) f.fail("must be an array of objects");
+        ld.count_spheres(f);
         for (std::size_t i = 0; i < f.value.size(); ++i) ld.read_object(Field{f.value[i], index_path(f.path, i), label});
     }
     if (top.has("lights")) {
@@ -573,13 +600,14 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
             bool visible = false;
             Spectrum spectrum;
             scene.lights.push_back(
-                read_light(Field{f.value[i], index_path(f.path, i), label}, base_dir, visible, cr, spectrum, options.mesh_import));
+                read_light(Field{f.value[i], index_path(f.path, i), label}, base_dir, visible, cr, spectrum, ld.imports));
             if (spectral) spectral->lights.push_back(std::move(spectrum));
             if (const auto* al = std::get_if<AreaLight>(&scene.lights.back()); al && (visible || needs_emitter_in_accel(*al)))
                 ld.add_emitter(*al, int(i), visible);
         }
     }
     top.finish();
+    ld.imports.clear();
     if (spectral) {
         // Materials that did not come from the file's "materials" (mesh
         // files, defaults, hidden emitters) have RGB only: upsample them.
