@@ -729,6 +729,18 @@ TEST(IesErrors, CountsCheckedBeforeAllocating) {
     // horizontal promise 6 values, 5 follow.
     expect_error_at(replace_line(text, 10, "100 200"), 10,
                     "file ends early: the counts (line 5) say 3 vertical x 2 horizontal angles, 6 candela values, but only 5 values follow");
+    // 1e6 x 1e6 with every angle there (16 MB of text): the table itself is
+    // refused, before the angles are read (it was std::bad_alloc, 8 TB).
+    {
+        std::ostringstream big;
+        big << "IESNA:LM-63-2002\nTILT=NONE\n1 1000 1 1000000 1000000 1 2 0.1 0.2 0\n1 1 50\n";
+        char buf[32];
+        for (int i = 0; i < 1000000; ++i) big << (std::snprintf(buf, sizeof buf, "%.5f ", i * 0.00018), buf);
+        big << "\n";
+        for (int i = 0; i < 1000000; ++i) big << (std::snprintf(buf, sizeof buf, "%.5f ", i * 0.00036), buf);
+        big << "\n1\n";
+        expect_error_at(big.str(), 3, "= 1000000000000 candela values, more than the limit of 4194304");
+    }
     // A TILT block with a count of 1e6 and two values.
     Spec s = good_spec();
     s.tilt = "TILT=INCLUDE";
