@@ -176,7 +176,8 @@ void resolve(const Frame& f, const TileSums<3>& sums, int x1, int y1, Film& film
             const float inv_hits = sums.hits[i] ? 1.f / float(sums.hits[i]) : 0.f;
             if (!film.depth.empty()) film.depth[k] = a.depth * inv_hits;
             if (!film.normal.empty()) film.normal[k] = normalize_or(a.normal, vec3(0.f));
-            if (!film.position.empty()) film.position[k] = a.position * inv_hits;
+            // In world coordinates: the scene's are relative to Scene::origin.
+            if (!film.position.empty()) film.position[k] = vec3(dvec3(a.position * inv_hits) + f.scene.origin);
             if (!film.albedo.empty()) film.albedo[k] = a.albedo * inv_hits;
             if (!film.object.empty()) film.object[k] = a.object;
         }

@@ -9,6 +9,8 @@
 #include "scene/spectral_scene.h"
 #include "scene/transform.h"
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -179,8 +181,10 @@ Falloff read_falloff(const Field& f) {
 
 // An area light: the emitter's geometry, intensity I (L = I/A) or radiance L,
 // and how it is sampled. `visible` reports whether the camera sees it.
+// Its geometry is relative to `origin` (Scene::origin), in double.
 AreaLight read_area_light(Object& o, const std::string& type, const std::filesystem::path& base_dir, bool& visible,
-                          const ColorReader& cr, Spectrum& spectrum, const MeshImportParams& mesh_import) {
+                          const ColorReader& cr, Spectrum& spectrum, const MeshImportParams& mesh_import,
+                          const dvec3& origin) {
     AreaLightParams p;
     const bool by_i = o.has("intensity"), by_l = o.has("radiance");
     if (by_i == by_l) o.self().fail("give exactly one of \"intensity\" (I, with L = I/A) and \"radiance\" (L)");
@@ -196,16 +200,17 @@ AreaLight read_area_light(Object& o, const std::string& type, const std::filesys
     visible = o.has("visible") ? o["visible"].boolean() : true;
     const Field where = o.self();
     try {
-        if (type == "quad") return make_quad_light(dvec3(o["corner"].vector()), dvec3(o["edge1"].vector()), dvec3(o["edge2"].vector()), p);
+        auto point = [&](const Field& f) { return dvec3(f.vector()) - origin; };
+        if (type == "quad") return make_quad_light(point(o["corner"]), dvec3(o["edge1"].vector()), dvec3(o["edge2"].vector()), p);
         if (type == "disk")
-            return make_disk_light(dvec3(o["center"].vector()), dvec3(o["normal"].vector()),
+            return make_disk_light(point(o["center"]), dvec3(o["normal"].vector()),
                                    o["radius"].number(0, max_coordinate, true), p);
         if (type == "triangle") {
             Field f = o["vertices"];
             if (!f.value.is_array() || f.value.size() != 3) f.fail("must be three vertices [[x, y, z], [x, y, z], [x, y, z]]");
-            vec3 v[3];
-            for (int k = 0; k < 3; ++k) v[k] = Field{f.value[k], index_path(f.path, k), f.file}.vector();
-            return make_triangle_light(dvec3(v[0]), dvec3(v[1]), dvec3(v[2]), p);
+            dvec3 v[3];
+            for (int k = 0; k < 3; ++k) v[k] = point(Field{f.value[k], index_path(f.path, k), f.file});
+            return make_triangle_light(v[0], v[1], v[2], p);
         }
         // mesh: a mesh file, placed like an object.
         Field file = o["file"];
@@ -217,11 +222,14 @@ AreaLight read_area_light(Object& o, const std::string& type, const std::filesys
             t.scale = sf.value.is_number() ? vec3(float(sf.number())) : sf.vector();
         }
         const ImportedFile imp = import_mesh_file(base_dir / file.string(), file.file + ": " + file.path, mesh_import);
+        const glm::dmat4 M = glm::translate(glm::dmat4(1.0), -origin) * make_matrix(t);
         std::vector<AreaTriangle> tris;
-        for (ImportedMesh im : imp.meshes) {
-            apply_transform(im.mesh, t);
+        for (const ImportedMesh& im : imp.meshes) {
+            auto at = [&](unsigned i) { return dvec3(M * glm::dvec4(dvec3(im.mesh.positions[i]), 1.0)); };
+            // A mirroring transform flips the winding, as apply_matrix does for meshes.
+            const bool flip = glm::determinant(glm::dmat3(M)) < 0;
             for (const uvec3& tr : im.mesh.triangles)
-                tris.push_back({dvec3(im.mesh.positions[tr.x]), dvec3(im.mesh.positions[tr.y]), dvec3(im.mesh.positions[tr.z])});
+                tris.push_back({at(tr.x), at(flip ? tr.z : tr.y), at(flip ? tr.y : tr.z)});
         }
         return make_mesh_light(tris, p);
     } catch (const InputError& e) {
@@ -233,20 +241,22 @@ AreaLight read_area_light(Object& o, const std::string& type, const std::filesys
 }
 
 // `spectrum` receives the spectrum of the light's colour (spectral mode).
+// Positions are made relative to `origin` (Scene::origin).
 Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible, const ColorReader& cr,
-                 Spectrum& spectrum, const MeshImportParams& mesh_import) {
+                 Spectrum& spectrum, const MeshImportParams& mesh_import, const dvec3& origin) {
     visible = false;
     const std::string type = o["type"].string();
     auto shadows = [&] { return o.has("shadows") ? o["shadows"].boolean() : true; };
     auto falloff = [&] { return o.has("falloff") ? read_falloff(o["falloff"]) : Falloff{}; };
     auto intensity = [&](Color def) { return cr.light_color(o, "intensity", def, spectrum); };
+    auto position = [&] { return vec3(dvec3(o["position"].vector()) - origin); };
     Light light;
     if (type == "ambient") {
         (void)o["intensity"];  // required
         light = AmbientLight{intensity(Color(0.f))};
     } else if (type == "point") {
         PointLight l;
-        l.position = o["position"].vector();
+        l.position = position();
         l.intensity = intensity(Color(1.f));
         l.falloff = falloff();
         l.shadows = shadows();
@@ -259,7 +269,7 @@ Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible,
         light = l;
     } else if (type == "spot") {
         SpotLight l;
-        l.position = o["position"].vector();
+        l.position = position();
         l.direction = o["direction"].direction();
         const double cutoff = o["cutoff"].number(0, 90, true);
         // cos(90°) in float is not exactly 0; the cone of Θ = 90° is the whole
@@ -272,7 +282,7 @@ Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible,
         light = l;
     } else if (type == "goniometric") {
         GoniometricLight l;
-        l.position = o["position"].vector();
+        l.position = position();
         l.nadir = o.has("direction") ? o["direction"].direction() : vec3(0, -1, 0);
         const vec3 c0 = o.has("c0") ? o["c0"].direction() : vec3(1, 0, 0);
         if (!ies_frame_valid(dvec3(l.nadir), dvec3(c0)))
@@ -291,7 +301,7 @@ Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible,
         l.shadows = shadows();
         light = l;
     } else if (type == "quad" || type == "disk" || type == "triangle" || type == "mesh") {
-        light = read_area_light(o, type, base_dir, visible, cr, spectrum, mesh_import);
+        light = read_area_light(o, type, base_dir, visible, cr, spectrum, mesh_import, origin);
         // The spectrum of L: the file's intensity spectrum divided by the area.
         const AreaLight& al = std::get<AreaLight>(light);
         if (cr.spectral && o.has("intensity")) spectrum = scale_spectrum(spectrum, 1.0 / al.area);
@@ -398,10 +408,17 @@ struct Loader {
         triangles += n;
     }
 
+    // The object's transform after a move by `anchor` (the shape's own place,
+    // so that its points are made small, near 0), then the move to the
+    // scene's coordinates: all in double, rounded to float once by the caller.
+    glm::dmat4 placement(const Transform& t, const vec3& anchor = vec3(0.f)) const {
+        return glm::translate(glm::dmat4(1.0), -scene.origin) * make_matrix(t) * glm::translate(glm::dmat4(1.0), dvec3(anchor));
+    }
+
     void add_mesh(Mesh m, const ObjectCommon& c, int material, bool has_file_normals, const std::string& where,
-                  bool counted = false) {
+                  bool counted = false, const vec3& anchor = vec3(0.f)) {
         if (!counted) count_triangles(m.triangles.size(), where);
-        apply_transform(m, c.transform);
+        apply_matrix(m, placement(c.transform, anchor));
         set_normal_recipe(m, c, has_file_normals, where, scene.warnings);
         m.material = material;
         m.object = scene.object_count;
@@ -461,7 +478,7 @@ struct Loader {
                 const vec3 s = c.transform.scale;
                 if (s.x != s.y || s.y != s.z) o["scale"].fail("an exact sphere takes a uniform scale");
                 Sphere sp;
-                sp.center = vec3(make_matrix(c.transform) * glm::vec4(center, 1.f));
+                sp.center = vec3(placement(c.transform) * glm::dvec4(dvec3(center), 1.0));
                 sp.radius = radius * std::abs(s.x);
                 if (!is_finite(sp.center) || !(sp.radius > 0) || !std::isfinite(sp.radius))
                     o.self().fail("the transformed sphere is out of range");
@@ -471,8 +488,10 @@ struct Loader {
                 scene.spheres.push_back(sp);
             } else {
                 count_triangles(2 * std::size_t(u) * std::size_t(v), where);  // an upper bound, before allocating
-                add_mesh(make_uv_sphere(center, radius, u, v), c, material >= 0 ? material : fallback_material(), true, where,
-                         true);
+                // Made around 0 and moved to `center` in double: its points far
+                // from the origin would round to a coarse float grid.
+                add_mesh(make_uv_sphere(vec3(0.f), radius, u, v), c, material >= 0 ? material : fallback_material(), true,
+                         where, true, center);
             }
         } else if (shape == "quad") {
             const vec3 corner = o["corner"].vector(), e1 = o["edge1"].vector(), e2 = o["edge2"].vector();
@@ -549,6 +568,11 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
     if (top.has("color")) spectral = read_color_mode(top["color"]);
     const ColorReader cr{base_dir, spectral ? &*spectral : nullptr};
     if (top.has("camera")) scene.camera = read_camera(top["camera"]);
+    // Everything from here on is placed relative to the eye (Scene::origin),
+    // in double before it is rounded to float.
+    scene.origin = dvec3(scene.camera.eye);
+    scene.camera.target = vec3(dvec3(scene.camera.target) - scene.origin);
+    scene.camera.eye = vec3(0.f);
     if (top.has("image")) scene.image = read_image(top["image"], cr);
     if (top.has("output")) scene.output = read_output(top["output"]);
     if (top.has("triangles")) scene.triangles = TriangleTest(top["triangles"].choice({"robust", "watertight", "fast"}));
@@ -572,8 +596,8 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
         for (std::size_t i = 0; i < f.value.size(); ++i) {
             bool visible = false;
             Spectrum spectrum;
-            scene.lights.push_back(
-                read_light(Field{f.value[i], index_path(f.path, i), label}, base_dir, visible, cr, spectrum, options.mesh_import));
+            scene.lights.push_back(read_light(Field{f.value[i], index_path(f.path, i), label}, base_dir, visible, cr, spectrum,
+                                              options.mesh_import, scene.origin));
             if (spectral) spectral->lights.push_back(std::move(spectrum));
             if (const auto* al = std::get_if<AreaLight>(&scene.lights.back()); al && (visible || needs_emitter_in_accel(*al)))
                 ld.add_emitter(*al, int(i), visible);

@@ -56,7 +56,7 @@ struct NormalRecipe {
     float crease = 180;  // degrees; 180 averages across every edge
 };
 
-// A triangle mesh in world space with one material. Triangles wind
+// A triangle mesh in the scene's coordinates (see Scene::origin) with one material. Triangles wind
 // counter-clockwise seen from the front, as OpenGL's default front face.
 struct Mesh {
     std::vector<vec3> positions;
@@ -95,6 +95,13 @@ enum class TriangleTest { robust, watertight, fast };
 struct Scene {
     std::string path;           // the scene file, for messages and metadata
     std::string settings_json;  // the effective scene after --set overrides
+    // Every position in the Scene (camera, meshes, spheres, lights) is
+    // relative to this world point; world = origin + p, in double. The
+    // loader puts it at the camera's eye, so that float coordinates keep
+    // their precision near the camera however far the scene is from the
+    // world's origin. Whatever reports world coordinates (the `position`
+    // AOV) adds it back.
+    glm::dvec3 origin{0.0};
     Camera camera;
     ImageSettings image;
     OutputSettings output;

@@ -4,21 +4,21 @@
 
 namespace glanz {
 
-mat4 make_matrix(const Transform& t) {
-    mat4 m = glm::translate(mat4(1.f), t.translate);
-    m = glm::rotate(m, radians(t.rotate.z), vec3(0, 0, 1));
-    m = glm::rotate(m, radians(t.rotate.y), vec3(0, 1, 0));
-    m = glm::rotate(m, radians(t.rotate.x), vec3(1, 0, 0));
-    return glm::scale(m, t.scale);
+glm::dmat4 make_matrix(const Transform& t) {
+    glm::dmat4 m = glm::translate(glm::dmat4(1.0), dvec3(t.translate));
+    m = glm::rotate(m, glm::radians(double(t.rotate.z)), dvec3(0, 0, 1));
+    m = glm::rotate(m, glm::radians(double(t.rotate.y)), dvec3(0, 1, 0));
+    m = glm::rotate(m, glm::radians(double(t.rotate.x)), dvec3(1, 0, 0));
+    return glm::scale(m, dvec3(t.scale));
 }
 
-void apply_transform(Mesh& m, const Transform& t) {
-    if (is_identity(t)) return;
-    const mat4 M = make_matrix(t);
-    const mat3 N = glm::transpose(glm::inverse(mat3(M)));
-    for (vec3& p : m.positions) p = vec3(M * glm::vec4(p, 1.f));
-    for (vec3& n : m.normals) n = normalize_or(N * n, n);
-    if (glm::determinant(mat3(M)) < 0)
+void apply_matrix(Mesh& m, const glm::dmat4& M) {
+    for (vec3& p : m.positions) p = vec3(M * glm::dvec4(dvec3(p), 1.0));
+    // A translation keeps the normals as they are, unit or not.
+    if (glm::dmat3(M) == glm::dmat3(1.0)) return;
+    const glm::dmat3 N = glm::transpose(glm::inverse(glm::dmat3(M)));
+    for (vec3& n : m.normals) n = normalize_or(vec3(N * dvec3(n)), n);
+    if (glm::determinant(glm::dmat3(M)) < 0)
         for (uvec3& tri : m.triangles) std::swap(tri.y, tri.z);
 }
 
