@@ -181,8 +181,10 @@ const char* name_of(AreaSampling s) {
 }
 
 // A scene that holds only occluders, for a real Accel.
+// With the eye at the world origin, so that the scene's coordinates are the
+// file's: the shading points and lights below are given in them.
 Scene occluder_scene(const std::string& objects) {
-    return scene_from_json(R"({"objects": [)" + objects + "]}");
+    return scene_from_json(R"({"camera": {"eye": [0, 0, 0], "target": [0, 0, -1]}, "objects": [)" + objects + "]}");
 }
 
 // --- An independent reference: the model of area_light.h integrated over a

@@ -27,7 +27,8 @@ Json vec(const dvec3& v) { return Json::array({v.x, v.y, v.z}); }
 
 // A floor, a tessellated sphere, an exact sphere and a rotated, scaled box,
 // lit by one light (of `light_type`), every point of it moved by `off`.
-// The box is placed by its transform, the rest by their coordinates.
+// The exact sphere and the box are placed by transforms with a rotation
+// (their world points are not floats), the rest by their coordinates.
 Json far_scene(const dvec3& off, const std::string& light_type, const std::string& shading, bool aov = false) {
     Json j;
     j["camera"] = {{"eye", vec(dvec3(0, 1.5, 4) + off)}, {"target", vec(dvec3(0, 0.5, 0) + off)}, {"up", {0, 1, 0}},
@@ -42,8 +43,8 @@ Json far_scene(const dvec3& off, const std::string& light_type, const std::strin
          {"material", "floor"}},
         {{"shape", "sphere"}, {"center", vec(dvec3(-0.75, 0.5, 0) + off)}, {"radius", 0.5}, {"segments", {24, 12}},
          {"material", "shiny"}},
-        {{"shape", "sphere"}, {"exact", true}, {"center", vec(dvec3(0.75, 0.5, 0.25) + off)}, {"radius", 0.5},
-         {"material", "shiny"}},
+        {{"shape", "sphere"}, {"exact", true}, {"center", {0.75, 0.5, 0.25}}, {"radius", 0.5}, {"rotate", {0, 20, 0}},
+         {"translate", vec(off)}, {"material", "shiny"}},
         {{"shape", "box"}, {"min", {-0.25, 0, -0.25}}, {"max", {0.25, 0.5, 0.25}}, {"rotate", {0, 30, 0}},
          {"scale", 1.5}, {"translate", vec(dvec3(0, 0, -1) + off)}, {"material", "floor"}},
     });
@@ -77,9 +78,9 @@ double max_difference(const Film& a, const Film& b) {
 // Every light kind and shading algorithm. The moved files give the renderer,
 // once it works relative to the eye, the same float numbers as the file at
 // the origin (the differences of exact floats are exact), except for the
-// box: its rotated corners are formed in double, and the move adds a
-// rounding of at most 2^-53·2e6 ≈ 2e-10 before the one rounding to float,
-// which can move a corner by one float ulp (≤ 2^-21 here). Shading is
+// rotated box and exact sphere: their points are formed in double, and the
+// move adds a rounding of at most 2^-53·2e6 ≈ 2e-10 before the one rounding
+// to float, which can move a point by one float ulp (≤ 2^-21 here). Shading is
 // smooth in the vertices with derivatives of order 1 in this scene, so that
 // moves a pixel by ~1e-6 at most; the bound of 1e-4 is 100 times that.
 // (Measured: 0 for every case.) Without the move, the float spacing of 1/16

@@ -109,7 +109,9 @@ std::string gl_input(const Scene& s, const std::string& mode) {
         for (std::size_t i = 0; i < m.positions.size(); ++i) {
             sep(pos);
             sep(nor);
-            pos << '[' << m.positions[i].x << ", " << m.positions[i].y << ", " << m.positions[i].z << ']';
+            // In world coordinates, as the camera and the light below.
+            const vec3 p = to_world(s, m.positions[i]);
+            pos << '[' << p.x << ", " << p.y << ", " << p.z << ']';
             nor << '[' << m.normals[i].x << ", " << m.normals[i].y << ", " << m.normals[i].z << ']';
         }
         for (const uvec3& t : m.triangles) {
@@ -164,7 +166,8 @@ std::vector<char> near_edges(const Scene& s, double tol) {
     for (const Mesh& m : s.meshes)
         for (const uvec3& t : m.triangles)
             for (int e = 0; e < 3; ++e) {
-                const dvec3 a = to_window(dvec3(m.positions[t[e]])), b = to_window(dvec3(m.positions[t[(e + 1) % 3]]));
+                const dvec3 a = to_window(dvec3(to_world(s, m.positions[t[e]]))),
+                            b = to_window(dvec3(to_world(s, m.positions[t[(e + 1) % 3]])));
                 const glm::dvec2 ab(b.x - a.x, b.y - a.y);
                 const int x0 = std::max(0, int(std::floor(std::min(a.x, b.x) - tol - 0.5)));
                 const int x1 = std::min(width - 1, int(std::ceil(std::max(a.x, b.x) + tol)));
@@ -238,7 +241,8 @@ TEST(GlReference, FlatGouraudPhongMatchOpenGL) {
         ASSERT_EQ(s.meshes.size(), 3u);
         // Every backdrop triangle turns its back to the camera (winding, as GL decides).
         for (const uvec3& t : s.meshes[2].triangles) {
-            const dvec3 p0(s.meshes[2].positions[t.x]), p1(s.meshes[2].positions[t.y]), p2(s.meshes[2].positions[t.z]);
+            const dvec3 p0(to_world(s, s.meshes[2].positions[t.x])), p1(to_world(s, s.meshes[2].positions[t.y])),
+                p2(to_world(s, s.meshes[2].positions[t.z]));
             ASSERT_LT(glm::dot(glm::cross(p1 - p0, p2 - p0), eye - p0), 0);
         }
         write_text(dir / "gl.json", gl_input(s, mode));

@@ -51,7 +51,7 @@ TEST(Goniometric, ScaleMultipliesTheCandela) {
         plane_scene(R"({"type": "goniometric", "position": [0, 2, 0], "ies": "flat.ies", "scale": [1, 0.5, 2]})"), {},
         dir.path());
     LightSample ls;
-    ASSERT_TRUE(sample_light(s.lights[0], vec3(0, 0, 0), ls));
+    ASSERT_TRUE(sample_light(s.lights[0], to_scene(s, vec3(0, 0, 0)), ls));
     // 10 cd · scale / d², d = 2.
     EXPECT_FLOAT_EQ(ls.intensity.r, 2.5f);
     EXPECT_FLOAT_EQ(ls.intensity.g, 1.25f);
@@ -72,13 +72,13 @@ TEST(Goniometric, FollowsTheTableAlongGamma) {
         {}, dir.path());
     LightSample ls;
     // Straight below: γ = 0.
-    ASSERT_TRUE(sample_light(s.lights[0], vec3(0, 0, 0), ls));
+    ASSERT_TRUE(sample_light(s.lights[0], to_scene(s, vec3(0, 0, 0)), ls));
     EXPECT_NEAR(ls.intensity.r, 100.f, 1e-4f);
     // At 45° (a table angle): exactly the entry.
-    ASSERT_TRUE(sample_light(s.lights[0], vec3(1, 0, 0), ls));
+    ASSERT_TRUE(sample_light(s.lights[0], to_scene(s, vec3(1, 0, 0)), ls));
     EXPECT_NEAR(ls.intensity.r, float(100 * std::cos(M_PI / 4)), 1e-3f);
     // Above the lamp (γ > 90°, outside the table): nothing.
-    EXPECT_FALSE(sample_light(s.lights[0], vec3(0, 2, 0), ls));
+    EXPECT_FALSE(sample_light(s.lights[0], to_scene(s, vec3(0, 2, 0)), ls));
 }
 
 TEST(Goniometric, RotatingTheLampRotatesThePattern) {
@@ -108,7 +108,7 @@ TEST(Goniometric, RotatingTheLampRotatesThePattern) {
     for (int i = 0; i < 200; ++i) {
         const vec3 p(std::sin(i * 1.7f) * 2, -std::abs(std::cos(i * 0.9f)) * 2 - 0.1f, std::sin(i * 0.37f) * 2);
         LightSample la, lb;
-        const bool ha = sample_light(a.lights[0], p, la), hb = sample_light(b.lights[0], rot(p), lb);
+        const bool ha = sample_light(a.lights[0], to_scene(a, p), la), hb = sample_light(b.lights[0], to_scene(b, rot(p)), lb);
         ASSERT_EQ(ha, hb) << i;
         if (!ha) continue;
         EXPECT_NEAR(la.intensity.r, lb.intensity.r, 1e-3f * la.intensity.r + 1e-4f) << i;

@@ -98,7 +98,7 @@ SphereCheck check_directional_sphere(const std::vector<std::string>& overrides, 
     SphereCheck out;
     for (int y = 0; y < film.height; ++y)
         for (int x = 0; x < film.width; ++x) {
-            const GlRay ray = gl_ray(scene.camera, film.width, film.height, x + 0.5, y + 0.5);
+            const GlRay ray = gl_ray(world_camera(scene), film.width, film.height, x + 0.5, y + 0.5);
             double margin = 0;
             const auto t = hit_sphere(ray, c, radius, margin);
             if (margin < silhouette) continue;
@@ -166,7 +166,7 @@ template <class F>
 void for_each_plane_hit(const Scene& scene, const Film& film, F&& f) {
     for (int y = 0; y < film.height; ++y)
         for (int x = 0; x < film.width; ++x) {
-            const GlRay ray = gl_ray(scene.camera, film.width, film.height, x + 0.5, y + 0.5);
+            const GlRay ray = gl_ray(world_camera(scene), film.width, film.height, x + 0.5, y + 0.5);
             ASSERT_LT(ray.dir.y, 0);
             const double t = -ray.origin.y / ray.dir.y;
             const dvec3 p = ray.origin + t * ray.dir;
@@ -201,7 +201,7 @@ TEST(RenderAnalytic, StratifiedSamplesAreBoxFiltered) {
             dvec3 sum(0.0);
             for (double sy : {0.25, 0.75})
                 for (double sx : {0.25, 0.75}) {
-                    const GlRay ray = gl_ray(scene.camera, film.width, film.height, x + sx, y + sy);
+                    const GlRay ray = gl_ray(world_camera(scene), film.width, film.height, x + sx, y + sy);
                     const dvec3 p = ray.origin - ray.origin.y / ray.dir.y * ray.dir;
                     const dvec3 v = L - p;
                     const double d = glm::length(v);
@@ -299,7 +299,7 @@ ShadowCounts check_shadow_image(bool shadows) {
     ShadowCounts n;
     for (int y = 0; y < film.height; ++y)
         for (int x = 0; x < film.width; ++x) {
-            const GlRay ray = gl_ray(scene.camera, film.width, film.height, x + 0.5, y + 0.5);
+            const GlRay ray = gl_ray(world_camera(scene), film.width, film.height, x + 0.5, y + 0.5);
             const double t = -ray.origin.y / ray.dir.y;
             // Pixels that see the box (or nearly) are not about the floor.
             if (segment_hits_box(ray.origin, ray.dir, 0, t, lo_box - grow, hi_box + grow)) continue;
@@ -480,7 +480,7 @@ TEST(RenderAnalytic, LightBehindAWallWithShadowsOffIsClampedToAmbient) {
         int wall = 0, wall_with_lobe = 0, floor = 0;
         for (int y = 0; y < film.height; ++y)
             for (int x = 0; x < film.width; ++x) {
-                const GlRay ray = gl_ray(scene.camera, film.width, film.height, x + 0.5, y + 0.5);
+                const GlRay ray = gl_ray(world_camera(scene), film.width, film.height, x + 0.5, y + 0.5);
                 const Color got = film.color[film.index(x, y)];
                 const double t_wall = (-2 - ray.origin.z) / ray.dir.z;
                 const dvec3 pw = ray.origin + t_wall * ray.dir;
@@ -538,7 +538,7 @@ int check_sphere_highlight(const char* highlight, double shininess, double& wors
     worst = 0;
     for (int y = 0; y < film.height; ++y)
         for (int x = 0; x < film.width; ++x) {
-            const GlRay ray = gl_ray(scene.camera, film.width, film.height, x + 0.5, y + 0.5);
+            const GlRay ray = gl_ray(world_camera(scene), film.width, film.height, x + 0.5, y + 0.5);
             double margin = 0;
             const auto t = hit_sphere(ray, c, radius, margin);
             if (margin < 1e-4) continue;
@@ -617,22 +617,39 @@ TEST(RenderAnalytic, LightAtTheShadedPointGivesAmbientOnly) {
                     if constexpr (requires { l.position; }) l.position = at;
                 }, scene.lights[j]);
         };
-        place_lights(q);
-        const Film film = render_scene(scene);
+        place_lights(to_scene(scene, q));  // the AOV is in world coordinates, the lights in the scene's
+        // Without the highlight, which a light a rounding above the tangent plane would switch on.
+        Scene diffuse = scene;
+        diffuse.materials[0].specular = Color(0.f);
+        const Film film = render_scene(diffuse);
         ASSERT_EQ(film.position[film.index(px, py)], q);  // the same hit
-        // Every other pixel is on the plane through the lights, where n·l is
-        // exactly 0 (n = y exactly, l.y = 0/d): ra·Ia too.
         const Color ambient_only = Color(0.5f) * Color(0.1f, 0.2f, 0.3f);
+        EXPECT_EQ(film.color[film.index(px, py)], ambient_only);
+        // Every other pixel is on the plane through the lights. The scene's
+        // coordinates are relative to the eye, where the plane is at y = −4 and
+        // a hit's y is off by up to γ₇·4 < 2e-6 = δ (from its barycentrics), so
+        // n·l ≤ δ/d instead of exactly 0: at most rd·Σ I·f(d)·δ/d over ra·Ia.
+        const double delta = 2e-6;
+        const dvec3 rd0(0.7, 0.6, 0.5), I1(10, 20, 30), I2(1, 2, 3), I3(3, 2, 1);  // as in the file
         for (int y = 0; y < film.height; ++y)
-            for (int x = 0; x < film.width; ++x) EXPECT_EQ(film.color[film.index(x, y)], ambient_only) << x << "," << y;
+            for (int x = 0; x < film.width; ++x) {
+                if (x == px && y == py) continue;
+                const double d = glm::distance(dvec3(film.position[film.index(x, y)]), dvec3(q));
+                const dvec3 excess = rd0 * (I1 / (d * d) + I2 / (0.5 * d + d * d) + I3 / (d * d)) * (delta / d);
+                for (int k = 0; k < 3; ++k) {
+                    const double got = channel(film.color[film.index(x, y)], k), amb = channel(ambient_only, k);
+                    EXPECT_GE(got, amb) << x << "," << y;
+                    EXPECT_LE(got, amb + excess[k] + 1e-7) << x << "," << y;  // 1e-7: the float sum
+                }
+            }
 
         // The same lights 0.5 above the point light it: n·l = 1, r = n, and
         // I·(1/d² + 1/(0.5·d + d²)) + the spot's I/d² on the axis.
         const double h = 0.5;
-        place_lights(q + vec3(0, h, 0));
+        place_lights(to_scene(scene, q + vec3(0, float(h), 0)));
         const Film lit = render_scene(scene);
-        const dvec3 e = glm::normalize(dvec3(scene.camera.eye) - dvec3(q));
-        const dvec3 rd(0.7, 0.6, 0.5), I1(10, 20, 30), I2(1, 2, 3), I3(3, 2, 1);
+        const dvec3 e = glm::normalize(dvec3(world_camera(scene).eye) - dvec3(q));
+        const dvec3& rd = rd0;
         const dvec3 want = 0.5 * dvec3(0.1, 0.2, 0.3) +
                            (rd + dvec3(0.3 * std::pow(e.y, 4))) * (I1 / (h * h) + I2 / (0.5 * h + h * h) + I3 / (h * h));
         expect_pixel(lit.color[lit.index(px, py)], want, 1e-5, 0, px, py);
@@ -666,7 +683,7 @@ TEST(RenderAnalytic, PointLightOnAWallDoesNotShadowThroughIt) {
     int left = 0, right = 0;
     for (int y = 0; y < film.height; ++y)
         for (int x = 0; x < film.width; ++x) {
-            const GlRay ray = gl_ray(scene.camera, film.width, film.height, x + 0.5, y + 0.5);
+            const GlRay ray = gl_ray(world_camera(scene), film.width, film.height, x + 0.5, y + 0.5);
             const dvec3 p = ray.origin - ray.origin.y / ray.dir.y * ray.dir;
             ASSERT_LT(std::max(std::abs(p.x), std::abs(p.z)), 10) << "the floor must fill the image";
             const dvec3 v = L - p;
@@ -696,11 +713,11 @@ TEST(RenderAnalytic, PerspectiveDepthIsDistanceAlongTheViewAxis) {
     const Film film = render_scene(scene);
     ASSERT_EQ(film.depth.size(), film.color.size());
     const dvec3 corner(-10, -1, 10), n = glm::normalize(glm::cross(dvec3(20, 4, 0), dvec3(0, 2, -20)));
-    const dvec3 eye(scene.camera.eye), f = glm::normalize(dvec3(scene.camera.target) - eye);
+    const dvec3 eye(world_camera(scene).eye), f = glm::normalize(dvec3(world_camera(scene).target) - eye);
     double largest_ratio = 1;
     for (int y = 0; y < film.height; ++y)
         for (int x = 0; x < film.width; ++x) {
-            const GlRay ray = gl_ray(scene.camera, film.width, film.height, x + 0.5, y + 0.5);
+            const GlRay ray = gl_ray(world_camera(scene), film.width, film.height, x + 0.5, y + 0.5);
             const double t = glm::dot(n, corner - ray.origin) / glm::dot(n, ray.dir);
             ASSERT_GT(t, 0) << "the plane must fill the image";
             const dvec3 p = ray.origin + t * ray.dir;

@@ -721,7 +721,8 @@ TEST(BadNormals, ZeroAndNaNFileNormalsFallBackToTheAveragedNormal) {
     expect_usable_mesh(lm.scene);
     EXPECT_NE(lm.warnings.find("zero or non-finite normals"), std::string::npos) << lm.warnings;
     for (std::size_t i = 0; i < m.positions.size(); ++i) {
-        const bool bad = m.positions[i] == vec3(1, 0, 0) || m.positions[i] == vec3(1, 1, 0);
+        const vec3 p = to_world(lm.scene, m.positions[i]);
+        const bool bad = p == vec3(1, 0, 0) || p == vec3(1, 1, 0);
         const vec3 expect = bad ? vec3(0, 0, 1) : vec3(0, 0.6f, 0.8f);
         EXPECT_NEAR(glm::distance(m.normals[i], expect), 0, 1e-6) << "vertex at " << m.positions[i].x << ", " << m.positions[i].y;
     }

@@ -307,7 +307,7 @@ TEST(SceneDefaults, SceneWideDefaults) {
     // A default sphere is a 64×32 UV sphere of radius 1 at the origin.
     EXPECT_EQ(s.meshes[0].triangles.size(), 2u * 64 * 31);
     float rmax = 0;
-    for (const vec3& p : s.meshes[0].positions) rmax = std::max(rmax, glm::length(p));
+    for (const vec3& p : s.meshes[0].positions) rmax = std::max(rmax, glm::length(to_world(s, p)));
     EXPECT_NEAR(rmax, 1.0, 1e-6);
     const PointLight& pl = std::get<PointLight>(s.lights[0]);
     EXPECT_EQ(pl.falloff.kind, Falloff::Kind::inverse_square);
@@ -366,7 +366,9 @@ TEST(SceneNormals, UvSphereFileNormalsAreExactRadialDirections) {
     // both from the shape and after the loader has prepared the mesh.
     const Mesh shape = make_uv_sphere(vec3(0.f), 1.f, 16, 8);
     for (std::size_t i = 0; i < shape.positions.size(); ++i) EXPECT_EQ(shape.normals[i], shape.positions[i]) << i;
-    const Scene s = scene_from_json(R"({"objects": [{"shape": "sphere", "segments": [16, 8]}]})");
+    // The eye at the world origin: the scene's coordinates are the file's.
+    const Scene s = scene_from_json(R"({"camera": {"eye": [0, 0, 0], "target": [0, 0, -1]},
+        "objects": [{"shape": "sphere", "segments": [16, 8]}]})");
     ASSERT_EQ(s.meshes.size(), 1u);
     const Mesh& m = s.meshes[0];
     EXPECT_EQ(m.triangles.size(), 2u * 16 * 7);
@@ -399,7 +401,8 @@ TEST(SceneNormals, AveragedNormalsOfAClosedUvSphere) {
     // the worst vertex stays within 0.5° for angle weighting (measured 0.34°),
     // 1.5° for uniform (1.17°) and 2.5° for area weighting (1.93°).
     for (const auto& [w, bound] : {std::pair{"uniform", 1.5}, std::pair{"area", 2.5}, std::pair{"angle", 0.5}}) {
-        const Scene s = scene_from_json(std::string(R"({"objects": [{"shape": "sphere", "center": [0.5, 0, -1],
+        const Scene s = scene_from_json(std::string(R"({"camera": {"eye": [0, 0, 0], "target": [0, 0, -1]},
+            "objects": [{"shape": "sphere", "center": [0.5, 0, -1],
             "radius": 2, "segments": [32, 16], "normals": "average", "weighting": ")") + w + "\"}]}");
         const Mesh& m = s.meshes[0];
         double worst = 0;
@@ -417,7 +420,8 @@ TEST(SceneNormals, AveragedNormalsOfAClosedUvSphere) {
 
 TEST(SceneNormals, BoxFaceNormalsAreExactAndOutward) {
     for (const char* normals : {"file", "average", "face"}) {
-        const Scene s = scene_from_json(std::string(R"({"objects": [{"shape": "box", "min": [-1, 0.5, 2],
+        const Scene s = scene_from_json(std::string(R"({"camera": {"eye": [0, 0, 0], "target": [0, 0, -1]},
+            "objects": [{"shape": "box", "min": [-1, 0.5, 2],
             "max": [0.5, 3, 2.25], "normals": ")") + normals + "\"}]}");
         const Mesh& m = s.meshes[0];
         ASSERT_EQ(m.triangles.size(), 12u);

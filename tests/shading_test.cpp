@@ -89,7 +89,9 @@ f 4 7 3
 
 Mesh load_cube(const TempDir& dir, const std::string& extra) {
     write_text(dir / "cube.obj", cube_obj);
-    const Scene s = scene_from_json(R"({"objects": [{"shape": "mesh", "file": "cube.obj", "normals": "average")" + extra +
+    // The eye at the world origin: the mesh keeps the file's coordinates.
+    const Scene s = scene_from_json(R"({"camera": {"eye": [0, 0, 0], "target": [0, 0, -1]},
+        "objects": [{"shape": "mesh", "file": "cube.obj", "normals": "average")" + extra +
                                         "}]}",
                                     {}, dir.path());
     EXPECT_EQ(s.meshes.size(), 1u);
@@ -306,7 +308,7 @@ TEST(Flat, EachTriangleTakesItsProvokingVertexsModel) {
         Scene s;
         const Film f = render_flat(which, s);
         const Mesh& m = s.meshes[0];
-        const dvec3 eye(s.camera.eye);
+        const dvec3 eye(world_camera(s).eye);  // the model's light is in world coordinates
         int checked = 0;
         double worst = 0;
         for (int y = 0; y < f.height; ++y)
@@ -316,10 +318,11 @@ TEST(Flat, EachTriangleTakesItsProvokingVertexsModel) {
                 if (!hit || min3(hit->b) < 1e-4) continue;
                 const uvec3 t = m.triangles[hit->triangle];
                 const unsigned v = std::string(which) == "last" ? t.z : t.x;
-                const dvec3 want = point_light_model(dvec3(m.positions[v]), dvec3(m.normals[v]), eye);
+                const dvec3 want = point_light_model(dvec3(to_world(s, m.positions[v])), dvec3(m.normals[v]), eye);
                 worst = std::max(worst, max_abs(rgb(f.color[f.index(x, y)]) - want));
                 const unsigned other = std::string(which) == "last" ? t.x : t.z;
-                if (max_abs(point_light_model(dvec3(m.positions[other]), dvec3(m.normals[other]), eye) - want) > 0.01) ++differ;
+                if (max_abs(point_light_model(dvec3(to_world(s, m.positions[other])), dvec3(m.normals[other]), eye) - want) > 0.01)
+                    ++differ;
                 ++checked;
             }
         EXPECT_GT(checked, 400) << which;

@@ -153,6 +153,17 @@ inline GlRay gl_ray(const Camera& c, int width, int height, double px, double py
     return r;
 }
 
+// A loaded scene's coordinates are relative to Scene::origin (the eye);
+// these give the file's world coordinates back, for expectations written in them.
+inline vec3 to_world(const Scene& s, const vec3& p) { return vec3(glm::dvec3(p) + s.origin); }
+inline vec3 to_scene(const Scene& s, const vec3& p) { return vec3(glm::dvec3(p) - s.origin); }
+inline Camera world_camera(const Scene& s) {
+    Camera c = s.camera;
+    c.eye = to_world(s, c.eye);
+    c.target = to_world(s, c.target);
+    return c;
+}
+
 struct CliResult {
     int exit_code = -1;
     std::string out, err;

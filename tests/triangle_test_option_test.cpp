@@ -249,8 +249,9 @@ TEST(TriangleTestOption, WatertightChoiceClosesTheVertices) {
         const RenderFpMode fp;
         std::size_t escaped = 0;
         rays = 0;
-        for (const vec3& o : origins)
+        for (const vec3& world_o : origins)
             for (std::size_t b = 0; b < targets.size(); b += W) {
+                const vec3 o = to_scene(s, world_o);  // the mesh is relative to the eye
                 RayHitPacket rh;
                 alignas(64) int valid[W];
                 for (int i = 0; i < W; ++i) {
