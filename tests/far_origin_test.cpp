@@ -83,9 +83,9 @@ double max_difference(const Film& a, const Film& b) {
 // to float, which can move a point by one float ulp (≤ 2^-21 here). Shading is
 // smooth in the vertices with derivatives of order 1 in this scene, so that
 // moves a pixel by ~1e-6 at most; the bound of 1e-4 is 100 times that.
-// (Measured: 0 for every case.) Without the move, the float spacing of 1/16
-// at 1e6 moves the shading points and the shadow ray origins by up to
-// 1/32, and the renders differ by far more than the bound.
+// (Measured: 0 for every case.) Rendered in world coordinates, where the
+// float spacing at 1e6 is 1/16, the same comparisons differed by up to
+// 0.32 at 1e3 (all but one above the bound) and by 0.27 to 1.5 at 1e5 and 1e6.
 TEST(FarOrigin, RendersAsAtTheOrigin) {
     for (const char* light : {"point", "spot", "goniometric", "quad"}) {
         for (const char* shading : {"phong", "gouraud", "flat"}) {
