@@ -15,6 +15,7 @@ add_library(glanz_core STATIC
   render/ies_plot.cpp
   lighting/light_sample.cpp
   lighting/polygon_integral.cpp
+  lighting/spectral_colors.cpp
   lighting/spherical_sampling.cpp
   scene/camera.cpp
   render/image_file.cpp
@@ -42,6 +43,7 @@ add_library(glanz_core STATIC
   shading/shade.cpp
   shading/surface.cpp
   shading/vertex_cache.cpp
+  shading/vertex_lighting.cpp
 )
 target_include_directories(glanz_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(glanz_core

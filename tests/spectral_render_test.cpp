@@ -1,5 +1,5 @@
-// The spectral mode: passes of three wavelengths through the RGB pipeline,
-// accumulated into CIE XYZ. Exact colorimetric identities (white points,
+// The spectral mode: the render loop with N wavelengths per pixel sample,
+// its film in CIE XYZ. Exact colorimetric identities (white points,
 // linearity), the RGB round trip, convergence of sampled wavelengths to the
 // bins, and the errors of bad colour input.
 #include "core/cie_data.h"
@@ -46,36 +46,6 @@ std::string white_card(const std::string& color, const std::string& light, const
 }
 
 const char* bins5_mode = R"({"mode": "spectral", "wavelengths": {"bins": 5}})";
-
-TEST(SpectralPasses, BinsCoverTheRangeInThreesWithTrapezoidWeights) {
-    for (double step : {5.0, 10.0}) {
-        WavelengthSampling s;
-        s.step = step;
-        const std::vector<SpectralPass> passes = make_spectral_passes(s);
-        EXPECT_EQ(passes.size(), step == 5 ? 32u : 16u);
-        double y = 0;
-        for (const SpectralPass& p : passes)
-            for (int c = 0; c < 3; ++c) y += p.weight[c] * eval_cmf(p.lambda[c]).y;
-        EXPECT_NEAR(y, 1.0, 1e-12);  // the flat spectrum of 1 has Y = 1
-        EXPECT_EQ(passes.front().lambda[0], 360.0);
-        EXPECT_EQ(passes.back().lambda[2], 830.0);
-    }
-}
-
-TEST(SpectralPasses, StratifiedWavelengthsAreEquidistantAndSeeded) {
-    WavelengthSampling s;
-    s.kind = WavelengthSampling::Kind::stratified;
-    s.count = 6;
-    const auto a = make_spectral_passes(s);
-    ASSERT_EQ(a.size(), 2u);
-    const double spacing = 470.0 / 6;
-    EXPECT_NEAR(a[0].lambda[1] - a[0].lambda[0], spacing, 1e-9);
-    EXPECT_NEAR(a[1].lambda[0] - a[0].lambda[2], spacing, 1e-9);
-    EXPECT_GE(a[0].lambda[0], 360.0);
-    EXPECT_LT(a[0].lambda[0], 360.0 + spacing);
-    s.seed = 1;
-    EXPECT_NE(make_spectral_passes(s)[0].lambda[0], a[0].lambda[0]);
-}
 
 // The equal-energy illuminant on the perfect white reflector: the film is the
 // XYZ of E itself, Y = 1 and (nearly, by the CIE tables) x = y = 1/3.
@@ -247,19 +217,19 @@ TEST(SpectralRender, TestColourSampleUnderF11IsItsObjectColour) {
 }
 
 // Stratified wavelengths are an unbiased estimate of the integral: the mean
-// over independent seeds approaches the 5 nm bins. With K = 24 seeds of 6
+// over independent seeds approaches the 5 nm bins. With K = 24 seeds of 8
 // wavelengths each, the sample mean must lie within 4 standard errors
 // (computed from the same samples; the chance of a false failure is < 1e-4
-// for a normal mean) plus the bins' own quadrature error, 2e-3 of Y. And a
-// single frame of 300 stratified wavelengths (a 1.6 nm Riemann sum) is
-// within 2e-3 of the bins.
+// for a normal mean) plus the bins' own quadrature error, 2e-3 of Y. And one
+// pixel of 256 samples of 16 wavelengths (4096, their hero offsets spread by
+// the golden ratio) is within 2e-3 of the bins.
 TEST(SpectralRender, StratifiedWavelengthsConvergeToTheBins) {
     const std::string light = R"({"illuminant": "D50"})", diffuse = R"({"tcs": 3})";
     const glm::dvec3 bins = render_spectral_scene(scene_from_json(white_card(bins5_mode, light, diffuse))).xyz[0];
     const int K = 24;
     glm::dvec3 sum(0), sum2(0);
     for (int seed = 0; seed < K; ++seed) {
-        const std::string mode = R"({"mode": "spectral", "wavelengths": {"stratified": 6, "seed": )" +
+        const std::string mode = R"({"mode": "spectral", "wavelengths": {"stratified": 8, "seed": )" +
                                  std::to_string(seed) + "}}";
         const glm::dvec3 x = render_spectral_scene(scene_from_json(white_card(mode, light, diffuse))).xyz[0];
         sum += x;
@@ -272,20 +242,21 @@ TEST(SpectralRender, StratifiedWavelengthsConvergeToTheBins) {
         EXPECT_GT(se, 0.0);  // the frames differ: the seed is used
         EXPECT_LT(std::abs(mean[k] - bins[k]), 4 * se + 2e-3 * bins.y) << "component " << k;
     }
-    const glm::dvec3 many = render_spectral_scene(scene_from_json(white_card(
-        R"({"mode": "spectral", "wavelengths": {"stratified": 300}})", light, diffuse))).xyz[0];
+    Scene dense = scene_from_json(white_card(R"({"mode": "spectral", "wavelengths": {"stratified": 16}})", light, diffuse));
+    dense.image.spp = 256;
+    const glm::dvec3 many = render_spectral_scene(dense).xyz[0];
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(many[k], bins[k], 2e-3 * bins.y) << "component " << k;
 }
 
-// Every pass is a full render: the ray counts are those of one RGB frame
-// times the number of passes.
+// Every pass of the bins is a full render: the ray counts are those of one
+// RGB frame times the number of passes (3 of 16 wavelengths for 10 nm bins).
 TEST(SpectralRender, StatsSumThePasses) {
     const std::string rgb_text = white_card("\"rgb\"", "1");
     RenderStats one, many;
     test::render_scene(scene_from_json(rgb_text), &one);
     render_spectral_scene(scene_from_json(white_card(R"({"mode": "spectral", "wavelengths": {"bins": 10}})", "1")), &many);
-    EXPECT_EQ(many.primary_rays, 16 * one.primary_rays);
-    EXPECT_EQ(many.shadow_rays, 16 * one.shadow_rays);
+    EXPECT_EQ(many.primary_rays, 3 * one.primary_rays);
+    EXPECT_EQ(many.shadow_rays, 3 * one.shadow_rays);
 }
 
 // The AOVs of a spectral render: albedo is the reflectance's colour under
@@ -378,8 +349,8 @@ TEST(SpectralScene, ColorModeDefaults) {
     EXPECT_FALSE(scene_from_json(white_card(R"({"mode": "rgb"})", "1")).spectral);
     EXPECT_FALSE(scene_from_json(white_card("\"rgb\"", "1")).spectral);
     const Scene s = scene_from_json(white_card(
-        R"({"mode": "spectral", "wavelengths": {"stratified": 9, "seed": 7}, "white_balance": "F11"})", "1"));
-    EXPECT_EQ(s.spectral->wavelengths.count, 9);
+        R"({"mode": "spectral", "wavelengths": {"stratified": 16, "seed": 7}, "white_balance": "F11"})", "1"));
+    EXPECT_EQ(s.spectral->wavelengths.count, 16);
     EXPECT_EQ(s.spectral->wavelengths.seed, 7u);
     EXPECT_TRUE(s.spectral->white_balance);
 }
@@ -388,7 +359,7 @@ TEST(SpectralScene, ColorModeDefaults) {
 // only those of an int: seeds past 2^31 stay distinct.
 TEST(SpectralScene, SeedsBeyondIntRange) {
     auto seed_of = [](const std::string& seed) {
-        return scene_from_json(white_card(R"({"mode": "spectral", "wavelengths": {"stratified": 3, "seed": )" + seed + "}}",
+        return scene_from_json(white_card(R"({"mode": "spectral", "wavelengths": {"stratified": 4, "seed": )" + seed + "}}",
                                           "1")).spectral->wavelengths.seed;
     };
     EXPECT_EQ(seed_of("2147483648"), 2147483648u);
@@ -417,9 +388,12 @@ TEST(SpectralScene, BadInputNamesTheJsonPath) {
               std::string::npos);
     EXPECT_NE(error(white_card(R"({"mode": "spectral", "wavelengths": {"bins": 7}})", "1")).find("color.wavelengths.bins"),
               std::string::npos);
-    EXPECT_NE(error(white_card(R"({"mode": "spectral", "wavelengths": {"stratified": 4}})", "1"))
-                  .find("color.wavelengths.stratified: must be a multiple of 3"),
-              std::string::npos);
+    for (const char* count : {"3", "12", "0", "-8"})
+        EXPECT_NE(error(white_card(R"({"mode": "spectral", "wavelengths": {"stratified": )" + std::string(count) + "}}", "1"))
+                      .find("color.wavelengths.stratified: must be 4, 8 or 16 (wavelengths per pixel sample), got " +
+                            std::string(count)),
+                  std::string::npos)
+            << count;
     EXPECT_NE(error(white_card(R"({"mode": "spectral", "white_balance": "D99"})", "1")).find("color.white_balance"),
               std::string::npos);
     EXPECT_NE(error(white_card(R"({"mode": "spectral", "wavelenghts": {"bins": 5}})", "1")).find("wavelenghts"),

@@ -8,6 +8,11 @@
 
 namespace glanz {
 
+// The channel counts that are compiled: RGB, and a spectral frame's 4, 8
+// or 16 wavelengths per pixel sample. X(N) for each, for the explicit
+// instantiations of the templates that are defined in .cpp files.
+#define GLANZ_FOR_CHANNEL_COUNTS(X) X(3) X(4) X(8) X(16)
+
 template <int N>
 struct Channels {
     static_assert(N > 0);

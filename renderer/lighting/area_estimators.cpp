@@ -136,8 +136,9 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
                 exact_s[i] = exact_moment(shape, light.two_sided, p, f[i].r, f[i].exponent, f[i].n);
             // Unshadowed Phong needs no samples at all.
             if (!shadows && (phong_exact[i] || !f[i].specular)) {
-                out.set(i, eval_term(material_channels(m, m.diffuse, s, i), material_channels(m, m.specular, s, i),
-                                     float(exact_d[i]), float(exact_s[i]), light_channels(light.radiance, s, i)));
+                out.set(i, eval_term(material_channels(m, m.diffuse, MaterialTerm::diffuse, s, i),
+                                     material_channels(m, m.specular, MaterialTerm::specular, s, i),
+                                     float(exact_d[i]), float(exact_s[i]), light_channels(light.radiance, options.source, 1.f, s, i)));
                 continue;
             }
         }
@@ -189,8 +190,9 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
             diffuse = shadows ? exact_d[i] * ratio_d : exact_d[i];
             spec = phong_exact[i] ? (shadows ? exact_s[i] * ratio_s : exact_s[i]) : sum.spec_lit / count;
         }
-        out.set(i, eval_term(material_channels(m, m.diffuse, s, i), material_channels(m, m.specular, s, i),
-                             float(diffuse), float(spec), light_channels(light.radiance, s, i)));
+        out.set(i, eval_term(material_channels(m, m.diffuse, MaterialTerm::diffuse, s, i),
+                                     material_channels(m, m.specular, MaterialTerm::specular, s, i),
+                             float(diffuse), float(spec), light_channels(light.radiance, options.source, 1.f, s, i)));
     }
 }
 
@@ -207,8 +209,11 @@ void eval_area_light(const AreaLight& light, const ShadeLanesN<N>& lanes, const 
     std::visit([&](const auto& shape) { eval_shape(light, shape, lanes, seeds, accel, options, out, counts); },
                light.shape);
 }
-template void eval_area_light<3>(const AreaLight&, const ShadeLanesN<3>&, const std::uint32_t*, const Accel*,
-                                 const AreaEvalOptions&, ChannelLanes<3>&, LightingCounts&);
+#define GLANZ_INSTANTIATE(N)                                                                                       \
+    template void eval_area_light<N>(const AreaLight&, const ShadeLanesN<N>&, const std::uint32_t*, const Accel*,   \
+                                     const AreaEvalOptions&, ChannelLanes<N>&, LightingCounts&);
+GLANZ_FOR_CHANNEL_COUNTS(GLANZ_INSTANTIATE)
+#undef GLANZ_INSTANTIATE
 
 AreaResult eval_area_light(const AreaLight& light, const ShadePoint& sp, std::uint32_t seed, const Accel* accel,
                            const AreaEvalOptions& options) {

@@ -68,6 +68,7 @@ struct AreaEvalOptions {
     // packets of neighbouring points' samples, so it is off by default.
     bool coherent = false;
     bool specular = true;  // plan: false when no material has rs > 0
+    int source = 0;        // the light's index, for the spectral tables (shade_lanes.h)
 };
 
 struct AreaResult {
@@ -88,7 +89,7 @@ AreaResult eval_area_light(const AreaLight& light, const ShadePoint& sp, std::ui
 // in its own sample order, so out[i] has the bits eval_area_light gives at
 // that lane's point alone. Only the material of lanes.material is read, not
 // the lanes' copies of its coefficients.
-// In N channels; instantiated for N = 3 (RGB).
+// In N channels (GLANZ_FOR_CHANNEL_COUNTS).
 template <int N>
 void eval_area_light(const AreaLight& light, const ShadeLanesN<N>& lanes, const std::uint32_t* seeds,
                      const Accel* accel, const AreaEvalOptions& options, ChannelLanes<N>& out,

@@ -23,31 +23,48 @@ struct LightLanes {
     int ok[W];
 };
 
+// The intensities of a spectral frame: the light's spectrum at every lane's
+// wavelengths times the lane's factor, in one loop over the lanes.
+template <int N>
+void spectral_intensity(int source, const ShadeLanesN<N>& s, const float* factor, LightLanes<N>& out) {
+    if constexpr (N != 3) {
+        spectral_lanes(s, s.colors->light0 + source, factor, out.intensity.c);
+        for (int k = 0; k < N; ++k)
+            for (int i = 0; i < W; ++i) out.intensity.c[k][i] = saturate_finite(out.intensity.c[k][i]);
+    }
+}
+
 template <class L, int N>
-void sample_lanes(const L& light, const ShadeLanesN<N>& s, LightLanes<N>& out) {
+void sample_lanes(const L& light, int source, const ShadeLanesN<N>& s, LightLanes<N>& out) {
+    float factor[W];
     for (int i = 0; i < W; ++i) {
         LightSample ls;
         const bool ok = sample_light(light, s.p[i], ls);
         out.ok[i] = s.active[i] & ok;
         out.l.set(i, ls.l);
         out.distance[i] = ls.distance;
-        out.intensity.set(i, light_channels(ls.intensity, s, i));
+        factor[i] = ls.factor;
+        if constexpr (N == 3) out.intensity.set(i, to_channels(ls.intensity));
     }
+    spectral_intensity(source, s, factor, out);
 }
 
 // Point lights, the common case, with the falloff's coefficients taken
 // once: the lane loop then has no branch.
 template <int N>
-void sample_lanes(const PointLight& light, const ShadeLanesN<N>& s, LightLanes<N>& out) {
+void sample_lanes(const PointLight& light, int source, const ShadeLanesN<N>& s, LightLanes<N>& out) {
     const vec3 k = falloff_coefficients(light.falloff);
+    float factor[W];
     for (int i = 0; i < W; ++i) {
         LightSample ls;
         const bool ok = sample_point_light(light.position, light.intensity, k, s.p[i], ls);
         out.ok[i] = s.active[i] & ok;
         out.l.set(i, ls.l);
         out.distance[i] = ls.distance;
-        out.intensity.set(i, light_channels(ls.intensity, s, i));
+        factor[i] = ls.factor;
+        if constexpr (N == 3) out.intensity.set(i, to_channels(ls.intensity));
     }
+    spectral_intensity(source, s, factor, out);
 }
 
 // n·l and the highlight's cosine (r·e, or n·h with h from `half` when the
@@ -67,10 +84,10 @@ void lane_cosines(const ShadeLanesN<N>& s, const LightLanes<N>& ll, const vec3& 
 // dispatch in them; each loop does one step for all lanes, with selects
 // instead of branches where it can, so that it becomes SIMD code.
 template <class L, int N>
-void add_light(const LightingContext& ctx, const L& light, const vec3* half, const ShadeLanesN<N>& s, bool shadows,
-               ChannelLanes<N>& out, Channels<N>* share, LightingCounts& counts) {
+void add_light(const LightingContext& ctx, const L& light, int source, const vec3* half, const ShadeLanesN<N>& s,
+               bool shadows, ChannelLanes<N>& out, Channels<N>* share, LightingCounts& counts) {
     LightLanes<N> ll;
-    sample_lanes(light, s, ll);
+    sample_lanes(light, source, s, ll);
 
     float ndotl[W], cosine[W];
     if (half) lane_cosines<true>(s, ll, *half, ndotl, cosine);
@@ -127,10 +144,19 @@ std::vector<vec3> make_constant_half_vectors(const std::vector<Light>& lights, c
 template <int N>
 void eval_lighting(const LightingContext& ctx, const ShadeLanesN<N>& s, bool shadows, ChannelLanes<N>& out,
                    std::type_identity_t<Channels<N>>* per_light, LightingCounts& counts) {
-    // Lane by lane, the channels inside: each lane's Ia is taken once.
-    for (int i = 0; i < W; ++i) {
-        const Channels<N> ia = light_channels(ctx.ambient, s, i);
-        for (int c = 0; c < N; ++c) out.c[c][i] = s.active[i] ? s.ambient.c[c][i] * ia.c[c] : 0.f;
+    if constexpr (N == 3) {
+        // Lane by lane, the channels inside: each lane's Ia is taken once.
+        for (int i = 0; i < W; ++i) {
+            const Channels<N> ia = light_channels(ctx.ambient, ambient_source, 1.f, s, i);
+            for (int c = 0; c < N; ++c) out.c[c][i] = s.active[i] ? s.ambient.c[c][i] * ia.c[c] : 0.f;
+        }
+    } else {
+        // Ia at every lane's wavelengths, then ra · Ia.
+        float one[W];
+        for (int i = 0; i < W; ++i) one[i] = 1.f;
+        spectral_lanes(s, s.colors->ambient, one, out.c);
+        for (int c = 0; c < N; ++c)
+            for (int i = 0; i < W; ++i) out.c[c][i] = s.active[i] ? s.ambient.c[c][i] * out.c[c][i] : 0.f;
     }
 
     const std::span<const Light> lights = ctx.lights;
@@ -141,7 +167,7 @@ void eval_lighting(const LightingContext& ctx, const ShadeLanesN<N>& s, bool sha
                 using L = std::decay_t<decltype(light)>;
                 if constexpr (std::is_same_v<L, AreaLight>) {
                     // The integral over the emitter at all lanes at once.
-                    const AreaEvalOptions opt{packet_width, false, ctx.specular};
+                    const AreaEvalOptions opt{packet_width, false, ctx.specular, int(j)};
                     std::uint32_t seeds[W];
                     for (int i = 0; i < W; ++i) seeds[i] = make_area_seed(s.pixel[i], s.sample[i], std::uint32_t(j));
                     ChannelLanes<N> c;
@@ -158,12 +184,12 @@ void eval_lighting(const LightingContext& ctx, const ShadeLanesN<N>& s, bool sha
                 } else if constexpr (std::is_same_v<L, AmbientLight>) {
                     if (share)
                         for (int i = 0; i < W; ++i)
-                            share[i] = s.active[i] ? saturate_finite(s.ambient[i] * light_channels(light.intensity, s, i))
+                            share[i] = s.active[i] ? saturate_finite(s.ambient[i] * light_channels(light.intensity, int(j), 1.f, s, i))
                                                    : Channels<N>(0.f);
                 } else {
                     const vec3* half = nullptr;
                     if (j < ctx.constant_half.size() && ctx.constant_half[j] != vec3(0.f)) half = &ctx.constant_half[j];
-                    add_light(ctx, light, half, s, shadows, out, share, counts);
+                    add_light(ctx, light, int(j), half, s, shadows, out, share, counts);
                 }
             },
             lights[j]);
@@ -187,8 +213,11 @@ void eval_lighting(const LightingContext& ctx, const ShadePoint* pts, const bool
         if (active[i]) out[i] = c[i];
 }
 
-template void eval_lighting<3>(const LightingContext&, const ShadeLanesN<3>&, bool, ChannelLanes<3>&, Channels<3>*,
-                               LightingCounts&);
+#define GLANZ_INSTANTIATE(N)                                                                                 \
+    template void eval_lighting<N>(const LightingContext&, const ShadeLanesN<N>&, bool, ChannelLanes<N>&,     \
+                                   Channels<N>*, LightingCounts&);
+GLANZ_FOR_CHANNEL_COUNTS(GLANZ_INSTANTIATE)
+#undef GLANZ_INSTANTIATE
 template void eval_lighting<3>(const LightingContext&, const ShadePoint*, const bool*, bool, Channels<3>*,
                                Channels<3>*, LightingCounts&);
 

@@ -20,10 +20,12 @@ namespace glanz {
 struct LightingCounts {
     std::uint64_t shadow_rays = 0;
     std::uint64_t highlights = 0;
+    std::uint64_t vertex_evaluations = 0;  // vertices lit outside the vertex cache (spectral frames)
 
     LightingCounts& operator+=(const LightingCounts& o) {
         shadow_rays += o.shadow_rays;
         highlights += o.highlights;
+        vertex_evaluations += o.vertex_evaluations;
         return *this;
     }
 };
@@ -59,7 +61,8 @@ using ColorLanes = ChannelLanes<3>;
 // per_light[j·packet_width + i] gets light j's share (the ambient light's
 // share is ra·Ia). `shadows` false skips visibility (as a rasterizer does).
 // Adds what it did to `counts`. Instantiated for N = 3 (RGB); N is taken
-// from `out` (per_light may be a plain nullptr).
+// from `out` (per_light may be a plain nullptr). The lanes version is
+// instantiated for every GLANZ_FOR_CHANNEL_COUNTS.
 template <int N>
 void eval_lighting(const LightingContext& ctx, const ShadePoint* points, const bool* active, bool shadows,
                    Channels<N>* out, std::type_identity_t<Channels<N>>* per_light, LightingCounts& counts);

@@ -17,6 +17,9 @@ struct LightSample {
     vec3 l{0.f};          // unit, from the point towards the light
     float distance = 0;   // to the light; +inf for directional lights
     Color intensity{0.f}; // I_j(p)
+    // What the light's colour was multiplied by (spot factor, falloff,
+    // candela): a spectral frame applies it to the light's spectrum.
+    float factor = 1;
     bool shadows = false;
 };
 
@@ -48,7 +51,8 @@ inline bool sample_light(const AmbientLight&, const vec3&, LightSample&) { retur
 // A point light at q with falloff coefficients k (falloff_coefficients).
 inline bool sample_point_light(const vec3& q, const Color& intensity, const vec3& k, const vec3& p, LightSample& out) {
     const bool ok = direction_towards(q, p, out.l, out.distance);
-    out.intensity = intensity * eval_falloff(k, out.distance);
+    out.factor = eval_falloff(k, out.distance);
+    out.intensity = intensity * out.factor;
     return ok & is_finite(out.intensity);
 }
 
@@ -61,6 +65,7 @@ inline bool sample_light(const DirectionalLight& dl, const vec3&, LightSample& o
     out.l = -dl.direction;
     out.distance = std::numeric_limits<float>::infinity();
     out.intensity = dl.intensity;
+    out.factor = 1;
     out.shadows = dl.shadows;
     return true;
 }
@@ -69,7 +74,8 @@ inline bool sample_light(const SpotLight& sl, const vec3& p, LightSample& out) {
     if (!direction_towards(sl.position, p, out.l, out.distance)) return false;
     const float s = spot_factor(glm::dot(-out.l, sl.direction), sl.cos_cutoff, sl.exponent);
     if (s == 0.f) return false;
-    out.intensity = sl.intensity * (s * eval_falloff(sl.falloff, out.distance));
+    out.factor = s * eval_falloff(sl.falloff, out.distance);
+    out.intensity = sl.intensity * out.factor;
     out.shadows = sl.shadows;
     return is_finite(out.intensity);
 }

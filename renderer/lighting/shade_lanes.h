@@ -7,6 +7,7 @@
 #include "core/channels.h"
 #include "lighting/direct_lighting.h"
 #include "lighting/shade_point.h"
+#include "lighting/spectral_colors.h"
 
 #include <array>
 #include <cstring>
@@ -79,28 +80,45 @@ struct LaneMaterials {
 };
 
 // A packet of shade points (written in full before use: see Vec3Lanes)
-// with their materials in N channels (zero by default).
+// with their materials in N channels (zero by default) and, in a spectral
+// frame, their wavelengths.
 template <int N>
-struct ShadeLanesN : ShadeFields<Lanes>, LaneMaterials<N> {};
+struct ShadeLanesN : ShadeFields<Lanes>, LaneMaterials<N>, LaneWavelengths<N> {};
 static_assert(std::is_trivially_copyable_v<ShadeLanes>, "clear_lanes zeroes ShadeLanes bytewise");
 
-// Where the lanes' colours come from: a material's ra, rd or rs (`rgb`, one
-// of m's coefficients) and a light's intensity or radiance at lane i's
-// channels. For RGB (N = 3) these are the scene's colours; a spectral pass
-// supplies the values at the lane's wavelengths here, and nowhere else.
-// One coefficient per call: at N = 3 each becomes three plain copies.
+// Where the lanes' colours come from: a material's ra, rd or rs (`rgb`, the
+// coefficient `term` of m) and an emitted colour at lane i's channels. For
+// RGB (N = 3) these are the scene's colours; a spectral frame reads the
+// spectra at the lane's wavelengths here, and nowhere else. One coefficient
+// per call: at N = 3 each becomes three plain copies.
 template <int N>
-    requires(N == 3)
-Channels<N> material_channels(const Material&, const Color& rgb, const ShadeLanesN<N>&, int) {
-    return to_channels(rgb);
+Channels<N> material_channels(const Material& m, const Color& rgb, MaterialTerm term, const ShadeLanesN<N>& s,
+                              int i) {
+    if constexpr (N == 3) {
+        return to_channels(rgb);
+    } else {
+        const SpectralColors::Quad* t = s.colors->material(m);
+        Channels<N> out;
+        for (int k = 0; k < N; ++k) out.c[k] = quad_lane(spectral_quad(s, t, k, i), int(term));
+        return out;
+    }
 }
-// `rgb` is an emitted colour: what a light delivers (its intensity with the
-// spot factor and falloff applied, LightSample::intensity; an area light's
-// radiance; the ambient Ia), or the background.
+
+// Which emitted colour: light j (j >= 0), the background, or Σ Ia.
+constexpr int background_source = -1, ambient_source = -2;
+
+// `rgb` is an emitted colour of `source`: what a light delivers (its colour
+// times `factor`, the spot factor and falloff of LightSample), an area
+// light's radiance, the ambient Ia, or the background.
 template <int N>
-    requires(N == 3)
-Channels<N> light_channels(const Color& rgb, const ShadeLanesN<N>&, int) {
-    return to_channels(rgb);
+Channels<N> light_channels(const Color& rgb, int source, float factor, const ShadeLanesN<N>& s, int i) {
+    if constexpr (N == 3) {
+        return to_channels(rgb);
+    } else {
+        const SpectralColors& c = *s.colors;
+        const int t = source >= 0 ? c.light0 + source : source == background_source ? c.background : c.ambient;
+        return saturate_finite(spectral_channels<N>(s, t, i) * factor);
+    }
 }
 
 // The material's part of lane i. `specular` false (the plan has no
@@ -109,12 +127,25 @@ Channels<N> light_channels(const Color& rgb, const ShadeLanesN<N>&, int) {
 template <int N>
 void set_lane_material(ShadeLanesN<N>& s, int i, const Material& m, bool specular) {
     s.material[i] = &m;
-    s.ambient.set(i, material_channels(m, m.ambient, s, i));
-    s.diffuse.set(i, material_channels(m, m.diffuse, s, i));
     s.has_specular[i] = specular && !is_black(m.specular);
-    s.specular.set(i, s.has_specular[i] ? material_channels(m, m.specular, s, i) : Channels<N>(0.f));
     s.shininess[i] = m.shininess;
     s.blinn[i] = m.highlight == Highlight::blinn;
+    if constexpr (N != 3) {
+        // The three coefficients from one interpolation per wavelength.
+        const SpectralColors::Quad* t = s.colors->material(m);
+        for (int k = 0; k < N; ++k) {
+            alignas(16) float q[4];
+            _mm_store_ps(q, spectral_quad(s, t, k, i));
+            s.ambient.c[k][i] = q[0];
+            s.diffuse.c[k][i] = q[1];
+            s.specular.c[k][i] = s.has_specular[i] ? q[2] : 0.f;
+        }
+        return;
+    }
+    s.ambient.set(i, material_channels(m, m.ambient, MaterialTerm::ambient, s, i));
+    s.diffuse.set(i, material_channels(m, m.diffuse, MaterialTerm::diffuse, s, i));
+    s.specular.set(i, s.has_specular[i] ? material_channels(m, m.specular, MaterialTerm::specular, s, i)
+                                        : Channels<N>(0.f));
 }
 
 // Lane i's fields become those of sp (not its activity or material numbers).
@@ -143,8 +174,16 @@ ShadePoint lane_point(const ShadeLanesN<N>& s, int i) {
 }
 
 // All lanes inactive, with every number a finite one (zeros), so that
-// vector loops over all lanes compute nothing undefined.
+// vector loops over all lanes compute nothing undefined. The wavelengths
+// are not touched.
 template <int N>
-void clear_lanes(ShadeLanesN<N>& s) { std::memset(static_cast<void*>(&s), 0, sizeof s); }
+void clear_lanes(ShadeLanesN<N>& s) {
+    if constexpr (N == 3) {
+        std::memset(static_cast<void*>(&s), 0, sizeof s);
+        return;
+    }
+    std::memset(static_cast<void*>(static_cast<ShadeFields<Lanes>*>(&s)), 0, sizeof(ShadeFields<Lanes>));
+    std::memset(static_cast<void*>(static_cast<LaneMaterials<N>*>(&s)), 0, sizeof(LaneMaterials<N>));
+}
 
 }  // namespace glanz

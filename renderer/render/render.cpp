@@ -31,9 +31,8 @@ struct Frame {
     ShadeFrame shade;
     std::vector<const Mesh*> mesh_of;  // by Embree geometry id; null for the spheres
     int strata = 1;  // n, with spp = n·n
-    int sets = 1, set = 0;  // RenderOptions::sample_sets, sample_set
-    std::uint32_t set_seed = 0;
     bool jitter = false;
+    const SpectralColors* spectral = nullptr;  // RenderOptions::spectral
 };
 
 // Position of sample s of pixel (x, y) on the image plane, in pixels.
@@ -55,16 +54,15 @@ struct SampleQueue {
     int n = 0;
 };
 
-// One tile's sums over each pixel's samples in N colour channels (the AOV
-// sums only when the plan has AOVs), indexed by the pixel's place in the tile.
-template <int N>
+// One tile's sums over each pixel's samples, in RGB or (spectral) XYZ (the
+// AOV sums only when the plan has AOVs), indexed by the pixel's place in the tile.
 struct TileSums {
     static constexpr int pixels = tile_size * tile_size;
     int x0 = 0, y0 = 0;  // the tile's first pixel
-    Channels<N> color[pixels];
+    Channels<3> color[pixels];
     int samples[pixels] = {}, hits[pixels] = {};
-    ShadedSampleN<N> aov[pixels];
-    std::vector<Channels<N>> lights;  // [j · pixels + k], for the `lights` AOV
+    ShadedSample aov[pixels];
+    std::vector<Channels<3>> lights;  // [j · pixels + k], for the `lights` AOV
 };
 
 struct RayCounts {
@@ -72,11 +70,13 @@ struct RayCounts {
     LightingCounts lighting;
 };
 
-// Traces the queued samples as one packet, shades it, and adds each sample
-// to its pixel's sums in the order of the pixel's samples (so the sums do
-// not depend on how samples are packed). Empties the queue.
+// Traces the queued samples as one packet, shades it in N channels, and adds
+// each sample to its pixel's sums in the order of the pixel's samples (so the
+// sums do not depend on how samples are packed). The sums are RGB, or XYZ
+// in a spectral frame: each sample's wavelengths become XYZ here. Empties
+// the queue.
 template <int N>
-void trace(const Frame& f, SampleQueue& q, TileSums<N>& sums, std::vector<Channels<N>>& shares, RayCounts& counts) {
+void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Channels<N>>& shares, RayCounts& counts) {
     constexpr int W = packet_width;
     const std::size_t nl = f.shade.light_shares;
     RayHitPacket rh;
@@ -96,18 +96,28 @@ void trace(const Frame& f, SampleQueue& q, TileSums<N>& sums, std::vector<Channe
     ++counts.packets;
     make_camera_rays(f.camera, pix, valid, rh.ray);
     f.accel.intersect(valid, rh, true);
+    LaneWavelengths<N> wavelengths;
+    if constexpr (N != 3)
+        for (int i = 0; i < W; ++i) set_lane_wavelengths(wavelengths, *f.spectral, i, pixel[i], sample[i]);
     ShadedSampleN<N> res[W];
     std::fill(shares.begin(), shares.end(), Channels<N>(0.f));
-    shade(f.shade, {&rh, valid, pix, pixel, sample}, res, shares.data(), counts.lighting);
+    shade(f.shade, {&rh, valid, pix, pixel, sample}, wavelengths, res, shares.data(), counts.lighting);
+    // A colour of lane i in the film's three channels.
+    const auto to_film = [&](const Channels<N>& c, int i) {
+        if constexpr (N == 3) return c;
+        else return to_xyz(wavelengths, i, c);
+    };
     for (int i = 0; i < q.n; ++i) {
         const int k = (q.y[i] - sums.y0) * tile_size + (q.x[i] - sums.x0);
         // Every sample's colour is finite (shade saturates its sums); only
         // the sum over samples can overflow.
         const bool first = sums.samples[k]++ == 0;
-        sums.color[k] = first ? res[i].color : saturate_finite(sums.color[k] + res[i].color);
-        for (std::size_t j = 0; j < nl; ++j) sums.lights[j * TileSums<N>::pixels + k] += shares[j * W + i];
+        const Channels<3> c = to_film(res[i].color, i);
+        sums.color[k] = first ? c : saturate_finite(sums.color[k] + c);
+        for (std::size_t j = 0; j < nl; ++j)
+            sums.lights[j * TileSums::pixels + k] += to_film(shares[j * W + i], i);
         if (!f.shade.aovs) continue;
-        ShadedSampleN<N>& a = sums.aov[k];
+        ShadedSample& a = sums.aov[k];
         if (res[i].hit) {
             ++sums.hits[k];
             a.depth += res[i].depth;
@@ -122,32 +132,22 @@ void trace(const Frame& f, SampleQueue& q, TileSums<N>& sums, std::vector<Channe
 
 // Queues the tile's pixel samples block by block (4×4 neighbours: coherent
 // packets), and within a block round by round, tracing each full packet.
-// Pixel p takes samples first + j·sets: all of them (sets = 1), or those of
-// set f.set, which the queue packs into full packets although each block
-// holds only some of them.
 template <int N>
-void queue_samples(const Frame& f, int x1, int y1, TileSums<N>& sums, std::vector<Channels<N>>& shares,
+void queue_samples(const Frame& f, int x1, int y1, TileSums& sums, std::vector<Channels<N>>& shares,
                    RayCounts& counts) {
     constexpr int W = packet_width;
     const int spp = f.strata * f.strata;
-    const int rounds = (spp + f.sets - 1) / f.sets;
     SampleQueue q;
     for (int by = sums.y0; by < y1; by += block_h) {
         for (int bx = sums.x0; bx < x1; bx += block_w) {
-            int first[W];
-            for (int i = 0; i < W; ++i) {
-                const int x = bx + i % block_w, y = by + i / block_w;
-                const std::uint32_t p = std::uint32_t(y) * std::uint32_t(f.camera.width) + std::uint32_t(x);
-                first[i] = f.sets == 1 ? 0 : ((f.set - sample_set_of(p, 0, f.sets, f.set_seed)) % f.sets + f.sets) % f.sets;
-            }
-            for (int j = 0; j < rounds; ++j) {
+            for (int s = 0; s < spp; ++s) {
                 for (int i = 0; i < W; ++i) {
-                    const int x = bx + i % block_w, y = by + i / block_w, s = first[i] + j * f.sets;
+                    const int x = bx + i % block_w, y = by + i / block_w;
                     // Written at the queue's end either way; counted only when valid.
                     q.x[q.n] = x;
                     q.y[q.n] = y;
                     q.s[q.n] = s;
-                    q.n += (x < x1) & (y < y1) & (s < spp);
+                    q.n += (x < x1) & (y < y1);
                     if (q.n == W) trace(f, q, sums, shares, counts);
                 }
             }
@@ -157,8 +157,8 @@ void queue_samples(const Frame& f, int x1, int y1, TileSums<N>& sums, std::vecto
 }
 
 // The tile's sums become its pixels: the box filter's average, and the AOVs
-// averaged over the samples that hit something. The film is RGB (N = 3).
-void resolve(const Frame& f, const TileSums<3>& sums, int x1, int y1, Film& film) {
+// averaged over the samples that hit something.
+void resolve(const Frame& f, const TileSums& sums, int x1, int y1, Film& film) {
     const std::size_t nl = f.shade.light_shares;
     const int spp = f.strata * f.strata;
     const float inv_spp = 1.f / float(spp);
@@ -166,11 +166,10 @@ void resolve(const Frame& f, const TileSums<3>& sums, int x1, int y1, Film& film
         for (int x = sums.x0; x < x1; ++x) {
             const int i = (y - sums.y0) * tile_size + (x - sums.x0);
             const std::size_t k = film.index(x, y);
-            // A pixel without samples in this pass (another set's) stays black.
-            const Channels<3> c = sums.samples[i] ? sums.color[i] : Channels<3>(0.f);
+            const Channels<3> c = sums.color[i];
             film.color[k] = to_color(spp == 1 ? c : c * inv_spp);  // finite times ≤ 1
             for (std::size_t j = 0; j < nl; ++j)
-                film.lights[j][k] = to_color(sums.lights[j * TileSums<3>::pixels + i] * inv_spp);
+                film.lights[j][k] = to_color(sums.lights[j * TileSums::pixels + i] * inv_spp);
             if (!f.shade.aovs) continue;
             const ShadedSample& a = sums.aov[i];
             const float inv_hits = sums.hits[i] ? 1.f / float(sums.hits[i]) : 0.f;
@@ -185,24 +184,20 @@ void resolve(const Frame& f, const TileSums<3>& sums, int x1, int y1, Film& film
 
 template <int N>
 void render_tile(const Frame& f, Film& film, int tx, int ty, RayCounts& counts) {
-    TileSums<N> sums;
+    TileSums sums;
     sums.x0 = tx * tile_size;
     sums.y0 = ty * tile_size;
     const int x1 = std::min(sums.x0 + tile_size, film.width), y1 = std::min(sums.y0 + tile_size, film.height);
     const std::size_t nl = f.shade.light_shares;
     std::vector<Channels<N>> shares(nl * packet_width);
-    sums.lights.assign(nl * TileSums<N>::pixels, Channels<N>(0.f));
+    sums.lights.assign(nl * TileSums::pixels, Channels<3>(0.f));
     if (f.shade.aovs)
-        for (ShadedSampleN<N>& a : sums.aov) clear_aovs(a);
+        for (ShadedSample& a : sums.aov) clear_aovs(a);
     queue_samples(f, x1, y1, sums, shares, counts);
     resolve(f, sums, x1, y1, film);
 }
 
 }  // namespace
-
-int sample_set_of(std::uint32_t pixel, int s, int sets, std::uint32_t seed) {
-    return int((hash_combine(hash_u32(pixel), seed) + std::uint32_t(s)) % std::uint32_t(sets));
-}
 
 void advise_huge_pages(void* data, std::size_t bytes) {
     constexpr std::uintptr_t huge = 2u << 20;
@@ -223,15 +218,15 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
         lighting.constant_half = make_constant_half_vectors(scene.lights, -f.camera.forward);
     f.strata = int(std::lround(std::sqrt(double(scene.image.spp))));
     f.jitter = scene.image.jitter && f.strata > 1;
-    f.sets = std::max(1, options.sample_sets);
-    f.set = options.sample_set;
-    f.set_seed = options.sample_set_seed;
+    f.spectral = options.spectral;
 
     for (unsigned g = 0; g < accel.geometry_count(); ++g) {
         const GeometryRef& ref = accel.geometry(g);
         f.mesh_of.push_back(ref.kind == GeometryRef::Kind::mesh ? &scene.meshes[ref.index] : nullptr);
     }
-    VertexCache vertex_cache(scene, lighting, f.camera, {plan.vertex_lighting, plan.shadows, plan.aov_lights});
+    // A spectral frame lights its vertices per sample (shading/vertex_lighting.h).
+    VertexCache vertex_cache(scene, lighting, f.camera,
+                             {plan.vertex_lighting && !f.spectral, plan.shadows, plan.aov_lights});
     ShadeFrame& sf = f.shade;
     sf.scene = &scene;
     sf.camera = f.camera;
@@ -257,13 +252,20 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
     const int tiles_x = (film.width + tile_size - 1) / tile_size;
     const int tiles_y = (film.height + tile_size - 1) / tile_size;
     const int tiles = tiles_x * tiles_y;
-    std::atomic<std::uint64_t> primary{0}, packets{0}, shadow{0}, highlights{0};
+    std::atomic<std::uint64_t> primary{0}, packets{0}, shadow{0}, highlights{0}, vertices{0};
+    const int channels = f.spectral ? f.spectral->count : 3;
     std::atomic<int> done{0};
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& r) {
         const RenderFpMode fp_mode;
         RayCounts counts;
         for (int t = r.begin(); t != r.end(); ++t) {
-            render_tile<3>(f, film, t % tiles_x, t / tiles_x, counts);
+            const int tx = t % tiles_x, ty = t / tiles_x;
+            switch (channels) {
+            case 4: render_tile<4>(f, film, tx, ty, counts); break;
+            case 8: render_tile<8>(f, film, tx, ty, counts); break;
+            case 16: render_tile<16>(f, film, tx, ty, counts); break;
+            default: render_tile<3>(f, film, tx, ty, counts); break;
+            }
             const int d = ++done;
             if (options.progress) options.progress(double(d) / tiles);
         }
@@ -271,11 +273,12 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
         packets += counts.packets;
         shadow += counts.lighting.shadow_rays;
         highlights += counts.lighting.highlights;
+        vertices += counts.lighting.vertex_evaluations;
     });
     stats.primary_rays += primary;
     stats.primary_packets += packets;
     stats.shadow_rays += shadow + vertex_cache.shadow_rays();
-    stats.vertex_evaluations += vertex_cache.evaluations();
+    stats.vertex_evaluations += vertex_cache.evaluations() + vertices;
     stats.highlights += highlights + vertex_cache.highlights();
     stats.film_bytes += film_bytes(film);
     return film;

@@ -2,6 +2,7 @@
 // The render loop: camera rays in packets over tiles (TBB), shading
 // algorithm, lighting model, film.
 #include "accel/accel.h"
+#include "lighting/spectral_colors.h"
 #include "render/film.h"
 #include "render/plan.h"
 
@@ -17,17 +18,11 @@ struct RenderOptions {
     // Compute the half vectors that are constant over the frame once
     // (directional lights, orthographic camera). Off only to measure what it saves.
     bool constant_half_vectors = true;
-    // Renders only the pixel samples of one of `sample_sets` sets: sample s of
-    // pixel p belongs to set (hash(p, sample_set_seed) + s) mod sample_sets.
-    // Each pixel still divides by its full sample count, so the films of all
-    // sets add up to the whole render. The spectral mode gives each set its
-    // own wavelengths (wavelengths per pixel sample).
-    int sample_sets = 1, sample_set = 0;
-    std::uint32_t sample_set_seed = 0;
+    // A spectral frame: the scene's spectra and the wavelengths of its pixel
+    // samples (lighting/spectral_colors.h); the film is then CIE XYZ (the
+    // `lights` layers too). Null: RGB. render/spectral.h sets it.
+    const SpectralColors* spectral = nullptr;
 };
-
-// The set of sample s of pixel `pixel` (see RenderOptions::sample_sets).
-int sample_set_of(std::uint32_t pixel, int s, int sets, std::uint32_t seed);
 
 struct RenderStats {
     std::uint64_t primary_rays = 0;

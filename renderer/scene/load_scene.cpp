@@ -587,15 +587,6 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
             const Material& m = scene.materials[i];
             spectral->materials.push_back(make_rgb_spectral_material(m.ambient, m.diffuse, m.specular));
         }
-        // Per-sample wavelength sets average the albedo (a mean over hits)
-        // per set, which is right only when every pixel sees every set alike.
-        const WavelengthSampling& ws = spectral->wavelengths;
-        const bool albedo = std::find(scene.output.aovs.begin(), scene.output.aovs.end(), Aov::albedo) != scene.output.aovs.end();
-        if (ws.kind == WavelengthSampling::Kind::stratified && ws.sets > 1 && albedo && scene.image.spp % ws.sets != 0)
-            throw InputError(label + ": color.wavelengths: the albedo AOV with " + std::to_string(ws.sets) +
-                             " wavelength sets per pixel sample needs image.spp to be a multiple of " +
-                             std::to_string(ws.sets) + " (it is " + std::to_string(scene.image.spp) +
-                             "); give \"sets\" that divides it or \"per\": \"frame\"");
         scene.spectral = std::make_shared<const SpectralScene>(std::move(*spectral));
     }
 

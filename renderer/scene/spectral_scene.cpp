@@ -49,12 +49,6 @@ auto at_field(const Field& f, F&& fn) {
     }
 }
 
-float eval_at(const Spectrum& s, double lambda) { return float(eval_spectrum(s, lambda)); }
-
-Color eval_color(const Spectrum& s, const std::array<double, 3>& l) {
-    return Color(eval_at(s, l[0]), eval_at(s, l[1]), eval_at(s, l[2]));
-}
-
 }  // namespace
 
 Spectrum make_rgb_spectrum(const Color& c, SpectrumRole role) {
@@ -141,8 +135,9 @@ std::optional<SpectralScene> read_color_mode(const Field& f) {
         } else {
             Field n = w["stratified"];
             ss.wavelengths.kind = WavelengthSampling::Kind::stratified;
-            ss.wavelengths.count = n.integer(3, 3 * 1024);
-            if (ss.wavelengths.count % 3 != 0) n.fail("must be a multiple of 3 (three wavelengths per pass), got " + n.shown());
+            ss.wavelengths.count = n.integer(-(1 << 30), 1 << 30);
+            if (ss.wavelengths.count != 4 && ss.wavelengths.count != 8 && ss.wavelengths.count != 16)
+                n.fail("must be 4, 8 or 16 (wavelengths per pixel sample), got " + n.shown());
             if (w.has("seed")) {
                 // Any integer a JSON number holds exactly; Field::integer
                 // returns an int, which cannot hold most of them.
@@ -151,14 +146,6 @@ std::optional<SpectralScene> read_color_mode(const Field& f) {
                 if (!(seed >= 0 && seed <= 0x1p53 && std::floor(seed) == seed))
                     g.fail("must be an integer in [0, 9007199254740992], got " + g.shown());
                 ss.wavelengths.seed = std::uint64_t(seed);
-            }
-            // Per pixel sample (the default) or one set for the whole frame.
-            const bool per_sample = !w.has("per") || w["per"].choice({"sample", "frame"}) == 0;
-            ss.wavelengths.sets = per_sample ? default_wavelength_sets : 1;
-            if (w.has("sets")) {
-                Field g = w["sets"];
-                if (!per_sample) g.fail("is only for \"per\": \"sample\"");
-                ss.wavelengths.sets = int(g.integer(1, 64));
             }
         }
         w.finish();
@@ -173,25 +160,6 @@ std::optional<SpectralScene> read_color_mode(const Field& f) {
     }
     o.finish();
     return ss;
-}
-
-void set_pass_wavelengths(Scene& scene, const SpectralScene& ss, const std::array<double, 3>& l) {
-    for (std::size_t i = 0; i < scene.materials.size() && i < ss.materials.size(); ++i) {
-        Material& m = scene.materials[i];
-        m.ambient = eval_color(ss.materials[i].ambient, l);
-        m.diffuse = eval_color(ss.materials[i].diffuse, l);
-        m.specular = eval_color(ss.materials[i].specular, l);
-    }
-    for (std::size_t i = 0; i < scene.lights.size() && i < ss.lights.size(); ++i) {
-        const Color c = eval_color(ss.lights[i], l);
-        std::visit([&](auto& light) {
-            using T = std::decay_t<decltype(light)>;
-            if constexpr (std::is_same_v<T, GoniometricLight>) light.scale = c;
-            else if constexpr (std::is_same_v<T, AreaLight>) light.radiance = c;
-            else light.intensity = c;
-        }, scene.lights[i]);
-    }
-    scene.image.background = eval_color(ss.background, l);
 }
 
 }  // namespace glanz

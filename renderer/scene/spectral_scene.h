@@ -2,12 +2,10 @@
 // The spectral side of a scene: every colour the scene file gives, kept as a
 // spectrum, and how a spectral render chooses its wavelengths.
 //
-// A spectral render is a set of ordinary RGB-pipeline passes in which the three
-// channels of Color carry three wavelengths (render/spectral.h). The Scene
-// keeps its geometry and its RGB colours; before each pass the colours are
-// replaced by these spectra evaluated at the pass's wavelengths
-// (set_pass_wavelengths). The lighting model is linear per channel, so it
-// needs no change, and an RGB scene carries no spectra at all.
+// A spectral render carries N wavelengths per pixel sample through the
+// lanes of the ordinary render loop (lighting/spectral_colors.h, which
+// tabulates these spectra per frame). The Scene keeps its geometry and its
+// RGB colours, which an RGB render reads; an RGB scene carries no spectra.
 #include "core/color.h"
 #include "core/spectrum.h"
 #include "scene/json_fields.h"
@@ -29,20 +27,11 @@ struct Scene;
 enum class SpectrumRole { reflectance, emission };
 
 // `"wavelengths": {"bins": 5}` or `{"stratified": N, "seed": s}`.
-// Wavelength sets of "per": "sample" when the file gives no "sets": with
-// 4·k samples per pixel each pixel sees every set k times.
-constexpr int default_wavelength_sets = 4;
-
 struct WavelengthSampling {
     enum class Kind { bins, stratified } kind = Kind::bins;
-    double step = 5;         // bins: 5 or 10 nm (96 or 48 wavelengths, 32 or 16 passes)
-    int count = 12;          // stratified: wavelengths per frame, a multiple of 3
-    std::uint64_t seed = 0;  // stratified: picks the hero wavelengths
-    // stratified: how many sets of `count` wavelengths, each at its own hero
-    // offset (jointly stratified: set g at (g + u)/sets of a stratum). Pixel
-    // sample s of pixel p uses set (hash(p) + s) mod sets, so neighbouring
-    // pixels and samples see different wavelengths. 1: one set for the frame.
-    int sets = 1;
+    double step = 5;         // bins: 5 or 10 nm (96 or 48 wavelengths, 6 or 3 passes of 16)
+    int count = 8;           // stratified: wavelengths per pixel sample, 4, 8 or 16
+    std::uint64_t seed = 0;  // stratified: with the pixel and sample, picks each sample's hero wavelength
 };
 
 struct SpectralMaterial {
@@ -85,9 +74,5 @@ SpectralMaterial make_rgb_spectral_material(const Color& ambient, const Color& d
 // Reads the top-level "color" value: "rgb" (returns nothing) or
 // {"mode": "spectral", "wavelengths": {...}, "white_balance": ...}.
 std::optional<SpectralScene> read_color_mode(const Field& f);
-
-// Replaces the scene's colours (materials, lights, background) by the spectra
-// at the three wavelengths, one per channel. Geometry is untouched.
-void set_pass_wavelengths(Scene& scene, const SpectralScene& spectra, const std::array<double, 3>& lambda);
 
 }  // namespace glanz

@@ -26,7 +26,10 @@ void shade_flat_centroid(const ShadeFrame& frame, const ShadeLanesN<N>& lanes, c
     shade_phong(frame, c, false, out, shares, counts);
 }
 
-template void shade_flat_centroid<3>(const ShadeFrame&, const ShadeLanesN<3>&, const MeshHit*, const bool*,
-                                     ShadedSampleN<3>*, Channels<3>*, LightingCounts&);
+#define GLANZ_INSTANTIATE(N)                                                                                  \
+    template void shade_flat_centroid<N>(const ShadeFrame&, const ShadeLanesN<N>&, const MeshHit*, const bool*,    \
+                                         ShadedSampleN<N>*, Channels<N>*, LightingCounts&);
+GLANZ_FOR_CHANNEL_COUNTS(GLANZ_INSTANTIATE)
+#undef GLANZ_INSTANTIATE
 
 }  // namespace glanz

@@ -8,13 +8,18 @@ namespace glanz {
 
 struct MeshHit;  // shading/surface.h
 
+// OpenGL's provoking vertex of triangle tri.
+inline unsigned provoking_vertex(const Mesh& m, const uvec3& tri) {
+    return m.shading.flat_at == FlatAt::last ? tri.z : tri.x;
+}
+
 // Lane `lane`: a hit on triangle `prim` of mesh `mesh` (index mi), seen
 // from the back side when `back`, takes its provoking vertex's colour.
 // Inline: it runs per lane. RGB only, as the vertex cache.
 inline void shade_flat_vertex(const ShadeFrame& frame, const Mesh& m, int mi, unsigned prim, bool back, ShadedSample& out,
                        Channels<3>* shares, int lane) {
     const uvec3 tri = m.triangles[prim];
-    const unsigned v = m.shading.flat_at == FlatAt::last ? tri.z : tri.x;
+    const unsigned v = provoking_vertex(m, tri);
     out.color = to_channels(frame.vertex_cache->color(mi, v, back));
     for (std::size_t j = 0; j < frame.light_shares; ++j)
         shares[j * packet_width + lane] = to_channels(frame.vertex_cache->share(mi, v, back, j));
@@ -23,7 +28,7 @@ inline void shade_flat_vertex(const ShadeFrame& frame, const Mesh& m, int mi, un
 // The lanes whose centroid[i] is set: the model at the triangle's centroid
 // with its geometric normal, viewed from the centroid, unshadowed. `lanes`
 // holds the hits' own geometry and materials (left unchanged).
-// Instantiated for N = 3 (RGB).
+// Instantiated for every GLANZ_FOR_CHANNEL_COUNTS.
 template <int N>
 void shade_flat_centroid(const ShadeFrame& frame, const ShadeLanesN<N>& lanes, const MeshHit* hits,
                          const bool* centroid, ShadedSampleN<N>* out, Channels<N>* shares, LightingCounts& counts);

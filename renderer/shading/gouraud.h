@@ -14,6 +14,14 @@ namespace glanz {
 vec3 screen_barycentrics(const CameraFrame& f, const vec3& v0, const vec3& v1, const vec3& v2, float px, float py,
                          const vec3& fallback);
 
+// The weights of the triangle's vertex colours at Embree's (u, v), image-plane
+// point `pix`: perspective-correct or in window coordinates.
+inline vec3 gouraud_weights(const ShadeFrame& frame, const Mesh& m, const uvec3& tri, float u, float v, vec2 pix) {
+    const vec3 b = barycentrics(u, v);
+    if (m.shading.interpolation != Interpolation::screen) return b;
+    return screen_barycentrics(frame.camera, m.positions[tri.x], m.positions[tri.y], m.positions[tri.z], pix.x, pix.y, b);
+}
+
 // Lane `lane` of a packet: a hit on triangle `prim` of mesh `mesh` (index
 // mi) at Embree's (u, v), image-plane point `pix`, seen from the back side
 // when `back`. Writes out.color and the lane's shares.
@@ -21,10 +29,7 @@ inline void shade_gouraud(const ShadeFrame& frame, const Mesh& m, int mi, unsign
                    bool back, ShadedSample& out, Channels<3>* shares, int lane) {
     constexpr int W = packet_width;
     const uvec3 tri = m.triangles[prim];
-    vec3 b = barycentrics(u, v);
-    if (m.shading.interpolation == Interpolation::screen)
-        b = screen_barycentrics(frame.camera, m.positions[tri.x], m.positions[tri.y], m.positions[tri.z], pix.x, pix.y,
-                                b);
+    const vec3 b = gouraud_weights(frame, m, tri, u, v, pix);
     VertexCache& vc = *frame.vertex_cache;
     out.color = to_channels(saturate_finite(vc.color(mi, tri.x, back) * b.x + vc.color(mi, tri.y, back) * b.y +
                                             vc.color(mi, tri.z, back) * b.z));

@@ -21,7 +21,10 @@ void shade_phong(const ShadeFrame& frame, const ShadeLanesN<N>& lanes, bool shad
     }
 }
 
-template void shade_phong<3>(const ShadeFrame&, const ShadeLanesN<3>&, bool, ShadedSampleN<3>*, Channels<3>*,
-                             LightingCounts&);
+#define GLANZ_INSTANTIATE(N)                                                                               \
+    template void shade_phong<N>(const ShadeFrame&, const ShadeLanesN<N>&, bool, ShadedSampleN<N>*, Channels<N>*, \
+                                 LightingCounts&);
+GLANZ_FOR_CHANNEL_COUNTS(GLANZ_INSTANTIATE)
+#undef GLANZ_INSTANTIATE
 
 }  // namespace glanz

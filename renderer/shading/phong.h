@@ -9,7 +9,7 @@ namespace glanz {
 
 // The model at the active lanes of `lanes` (whose geometry and materials are
 // set) into out[i].color and their shares; `shadows` false skips visibility.
-// Instantiated for N = 3 (RGB).
+// Instantiated for every GLANZ_FOR_CHANNEL_COUNTS.
 template <int N>
 void shade_phong(const ShadeFrame& frame, const ShadeLanesN<N>& lanes, bool shadows, ShadedSampleN<N>* out,
                  Channels<N>* shares, LightingCounts& counts);

@@ -6,12 +6,13 @@
 #include "shading/gouraud.h"
 #include "shading/phong.h"
 #include "shading/surface.h"
+#include "shading/vertex_lighting.h"
 
 namespace glanz {
 
 template <int N>
-void shade(const ShadeFrame& f, const PacketHits& h, ShadedSampleN<N>* res, Channels<N>* shares,
-           LightingCounts& counts) {
+void shade(const ShadeFrame& f, const PacketHits& h, const LaneWavelengths<N>& wavelengths, ShadedSampleN<N>* res,
+           Channels<N>* shares, LightingCounts& counts) {
     constexpr int W = packet_width;
     const Scene& scene = *f.scene;
     const RayHitPacket& rh = *h.rh;
@@ -30,6 +31,7 @@ void shade(const ShadeFrame& f, const PacketHits& h, ShadedSampleN<N>* res, Chan
     // The mesh frames fill every lane's geometry, else it is cleared.
     if (any_mesh) make_mesh_lanes(hits, rh, lanes);
     else clear_lanes(lanes);
+    if constexpr (N != 3) static_cast<LaneWavelengths<N>&>(lanes) = wavelengths;
     bool centroid[W] = {}, any_centroid = false;
 
     // Each lane to its algorithm; those that read the vertex cache or show
@@ -40,7 +42,7 @@ void shade(const ShadeFrame& f, const PacketHits& h, ShadedSampleN<N>* res, Chan
         if (f.aovs) clear_aovs(res[i]);
         if (!h.valid[i]) continue;
         if (rh.hit.geomID[i] == invalid_id) {
-            res[i].color = light_channels(scene.image.background, lanes, i);
+            res[i].color = light_channels(scene.image.background, background_source, 1.f, lanes, i);
             continue;
         }
         const vec3 d = rh.ray.direction(i);
@@ -69,6 +71,23 @@ void shade(const ShadeFrame& f, const PacketHits& h, ShadedSampleN<N>* res, Chan
                 material = nullptr;  // an emitter has no albedo
             } else if (sh.algorithm == ShadingAlgorithm::phong) {
                 lanes.active[i] = 1;
+            } else if constexpr (N != 3) {
+                // Flat at a vertex or Gouraud, at this sample's wavelengths.
+                const uvec3 tri = m.triangles[hits[i].prim];
+                if (sh.algorithm == ShadingAlgorithm::gouraud) {
+                    const vec3 b = gouraud_weights(f, m, tri, rh.hit.u[i], rh.hit.v[i], h.pix[i]);
+                    const unsigned v[3] = {tri.x, tri.y, tri.z};
+                    const float w[3] = {b.x, b.y, b.z};
+                    res[i].color = light_vertices(f, mi, v, w, 3, lanes.back[i] != 0, wavelengths, i, shares,
+                                                  f.light_shares, counts);
+                } else if (sh.flat_at == FlatAt::centroid) {
+                    centroid[i] = any_centroid = true;
+                } else {
+                    const unsigned v = provoking_vertex(m, tri);
+                    const float w = 1.f;
+                    res[i].color = light_vertices(f, mi, &v, &w, 1, lanes.back[i] != 0, wavelengths, i, shares,
+                                                  f.light_shares, counts);
+                }
             } else if (sh.algorithm == ShadingAlgorithm::gouraud) {
                 shade_gouraud(f, m, mi, hits[i].prim, rh.hit.u[i], rh.hit.v[i], h.pix[i], lanes.back[i] != 0, res[i],
                               shares, i);
@@ -93,6 +112,10 @@ void shade(const ShadeFrame& f, const PacketHits& h, ShadedSampleN<N>* res, Chan
     if (any_centroid) shade_flat_centroid(f, lanes, hits, centroid, res, shares, counts);
 }
 
-template void shade<3>(const ShadeFrame&, const PacketHits&, ShadedSampleN<3>*, Channels<3>*, LightingCounts&);
+#define GLANZ_INSTANTIATE(N)                                                                                 \
+    template void shade<N>(const ShadeFrame&, const PacketHits&, const LaneWavelengths<N>&, ShadedSampleN<N>*, \
+                           Channels<N>*, LightingCounts&);
+GLANZ_FOR_CHANNEL_COUNTS(GLANZ_INSTANTIATE)
+#undef GLANZ_INSTANTIATE
 
 }  // namespace glanz

@@ -11,6 +11,7 @@
 // per packet and knows nothing of the algorithms.
 #include "core/packet.h"
 #include "lighting/direct_lighting.h"
+#include "lighting/spectral_colors.h"
 #include "scene/camera.h"
 #include "scene/scene.h"
 #include "shading/vertex_cache.h"
@@ -65,10 +66,12 @@ void clear_aovs(ShadedSampleN<N>& s) {
 
 // Shades the valid lanes of `hits` into out[i], and light j's share into
 // shares[j·packet_width + i] (for frame.light_shares lights; the caller
-// zeroes them). Adds what the lighting model did to `counts`. Instantiated
-// for N = 3: the vertex cache (flat, Gouraud) holds RGB.
+// zeroes them). Adds what the lighting model did to `counts`. In N
+// channels: RGB (N = 3), or the wavelengths of a spectral frame, which
+// `wavelengths` gives for every lane (empty for RGB). Instantiated for
+// every GLANZ_FOR_CHANNEL_COUNTS.
 template <int N>
-void shade(const ShadeFrame& frame, const PacketHits& hits, ShadedSampleN<N>* out, Channels<N>* shares,
-           LightingCounts& counts);
+void shade(const ShadeFrame& frame, const PacketHits& hits, const LaneWavelengths<N>& wavelengths,
+           ShadedSampleN<N>* out, Channels<N>* shares, LightingCounts& counts);
 
 }  // namespace glanz

@@ -97,7 +97,9 @@ void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanesN<N>
     }
 }
 
-template void make_mesh_lanes<3>(const MeshHit*, const RayHitPacket&, ShadeLanesN<3>&);
+#define GLANZ_INSTANTIATE(N) template void make_mesh_lanes<N>(const MeshHit*, const RayHitPacket&, ShadeLanesN<N>&);
+GLANZ_FOR_CHANNEL_COUNTS(GLANZ_INSTANTIATE)
+#undef GLANZ_INSTANTIATE
 
 ShadePoint shade_point_on_sphere(const Sphere& s, const vec3& o, const vec3& d, float t, const Material& mat) {
     ShadePoint sp;

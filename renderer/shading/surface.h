@@ -68,7 +68,7 @@ struct MeshHit {
 // with Hanika's terminator offset where the mesh asks for it). Every lane is
 // written, those without a mesh hit with a harmless finite frame that the
 // caller overwrites or leaves inactive; materials, pixels and the active
-// flags are the caller's. Instantiated for N = 3 (RGB).
+// flags are the caller's. Instantiated for every GLANZ_FOR_CHANNEL_COUNTS.
 template <int N>
 void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanesN<N>& lanes);
 

@@ -24,7 +24,7 @@ VertexCache::VertexCache(const Scene& scene, const LightingContext& ctx, const C
         const Mesh& m = scene.meshes[mi];
         if (!needs_vertex_colors(m)) continue;
         MeshEntry& e = meshes_[mi];
-        e.shadows = m.shading.algorithm == ShadingAlgorithm::gouraud && m.shading.vertex_shadows && options.shadows;
+        e.shadows = vertex_shadows(m, options.shadows);
         e.clamp = m.shading.clamp_vertex_colors;
         const std::size_t nv = m.positions.size();
         for (int s = 0; s < (m.two_sided ? 2 : 1); ++s) {
@@ -61,23 +61,32 @@ const Color& VertexCache::share(int mesh, unsigned v, bool back, std::size_t j) 
     return e.side[s].shares[v * lights_ + j];
 }
 
+ShadePoint vertex_point(const Scene& scene, const CameraFrame& camera, int mesh, unsigned v, bool back) {
+    const Mesh& m = scene.meshes[mesh];
+    ShadePoint sp;
+    sp.p = m.positions[v];
+    sp.p_error = gamma_bound(1) * glm::abs(sp.p);  // a vertex is exact; only the offset rounds
+    sp.n = back ? -m.normals[v] : m.normals[v];
+    sp.ng = sp.n;
+    sp.e = view_vector(camera, sp.p);
+    sp.p_shadow = sp.p;
+    sp.lifted = false;
+    sp.material = &scene.materials[m.material];
+    sp.pixel = v;  // area lights sample per vertex, the same at every frame
+    sp.sample = std::uint32_t(mesh);
+    return sp;
+}
+
+bool vertex_shadows(const Mesh& m, bool frame_shadows) {
+    return m.shading.algorithm == ShadingAlgorithm::gouraud && m.shading.vertex_shadows && frame_shadows;
+}
+
 void VertexCache::light(int mesh, unsigned v, int s) {
-    const Mesh& m = scene_.meshes[mesh];
     MeshEntry& e = meshes_[mesh];
     ShadePoint pts[packet_width];
     bool active[packet_width] = {};
     active[0] = true;
-    ShadePoint& sp = pts[0];
-    sp.p = m.positions[v];
-    sp.p_error = gamma_bound(1) * glm::abs(sp.p);  // a vertex is exact; only the offset rounds
-    sp.n = s == 0 ? m.normals[v] : -m.normals[v];
-    sp.ng = sp.n;
-    sp.e = view_vector(camera_, sp.p);
-    sp.p_shadow = sp.p;
-    sp.lifted = false;
-    sp.material = &scene_.materials[m.material];
-    sp.pixel = v;  // area lights sample per vertex, the same at every frame
-    sp.sample = std::uint32_t(mesh);
+    pts[0] = vertex_point(scene_, camera_, mesh, v, s == 1);
     Channels<3> col[packet_width];
     std::vector<Channels<3>> shares(lights_ * packet_width);
     LightingCounts counts;

@@ -23,6 +23,13 @@ struct VertexCacheOptions {
     bool light_shares = false; // keep each light's share (the `lights` AOV)
 };
 
+// Vertex v of mesh `mesh` as a shade point: its position and normal
+// (negated for the back side), viewed from the vertex.
+ShadePoint vertex_point(const Scene& scene, const CameraFrame& camera, int mesh, unsigned v, bool back);
+
+// Whether the vertices of m trace shadow rays in a frame that has them.
+bool vertex_shadows(const Mesh& m, bool frame_shadows);
+
 class VertexCache {
 public:
     VertexCache(const Scene& scene, const LightingContext& ctx, const CameraFrame& camera, VertexCacheOptions options);

@@ -167,25 +167,23 @@ int main(int argc, char** argv) {
             std::snprintf(buf, sizeof buf, "%s %.1e%s", illuminants[k].c_str(), worst_truth[k], k + 1 < illuminants.size() ? ", " : ".\n");
             md << buf;
         }
-        // One frame of stratified wavelengths (seeds 0 ... 7) against the 5 nm
-        // bins. Per frame the wavelengths are shared by all pixels: the error
-        // is one colour shift for the whole image. Per sample (4 sets) each
-        // pixel sample takes one of 4 sets, so a patch's mean averages them.
-        md << "\nOne frame of stratified wavelengths against the 5 nm bins, ΔE2000 of the patch means over the 14 "
-              "patches and 8 seeds (mean / max), 1 sample per pixel:\n\n| wavelengths | ";
+        // Stratified wavelengths (seeds 0 ... 7) against the 5 nm bins. Each
+        // pixel sample has its own hero wavelength, so a patch's mean averages
+        // the 1600 different wavelength sets of its pixels.
+        md << "\nStratified wavelengths against the 5 nm bins, ΔE2000 of the patch means over the 14 "
+              "patches and 8 seeds (mean / max), 1 sample per pixel:\n\n| wavelengths per sample | ";
         for (const std::string& il : illuminants) md << il << " | ";
         md << "\n|---|---|---|---|---|\n";
-        for (int count : {6, 12, 48}) {
-            for (const char* per : {"frame", "sample"}) {
-                md << "| stratified " << count << ", per " << per << (per[0] == 's' ? " (4 sets)" : "") << " | ";
+        for (int count : {4, 8, 16}) {
+            {
+                md << "| " << count << " | ";
                 for (std::size_t k = 0; k < illuminants.size(); ++k) {
                     const Spectrum illum = normalize_luminance(make_cie_illuminant(illuminants[k]), bins);
                     const glm::dvec3 white = spectrum_to_xyz(illum, bins);
                     double sum = 0, top = 0;
                     for (int seed = 0; seed < 8; ++seed) {
                         const std::string mode = R"({"mode": "spectral", "wavelengths": {"stratified": )" +
-                                                 std::to_string(count) + R"(, "seed": )" + std::to_string(seed) +
-                                                 R"(, "per": ")" + per + "\"}}";
+                                                 std::to_string(count) + R"(, "seed": )" + std::to_string(seed) + "}}";
                         const Film f = render_timed(load(chart_json(mode, illuminants[k]))).film;
                         for (int i = 0; i < 14; ++i) {
                             const double d = delta_e_2000(lab_of_rgb(patch_mean(f, i), white),
@@ -212,30 +210,35 @@ int main(int argc, char** argv) {
         const std::vector<std::pair<std::string, std::string>> modes = {
             {"bins 10 nm", R"({"mode": "spectral", "wavelengths": {"bins": 10}})"},
             {"bins 5 nm", bins5},
-            {"stratified 6, per frame", R"({"mode": "spectral", "wavelengths": {"stratified": 6, "per": "frame"}})"},
-            {"stratified 12, per frame", R"({"mode": "spectral", "wavelengths": {"stratified": 12, "per": "frame"}})"},
-            {"stratified 12, per sample (4 sets)", R"({"mode": "spectral", "wavelengths": {"stratified": 12}})"}};
-        // The same at 4 samples per pixel, where each pixel sees every set once
-        // and the sets cost what one frame's wavelengths cost.
-        auto with_spp4 = [](Scene s) {
-            s.image.spp = 4;
-            return s;
-        };
-        const Scene rgb_scene4 = with_spp4(rgb_scene);
-        std::vector<std::pair<std::string, std::string>> timed = modes;
-        timed.push_back({"stratified 12, per frame, spp 4", R"({"mode": "spectral", "wavelengths": {"stratified": 12, "per": "frame"}})"});
-        timed.push_back({"stratified 12, per sample (4 sets), spp 4", R"({"mode": "spectral", "wavelengths": {"stratified": 12}})"});
-        for (const auto& [name, mode] : timed) {
-            const bool spp4 = name.find("spp 4") != std::string::npos;
-            const Scene s = spp4 ? with_spp4(load(chart_json(mode, "F11", scale))) : load(chart_json(mode, "F11", scale));
+            {"stratified 4", R"({"mode": "spectral", "wavelengths": {"stratified": 4}})"},
+            {"stratified 8", R"({"mode": "spectral", "wavelengths": {"stratified": 8}})"},
+            {"stratified 16", R"({"mode": "spectral", "wavelengths": {"stratified": 16}})"}};
+        const auto time_row = [&](const std::string& name, const Scene& rgb, const Scene& s) {
             // The RGB frame is timed next to each spectral one: the machine's
             // load drifts between them otherwise.
-            const double t_rgb = render_timed(spp4 ? rgb_scene4 : rgb_scene, 7).seconds;
+            const double t_rgb = render_timed(rgb, 7).seconds;
             const double t = render_timed(s, 5).seconds;
-            const std::size_t passes = make_spectral_passes(s.spectral->wavelengths).size();
-            std::snprintf(buf, sizeof buf, "| %s | %zu | %.1f | %.1f | %.1f | %.2f |\n", name.c_str(), passes,
+            const int passes = spectral_pass_count(s.spectral->wavelengths);
+            std::snprintf(buf, sizeof buf, "| %s | %d | %.1f | %.1f | %.2f | %.2f |\n", name.c_str(), passes,
                           t_rgb * 1e3, t * 1e3, t / t_rgb, t / t_rgb / double(passes));
             md << buf;
+        };
+        for (const auto& [name, mode] : modes)
+            time_row("chart 1376 × 416, " + name, rgb_scene, load(chart_json(mode, "F11", scale)));
+        // The shipped spectral Cornell box (a 2700 K black body, shadows, a
+        // specular sphere) at 256 × 256 and 4 samples per pixel.
+        const std::string blackbody = std::string(GLANZ_SOURCE_DIR) + "/scenes/spectral/cornell_blackbody.json";
+        LoadOptions small;
+        small.overrides = {"image.width=256", "image.height=256", "image.spp=4"};
+        LoadOptions small_rgb = small;
+        small_rgb.overrides.push_back("color=\"rgb\"");
+        const Scene bb_rgb = load_scene(blackbody, small_rgb);
+        for (const auto& [name, mode] : modes) {
+            LoadOptions o = small;
+            o.overrides.push_back("color=" + mode);
+            // The scene's white balance stays A.
+            o.overrides.push_back("color.white_balance=\"A\"");
+            time_row("cornell_blackbody 256², spp 4, " + name, bb_rgb, load_scene(blackbody, o));
         }
 
         // ---- a shipped scene both ways ---------------------------------------

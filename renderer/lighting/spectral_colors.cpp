@@ -1,0 +1,106 @@
+#include "lighting/spectral_colors.h"
+
+#include "core/cie_data.h"
+#include "core/color_space.h"
+#include "core/sequence.h"
+
+#include <cmath>
+
+namespace glanz {
+
+namespace {
+
+constexpr int pass_wavelengths = max_wavelengths;
+
+float value_at(double v) { return saturate_finite(float(v)); }
+
+void add_table(SpectralColors& c, const Spectrum& s) {
+    for (int k = 0; k < SpectralColors::grid; ++k) c.tables.push_back(value_at(eval_spectrum(s, lambda_min + k)));
+}
+
+template <class F>
+void add_table_of(SpectralColors& c, F f) {
+    for (int k = 0; k < SpectralColors::grid; ++k) c.tables.push_back(value_at(f(lambda_min + k)));
+}
+
+}  // namespace
+
+int spectral_pass_count(const WavelengthSampling& s) {
+    if (s.kind == WavelengthSampling::Kind::stratified) return 1;
+    const int n = int(make_spectral_bins(s.step).wavelengths.size());
+    return (n + pass_wavelengths - 1) / pass_wavelengths;
+}
+
+void set_spectral_pass(SpectralColors& c, const WavelengthSampling& s, int pass) {
+    c.lambda.fill(0.f);
+    c.weight.fill(0.f);
+    if (s.kind == WavelengthSampling::Kind::stratified) {
+        c.fixed = false;
+        c.count = s.count;
+        // Each wavelength is uniform on the range: weight = (470 nm / N) / ∫ȳ.
+        const double w = (lambda_max - lambda_min) / s.count / cie_1931_observer().y_integral;
+        for (int k = 0; k < s.count; ++k) c.weight[k] = float(w);
+        return;
+    }
+    // The trapezoid weights over Σ weight·ȳ, as spectrum_to_xyz divides.
+    const SpectralBins b = make_spectral_bins(s.step);
+    double y_sum = 0;
+    for (std::size_t i = 0; i < b.wavelengths.size(); ++i) y_sum += b.weights[i] * eval_cmf(b.wavelengths[i]).y;
+    c.fixed = true;
+    c.count = pass_wavelengths;
+    for (int k = 0; k < pass_wavelengths; ++k) {
+        const std::size_t i = std::size_t(pass) * pass_wavelengths + std::size_t(k);
+        // A last pass that the bins do not fill repeats their last
+        // wavelength with a weight of 0.
+        c.lambda[k] = float(i < b.wavelengths.size() ? b.wavelengths[i] : b.wavelengths.back());
+        c.weight[k] = i < b.wavelengths.size() ? float(b.weights[i] / y_sum) : 0.f;
+    }
+}
+
+SpectralColors make_spectral_colors(const Scene& scene) {
+    const SpectralScene& ss = *scene.spectral;
+    SpectralColors c;
+    c.materials = scene.materials.data();
+    c.material_quads.reserve(scene.materials.size() * SpectralColors::grid);
+    c.tables.reserve((scene.lights.size() + 2) * SpectralColors::grid);
+    for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+        // Materials that came without a spectrum (a mesh file's) are upsampled.
+        const SpectralMaterial m = i < ss.materials.size()
+                                       ? ss.materials[i]
+                                       : make_rgb_spectral_material(scene.materials[i].ambient, scene.materials[i].diffuse,
+                                                                    scene.materials[i].specular);
+        for (int k = 0; k < SpectralColors::grid; ++k) {
+            const double l = lambda_min + k;
+            c.material_quads.push_back({value_at(eval_spectrum(m.ambient, l)), value_at(eval_spectrum(m.diffuse, l)),
+                                        value_at(eval_spectrum(m.specular, l)), 0.f});
+        }
+    }
+    c.light0 = 0;
+    for (std::size_t j = 0; j < scene.lights.size(); ++j) add_table(c, ss.lights[j]);
+    c.background = c.light0 + int(scene.lights.size());
+    add_table(c, ss.background);
+    c.ambient = c.background + 1;
+    add_table_of(c, [&](double l) {
+        double sum = 0;
+        for (std::size_t j = 0; j < scene.lights.size(); ++j)
+            if (std::holds_alternative<AmbientLight>(scene.lights[j])) sum += eval_spectrum(ss.lights[j], l);
+        return sum;
+    });
+    for (int k = 0; k < SpectralColors::grid; ++k) {
+        const glm::dvec3 v = eval_cmf(lambda_min + k);
+        c.cmf.push_back({value_at(v.x), value_at(v.y), value_at(v.z), 0.f});
+    }
+    c.seed = hash_combine(hash_combine(hash_u32(0x73706563u), std::uint32_t(ss.wavelengths.seed)),
+                          std::uint32_t(ss.wavelengths.seed >> 32));
+    set_spectral_pass(c, ss.wavelengths, 0);
+    return c;
+}
+
+float hero_offset(std::uint32_t seed, std::uint32_t pixel, std::uint32_t sample) {
+    constexpr double golden = 0.6180339887498949;
+    const double u = double(to_unit_float(hash_combine(hash_u32(pixel), seed))) + golden * double(sample);
+    // float(u − floor u) can round up to 1 when u is just below an integer.
+    return std::min(float(u - std::floor(u)), 0x1.fffffep-1f);
+}
+
+}  // namespace glanz

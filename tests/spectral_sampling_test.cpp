@@ -1,0 +1,171 @@
+// Stratified wavelengths per pixel sample: each sample carries N = 4, 8 or 16
+// wavelengths at its own hero offset through one pass. Exact identities (the
+// wavelengths' spacing and weights, one frame's rays, determinism, the AOVs
+// of the same pass), and the image's convergence to the 5 nm bins within a
+// stated statistical bound.
+#include "core/cie_data.h"
+#include "core/color_space.h"
+#include "lighting/spectral_colors.h"
+#include "render/spectral.h"
+#include "scene/spectral_scene.h"
+#include "spectral_util.h"
+#include "test_util.h"
+
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <set>
+
+namespace glanz {
+namespace {
+
+using test::input_error_of;
+using test::render_spectral_scene;
+using test::scene_from_json;
+
+// A card facing an orthographic camera, lit head-on by F11 (a line
+// spectrum, where the wavelengths matter most): at fixed wavelengths every
+// sample of every pixel would be the same.
+std::string card(const std::string& wavelengths, int spp, int size = 8, const std::string& aovs = "[]") {
+    return R"({"color": {"mode": "spectral", "wavelengths": )" + wavelengths + R"(},
+      "camera": {"type": "orthographic", "eye": [0, 0, 5], "target": [0, 0, 0], "height": 1},
+      "image": {"width": )" + std::to_string(size) + R"(, "height": )" + std::to_string(size) +
+           R"(, "spp": )" + std::to_string(spp) + R"(},
+      "output": {"aovs": )" + aovs + R"(},
+      "materials": {"m": {"diffuse": {"tcs": 9}, "ambient": 0}},
+      "objects": [{"shape": "quad", "corner": [-1, -1, 0], "edge1": [2, 0, 0], "edge2": [0, 2, 0], "material": "m"}],
+      "lights": [{"type": "directional", "direction": [0, 0, -1], "intensity": {"illuminant": "F11"}}]})";
+}
+
+double lambda_of(const LaneWavelengths<8>& w, int k, int i) {
+    return lambda_min + w.index[k][i] + double(w.frac[k][i]);
+}
+
+TEST(SpectralSampling, EachSampleHasEquidistantWavelengthsOfItsOwn) {
+    const Scene scene = scene_from_json(card(R"({"stratified": 8, "seed": 5})", 1));
+    const SpectralColors colors = make_spectral_colors(scene);
+    ASSERT_EQ(colors.count, 8);
+    EXPECT_FALSE(colors.fixed);
+    LaneWavelengths<8> w;
+    // Lanes: pixels 0, 1 at sample 0, pixel 0 at samples 1 and 2.
+    const std::uint32_t pixel[4] = {0, 1, 0, 0}, sample[4] = {0, 0, 1, 2};
+    for (int i = 0; i < 4; ++i) set_lane_wavelengths(w, colors, i, pixel[i], sample[i]);
+    const double spacing = 470.0 / 8;
+    std::set<double> heroes;
+    for (int i = 0; i < 4; ++i) {
+        const double hero = lambda_of(w, 0, i);
+        EXPECT_GE(hero, 360.0);
+        EXPECT_LT(hero, 360.0 + spacing);
+        // float positions over a 470 nm range: 3e-5 nm of rounding.
+        for (int k = 1; k < 8; ++k) EXPECT_NEAR(lambda_of(w, k, i) - lambda_of(w, k - 1, i), spacing, 1e-4);
+        heroes.insert(hero);
+    }
+    EXPECT_EQ(heroes.size(), 4u);  // no two lanes share their wavelengths
+    // The samples of one pixel step by the golden ratio: by the three-gap
+    // theorem 16 of them leave no gap on the circle wider than 2.62 / 16.
+    std::vector<double> u;
+    for (std::uint32_t s = 0; s < 16; ++s) u.push_back(hero_offset(colors.seed, 7, s));
+    std::sort(u.begin(), u.end());
+    double gap = 1 - u.back() + u.front();
+    for (std::size_t k = 1; k < u.size(); ++k) gap = std::max(gap, u[k] - u[k - 1]);
+    EXPECT_LT(gap, 2.62 / 16);
+    // The weights are the Monte Carlo estimator's: (470 nm / N) / ∫ȳ each.
+    for (int k = 0; k < 8; ++k)
+        EXPECT_FLOAT_EQ(colors.weight[k], float(470.0 / 8 / cie_1931_observer().y_integral));
+    // Another seed moves every hero.
+    const SpectralColors other = make_spectral_colors(scene_from_json(card(R"({"stratified": 8, "seed": 6})", 1)));
+    EXPECT_NE(hero_offset(other.seed, 0, 0), hero_offset(colors.seed, 0, 0));
+}
+
+TEST(SpectralSampling, BinsTakePassesOfSixteenWithTrapezoidWeights) {
+    for (double step : {5.0, 10.0}) {
+        WavelengthSampling s;
+        s.step = step;
+        const int passes = spectral_pass_count(s);
+        EXPECT_EQ(passes, step == 5 ? 6 : 3);  // 95 and 48 wavelengths
+        SpectralColors c;
+        double y = 0;
+        std::vector<double> lambda;
+        for (int p = 0; p < passes; ++p) {
+            set_spectral_pass(c, s, p);
+            EXPECT_TRUE(c.fixed);
+            for (int k = 0; k < 16; ++k) {
+                y += double(c.weight[k]) * eval_cmf(c.lambda[k]).y;
+                if (c.weight[k] > 0) lambda.push_back(c.lambda[k]);
+            }
+        }
+        EXPECT_NEAR(y, 1.0, 1e-6);  // the flat spectrum of 1 has Y = 1 (float weights)
+        ASSERT_FALSE(lambda.empty());
+        EXPECT_EQ(lambda.front(), 360.0);
+        EXPECT_EQ(lambda.back(), 830.0);
+        for (std::size_t k = 1; k < lambda.size(); ++k) EXPECT_EQ(lambda[k] - lambda[k - 1], step);
+    }
+}
+
+// One pass: the rays of one frame, whatever the wavelength count, and the
+// geometric AOVs and the light layers from that pass.
+TEST(SpectralSampling, OnePassWithItsAovsAndTheSameBitsAtAnyThreadCount) {
+    for (int count : {4, 8, 16}) {
+        SCOPED_TRACE(count);
+        const Scene scene =
+            scene_from_json(card(R"({"stratified": )" + std::to_string(count) + "}", 4, 16, R"(["depth", "lights"])"));
+        RenderStats stats;
+        const SpectralFilm a = render_spectral_scene(scene, &stats);
+        EXPECT_EQ(stats.primary_rays, 16u * 16 * 4);
+        SpectralFilm one;
+        {
+            tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+            one = render_spectral_scene(scene);
+        }
+        EXPECT_EQ(one.rgb.color, a.rgb.color);
+        // The card fills the view at distance 5.
+        ASSERT_EQ(a.rgb.depth.size(), a.rgb.color.size());
+        for (float d : a.rgb.depth) EXPECT_NEAR(d, 5.f, 1e-5f);
+        // The only light's layer is the image (both converted from XYZ alike).
+        ASSERT_EQ(a.rgb.lights.size(), 1u);
+        for (std::size_t i = 0; i < a.rgb.color.size(); ++i) {
+            const Color d = a.rgb.color[i] - a.rgb.lights[0][i];
+            EXPECT_LT(std::max({std::abs(d.r), std::abs(d.g), std::abs(d.b)}), 1e-5f) << i;
+        }
+    }
+}
+
+// Unbiased: the pixels are independent estimates (each pixel's heroes are a
+// hash of the pixel), so the image mean lies within 4 standard errors of the
+// bins (computed from the pixels; a false failure has probability < 1e-4
+// for a normal mean) plus the bins' own quadrature error, 1e-3 of Y. The
+// pixels must differ (F11's lines make each hero's estimate its own).
+TEST(SpectralSampling, ImageMeanConvergesToTheBins) {
+    const glm::dvec3 bins = render_spectral_scene(scene_from_json(card(R"({"bins": 5})", 1, 4))).xyz[0];
+    for (int count : {4, 8, 16}) {
+        SCOPED_TRACE(count);
+        const SpectralFilm f = render_spectral_scene(scene_from_json(card(R"({"stratified": )" + std::to_string(count) + "}", 1, 32)));
+        glm::dvec3 sum(0), sum2(0);
+        for (const glm::dvec3& x : f.xyz) {
+            sum += x;
+            sum2 += x * x;
+        }
+        const double n = double(f.xyz.size());
+        const glm::dvec3 mean = sum / n, var = (sum2 - n * mean * mean) / (n - 1);
+        for (int k = 0; k < 3; ++k) {
+            const double se = std::sqrt(std::max(0.0, var[k]) / n);
+            EXPECT_GT(se, 1e-6 * bins.y) << "component " << k << ": the pixels do not differ";
+            EXPECT_LT(std::abs(mean[k] - bins[k]), 4 * se + 1e-3 * bins.y) << "component " << k;
+        }
+    }
+}
+
+TEST(SpectralSampling, BadInputNamesTheKeyAndTheCounts) {
+    const std::string e = input_error_of([] { scene_from_json(card(R"({"stratified": 12})", 1)); });
+    EXPECT_NE(e.find("color.wavelengths.stratified"), std::string::npos) << e;
+    EXPECT_NE(e.find("4, 8 or 16"), std::string::npos) << e;
+    EXPECT_NE(input_error_of([] { scene_from_json(card(R"({"stratified": 8, "per": "frame"})", 1)); })
+                  .find("color.wavelengths.per"),
+              std::string::npos);
+    EXPECT_NE(input_error_of([] { scene_from_json(card(R"({"stratified": 8, "sets": 2})", 1)); })
+                  .find("color.wavelengths.sets"),
+              std::string::npos);
+}
+
+}  // namespace
+}  // namespace glanz
