@@ -556,8 +556,10 @@ TEST(SceneLoaderMeshes, EachDistinctFileIsImportedOnce) {
     for (int i = 0; i < n; ++i) {
         const Mesh& m = s.meshes[i];
         ASSERT_EQ(m.triangles.size(), 1u);
-        // The file's vertices moved by (i, 0, 0): small integers, exact in float.
-        std::vector<vec3> p = m.positions;
+        // The file's vertices moved by (i, 0, 0): small integers, exact in
+        // float, also relative to the default eye.
+        std::vector<vec3> p;
+        for (const vec3& q : m.positions) p.push_back(to_world(s, q));
         std::sort(p.begin(), p.end(), [](const vec3& a, const vec3& b) { return std::tie(a.x, a.y) < std::tie(b.x, b.y); });
         EXPECT_EQ(p, (std::vector<vec3>{{float(i), 0, 0}, {float(i), 1, 0}, {float(i + 1), 0, 0}})) << i;
     }
