@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <limits>
 #include <cstdlib>
 #include <cstring>
 #include <set>
@@ -557,4 +558,52 @@ TEST(Cli, HelpMentionsEveryFlag) {
     const CliResult v = run_glanz("--version");
     EXPECT_EQ(v.exit_code, 0);
     expect_contains(v.out, "glanz");
+}
+
+// Every channel of the EXR, AOV layers included, is finite: each light's
+// share of a sample is saturated, but its sum over 4 samples can still
+// overflow (4 · 0.8 · 3e38 > FLT_MAX), and a hit on a facet of 1e13 can have
+// an overflowed distance in Embree's float arithmetic (an 8×4 sphere: its
+// plane offset |Ng|·|v0| ≈ 1e26 · 1e13 is beyond the float range).
+TEST(Cli, AovLayersSaturateLikeTheImage) {
+    const Workspace w;
+    struct Case {
+        std::string scene;
+        int layer_channel;  // the first channel of the layer under test
+    };
+    const Case cases[] = {
+        {R"({"camera": {"eye": [0, 2, 4], "target": [0, 0, 0]}, "image": {"width": 8, "height": 8, "spp": 4},
+             "output": {"aovs": ["lights"]},
+             "objects": [{"shape": "quad", "corner": [-2, 0, -2], "edge1": [4, 0, 0], "edge2": [0, 0, 4]}],
+             "lights": [{"type": "directional", "direction": [0, -1, 0], "intensity": 3e38}]})",
+         3},
+        {R"({"camera": {"eye": [0, 0, 0], "target": [0, 0, -1]}, "image": {"width": 8, "height": 8},
+             "output": {"aovs": ["depth", "position"]},
+             "objects": [{"shape": "sphere", "radius": 1e13, "segments": [8, 4]}],
+             "lights": [{"type": "ambient", "intensity": 1}]})",
+         3},
+    };
+    for (const Case& c : cases) {
+        const fs::path scene = w.write("aov.json", c.scene), out = w.dir / "aov.exr";
+        const CliResult r = run_glanz("render " + quoted(scene) + " -o " + quoted(out) + " --quiet");
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        int channels = 0;
+        const std::vector<float> px = read_exr_pixels(out, channels);
+        ASSERT_EQ(px.size(), std::size_t(64 * channels));
+        int lit = 0;
+        for (std::size_t k = 0; k < 64; ++k) {
+            for (int ch = 0; ch < channels; ++ch) ASSERT_TRUE(std::isfinite(px[k * channels + ch])) << c.scene << " pixel " << k << " channel " << ch;
+            if (px[k * channels] == 0.f) continue;  // background
+            ++lit;
+            // The quad: 0.8 · 3e38 per sample that hits it, a sum that is
+            // saturated from two samples on (on the quad's edge one sample
+            // may hit alone: a quarter of it); the sphere: every pixel hits
+            // it, in front of the eye.
+            const float v = px[k * channels + c.layer_channel];
+            const double one_of_four = 0.8 * 3e38 / 4;
+            const bool quad_value = v == std::numeric_limits<float>::max() || std::abs(v / one_of_four - 1) < 1e-6;
+            EXPECT_TRUE(channels == 7 ? v > 0.f : quad_value) << "pixel " << k << ": " << v;
+        }
+        EXPECT_GT(lit, 16);
+    }
 }

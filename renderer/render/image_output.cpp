@@ -66,10 +66,13 @@ void exr_channels(const Film& film, const Scene& scene, std::vector<std::string>
         for (const std::string& c : l.channels) names.push_back(l.name + c);
     const std::size_t n = std::size_t(film.width) * film.height;
     data.resize(n * names.size());
+    // The colour is saturated where it is summed; the layers are not (a
+    // light's share summed over samples, the depth of a hit whose distance
+    // overflowed), so every channel is saturated here, where all are written.
     std::size_t ch = 0;
     for (const Layer& l : layers) {
         for (int c = 0; c < int(l.channels.size()); ++c, ++ch)
-            for (std::size_t k = 0; k < n; ++k) data[k * names.size() + ch] = l.value(k, c);
+            for (std::size_t k = 0; k < n; ++k) data[k * names.size() + ch] = saturate_finite(l.value(k, c));
     }
 }
 
