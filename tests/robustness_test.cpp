@@ -1126,6 +1126,49 @@ TEST(Invariants, LargestAcceptedIntensitiesStayFinite) {
     }
 }
 
+// Accepted values whose product passes the float range (3e38 over a
+// millimetre, a goniometric scale of 3e38 times 100 cd, kc = 1e-39, which
+// flush-to-zero makes 0) saturate the light, as the sums saturate: the lit
+// point is as bright as a light can be, never black. The point under each
+// light is seen by a 1×1 orthographic camera from straight above, so
+// n·l = 1 and rd = 0.8 with no specular and no ambient: the pixel is
+// 0.8 · FLT_MAX, up to the rounding of n·l (a few float steps of 1).
+TEST(Invariants, OverflowingLightIntensitiesSaturateInsteadOfGoingBlack) {
+    const TempDir dir;
+    write_text(dir / "flat.ies", "IESNA:LM-63-2002\nTILT=NONE\n1 -1 1 2 1 1 2 0.1 0.1 0\n1 1 10\n0 90\n0\n100 100\n");
+    write_text(dir / "max.csv", "380 3e38\n780 3e38\n");
+    const std::string lights[] = {
+        R"({"type": "point", "position": [0, 1e-3, 0], "intensity": 3e38})",
+        R"({"type": "point", "position": [0, 1, 0], "falloff": [1e-39, 0, 0]})",
+        R"({"type": "spot", "position": [0, 1e-3, 0], "direction": [0, -1, 0], "cutoff": 90, "intensity": 3e38})",
+        R"({"type": "spot", "position": [0, 1, 0], "direction": [0, -1, 0], "cutoff": 90, "falloff": [1e-39, 0, 0]})",
+        R"({"type": "goniometric", "position": [0, 1, 0], "ies": "flat.ies", "scale": 3e38})",
+        R"({"type": "point", "position": [0, 1, 0], "intensity": {"file": "max.csv", "scale": 1e30}})",
+    };
+    for (const std::string& light : lights) {
+        const std::string text = R"({
+          "camera": {"type": "orthographic", "eye": [0, 5, 0], "target": [0, 0, 0], "up": [0, 0, -1], "height": 1},
+          "image": {"width": 1, "height": 1},
+          "materials": {"m": {"diffuse": 0.8, "ambient": 0, "specular": 0}},
+          "objects": [{"shape": "quad", "corner": [-1, 0, 1], "edge1": [2, 0, 0], "edge2": [0, 0, -2], "material": "m"}],
+          "lights": [)" + light + "]}";
+        const Film f = render_scene(scene_from_json(text, {}, dir.path()));
+        const double expected = 0.8 * double(std::numeric_limits<float>::max());
+        EXPECT_NEAR(f.color[0].r / expected, 1.0, 1e-6) << light << ": " << f.color[0].r;
+    }
+}
+
+// A spectrum beyond the float range once scaled (3e38 · 1e30) gives the RGB
+// colour the largest float, not Inf, which a later 0·Inf would make NaN.
+TEST(Invariants, SpectrumColourBeyondTheFloatRangeSaturates) {
+    const TempDir dir;
+    write_text(dir / "max.csv", "380 3e38\n780 3e38\n");
+    const Scene s = scene_from_json(R"({"lights": [{"type": "ambient", "intensity": {"file": "max.csv", "scale": 1e30}}]})",
+                                    {}, dir.path());
+    const Color c = std::get<AmbientLight>(s.lights[0]).intensity;
+    for (float x : {c.r, c.g, c.b}) EXPECT_EQ(x, std::numeric_limits<float>::max());
+}
+
 // ---- resource limits: clear errors before any allocation ---------------------------
 
 // "Before any allocation" is checked by memory: the scene is loaded in a

@@ -7,9 +7,9 @@ bool sample_light(const GoniometricLight& gl, const vec3& p, LightSample& out) {
     const IesAngles a = ies_angles(gl.nadir, gl.c0, -out.l);
     const float cd = float(eval_ies(*gl.profile, a.gamma_deg, a.c_deg, gl.interpolation));
     if (!(cd > 0.f)) return false;
-    out.intensity = gl.scale * (cd * eval_falloff(gl.falloff, out.distance));
+    out.intensity = saturate_finite(gl.scale * (cd * eval_falloff(gl.falloff, out.distance)));
     out.shadows = gl.shadows;
-    return is_finite(out.intensity);
+    return true;
 }
 
 }  // namespace glanz

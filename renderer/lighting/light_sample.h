@@ -48,8 +48,10 @@ inline bool sample_light(const AmbientLight&, const vec3&, LightSample&) { retur
 // A point light at q with falloff coefficients k (falloff_coefficients).
 inline bool sample_point_light(const vec3& q, const Color& intensity, const vec3& k, const vec3& p, LightSample& out) {
     const bool ok = direction_towards(q, p, out.l, out.distance);
-    out.intensity = intensity * eval_falloff(k, out.distance);
-    return ok & is_finite(out.intensity);
+    // Accepted values can overflow (3e38 near the light, kc flushed to 0):
+    // the light saturates as sums do, rather than going dark.
+    out.intensity = saturate_finite(intensity * eval_falloff(k, out.distance));
+    return ok;
 }
 
 inline bool sample_light(const PointLight& pl, const vec3& p, LightSample& out) {
@@ -69,9 +71,9 @@ inline bool sample_light(const SpotLight& sl, const vec3& p, LightSample& out) {
     if (!direction_towards(sl.position, p, out.l, out.distance)) return false;
     const float s = spot_factor(glm::dot(-out.l, sl.direction), sl.cos_cutoff, sl.exponent);
     if (s == 0.f) return false;
-    out.intensity = sl.intensity * (s * eval_falloff(sl.falloff, out.distance));
+    out.intensity = saturate_finite(sl.intensity * (s * eval_falloff(sl.falloff, out.distance)));
     out.shadows = sl.shadows;
-    return is_finite(out.intensity);
+    return true;
 }
 
 bool sample_light(const GoniometricLight& gl, const vec3& p, LightSample& out);
