@@ -532,6 +532,20 @@ TEST(IesErrors, NegativeCandela) {
     expect_error_at(replace_line(make_ies(good_spec()), 10, "5 -3 7"), 10, "negative");
 }
 
+// A candela value must be a float intensity once the factors are applied
+// (3e38, the colour bound): beyond it the lamp would render as Inf, which
+// no measured table means.
+TEST(IesErrors, CandelaBeyondTheFloatRangeIsRejectedWithTheBound) {
+    const std::string text = make_ies(good_spec());
+    expect_error_at(replace_line(text, 10, "5 1e39 7"), 10, "candela value 1e+39 at horizontal angle 90, vertical angle 45 exceeds 3e38");
+    // The lamp line's multiplier (1e300) times 1e10 overflows even a double.
+    const std::string overflow = replace_line(replace_line(text, 5, "1 1000 1e300 3 2 1 2 0.1 0.2 0"), 9, "1e10 0 0");
+    expect_error_at(overflow, 9, "candela value 1e+10 at horizontal angle 0, vertical angle 0 times the factors 1e+300 exceeds 3e38");
+    // Ballast factors take part too: 2e38 · 2 is past the bound, 3e38 · 1 is not.
+    expect_error_at(replace_line(replace_line(text, 6, "2 1 50"), 9, "2e38 1 1"), 9, "times the factors 2 exceeds 3e38");
+    EXPECT_EQ(error_of(replace_line(text, 9, "3e38 1 1")), "");
+}
+
 TEST(IesErrors, NonMonotonicAngles) {
     std::string text = make_ies(good_spec());
     expect_error_at(replace_line(text, 7, "0 50 45"), 7, "45 follows 50");

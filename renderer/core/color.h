@@ -35,6 +35,10 @@ constexpr bool is_black(const Color& c) { return c.r == 0 && c.g == 0 && c.b == 
 inline bool is_finite(const Color& c) {
     return (int(std::isfinite(c.r)) & int(std::isfinite(c.g)) & int(std::isfinite(c.b))) != 0;
 }
+// The largest colour channel, intensity, candela value or spectrum value an
+// input may give: below the float limit (3.4e38), so that each is a float.
+constexpr double max_color_channel = 3e38;
+
 // Finite, whatever came in: NaN becomes 0 and ±Inf the largest float. The
 // lighting model's sums of accepted but extreme values (intensities up to
 // 3e38 over distances near zero) can overflow; an image must never hold

@@ -1,5 +1,6 @@
 #include "scene/ies.h"
 
+#include "core/color.h"
 #include "core/text_file.h"
 
 #include "core/error.h"
@@ -288,6 +289,9 @@ IesProfile parse_ies(std::string_view text, const std::string& name) {
                                       fmt(p.vertical_deg[v]);
             const double cd = in.number("the candela value at " + where, line);
             if (cd < 0) in.fail(line, "candela value " + fmt(cd) + " at " + where + " is negative");
+            if (!(cd * factor <= max_color_channel))
+                in.fail(line, "candela value " + fmt(cd) + " at " + where +
+                                  (cd > max_color_channel ? "" : " times the factors " + fmt(factor)) + " exceeds 3e38");
             p.candela[size_t(h) * nv + v] = cd * factor;
         }
     }
