@@ -119,7 +119,11 @@ TEST(SpectrumFile, ErrorsNameFileAndLine) {
               std::string::npos);
     EXPECT_NE(parse("400 1\n400 2\n").find("m.txt:2: wavelengths must increase"),
               std::string::npos);
-    EXPECT_NE(parse("400 1\n500 -2\n").find("m.txt:2: value must be >= 0"), std::string::npos);
+    EXPECT_NE(parse("400 1\n500 -2\n").find("m.txt:2: value must be in [0, 3e38], got -2"), std::string::npos);
+    // A value a float cannot hold (the colour bound, 3e38) would render black.
+    EXPECT_NE(parse("400 1\n500 1e308\n").find("m.txt:2: value must be in [0, 3e38], got 1e308"), std::string::npos);
+    EXPECT_NE(parse("400 1\n500 3.1e38\n").find("m.txt:2: value must be in [0, 3e38]"), std::string::npos);
+    EXPECT_EQ(parse_spectrum_text("400 1\n500 3e38\n", "m.txt").values[1], 3e38);
     EXPECT_NE(parse("# only\n400 1\n").find("m.txt: needs at least two samples"),
               std::string::npos);
     EXPECT_NE(input_error([] { load_spectrum_file("/nonexistent/s.txt"); })

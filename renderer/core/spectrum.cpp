@@ -1,5 +1,6 @@
 #include "core/spectrum.h"
 
+#include "core/color.h"
 #include "core/text_file.h"
 
 #include <algorithm>
@@ -137,7 +138,8 @@ Spectrum parse_spectrum_text(std::string_view text, const std::string& file_name
         if (!s.wavelengths.empty() && !(v[0] > s.wavelengths.back()))
             throw InputError(where() + "wavelengths must increase, got " + f[0] + " after " +
                              std::to_string(s.wavelengths.back()));
-        if (v[1] < 0) throw InputError(where() + "value must be >= 0, got " + f[1]);
+        if (!(v[1] >= 0 && v[1] <= max_color_channel))
+            throw InputError(where() + "value must be in [0, 3e38], got " + f[1]);
         s.wavelengths.push_back(v[0]);
         s.values.push_back(v[1]);
     }

@@ -113,7 +113,9 @@ SpectralColor read_spectral_color(const Field& f, SpectrumRole role, bool spectr
     }
     o.finish();
     if (scale != 1) s = scale_spectrum(s, scale);
-    out.rgb = at_field(f, [&] { return to_rgb(s, role); });
+    // Values in range can still make a channel beyond the float range (3e38
+    // spectrum values, a scale of 1e30): it saturates as a light's sum does.
+    out.rgb = saturate_finite(at_field(f, [&] { return to_rgb(s, role); }));
     if (spectral) out.spectrum = std::move(s);
     return out;
 }
