@@ -202,7 +202,7 @@ TEST(Cli, BadSceneExitsTwoAndNamesTheLocation) {
 TEST(Cli, BadOverridesExitTwo) {
     const Workspace w;
     const std::string base = "render " + quoted(w.scene) + " -o " + quoted(w.dir / "out.png") + " --quiet ";
-    CliResult r = run_glanz(base + "--spp 3");
+    CliResult r = run_glanz(base + "--set image.spp=3");
     EXPECT_EQ(r.exit_code, 2);
     expect_contains(r.err, "image.spp");
     r = run_glanz(base + "--set lights.7.intensity=1");
@@ -605,5 +605,34 @@ TEST(Cli, AovLayersSaturateLikeTheImage) {
             EXPECT_TRUE(channels == 7 ? v > 0.f : quad_value) << "pixel " << k << ": " << v;
         }
         EXPECT_GT(lit, 16);
+    }
+}
+
+// --spp states and enforces the range and the square of image.spp: the
+// range quoted by each message is the same, its ends are accepted by both,
+// and the values just past them are refused by both.
+TEST(Cli, SppOptionStatesAndEnforcesTheRangeOfTheScene) {
+    const Workspace w;
+    auto range_in = [](const std::string& message) {
+        const auto a = message.find("[1, "), b = message.find(']', a);
+        return a == std::string::npos || b == std::string::npos ? std::string() : message.substr(a, b - a + 1);
+    };
+    const std::string info = "info " + quoted(w.scene) + " ";
+    const CliResult option = run_glanz(info + "--spp 8192"), scene = run_glanz(info + "--set image.spp=8192");
+    EXPECT_EQ(option.exit_code, 2);
+    EXPECT_EQ(scene.exit_code, 2);
+    expect_contains(option.err, "--spp: expected a square number in [1, 4096]");
+    expect_contains(scene.err, "image.spp: must be an integer in [1, 4096]");
+    EXPECT_EQ(range_in(option.err), range_in(scene.err));
+    for (const char* spp : {"1", "4096"}) {
+        EXPECT_EQ(run_glanz(info + "--spp " + spp).exit_code, 0) << spp;
+        EXPECT_EQ(run_glanz(info + "--set image.spp=" + spp).exit_code, 0) << spp;
+    }
+    for (const char* spp : {"0", "3", "4097", "4225", "1048576"}) {
+        const CliResult o = run_glanz(info + "--spp " + spp), s = run_glanz(info + "--set image.spp=" + spp);
+        EXPECT_EQ(o.exit_code, 2) << spp;
+        EXPECT_EQ(s.exit_code, 2) << spp;
+        expect_contains(o.err, "--spp: expected a square number in [1, 4096]");
+        expect_contains(s.err, "image.spp");
     }
 }

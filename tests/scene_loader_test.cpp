@@ -527,3 +527,70 @@ TEST(SceneJsonText, LoadingIsLinearInTheMembersOfOneObject) {
 
 }  // namespace
 }  // namespace glanz::test
+
+// ---- messages that state what is wrong --------------------------------------------
+
+// The JSON parser takes a NUL byte for the end of the text; a scene file
+// with one (a truncated write, a binary file) is rejected, not read up to it.
+TEST(SceneLoaderErrors, NulByteInTheSceneFileIsRejected) {
+    expect_error(std::string("{\"objects\": []}\n\0{\"garbage\"", 27), {"invalid JSON", "line 2", "NUL byte", "at byte 16"});
+    expect_error(std::string("{\"image\": {\"width\": 8\0}}", 24), {"invalid JSON", "line 1", "NUL byte"});
+}
+
+// A colour beyond the float range is refused with the bound it passed.
+TEST(SceneLoaderErrors, ColourAboveTheLimitStatesTheBound) {
+    expect_error(R"({"lights": [{"type": "point", "position": [0, 1, 0], "intensity": 4e38}]})",
+                 {"lights[0].intensity", "must be a colour in [0, 3e38], got 4e+38"});
+    expect_error(R"({"lights": [{"type": "point", "position": [0, 1, 0], "intensity": [1, 4e38, 1]}]})",
+                 {"lights[0].intensity", "must be a colour with channels in [0, 3e38]"});
+    expect_error(R"({"materials": {"m": {"diffuse": -1}}})", {"materials.m.diffuse", "must be a colour in [0, 3e38], got -1"});
+    const Scene s = scene_from_json(R"({"lights": [{"type": "ambient", "intensity": 3e38}]})");
+    EXPECT_EQ(std::get<AmbientLight>(s.lights[0]).intensity.r, 3e38f);
+}
+
+// Edges of 1e10 (in the range of coordinates, 1e15) span an area of 1e20,
+// whose float cross product's squared length (1e40) overflows; the quad is
+// accepted and its normal is the exact axis. Parallel edges are refused.
+TEST(SceneLoaderErrors, LongQuadEdgesSpanAnArea) {
+    for (const char* e : {"1e10", "1e15", "1e-15"}) {
+        const Scene s = scene_from_json(std::string(R"({"objects": [{"shape": "quad", "corner": [0, 0, 0], "edge1": [)") +
+                                        e + R"(, 0, 0], "edge2": [0, 0, -)" + e + "]}]}");
+        ASSERT_EQ(s.meshes.size(), 1u) << e;
+        for (const vec3& n : s.meshes[0].normals) EXPECT_EQ(n, vec3(0, 1, 0)) << e;
+    }
+    const Scene box = scene_from_json(R"({"objects": [{"shape": "box", "min": [-1e10, -1e10, -1e10], "max": [1e10, 1e10, 1e10]}]})");
+    for (const vec3& n : box.meshes[0].normals) EXPECT_EQ(glm::dot(n, n), 1.f);
+    expect_error(R"({"objects": [{"shape": "quad", "corner": [0, 0, 0], "edge1": [1e10, 0, 0], "edge2": [3e10, 0, 0]}]})",
+                 {"objects[0].edge2", "span no area"});
+}
+
+// A directory where a file belongs is named as such, not "not found".
+TEST(SceneLoaderErrors, DirectoryGivenAsAFileSaysSo) {
+    {
+        BadScene s(R"({"objects": [{"shape": "mesh", "file": "meshes"}],
+                       "lights": [{"type": "mesh", "file": "meshes", "intensity": 1}]})");
+        fs::create_directory(s.dir / "meshes");
+        const std::string msg = s.error();
+        EXPECT_NE(msg.find("objects[0].file: the mesh file is a directory: " + (s.dir / "meshes").string()), std::string::npos) << msg;
+        BadScene l(R"({"lights": [{"type": "mesh", "file": "meshes", "intensity": 1}]})");
+        fs::create_directory(l.dir / "meshes");
+        EXPECT_NE(l.error().find("lights[0].file: the mesh file is a directory"), std::string::npos) << l.error();
+    }
+    BadScene s(R"({"lights": [{"type": "goniometric", "position": [0, 1, 0], "ies": "lamp.ies"}]})");
+    fs::create_directory(s.dir / "lamp.ies");
+    EXPECT_NE(s.error().find("lights[0].ies: " + (s.dir / "lamp.ies").string() + ": the IES file is a directory"), std::string::npos)
+        << s.error();
+    const TempDir dir;
+    fs::create_directory(dir / "scene.json");
+    const std::string msg = input_error_of([&] { (void)load_scene(dir / "scene.json"); });
+    EXPECT_EQ(msg, (dir / "scene.json").string() + ": the scene file is a directory");
+}
+
+// fovy: one range, (0, 180) degrees as the docs give it, in every message,
+// checked on the float the camera uses.
+TEST(SceneLoaderErrors, FovyRangeIsStatedAsChecked) {
+    for (const char* v : {"0", "-1", "180", "200", "179.99999999999"})
+        expect_error(std::string(R"({"camera": {"fovy": )") + v + "}}", {"camera.fovy", "must be in (0, 180) degrees, got "});
+    EXPECT_EQ(scene_from_json(R"({"camera": {"fovy": 179.99}})").camera.fovy, 179.99f);
+    EXPECT_EQ(scene_from_json(R"({"camera": {"fovy": 1e-3}})").camera.fovy, 1e-3f);
+}

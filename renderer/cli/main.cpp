@@ -28,8 +28,9 @@ render options:
   -o, --output FILE     the image to write (required). EXR is linear float
                         with all AOV layers; PNG, JPEG and TIFF are 8-bit sRGB
                         after the scene's tonemap (clamp or preserve-hue)
-  --spp N               samples per pixel, a square number: 1 = pixel centre,
-                        n*n = n x n stratified samples, box-filtered
+  --spp N               samples per pixel, a square number in [1, 4096]:
+                        1 = pixel centre, n*n = n x n stratified samples,
+                        box-filtered
   --shading ALG         flat, gouraud or phong, for every object (the
                         options in the scene's shading objects stay)
   --set KEY=VALUE       override a scene value by its JSON path, e.g.
@@ -125,7 +126,20 @@ int run(int argc, char** argv) {
             c.output = std::string(take_value(argc, argv, i));
             have_output = true;
         } else if (a == "--spp") {
-            c.load.overrides.push_back("image.spp=" + std::to_string(parse_int(a, take_value(argc, argv, i), 1, 1 << 20)));
+            // The range and the square of image.spp, stated for the option.
+            const std::string_view v = take_value(argc, argv, i);
+            const std::string expected = "--spp: expected a square number in [1, " + std::to_string(glanz::max_spp) +
+                                         "] (n*n stratified samples), got \"" + std::string(v) + "\"";
+            int spp = 0;
+            try {
+                spp = parse_int(a, v, 1, glanz::max_spp);
+            } catch (const UsageError&) {
+                throw UsageError{expected};
+            }
+            int n = 1;
+            while (n * n < spp) ++n;
+            if (n * n != spp) throw UsageError{expected};
+            c.load.overrides.push_back("image.spp=" + std::to_string(spp));
         } else if (a == "--shading") {
             const std::string_view v = take_value(argc, argv, i);
             if (v == "flat") c.load.shading = glanz::ShadingAlgorithm::flat;

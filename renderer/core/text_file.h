@@ -21,6 +21,7 @@ inline std::string read_text_file(const std::filesystem::path& file, const std::
     const std::string name = file.string();
     std::error_code ec;
     if (!std::filesystem::exists(file, ec)) throw InputError(name + ": " + what + " not found");
+    if (std::filesystem::is_directory(file, ec)) throw InputError(name + ": the " + what + " is a directory");
     if (!std::filesystem::is_regular_file(file, ec)) throw InputError(name + ": " + what + " is not a regular file");
     const auto size = std::filesystem::file_size(file, ec);
     if (ec) throw InputError(name + ": cannot read the " + what + ": " + ec.message());

@@ -81,14 +81,14 @@ vec3 Field::direction() const {
 Color Field::color() const {
     if (value.is_number()) {
         const double x = number();
-        if (x < 0 || x > 3e38) fail("must be a colour ≥ 0, got " + shown());
+        if (x < 0 || x > max_color_channel) fail("must be a colour in [0, 3e38], got " + shown());
         return Color(static_cast<float>(x));
     }
     if (!value.is_array() || value.size() != 3) fail("must be a number or an array of 3 numbers, got " + shown());
     float c[3];
     for (int i = 0; i < 3; ++i) {
         const double x = Field{value[i], index_path(path, i), file}.number();
-        if (x < 0 || x > 3e38) fail("must be a colour with channels ≥ 0, got " + shown());
+        if (x < 0 || x > max_color_channel) fail("must be a colour with channels in [0, 3e38], got " + shown());
         c[i] = static_cast<float>(x);
     }
     return {c[0], c[1], c[2]};

@@ -102,6 +102,12 @@ Json dom_parse(std::string_view text, const std::string& label) {
 }  // namespace
 
 Json parse_json_text(std::string_view text, const std::string& label) {
+    // The parser takes a NUL byte for the end of the input and would ignore
+    // whatever follows it.
+    if (const auto nul = text.find('\0'); nul != std::string_view::npos)
+        throw InputError(label + ": invalid JSON: line " +
+                         std::to_string(1 + std::count(text.begin(), text.begin() + long(nul), '\n')) +
+                         ": a NUL byte (at byte " + std::to_string(nul) + ")");
     Checker c;
     Json::sax_parse(text, &c, nlohmann::detail::input_format_t::json, true, false);
     if (!c.problem.empty()) throw InputError(label + ": " + c.problem);

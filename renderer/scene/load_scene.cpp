@@ -53,8 +53,10 @@ Camera read_camera(Object o) {
     // Both cameras' keys are read and checked, each used by its own type, so
     // a sweep can switch camera.type with --set without editing the file.
     if (o.has("fovy")) {
-        c.fovy = float(o["fovy"].number(0, 180, true));
-        if (c.fovy >= 180) o["fovy"].fail("must be below 180 degrees");
+        Field f = o["fovy"];
+        // Checked as the float the camera uses (179.999999999 is 180 there).
+        c.fovy = float(f.number());
+        if (!(c.fovy > 0.f && c.fovy < 180.f)) f.fail("must be in (0, 180) degrees, got " + f.shown());
     }
     if (o.has("height")) c.height = float(o["height"].number(0, max_coordinate, true));
     const vec3 f = c.target - c.eye;
@@ -476,7 +478,9 @@ struct Loader {
             }
         } else if (shape == "quad") {
             const vec3 corner = o["corner"].vector(), e1 = o["edge1"].vector(), e2 = o["edge2"].vector();
-            if (normalize_or(glm::cross(e1, e2), vec3(0.f)) == vec3(0.f)) o["edge2"].fail("edge1 and edge2 span no area");
+            // In double, where the products of floats are exact: the cross
+            // product is 0 only for parallel edges, and never overflows.
+            if (glm::cross(dvec3(e1), dvec3(e2)) == dvec3(0.0)) o["edge2"].fail("edge1 and edge2 span no area");
             add_mesh(make_quad(corner, e1, e2), c, material >= 0 ? material : fallback_material(), true, where);
         } else if (shape == "box") {
             const vec3 lo = o["min"].vector(), hi = o["max"].vector();

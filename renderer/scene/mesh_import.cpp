@@ -250,6 +250,7 @@ ImportedFile import_mesh_file(const std::filesystem::path& file, const std::stri
     // The cheap checks stay in this process: no helper for a missing file.
     auto fail = [&](const std::string& what) { throw InputError(where + ": " + what); };
     std::error_code ec;
+    if (std::filesystem::is_directory(file, ec)) fail("the mesh file is a directory: " + file.string());
     if (!std::filesystem::is_regular_file(file, ec)) fail("mesh file not found: " + file.string());
     if (!std::ifstream(file).good()) fail("mesh file not readable: " + file.string());
     if (!params.isolated) return import_in_process(file, where);

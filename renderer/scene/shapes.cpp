@@ -46,7 +46,8 @@ Mesh make_uv_sphere(const vec3& center, float radius, int u, int v) {
 
 Mesh make_quad(const vec3& corner, const vec3& edge1, const vec3& edge2) {
     Mesh m;
-    const vec3 n = glm::normalize(glm::cross(edge1, edge2));
+    // In double: the float cross product of long edges (1e10) overflows.
+    const vec3 n(glm::normalize(glm::cross(dvec3(edge1), dvec3(edge2))));
     m.positions = {corner, corner + edge1, corner + edge1 + edge2, corner + edge2};
     m.normals = {n, n, n, n};
     m.triangles = {{0, 1, 2}, {0, 2, 3}};
