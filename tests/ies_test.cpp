@@ -546,6 +546,13 @@ TEST(IesErrors, CandelaBeyondTheFloatRangeIsRejectedWithTheBound) {
     EXPECT_EQ(error_of(replace_line(text, 9, "3e38 1 1")), "");
 }
 
+// The counts' message states both ends of the range that is checked.
+TEST(IesErrors, CountsStateTheirRange) {
+    const std::string text = make_ies(good_spec());
+    expect_error_at(replace_line(text, 5, "1 1000 1 2000000 2 1 2 0.1 0.2 0"), 5, "must be a whole number in [2, 1000000], got 2000000");
+    expect_error_at(replace_line(text, 5, "1 1000 1 1 2 1 2 0.1 0.2 0"), 5, "must be a whole number in [2, 1000000], got 1");
+}
+
 TEST(IesErrors, NonMonotonicAngles) {
     std::string text = make_ies(good_spec());
     expect_error_at(replace_line(text, 7, "0 50 45"), 7, "45 follows 50");

@@ -594,3 +594,12 @@ TEST(SceneLoaderErrors, FovyRangeIsStatedAsChecked) {
     EXPECT_EQ(scene_from_json(R"({"camera": {"fovy": 179.99}})").camera.fovy, 179.99f);
     EXPECT_EQ(scene_from_json(R"({"camera": {"fovy": 1e-3}})").camera.fovy, 1e-3f);
 }
+
+// A scale factor is refused below the magnitude that the check uses (1e-30),
+// not only at 0, and the message says so.
+TEST(SceneLoaderErrors, ScaleStatesItsLowerBound) {
+    for (const char* v : {"0", "1e-31", "[1, -1e-31, 1]"})
+        expect_error(std::string(R"({"objects": [{"shape": "sphere", "scale": )") + v + "}]}",
+                     {"objects[0].scale", "must have every factor of magnitude above 1e-30"});
+    EXPECT_EQ(scene_from_json(R"({"objects": [{"shape": "sphere", "scale": 2e-30}]})").meshes.size(), 1u);
+}

@@ -117,7 +117,7 @@ public:
     int whole(const std::string& what, int min_value, int& line) {
         double v = number(what, line);
         if (v != std::floor(v) || v < min_value || v > 1e6)
-            fail(line, what + " must be a whole number >= " + std::to_string(min_value) + ", got " + fmt(v));
+            fail(line, what + " must be a whole number in [" + std::to_string(min_value) + ", 1000000], got " + fmt(v));
         return int(v);
     }
     int whole(const std::string& what, int min_value) {

@@ -325,7 +325,8 @@ ObjectCommon read_common(Object& o, const std::map<std::string, int>& materials)
         Field f = o["scale"];
         c.transform.scale = f.value.is_number() ? vec3(float(f.number())) : f.vector();
         for (int i = 0; i < 3; ++i)
-            if (!(std::abs(c.transform.scale[i]) > 1e-30f)) f.fail("must be non-zero, got " + f.shown());
+            if (!(std::abs(c.transform.scale[i]) > 1e-30f))
+                f.fail("must have every factor of magnitude above 1e-30, got " + f.shown());
     }
     if (o.has("normals")) c.normals = NormalSource(o["normals"].choice({"file", "average", "face"}));
     if (o.has("weighting")) c.weighting = NormalWeighting(o["weighting"].choice({"uniform", "area", "angle"}));
