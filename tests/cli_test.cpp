@@ -636,3 +636,54 @@ TEST(Cli, SppOptionStatesAndEnforcesTheRangeOfTheScene) {
         expect_contains(s.err, "image.spp");
     }
 }
+
+// --stats naming a file that the scene reads (a mesh, an IES table, a
+// spectrum; also by another path to it) is an input error naming both,
+// and the file keeps its bytes.
+TEST(Cli, StatsMayNotReplaceAFileTheSceneReads) {
+    const Workspace w;
+    const std::string obj = "v -1 0 -1\nv 1 0 -1\nv 0 0 1\nf 1 3 2\n";
+    const std::string ies = "IESNA:LM-63-2002\nTILT=NONE\n1 -1 1 2 1 1 2 0.1 0.1 0\n1 1 10\n0 90\n0\n100 100\n";
+    const std::string csv = "380 1\n780 1\n";
+    w.write("tri.obj", obj);
+    w.write("lamp.ies", ies);
+    w.write("flat.csv", csv);
+    fs::create_directory(w.dir / "sub");
+    const fs::path scene = w.write("reads.json", R"({
+      "camera": {"eye": [0, 2, 4], "target": [0, 0, 0]}, "image": {"width": 8, "height": 6},
+      "materials": {"m": {"diffuse": {"file": "flat.csv"}}},
+      "objects": [{"shape": "mesh", "file": "tri.obj", "material": "m"}],
+      "lights": [{"type": "goniometric", "position": [0, 1, 0], "ies": "sub/../lamp.ies"},
+                 {"type": "mesh", "file": "tri.obj", "translate": [0, 3, 0], "intensity": 1, "visible": false}]
+    })");
+    const std::string render = "render " + quoted(scene) + " -o " + quoted(w.dir / "out.png") + " --quiet --stats ";
+    struct Case {
+        fs::path stats;
+        std::string part;
+    };
+    const std::string s = scene.string();
+    for (const Case& c : {Case{w.dir / "tri.obj", "is the mesh file " + (w.dir / "tri.obj").string() +
+                                                      " that the scene reads (" + s + ": objects[0].file)"},
+                          Case{w.dir / "sub" / ".." / "lamp.ies", "is the IES file " + (w.dir / "sub/../lamp.ies").string() +
+                                                                       " that the scene reads (" + s + ": lights[0].ies)"},
+                          Case{w.dir / "flat.csv", "is the spectrum file " + (w.dir / "flat.csv").string() +
+                                                       " that the scene reads (" + s + ": materials.m.diffuse.file)"}}) {
+        const CliResult r = run_glanz(render + quoted(c.stats));
+        EXPECT_EQ(r.exit_code, 2) << c.stats << ": " << r.err;
+        expect_contains(r.err, "--stats " + c.stats.string() + ": " + c.part);
+    }
+    EXPECT_EQ(read_bytes(w.dir / "tri.obj"), obj);
+    EXPECT_EQ(read_bytes(w.dir / "lamp.ies"), ies);
+    EXPECT_EQ(read_bytes(w.dir / "flat.csv"), csv);
+    // The mesh light's file alone is checked too.
+    const fs::path light_only = w.write("light.json", R"({"lights": [{"type": "mesh", "file": "tri.obj", "intensity": 1}]})");
+    const CliResult r = run_glanz("render " + quoted(light_only) + " -o " + quoted(w.dir / "out.png") + " --quiet --stats " +
+                                  quoted(w.dir / "tri.obj"));
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    expect_contains(r.err, "is the mesh file " + (w.dir / "tri.obj").string() + " that the scene reads (" +
+                               light_only.string() + ": lights[0].file)");
+    EXPECT_EQ(read_bytes(w.dir / "tri.obj"), obj);
+    // Any other path is written.
+    EXPECT_EQ(run_glanz(render + quoted(w.dir / "stats.json")).exit_code, 0);
+    EXPECT_TRUE(fs::exists(w.dir / "stats.json"));
+}

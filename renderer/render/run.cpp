@@ -56,13 +56,18 @@ bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
     return !ea && !eb && ca == cb;
 }
 
-// The stats file may not replace the image or the scene; "-" is standard output.
-void check_stats_path(const RunConfig& c) {
+// The stats file may not replace the image, the scene or a file the scene
+// reads; "-" is standard output.
+void check_stats_path(const RunConfig& c, const Scene& scene) {
     const std::filesystem::path& s = *c.stats;
     if (s == "-") return;
     (void)resolve_output_target(s);  // a missing directory, a FIFO or a device
     if (same_file(s, c.output)) throw InputError("--stats " + s.string() + ": is the -o image " + c.output.string());
     if (same_file(s, c.scene)) throw InputError("--stats " + s.string() + ": is the scene file " + c.scene.string());
+    for (const Scene::InputFile& in : scene.inputs)
+        if (same_file(s, in.path))
+            throw InputError("--stats " + s.string() + ": is the " + in.kind + " " + in.path + " that the scene reads (" +
+                             in.where + ")");
 }
 
 }  // namespace
@@ -70,7 +75,6 @@ void check_stats_path(const RunConfig& c) {
 void run_render(const RunConfig& c) {
     const auto t_start = Clock::now();
     check_output_path(c.output);  // fail before the work, not after
-    if (c.stats) check_stats_path(c);
     std::unique_ptr<tbb::global_control> limit;
     if (c.threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, c.threads);
     const int threads = c.threads > 0 ? c.threads : tbb::info::default_concurrency();
@@ -78,6 +82,7 @@ void run_render(const RunConfig& c) {
     Timings t;
     auto t0 = Clock::now();
     const Scene scene = load_scene(c.scene, c.load);
+    if (c.stats) check_stats_path(c, scene);  // once the files the scene reads are known
     const Plan plan = make_plan(scene);
     t.load = seconds_since(t0);
     if (!c.quiet)

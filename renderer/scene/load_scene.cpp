@@ -23,11 +23,20 @@ namespace {
 // Reads colours as linear sRGB and, in the spectral mode, as spectra too
 // (scene/spectral_scene.h). Spectral forms ({"illuminant": ...}) are
 // accepted in both modes.
+// It also records the files that the scene reads (spectra, IES tables,
+// meshes): every reader of a light's or material's keys has it.
 struct ColorReader {
     std::filesystem::path base_dir;
     SpectralScene* spectral = nullptr;  // null: RGB mode
+    std::vector<Scene::InputFile>* inputs = nullptr;
 
+    void note(const char* kind, const Field& f, const std::filesystem::path& path) const {
+        if (inputs) inputs->push_back({kind, f.file + ": " + f.path, path.string()});
+    }
     SpectralColor read(const Field& f, SpectrumRole role) const {
+        if (f.value.is_object() && f.value.contains("file") && f.value["file"].is_string())
+            note("spectrum file", Field{f.value["file"], join_path(f.path, "file"), f.file},
+                 base_dir / f.value["file"].get<std::string>());
         return read_spectral_color(f, role, spectral != nullptr, base_dir);
     }
     // A light's colour, or `def` when the key is absent.
@@ -218,6 +227,7 @@ AreaLight read_area_light(Object& o, const std::string& type, const std::filesys
             Field sf = o["scale"];
             t.scale = sf.value.is_number() ? vec3(float(sf.number())) : sf.vector();
         }
+        cr.note("mesh file", file, base_dir / file.string());
         const ImportedFile imp = import_mesh_file(base_dir / file.string(), file.file + ": " + file.path, mesh_import);
         std::vector<AreaTriangle> tris;
         for (ImportedMesh im : imp.meshes) {
@@ -281,6 +291,7 @@ Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible,
             o["c0"].fail("must not be parallel to the light's direction (the nadir)");
         l.c0 = c0;
         Field ies = o["ies"];
+        cr.note("IES file", ies, base_dir / ies.string());
         try {
             l.profile = std::make_shared<const IesProfile>(load_ies((base_dir / ies.string()).string()));
         } catch (const InputError& e) {
@@ -490,6 +501,7 @@ struct Loader {
         } else if (shape == "mesh") {
             Field f = o["file"];
             const std::filesystem::path path = base_dir / f.string();
+            scene.inputs.push_back({"mesh file", file + ": " + f.path, path.string()});
             ImportedFile imp = import_mesh_file(path, file + ": " + f.path, mesh_import);
             if (imp.skipped_nonfinite)
                 scene.warnings.push_back(where + ": skipped " + std::to_string(imp.skipped_nonfinite) +
@@ -552,7 +564,7 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
     // The colour mode first: it decides how every colour below is read.
     std::optional<SpectralScene> spectral;
     if (top.has("color")) spectral = read_color_mode(top["color"]);
-    const ColorReader cr{base_dir, spectral ? &*spectral : nullptr};
+    const ColorReader cr{base_dir, spectral ? &*spectral : nullptr, &scene.inputs};
     if (top.has("camera")) scene.camera = read_camera(top["camera"]);
     if (top.has("image")) scene.image = read_image(top["image"], cr);
     if (top.has("output")) scene.output = read_output(top["output"]);

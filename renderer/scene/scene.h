@@ -105,6 +105,13 @@ struct Scene {
     std::vector<Light> lights;
     int object_count = 0;
     std::vector<std::string> warnings;
+    // The files the scene reads besides itself, so that no output of the
+    // render replaces one: kind ("mesh file"), where the scene names it
+    // (file: JSON path) and the path as it was opened.
+    struct InputFile {
+        std::string kind, where, path;
+    };
+    std::vector<InputFile> inputs;
     // The spectra of the colours when the file asks for the spectral mode
     // ("color": {"mode": "spectral"}); null in RGB mode. Immutable, shared by
     // copies, so the passes of a spectral render copy only the RGB values.
