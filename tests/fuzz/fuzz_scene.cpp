@@ -1,7 +1,9 @@
 // Fuzz target: scene text and --set overrides through the scene loader.
 //
 // Input: JSON scene text, then any number of overrides (KEY=VALUE), each
-// after a NUL byte. Mesh and IES paths resolve against the shipped scenes/
+// after a NUL byte. The whole input is also read as the text of a scene
+// file, which must be rejected when it holds a NUL byte (the JSON parser
+// would stop there). Mesh and IES paths resolve against the shipped scenes/
 // folder. A scene either loads or is rejected with an InputError; anything
 // else escaping (another exception, a crash, a sanitizer report) is a bug.
 // A scene that loads is rendered at a few pixels when it is small enough,
@@ -14,6 +16,7 @@
 #include "render/plan.h"
 #include "render/render.h"
 #include "render/spectral.h"
+#include "scene/json_text.h"
 #include "scene/load_scene.h"
 #include "scene/spectral_scene.h"
 
@@ -25,6 +28,7 @@
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace {
@@ -41,8 +45,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (data[i] == 0) parts.emplace_back();
         else parts.back() += char(data[i]);
     }
-    glanz::Json j = glanz::Json::parse(parts[0], nullptr, false);
-    if (j.is_discarded()) return 0;  // not JSON: the parser's own business
+    const std::string_view whole(reinterpret_cast<const char*>(data), size);
+    try {
+        (void)glanz::parse_json_text(whole, "fuzz.json");
+        if (whole.find('\0') != std::string_view::npos) {
+            std::fprintf(stderr, "scene text with a NUL byte parsed\n");
+            std::abort();
+        }
+    } catch (const glanz::InputError&) {
+    }
+    glanz::Json j;
+    try {
+        j = glanz::parse_json_text(parts[0], "fuzz.json");  // as a scene file is read
+    } catch (const glanz::InputError&) {
+        return 0;
+    }
     glanz::LoadOptions opt;
     opt.overrides.assign(parts.begin() + 1, parts.end());
     // Mesh files (the shipped scenes' own) import in-process, as in
