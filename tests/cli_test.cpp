@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <limits>
 #include <cstdlib>
 #include <cstring>
 #include <set>
@@ -201,7 +202,7 @@ TEST(Cli, BadSceneExitsTwoAndNamesTheLocation) {
 TEST(Cli, BadOverridesExitTwo) {
     const Workspace w;
     const std::string base = "render " + quoted(w.scene) + " -o " + quoted(w.dir / "out.png") + " --quiet ";
-    CliResult r = run_glanz(base + "--spp 3");
+    CliResult r = run_glanz(base + "--set image.spp=3");
     EXPECT_EQ(r.exit_code, 2);
     expect_contains(r.err, "image.spp");
     r = run_glanz(base + "--set lights.7.intensity=1");
@@ -557,4 +558,132 @@ TEST(Cli, HelpMentionsEveryFlag) {
     const CliResult v = run_glanz("--version");
     EXPECT_EQ(v.exit_code, 0);
     expect_contains(v.out, "glanz");
+}
+
+// Every channel of the EXR, AOV layers included, is finite: each light's
+// share of a sample is saturated, but its sum over 4 samples can still
+// overflow (4 · 0.8 · 3e38 > FLT_MAX), and a hit on a facet of 1e13 can have
+// an overflowed distance in Embree's float arithmetic (an 8×4 sphere: its
+// plane offset |Ng|·|v0| ≈ 1e26 · 1e13 is beyond the float range).
+TEST(Cli, AovLayersSaturateLikeTheImage) {
+    const Workspace w;
+    struct Case {
+        std::string scene;
+        int layer_channel;  // the first channel of the layer under test
+    };
+    const Case cases[] = {
+        {R"({"camera": {"eye": [0, 2, 4], "target": [0, 0, 0]}, "image": {"width": 8, "height": 8, "spp": 4},
+             "output": {"aovs": ["lights"]},
+             "objects": [{"shape": "quad", "corner": [-2, 0, -2], "edge1": [4, 0, 0], "edge2": [0, 0, 4]}],
+             "lights": [{"type": "directional", "direction": [0, -1, 0], "intensity": 3e38}]})",
+         3},
+        {R"({"camera": {"eye": [0, 0, 0], "target": [0, 0, -1]}, "image": {"width": 8, "height": 8},
+             "output": {"aovs": ["depth", "position"]},
+             "objects": [{"shape": "sphere", "radius": 1e13, "segments": [8, 4]}],
+             "lights": [{"type": "ambient", "intensity": 1}]})",
+         3},
+    };
+    for (const Case& c : cases) {
+        const fs::path scene = w.write("aov.json", c.scene), out = w.dir / "aov.exr";
+        const CliResult r = run_glanz("render " + quoted(scene) + " -o " + quoted(out) + " --quiet");
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        int channels = 0;
+        const std::vector<float> px = read_exr_pixels(out, channels);
+        ASSERT_EQ(px.size(), std::size_t(64 * channels));
+        int lit = 0;
+        for (std::size_t k = 0; k < 64; ++k) {
+            for (int ch = 0; ch < channels; ++ch) ASSERT_TRUE(std::isfinite(px[k * channels + ch])) << c.scene << " pixel " << k << " channel " << ch;
+            if (px[k * channels] == 0.f) continue;  // background
+            ++lit;
+            // The quad: 0.8 · 3e38 per sample that hits it, a sum that is
+            // saturated from two samples on (on the quad's edge one sample
+            // may hit alone: a quarter of it); the sphere: every pixel hits
+            // it, in front of the eye.
+            const float v = px[k * channels + c.layer_channel];
+            const double one_of_four = 0.8 * 3e38 / 4;
+            const bool quad_value = v == std::numeric_limits<float>::max() || std::abs(v / one_of_four - 1) < 1e-6;
+            EXPECT_TRUE(channels == 7 ? v > 0.f : quad_value) << "pixel " << k << ": " << v;
+        }
+        EXPECT_GT(lit, 16);
+    }
+}
+
+// --spp states and enforces the range and the square of image.spp: the
+// range quoted by each message is the same, its ends are accepted by both,
+// and the values just past them are refused by both.
+TEST(Cli, SppOptionStatesAndEnforcesTheRangeOfTheScene) {
+    const Workspace w;
+    auto range_in = [](const std::string& message) {
+        const auto a = message.find("[1, "), b = message.find(']', a);
+        return a == std::string::npos || b == std::string::npos ? std::string() : message.substr(a, b - a + 1);
+    };
+    const std::string info = "info " + quoted(w.scene) + " ";
+    const CliResult option = run_glanz(info + "--spp 8192"), scene = run_glanz(info + "--set image.spp=8192");
+    EXPECT_EQ(option.exit_code, 2);
+    EXPECT_EQ(scene.exit_code, 2);
+    expect_contains(option.err, "--spp: expected a square number in [1, 4096]");
+    expect_contains(scene.err, "image.spp: must be an integer in [1, 4096]");
+    EXPECT_EQ(range_in(option.err), range_in(scene.err));
+    for (const char* spp : {"1", "4096"}) {
+        EXPECT_EQ(run_glanz(info + "--spp " + spp).exit_code, 0) << spp;
+        EXPECT_EQ(run_glanz(info + "--set image.spp=" + spp).exit_code, 0) << spp;
+    }
+    for (const char* spp : {"0", "3", "4097", "4225", "1048576"}) {
+        const CliResult o = run_glanz(info + "--spp " + spp), s = run_glanz(info + "--set image.spp=" + spp);
+        EXPECT_EQ(o.exit_code, 2) << spp;
+        EXPECT_EQ(s.exit_code, 2) << spp;
+        expect_contains(o.err, "--spp: expected a square number in [1, 4096]");
+        expect_contains(s.err, "image.spp");
+    }
+}
+
+// --stats naming a file that the scene reads (a mesh, an IES table, a
+// spectrum; also by another path to it) is an input error naming both,
+// and the file keeps its bytes.
+TEST(Cli, StatsMayNotReplaceAFileTheSceneReads) {
+    const Workspace w;
+    const std::string obj = "v -1 0 -1\nv 1 0 -1\nv 0 0 1\nf 1 3 2\n";
+    const std::string ies = "IESNA:LM-63-2002\nTILT=NONE\n1 -1 1 2 1 1 2 0.1 0.1 0\n1 1 10\n0 90\n0\n100 100\n";
+    const std::string csv = "380 1\n780 1\n";
+    w.write("tri.obj", obj);
+    w.write("lamp.ies", ies);
+    w.write("flat.csv", csv);
+    fs::create_directory(w.dir / "sub");
+    const fs::path scene = w.write("reads.json", R"({
+      "camera": {"eye": [0, 2, 4], "target": [0, 0, 0]}, "image": {"width": 8, "height": 6},
+      "materials": {"m": {"diffuse": {"file": "flat.csv"}}},
+      "objects": [{"shape": "mesh", "file": "tri.obj", "material": "m"}],
+      "lights": [{"type": "goniometric", "position": [0, 1, 0], "ies": "sub/../lamp.ies"},
+                 {"type": "mesh", "file": "tri.obj", "translate": [0, 3, 0], "intensity": 1, "visible": false}]
+    })");
+    const std::string render = "render " + quoted(scene) + " -o " + quoted(w.dir / "out.png") + " --quiet --stats ";
+    struct Case {
+        fs::path stats;
+        std::string part;
+    };
+    const std::string s = scene.string();
+    for (const Case& c : {Case{w.dir / "tri.obj", "is the mesh file " + (w.dir / "tri.obj").string() +
+                                                      " that the scene reads (" + s + ": objects[0].file)"},
+                          Case{w.dir / "sub" / ".." / "lamp.ies", "is the IES file " + (w.dir / "sub/../lamp.ies").string() +
+                                                                       " that the scene reads (" + s + ": lights[0].ies)"},
+                          Case{w.dir / "flat.csv", "is the spectrum file " + (w.dir / "flat.csv").string() +
+                                                       " that the scene reads (" + s + ": materials.m.diffuse.file)"}}) {
+        const CliResult r = run_glanz(render + quoted(c.stats));
+        EXPECT_EQ(r.exit_code, 2) << c.stats << ": " << r.err;
+        expect_contains(r.err, "--stats " + c.stats.string() + ": " + c.part);
+    }
+    EXPECT_EQ(read_bytes(w.dir / "tri.obj"), obj);
+    EXPECT_EQ(read_bytes(w.dir / "lamp.ies"), ies);
+    EXPECT_EQ(read_bytes(w.dir / "flat.csv"), csv);
+    // The mesh light's file alone is checked too.
+    const fs::path light_only = w.write("light.json", R"({"lights": [{"type": "mesh", "file": "tri.obj", "intensity": 1}]})");
+    const CliResult r = run_glanz("render " + quoted(light_only) + " -o " + quoted(w.dir / "out.png") + " --quiet --stats " +
+                                  quoted(w.dir / "tri.obj"));
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    expect_contains(r.err, "is the mesh file " + (w.dir / "tri.obj").string() + " that the scene reads (" +
+                               light_only.string() + ": lights[0].file)");
+    EXPECT_EQ(read_bytes(w.dir / "tri.obj"), obj);
+    // Any other path is written.
+    EXPECT_EQ(run_glanz(render + quoted(w.dir / "stats.json")).exit_code, 0);
+    EXPECT_TRUE(fs::exists(w.dir / "stats.json"));
 }

@@ -8,9 +8,9 @@ bool sample_light(const GoniometricLight& gl, const vec3& p, LightSample& out) {
     const float cd = float(eval_ies(*gl.profile, a.gamma_deg, a.c_deg, gl.interpolation));
     if (!(cd > 0.f)) return false;
     out.factor = cd * eval_falloff(gl.falloff, out.distance);
-    out.intensity = gl.scale * out.factor;
+    out.intensity = saturate_finite(gl.scale * out.factor);
     out.shadows = gl.shadows;
-    return is_finite(out.intensity);
+    return true;
 }
 
 }  // namespace glanz

@@ -25,11 +25,20 @@ namespace {
 // Reads colours as linear sRGB and, in the spectral mode, as spectra too
 // (scene/spectral_scene.h). Spectral forms ({"illuminant": ...}) are
 // accepted in both modes.
+// It also records the files that the scene reads (spectra, IES tables,
+// meshes): every reader of a light's or material's keys has it.
 struct ColorReader {
     std::filesystem::path base_dir;
     SpectralScene* spectral = nullptr;  // null: RGB mode
+    std::vector<Scene::InputFile>* inputs = nullptr;
 
+    void note(const char* kind, const Field& f, const std::filesystem::path& path) const {
+        if (inputs) inputs->push_back({kind, f.file + ": " + f.path, path.string()});
+    }
     SpectralColor read(const Field& f, SpectrumRole role) const {
+        if (f.value.is_object() && f.value.contains("file") && f.value["file"].is_string())
+            note("spectrum file", Field{f.value["file"], join_path(f.path, "file"), f.file},
+                 base_dir / f.value["file"].get<std::string>());
         return read_spectral_color(f, role, spectral != nullptr, base_dir);
     }
     // A light's colour, or `def` when the key is absent.
@@ -55,8 +64,10 @@ Camera read_camera(Object o) {
     // Both cameras' keys are read and checked, each used by its own type, so
     // a sweep can switch camera.type with --set without editing the file.
     if (o.has("fovy")) {
-        c.fovy = float(o["fovy"].number(0, 180, true));
-        if (c.fovy >= 180) o["fovy"].fail("must be below 180 degrees");
+        Field f = o["fovy"];
+        // Checked as the float the camera uses (179.999999999 is 180 there).
+        c.fovy = float(f.number());
+        if (!(c.fovy > 0.f && c.fovy < 180.f)) f.fail("must be in (0, 180) degrees, got " + f.shown());
     }
     if (o.has("height")) c.height = float(o["height"].number(0, max_coordinate, true));
     const vec3 f = c.target - c.eye;
@@ -220,6 +231,7 @@ AreaLight read_area_light(Object& o, const std::string& type, const std::filesys
             Field sf = o["scale"];
             t.scale = sf.value.is_number() ? vec3(float(sf.number())) : sf.vector();
         }
+        cr.note("mesh file", file, base_dir / file.string());
         const ImportedFile& imp = imports.get(base_dir / file.string(), file.file + ": " + file.path);
         const glm::dmat4 M = glm::translate(glm::dmat4(1.0), -origin) * make_matrix(t);
         std::vector<AreaTriangle> tris;
@@ -288,6 +300,7 @@ Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible,
             o["c0"].fail("must not be parallel to the light's direction (the nadir)");
         l.c0 = c0;
         Field ies = o["ies"];
+        cr.note("IES file", ies, base_dir / ies.string());
         try {
             l.profile = std::make_shared<const IesProfile>(load_ies((base_dir / ies.string()).string()));
         } catch (const InputError& e) {
@@ -332,7 +345,8 @@ ObjectCommon read_common(Object& o, const std::map<std::string, int>& materials)
         Field f = o["scale"];
         c.transform.scale = f.value.is_number() ? vec3(float(f.number())) : f.vector();
         for (int i = 0; i < 3; ++i)
-            if (!(std::abs(c.transform.scale[i]) > 1e-30f)) f.fail("must be non-zero, got " + f.shown());
+            if (!(std::abs(c.transform.scale[i]) > 1e-30f))
+                f.fail("must have every factor of magnitude above 1e-30, got " + f.shown());
     }
     if (o.has("normals")) c.normals = NormalSource(o["normals"].choice({"file", "average", "face"}));
     if (o.has("weighting")) c.weighting = NormalWeighting(o["weighting"].choice({"uniform", "area", "angle"}));
@@ -520,7 +534,9 @@ struct Loader {
             }
         } else if (shape == "quad") {
             const vec3 corner = o["corner"].vector(), e1 = o["edge1"].vector(), e2 = o["edge2"].vector();
-            if (normalize_or(glm::cross(e1, e2), vec3(0.f)) == vec3(0.f)) o["edge2"].fail("edge1 and edge2 span no area");
+            // In double, where the products of floats are exact: the cross
+            // product is 0 only for parallel edges, and never overflows.
+            if (glm::cross(dvec3(e1), dvec3(e2)) == dvec3(0.0)) o["edge2"].fail("edge1 and edge2 span no area");
             add_mesh(make_quad(corner, e1, e2), c, material >= 0 ? material : fallback_material(), true, where);
         } else if (shape == "box") {
             const vec3 lo = o["min"].vector(), hi = o["max"].vector();
@@ -529,6 +545,7 @@ struct Loader {
         } else if (shape == "mesh") {
             Field f = o["file"];
             const std::filesystem::path path = base_dir / f.string();
+            scene.inputs.push_back({"mesh file", file + ": " + f.path, path.string()});
             const ImportedFile& imp = imports.get(path, file + ": " + f.path);
             if (imp.skipped_nonfinite)
                 scene.warnings.push_back(where + ": skipped " + std::to_string(imp.skipped_nonfinite) +
@@ -591,7 +608,7 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
     // The colour mode first: it decides how every colour below is read.
     std::optional<SpectralScene> spectral;
     if (top.has("color")) spectral = read_color_mode(top["color"]);
-    const ColorReader cr{base_dir, spectral ? &*spectral : nullptr};
+    const ColorReader cr{base_dir, spectral ? &*spectral : nullptr, &scene.inputs};
     if (top.has("camera")) scene.camera = read_camera(top["camera"]);
     // Everything from here on is placed relative to the eye (Scene::origin),
     // in double before it is rounded to float.
