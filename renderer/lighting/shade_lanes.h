@@ -97,9 +97,8 @@ Channels<N> material_channels(const Material& m, const Color& rgb, MaterialTerm 
     if constexpr (N == 3) {
         return to_channels(rgb);
     } else {
-        const SpectralColors::Quad* t = s.colors->material(m);
         Channels<N> out;
-        for (int k = 0; k < N; ++k) out.c[k] = quad_lane(spectral_quad(s, t, k, i), int(term));
+        for (int k = 0; k < N; ++k) out.c[k] = quad_lane(material_quad(s, m, k, i), int(term));
         return out;
     }
 }
@@ -132,10 +131,9 @@ void set_lane_material(ShadeLanesN<N>& s, int i, const Material& m, bool specula
     s.blinn[i] = m.highlight == Highlight::blinn;
     if constexpr (N != 3) {
         // The three coefficients from one interpolation per wavelength.
-        const SpectralColors::Quad* t = s.colors->material(m);
         for (int k = 0; k < N; ++k) {
             alignas(16) float q[4];
-            _mm_store_ps(q, spectral_quad(s, t, k, i));
+            _mm_store_ps(q, material_quad(s, m, k, i));
             s.ambient.c[k][i] = q[0];
             s.diffuse.c[k][i] = q[1];
             s.specular.c[k][i] = s.has_specular[i] ? q[2] : 0.f;

@@ -55,6 +55,20 @@ void set_spectral_pass(SpectralColors& c, const WavelengthSampling& s, int pass)
         c.lambda[k] = float(i < b.wavelengths.size() ? b.wavelengths[i] : b.wavelengths.back());
         c.weight[k] = i < b.wavelengths.size() ? float(b.weights[i] / y_sum) : 0.f;
     }
+    // The tables at the pass's wavelengths: whole nanometres, grid points.
+    const auto at = [&](int k) { return std::size_t(std::lround(c.lambda[k] - lambda_min)); };
+    const std::size_t tables = c.tables.size() / SpectralColors::grid;
+    c.pass_values.assign(tables * max_wavelengths, 0.f);
+    for (std::size_t t = 0; t < tables; ++t)
+        for (int k = 0; k < max_wavelengths; ++k) c.pass_values[t * max_wavelengths + k] = c.table(int(t))[at(k)];
+    const std::size_t materials = c.material_quads.size() / SpectralColors::grid;
+    c.pass_materials.assign(materials * max_wavelengths, {});
+    for (std::size_t m = 0; m < materials; ++m)
+        for (int k = 0; k < max_wavelengths; ++k)
+            c.pass_materials[m * max_wavelengths + k] = c.material_quads[m * SpectralColors::grid + at(k)];
+    if (!c.cmf.empty())
+        for (int k = 0; k < max_wavelengths; ++k)
+            for (int a = 0; a < 4; ++a) c.pass_xyz[k][a] = c.weight[k] * c.cmf[at(k)][a];
 }
 
 SpectralColors make_spectral_colors(const Scene& scene) {

@@ -56,8 +56,14 @@ struct SpectralColors {
     std::array<float, max_wavelengths> weight{};
     std::uint32_t seed = 0;
 
+    // A pass of the bins (fixed): every table at the pass's wavelengths,
+    // so that the lanes read them without interpolating.
+    std::vector<float> pass_values;     // [t · max_wavelengths + k]
+    std::vector<Quad> pass_materials;   // [m · max_wavelengths + k]
+    std::array<Quad, max_wavelengths> pass_xyz{};  // weight_k · cmf(lambda_k)
+
     const float* table(int t) const { return tables.data() + std::size_t(t) * grid; }
-    const Quad* material(const Material& m) const { return material_quads.data() + std::size_t(&m - materials) * grid; }
+    std::size_t material_index(const Material& m) const { return std::size_t(&m - materials); }
 };
 
 // The tables of `scene` (whose `spectral` is set) and its wavelength choice:
@@ -83,7 +89,9 @@ struct LaneWavelengths<3> {};
 // Table t at lane i's wavelength k.
 template <int N>
 inline float spectral_value(const LaneWavelengths<N>& w, int t, int k, int i) {
-    const float* v = w.colors->table(t) + w.index[k][i];
+    const SpectralColors& c = *w.colors;
+    if (c.fixed) return c.pass_values[std::size_t(t) * max_wavelengths + std::size_t(k)];
+    const float* v = c.table(t) + w.index[k][i];
     return v[0] + w.frac[k][i] * (v[1] - v[0]);
 }
 
@@ -94,6 +102,15 @@ inline __m128 spectral_quad(const LaneWavelengths<N>& w, const SpectralColors::Q
     const float* q = table[w.index[k][i]].data();
     const __m128 a = _mm_loadu_ps(q), b = _mm_loadu_ps(q + 4);
     return _mm_add_ps(a, _mm_mul_ps(_mm_set1_ps(w.frac[k][i]), _mm_sub_ps(b, a)));
+}
+
+// Material m's (ambient, diffuse, specular, 0) at lane i's wavelength k.
+template <int N>
+inline __m128 material_quad(const LaneWavelengths<N>& w, const Material& m, int k, int i) {
+    const SpectralColors& c = *w.colors;
+    const std::size_t mi = c.material_index(m);
+    if (c.fixed) return _mm_loadu_ps(c.pass_materials[mi * max_wavelengths + std::size_t(k)].data());
+    return spectral_quad(w, c.material_quads.data() + mi * SpectralColors::grid, k, i);
 }
 inline float quad_lane(__m128 q, int c) {
     alignas(16) float v[4];
@@ -120,10 +137,11 @@ void set_lane_wavelengths(LaneWavelengths<N>& w, const SpectralColors& colors, i
                           std::uint32_t sample) {
     static_assert(N != 3 && N <= max_wavelengths);
     w.colors = &colors;
-    const float u = colors.fixed ? 0.f : hero_offset(colors.seed, pixel, sample);
+    if (colors.fixed) return;  // the lanes read the pass's values
+    const float u = hero_offset(colors.seed, pixel, sample);
     constexpr float stratum = float(lambda_max - lambda_min) / float(N);
     for (int k = 0; k < N; ++k) {
-        const float x = colors.fixed ? colors.lambda[k] - float(lambda_min) : stratum * (float(k) + u);
+        const float x = stratum * (float(k) + u);
         const int cell = std::min(std::max(int(x), 0), SpectralColors::grid - 2);
         w.index[k][i] = cell;
         w.frac[k][i] = std::min(std::max(x - float(cell), 0.f), 1.f);
@@ -134,7 +152,14 @@ void set_lane_wavelengths(LaneWavelengths<N>& w, const SpectralColors& colors, i
 // lanes, which compiles to gathers.
 template <int N>
 inline void spectral_lanes(const LaneWavelengths<N>& w, int t, const float* factor, float (*out)[packet_width]) {
-    const float* v = w.colors->table(t);
+    const SpectralColors& c = *w.colors;
+    if (c.fixed) {
+        for (int k = 0; k < N; ++k)
+            for (int i = 0; i < packet_width; ++i)
+                out[k][i] = c.pass_values[std::size_t(t) * max_wavelengths + std::size_t(k)] * factor[i];
+        return;
+    }
+    const float* v = c.table(t);
     for (int k = 0; k < N; ++k)
         for (int i = 0; i < packet_width; ++i) {
             const int c = w.index[k][i];
@@ -147,8 +172,12 @@ template <int N>
 Channels<3> to_xyz(const LaneWavelengths<N>& w, int i, const Channels<N>& v) {
     const SpectralColors& c = *w.colors;
     __m128 sum = _mm_setzero_ps();
-    for (int k = 0; k < N; ++k)
-        sum = _mm_add_ps(sum, _mm_mul_ps(_mm_set1_ps(c.weight[k] * v.c[k]), spectral_quad(w, c.cmf.data(), k, i)));
+    if (c.fixed)
+        for (int k = 0; k < N; ++k)
+            sum = _mm_add_ps(sum, _mm_mul_ps(_mm_set1_ps(v.c[k]), _mm_loadu_ps(c.pass_xyz[std::size_t(k)].data())));
+    else
+        for (int k = 0; k < N; ++k)
+            sum = _mm_add_ps(sum, _mm_mul_ps(_mm_set1_ps(c.weight[k] * v.c[k]), spectral_quad(w, c.cmf.data(), k, i)));
     alignas(16) float xyz[4];
     _mm_store_ps(xyz, sum);
     Channels<3> out;

@@ -18,11 +18,12 @@ Channels<N> light_vertices(const ShadeFrame& f, int mesh, const unsigned* v, con
     // Every lane at the sample's wavelengths (the loops read all lanes).
     LaneWavelengths<N>& lw = lanes;
     lw.colors = wavelengths.colors;
-    for (int i = 0; i < W; ++i)
-        for (int k = 0; k < N; ++k) {
-            lw.index[k][i] = wavelengths.index[k][lane];
-            lw.frac[k][i] = wavelengths.frac[k][lane];
-        }
+    if (!lw.colors->fixed)
+        for (int i = 0; i < W; ++i)
+            for (int k = 0; k < N; ++k) {
+                lw.index[k][i] = wavelengths.index[k][lane];
+                lw.frac[k][i] = wavelengths.frac[k][lane];
+            }
     for (int i = 0; i < count; ++i)
         set_lane(lanes, i, vertex_point(*f.scene, f.camera, mesh, v[i], back && m.two_sided), f.lighting.specular);
     ChannelLanes<N> col;
