@@ -248,14 +248,15 @@ TEST(SpectralRender, StratifiedWavelengthsConvergeToTheBins) {
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(many[k], bins[k], 2e-3 * bins.y) << "component " << k;
 }
 
-// Every pass of the bins is a full render: the ray counts are those of one
-// RGB frame times the number of passes (3 of 16 wavelengths for 10 nm bins).
+// The bins shade each packet once per group of 16 wavelengths (3 for 10 nm
+// bins) on the same camera rays: the camera rays of one frame, the shadow
+// rays of three.
 TEST(SpectralRender, StatsSumThePasses) {
     const std::string rgb_text = white_card("\"rgb\"", "1");
     RenderStats one, many;
     test::render_scene(scene_from_json(rgb_text), &one);
     render_spectral_scene(scene_from_json(white_card(R"({"mode": "spectral", "wavelengths": {"bins": 10}})", "1")), &many);
-    EXPECT_EQ(many.primary_rays, 3 * one.primary_rays);
+    EXPECT_EQ(many.primary_rays, one.primary_rays);
     EXPECT_EQ(many.shadow_rays, 3 * one.shadow_rays);
 }
 

@@ -45,11 +45,13 @@ TEST(SpectralSampling, EachSampleHasEquidistantWavelengthsOfItsOwn) {
     const Scene scene = scene_from_json(card(R"({"stratified": 8, "seed": 5})", 1));
     const SpectralColors colors = make_spectral_colors(scene);
     ASSERT_EQ(colors.count, 8);
-    EXPECT_FALSE(colors.fixed);
+    ASSERT_EQ(colors.passes.size(), 1u);
+    const SpectralPass& pass = colors.passes[0];
+    EXPECT_FALSE(pass.fixed);
     LaneWavelengths<8> w;
-    // Lanes: pixels 0, 1 at sample 0, pixel 0 at samples 1 and 2.
-    const std::uint32_t pixel[4] = {0, 1, 0, 0}, sample[4] = {0, 0, 1, 2};
-    for (int i = 0; i < 4; ++i) set_lane_wavelengths(w, colors, i, pixel[i], sample[i]);
+    // Lanes: pixels 0, 1 at sample 0, pixel 0 at samples 1 and 2 (the rest repeat lane 0).
+    std::uint32_t pixel[packet_width] = {0, 1, 0, 0}, sample[packet_width] = {0, 0, 1, 2};
+    set_lane_wavelengths(w, colors, pass, pixel, sample);
     const double spacing = 470.0 / 8;
     std::set<double> heroes;
     for (int i = 0; i < 4; ++i) {
@@ -71,27 +73,33 @@ TEST(SpectralSampling, EachSampleHasEquidistantWavelengthsOfItsOwn) {
     EXPECT_LT(gap, 2.62 / 16);
     // The weights are the Monte Carlo estimator's: (470 nm / N) / ∫ȳ each.
     for (int k = 0; k < 8; ++k)
-        EXPECT_FLOAT_EQ(colors.weight[k], float(470.0 / 8 / cie_1931_observer().y_integral));
+        EXPECT_FLOAT_EQ(pass.weight[k], float(470.0 / 8 / cie_1931_observer().y_integral));
     // Another seed moves every hero.
     const SpectralColors other = make_spectral_colors(scene_from_json(card(R"({"stratified": 8, "seed": 6})", 1)));
     EXPECT_NE(hero_offset(other.seed, 0, 0), hero_offset(colors.seed, 0, 0));
 }
 
+// The bins in groups of 16 wavelengths, each group with every table at its
+// wavelengths: the values the interpolating path gives there, exactly.
 TEST(SpectralSampling, BinsTakePassesOfSixteenWithTrapezoidWeights) {
-    for (double step : {5.0, 10.0}) {
+    for (int step : {5, 10}) {
+        const SpectralColors c = make_spectral_colors(scene_from_json(card(R"({"bins": )" + std::to_string(step) + "}", 1)));
         WavelengthSampling s;
         s.step = step;
         const int passes = spectral_pass_count(s);
         EXPECT_EQ(passes, step == 5 ? 6 : 3);  // 95 and 48 wavelengths
-        SpectralColors c;
+        ASSERT_EQ(int(c.passes.size()), passes);
         double y = 0;
         std::vector<double> lambda;
-        for (int p = 0; p < passes; ++p) {
-            set_spectral_pass(c, s, p);
-            EXPECT_TRUE(c.fixed);
+        for (const SpectralPass& p : c.passes) {
+            EXPECT_TRUE(p.fixed);
             for (int k = 0; k < 16; ++k) {
-                y += double(c.weight[k]) * eval_cmf(c.lambda[k]).y;
-                if (c.weight[k] > 0) lambda.push_back(c.lambda[k]);
+                y += double(p.weight[k]) * eval_cmf(p.lambda[k]).y;
+                if (p.weight[k] > 0) lambda.push_back(p.lambda[k]);
+                // The light's table (table 0) at the bin, as a stratified
+                // lane at the same wavelength would interpolate it.
+                const int cell = int(p.lambda[k] - lambda_min);
+                EXPECT_EQ(p.values[std::size_t(k)], c.table(c.light0)[cell]);
             }
         }
         EXPECT_NEAR(y, 1.0, 1e-6);  // the flat spectrum of 1 has Y = 1 (float weights)

@@ -31,45 +31,50 @@ int spectral_pass_count(const WavelengthSampling& s) {
     return (n + pass_wavelengths - 1) / pass_wavelengths;
 }
 
-void set_spectral_pass(SpectralColors& c, const WavelengthSampling& s, int pass) {
-    c.lambda.fill(0.f);
-    c.weight.fill(0.f);
+namespace {
+
+// The passes of `s` over the tables of c.
+std::vector<SpectralPass> make_passes(const SpectralColors& c, const WavelengthSampling& s) {
     if (s.kind == WavelengthSampling::Kind::stratified) {
-        c.fixed = false;
-        c.count = s.count;
         // Each wavelength is uniform on the range: weight = (470 nm / N) / ∫ȳ.
+        SpectralPass p;
         const double w = (lambda_max - lambda_min) / s.count / cie_1931_observer().y_integral;
-        for (int k = 0; k < s.count; ++k) c.weight[k] = float(w);
-        return;
+        for (int k = 0; k < s.count; ++k) p.weight[k] = float(w);
+        return {p};
     }
     // The trapezoid weights over Σ weight·ȳ, as spectrum_to_xyz divides.
     const SpectralBins b = make_spectral_bins(s.step);
     double y_sum = 0;
     for (std::size_t i = 0; i < b.wavelengths.size(); ++i) y_sum += b.weights[i] * eval_cmf(b.wavelengths[i]).y;
-    c.fixed = true;
-    c.count = pass_wavelengths;
-    for (int k = 0; k < pass_wavelengths; ++k) {
-        const std::size_t i = std::size_t(pass) * pass_wavelengths + std::size_t(k);
-        // A last pass that the bins do not fill repeats their last
-        // wavelength with a weight of 0.
-        c.lambda[k] = float(i < b.wavelengths.size() ? b.wavelengths[i] : b.wavelengths.back());
-        c.weight[k] = i < b.wavelengths.size() ? float(b.weights[i] / y_sum) : 0.f;
+    std::vector<SpectralPass> passes(std::size_t(spectral_pass_count(s)));
+    for (std::size_t g = 0; g < passes.size(); ++g) {
+        SpectralPass& p = passes[g];
+        p.fixed = true;
+        for (int k = 0; k < pass_wavelengths; ++k) {
+            const std::size_t i = g * pass_wavelengths + std::size_t(k);
+            // A last pass that the bins do not fill repeats their last
+            // wavelength with a weight of 0.
+            p.lambda[k] = float(i < b.wavelengths.size() ? b.wavelengths[i] : b.wavelengths.back());
+            p.weight[k] = i < b.wavelengths.size() ? float(b.weights[i] / y_sum) : 0.f;
+        }
+        // The tables at the pass's wavelengths: whole nanometres, grid points.
+        const auto at = [&](int k) { return std::size_t(std::lround(p.lambda[k] - lambda_min)); };
+        const std::size_t tables = c.tables.size() / SpectralColors::grid;
+        p.values.assign(tables * max_wavelengths, 0.f);
+        for (std::size_t t = 0; t < tables; ++t)
+            for (int k = 0; k < max_wavelengths; ++k) p.values[t * max_wavelengths + k] = c.table(int(t))[at(k)];
+        const std::size_t materials = c.material_quads.size() / SpectralColors::grid;
+        p.materials.assign(materials * max_wavelengths, {});
+        for (std::size_t m = 0; m < materials; ++m)
+            for (int k = 0; k < max_wavelengths; ++k)
+                p.materials[m * max_wavelengths + k] = c.material_quads[m * SpectralColors::grid + at(k)];
+        for (int k = 0; k < max_wavelengths; ++k)
+            for (int a = 0; a < 4; ++a) p.xyz[k][a] = p.weight[k] * c.cmf[at(k)][a];
     }
-    // The tables at the pass's wavelengths: whole nanometres, grid points.
-    const auto at = [&](int k) { return std::size_t(std::lround(c.lambda[k] - lambda_min)); };
-    const std::size_t tables = c.tables.size() / SpectralColors::grid;
-    c.pass_values.assign(tables * max_wavelengths, 0.f);
-    for (std::size_t t = 0; t < tables; ++t)
-        for (int k = 0; k < max_wavelengths; ++k) c.pass_values[t * max_wavelengths + k] = c.table(int(t))[at(k)];
-    const std::size_t materials = c.material_quads.size() / SpectralColors::grid;
-    c.pass_materials.assign(materials * max_wavelengths, {});
-    for (std::size_t m = 0; m < materials; ++m)
-        for (int k = 0; k < max_wavelengths; ++k)
-            c.pass_materials[m * max_wavelengths + k] = c.material_quads[m * SpectralColors::grid + at(k)];
-    if (!c.cmf.empty())
-        for (int k = 0; k < max_wavelengths; ++k)
-            for (int a = 0; a < 4; ++a) c.pass_xyz[k][a] = c.weight[k] * c.cmf[at(k)][a];
+    return passes;
 }
+
+}  // namespace
 
 SpectralColors make_spectral_colors(const Scene& scene) {
     const SpectralScene& ss = *scene.spectral;
@@ -106,7 +111,8 @@ SpectralColors make_spectral_colors(const Scene& scene) {
     }
     c.seed = hash_combine(hash_combine(hash_u32(0x73706563u), std::uint32_t(ss.wavelengths.seed)),
                           std::uint32_t(ss.wavelengths.seed >> 32));
-    set_spectral_pass(c, ss.wavelengths, 0);
+    c.count = ss.wavelengths.kind == WavelengthSampling::Kind::stratified ? ss.wavelengths.count : pass_wavelengths;
+    c.passes = make_passes(c, ss.wavelengths);
     return c;
 }
 

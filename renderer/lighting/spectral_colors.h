@@ -7,10 +7,11 @@
 // the lane's wavelength lambda_k. Stratified sampling gives each pixel
 // sample its own hero offset u and the wavelengths
 //     lambda_k = 360 nm + 470 nm · (k + u) / N,        k = 0 … N−1
-// (Wilkie et al. 2014); the bins reference gives every sample the same 16
-// bin wavelengths per pass, as many passes as the bins need. Each sample's
-// channels become CIE XYZ right after shading (to_xyz), so the film is XYZ
-// and the N channels never leave the packet.
+// (Wilkie et al. 2014); the bins reference gives every sample the same bin
+// wavelengths, 16 at a time: each packet is shaded once per group of 16
+// (a SpectralPass), on the same camera rays. Each sample's channels become
+// CIE XYZ right after shading (to_xyz), so the film is XYZ and the N
+// channels never leave the packet.
 #include "core/channels.h"
 #include "core/packet.h"
 #include "core/spectrum.h"
@@ -26,6 +27,20 @@ namespace glanz {
 
 // What a material coefficient is, for the table it reads.
 enum class MaterialTerm { ambient = 0, diffuse = 1, specular = 2 };
+
+// One group of wavelengths that a packet is shaded with.
+struct SpectralPass {
+    bool fixed = false;  // the bins: lambda[] for every sample, else each sample's own
+    std::array<float, max_wavelengths> lambda{};
+    // Per wavelength: its Monte Carlo or trapezoid weight over the
+    // normalising integral of ȳ, so that to_xyz of a flat spectrum of 1 has Y = 1.
+    std::array<float, max_wavelengths> weight{};
+    // Fixed: every table at the pass's wavelengths, so that the lanes read
+    // them without interpolating.
+    std::vector<float> values;     // [t · max_wavelengths + k]
+    std::vector<std::array<float, 4>> materials;  // [m · max_wavelengths + k]
+    std::array<std::array<float, 4>, max_wavelengths> xyz{};  // weight_k · cmf(lambda_k)
+};
 
 struct SpectralColors {
     // Tables at lambda_min, lambda_min + 1 nm, …, lambda_max: a spectrum's
@@ -48,38 +63,26 @@ struct SpectralColors {
     std::vector<float> tables;
     int light0 = 0, background = 0, ambient = 0;
 
-    int count = 16;        // wavelengths per pixel sample
-    bool fixed = false;    // the bins: lambda[] for every sample of this pass
-    std::array<float, max_wavelengths> lambda{};
-    // Per wavelength: its Monte Carlo or trapezoid weight over the
-    // normalising integral of ȳ, so that to_xyz of a flat spectrum of 1 has Y = 1.
-    std::array<float, max_wavelengths> weight{};
+    int count = 16;        // wavelengths per pixel sample and pass
     std::uint32_t seed = 0;
-
-    // A pass of the bins (fixed): every table at the pass's wavelengths,
-    // so that the lanes read them without interpolating.
-    std::vector<float> pass_values;     // [t · max_wavelengths + k]
-    std::vector<Quad> pass_materials;   // [m · max_wavelengths + k]
-    std::array<Quad, max_wavelengths> pass_xyz{};  // weight_k · cmf(lambda_k)
+    std::vector<SpectralPass> passes;  // one (stratified), or the bins' groups of 16
 
     const float* table(int t) const { return tables.data() + std::size_t(t) * grid; }
     std::size_t material_index(const Material& m) const { return std::size_t(&m - materials); }
 };
 
-// The tables of `scene` (whose `spectral` is set) and its wavelength choice:
-// stratified, or the first pass of the bins.
+// The tables of `scene` (whose `spectral` is set) and its passes.
 SpectralColors make_spectral_colors(const Scene& scene);
 
-// Passes of the bins reference (16 wavelengths each); 1 for stratified.
+// Passes per packet: the bins reference's groups of 16 wavelengths; 1 for stratified.
 int spectral_pass_count(const WavelengthSampling& sampling);
-// Selects pass `pass` of the bins.
-void set_spectral_pass(SpectralColors& colors, const WavelengthSampling& sampling, int pass);
 
 // The wavelengths of N lanes: where each lane's lambda_k falls in the grid.
 // Empty for RGB (N = 3), which reads the scene's colours directly.
 template <int N>
 struct LaneWavelengths {
     const SpectralColors* colors = nullptr;
+    const SpectralPass* pass = nullptr;
     int index[N][packet_width];    // grid cell: lambda_k in [index, index + 1] nm above lambda_min
     float frac[N][packet_width];   // position inside the cell, in [0, 1]
 };
@@ -89,9 +92,8 @@ struct LaneWavelengths<3> {};
 // Table t at lane i's wavelength k.
 template <int N>
 inline float spectral_value(const LaneWavelengths<N>& w, int t, int k, int i) {
-    const SpectralColors& c = *w.colors;
-    if (c.fixed) return c.pass_values[std::size_t(t) * max_wavelengths + std::size_t(k)];
-    const float* v = c.table(t) + w.index[k][i];
+    if (w.pass->fixed) return w.pass->values[std::size_t(t) * max_wavelengths + std::size_t(k)];
+    const float* v = w.colors->table(t) + w.index[k][i];
     return v[0] + w.frac[k][i] * (v[1] - v[0]);
 }
 
@@ -109,7 +111,7 @@ template <int N>
 inline __m128 material_quad(const LaneWavelengths<N>& w, const Material& m, int k, int i) {
     const SpectralColors& c = *w.colors;
     const std::size_t mi = c.material_index(m);
-    if (c.fixed) return _mm_loadu_ps(c.pass_materials[mi * max_wavelengths + std::size_t(k)].data());
+    if (w.pass->fixed) return _mm_loadu_ps(w.pass->materials[mi * max_wavelengths + std::size_t(k)].data());
     return spectral_quad(w, c.material_quads.data() + mi * SpectralColors::grid, k, i);
 }
 inline float quad_lane(__m128 q, int c) {
@@ -131,35 +133,39 @@ inline Channels<N> spectral_channels(const LaneWavelengths<N>& w, int t, int i) 
 // the strata evenly for any sample count.
 float hero_offset(std::uint32_t seed, std::uint32_t pixel, std::uint32_t sample);
 
-// Lane i carries the wavelengths of `pixel`'s sample `sample`.
+// Every lane carries the wavelengths of `pass` for its pixel's sample:
+// lane i those of sample[i] of pixel[i]. The lanes at once, so that the
+// loop over them compiles to SIMD code.
 template <int N>
-void set_lane_wavelengths(LaneWavelengths<N>& w, const SpectralColors& colors, int i, std::uint32_t pixel,
-                          std::uint32_t sample) {
+void set_lane_wavelengths(LaneWavelengths<N>& w, const SpectralColors& colors, const SpectralPass& pass,
+                          const std::uint32_t* pixel, const std::uint32_t* sample) {
     static_assert(N != 3 && N <= max_wavelengths);
     w.colors = &colors;
-    if (colors.fixed) return;  // the lanes read the pass's values
-    const float u = hero_offset(colors.seed, pixel, sample);
+    w.pass = &pass;
+    if (pass.fixed) return;  // the lanes read the pass's values
+    float u[packet_width];
+    for (int i = 0; i < packet_width; ++i) u[i] = hero_offset(colors.seed, pixel[i], sample[i]);
     constexpr float stratum = float(lambda_max - lambda_min) / float(N);
-    for (int k = 0; k < N; ++k) {
-        const float x = stratum * (float(k) + u);
-        const int cell = std::min(std::max(int(x), 0), SpectralColors::grid - 2);
-        w.index[k][i] = cell;
-        w.frac[k][i] = std::min(std::max(x - float(cell), 0.f), 1.f);
-    }
+    for (int k = 0; k < N; ++k)
+        for (int i = 0; i < packet_width; ++i) {
+            const float x = stratum * (float(k) + u[i]);
+            const int cell = std::min(std::max(int(x), 0), SpectralColors::grid - 2);
+            w.index[k][i] = cell;
+            w.frac[k][i] = std::min(std::max(x - float(cell), 0.f), 1.f);
+        }
 }
 
 // Table t at every lane's wavelength k, times factor[i]: a loop over the
 // lanes, which compiles to gathers.
 template <int N>
 inline void spectral_lanes(const LaneWavelengths<N>& w, int t, const float* factor, float (*out)[packet_width]) {
-    const SpectralColors& c = *w.colors;
-    if (c.fixed) {
+    if (w.pass->fixed) {
         for (int k = 0; k < N; ++k)
             for (int i = 0; i < packet_width; ++i)
-                out[k][i] = c.pass_values[std::size_t(t) * max_wavelengths + std::size_t(k)] * factor[i];
+                out[k][i] = w.pass->values[std::size_t(t) * max_wavelengths + std::size_t(k)] * factor[i];
         return;
     }
-    const float* v = c.table(t);
+    const float* v = w.colors->table(t);
     for (int k = 0; k < N; ++k)
         for (int i = 0; i < packet_width; ++i) {
             const int c = w.index[k][i];
@@ -170,14 +176,14 @@ inline void spectral_lanes(const LaneWavelengths<N>& w, int t, const float* fact
 // Lane i's N channels as CIE XYZ: sum over k of weight_k · cmf(lambda_k) · v_k.
 template <int N>
 Channels<3> to_xyz(const LaneWavelengths<N>& w, int i, const Channels<N>& v) {
-    const SpectralColors& c = *w.colors;
+    const SpectralPass& p = *w.pass;
     __m128 sum = _mm_setzero_ps();
-    if (c.fixed)
+    if (p.fixed)
         for (int k = 0; k < N; ++k)
-            sum = _mm_add_ps(sum, _mm_mul_ps(_mm_set1_ps(v.c[k]), _mm_loadu_ps(c.pass_xyz[std::size_t(k)].data())));
+            sum = _mm_add_ps(sum, _mm_mul_ps(_mm_set1_ps(v.c[k]), _mm_loadu_ps(p.xyz[std::size_t(k)].data())));
     else
         for (int k = 0; k < N; ++k)
-            sum = _mm_add_ps(sum, _mm_mul_ps(_mm_set1_ps(c.weight[k] * v.c[k]), spectral_quad(w, c.cmf.data(), k, i)));
+            sum = _mm_add_ps(sum, _mm_mul_ps(_mm_set1_ps(p.weight[k] * v.c[k]), spectral_quad(w, w.colors->cmf.data(), k, i)));
     alignas(16) float xyz[4];
     _mm_store_ps(xyz, sum);
     Channels<3> out;

@@ -76,7 +76,8 @@ struct RayCounts {
 // in a spectral frame: each sample's wavelengths become XYZ here. Empties
 // the queue.
 template <int N>
-void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Channels<N>>& shares, RayCounts& counts) {
+void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Channels<N>>& shares,
+           std::vector<Channels<3>>& film_shares, RayCounts& counts) {
     constexpr int W = packet_width;
     const std::size_t nl = f.shade.light_shares;
     RayHitPacket rh;
@@ -96,26 +97,41 @@ void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Channels<
     ++counts.packets;
     make_camera_rays(f.camera, pix, valid, rh.ray);
     f.accel.intersect(valid, rh, true);
-    LaneWavelengths<N> wavelengths;
-    if constexpr (N != 3)
-        for (int i = 0; i < W; ++i) set_lane_wavelengths(wavelengths, *f.spectral, i, pixel[i], sample[i]);
+    // Each lane's colour and shares in the film's three channels: RGB, or
+    // the XYZ of a spectral sample, summed over the packet's passes (the
+    // bins' groups of wavelengths; one for stratified).
     ShadedSampleN<N> res[W];
-    std::fill(shares.begin(), shares.end(), Channels<N>(0.f));
-    shade(f.shade, {&rh, valid, pix, pixel, sample}, wavelengths, res, shares.data(), counts.lighting);
-    // A colour of lane i in the film's three channels.
-    const auto to_film = [&](const Channels<N>& c, int i) {
-        if constexpr (N == 3) return c;
-        else return to_xyz(wavelengths, i, c);
-    };
+    Channels<3> color[W];
+    const PacketHits hits{&rh, valid, pix, pixel, sample};
+    if constexpr (N == 3) {
+        std::fill(shares.begin(), shares.end(), Channels<N>(0.f));
+        shade(f.shade, hits, LaneWavelengths<3>{}, res, shares.data(), counts.lighting);
+        for (int i = 0; i < W; ++i) color[i] = res[i].color;
+    } else {
+        std::fill(film_shares.begin(), film_shares.end(), Channels<3>(0.f));
+        for (int i = 0; i < W; ++i) color[i] = Channels<3>(0.f);
+        LaneWavelengths<N> wavelengths;
+        for (const SpectralPass& pass : f.spectral->passes) {
+            set_lane_wavelengths(wavelengths, *f.spectral, pass, pixel, sample);
+            std::fill(shares.begin(), shares.end(), Channels<N>(0.f));
+            shade(f.shade, hits, wavelengths, res, shares.data(), counts.lighting);
+            for (int i = 0; i < q.n; ++i) {
+                color[i] = saturate_finite(color[i] + to_xyz(wavelengths, i, res[i].color));
+                for (std::size_t j = 0; j < nl; ++j)
+                    film_shares[j * W + i] += to_xyz(wavelengths, i, shares[j * W + std::size_t(i)]);
+            }
+        }
+    }
     for (int i = 0; i < q.n; ++i) {
         const int k = (q.y[i] - sums.y0) * tile_size + (q.x[i] - sums.x0);
         // Every sample's colour is finite (shade saturates its sums); only
         // the sum over samples can overflow.
         const bool first = sums.samples[k]++ == 0;
-        const Channels<3> c = to_film(res[i].color, i);
-        sums.color[k] = first ? c : saturate_finite(sums.color[k] + c);
-        for (std::size_t j = 0; j < nl; ++j)
-            sums.lights[j * TileSums::pixels + k] += to_film(shares[j * W + i], i);
+        sums.color[k] = first ? color[i] : saturate_finite(sums.color[k] + color[i]);
+        for (std::size_t j = 0; j < nl; ++j) {
+            if constexpr (N == 3) sums.lights[j * TileSums::pixels + k] += shares[j * W + i];
+            else sums.lights[j * TileSums::pixels + k] += film_shares[j * W + i];
+        }
         if (!f.shade.aovs) continue;
         ShadedSample& a = sums.aov[k];
         if (res[i].hit) {
@@ -134,7 +150,7 @@ void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Channels<
 // packets), and within a block round by round, tracing each full packet.
 template <int N>
 void queue_samples(const Frame& f, int x1, int y1, TileSums& sums, std::vector<Channels<N>>& shares,
-                   RayCounts& counts) {
+                   std::vector<Channels<3>>& film_shares, RayCounts& counts) {
     constexpr int W = packet_width;
     const int spp = f.strata * f.strata;
     SampleQueue q;
@@ -148,12 +164,12 @@ void queue_samples(const Frame& f, int x1, int y1, TileSums& sums, std::vector<C
                     q.y[q.n] = y;
                     q.s[q.n] = s;
                     q.n += (x < x1) & (y < y1);
-                    if (q.n == W) trace(f, q, sums, shares, counts);
+                    if (q.n == W) trace(f, q, sums, shares, film_shares, counts);
                 }
             }
         }
     }
-    if (q.n > 0) trace(f, q, sums, shares, counts);
+    if (q.n > 0) trace(f, q, sums, shares, film_shares, counts);
 }
 
 // The tile's sums become its pixels: the box filter's average, and the AOVs
@@ -191,10 +207,11 @@ void render_tile(const Frame& f, Film& film, int tx, int ty, RayCounts& counts) 
     const int x1 = std::min(sums.x0 + tile_size, film.width), y1 = std::min(sums.y0 + tile_size, film.height);
     const std::size_t nl = f.shade.light_shares;
     std::vector<Channels<N>> shares(nl * packet_width);
+    std::vector<Channels<3>> film_shares(N == 3 ? 0 : nl * packet_width);
     sums.lights.assign(nl * TileSums::pixels, Channels<3>(0.f));
     if (f.shade.aovs)
         for (ShadedSample& a : sums.aov) clear_aovs(a);
-    queue_samples(f, x1, y1, sums, shares, counts);
+    queue_samples(f, x1, y1, sums, shares, film_shares, counts);
     resolve(f, sums, x1, y1, film);
 }
 

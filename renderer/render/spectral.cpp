@@ -23,11 +23,6 @@ void for_each_pixel(std::size_t n, F&& f) {
     });
 }
 
-template <class Layer>
-void add_layer(Layer& sum, const Layer& pass) {
-    for_each_pixel(sum.size(), [&](std::size_t i) { sum[i] = saturate_finite(sum[i] + pass[i]); });
-}
-
 // An XYZ layer -> linear sRGB with `to_rgb` (XYZ -> sRGB, white balance).
 template <class Layer>
 void convert(Layer& layer, const glm::dmat3& to_rgb) {
@@ -43,29 +38,12 @@ void convert(Layer& layer, const glm::dmat3& to_rgb) {
 
 SpectralFilm render_spectral_film(const Scene& scene, const Accel& accel, const Plan& plan,
                                   const RenderOptions& options, RenderStats& stats) {
-    const WavelengthSampling& sampling = scene.spectral->wavelengths;
-    SpectralColors colors = make_spectral_colors(scene);
-    const int passes = spectral_pass_count(sampling);
+    const SpectralColors colors = make_spectral_colors(scene);
+    RenderOptions ro = options;
+    ro.spectral = &colors;
     SpectralFilm out;
     Film& film = out.rgb;
-    for (int k = 0; k < passes; ++k) {
-        set_spectral_pass(colors, sampling, k);
-        RenderOptions ro = options;
-        ro.spectral = &colors;
-        if (options.progress && passes > 1)
-            ro.progress = [&options, k, passes](double f) { options.progress((double(k) + f) / double(passes)); };
-        RenderStats rs;
-        Film pass = render(scene, accel, plan, ro, rs);
-        if (k > 0) rs.film_bytes = 0;  // one film at a time: the passes' are added up as they come
-        stats += rs;
-        if (k == 0) {
-            film = std::move(pass);
-            continue;
-        }
-        // Only the wavelengths differ between passes: the AOVs are the first's.
-        add_layer(film.color, pass.color);
-        for (std::size_t l = 0; l < film.lights.size(); ++l) add_layer(film.lights[l], pass.lights[l]);
-    }
+    film = render(scene, accel, plan, ro, stats);
 
     out.xyz.resize(film.color.size());
     for_each_pixel(film.color.size(), [&](std::size_t i) {

@@ -4,10 +4,10 @@
 // converted here to linear sRGB (D65 white), optionally Bradford-adapted
 // from the white of a chosen illuminant to D65.
 //
-// Stratified wavelengths take one pass: every pixel sample carries its own
-// N wavelengths, and every AOV comes from that pass. The bins reference
-// takes as many passes of 16 bin wavelengths as the bins need (6 for 5 nm,
-// 3 for 10 nm) and sums their XYZ, which reproduces spectrum_to_xyz.
+// One frame: every pixel sample carries its own N stratified wavelengths, or
+// the bins reference's, 16 at a time, each packet shaded once per group of 16
+// (6 for 5 nm, 3 for 10 nm) on the same camera rays and its XYZ summed, which
+// reproduces spectrum_to_xyz. Every AOV comes from that frame.
 #include "render/render.h"
 
 #include <glm/glm.hpp>
@@ -21,8 +21,7 @@ struct SpectralFilm {
     std::vector<glm::dvec3> xyz;   // CIE XYZ of each pixel, before white balance
 };
 
-// Renders a scene whose `spectral` is set, as `plan` says. Stats are summed
-// over the passes. The albedo AOV is the diffuse reflectance's sRGB under
+// Renders a scene whose `spectral` is set, as `plan` says. The albedo AOV is the diffuse reflectance's sRGB under
 // D65 (Material::diffuse), which needs no wavelengths.
 SpectralFilm render_spectral_film(const Scene& scene, const Accel& accel, const Plan& plan,
                                   const RenderOptions& options, RenderStats& stats);

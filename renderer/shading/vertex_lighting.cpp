@@ -18,7 +18,8 @@ Channels<N> light_vertices(const ShadeFrame& f, int mesh, const unsigned* v, con
     // Every lane at the sample's wavelengths (the loops read all lanes).
     LaneWavelengths<N>& lw = lanes;
     lw.colors = wavelengths.colors;
-    if (!lw.colors->fixed)
+    lw.pass = wavelengths.pass;
+    if (!lw.pass->fixed)
         for (int i = 0; i < W; ++i)
             for (int k = 0; k < N; ++k) {
                 lw.index[k][i] = wavelengths.index[k][lane];
