@@ -103,18 +103,28 @@ void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Channels<
     ShadedSampleN<N> res[W];
     Channels<3> color[W];
     const PacketHits hits{&rh, valid, pix, pixel, sample};
+    PacketGeometry<N> geometry;
+    prepare_packet(f.shade, hits, geometry);
     if constexpr (N == 3) {
         std::fill(shares.begin(), shares.end(), Channels<N>(0.f));
-        shade(f.shade, hits, LaneWavelengths<3>{}, res, shares.data(), counts.lighting);
+        shade(f.shade, hits, geometry.hits, geometry.lanes, LaneWavelengths<3>{}, res, shares.data(), counts.lighting);
         for (int i = 0; i < W; ++i) color[i] = res[i].color;
     } else {
         std::fill(film_shares.begin(), film_shares.end(), Channels<3>(0.f));
         for (int i = 0; i < W; ++i) color[i] = Channels<3>(0.f);
         LaneWavelengths<N> wavelengths;
-        for (const SpectralPass& pass : f.spectral->passes) {
-            set_lane_wavelengths(wavelengths, *f.spectral, pass, pixel, sample);
+        const std::vector<SpectralPass>& passes = f.spectral->passes;
+        for (std::size_t p = 0; p < passes.size(); ++p) {
+            set_lane_wavelengths(wavelengths, *f.spectral, passes[p], pixel, sample);
             std::fill(shares.begin(), shares.end(), Channels<N>(0.f));
-            shade(f.shade, hits, wavelengths, res, shares.data(), counts.lighting);
+            // The geometry once per packet: each group of wavelengths but
+            // the last shades a copy of it.
+            if (p + 1 == passes.size()) {
+                shade(f.shade, hits, geometry.hits, geometry.lanes, wavelengths, res, shares.data(), counts.lighting);
+            } else {
+                ShadeLanesN<N> lanes = geometry.lanes;
+                shade(f.shade, hits, geometry.hits, lanes, wavelengths, res, shares.data(), counts.lighting);
+            }
             for (int i = 0; i < q.n; ++i) {
                 color[i] = saturate_finite(color[i] + to_xyz(wavelengths, i, res[i].color));
                 for (std::size_t j = 0; j < nl; ++j)

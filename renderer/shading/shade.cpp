@@ -11,26 +11,30 @@
 namespace glanz {
 
 template <int N>
-void shade(const ShadeFrame& f, const PacketHits& h, const LaneWavelengths<N>& wavelengths, ShadedSampleN<N>* res,
-           Channels<N>* shares, LightingCounts& counts) {
+void prepare_packet(const ShadeFrame& f, const PacketHits& h, PacketGeometry<N>& out) {
     constexpr int W = packet_width;
-    const Scene& scene = *f.scene;
     const RayHitPacket& rh = *h.rh;
-    const bool specular = f.lighting.specular;
-
     // The mesh hits first, all lanes at once.
-    MeshHit hits[W];
     bool any_mesh = false;
     for (int i = 0; i < W; ++i) {
         const unsigned g = rh.hit.geomID[i];
         const Mesh* m = h.valid[i] && g != invalid_id ? f.mesh_of[g] : nullptr;
-        hits[i] = {m, rh.hit.primID[i], m && (m->shading.algorithm != ShadingAlgorithm::phong || m->shading.normalize)};
+        out.hits[i] = {m, rh.hit.primID[i], m && (m->shading.algorithm != ShadingAlgorithm::phong || m->shading.normalize)};
         any_mesh |= m != nullptr;
     }
-    ShadeLanesN<N> lanes;  // lanes[i] active: lit per pixel (Phong shading, spheres)
     // The mesh frames fill every lane's geometry, else it is cleared.
-    if (any_mesh) make_mesh_lanes(hits, rh, lanes);
-    else clear_lanes(lanes);
+    if (any_mesh) make_mesh_lanes(out.hits, rh, out.lanes);
+    else clear_lanes(out.lanes);
+}
+
+template <int N>
+void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeLanesN<N>& lanes,
+           const LaneWavelengths<N>& wavelengths, ShadedSampleN<N>* res, Channels<N>* shares, LightingCounts& counts) {
+    constexpr int W = packet_width;
+    const Scene& scene = *f.scene;
+    const RayHitPacket& rh = *h.rh;
+    const bool specular = f.lighting.specular;
+    // lanes[i] active: lit per pixel (Phong shading, spheres).
     if constexpr (N != 3) static_cast<LaneWavelengths<N>&>(lanes) = wavelengths;
     bool centroid[W] = {}, any_centroid = false;
 
@@ -112,9 +116,10 @@ void shade(const ShadeFrame& f, const PacketHits& h, const LaneWavelengths<N>& w
     if (any_centroid) shade_flat_centroid(f, lanes, hits, centroid, res, shares, counts);
 }
 
-#define GLANZ_INSTANTIATE(N)                                                                                 \
-    template void shade<N>(const ShadeFrame&, const PacketHits&, const LaneWavelengths<N>&, ShadedSampleN<N>*, \
-                           Channels<N>*, LightingCounts&);
+#define GLANZ_INSTANTIATE(N)                                                                               \
+    template void prepare_packet<N>(const ShadeFrame&, const PacketHits&, PacketGeometry<N>&);               \
+    template void shade<N>(const ShadeFrame&, const PacketHits&, const MeshHit*, ShadeLanesN<N>&,            \
+                           const LaneWavelengths<N>&, ShadedSampleN<N>*, Channels<N>*, LightingCounts&);
 GLANZ_FOR_CHANNEL_COUNTS(GLANZ_INSTANTIATE)
 #undef GLANZ_INSTANTIATE
 

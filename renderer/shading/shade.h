@@ -14,6 +14,7 @@
 #include "lighting/spectral_colors.h"
 #include "scene/camera.h"
 #include "scene/scene.h"
+#include "shading/surface.h"
 #include "shading/vertex_cache.h"
 
 #include <cstdint>
@@ -64,14 +65,27 @@ void clear_aovs(ShadedSampleN<N>& s) {
     s.albedo = Color(0.f);
 }
 
+// A packet's mesh hits and their geometry in the lanes (every lane written:
+// the mesh frames, or zeros), computed once per packet: a spectral frame
+// shades the same packet once per group of wavelengths.
+template <int N>
+struct PacketGeometry {
+    MeshHit hits[packet_width];
+    ShadeLanesN<N> lanes;
+};
+template <int N>
+void prepare_packet(const ShadeFrame& frame, const PacketHits& hits, PacketGeometry<N>& out);
+
 // Shades the valid lanes of `hits` into out[i], and light j's share into
 // shares[j·packet_width + i] (for frame.light_shares lights; the caller
-// zeroes them). Adds what the lighting model did to `counts`. In N
+// zeroes them). `lanes` holds the packet's geometry (PacketGeometry::lanes,
+// or a copy of it) and is used up: the lanes' materials and flags are
+// written into it. Adds what the lighting model did to `counts`. In N
 // channels: RGB (N = 3), or the wavelengths of a spectral frame, which
 // `wavelengths` gives for every lane (empty for RGB). Instantiated for
 // every GLANZ_FOR_CHANNEL_COUNTS.
 template <int N>
-void shade(const ShadeFrame& frame, const PacketHits& hits, const LaneWavelengths<N>& wavelengths,
-           ShadedSampleN<N>* out, Channels<N>* shares, LightingCounts& counts);
+void shade(const ShadeFrame& frame, const PacketHits& hits, const MeshHit* mesh_hits, ShadeLanesN<N>& lanes,
+           const LaneWavelengths<N>& wavelengths, ShadedSampleN<N>* out, Channels<N>* shares, LightingCounts& counts);
 
 }  // namespace glanz
