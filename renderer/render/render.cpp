@@ -36,7 +36,7 @@ struct Frame {
 };
 
 // Position of sample s of pixel (x, y) on the image plane, in pixels.
-vec2 sample_position(const Frame& f, int x, int y, int s) {
+[[gnu::always_inline]] inline vec2 sample_position(const Frame& f, int x, int y, int s) {
     if (f.strata == 1) return {x + 0.5f, y + 0.5f};
     const int sx = s % f.strata, sy = s / f.strata;
     float jx = 0.5f, jy = 0.5f;
@@ -101,14 +101,17 @@ void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Channels<
     // the XYZ of a spectral sample, summed over the packet's passes (the
     // bins' groups of wavelengths; one for stratified).
     ShadedSampleN<N> res[W];
-    Channels<3> color[W];
+    Channels<3> color[W];  // spectral: the XYZ of each lane
+    const auto film_color = [&](int i) -> const Channels<3>& {
+        if constexpr (N == 3) return res[i].color;
+        else return color[i];
+    };
     const PacketHits hits{&rh, valid, pix, pixel, sample};
     PacketGeometry<N> geometry;
     prepare_packet(f.shade, hits, geometry);
     if constexpr (N == 3) {
         std::fill(shares.begin(), shares.end(), Channels<N>(0.f));
         shade(f.shade, hits, geometry.hits, geometry.lanes, LaneWavelengths<3>{}, res, shares.data(), counts.lighting);
-        for (int i = 0; i < W; ++i) color[i] = res[i].color;
     } else {
         std::fill(film_shares.begin(), film_shares.end(), Channels<3>(0.f));
         for (int i = 0; i < W; ++i) color[i] = Channels<3>(0.f);
@@ -137,7 +140,8 @@ void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Channels<
         // Every sample's colour is finite (shade saturates its sums); only
         // the sum over samples can overflow.
         const bool first = sums.samples[k]++ == 0;
-        sums.color[k] = first ? color[i] : saturate_finite(sums.color[k] + color[i]);
+        const Channels<3>& c = film_color(i);
+        sums.color[k] = first ? c : saturate_finite(sums.color[k] + c);
         for (std::size_t j = 0; j < nl; ++j) {
             if constexpr (N == 3) sums.lights[j * TileSums::pixels + k] += shares[j * W + i];
             else sums.lights[j * TileSums::pixels + k] += film_shares[j * W + i];
