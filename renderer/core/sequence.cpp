@@ -19,20 +19,6 @@ constexpr std::uint32_t r2_step_y = static_cast<std::uint32_t>(4294967296.0 / (p
 
 }  // namespace
 
-std::uint32_t hash_u32(std::uint32_t x) {
-    std::uint32_t state = x * 747796405u + 2891336453u;
-    std::uint32_t word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
-    return (word >> 22u) ^ word;
-}
-
-std::uint32_t hash_combine(std::uint32_t seed, std::uint32_t value) {
-    return hash_u32(seed ^ hash_u32(value + 0x9e3779b9u));
-}
-
-float to_unit_float(std::uint32_t bits) {
-    return static_cast<float>(bits >> 8) * 0x1p-24f;
-}
-
 float rng_uniform(std::uint32_t pixel, std::uint32_t sample, std::uint32_t dimension) {
     return to_unit_float(hash_combine(hash_combine(hash_u32(pixel), sample), dimension));
 }

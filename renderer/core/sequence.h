@@ -13,12 +13,19 @@
 
 namespace glanz {
 
-// PCG's output permutation (O'Neill): a good 32-bit integer hash.
-std::uint32_t hash_u32(std::uint32_t x);
+// PCG's output permutation (O'Neill): a good 32-bit integer hash. Inline:
+// loops over packet lanes hash per lane.
+inline std::uint32_t hash_u32(std::uint32_t x) {
+    const std::uint32_t state = x * 747796405u + 2891336453u;
+    const std::uint32_t word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
 // Order-dependent combination of a running seed with one more value.
-std::uint32_t hash_combine(std::uint32_t seed, std::uint32_t value);
+inline std::uint32_t hash_combine(std::uint32_t seed, std::uint32_t value) {
+    return hash_u32(seed ^ hash_u32(value + 0x9e3779b9u));
+}
 
-float to_unit_float(std::uint32_t bits);
+inline float to_unit_float(std::uint32_t bits) { return static_cast<float>(bits >> 8) * 0x1p-24f; }
 
 // Counter-based RNG: independent uniform numbers in [0, 1) for jitter.
 float rng_uniform(std::uint32_t pixel, std::uint32_t sample, std::uint32_t dimension);

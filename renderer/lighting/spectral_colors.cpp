@@ -116,11 +116,4 @@ SpectralColors make_spectral_colors(const Scene& scene) {
     return c;
 }
 
-float hero_offset(std::uint32_t seed, std::uint32_t pixel, std::uint32_t sample) {
-    constexpr double golden = 0.6180339887498949;
-    const double u = double(to_unit_float(hash_combine(hash_u32(pixel), seed))) + golden * double(sample);
-    // float(u − floor u) can round up to 1 when u is just below an integer.
-    return std::min(float(u - std::floor(u)), 0x1.fffffep-1f);
-}
-
 }  // namespace glanz

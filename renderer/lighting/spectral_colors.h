@@ -14,11 +14,14 @@
 // channels never leave the packet.
 #include "core/channels.h"
 #include "core/packet.h"
+#include "core/sequence.h"
 #include "core/spectrum.h"
 #include "scene/scene.h"
 #include "scene/spectral_scene.h"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 #include <xmmintrin.h>
@@ -131,7 +134,12 @@ inline Channels<N> spectral_channels(const LaneWavelengths<N>& w, int t, int i) 
 // The hero offset of sample s of pixel p, in [0, 1): a hash of the pixel
 // rotated by the golden ratio per sample, so that a pixel's samples cover
 // the strata evenly for any sample count.
-float hero_offset(std::uint32_t seed, std::uint32_t pixel, std::uint32_t sample);
+inline float hero_offset(std::uint32_t seed, std::uint32_t pixel, std::uint32_t sample) {
+    constexpr double golden = 0.6180339887498949;
+    const double u = double(to_unit_float(hash_combine(hash_u32(pixel), seed))) + golden * double(sample);
+    // float(u − floor u) can round up to 1 when u is just below an integer.
+    return std::min(float(u - std::floor(u)), 0x1.fffffep-1f);
+}
 
 // Every lane carries the wavelengths of `pass` for its pixel's sample:
 // lane i those of sample[i] of pixel[i]. The lanes at once, so that the
