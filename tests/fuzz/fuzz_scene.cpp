@@ -75,20 +75,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     scene.image.width = std::min(scene.image.width, 4);
     scene.image.height = std::min(scene.image.height, 3);
     scene.image.spp = std::min(scene.image.spp, 4);
-    if (scene.spectral) {
-        // 32 or 16 passes of bins, or up to 1024 / 3 · 64 of stratified
-        // wavelengths, would dominate the run: at most 4 passes, with the
-        // input's seed and (up to 4) sets.
-        auto spectral = std::make_shared<glanz::SpectralScene>(*scene.spectral);
-        glanz::WavelengthSampling& w = spectral->wavelengths;
-        if (w.kind == glanz::WavelengthSampling::Kind::bins) {
-            w.kind = glanz::WavelengthSampling::Kind::stratified;
-            w.count = 12;
-        }
-        w.sets = std::min(w.sets, 4);
-        w.count = std::max(3, std::min(w.count, 12 / w.sets / 3 * 3));
-        scene.spectral = spectral;
-    }
     const unsigned mxcsr = _mm_getcsr();
     const glanz::Accel accel(scene, glanz::accel_options(scene));
     const glanz::Plan plan = glanz::make_plan(scene);
