@@ -14,13 +14,14 @@ constexpr int pass_wavelengths = max_wavelengths;
 
 float value_at(double v) { return saturate_finite(float(v)); }
 
-void add_table(SpectralColors& c, const Spectrum& s) {
-    for (int k = 0; k < SpectralColors::grid; ++k) c.tables.push_back(value_at(eval_spectrum(s, lambda_min + k)));
-}
-
+// Appends f at every grid point as a table.
 template <class F>
 void add_table_of(SpectralColors& c, F f) {
     for (int k = 0; k < SpectralColors::grid; ++k) c.tables.push_back(value_at(f(lambda_min + k)));
+}
+
+void add_table(SpectralColors& c, const Spectrum& s) {
+    add_table_of(c, [&](double l) { return eval_spectrum(s, l); });
 }
 
 }  // namespace
