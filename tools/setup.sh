@@ -10,6 +10,7 @@ packages=(
   libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libglm-dev
   libtbb-dev nlohmann-json3-dev libassimp-dev libgtest-dev
   assimp-testmodels colord-data python3-matplotlib libosmesa6-dev
+  pybind11-dev python3-pybind11 python3-numpy python3-pytest slurm-wlm munge
 )
 # More packages for particular uses (CI's fuzzers need clang), space-separated.
 read -r -a extra <<< "${GLANZ_EXTRA_PACKAGES:-}"
