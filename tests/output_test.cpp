@@ -58,14 +58,6 @@ const Film& cut_film() {
     return film;
 }
 
-std::vector<float> read_float_pixels(const fs::path& file) {
-    auto in = OIIO::ImageInput::open(file.string());
-    if (!in) return {};
-    std::vector<float> px(std::size_t(in->spec().width) * in->spec().height * in->spec().nchannels);
-    if (!in->read_image(0, 0, 0, in->spec().nchannels, OIIO::TypeDesc::FLOAT, px.data())) return {};
-    return px;
-}
-
 // The size of the file that write_image makes of cut_film().
 std::uint64_t full_size(const std::string& ext) {
     const TempDir dir;

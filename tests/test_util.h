@@ -9,6 +9,7 @@
 #include "render/render.h"
 #include "scene/load_scene.h"
 
+#include <OpenImageIO/imageio.h>
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -188,6 +189,16 @@ inline std::string quoted(const fs::path& p) {
     s += p.string();
     s += '\'';
     return s;
+}
+
+// Every channel of an image file's pixels as float, interleaved; empty when
+// the file cannot be read.
+inline std::vector<float> read_float_pixels(const fs::path& file) {
+    auto in = OIIO::ImageInput::open(file.string());
+    if (!in) return {};
+    std::vector<float> px(std::size_t(in->spec().width) * in->spec().height * in->spec().nchannels);
+    if (!in->read_image(0, 0, 0, in->spec().nchannels, OIIO::TypeDesc::FLOAT, px.data())) return {};
+    return px;
 }
 
 }  // namespace glanz::test

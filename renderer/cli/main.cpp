@@ -37,6 +37,9 @@ render options:
                         --set lights.1.intensity=5 --set image.width=320
                         --set 'materials.red.diffuse=[1,0,0]'. VALUE is JSON,
                         or a plain string. May be repeated; applied in order
+  --seed N              the seed of every random choice (pixel jitter, light
+                        samples, wavelengths): another seed gives an
+                        independent image; 0 (default) the usual one
   --threads N           render threads (default: all cores); the image is
                         bit-identical for every N
   --stats FILE.json     write timings and ray counts as JSON ('-': to
@@ -146,6 +149,14 @@ int run(int argc, char** argv) {
             else if (v == "gouraud") c.load.shading = glanz::ShadingAlgorithm::gouraud;
             else if (v == "phong") c.load.shading = glanz::ShadingAlgorithm::phong;
             else throw UsageError{"--shading: expected flat, gouraud or phong, got \"" + std::string(v) + "\""};
+        } else if (a == "--seed") {
+            // image.seed: any integer a JSON number holds exactly.
+            const std::string_view v = take_value(argc, argv, i);
+            const bool digits = !v.empty() && v.size() <= 16 &&
+                                v.find_first_not_of("0123456789") == std::string_view::npos;
+            if (!digits || std::stoull(std::string(v)) > (1ull << 53))
+                throw UsageError{"--seed: expected an integer in [0, 9007199254740992], got \"" + std::string(v) + "\""};
+            c.load.overrides.push_back("image.seed=" + std::string(v));
         } else if (a == "--set") {
             c.load.overrides.emplace_back(take_value(argc, argv, i));
         } else if (a == "--threads" && cmd == "render") {

@@ -23,6 +23,12 @@ float rng_uniform(std::uint32_t pixel, std::uint32_t sample, std::uint32_t dimen
     return to_unit_float(hash_combine(hash_combine(hash_u32(pixel), sample), dimension));
 }
 
+std::uint32_t seed_key(std::uint64_t seed) {
+    if (seed == 0) return 0;
+    const std::uint32_t k = hash_combine(hash_u32(std::uint32_t(seed)), std::uint32_t(seed >> 32));
+    return k == 0 ? 1 : k;
+}
+
 std::uint32_t make_sequence_seed(std::uint32_t pixel, std::uint32_t light) {
     return hash_combine(hash_combine(0x5eed5eedu, pixel), light);
 }

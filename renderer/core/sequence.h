@@ -27,6 +27,15 @@ inline std::uint32_t hash_combine(std::uint32_t seed, std::uint32_t value) {
 
 inline float to_unit_float(std::uint32_t bits) { return static_cast<float>(bits >> 8) * 0x1p-24f; }
 
+// The key of a frame's seed (image.seed, --seed) that the random choices are
+// made with: 0 for seed 0, so that the default image stays what it always
+// was; otherwise a hash of the seed's 64 bits, never 0.
+std::uint32_t seed_key(std::uint64_t seed);
+// `value` (a pixel's, a vertex's or a frame's own key) under the seed key.
+inline std::uint32_t keyed(std::uint32_t value, std::uint32_t key) {
+    return key == 0 ? value : hash_combine(value, key);
+}
+
 // Counter-based RNG: independent uniform numbers in [0, 1) for jitter.
 float rng_uniform(std::uint32_t pixel, std::uint32_t sample, std::uint32_t dimension);
 

@@ -1,5 +1,6 @@
 #include "lighting/direct_lighting.h"
 
+#include "core/sequence.h"
 #include "lighting/area_estimators.h"
 
 #include "lighting/light_sample.h"
@@ -169,7 +170,7 @@ void eval_lighting(const LightingContext& ctx, const ShadeLanesN<N>& s, bool sha
                     // The integral over the emitter at all lanes at once.
                     const AreaEvalOptions opt{packet_width, false, ctx.specular, int(j)};
                     std::uint32_t seeds[W];
-                    for (int i = 0; i < W; ++i) seeds[i] = make_area_seed(s.pixel[i], s.sample[i], std::uint32_t(j));
+                    for (int i = 0; i < W; ++i) seeds[i] = make_area_seed(keyed(s.pixel[i], ctx.seed_key), s.sample[i], std::uint32_t(j));
                     ChannelLanes<N> c;
                     eval_area_light(light, s, seeds, shadows ? ctx.accel : nullptr, opt, c, counts);
                     for (int i = 0; i < W; ++i) {

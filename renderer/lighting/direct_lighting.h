@@ -36,6 +36,7 @@ struct LightingContext {
     Color ambient{0.f};     // Σ Ia
     bool specular = true;   // plan: some material has rs > 0
     bool coherent = true;   // shadow packets from neighbouring pixels
+    std::uint32_t seed_key = 0;  // core/sequence.h: the frame's seed, for area-light samples
     // Per light: the half vector h = (l + e)/|l + e| where it is the same at
     // every point — a directional light seen by an orthographic (infinitely
     // distant) viewer — computed once per frame, as the lecture suggests;

@@ -112,6 +112,7 @@ SpectralColors make_spectral_colors(const Scene& scene) {
     }
     c.seed = hash_combine(hash_combine(hash_u32(0x73706563u), std::uint32_t(ss.wavelengths.seed)),
                           std::uint32_t(ss.wavelengths.seed >> 32));
+    c.seed = keyed(c.seed, seed_key(scene.image.seed));
     c.count = ss.wavelengths.kind == WavelengthSampling::Kind::stratified ? ss.wavelengths.count : pass_wavelengths;
     c.passes = make_passes(c, ss.wavelengths);
     return c;

@@ -32,6 +32,7 @@ struct Frame {
     std::vector<const Mesh*> mesh_of;  // by Embree geometry id; null for the spheres
     int strata = 1;  // n, with spp = n·n
     bool jitter = false;
+    std::uint32_t seed_key = 0;  // core/sequence.h
     const SpectralColors* spectral = nullptr;  // RenderOptions::spectral
 };
 
@@ -42,8 +43,8 @@ struct Frame {
     float jx = 0.5f, jy = 0.5f;
     if (f.jitter) {
         const std::uint32_t pixel = std::uint32_t(y) * std::uint32_t(f.camera.width) + std::uint32_t(x);
-        jx = rng_uniform(pixel, std::uint32_t(s), 0);
-        jy = rng_uniform(pixel, std::uint32_t(s), 1);
+        jx = rng_uniform(keyed(pixel, f.seed_key), std::uint32_t(s), 0);
+        jy = rng_uniform(keyed(pixel, f.seed_key), std::uint32_t(s), 1);
     }
     return {x + (sx + jx) / f.strata, y + (sy + jy) / f.strata};
 }
@@ -246,6 +247,7 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
     lighting.accel = &accel;
     lighting.ambient = plan.ambient;
     lighting.specular = plan.specular;
+    lighting.seed_key = f.seed_key = seed_key(scene.image.seed);
     if (options.constant_half_vectors && f.camera.type == CameraType::orthographic)
         lighting.constant_half = make_constant_half_vectors(scene.lights, -f.camera.forward);
     f.strata = int(std::lround(std::sqrt(double(scene.image.spp))));

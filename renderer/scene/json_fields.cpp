@@ -50,6 +50,16 @@ int Field::integer(long lo, long hi) const {
     return static_cast<int>(x);
 }
 
+std::uint64_t Field::whole_number() const {
+    // An integer literal is read as one: as a double, 2^53 + 1 would round to 2^53.
+    constexpr std::uint64_t max = std::uint64_t(1) << 53;
+    if (value.is_number_unsigned() && value.get<std::uint64_t>() <= max) return value.get<std::uint64_t>();
+    const double x = value.is_number_float() ? value.get<double>() : -1.0;
+    if (!(x >= 0 && x <= double(max) && std::floor(x) == x))
+        fail("must be an integer in [0, 9007199254740992], got " + shown());
+    return std::uint64_t(x);
+}
+
 bool Field::boolean() const {
     if (!value.is_boolean()) fail("must be true or false, got " + shown());
     return value.get<bool>();

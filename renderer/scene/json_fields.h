@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <initializer_list>
 #include <set>
 #include <string>
@@ -35,6 +36,8 @@ struct Field {
     double number() const;  // finite
     double number(double lo, double hi, bool lo_open = false) const;
     int integer(long lo, long hi) const;
+    // Any integer in [0, 2^53]: every one a JSON number holds exactly (seeds).
+    std::uint64_t whole_number() const;
     bool boolean() const;
     std::string string() const;
     vec3 vector() const;            // three finite numbers of sane magnitude

@@ -92,6 +92,7 @@ ImageSettings read_image(Object o, const ColorReader& cr) {
         if (n * n != im.spp) f.fail("must be a square number (n·n stratified samples), got " + f.shown());
     }
     if (o.has("jitter")) im.jitter = o["jitter"].boolean();
+    if (o.has("seed")) im.seed = o["seed"].whole_number();
     if (o.has("background")) {
         SpectralColor c = cr.read(o["background"], SpectrumRole::emission);
         im.background = c.rgb;

@@ -140,15 +140,7 @@ std::optional<SpectralScene> read_color_mode(const Field& f) {
             ss.wavelengths.count = n.integer(-(1 << 30), 1 << 30);
             if (ss.wavelengths.count != 4 && ss.wavelengths.count != 8 && ss.wavelengths.count != 16)
                 n.fail("must be 4, 8 or 16 (wavelengths per pixel sample), got " + n.shown());
-            if (w.has("seed")) {
-                // Any integer a JSON number holds exactly; Field::integer
-                // returns an int, which cannot hold most of them.
-                const Field g = w["seed"];
-                const double seed = g.number();
-                if (!(seed >= 0 && seed <= 0x1p53 && std::floor(seed) == seed))
-                    g.fail("must be an integer in [0, 9007199254740992], got " + g.shown());
-                ss.wavelengths.seed = std::uint64_t(seed);
-            }
+            if (w.has("seed")) ss.wavelengths.seed = w["seed"].whole_number();
         }
         w.finish();
     }
