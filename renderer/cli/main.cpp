@@ -1,6 +1,7 @@
 // The glanz command line: argument parsing only; the work is in the library.
 #include "core/error.h"
 #include "scene/ies.h"
+#include "render/compare.h"
 #include "render/ies_plot.h"
 #include "render/image_output.h"
 #include "render/run.h"
@@ -22,6 +23,8 @@ Usage:
   glanz render SCENE.json -o OUT.(exr|png|jpg|tif) [options]
   glanz info SCENE.json [--set KEY=VALUE]... [--shading ALG] [--spp N]
   glanz ies FILE.ies [-o PLOT.png]   (default plot: NAME_polar.png here)
+  glanz compare A B [--tolerance T] [--edges K [--edges-from FILE]]
+                [--fail PERCENT] [--diff OUT]
   glanz --help | --version
 
 render options:
@@ -49,6 +52,14 @@ render options:
 ies prints an IES LM-63 file's summary (version, symmetry, angles, peak
 candela, total lumens by integration against the lumens the file states) and
 writes its polar candela plot (C 0/180 red, C 90/270 blue, nadir down).
+
+compare prints, for two images of one size and one encoding (EXR or PNG),
+the max, mean and RMSE of |A - B| per colour channel and the pixels whose
+every channel is within T (default 1.5/255). --edges K leaves out pixels
+within K px of a change in the object layer (of A, B or --edges-from FILE:
+an EXR rendered with "aovs": ["object"]). --diff writes |A - B| (0 where
+left out). With --fail, the exit status is 1 when more than PERCENT % of the
+compared pixels lie outside T.
 
 info prints what the scene needs and what the renderer will therefore run:
 geometry and light counts, shadows, specular, supersampling, AOVs, memory.
@@ -106,6 +117,42 @@ int run_ies(int argc, char** argv) {
     return 0;
 }
 
+double parse_number(std::string_view flag, std::string_view v, double lo, double hi) {
+    try {
+        std::size_t used = 0;
+        const double x = std::stod(std::string(v), &used);
+        if (used != v.size() || !(x >= lo && x <= hi)) throw 0;
+        return x;
+    } catch (...) {
+        throw UsageError{std::string(flag) + ": expected a number in [" + std::to_string(lo) + ", " +
+                         std::to_string(hi) + "], got \"" + std::string(v) + "\""};
+    }
+}
+
+int run_compare(int argc, char** argv) {
+    glanz::CompareOptions o;
+    std::vector<std::string> files;
+    for (int i = 2; i < argc; ++i) {
+        const std::string_view a = argv[i];
+        if (a == "--tolerance") o.tolerance = parse_number(a, take_value(argc, argv, i), 0, 1e30);
+        else if (a == "--edges") o.edge_pixels = parse_int(a, take_value(argc, argv, i), 0, 64);
+        else if (a == "--edges-from") o.edges_from = std::string(take_value(argc, argv, i));
+        else if (a == "--fail") o.fail_percent = parse_number(a, take_value(argc, argv, i), 0, 100);
+        else if (a == "--diff") {
+            o.difference = std::string(take_value(argc, argv, i));
+            glanz::check_output_path(o.difference);
+        } else if (!a.empty() && a[0] == '-') throw UsageError{"unknown option \"" + std::string(a) + "\" for compare"};
+        else files.emplace_back(a);
+    }
+    if (files.size() != 2) throw UsageError{"compare takes two images, got " + std::to_string(files.size())};
+    if (!o.edges_from.empty() && o.edge_pixels == 0) throw UsageError{"--edges-from needs --edges K"};
+    o.a = files[0];
+    o.b = files[1];
+    const glanz::CompareReport r = glanz::compare_images(o);
+    std::fputs(glanz::format_report(o, r).c_str(), stdout);
+    return r.failed ? 1 : 0;
+}
+
 int run(int argc, char** argv) {
     if (argc < 2) throw UsageError{"missing command"};
     const std::string_view cmd = argv[1];
@@ -118,6 +165,7 @@ int run(int argc, char** argv) {
         return 0;
     }
     if (cmd == "ies") return run_ies(argc, argv);
+    if (cmd == "compare") return run_compare(argc, argv);
     if (cmd != "render" && cmd != "info") throw UsageError{"unknown command \"" + std::string(cmd) + "\""};
 
     glanz::RunConfig c;
