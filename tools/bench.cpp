@@ -7,7 +7,9 @@
 // same shadow ray glanz builds (same hit point, same offset, same skip rule),
 // with no shading at all. The raw loop runs per ray, in 8-wide and in 16-wide
 // packets, parallelised as glanz is (TBB over 16×16 tiles, FTZ/DAZ in every
-// worker). The ratio raw/glanz says how much of raw speed glanz keeps.
+// worker). The ratio raw/glanz says how much of raw speed glanz keeps. A
+// minimal loop (raw_minimal: the plain ceiling, without glanz's shadow-ray
+// construction) gets its own ratio.
 //
 //   bench [--runs N] [--threads T] [--size WxH]... [--scene FILE] [--csv FILE]
 //         [--shadow-rule glanz|ng]
@@ -22,6 +24,7 @@
 
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
+#include <tbb/blocked_range2d.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
@@ -233,6 +236,64 @@ Counts raw_packets(const RawScene& rs) {
     });
 }
 
+// ---- the minimal loop ---------------------------------------------------------
+
+// A minimal Embree loop on glanz's camera rays, as the plain ceiling of a
+// local-illumination frame is measured: rows of 8 pixels as one coherent
+// packet over 8×8 blocks, and for each hit one shadow ray from the hit point
+// pushed along the unit geometric normal by 1e-4·(1 + |p|₁), to the light.
+// Nothing else: no mesh lookup, no barycentric point, no skip rule.
+Counts raw_minimal(const RawScene& rs) {
+    const int w = rs.camera.width, h = rs.camera.height;
+    std::atomic<std::uint64_t> primary{0}, shadow{0}, blocked{0};
+    tbb::parallel_for(tbb::blocked_range2d<int>(0, h, 8, 0, w, 8), [&](const tbb::blocked_range2d<int>& b) {
+        const RenderFpMode fp_mode;
+        RTCIntersectContext ctx = coherent_context();
+        Counts c;
+        for (int y = b.rows().begin(); y < b.rows().end(); ++y)
+            for (int x0 = b.cols().begin(); x0 < b.cols().end(); x0 += 8) {
+                alignas(32) RTCRayHit8 rh;
+                alignas(32) int valid[8];
+                for (int i = 0; i < 8; ++i) {
+                    const int x = x0 + i;
+                    valid[i] = x < b.cols().end() ? -1 : 0;
+                    vec3 o, d;
+                    camera_ray(rs.camera, std::min(x, w - 1) + 0.5f, y + 0.5f, o, d);
+                    set_lane(rh.ray, i, o, d, inf);
+                    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+                }
+                rtcIntersect8(valid, rs.scene, &ctx, &rh);
+                alignas(32) RTCRay8 sr;
+                alignas(32) int sv[8];
+                for (int i = 0; i < 8; ++i) {
+                    sv[i] = 0;
+                    if (!valid[i]) continue;
+                    ++c.primary;
+                    if (rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) continue;
+                    sv[i] = -1;
+                    const vec3 d(rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i]);
+                    const vec3 o(rh.ray.org_x[i], rh.ray.org_y[i], rh.ray.org_z[i]);
+                    const vec3 p = o + rh.ray.tfar[i] * d;
+                    const vec3 n = glm::normalize(vec3(rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]));
+                    const vec3 so = p + n * (1e-4f * (1.f + std::fabs(p.x) + std::fabs(p.y) + std::fabs(p.z)));
+                    vec3 l = rs.light - so;
+                    const float dist = glm::length(l);
+                    set_lane(sr, i, so, l / dist, dist);
+                }
+                rtcOccluded8(sv, rs.scene, &ctx, &sr);
+                for (int i = 0; i < 8; ++i) {
+                    if (!sv[i]) continue;
+                    ++c.shadow;
+                    if (sr.tfar[i] < 0) ++c.blocked;
+                }
+            }
+        primary += c.primary;
+        shadow += c.shadow;
+        blocked += c.blocked;
+    });
+    return {primary, shadow, blocked};
+}
+
 // ---- timing -----------------------------------------------------------------
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -286,13 +347,13 @@ struct Args {
     std::string csv;
     ShadowRule rule = ShadowRule::glanz;
     int profile = 0;  // > 0: one variant only, this many times (for a profiler)
-    int profile_variant = 0;  // glanz, raw1, raw8, raw16
+    int profile_variant = 0;  // glanz, raw1, raw8, raw16, gouraud, flat, minimal
 };
 
 [[noreturn]] void usage_error(const std::string& what) {
     std::fprintf(stderr,
                  "bench: %s\nusage: bench [--runs N] [--threads T] [--size WxH]... [--scene FILE] [--csv FILE] "
-                 "[--shadow-rule glanz|ng] [--profile N [--variant glanz|raw1|raw8|raw16|gouraud|flat]]\n",
+                 "[--shadow-rule glanz|ng] [--profile N [--variant glanz|raw1|raw8|raw16|gouraud|flat|minimal]]\n",
                  what.c_str());
     std::exit(2);
 }
@@ -331,12 +392,12 @@ Args parse_args(int argc, char** argv) {
             if (a.profile < 1 || a.profile > 100000) usage_error("--profile: expected an integer in [1, 100000]");
         } else if (flag == "--variant") {
             const std::string v = value();
-            const char* names[] = {"glanz", "raw1", "raw8", "raw16", "gouraud", "flat"};
+            const char* names[] = {"glanz", "raw1", "raw8", "raw16", "gouraud", "flat", "minimal"};
             a.profile_variant = -1;
-            for (int k = 0; k < 6; ++k)
+            for (int k = 0; k < 7; ++k)
                 if (v == names[k]) a.profile_variant = k;
             if (a.profile_variant < 0)
-                usage_error("--variant: expected glanz, raw1, raw8, raw16, gouraud or flat, got \"" + v + "\"");
+                usage_error("--variant: expected glanz, raw1, raw8, raw16, gouraud, flat or minimal, got \"" + v + "\"");
         } else if (flag == "--help" || flag == "-h") {
             usage_error("help");
         } else {
@@ -396,20 +457,23 @@ int run(const Args& a) {
             {"raw 1 (rtcX1)", [&] { return raw_single(rs); }},
             {"raw 8 (4x2 packets)", [&] { return raw_packets<8, 4>(rs); }},
             {"raw 16 (4x4 packets)", [&] { return raw_packets<16, 4>(rs); }},
+            {"minimal 8 (1x8 rows)", [&] { return raw_minimal(rs); }},
         };
+        const std::size_t minimal = variants.size() - 1;  // not a mirror of glanz's rays: its own ratio
         if (a.profile > 0) {
             // One variant alone, so that a profiler sees only its work.
             // gouraud and flat: glanz on the same scene with that shading.
             LoadOptions so = lo;
             so.shading = a.profile_variant == 4 ? ShadingAlgorithm::gouraud : ShadingAlgorithm::flat;
-            const Scene shaded = a.profile_variant >= 4 ? load_scene(a.scene, so) : Scene{};
+            const bool shading = a.profile_variant == 4 || a.profile_variant == 5;
+            const Scene shaded = shading ? load_scene(a.scene, so) : Scene{};
             const Plan shaded_plan = make_plan(shaded);
             const Variant alg{a.profile_variant == 4 ? "shading gouraud" : "shading flat", [&] {
                                   RenderStats st;
                                   const Film film = render(shaded, accel, shaded_plan, RenderOptions{}, st);
                                   return Counts{st.primary_rays, st.shadow_rays, 0};
                               }};
-            const Variant& v = a.profile_variant >= 4 ? alg : variants[std::size_t(a.profile_variant)];
+            const Variant& v = shading ? alg : variants[a.profile_variant == 6 ? minimal : std::size_t(a.profile_variant)];
             const std::vector<Result> rows = time_variants(size, {v}, a.profile);
             std::printf("%-10s %-22s %10.2f %10.2f\n", size.c_str(), v.name.c_str(), rows[0].median_s * 1e3, rows[0].min_s * 1e3);
             continue;
@@ -417,7 +481,7 @@ int run(const Args& a) {
         const std::vector<Result> rows = time_variants(size, variants, a.runs);
 
         const Result* best = &rows[1];
-        for (std::size_t k = 2; k < rows.size(); ++k)
+        for (std::size_t k = 2; k < minimal; ++k)
             if (rows[k].median_s < best->median_s) best = &rows[k];
         for (const Result& r : rows) {
             char blocked[32];
@@ -433,11 +497,13 @@ int run(const Args& a) {
         // On a shared machine the minima are the steadier estimate: load
         // only ever adds time.
         const Result* best_min = &rows[1];
-        for (std::size_t k = 2; k < rows.size(); ++k)
+        for (std::size_t k = 2; k < minimal; ++k)
             if (rows[k].min_s < best_min->min_s) best_min = &rows[k];
         std::printf("%-10s fastest raw: %s; raw_time/glanz_time = %.3f by medians, %.3f by minima (%s); target >= 0.8\n",
                     size.c_str(), best->variant.c_str(), best->median_s / g.median_s, best_min->min_s / g.min_s,
                     best_min->variant.c_str());
+        std::printf("%-10s minimal Embree loop: minimal_time/glanz_time = %.3f by medians, %.3f by minima; target >= 0.8\n",
+                    size.c_str(), rows[minimal].median_s / g.median_s, rows[minimal].min_s / g.min_s);
         std::printf("%-10s rays raw - glanz: primary %+lld, shadow %+lld\n\n", size.c_str(), dp, ds);
         all.insert(all.end(), rows.begin(), rows.end());
 
