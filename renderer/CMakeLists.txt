@@ -20,6 +20,7 @@ add_library(glanz_core STATIC
   scene/camera.cpp
   render/image_file.cpp
   render/image_output.cpp
+  render/merge.cpp
   render/plan.cpp
   render/progress.cpp
   render/render.cpp

@@ -3,6 +3,7 @@
 #include "scene/ies.h"
 #include "render/ies_plot.h"
 #include "render/image_output.h"
+#include "render/merge.h"
 #include "render/run.h"
 
 #include <cctype>
@@ -21,6 +22,7 @@ constexpr const char* usage = R"(glanz - a renderer for local illumination
 Usage:
   glanz render SCENE.json -o OUT.(exr|png|jpg|tif) [options]
   glanz info SCENE.json [--set KEY=VALUE]... [--shading ALG] [--spp N]
+  glanz merge PART.exr... -o OUT.(exr|png|jpg|tif) [--stats FILE.json]
   glanz ies FILE.ies [-o PLOT.png]   (default plot: NAME_polar.png here)
   glanz --help | --version
 
@@ -42,6 +44,16 @@ render options:
   --stats FILE.json     write timings and ray counts as JSON ('-': to
                         standard output); not the image or the scene file
   --quiet               no progress bar and no warnings on stderr
+  --region X0,Y0,X1,Y1  render only the pixels x0 <= x < x1, y0 <= y < y1 of
+                        the image (EXR only): the file keeps the whole image
+                        as its display window and the region as its data
+                        window; every pixel equals that of the whole render
+
+merge assembles the EXR parts of one render (from --region, any split, with
+overlaps allowed where they agree) into the whole image with every layer,
+written as render writes it (PNG, JPEG and TIFF after the scene's tonemap).
+It refuses parts of different scenes or options, a pixel in no part, and
+overlapping parts that differ. --stats writes the parts' stats summed.
 
 ies prints an IES LM-63 file's summary (version, symmetry, angles, peak
 candela, total lumens by integration against the lumens the file states) and
@@ -103,6 +115,52 @@ int run_ies(int argc, char** argv) {
     return 0;
 }
 
+// --region X0,Y0,X1,Y1 of render; false for any other argument. The window's
+// place in the image is checked once the scene's size is known.
+bool parse_region_option(std::string_view a, int argc, char** argv, int& i, glanz::RunConfig& c) {
+    if (a != "--region") return false;
+    if (c.region) throw UsageError{"--region given twice"};
+    const std::string v(take_value(argc, argv, i));
+    int x[4];
+    std::size_t at = 0;
+    for (int k = 0; k < 4; ++k) {
+        const std::size_t end = k < 3 ? v.find(',', at) : v.size();
+        if (end == std::string::npos || v.find_first_not_of("0123456789", at) < end || end == at || end - at > 5)
+            throw UsageError{"--region: expected X0,Y0,X1,Y1 (four integers in pixels), got \"" + v + "\""};
+        x[k] = std::stoi(v.substr(at, end - at));
+        at = end + 1;
+    }
+    if (x[0] >= x[2] || x[1] >= x[3])
+        throw UsageError{"--region: expected x0 < x1 and y0 < y1, got \"" + v + "\""};
+    c.region = glanz::PixelWindow{x[0], x[1], x[2], x[3]};
+    return true;
+}
+
+// glanz merge PART.exr... -o OUT [--stats FILE]
+int run_merge(int argc, char** argv) {
+    glanz::MergeConfig c;
+    bool have_output = false;
+    for (int i = 2; i < argc; ++i) {
+        const std::string_view a = argv[i];
+        if (a == "-o" || a == "--output") {
+            if (have_output) throw UsageError{std::string(a) + " given twice"};
+            c.output = std::string(take_value(argc, argv, i));
+            have_output = true;
+        } else if (a == "--stats") {
+            if (c.stats) throw UsageError{"--stats given twice"};
+            c.stats = std::string(take_value(argc, argv, i));
+        } else if (!a.empty() && a[0] == '-') {
+            throw UsageError{"unknown option \"" + std::string(a) + "\" for merge"};
+        } else {
+            c.parts.emplace_back(a);
+        }
+    }
+    if (c.parts.empty()) throw UsageError{"missing PART.exr"};
+    if (!have_output) throw UsageError{"missing -o OUT"};
+    glanz::run_merge(c);
+    return 0;
+}
+
 int run(int argc, char** argv) {
     if (argc < 2) throw UsageError{"missing command"};
     const std::string_view cmd = argv[1];
@@ -115,6 +173,7 @@ int run(int argc, char** argv) {
         return 0;
     }
     if (cmd == "ies") return run_ies(argc, argv);
+    if (cmd == "merge") return run_merge(argc, argv);
     if (cmd != "render" && cmd != "info") throw UsageError{"unknown command \"" + std::string(cmd) + "\""};
 
     glanz::RunConfig c;
@@ -155,6 +214,7 @@ int run(int argc, char** argv) {
             c.stats = std::string(take_value(argc, argv, i));
         } else if (a == "--quiet" && cmd == "render") {
             c.quiet = true;
+        } else if (cmd == "render" && parse_region_option(a, argc, argv, i, c)) {
         } else if (!a.empty() && a[0] == '-') {
             throw UsageError{"unknown option \"" + std::string(a) + "\" for " + std::string(cmd)};
         } else if (!have_scene) {

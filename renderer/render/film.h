@@ -40,8 +40,20 @@ static_assert(std::is_trivially_copyable_v<Color> && std::is_trivially_destructi
               "ColorLayer needs an implicit-lifetime Color");
 using ColorLayer = std::vector<Color, UninitializedAllocator<Color>>;
 
+// A window of pixels of the full image: [x0, x1) × [y0, y1).
+struct PixelWindow {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    int width() const { return x1 - x0; }
+    int height() const { return y1 - y0; }
+};
+
 struct Film {
-    int width = 0, height = 0;
+    int width = 0, height = 0;  // the pixels held
+    // Where they sit in the full image, for a render of a region (an EXR's
+    // data window within its display window); full sides of 0 mean width
+    // and height: the film is the whole image.
+    int x0 = 0, y0 = 0;
+    int full_width = 0, full_height = 0;
     ColorLayer color;
     std::vector<float> depth;      // eye-space distance along the view axis, 0 for background
     std::vector<vec3> normal;      // shading normal, world space
@@ -51,6 +63,8 @@ struct Film {
     std::vector<std::vector<Color>> lights;  // one layer per scene light
 
     std::size_t index(int x, int y) const { return std::size_t(y) * std::size_t(width) + std::size_t(x); }
+    int display_width() const { return full_width > 0 ? full_width : width; }
+    int display_height() const { return full_height > 0 ? full_height : height; }
 };
 
 void advise_huge_pages(void* data, std::size_t bytes);

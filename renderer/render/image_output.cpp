@@ -87,10 +87,19 @@ void write_image(const Film& film, const Scene& scene, const std::filesystem::pa
         std::vector<std::string> names;
         exr_channels(film, scene, names, fdata);
         spec = OIIO::ImageSpec(film.width, film.height, int(names.size()), OIIO::TypeDesc::FLOAT);
+        // A region keeps its place: the data window within the full image.
+        spec.x = film.x0;
+        spec.y = film.y0;
+        spec.full_x = 0;
+        spec.full_y = 0;
+        spec.full_width = film.display_width();
+        spec.full_height = film.display_height();
         spec.channelnames = names;
         spec.attribute("compression", "zip");
         for (const auto& [k, v] : meta.attributes) spec.attribute(k, v);
     } else {
+        if (film.width != film.display_width() || film.height != film.display_height())
+            throw InputError(path.string() + ": a region of the image can only be written as EXR");
         spec = OIIO::ImageSpec(film.width, film.height, 3, OIIO::TypeDesc::UINT8);
         spec.attribute("oiio:ColorSpace", "sRGB");
         if (format == ImageFormat::jpeg) spec.attribute("Compression", "jpeg:95");

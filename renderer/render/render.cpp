@@ -13,6 +13,7 @@
 #include <sys/mman.h>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 namespace glanz {
 
@@ -195,7 +196,7 @@ void resolve(const Frame& f, const TileSums& sums, int x1, int y1, Film& film) {
     for (int y = sums.y0; y < y1; ++y) {
         for (int x = sums.x0; x < x1; ++x) {
             const int i = (y - sums.y0) * tile_size + (x - sums.x0);
-            const std::size_t k = film.index(x, y);
+            const std::size_t k = film.index(x - film.x0, y - film.y0);
             const Channels<3> c = sums.color[i];
             film.color[k] = to_color(spp == 1 ? c : c * inv_spp);  // finite times ≤ 1
             for (std::size_t j = 0; j < nl; ++j)
@@ -213,12 +214,13 @@ void resolve(const Frame& f, const TileSums& sums, int x1, int y1, Film& film) {
     }
 }
 
+// Tile (tx, ty) of the image, only its pixels in `window`.
 template <int N>
-void render_tile(const Frame& f, Film& film, int tx, int ty, RayCounts& counts) {
+void render_tile(const Frame& f, const PixelWindow& window, Film& film, int tx, int ty, RayCounts& counts) {
     TileSums sums;
-    sums.x0 = tx * tile_size;
-    sums.y0 = ty * tile_size;
-    const int x1 = std::min(sums.x0 + tile_size, film.width), y1 = std::min(sums.y0 + tile_size, film.height);
+    sums.x0 = std::max(tx * tile_size, window.x0);
+    sums.y0 = std::max(ty * tile_size, window.y0);
+    const int x1 = std::min((tx + 1) * tile_size, window.x1), y1 = std::min((ty + 1) * tile_size, window.y1);
     const std::size_t nl = f.shade.light_shares;
     std::vector<Channels<N>> shares(nl * packet_width);
     std::vector<Channels<3>> film_shares(N == 3 ? 0 : nl * packet_width);
@@ -269,9 +271,17 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
     sf.aovs = plan.aov_depth || plan.aov_normal || plan.aov_position || plan.aov_albedo || plan.aov_object;
     sf.light_shares = plan.aov_lights ? scene.lights.size() : 0;
 
+    const PixelWindow window = options.window.value_or(PixelWindow{0, 0, scene.image.width, scene.image.height});
+    if (window.x0 < 0 || window.y0 < 0 || window.x1 > scene.image.width || window.y1 > scene.image.height ||
+        window.width() <= 0 || window.height() <= 0)
+        throw std::invalid_argument("render: the window is not a part of the image");
     Film film;
-    film.width = scene.image.width;
-    film.height = scene.image.height;
+    film.x0 = window.x0;
+    film.y0 = window.y0;
+    film.width = window.width();
+    film.height = window.height();
+    film.full_width = scene.image.width;
+    film.full_height = scene.image.height;
     const std::size_t n = std::size_t(film.width) * film.height;
     allocate_layer(film.color, n);  // every pixel is written by render_tile
     if (plan.aov_depth) allocate_layer(film.depth, n, 0.f);
@@ -281,8 +291,11 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
     if (plan.aov_object) allocate_layer(film.object, n, -1.f);
     if (plan.aov_lights) film.lights.assign(scene.lights.size(), std::vector<Color>(n, Color(0.f)));
 
-    const int tiles_x = (film.width + tile_size - 1) / tile_size;
-    const int tiles_y = (film.height + tile_size - 1) / tile_size;
+    // The tiles of the image that meet the window: the same grid whatever
+    // the window, though nothing but the pixel decides a pixel's value.
+    const int tx0 = window.x0 / tile_size, ty0 = window.y0 / tile_size;
+    const int tiles_x = (window.x1 + tile_size - 1) / tile_size - tx0;
+    const int tiles_y = (window.y1 + tile_size - 1) / tile_size - ty0;
     const int tiles = tiles_x * tiles_y;
     std::atomic<std::uint64_t> primary{0}, packets{0}, shadow{0}, highlights{0}, vertices{0};
     const int channels = f.spectral ? f.spectral->count : 3;
@@ -291,12 +304,12 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
         const RenderFpMode fp_mode;
         RayCounts counts;
         for (int t = r.begin(); t != r.end(); ++t) {
-            const int tx = t % tiles_x, ty = t / tiles_x;
+            const int tx = tx0 + t % tiles_x, ty = ty0 + t / tiles_x;
             switch (channels) {
-            case 4: render_tile<4>(f, film, tx, ty, counts); break;
-            case 8: render_tile<8>(f, film, tx, ty, counts); break;
-            case 16: render_tile<16>(f, film, tx, ty, counts); break;
-            default: render_tile<3>(f, film, tx, ty, counts); break;
+            case 4: render_tile<4>(f, window, film, tx, ty, counts); break;
+            case 8: render_tile<8>(f, window, film, tx, ty, counts); break;
+            case 16: render_tile<16>(f, window, film, tx, ty, counts); break;
+            default: render_tile<3>(f, window, film, tx, ty, counts); break;
             }
             const int d = ++done;
             if (options.progress) options.progress(double(d) / tiles);

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 
 namespace glanz {
 
@@ -22,6 +23,9 @@ struct RenderOptions {
     // samples (lighting/spectral_colors.h); the film is then CIE XYZ (the
     // `lights` layers too). Null: RGB. render/spectral.h sets it.
     const SpectralColors* spectral = nullptr;
+    // Render only this window of the image (within it): the film holds its
+    // pixels, each equal to the same pixel of the whole image. None: all.
+    std::optional<PixelWindow> window;
 };
 
 struct RenderStats {

@@ -3,6 +3,7 @@
 #include "accel/accel.h"
 #include "core/atomic_file.h"
 #include "render/image_output.h"
+#include "render/merge.h"
 #include "render/plan.h"
 #include "render/progress.h"
 #include "render/render.h"
@@ -25,8 +26,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-void write_stats(const std::filesystem::path& path, const Timings& t, const RenderStats& rs, const Scene& scene,
-                 int threads) {
+nlohmann::ordered_json stats_json(const Timings& t, const RenderStats& rs, const Scene& scene, int threads) {
     nlohmann::ordered_json j;
     j["time"] = {{"load", t.load}, {"bvh", t.bvh}, {"render", t.render}, {"write", t.write}, {"total", t.total}};
     j["rays"] = {{"primary", rs.primary_rays}, {"shadow", rs.shadow_rays}};
@@ -40,20 +40,19 @@ void write_stats(const std::filesystem::path& path, const Timings& t, const Rend
     j["highlights"] = rs.highlights;
     j["film_bytes"] = rs.film_bytes;
     j["warnings"] = scene.warnings;
-    const std::string text = j.dump(2) + "\n";
-    const std::span<const unsigned char> bytes(reinterpret_cast<const unsigned char*>(text.data()), text.size());
-    if (path == "-") write_standard_output(bytes);
-    else write_file_atomically(path, bytes);
+    return j;
 }
 
-// Whether two paths name one file: the same inode when both exist, else the
-// same place once links are followed.
-bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
-    std::error_code ec;
-    if (std::filesystem::equivalent(a, b, ec)) return true;
-    std::error_code ea, eb;
-    const auto ca = std::filesystem::weakly_canonical(a, ea), cb = std::filesystem::weakly_canonical(b, eb);
-    return !ea && !eb && ca == cb;
+// What changes the image besides the scene file: the overrides in order
+// (--spp among them, as image.spp), --shading, the effective spp and seed.
+std::string options_json(const RunConfig& c, const Scene& scene) {
+    static const char* shading[] = {"flat", "gouraud", "phong"};
+    nlohmann::ordered_json j;
+    j["set"] = c.load.overrides;
+    j["shading"] = c.load.shading ? nlohmann::ordered_json(shading[int(*c.load.shading)]) : nlohmann::ordered_json();
+    j["spp"] = scene.image.spp;
+    j["seed"] = scene.image.seed;
+    return j.dump();
 }
 
 // The stats file may not replace the image, the scene or a file the scene
@@ -72,9 +71,26 @@ void check_stats_path(const RunConfig& c, const Scene& scene) {
 
 }  // namespace
 
+bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
+    std::error_code ec;
+    if (std::filesystem::equivalent(a, b, ec)) return true;
+    std::error_code ea, eb;
+    const auto ca = std::filesystem::weakly_canonical(a, ea), cb = std::filesystem::weakly_canonical(b, eb);
+    return !ea && !eb && ca == cb;
+}
+
+void write_stats_file(const std::filesystem::path& path, const std::string& text) {
+    const std::span<const unsigned char> bytes(reinterpret_cast<const unsigned char*>(text.data()), text.size());
+    if (path == "-") write_standard_output(bytes);
+    else write_file_atomically(path, bytes);
+}
+
 void run_render(const RunConfig& c) {
     const auto t_start = Clock::now();
-    check_output_path(c.output);  // fail before the work, not after
+    const ImageFormat format = check_output_path(c.output);  // fail before the work, not after
+    if (c.region && format != ImageFormat::exr)
+        throw InputError("--region: " + c.output.string() +
+                         ": only an EXR keeps the region's place in the image; write the part as .exr");
     std::unique_ptr<tbb::global_control> limit;
     if (c.threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, c.threads);
     const int threads = c.threads > 0 ? c.threads : tbb::info::default_concurrency();
@@ -82,6 +98,7 @@ void run_render(const RunConfig& c) {
     Timings t;
     auto t0 = Clock::now();
     const Scene scene = load_scene(c.scene, c.load);
+    if (c.region) check_region(*c.region, scene.image.width, scene.image.height);
     if (c.stats) check_stats_path(c, scene);  // once the files the scene reads are known
     const Plan plan = make_plan(scene);
     t.load = seconds_since(t0);
@@ -96,6 +113,7 @@ void run_render(const RunConfig& c) {
     ProgressBar bar(!c.quiet);
     RenderOptions ro;
     ro.progress = [&bar](double f) { bar.update(f); };
+    ro.window = c.region;
     RenderStats rs;
     // A spectral scene is a set of passes of the same render (render/spectral.h).
     const Film film = scene.spectral ? render_spectral(scene, accel, plan, ro, rs) : render(scene, accel, plan, ro, rs);
@@ -106,10 +124,18 @@ void run_render(const RunConfig& c) {
     ImageMetadata meta;
     meta.attributes.push_back({"glanz:scene", scene.path});
     meta.attributes.push_back({"glanz:settings", scene.settings_json});
+    meta.attributes.push_back({part_attr::scene_hash, scene_hash(scene.settings_json)});
+    meta.attributes.push_back({part_attr::options, options_json(c, scene)});
+    meta.attributes.push_back({part_attr::tonemap, tonemap_name(scene.output.tonemap)});
+    // The header is made before the file is written: its stats have no
+    // write time, and the total ends here.
+    Timings header = t;
+    header.total = seconds_since(t_start);
+    meta.attributes.push_back({part_attr::stats, stats_json(header, rs, scene, threads).dump()});
     write_image(film, scene, c.output, meta);
     t.write = seconds_since(t0);
     t.total = seconds_since(t_start);
-    if (c.stats) write_stats(*c.stats, t, rs, scene, threads);
+    if (c.stats) write_stats_file(*c.stats, stats_json(t, rs, scene, threads).dump(2) + "\n");
 }
 
 std::string run_info(const std::filesystem::path& path, const LoadOptions& options) {

@@ -21,6 +21,7 @@ struct ImageSettings {
     int height = 480;
     int spp = 1;  // 1 = pixel centre; n·n = n×n strata
     bool jitter = true;  // only used when spp > 1
+    std::uint64_t seed = 0;
     Color background{0.f};
 };
 
