@@ -447,3 +447,16 @@ TEST(Region, BadRegionOptionsExitTwoNamingTheOption) {
     EXPECT_EQ(r.exit_code, 2);
     expect_contains(r.err, "--region given twice");
 }
+
+TEST(Region, HelpNamesRegionAndMerge) {
+    const CliResult r = run_glanz("--help");
+    EXPECT_EQ(r.exit_code, 0);
+    for (const char* word : {"--region X0,Y0,X1,Y1", "glanz merge PART.exr...", "display window", "data window"})
+        expect_contains(r.out, word);
+    const CliResult m = run_glanz("merge");
+    EXPECT_EQ(m.exit_code, 2);
+    expect_contains(m.err, "missing PART.exr");
+    const CliResult o = run_glanz("merge a.exr");
+    EXPECT_EQ(o.exit_code, 2);
+    expect_contains(o.err, "missing -o OUT");
+}

@@ -46,8 +46,8 @@ render options:
   --quiet               no progress bar and no warnings on stderr
   --region X0,Y0,X1,Y1  render only the pixels x0 <= x < x1, y0 <= y < y1 of
                         the image (EXR only): the file keeps the whole image
-                        as its display window and the region as its data
-                        window; every pixel equals that of the whole render
+                        as its display window and the region as its
+                        data window; each pixel equals the whole render's
 
 merge assembles the EXR parts of one render (from --region, any split, with
 overlaps allowed where they agree) into the whole image with every layer,
