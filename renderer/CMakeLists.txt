@@ -21,6 +21,7 @@ add_library(glanz_core STATIC
   render/compare.cpp
   render/image_file.cpp
   render/image_output.cpp
+  render/merge.cpp
   render/plan.cpp
   render/progress.cpp
   render/render.cpp
