@@ -11,46 +11,56 @@
 #include <cstring>
 #include <filesystem>
 #include <exception>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace {
 
-constexpr const char* usage = R"(glanz - a renderer for local illumination
-
-Usage:
-  glanz render SCENE.json -o OUT.(exr|png|jpg|tif) [options]
-  glanz info SCENE.json [--set KEY=VALUE]... [--shading ALG] [--spp N]
-  glanz ies FILE.ies [-o PLOT.png]   (default plot: NAME_polar.png here)
-  glanz --help | --version
-
-render options:
-  -o, --output FILE     the image to write (required). EXR is linear float
-                        with all AOV layers; PNG, JPEG and TIFF are 8-bit sRGB
-                        after the scene's tonemap (clamp or preserve-hue)
-  --spp N               samples per pixel, a square number in [1, 4096]:
+// The options of render and info that change the scene.
+constexpr const char* scene_options = R"(  --spp N               samples per pixel, a square number in [1, 4096]:
                         1 = pixel centre, n*n = n x n stratified samples,
                         box-filtered
   --shading ALG         flat, gouraud or phong, for every object (the
                         options in the scene's shading objects stay)
   --set KEY=VALUE       override a scene value by its JSON path, e.g.
-                        --set lights.1.intensity=5 --set image.width=320
-                        --set 'materials.red.diffuse=[1,0,0]'. VALUE is JSON,
-                        or a plain string. May be repeated; applied in order
+                        --set 'lights[1].intensity=5' --set image.width=320
+                        --set 'materials.red.diffuse=[1,0,0]'. A path is
+                        written as error messages print it or with dots
+                        (lights.1.intensity); index N of a list of N entries
+                        appends to it. VALUE is JSON, or a plain string.
+                        May be repeated; applied in order, before --spp and
+                        --shading. An error in a value an option set names
+                        the option
+)";
+
+constexpr const char* render_options = R"(  -o, --output FILE     the image to write (required). EXR is linear float
+                        with all AOV layers; PNG, JPEG and TIFF are 8-bit sRGB
+                        after the scene's tonemap (clamp or preserve-hue).
+                        {stem} is replaced by the scene file's name without
+                        its extension; required with several scenes
   --threads N           render threads (default: all cores); the image is
                         bit-identical for every N
   --stats FILE.json     write timings and ray counts as JSON ('-': to
-                        standard output); not the image or the scene file
+                        standard output); not the image or the scene file.
+                        {stem} as for -o; required with several scenes
+                        unless '-'
   --quiet               no progress bar and no warnings on stderr
+)";
 
-ies prints an IES LM-63 file's summary (version, symmetry, angles, peak
-candela, total lumens by integration against the lumens the file states) and
-writes its polar candela plot (C 0/180 red, C 90/270 blue, nadir down).
+constexpr const char* value_forms = R"(An option's value is the next argument or follows '=' (--spp=4,
+--output=out.png); -o also takes it attached (-oout.png). '--' ends the
+options: every later argument is a scene.
+)";
 
-info prints what the scene needs and what the renderer will therefore run:
-geometry and light counts, shadows, specular, supersampling, AOVs, memory.
+constexpr const char* several_scenes = R"(Several scenes render one after another in one process, each with all the
+options, e.g. glanz render a.json b.json -o 'out/{stem}.png'. A scene that
+fails is reported and the next one still renders; the exit status is that
+of the first failure.
+)";
 
-Outputs are written whole or not at all: an earlier file stays as it was
+constexpr const char* outputs_and_status = R"(Outputs are written whole or not at all: an earlier file stays as it was
 when a write fails. A symbolic link is written through; FIFOs and devices
 are refused.
 
@@ -58,44 +68,197 @@ Exit status: 0 success, 2 bad input (scene, files, arguments) or an output
 that cannot be written (a full disk, an unwritable place), 1 internal failure.
 )";
 
-struct UsageError {
-    std::string what;
-};
+constexpr const char* ies_description = R"(ies prints an IES LM-63 file's summary (version, symmetry, angles, peak
+candela, total lumens by integration against the lumens the file states) and
+writes its polar candela plot (C 0/180 red, C 90/270 blue, nadir down).
+)";
 
-std::string_view take_value(int argc, char** argv, int& i) {
-    if (i + 1 >= argc) throw UsageError{std::string(argv[i]) + " needs a value"};
-    return argv[++i];
+constexpr const char* info_description = R"(info prints what the scene needs and what the renderer will therefore run:
+geometry and light counts, the colour mode and its passes, each area light's
+sampling, the tonemap, the camera and its framing, the scene's bounding box,
+shadows, specular, supersampling, AOVs, memory.
+)";
+
+std::string overview_usage() {
+    return std::string(R"(glanz - a renderer for local illumination
+
+Usage:
+  glanz render SCENE.json... -o OUT.(exr|png|jpg|tif) [options]
+  glanz info SCENE.json [--set KEY=VALUE]... [--shading ALG] [--spp N]
+  glanz ies FILE.ies [-o PLOT.png]   (default plot: NAME_polar.png here)
+  glanz COMMAND --help                the usage of one command
+  glanz --help | --version
+
+render options:
+)") + render_options + scene_options + "\n" + value_forms + "\n" + several_scenes + "\n" + ies_description + "\n" +
+           info_description + "\n" + outputs_and_status;
 }
 
-int parse_int(std::string_view flag, std::string_view v, int lo, int hi) {
+std::string render_usage() {
+    return std::string(R"(Usage: glanz render SCENE.json... -o OUT.(exr|png|jpg|tif) [options]
+
+Renders each scene to an image.
+
+Options:
+)") + render_options + scene_options + "  -h, --help            this text\n\n" + value_forms + "\n" + several_scenes + "\n" +
+           outputs_and_status;
+}
+
+std::string info_usage() {
+    return std::string(R"(Usage: glanz info SCENE.json [options]
+
+)") + info_description + "\nOptions:\n" + scene_options + "  -h, --help            this text\n\n" + value_forms + "\n" +
+           "Exit status: 0 success, 2 bad input, 1 internal failure.\n";
+}
+
+std::string ies_usage() {
+    return std::string(R"(Usage: glanz ies FILE.ies [-o PLOT.png]
+
+)") + ies_description + R"(
+Options:
+  -o, --output PLOT.png the polar plot to write (default: NAME_polar.png in
+                        the current directory)
+  -h, --help            this text
+
+)" + value_forms + "\n" + outputs_and_status;
+}
+
+struct UsageError {
+    std::string what;
+    std::string command;  // the subcommand whose usage helps, if any
+};
+
+// The arguments after the subcommand, one at a time, with the forms of a
+// value that GNU getopt_long accepts: "--spp 4", "--spp=4", and "-oFILE"
+// for the short option.
+class ArgReader {
+public:
+    ArgReader(int argc, char** argv, std::string command) : argc_(argc), argv_(argv), command_(std::move(command)) {}
+
+    // Moves to the next argument; false after the last.
+    bool next() {
+        if (++i_ >= argc_) return false;
+        arg_ = argv_[i_];
+        attached_.reset();
+        if (!positional_ && arg_ == "--") {
+            positional_ = true;
+            return next();
+        }
+        return true;
+    }
+    std::string_view arg() const { return arg_; }
+    // An argument that is not an option: a scene, a file.
+    bool positional() const { return positional_ || arg_.empty() || arg_[0] != '-' || arg_ == "-"; }
+
+    // Whether the argument is option `name` ("--spp", or a short "-o"), in any of its forms.
+    bool is(std::string_view name) {
+        if (positional()) return false;
+        if (arg_ == name) return true;
+        if (name.size() > 2 && arg_.size() > name.size() && arg_.substr(0, name.size()) == name && arg_[name.size()] == '=') {
+            attached_ = arg_.substr(name.size() + 1);
+            return true;
+        }
+        if (name.size() == 2 && arg_.size() > 2 && arg_.substr(0, 2) == name) {
+            attached_ = arg_.substr(2);
+            return true;
+        }
+        return false;
+    }
+    // An option without a value.
+    bool flag(std::string_view name) {
+        if (!is(name)) return false;
+        if (attached_) fail(std::string(name) + " takes no value");
+        return true;
+    }
+    // The value of the option just matched.
+    std::string_view value() {
+        if (attached_) return *attached_;
+        if (i_ + 1 >= argc_) fail(std::string(arg_) + " needs a value");
+        return argv_[++i_];
+    }
+    // The option's name as given, without an attached value.
+    std::string_view name() const {
+        return attached_ ? arg_.substr(0, arg_.size() - attached_->size() - (arg_[1] == '-' ? 1 : 0)) : arg_;
+    }
+    [[noreturn]] void fail(const std::string& what) const { throw UsageError{what, command_}; }
+    [[noreturn]] void unknown() const {
+        fail("unknown option \"" + std::string(arg_) + "\" for " + command_);
+    }
+
+private:
+    int argc_;
+    char** argv_;
+    std::string command_;
+    int i_ = 1;  // argv[1] is the subcommand
+    std::string_view arg_;
+    std::optional<std::string_view> attached_;
+    bool positional_ = false;
+};
+
+int parse_int(const ArgReader& a, std::string_view flag, std::string_view v, int lo, int hi) {
     try {
         std::size_t used = 0;
         const long x = std::stol(std::string(v), &used);
         if (used != v.size() || x < lo || x > hi) throw 0;
         return int(x);
     } catch (...) {
-        throw UsageError{std::string(flag) + ": expected an integer in [" + std::to_string(lo) + ", " +
-                         std::to_string(hi) + "], got \"" + std::string(v) + "\""};
+        a.fail(std::string(flag) + ": expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+               "], got \"" + std::string(v) + "\"");
     }
+}
+
+// --spp, --shading and --set, for render and info; false for any other argument.
+bool parse_scene_option(ArgReader& a, glanz::LoadOptions& load) {
+    if (a.is("--spp")) {
+        // The range and the square of image.spp, stated for the option.
+        const std::string_view v = a.value();
+        const std::string expected = "--spp: expected a square number in [1, " + std::to_string(glanz::max_spp) +
+                                     "] (n*n stratified samples), got \"" + std::string(v) + "\"";
+        int spp = 0;
+        try {
+            spp = parse_int(a, "--spp", v, 1, glanz::max_spp);
+        } catch (const UsageError&) {
+            a.fail(expected);
+        }
+        int n = 1;
+        while (n * n < spp) ++n;
+        if (n * n != spp) a.fail(expected);
+        load.spp = spp;
+    } else if (a.is("--shading")) {
+        const std::string_view v = a.value();
+        if (v == "flat") load.shading = glanz::ShadingAlgorithm::flat;
+        else if (v == "gouraud") load.shading = glanz::ShadingAlgorithm::gouraud;
+        else if (v == "phong") load.shading = glanz::ShadingAlgorithm::phong;
+        else a.fail("--shading: expected flat, gouraud or phong, got \"" + std::string(v) + "\"");
+    } else if (a.is("--set")) {
+        load.overrides.emplace_back(a.value());
+    } else {
+        return false;
+    }
+    return true;
 }
 
 int run_ies(int argc, char** argv) {
     std::string file, plot;
-    for (int i = 2; i < argc; ++i) {
-        const std::string_view a = argv[i];
-        if (a == "-o" || a == "--output") {
-            if (!plot.empty()) throw UsageError{std::string(a) + " given twice"};
-            plot = std::string(take_value(argc, argv, i));
+    ArgReader a(argc, argv, "ies");
+    while (a.next()) {
+        if (a.flag("--help") || a.flag("-h")) {
+            std::fputs(ies_usage().c_str(), stdout);
+            return 0;
         }
-        else if (!a.empty() && a[0] == '-') throw UsageError{"unknown option \"" + std::string(a) + "\" for ies"};
-        else if (file.empty()) file = std::string(a);
-        else throw UsageError{"unexpected argument \"" + std::string(a) + "\""};
+        if (a.is("-o") || a.is("--output")) {
+            if (!plot.empty()) a.fail(std::string(a.name()) + " given twice");
+            plot = std::string(a.value());
+        }
+        else if (!a.positional()) a.unknown();
+        else if (file.empty()) file = std::string(a.arg());
+        else a.fail("unexpected argument \"" + std::string(a.arg()) + "\"");
     }
-    if (file.empty()) throw UsageError{"missing FILE.ies"};
+    if (file.empty()) a.fail("missing FILE.ies");
     // Without -o the plot goes to the current directory, not beside the
     // file, whose folder may not be writable (/usr/share/...).
     if (plot.empty()) plot = std::filesystem::path(file).stem().string() + "_polar.png";
-    if (glanz::check_output_path(plot) != glanz::ImageFormat::png) throw UsageError{"the plot is written as PNG: " + plot};
+    if (glanz::check_output_path(plot) != glanz::ImageFormat::png) throw UsageError{"the plot is written as PNG: " + plot, "ies"};
     const glanz::IesProfile profile = glanz::load_ies(file);
     std::fputs(glanz::ies_summary(profile).c_str(), stdout);
     glanz::write_ies_polar_plot(profile, plot);
@@ -103,11 +266,142 @@ int run_ies(int argc, char** argv) {
     return 0;
 }
 
+// Runs `f` and turns what it throws into the message and the exit status.
+template <class F>
+int exit_status_of(F&& f) {
+    try {
+        return f();
+    } catch (const UsageError& e) {
+        const std::string help = e.command.empty() ? "glanz --help" : "glanz " + e.command + " --help";
+        std::fprintf(stderr, "glanz: %s\nRun '%s' for usage.\n", e.what.c_str(), help.c_str());
+        return 2;
+    } catch (const glanz::InputError& e) {
+        std::fprintf(stderr, "glanz: error: %s\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "glanz: internal error: %s\n", e.what());
+        return 1;
+    } catch (...) {
+        std::fprintf(stderr, "glanz: internal error\n");
+        return 1;
+    }
+}
+
+struct RenderArgs {
+    glanz::RunConfig config;  // all but the scene and its outputs
+    std::vector<std::filesystem::path> scenes;
+    bool help = false;
+};
+
+RenderArgs parse_render_args(int argc, char** argv) {
+    RenderArgs r;
+    glanz::RunConfig& c = r.config;
+    bool have_output = false;
+    ArgReader a(argc, argv, "render");
+    while (a.next()) {
+        if (a.flag("--help") || a.flag("-h")) {
+            r.help = true;
+            return r;
+        }
+        if (a.is("-o") || a.is("--output")) {
+            if (have_output) a.fail(std::string(a.name()) + " given twice");
+            c.output = std::string(a.value());
+            have_output = true;
+        } else if (parse_scene_option(a, c.load)) {
+        } else if (a.is("--threads")) {
+            c.threads = parse_int(a, "--threads", a.value(), 1, 4096);
+        } else if (a.is("--stats")) {
+            if (c.stats) a.fail("--stats given twice");
+            c.stats = std::string(a.value());
+        } else if (a.flag("--quiet")) {
+            c.quiet = true;
+        } else if (!a.positional()) {
+            a.unknown();
+        } else {
+            r.scenes.emplace_back(a.arg());
+        }
+    }
+    if (r.scenes.empty()) a.fail("missing SCENE.json");
+    if (!have_output) a.fail("missing -o OUT");
+    if (r.scenes.size() > 1) {
+        const std::string n = std::to_string(r.scenes.size());
+        if (c.output.string().find("{stem}") == std::string::npos)
+            a.fail("-o " + c.output.string() + ": with " + n + " scenes the name must contain {stem}");
+        if (c.stats && *c.stats != "-" && c.stats->string().find("{stem}") == std::string::npos)
+            a.fail("--stats " + c.stats->string() + ": with " + n + " scenes the name must contain {stem} (or be '-')");
+    }
+    return r;
+}
+
+// `pattern` with every {stem} replaced by the scene file's name without its extension.
+std::filesystem::path with_stem(const std::filesystem::path& pattern, const std::filesystem::path& scene) {
+    std::string s = pattern.string();
+    const std::string stem = scene.stem().string();
+    for (auto k = s.find("{stem}"); k != std::string::npos; k = s.find("{stem}", k + stem.size())) s.replace(k, 6, stem);
+    return s;
+}
+
+int run_render_command(int argc, char** argv) {
+    const RenderArgs r = parse_render_args(argc, argv);
+    if (r.help) {
+        std::fputs(render_usage().c_str(), stdout);
+        return 0;
+    }
+    std::vector<glanz::RunConfig> runs;
+    for (const std::filesystem::path& scene : r.scenes) {
+        glanz::RunConfig c = r.config;
+        c.scene = scene;
+        c.output = with_stem(r.config.output, scene);
+        if (c.stats) c.stats = with_stem(*c.stats, scene);
+        for (const glanz::RunConfig& earlier : runs)
+            if (earlier.output == c.output)
+                throw UsageError{"-o " + r.config.output.string() + ": " + earlier.scene.string() + " and " +
+                                     scene.string() + " would both write " + c.output.string(),
+                                 "render"};
+        runs.push_back(std::move(c));
+    }
+    // Each scene renders even when an earlier one failed; the first failure is the status.
+    int status = 0;
+    for (const glanz::RunConfig& c : runs) {
+        const int s = exit_status_of([&] {
+            glanz::run_render(c);
+            return 0;
+        });
+        if (status == 0) status = s;
+    }
+    return status;
+}
+
+int run_info_command(int argc, char** argv) {
+    glanz::LoadOptions load;
+    std::optional<std::filesystem::path> scene;
+    ArgReader a(argc, argv, "info");
+    while (a.next()) {
+        if (a.flag("--help") || a.flag("-h")) {
+            std::fputs(info_usage().c_str(), stdout);
+            return 0;
+        }
+        if (parse_scene_option(a, load)) continue;
+        if (!a.positional()) a.unknown();
+        if (scene) a.fail("unexpected argument \"" + std::string(a.arg()) + "\"");
+        scene = std::string(a.arg());
+    }
+    if (!scene) a.fail("missing SCENE.json");
+    std::fputs(glanz::run_info(*scene, load).c_str(), stdout);
+    return 0;
+}
+
 int run(int argc, char** argv) {
-    if (argc < 2) throw UsageError{"missing command"};
+    if (argc < 2) throw UsageError{"missing command", ""};
     const std::string_view cmd = argv[1];
     if (cmd == "--help" || cmd == "-h" || cmd == "help") {
-        std::fputs(usage, stdout);
+        const std::string_view topic = cmd == "help" && argc > 2 ? argv[2] : "";
+        std::fputs((topic == "render" ? render_usage()
+                    : topic == "info" ? info_usage()
+                    : topic == "ies"  ? ies_usage()
+                                      : overview_usage())
+                       .c_str(),
+                   stdout);
         return 0;
     }
     if (cmd == "--version") {
@@ -115,63 +409,9 @@ int run(int argc, char** argv) {
         return 0;
     }
     if (cmd == "ies") return run_ies(argc, argv);
-    if (cmd != "render" && cmd != "info") throw UsageError{"unknown command \"" + std::string(cmd) + "\""};
-
-    glanz::RunConfig c;
-    bool have_scene = false, have_output = false;
-    for (int i = 2; i < argc; ++i) {
-        const std::string_view a = argv[i];
-        if ((a == "-o" || a == "--output") && cmd == "render") {
-            if (have_output) throw UsageError{std::string(a) + " given twice"};
-            c.output = std::string(take_value(argc, argv, i));
-            have_output = true;
-        } else if (a == "--spp") {
-            // The range and the square of image.spp, stated for the option.
-            const std::string_view v = take_value(argc, argv, i);
-            const std::string expected = "--spp: expected a square number in [1, " + std::to_string(glanz::max_spp) +
-                                         "] (n*n stratified samples), got \"" + std::string(v) + "\"";
-            int spp = 0;
-            try {
-                spp = parse_int(a, v, 1, glanz::max_spp);
-            } catch (const UsageError&) {
-                throw UsageError{expected};
-            }
-            int n = 1;
-            while (n * n < spp) ++n;
-            if (n * n != spp) throw UsageError{expected};
-            c.load.overrides.push_back("image.spp=" + std::to_string(spp));
-        } else if (a == "--shading") {
-            const std::string_view v = take_value(argc, argv, i);
-            if (v == "flat") c.load.shading = glanz::ShadingAlgorithm::flat;
-            else if (v == "gouraud") c.load.shading = glanz::ShadingAlgorithm::gouraud;
-            else if (v == "phong") c.load.shading = glanz::ShadingAlgorithm::phong;
-            else throw UsageError{"--shading: expected flat, gouraud or phong, got \"" + std::string(v) + "\""};
-        } else if (a == "--set") {
-            c.load.overrides.emplace_back(take_value(argc, argv, i));
-        } else if (a == "--threads" && cmd == "render") {
-            c.threads = parse_int(a, take_value(argc, argv, i), 1, 4096);
-        } else if (a == "--stats" && cmd == "render") {
-            if (c.stats) throw UsageError{"--stats given twice"};
-            c.stats = std::string(take_value(argc, argv, i));
-        } else if (a == "--quiet" && cmd == "render") {
-            c.quiet = true;
-        } else if (!a.empty() && a[0] == '-') {
-            throw UsageError{"unknown option \"" + std::string(a) + "\" for " + std::string(cmd)};
-        } else if (!have_scene) {
-            c.scene = std::string(a);
-            have_scene = true;
-        } else {
-            throw UsageError{"unexpected argument \"" + std::string(a) + "\""};
-        }
-    }
-    if (!have_scene) throw UsageError{"missing SCENE.json"};
-    if (cmd == "info") {
-        std::fputs(glanz::run_info(c.scene, c.load).c_str(), stdout);
-        return 0;
-    }
-    if (!have_output) throw UsageError{"missing -o OUT"};
-    glanz::run_render(c);
-    return 0;
+    if (cmd == "render") return run_render_command(argc, argv);
+    if (cmd == "info") return run_info_command(argc, argv);
+    throw UsageError{"unknown command \"" + std::string(cmd) + "\"", ""};
 }
 
 }  // namespace
@@ -188,19 +428,5 @@ int flush_standard_output(int status) {
 }
 
 int main(int argc, char** argv) {
-    try {
-        return flush_standard_output(run(argc, argv));
-    } catch (const UsageError& e) {
-        std::fprintf(stderr, "glanz: %s\nRun 'glanz --help' for usage.\n", e.what.c_str());
-        return 2;
-    } catch (const glanz::InputError& e) {
-        std::fprintf(stderr, "glanz: error: %s\n", e.what());
-        return 2;
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "glanz: internal error: %s\n", e.what());
-        return 1;
-    } catch (...) {
-        std::fprintf(stderr, "glanz: internal error\n");
-        return 1;
-    }
+    return exit_status_of([&] { return flush_standard_output(run(argc, argv)); });
 }

@@ -13,9 +13,37 @@ std::string index_path(const std::string& parent, std::size_t i) {
     return parent + "[" + std::to_string(i) + "]";
 }
 
-void Field::fail(const std::string& what) const {
-    throw InputError(file + ": " + (path.empty() ? std::string("(top level)") : path) + ": " + what);
+namespace {
+thread_local const ValueOrigins* current_origins = nullptr;
 }
+
+ValueOrigins::ValueOrigins(std::vector<ValueOrigin> origins) : origins_(std::move(origins)), outer_(current_origins) {
+    current_origins = this;
+}
+
+ValueOrigins::~ValueOrigins() { current_origins = outer_; }
+
+const ValueOrigin* ValueOrigins::of(const std::string& path) {
+    if (!current_origins) return nullptr;
+    const ValueOrigin* best = nullptr;
+    for (const ValueOrigin& o : current_origins->origins_) {
+        // A prefix at a boundary of components: lights[1] holds lights[1].cutoff, not lights[10].
+        const bool holds = path.compare(0, o.path.size(), o.path) == 0 &&
+                           (path.size() == o.path.size() || path[o.path.size()] == '.' || path[o.path.size()] == '[' ||
+                            o.path.empty());
+        if (holds && (!best || o.path.size() >= best->path.size())) best = &o;
+    }
+    return best;
+}
+
+std::string Field::where() const {
+    const std::string shown_path = path.empty() ? std::string("(top level)") : path;
+    const ValueOrigin* o = ValueOrigins::of(path);
+    if (!o) return file + ": " + shown_path;
+    return o->option + " on " + file + (o->path == path ? std::string() : ": " + shown_path);
+}
+
+void Field::fail(const std::string& what) const { throw FieldError(where() + ": " + what); }
 
 std::string Field::shown() const {
     std::string s = value.dump(-1, ' ', false, Json::error_handler_t::replace);

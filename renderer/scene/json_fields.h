@@ -15,6 +15,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 namespace glanz {
 
@@ -24,12 +25,46 @@ using Json = nlohmann::json;
 // and a scene needs headroom for transforms and light distances.
 constexpr double max_coordinate = 1e15;
 
+// An error that Field::fail raised: it names its place already.
+struct FieldError : InputError {
+    using InputError::InputError;
+};
+
+// A value that a command-line option put into the scene (--set, --spp,
+// --shading). An error at `path` or below it is the option's, not the
+// file's, and its message names the option.
+struct ValueOrigin {
+    std::string path;    // as Field::path spells it: lights[1].cutoff
+    std::string option;  // --set lights[1].cutoff=200
+};
+
+// The origins of the values read on this thread while it lives (the loader
+// holds one per scene). Kept beside the Fields rather than in them, so that
+// every Field made anywhere in the loader reports its origin.
+class ValueOrigins {
+public:
+    explicit ValueOrigins(std::vector<ValueOrigin> origins);
+    ~ValueOrigins();
+    ValueOrigins(const ValueOrigins&) = delete;
+    ValueOrigins& operator=(const ValueOrigins&) = delete;
+    // The option that set `path` or a value that contains it (the most
+    // specific, then the last given); null when the file did.
+    static const ValueOrigin* of(const std::string& path);
+
+private:
+    std::vector<ValueOrigin> origins_;
+    const ValueOrigins* outer_;
+};
+
 struct Field {
     const Json& value;
     std::string path;
     const std::string& file;
 
-    [[noreturn]] void fail(const std::string& what) const;
+    // "scene.json: lights[1].cutoff", or for a value an option set
+    // "--set lights[1].cutoff=200 on scene.json".
+    std::string where() const;
+    [[noreturn]] void fail(const std::string& what) const;  // throws FieldError
     std::string shown() const;  // the value, shortened, for messages
 
     double number() const;  // finite

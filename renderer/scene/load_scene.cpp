@@ -209,6 +209,7 @@ AreaLight read_area_light(Object& o, const std::string& type, const std::filesys
     if (o.has("shadows")) p.shadows = o["shadows"].boolean();
     visible = o.has("visible") ? o["visible"].boolean() : true;
     const Field where = o.self();
+    std::string import_where;  // how the mesh import names its errors
     try {
         auto point = [&](const Field& f) { return dvec3(f.vector()) - origin; };
         if (type == "quad") return make_quad_light(point(o["corner"]), dvec3(o["edge1"].vector()), dvec3(o["edge2"].vector()), p);
@@ -232,7 +233,8 @@ AreaLight read_area_light(Object& o, const std::string& type, const std::filesys
             t.scale = sf.value.is_number() ? vec3(float(sf.number())) : sf.vector();
         }
         cr.note("mesh file", file, base_dir / file.string());
-        const ImportedFile& imp = imports.get(base_dir / file.string(), file.file + ": " + file.path);
+        import_where = file.where();
+        const ImportedFile& imp = imports.get(base_dir / file.string(), import_where);
         const glm::dmat4 M = glm::translate(glm::dmat4(1.0), -origin) * make_matrix(t);
         std::vector<AreaTriangle> tris;
         for (const ImportedMesh& im : imp.meshes) {
@@ -243,10 +245,12 @@ AreaLight read_area_light(Object& o, const std::string& type, const std::filesys
                 tris.push_back({at(tr.x), at(flip ? tr.z : tr.y), at(flip ? tr.y : tr.z)});
         }
         return make_mesh_light(tris, p);
+    } catch (const FieldError&) {
+        throw;
     } catch (const InputError& e) {
         const std::string what = e.what();
         // Errors of the mesh import already name the file and path.
-        if (what.rfind(where.file, 0) == 0) throw;
+        if (!import_where.empty() && what.rfind(import_where, 0) == 0) throw;
         where.fail(what);
     }
 }
@@ -546,7 +550,7 @@ struct Loader {
             Field f = o["file"];
             const std::filesystem::path path = base_dir / f.string();
             scene.inputs.push_back({"mesh file", file + ": " + f.path, path.string()});
-            const ImportedFile& imp = imports.get(path, file + ": " + f.path);
+            const ImportedFile& imp = imports.get(path, f.where());
             if (imp.skipped_nonfinite)
                 scene.warnings.push_back(where + ": skipped " + std::to_string(imp.skipped_nonfinite) +
                                          " triangles with NaN or Inf vertices");
@@ -577,21 +581,34 @@ struct Loader {
 }  // namespace
 
 Scene load_scene_json(Json j, const std::string& label, const std::filesystem::path& base_dir, const LoadOptions& options) {
-    for (const std::string& a : options.overrides) apply_override(j, a);
+    std::vector<ValueOrigin> origins;
+    for (const std::string& a : options.overrides) {
+        const std::string path = apply_override(j, a);
+        origins.push_back({path, "--set " + a});
+    }
+    // Where image is not an object, reading it reports that.
+    if (options.spp && j.is_object() && (!j.contains("image") || j["image"].is_object())) {
+        j["image"]["spp"] = *options.spp;
+        origins.push_back({"image.spp", "--spp " + std::to_string(*options.spp)});
+    }
     if (options.shading) {
         // --shading replaces the algorithm everywhere, options stay as written.
         static const char* names[] = {"flat", "gouraud", "phong"};
-        auto force = [&](Json& node) {
+        const std::string option = std::string("--shading ") + names[int(*options.shading)];
+        auto force = [&](Json& node, const std::string& path) {
             if (node.is_object() && node.contains("algorithm")) node["algorithm"] = names[int(*options.shading)];
             else node = names[int(*options.shading)];
+            origins.push_back({path, option});
         };
         if (j.is_object()) {
-            force(j["shading"]);
+            force(j["shading"], "shading");
             if (j.contains("objects") && j["objects"].is_array())
-                for (Json& o : j["objects"])
-                    if (o.is_object() && o.contains("shading")) force(o["shading"]);
+                for (std::size_t i = 0; i < j["objects"].size(); ++i)
+                    if (Json& o = j["objects"][i]; o.is_object() && o.contains("shading"))
+                        force(o["shading"], index_path("objects", i) + ".shading");
         }
     }
+    const ValueOrigins scope(std::move(origins));
 
     Scene scene;
     scene.path = label;

@@ -14,6 +14,9 @@ namespace glanz {
 
 struct LoadOptions {
     std::vector<std::string> overrides;  // --set KEY=VALUE, in order
+    // --spp and --shading, applied after the overrides. Errors in the values
+    // that these options set name the option, not the file.
+    std::optional<int> spp;                   // --spp: image.spp
     std::optional<ShadingAlgorithm> shading;  // --shading: every object's algorithm
     MeshImportParams mesh_import;             // how mesh files are read (in a helper process by default)
     std::size_t max_triangles = max_scene_triangles;  // the scene's total (lower only to test the limit)

@@ -2,16 +2,49 @@
 
 #include "scene/json_text.h"
 
+#include <algorithm>
 #include <charconv>
 
 namespace glanz {
 
-void apply_override(Json& scene, const std::string& assignment) {
+std::vector<JsonPathPart> split_json_path(const std::string& key) {
+    std::vector<JsonPathPart> parts;
+    std::size_t i = 0;
+    while (i < key.size() || parts.empty()) {
+        if (i < key.size() && key[i] == '[') {
+            const auto close = key.find(']', i);
+            if (close == std::string::npos) throw InputError("unclosed [ in the key");
+            const std::string index = key.substr(i + 1, close - i - 1);
+            if (index.empty() || index.find_first_not_of("0123456789") != std::string::npos)
+                throw InputError("[" + index + "] is not an array index");
+            parts.push_back({index, true});
+            i = close + 1;
+            continue;
+        }
+        if (!parts.empty()) {
+            if (key[i] != '.') throw InputError("expected . or [ after " + key.substr(0, i));
+            ++i;
+        }
+        const auto end = std::min(key.find_first_of(".[", i), key.size());
+        if (end == i) throw InputError("empty component in the key");
+        parts.push_back({key.substr(i, end - i), false});
+        i = end;
+    }
+    return parts;
+}
+
+std::string apply_override(Json& scene, const std::string& assignment) {
     auto fail = [&](const std::string& what) { throw InputError("--set " + assignment + ": " + what); };
     const auto eq = assignment.find('=');
     if (eq == std::string::npos || eq == 0) fail("expected KEY=VALUE");
     const std::string key = assignment.substr(0, eq);
     const std::string text = assignment.substr(eq + 1);
+    std::vector<JsonPathPart> parts;
+    try {
+        parts = split_json_path(key);
+    } catch (const InputError& e) {
+        fail(e.what());
+    }
 
     // JSON, checked as the scene file is (depth, duplicate keys), or else a
     // plain string.
@@ -19,32 +52,33 @@ void apply_override(Json& scene, const std::string& assignment) {
 
     Json* node = &scene;
     std::string walked;
-    std::size_t start = 0;
-    while (true) {
-        const auto dot = key.find('.', start);
-        const std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-        if (part.empty()) fail("empty component in the key");
-        const bool last = dot == std::string::npos;
+    for (std::size_t k = 0; k < parts.size(); ++k) {
+        const JsonPathPart& part = parts[k];
+        const bool last = k + 1 == parts.size();
+        const std::string here = walked.empty() ? std::string("the scene") : walked;
         if (node->is_array()) {
             std::size_t index = 0;
-            const auto [p, ec] = std::from_chars(part.data(), part.data() + part.size(), index);
-            if (ec != std::errc() || p != part.data() + part.size())
-                fail((walked.empty() ? std::string("the scene") : walked) + " is an array; \"" + part +
-                     "\" is not an index");
-            if (index >= node->size())
-                fail(walked + " has " + std::to_string(node->size()) + " entries, no index " + part);
+            const auto [p, ec] = std::from_chars(part.text.data(), part.text.data() + part.text.size(), index);
+            if (ec != std::errc() || p != part.text.data() + part.text.size())
+                fail(here + " is an array; \"" + part.text + "\" is not an index");
+            const std::size_t n = node->size();
+            if (index > n)
+                fail(here + " has " + std::to_string(n) + (n == 1 ? " entry" : " entries") + ", no index " + part.text +
+                     " (" + std::to_string(n) + " appends)");
+            if (index == n) node->push_back(last ? Json() : Json::object());
             node = &(*node)[index];
+            walked = index_path(walked, index);
         } else if (node->is_object()) {
-            if (!node->contains(part) && !last) (*node)[part] = Json::object();
-            node = &(*node)[part];
+            if (part.bracketed) fail(here + " is an object; [" + part.text + "] indexes arrays only");
+            if (!node->contains(part.text) && !last) (*node)[part.text] = Json::object();
+            node = &(*node)[part.text];
+            walked = join_path(walked, part.text);
         } else {
-            fail(walked + " is a " + std::string(node->type_name()) + ", it has no member \"" + part + "\"");
+            fail(here + " is a " + std::string(node->type_name()) + ", it has no member \"" + part.text + "\"");
         }
-        walked += (walked.empty() ? "" : ".") + part;
-        if (last) break;
-        start = dot + 1;
     }
     *node = std::move(value);
+    return walked;
 }
 
 }  // namespace glanz

@@ -1,17 +1,33 @@
 #pragma once
 // --set KEY=VALUE: change any scene value by its JSON path before the scene
 // is read, so experiments can sweep without editing files.
-//   lights.1.intensity=5     image.width=320     materials.white.diffuse=[1,0,0]
-// Numbers in the path index arrays. VALUE is parsed as JSON; if it is not
-// valid JSON it is taken as a string (shading=flat). A missing object key is
-// created (and then checked like any key of the file); an array index must exist.
+//   lights.1.intensity=5   lights[1].intensity=5   image.width=320   materials.white.diffuse=[1,0,0]
+// A path is written as the error messages print it (lights[1].cutoff) or
+// with dots only (lights.1.cutoff), or mixed. A component of digits after
+// a dot indexes an array, and is a key of an object; [n] indexes arrays
+// only. VALUE is parsed as JSON; if it is not valid JSON it is taken as a
+// string (shading=flat). A missing object key is created (and then checked
+// like any key of the file); an array index must exist, or be the array's
+// length, which appends.
 #include "scene/json_fields.h"
 
 #include <string>
+#include <vector>
 
 namespace glanz {
 
-// Applies one override to `scene`. Errors name the override.
-void apply_override(Json& scene, const std::string& assignment);
+// One component of a JSON path: a key or index, and whether it was written [n].
+struct JsonPathPart {
+    std::string text;
+    bool bracketed = false;
+};
+
+// Splits "lights[1].cutoff" or "lights.1.cutoff". Throws InputError (the
+// message without a prefix) for an empty component or an unclosed bracket.
+std::vector<JsonPathPart> split_json_path(const std::string& key);
+
+// Applies one override to `scene` and returns the path of the value it set
+// as Field::path spells it ("lights[1].cutoff"). Errors name the override.
+std::string apply_override(Json& scene, const std::string& assignment);
 
 }  // namespace glanz

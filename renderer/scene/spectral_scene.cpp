@@ -42,6 +42,8 @@ template <class F>
 auto at_field(const Field& f, F&& fn) {
     try {
         return fn();
+    } catch (const FieldError&) {
+        throw;
     } catch (const InputError& e) {
         const std::string what = e.what();
         if (what.rfind(f.file + ":", 0) == 0) throw;  // already names the place
