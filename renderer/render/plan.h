@@ -4,6 +4,7 @@
 #include "accel/accel.h"
 #include "scene/scene.h"
 
+#include <optional>
 #include <string>
 
 namespace glanz {
@@ -28,6 +29,14 @@ Plan make_plan(const Scene& scene);
 // The BVH's triangle test as the scene chooses it ("triangles"). Everything
 // that renders a loaded scene builds its Accel with these options.
 Accel::Options accel_options(const Scene& scene);
+
+struct Bounds {
+    dvec3 min, max;
+};
+
+// The box around every mesh vertex and exact sphere, in world coordinates;
+// none for a scene without geometry.
+std::optional<Bounds> world_bounds(const Scene& scene);
 
 // A human-readable account of the plan, for `glanz info`.
 std::string describe(const Scene& scene, const Plan& plan);
