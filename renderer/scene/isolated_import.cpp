@@ -75,7 +75,10 @@ void write_file(Writer& w, const ImportedFile& f) {
     w.u64(f.skipped_nonfinite);
     w.u64(f.skipped_non_triangles);
     w.u64(f.materials.size());
-    for (const Material& m : f.materials) write_material(w, m);
+    for (std::size_t i = 0; i < f.materials.size(); ++i) {
+        write_material(w, f.materials[i]);
+        w.str(i < f.textures.size() ? f.textures[i] : std::string());
+    }
     w.u64(f.meshes.size());
     for (const ImportedMesh& im : f.meshes) {
         w.u64(std::uint64_t(std::int64_t(im.material_slot)));
@@ -173,7 +176,10 @@ ImportedFile read_file(Reader& r) {
     f.skipped_non_triangles = r.u64();
     // Counts are read one element at a time, so a garbage count ends in
     // "ended early" without allocating for it.
-    for (std::uint64_t n = r.u64(); n > 0; --n) f.materials.push_back(read_material(r));
+    for (std::uint64_t n = r.u64(); n > 0; --n) {
+        f.materials.push_back(read_material(r));
+        f.textures.push_back(r.str());
+    }
     for (std::uint64_t n = r.u64(); n > 0; --n) {
         ImportedMesh im;
         const auto slot = std::int64_t(r.u64());

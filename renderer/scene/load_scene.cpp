@@ -418,6 +418,8 @@ struct Loader {
     MeshImportCache imports;
     std::size_t max_triangles = max_scene_triangles;
     std::size_t triangles = 0;  // so far, against max_triangles
+    std::set<std::string> warned_textures;  // mesh files whose texture maps were warned about
+    bool warned_exact_shading = false;
 
     int fallback_material() {
         if (default_material < 0) {
@@ -518,6 +520,16 @@ struct Loader {
             // when a sweep switches a sphere to exact with --set.
             const bool exact = o.has("exact") && o["exact"].boolean();
             if (exact) {
+                const Shading sh = c.shading.value_or(default_shading);
+                if (sh.algorithm != ShadingAlgorithm::phong && !warned_exact_shading) {
+                    warned_exact_shading = true;
+                    const std::string p = o.has("shading") ? join_path(o.path(), "shading") : "shading";
+                    const ValueOrigin* from = ValueOrigins::of(p);
+                    scene.warnings.push_back(where + ": " + (sh.algorithm == ShadingAlgorithm::flat ? "flat" : "gouraud") +
+                                             " shading" + (from ? " (" + from->option + ")" : std::string()) +
+                                             " changes nothing on exact spheres: they have no facets and are lit per "
+                                             "pixel (warned once)");
+                }
                 const vec3 s = c.transform.scale;
                 if (s.x != s.y || s.y != s.z) o["scale"].fail("an exact sphere takes a uniform scale");
                 Sphere sp;
@@ -557,6 +569,7 @@ struct Loader {
             if (imp.skipped_non_triangles)
                 scene.warnings.push_back(where + ": ignored " + std::to_string(imp.skipped_non_triangles) + " points and lines");
             std::vector<int> slot_material(imp.materials.size(), -1);
+            std::string textures;  // of the file's materials that are used
             for (const ImportedMesh& im : imp.meshes) {
                 int mat = material;
                 if (mat < 0 && im.material_slot >= 0) {
@@ -564,12 +577,20 @@ struct Loader {
                     if (sm < 0) {
                         sm = int(scene.materials.size());
                         scene.materials.push_back(imp.materials[im.material_slot]);
+                        if (const std::string& t = imp.textures[im.material_slot]; !t.empty())
+                            textures += (textures.empty() ? "" : "; ") + std::string("material ") +
+                                        imp.materials[im.material_slot].name + " (" + t + ")";
                     }
                     mat = sm;
                 }
                 const bool has_normals = !im.mesh.normals.empty();
                 add_mesh(im.mesh, c, mat >= 0 ? mat : fallback_material(), has_normals, where);
             }
+            // Once per file: another object with the same file adds nothing to know.
+            if (!textures.empty() && warned_textures.insert(path.string()).second)
+                scene.warnings.push_back(where + ": " + path.string() +
+                                         ": texture maps are not applied (glanz has no textures), only the colours: " +
+                                         textures);
         } else {
             o["shape"].fail("must be one of sphere, quad, box, mesh, got \"" + shape + "\"");
         }

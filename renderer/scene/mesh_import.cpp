@@ -74,6 +74,22 @@ Material convert_material(const aiMaterial& am, const std::string& prefix, const
     return m;
 }
 
+// The texture maps of a material as Assimp reports them (an OBJ's map_Kd,
+// a glTF's baseColorTexture), each path once.
+std::string texture_maps(const aiMaterial& am) {
+    std::string out;
+    std::set<std::string> seen;
+    for (int t = aiTextureType_DIFFUSE; t <= AI_TEXTURE_TYPE_MAX; ++t) {
+        const auto type = aiTextureType(t);
+        for (unsigned k = 0; k < am.GetTextureCount(type); ++k) {
+            aiString path;
+            if (am.GetTexture(type, k, &path) != AI_SUCCESS || !seen.insert(path.C_Str()).second) continue;
+            out += (out.empty() ? "" : ", ") + std::string(aiTextureTypeToString(type)) + " " + path.C_Str();
+        }
+    }
+    return out;
+}
+
 // Assimp's OFF and PLY readers trust the counts in the header: a 300-byte
 // file that promises 3e9 vertices makes them allocate gigabytes, and a PLY
 // header without end_header can keep the reader busy for minutes. Check the
@@ -263,8 +279,10 @@ ImportedFile import_in_process(const std::filesystem::path& file, const std::str
     ImportedFile out;
     const std::string prefix = file.filename().string() + ":";
     const std::set<std::string> obj_ka = ext == ".obj" ? mtl_materials_with_ka(file) : std::set<std::string>{};
-    for (unsigned i = 0; i < s->mNumMaterials; ++i)
+    for (unsigned i = 0; i < s->mNumMaterials; ++i) {
         out.materials.push_back(convert_material(*s->mMaterials[i], prefix, ext == ".obj" ? &obj_ka : nullptr));
+        out.textures.push_back(texture_maps(*s->mMaterials[i]));
+    }
 
     for (unsigned mi = 0; mi < s->mNumMeshes; ++mi) {
         const aiMesh& am = *s->mMeshes[mi];

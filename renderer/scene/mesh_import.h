@@ -24,6 +24,9 @@ struct ImportedMesh {
 struct ImportedFile {
     std::vector<ImportedMesh> meshes;
     std::vector<Material> materials;  // from the file (MTL Ka/Kd/Ks/Ns, ...)
+    // index = materials: the texture maps a material names, which glanz
+    // does not apply ("diffuse wood.png, normals bump.png"); empty if none.
+    std::vector<std::string> textures;
     std::size_t skipped_nonfinite = 0;   // triangles with a NaN/Inf vertex
     std::size_t skipped_non_triangles = 0;  // points and lines
 };
