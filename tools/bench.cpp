@@ -289,11 +289,12 @@ struct Args {
     int profile_variant = 0;  // glanz, raw1, raw8, raw16
 };
 
+constexpr const char* usage =
+    "usage: bench [--runs N] [--threads T] [--size WxH]... [--scene FILE] [--csv FILE] "
+    "[--shadow-rule glanz|ng] [--profile N [--variant glanz|raw1|raw8|raw16|gouraud|flat]]\n";
+
 [[noreturn]] void usage_error(const std::string& what) {
-    std::fprintf(stderr,
-                 "bench: %s\nusage: bench [--runs N] [--threads T] [--size WxH]... [--scene FILE] [--csv FILE] "
-                 "[--shadow-rule glanz|ng] [--profile N [--variant glanz|raw1|raw8|raw16|gouraud|flat]]\n",
-                 what.c_str());
+    std::fprintf(stderr, "bench: %s\n%s", what.c_str(), usage);
     std::exit(2);
 }
 
@@ -338,7 +339,10 @@ Args parse_args(int argc, char** argv) {
             if (a.profile_variant < 0)
                 usage_error("--variant: expected glanz, raw1, raw8, raw16, gouraud or flat, got \"" + v + "\"");
         } else if (flag == "--help" || flag == "-h") {
-            usage_error("help");
+            std::fputs(usage, stdout);
+            std::printf("\nTimes glanz's render against raw Embree calls on the same rays, per image size\n"
+                        "(default 640x480 and 1920x1080), %d runs each by default.\n", Args{}.runs);
+            std::exit(0);
         } else {
             usage_error("unknown argument \"" + flag + "\"");
         }

@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <string_view>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -109,8 +110,15 @@ Film mosaic(const std::vector<std::pair<const Film*, const Film*>>& rows_of, int
 }  // namespace
 
 int main(int argc, char** argv) {
-    if (argc != 2) {
-        std::fprintf(stderr, "usage: tcs_chart OUT_DIR\n");
+    const char* usage = "usage: tcs_chart OUT_DIR\n";
+    if (argc == 2 && (std::string_view(argv[1]) == "--help" || std::string_view(argv[1]) == "-h")) {
+        std::printf("%s\nRenders the 14 CIE test colour samples under D65, A, F2 and F11 in RGB and in the\n"
+                    "spectral mode and writes OUT_DIR/tcs_delta_e.md (CIEDE2000 per patch and the time\n"
+                    "ratios), tcs_chart.png and cornell_rgb_vs_spectral.png.\n", usage);
+        return 0;
+    }
+    if (argc != 2 || argv[1][0] == '-') {
+        std::fprintf(stderr, "%s", usage);
         return 2;
     }
     const std::string out_dir = argv[1];
