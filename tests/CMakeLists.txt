@@ -7,6 +7,9 @@ target_compile_definitions(glanz_tests PRIVATE
   GLANZ_EXE="$<TARGET_FILE:glanz>"
   GLANZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(glanz_tests glanz)
+# The tools' --help is tested too.
+target_compile_definitions(glanz_tests PRIVATE BENCH_EXE="$<TARGET_FILE:bench>" TCS_CHART_EXE="$<TARGET_FILE:tcs_chart>")
+add_dependencies(glanz_tests bench tcs_chart)
 # A stand-in for glanz-import that crashes, hangs or lies on request.
 add_executable(fake_importer fake_importer.cpp)
 target_link_libraries(fake_importer PRIVATE glanz_core)

@@ -687,3 +687,272 @@ TEST(Cli, StatsMayNotReplaceAFileTheSceneReads) {
     EXPECT_EQ(run_glanz(render + quoted(w.dir / "stats.json")).exit_code, 0);
     EXPECT_TRUE(fs::exists(w.dir / "stats.json"));
 }
+
+// Each command prints its own usage for --help and -h, to standard output
+// with status 0; the overview stays with `glanz --help`.
+TEST(Cli, EachCommandHasItsOwnHelp) {
+    struct Case {
+        std::string command;
+        std::vector<std::string> has, lacks;
+    };
+    const std::vector<Case> cases = {
+        {"render", {"-o, --output", "--spp", "--shading", "--set", "--threads", "--stats", "--quiet", "{stem}", "--help"}, {"glanz ies"}},
+        {"info", {"--spp", "--shading", "--set", "--help", "bounding box"}, {"--threads", "--stats", "--quiet"}},
+        {"ies", {"-o, --output", "polar", "--help"}, {"--spp", "--set"}},
+    };
+    for (const Case& c : cases)
+        for (const char* flag : {"--help", "-h"}) {
+            const CliResult r = run_glanz(c.command + " " + flag);
+            EXPECT_EQ(r.exit_code, 0) << c.command << " " << flag << ": " << r.err;
+            EXPECT_EQ(r.err, "");
+            EXPECT_EQ(r.out.rfind("Usage: glanz " + c.command + " ", 0), 0u) << r.out;
+            for (const std::string& p : c.has) expect_contains(r.out, p);
+            for (const std::string& p : c.lacks) EXPECT_EQ(r.out.find(p), std::string::npos) << c.command << ": " << p;
+            // Help wins over whatever else is wrong on the line.
+            EXPECT_EQ(run_glanz(c.command + " --frobnicate=1 " + flag).exit_code, 2);
+            EXPECT_EQ(run_glanz(c.command + " x.json " + flag).exit_code, 0);
+        }
+    const CliResult overview = run_glanz("--help");
+    EXPECT_EQ(overview.out.rfind("glanz - ", 0), 0u);
+    expect_contains(overview.out, "glanz COMMAND --help");
+    EXPECT_EQ(run_glanz("help render").out, run_glanz("render --help").out);
+    // A bad option points at the command's usage.
+    expect_contains(run_glanz("info x.json --threads 2").err, "Run 'glanz info --help' for usage.");
+}
+
+// The tools' --help prints their usage with status 0 and touches nothing
+// (tcs_chart took it as its output folder).
+TEST(Cli, ToolsHaveHelp) {
+    for (const char* exe : {BENCH_EXE, TCS_CHART_EXE}) {
+        const TempDir dir;
+        const std::string name = fs::path(exe).filename().string();
+        for (const char* flag : {"--help", "-h"}) {
+            const std::string cmd = "cd " + quoted(dir.path()) + " && '" + exe + "' " + flag + " >out.txt 2>err.txt";
+            const int status = std::system(cmd.c_str());
+            EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << name << " " << flag;
+            expect_contains(read_bytes(dir / "out.txt"), "usage: " + name);
+            EXPECT_EQ(read_bytes(dir / "err.txt"), "");
+            EXPECT_EQ(listing(dir.path()), (std::set<std::string>{"out.txt", "err.txt"}));
+        }
+    }
+}
+
+// --opt=value for every option with a value, and -oFILE, give the image
+// and stats of the spaced form.
+TEST(Cli, OptionValuesAfterAnEqualsSign) {
+    const Workspace w;
+    const std::string s = quoted(w.scene);
+    const fs::path a = w.dir / "a.exr", b = w.dir / "b.exr", c = w.dir / "c.exr";
+    const CliResult spaced = run_glanz("render " + s + " --quiet -o " + quoted(a) + " --spp 4 --threads 2 --set image.width=24 " +
+                                       "--shading gouraud --stats -");
+    ASSERT_EQ(spaced.exit_code, 0) << spaced.err;
+    const CliResult equals = run_glanz("render " + s + " --quiet --output=" + quoted(b) + " --spp=4 --threads=2 " +
+                                       "--set=image.width=24 --shading=gouraud --stats=-");
+    ASSERT_EQ(equals.exit_code, 0) << equals.err;
+    ASSERT_EQ(run_glanz("render " + s + " --quiet -o" + quoted(c) + " --spp=4 --set=image.width=24 --shading=gouraud").exit_code, 0);
+    const nlohmann::json js = nlohmann::json::parse(equals.out);
+    EXPECT_EQ(js["spp"], 4);
+    EXPECT_EQ(js["threads"], 2);
+    EXPECT_EQ(js["width"], 24);
+    EXPECT_EQ(js["vertex_evaluations"], nlohmann::json::parse(spaced.out)["vertex_evaluations"]);
+    EXPECT_GT(js["vertex_evaluations"].get<double>(), 0);  // Gouraud: lit at the vertices
+    int ca = 0, cb = 0, cc = 0;
+    const std::vector<float> pa = read_exr_pixels(a, ca), pb = read_exr_pixels(b, cb), pc = read_exr_pixels(c, cc);
+    ASSERT_EQ(pa.size(), std::size_t(24 * 30 * 3));
+    EXPECT_TRUE(pa == pb);
+    EXPECT_TRUE(pa == pc);
+    // A flag without a value takes none; a value-less option still needs one.
+    struct Case {
+        std::string args, part;
+    };
+    for (const Case& k : {Case{"--quiet=1", "--quiet takes no value"}, Case{"--spp=", "--spp: expected a square number"},
+                          Case{"--threads=0", "--threads: expected an integer in [1, 4096]"},
+                          Case{"--shading=toon", "--shading: expected flat, gouraud or phong, got \"toon\""},
+                          Case{"--output=" + quoted(b), "--output given twice"}, Case{"--sett=x=1", "unknown option \"--sett=x=1\""}}) {
+        const CliResult r = run_glanz("render " + s + " -o " + quoted(a) + " " + k.args);
+        EXPECT_EQ(r.exit_code, 2) << k.args;
+        expect_contains(r.err, k.part);
+    }
+    // After "--" every argument is a scene, even one that starts with '-'.
+    fs::copy_file(w.scene, w.dir / "-x.json");
+    const CliResult dash = run_glanz("render -o " + quoted(w.dir / "d.png") + " --quiet -- " + quoted(w.dir / "-x.json"));
+    EXPECT_EQ(dash.exit_code, 0) << dash.err;
+    EXPECT_TRUE(fs::exists(w.dir / "d.png"));
+}
+
+// Both spellings of a JSON path reach the same value, and an index equal to
+// a list's length appends to it.
+TEST(Cli, SetAcceptsBothPathSpellingsAndAppends) {
+    const Workspace w;
+    std::vector<std::vector<float>> images;
+    for (const char* set : {"'lights[1].intensity=3'", "lights.1.intensity=3", "'lights[1].position[1]=2' --set lights.1.intensity=3"}) {
+        const fs::path out = w.dir / ("p" + std::to_string(images.size()) + ".exr");
+        const CliResult r = run_glanz("render " + quoted(w.scene) + " --quiet -o " + quoted(out) + " --set " + set);
+        ASSERT_EQ(r.exit_code, 0) << set << ": " << r.err;
+        int ch = 0;
+        images.push_back(read_exr_pixels(out, ch));
+    }
+    EXPECT_TRUE(images[0] == images[1]);
+    EXPECT_FALSE(images[0] == images[2]);  // the light moved
+    CliResult r = run_glanz("info " + quoted(w.scene) + " --set 'lights[3]={\"type\": \"directional\", \"direction\": [0, -1, 0]}'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    expect_contains(r.out, "1 ambient, 1 point, 1 directional, 1 spot");
+    r = run_glanz("info " + quoted(w.scene) + " --set 'lights[4].type=point'");
+    EXPECT_EQ(r.exit_code, 2);
+    expect_contains(r.err, "--set lights[4].type=point: lights has 3 entries, no index 4 (3 appends)");
+}
+
+// An error in a value that --set, --spp or --shading put there names the
+// option, and the scene it was applied to; the scene's own errors name
+// the file, whatever else was set.
+TEST(Cli, ErrorsInOptionValuesNameTheOption) {
+    const Workspace w;
+    const std::string s = w.scene.string();
+    struct Case {
+        std::string args, message;
+    };
+    const std::vector<Case> cases = {
+        {"--set 'lights[2].cutoff=200'", "glanz: error: --set lights[2].cutoff=200 on " + s + ": lights[2].cutoff: must be in (0, 90], got 200\n"},
+        {"--set lights.2.cutoff=200", "glanz: error: --set lights.2.cutoff=200 on " + s + ": lights[2].cutoff: must be in (0, 90], got 200\n"},
+        {"--set 'lights[2]={\"type\": \"spot\"}'",
+         "glanz: error: --set lights[2]={\"type\": \"spot\"} on " + s + ": lights[2]: missing required key \"position\"\n"},
+        {"--set 'lights[1]={\"type\": \"point\", \"position\": [0, 1, \"x\"]}'",
+         "glanz: error: --set lights[1]={\"type\": \"point\", \"position\": [0, 1, \"x\"]} on " + s +
+             ": lights[1].position[2]: must be a number, got \"x\"\n"},
+        {"--set 'lights[1].color=1'", "glanz: error: --set lights[1].color=1 on " + s + ": lights[1].color: unknown key (expected one of: "},
+        {"--set 'shading={\"algorithm\": \"gouraud\", \"interpolation\": \"screen\"}' --shading phong",
+         "glanz: error: --shading phong on " + s + ": shading.interpolation: is an option of Gouraud shading\n"},
+        {"--set objects.1.file=missing.obj --set 'objects[1].shape=mesh'", "glanz: error: --set objects.1.file=missing.obj on " + s + ": objects[1].file: "},
+    };
+    for (const Case& c : cases) {
+        const CliResult r = run_glanz("info " + quoted(w.scene) + " " + c.args);
+        EXPECT_EQ(r.exit_code, 2) << c.args;
+        EXPECT_EQ(r.err.substr(0, c.message.size()), c.message) << c.args;
+    }
+    // The file's own error, with an unrelated --set.
+    const fs::path bad = w.write("cutoff.json", R"({"lights": [{"type": "spot", "position": [0, 4, 0], "direction": [0, -1, 0], "cutoff": 120}]})");
+    const CliResult r = run_glanz("info " + quoted(bad) + " --set image.width=8 --spp 4 --shading flat");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err, "glanz: error: " + bad.string() + ": lights[0].cutoff: must be in (0, 90], got 120\n");
+}
+
+// Several scenes in one call: each image as its own call makes it; a
+// failure is reported, the later scenes still render, and the status is
+// the first failure's. Without {stem} in -o several scenes are refused.
+TEST(Cli, SeveralScenesInOneCall) {
+    const Workspace w;
+    const fs::path a = w.write("a.json", good_scene);
+    std::string other = good_scene;
+    other.replace(other.find("\"height\": 30}"), 13, "\"height\": 30, \"background\": 0.25}");
+    const fs::path b = w.write("b.json", other);
+    const fs::path bad = w.write("bad.json", R"({"image": {"spp": 2}})");
+    fs::create_directory(w.dir / "one");
+    fs::create_directory(w.dir / "all");
+    for (const fs::path& p : {a, b})
+        ASSERT_EQ(run_glanz("render " + quoted(p) + " --quiet -o " + quoted(w.dir / "one" / (p.stem().string() + ".png"))).exit_code, 0);
+    CliResult r = run_glanz("render " + quoted(a) + " " + quoted(b) + " --quiet -o " + quoted(w.dir / "all" / "{stem}.png") +
+                            " --stats " + quoted(w.dir / "all" / "{stem}.json"));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(listing(w.dir / "all"), (std::set<std::string>{"a.png", "b.png", "a.json", "b.json"}));
+    for (const char* n : {"a.png", "b.png"}) EXPECT_TRUE(read_bytes(w.dir / "all" / n) == read_bytes(w.dir / "one" / n)) << n;
+    EXPECT_FALSE(read_bytes(w.dir / "all" / "a.png") == read_bytes(w.dir / "all" / "b.png"));
+    fs::remove_all(w.dir / "all");
+    fs::create_directory(w.dir / "all");
+    r = run_glanz("render " + quoted(a) + " " + quoted(bad) + " " + quoted(b) + " --quiet -o " + quoted(w.dir / "all" / "{stem}.png"));
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err, "glanz: error: " + bad.string() + ": image.spp: must be a square number (n·n stratified samples), got 2\n");
+    EXPECT_EQ(listing(w.dir / "all"), (std::set<std::string>{"a.png", "b.png"}));
+    struct Case {
+        std::string args, message;
+    };
+    const std::string out = quoted(w.dir / "x.png");
+    for (const Case& c : {Case{"-o " + out, "glanz: -o " + (w.dir / "x.png").string() + ": with 2 scenes the name must contain {stem}\n"},
+                          Case{"-o " + quoted(w.dir / "{stem}.png") + " --stats " + quoted(w.dir / "s.json"), "with 2 scenes the name must contain {stem} (or be '-')"},
+                          Case{"-o " + quoted(w.dir / "x{stem}.png") + " " + quoted(w.dir / "all" / "a.json"), "would both write"}}) {
+        r = run_glanz("render " + quoted(a) + " " + quoted(b) + " --quiet " + c.args);
+        EXPECT_EQ(r.exit_code, 2) << c.args;
+        expect_contains(r.err, c.message);
+    }
+    EXPECT_FALSE(fs::exists(w.dir / "x.png"));
+}
+
+// info states the camera, the bounding box in world coordinates, the
+// colour mode with its wavelengths and passes, the tone map and each area
+// light's sampling.
+TEST(Cli, InfoShowsCostAndFraming) {
+    const Workspace w;
+    CliResult r = run_glanz("info " + quoted(w.scene));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    // The horizontal field of view: 2·atan(tan(20°)·4/3) = 51.774°.
+    expect_contains(r.out, "camera:     perspective, eye [0, 1.5, 5], target [0, 0.5, 0], up [0, 1, 0], fovy 40 deg "
+                           "(horizontal 51.774), 40x30 pixels\n");
+    // The exact sphere reaches x = −1.5, the tessellated one x = 1.5 (a
+    // vertex at u = 0), the poles y = 0 and 1, the equator z = ±0.5.
+    expect_contains(r.out, "bounds:     [-1.5, 0, -0.5] to [1.5, 1, 0.5], size [3, 1, 1]\n");
+    expect_contains(r.out, "color:      RGB\n");
+    expect_contains(r.out, "tonemap:    clamp");
+    // Moved by 1000: the exact sphere spans x in [998.5, 999.5]; the box starts at −0.3.
+    r = run_glanz("info " + quoted(w.scene) + " --set objects.0.translate=[1000,0,0] --set output.tonemap=preserve-hue");
+    expect_contains(r.out, "bounds:     [-0.3, 0, -0.5] to [999.5, 1, 0.5], size [999.8, 1, 1]\n");
+    expect_contains(r.out, "tonemap:    preserve-hue");
+    // (830 − 360)/5 + 1 = 95 wavelengths in groups of 16: 6 passes; 48 in 3 at 10 nm.
+    r = run_glanz("info " + quoted(w.scene) + " --set color=spectral");
+    expect_contains(r.out, "color:      spectral, 95 wavelengths per sample (5 nm bins), 6 passes per camera ray");
+    r = run_glanz("info " + quoted(w.scene) + " --set 'color={\"mode\": \"spectral\", \"wavelengths\": {\"bins\": 10}}'");
+    expect_contains(r.out, "48 wavelengths per sample (10 nm bins), 3 passes");
+    r = run_glanz("info " + quoted(w.scene) + " --set 'color={\"mode\": \"spectral\", \"wavelengths\": {\"stratified\": 8, \"seed\": 3}}'");
+    expect_contains(r.out, "spectral, 8 stratified wavelengths per sample (seed 3), 1 pass per camera ray");
+    r = run_glanz("info " + quoted(w.scene) + " --set camera.type=orthographic --set camera.height=3 " +
+                  "--set 'lights[3]={\"type\": \"quad\", \"corner\": [0, 3, 0], \"edge1\": [1, 0, 0], \"edge2\": [0, 0, 1], "
+                  "\"intensity\": 1, \"samples\": 10, \"sampling\": \"stratified\"}' " +
+                  "--set 'lights[4]={\"type\": \"disk\", \"center\": [0, 3, 0], \"normal\": [0, -1, 0], \"radius\": 1, "
+                  "\"intensity\": 1, \"samples\": 8, \"shadows\": false}'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    expect_contains(r.out, "orthographic, eye [0, 1.5, 5], target [0, 0.5, 0], up [0, 1, 0], view 4 x 3, 40x30 pixels");
+    // ⌈√10⌉ = 4: a 4×4 grid.
+    expect_contains(r.out, "  lights[3]: quad, stratified, 10 samples (taken as 4x4 = 16)\n");
+    expect_contains(r.out, "  lights[4]: disk, solid-angle, 8 samples, no shadows\n");
+}
+
+// A silent no-op gets one warning: flat or Gouraud shading on exact
+// spheres, and a mesh file's texture maps (once per file).
+TEST(Cli, SilentNoOpsAreWarnedOnce) {
+    const Workspace w;
+    auto count = [](const std::string& text, const std::string& part) {
+        int n = 0;
+        for (auto k = text.find(part); k != std::string::npos; k = text.find(part, k + 1)) ++n;
+        return n;
+    };
+    const std::string two_exact = " --set 'objects[3]={\"shape\": \"sphere\", \"exact\": true, \"center\": [0, 2, 0]}'";
+    CliResult r = run_glanz("info " + quoted(w.scene) + " --shading flat" + two_exact);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(count(r.out, "changes nothing on exact spheres"), 1) << r.out;
+    expect_contains(r.out, "objects[0]: flat shading (--shading flat) changes nothing on exact spheres");
+    r = run_glanz("info " + quoted(w.scene) + " --set shading=gouraud");
+    EXPECT_EQ(count(r.out, "gouraud shading (--set shading=gouraud) changes nothing on exact spheres"), 1) << r.out;
+    r = run_glanz("render " + quoted(w.scene) + " -o " + quoted(w.dir / "o.png") + " --shading gouraud");
+    EXPECT_EQ(count(r.err, "glanz: warning: " + w.scene.string() + ": objects[0]: gouraud shading"), 1) << r.err;
+    for (const char* quiet : {"--shading phong", "--shading flat --set objects.0.exact=false"})
+        EXPECT_EQ(count(run_glanz("info " + quoted(w.scene) + " " + quiet).out, "exact spheres:"), 0) << quiet;
+
+    w.write("tri.obj", "mtllib tri.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl wood\nf 1 2 3\n");
+    w.write("tri.mtl", "newmtl wood\nKd 0.5 0.3 0.1\nmap_Kd wood.png\n");
+    const fs::path scene = w.write("tex.json", R"({"objects": [{"shape": "mesh", "file": "tri.obj"},
+        {"shape": "mesh", "file": "tri.obj", "translate": [2, 0, 0]}]})");
+    r = run_glanz("info " + quoted(scene));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(count(r.out, "texture maps are not applied"), 1) << r.out;
+    expect_contains(r.out, (w.dir / "tri.obj").string() + ": texture maps are not applied (glanz has no textures), only the "
+                                                         "colours: material tri.obj:wood (Diffuse wood.png)");
+    // The object's own material replaces the file's: nothing is dropped.
+    r = run_glanz("info " + quoted(scene) + " --set 'materials={\"m\": {}}' --set objects.0.material=m --set objects.1.material=m");
+    EXPECT_EQ(count(r.out, "texture"), 0) << r.out;
+    // A glTF's baseColorTexture, as Assimp reports it.
+    const fs::path gltf = "/usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf";
+    if (!fs::exists(gltf)) GTEST_SKIP() << gltf << " is not installed (assimp-testmodels)";
+    const fs::path g = w.write("gltf.json", R"({"objects": [{"shape": "mesh", "file": ")" + gltf.string() + R"("}]})");
+    r = run_glanz("info " + quoted(g));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(count(r.out, "texture maps are not applied"), 1) << r.out;
+    expect_contains(r.out, "material BoxTextured.gltf:Texture (Diffuse CesiumLogoFlat.png)");
+}

@@ -49,10 +49,12 @@ constexpr const char* render_options = R"(  -o, --output FILE     the image to w
   --quiet               no progress bar and no warnings on stderr
 )";
 
-constexpr const char* value_forms = R"(An option's value is the next argument or follows '=' (--spp=4,
---output=out.png); -o also takes it attached (-oout.png). '--' ends the
-options: every later argument is a scene.
-)";
+// How an option takes its value, with an example of the command's options.
+std::string value_forms(const char* example, bool short_o = true) {
+    return std::string("An option's value is the next argument or follows '=' (") + example + ")" +
+           (short_o ? "; -o also\ntakes it attached (-oFILE)." : ".") +
+           " '--' ends the options: every later argument is\na file.\n";
+}
 
 constexpr const char* several_scenes = R"(Several scenes render one after another in one process, each with all the
 options, e.g. glanz render a.json b.json -o 'out/{stem}.png'. A scene that
@@ -90,7 +92,7 @@ Usage:
   glanz --help | --version
 
 render options:
-)") + render_options + scene_options + "\n" + value_forms + "\n" + several_scenes + "\n" + ies_description + "\n" +
+)") + render_options + scene_options + "\n" + value_forms("--spp=4, --output=FILE") + "\n" + several_scenes + "\n" + ies_description + "\n" +
            info_description + "\n" + outputs_and_status;
 }
 
@@ -100,15 +102,15 @@ std::string render_usage() {
 Renders each scene to an image.
 
 Options:
-)") + render_options + scene_options + "  -h, --help            this text\n\n" + value_forms + "\n" + several_scenes + "\n" +
+)") + render_options + scene_options + "  -h, --help            this text\n\n" + value_forms("--spp=4, --output=FILE") + "\n" + several_scenes + "\n" +
            outputs_and_status;
 }
 
 std::string info_usage() {
     return std::string(R"(Usage: glanz info SCENE.json [options]
 
-)") + info_description + "\nOptions:\n" + scene_options + "  -h, --help            this text\n\n" + value_forms + "\n" +
-           "Exit status: 0 success, 2 bad input, 1 internal failure.\n";
+)") + info_description + "\nOptions:\n" + scene_options + "  -h, --help            this text\n\n" +
+           value_forms("--spp=4, --set=KEY=VALUE", false) + "\n" + "Exit status: 0 success, 2 bad input, 1 internal failure.\n";
 }
 
 std::string ies_usage() {
@@ -120,7 +122,7 @@ Options:
                         the current directory)
   -h, --help            this text
 
-)" + value_forms + "\n" + outputs_and_status;
+)" + value_forms("--output=PLOT.png") + "\n" + outputs_and_status;
 }
 
 struct UsageError {

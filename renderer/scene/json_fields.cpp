@@ -40,7 +40,7 @@ std::string Field::where() const {
     const std::string shown_path = path.empty() ? std::string("(top level)") : path;
     const ValueOrigin* o = ValueOrigins::of(path);
     if (!o) return file + ": " + shown_path;
-    return o->option + " on " + file + (o->path == path ? std::string() : ": " + shown_path);
+    return o->option + " on " + file + ": " + shown_path;
 }
 
 void Field::fail(const std::string& what) const { throw FieldError(where() + ": " + what); }

@@ -62,7 +62,7 @@ struct Field {
     const std::string& file;
 
     // "scene.json: lights[1].cutoff", or for a value an option set
-    // "--set lights[1].cutoff=200 on scene.json".
+    // "--set lights.1.cutoff=200 on scene.json: lights[1].cutoff".
     std::string where() const;
     [[noreturn]] void fail(const std::string& what) const;  // throws FieldError
     std::string shown() const;  // the value, shortened, for messages

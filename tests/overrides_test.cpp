@@ -1,0 +1,101 @@
+// --set paths: both spellings (lights[1].cutoff and lights.1.cutoff, and
+// mixed), appending at index = length, and the errors; the origins that
+// make an error name the option.
+#include "scene/overrides.h"
+
+#include <gtest/gtest.h>
+
+using namespace glanz;
+
+namespace {
+
+Json two_lights() {
+    return Json::parse(R"({"lights": [{"type": "ambient", "intensity": 0.1},
+                                     {"type": "point", "position": [0, 1, 0], "color": [1, 2, 3]}],
+                          "materials": {"1": {"diffuse": 0.5}}})");
+}
+
+std::string error_of(Json& j, const std::string& assignment) {
+    try {
+        apply_override(j, assignment);
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+
+}  // namespace
+
+TEST(Overrides, BothSpellingsReachTheSameValue) {
+    for (const char* key : {"lights[1].intensity", "lights.1.intensity"}) {
+        Json j = two_lights();
+        EXPECT_EQ(apply_override(j, std::string(key) + "=3"), "lights[1].intensity") << key;
+        EXPECT_EQ(j["lights"][1]["intensity"], 3) << key;
+        EXPECT_EQ(j["lights"].size(), 2u);
+    }
+    for (const char* key : {"lights[1].position[1]", "lights.1.position.1", "lights[1].position.1", "lights.1.position[1]"}) {
+        Json j = two_lights();
+        EXPECT_EQ(apply_override(j, std::string(key) + "=7"), "lights[1].position[1]") << key;
+        EXPECT_EQ(j["lights"][1]["position"], Json::parse("[0, 7, 0]")) << key;
+    }
+    // After a dot, digits are a key of an object.
+    Json j = two_lights();
+    EXPECT_EQ(apply_override(j, "materials.1.diffuse=0.25"), "materials.1.diffuse");
+    EXPECT_EQ(j["materials"]["1"]["diffuse"], 0.25);
+}
+
+TEST(Overrides, IndexEqualToTheLengthAppends) {
+    for (const char* key : {"lights.2", "lights[2]"}) {
+        Json j = two_lights();
+        EXPECT_EQ(apply_override(j, std::string(key) + R"(={"type": "directional", "direction": [0, -1, 0]})"), "lights[2]");
+        ASSERT_EQ(j["lights"].size(), 3u);
+        EXPECT_EQ(j["lights"][2]["type"], "directional");
+        EXPECT_EQ(j["lights"][1]["type"], "point");
+    }
+    // Through the new entry to its key.
+    Json j = two_lights();
+    EXPECT_EQ(apply_override(j, "lights[2].type=point"), "lights[2].type");
+    EXPECT_EQ(j["lights"][2], Json::parse(R"({"type": "point"})"));
+}
+
+TEST(Overrides, ErrorsNameThePathAndTheLength) {
+    Json j = two_lights();
+    const Json before = j;
+    EXPECT_EQ(error_of(j, "lights[3].intensity=1"), "--set lights[3].intensity=1: lights has 2 entries, no index 3 (2 appends)");
+    EXPECT_EQ(error_of(j, "lights.9=1"), "--set lights.9=1: lights has 2 entries, no index 9 (2 appends)");
+    EXPECT_EQ(error_of(j, "materials[0].diffuse=1"), "--set materials[0].diffuse=1: materials is an object; [0] indexes arrays only");
+    EXPECT_EQ(error_of(j, "lights[x]=1"), "--set lights[x]=1: [x] is not an array index");
+    EXPECT_EQ(error_of(j, "lights[1=1"), "--set lights[1=1: unclosed [ in the key");
+    EXPECT_EQ(error_of(j, "lights..x=1"), "--set lights..x=1: empty component in the key");
+    EXPECT_EQ(error_of(j, "lights[1]x=1"), "--set lights[1]x=1: expected . or [ after lights[1]");
+    EXPECT_EQ(error_of(j, "lights.one=1"), "--set lights.one=1: lights is an array; \"one\" is not an index");
+    EXPECT_EQ(error_of(j, "lights[0].type.x=1"), "--set lights[0].type.x=1: lights[0].type is a string, it has no member \"x\"");
+    EXPECT_EQ(j, before);
+}
+
+// An error below a path that an option set names the option; a path that
+// only shares a prefix of characters (lights[10] and lights[1]) does not.
+TEST(Overrides, OriginsHoldTheirPathAndWhatIsBelowIt) {
+    const std::string file = "scene.json";
+    const Json v = 200;
+    auto message = [&](const std::string& path) {
+        try {
+            Field{v, path, file}.fail("bad");
+        } catch (const FieldError& e) {
+            return std::string(e.what());
+        }
+        return std::string("(no error)");
+    };
+    EXPECT_EQ(message("lights[1].cutoff"), "scene.json: lights[1].cutoff: bad");
+    {
+        const ValueOrigins scope({{"lights[1]", "--set lights[1]={...}"}, {"lights[1].cutoff", "--set lights.1.cutoff=200"},
+                                  {"image", "--set image={}"}});
+        EXPECT_EQ(message("lights[1].cutoff"), "--set lights.1.cutoff=200 on scene.json: lights[1].cutoff: bad");
+        EXPECT_EQ(message("lights[1].position[0]"), "--set lights[1]={...} on scene.json: lights[1].position[0]: bad");
+        EXPECT_EQ(message("lights[1]"), "--set lights[1]={...} on scene.json: lights[1]: bad");
+        EXPECT_EQ(message("lights[10].cutoff"), "scene.json: lights[10].cutoff: bad");
+        EXPECT_EQ(message("imagery"), "scene.json: imagery: bad");
+        EXPECT_EQ(message("lights"), "scene.json: lights: bad");
+    }
+    EXPECT_EQ(message("lights[1].cutoff"), "scene.json: lights[1].cutoff: bad");  // the scope ended
+}
