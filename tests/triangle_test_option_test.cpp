@@ -99,9 +99,10 @@ TEST(TriangleTestOption, SetOverridesAnAbsentAndAPresentKey) {
     EXPECT_EQ(b.triangles, TriangleTest::fast);
     EXPECT_EQ(Json::parse(b.settings_json)["triangles"], "fast");
 
+    // The bad value came from the override, so the message names it.
     lo.overrides = {"triangles=exact"};
     EXPECT_EQ(input_error_of([&] { scene_from_json(lit_sphere(), lo); }),
-              "test.json: triangles: must be one of robust, watertight, fast, got \"exact\"");
+              "--set triangles=exact on test.json: triangles: must be one of robust, watertight, fast, got \"exact\"");
 }
 
 // ---- the command line -------------------------------------------------------------

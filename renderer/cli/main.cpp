@@ -51,9 +51,9 @@ constexpr const char* render_options = R"(  -o, --output FILE     the image to w
 
 // How an option takes its value, with an example of the command's options.
 std::string value_forms(const char* example, bool short_o = true) {
-    return std::string("An option's value is the next argument or follows '=' (") + example + ")" +
-           (short_o ? "; -o also\ntakes it attached (-oFILE)." : ".") +
-           " '--' ends the options: every later argument is\na file.\n";
+    return std::string("An option's value is the next argument or follows '=': ") + example + ".\n" +
+           (short_o ? "-o also takes it attached: -oFILE.\n" : "") +
+           "'--' ends the options: every later argument is a file.\n";
 }
 
 constexpr const char* several_scenes = R"(Several scenes render one after another in one process, each with all the
