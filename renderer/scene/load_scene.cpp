@@ -210,6 +210,7 @@ AreaLight read_area_light(Object& o, const std::string& type, const std::filesys
     if (o.has("shadows")) p.shadows = o["shadows"].boolean();
     visible = o.has("visible") ? o["visible"].boolean() : true;
     const Field where = o.self();
+    std::string import_where;  // how the mesh import names its errors
     try {
         auto point = [&](const Field& f) { return dvec3(f.vector()) - origin; };
         if (type == "quad") return make_quad_light(point(o["corner"]), dvec3(o["edge1"].vector()), dvec3(o["edge2"].vector()), p);
@@ -233,7 +234,8 @@ AreaLight read_area_light(Object& o, const std::string& type, const std::filesys
             t.scale = sf.value.is_number() ? vec3(float(sf.number())) : sf.vector();
         }
         cr.note("mesh file", file, base_dir / file.string());
-        const ImportedFile& imp = imports.get(base_dir / file.string(), file.file + ": " + file.path);
+        import_where = file.where();
+        const ImportedFile& imp = imports.get(base_dir / file.string(), import_where);
         const glm::dmat4 M = glm::translate(glm::dmat4(1.0), -origin) * make_matrix(t);
         std::vector<AreaTriangle> tris;
         for (const ImportedMesh& im : imp.meshes) {
@@ -244,10 +246,12 @@ AreaLight read_area_light(Object& o, const std::string& type, const std::filesys
                 tris.push_back({at(tr.x), at(flip ? tr.z : tr.y), at(flip ? tr.y : tr.z)});
         }
         return make_mesh_light(tris, p);
+    } catch (const FieldError&) {
+        throw;
     } catch (const InputError& e) {
         const std::string what = e.what();
         // Errors of the mesh import already name the file and path.
-        if (what.rfind(where.file, 0) == 0) throw;
+        if (!import_where.empty() && what.rfind(import_where, 0) == 0) throw;
         where.fail(what);
     }
 }
@@ -415,6 +419,8 @@ struct Loader {
     MeshImportCache imports;
     std::size_t max_triangles = max_scene_triangles;
     std::size_t triangles = 0;  // so far, against max_triangles
+    std::set<std::string> warned_textures;  // mesh files whose texture maps were warned about
+    bool warned_exact_shading = false;
 
     int fallback_material() {
         if (default_material < 0) {
@@ -515,6 +521,16 @@ struct Loader {
             // when a sweep switches a sphere to exact with --set.
             const bool exact = o.has("exact") && o["exact"].boolean();
             if (exact) {
+                const Shading sh = c.shading.value_or(default_shading);
+                if (sh.algorithm != ShadingAlgorithm::phong && !warned_exact_shading) {
+                    warned_exact_shading = true;
+                    const std::string p = o.has("shading") ? join_path(o.path(), "shading") : "shading";
+                    const ValueOrigin* from = ValueOrigins::of(p);
+                    scene.warnings.push_back(where + ": " + (sh.algorithm == ShadingAlgorithm::flat ? "flat" : "gouraud") +
+                                             " shading" + (from ? " (" + from->option + ")" : std::string()) +
+                                             " changes nothing on exact spheres: they have no facets and are lit per "
+                                             "pixel (warned once)");
+                }
                 const vec3 s = c.transform.scale;
                 if (s.x != s.y || s.y != s.z) o["scale"].fail("an exact sphere takes a uniform scale");
                 Sphere sp;
@@ -547,13 +563,14 @@ struct Loader {
             Field f = o["file"];
             const std::filesystem::path path = base_dir / f.string();
             scene.inputs.push_back({"mesh file", file + ": " + f.path, path.string()});
-            const ImportedFile& imp = imports.get(path, file + ": " + f.path);
+            const ImportedFile& imp = imports.get(path, f.where());
             if (imp.skipped_nonfinite)
                 scene.warnings.push_back(where + ": skipped " + std::to_string(imp.skipped_nonfinite) +
                                          " triangles with NaN or Inf vertices");
             if (imp.skipped_non_triangles)
                 scene.warnings.push_back(where + ": ignored " + std::to_string(imp.skipped_non_triangles) + " points and lines");
             std::vector<int> slot_material(imp.materials.size(), -1);
+            std::string textures;  // of the file's materials that are used
             for (const ImportedMesh& im : imp.meshes) {
                 int mat = material;
                 if (mat < 0 && im.material_slot >= 0) {
@@ -561,12 +578,20 @@ struct Loader {
                     if (sm < 0) {
                         sm = int(scene.materials.size());
                         scene.materials.push_back(imp.materials[im.material_slot]);
+                        if (const std::string& t = imp.textures[im.material_slot]; !t.empty())
+                            textures += (textures.empty() ? "" : "; ") + std::string("material ") +
+                                        imp.materials[im.material_slot].name + " (" + t + ")";
                     }
                     mat = sm;
                 }
                 const bool has_normals = !im.mesh.normals.empty();
                 add_mesh(im.mesh, c, mat >= 0 ? mat : fallback_material(), has_normals, where);
             }
+            // Once per file: another object with the same file adds nothing to know.
+            if (!textures.empty() && warned_textures.insert(path.string()).second)
+                scene.warnings.push_back(where + ": " + path.string() +
+                                         ": texture maps are not applied (glanz has no textures), only the colours: " +
+                                         textures);
         } else {
             o["shape"].fail("must be one of sphere, quad, box, mesh, got \"" + shape + "\"");
         }
@@ -578,21 +603,34 @@ struct Loader {
 }  // namespace
 
 Scene load_scene_json(Json j, const std::string& label, const std::filesystem::path& base_dir, const LoadOptions& options) {
-    for (const std::string& a : options.overrides) apply_override(j, a);
+    std::vector<ValueOrigin> origins;
+    for (const std::string& a : options.overrides) {
+        const std::string path = apply_override(j, a);
+        origins.push_back({path, "--set " + a});
+    }
+    // Where image is not an object, reading it reports that.
+    if (options.spp && j.is_object() && (!j.contains("image") || j["image"].is_object())) {
+        j["image"]["spp"] = *options.spp;
+        origins.push_back({"image.spp", "--spp " + std::to_string(*options.spp)});
+    }
     if (options.shading) {
         // --shading replaces the algorithm everywhere, options stay as written.
         static const char* names[] = {"flat", "gouraud", "phong"};
-        auto force = [&](Json& node) {
+        const std::string option = std::string("--shading ") + names[int(*options.shading)];
+        auto force = [&](Json& node, const std::string& path) {
             if (node.is_object() && node.contains("algorithm")) node["algorithm"] = names[int(*options.shading)];
             else node = names[int(*options.shading)];
+            origins.push_back({path, option});
         };
         if (j.is_object()) {
-            force(j["shading"]);
+            force(j["shading"], "shading");
             if (j.contains("objects") && j["objects"].is_array())
-                for (Json& o : j["objects"])
-                    if (o.is_object() && o.contains("shading")) force(o["shading"]);
+                for (std::size_t i = 0; i < j["objects"].size(); ++i)
+                    if (Json& o = j["objects"][i]; o.is_object() && o.contains("shading"))
+                        force(o["shading"], index_path("objects", i) + ".shading");
         }
     }
+    const ValueOrigins scope(std::move(origins));
 
     Scene scene;
     scene.path = label;
