@@ -35,3 +35,18 @@ else()
   message(STATUS "OSMesa not found: gl_reference is not built and its comparison test skips")
   target_compile_definitions(glanz_tests PRIVATE GL_REFERENCE_EXE="")
 endif()
+
+# The render farm (tools/slurm) on a single-node Slurm cluster on this
+# machine. The fixture starts it, or reuses the one CI started, and stops
+# only what it started; the tests skip only where Slurm cannot start.
+set(FARM_MARKER ${CMAKE_BINARY_DIR}/farm-cluster.marker)
+add_test(NAME farm_cluster_start COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/cluster_fixture.sh start ${FARM_MARKER})
+add_test(NAME farm_cluster_stop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/cluster_fixture.sh stop ${FARM_MARKER})
+set_tests_properties(farm_cluster_start PROPERTIES FIXTURES_SETUP slurm SKIP_RETURN_CODE 77)
+set_tests_properties(farm_cluster_stop PROPERTIES FIXTURES_CLEANUP slurm)
+foreach(farm_test tiles sweep kill)
+  add_test(NAME farm_${farm_test}
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/slurm/farm_test.py ${farm_test}
+                   --glanz $<TARGET_FILE:glanz> --work ${CMAKE_BINARY_DIR}/farm-tests --marker ${FARM_MARKER})
+  set_tests_properties(farm_${farm_test} PROPERTIES FIXTURES_REQUIRED slurm SKIP_RETURN_CODE 77 TIMEOUT 300)
+endforeach()

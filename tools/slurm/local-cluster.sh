@@ -153,7 +153,9 @@ MinJobAge=600
 NodeName=$host NodeAddr=127.0.0.1 $node State=UNKNOWN
 PartitionName=local Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
-  launch slurmctld slurmctld -D -i -f "$conf"
+  # A fresh start: no jobs of an earlier run come back from the state.
+  rm -rf "${dir:?}/state" "${dir:?}/spool"; mkdir -p "$dir/state" "$dir/spool"
+  launch slurmctld slurmctld -D -c -i -f "$conf"
   launch slurmd slurmd -D -f "$conf" -N "$host"
   local state=""
   for ((t = 0; t < 300; t++)); do

@@ -1,0 +1,187 @@
+#!/usr/bin/env python3
+"""The farm on the local Slurm cluster (tests/slurm/cluster_fixture.sh):
+
+    farm_test.py tiles|sweep|kill --glanz GLANZ --work DIR --marker FILE
+
+tiles: a shipped scene as 4 tiles through glanz-farm render, the merge equal
+       to one glanz render in every pixel of every channel;
+sweep: a 3-line sweep, sweep.csv checked against each task's own stats and
+       against what the lines ask for;
+kill:  one tile cancelled while it runs is submitted again, and the merge is
+       still equal to one glanz render.
+Exits 77 (skip) only when the fixture found that Slurm cannot start here.
+"""
+import argparse
+import csv
+import json
+import os
+import shlex
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+FARM = ROOT / "tools" / "slurm" / "glanz-farm"
+SCENE = ROOT / "scenes" / "area" / "cornell_area.json"
+SKIP = 77
+# A hang guard for the waiting glanz-farm, far above the seconds these take.
+TIMEOUT_S = 240
+
+
+def check(cond, msg):
+    if not cond:
+        raise SystemExit(f"FAIL: {msg}")
+
+
+def cluster_or_skip(marker):
+    cluster_dir = os.environ.get("GLANZ_CLUSTER_DIR", "/tmp/glanz-cluster")
+    os.environ["SLURM_CONF"] = f"{cluster_dir}/slurm.conf"
+    text = Path(marker).read_text() if Path(marker).exists() else ""
+    if not text.startswith("unavailable") and \
+            subprocess.run(["sinfo", "-h"], capture_output=True).returncode == 0:
+        return
+    if text.startswith("unavailable") and os.environ.get("CI") != "true":
+        print("SKIP: Slurm cannot start on this machine:\n" + text.split("\n", 1)[1])
+        sys.exit(SKIP)
+    raise SystemExit(f"FAIL: no Slurm cluster at {os.environ['SLURM_CONF']} "
+                     f"(fixture: {text.strip() or 'did not run'})")
+
+
+def farm(*args, cwd):
+    cmd = [sys.executable, str(FARM), *map(str, args)]
+    print("$ " + shlex.join(cmd), flush=True)
+    return subprocess.Popen(cmd, cwd=cwd, stderr=subprocess.PIPE, text=True)
+
+
+def finish(proc):
+    _, err = proc.communicate(timeout=TIMEOUT_S)
+    sys.stdout.write(err)
+    return proc.returncode, err
+
+
+def same_pixels(a, b):
+    """Every channel of every pixel equal: idiff with a threshold of 0
+    fails on any difference, and on differing channel lists or sizes."""
+    out = subprocess.run(["idiff", "-a", "-fail", "0", "-warn", "0", str(a), str(b)],
+                         capture_output=True, text=True)
+    print(out.stdout.strip())
+    return out.returncode == 0
+
+
+def reference(glanz, sets, out):
+    subprocess.run([str(glanz), "render", str(SCENE), "-o", str(out), "--quiet", *sets],
+                   check=True)
+
+
+def test_tiles(glanz, work):
+    sets = ["--set", "image.width=40", "--set", "image.height=30", "--spp", "4"]
+    out = work / "tiles.exr"
+    proc = farm("render", SCENE, "-o", out, "--tiles", 4, "--glanz", glanz, "--", *sets,
+                cwd=work)
+    rc, _ = finish(proc)
+    check(rc == 0, f"glanz-farm render exited {rc}")
+    parts = sorted((work / "tiles.exr.parts").glob("part_*.exr"))
+    check(len(parts) == 4, f"4 parts expected, found {len(parts)}")
+    reference(glanz, sets, work / "single.exr")
+    check(same_pixels(out, work / "single.exr"), "the merged tiles differ from one render")
+
+
+def flat(value, prefix=""):
+    if isinstance(value, dict):
+        out = {}
+        for k, v in value.items():
+            out.update(flat(v, f"{prefix}.{k}" if prefix else k))
+        return out
+    return {prefix: value}
+
+
+def test_sweep(glanz, work):
+    lines = ["--set image.width=12 --set image.height=8",
+             "--set image.width=16 --set image.height=10 --spp 9",
+             "--set image.width=8 --set image.height=8 --spp 4 --set 'materials.red.diffuse=[1, 0, 0]'"]
+    # What each line asks for: width, height, spp (the scene's own is 4).
+    asked = [(12, 8, 4), (16, 10, 9), (8, 8, 4)]
+    sets = work / "sets.txt"
+    sets.write_text("# width, height, samples\n" + "\n".join(lines) + "\n\n")
+    out = work / "sweep"
+    rc, _ = finish(farm("sweep", SCENE, "--sets", sets, "--out", out, "--glanz", glanz, cwd=work))
+    check(rc == 0, f"glanz-farm sweep exited {rc}")
+    with open(out / "sweep.csv", newline="") as f:
+        reader = csv.DictReader(f)
+        columns, rows = reader.fieldnames, list(reader)
+    check(len(rows) == 3, f"3 rows expected, got {len(rows)}")
+    for col in ("task", "line", "set:image.width", "set:image.height", "--spp",
+                "set:materials.red.diffuse", "width", "height", "spp", "rays.primary",
+                "time.total", "triangles"):
+        check(col in columns, f"column {col} missing from {columns}")
+    for k, (row, line, (w, h, spp)) in enumerate(zip(rows, lines, asked)):
+        check(row["task"] == str(k) and row["line"] == line, f"row {k}: task/line {row}")
+        stats = flat(json.loads((out / f"task_{k}.stats.json").read_text()))
+        check((out / f"task_{k}.exr").exists(), f"task_{k}.exr missing")
+        for key, value in stats.items():
+            cell = row[key]
+            if isinstance(value, (int, float)) and not isinstance(value, bool):
+                same = cell != "" and float(cell) == value
+            else:
+                same = (cell if isinstance(value, str) else json.loads(cell or "null")) == value
+            check(same, f"row {k}: {key} is {cell!r}, the stats say {value!r}")
+        check(row["set:image.width"] == str(w) and row["set:image.height"] == str(h),
+              f"row {k}: overrides {row['set:image.width']}x{row['set:image.height']}")
+        check(row["--spp"] == ("" if k == 0 else str(spp)), f"row {k}: --spp {row['--spp']!r}")
+        check(row["set:materials.red.diffuse"] == ("[1, 0, 0]" if k == 2 else ""),
+              f"row {k}: red {row['set:materials.red.diffuse']!r}")
+        # One primary ray per pixel sample: the stats belong to this line.
+        check((int(row["width"]), int(row["height"]), int(row["spp"])) == (w, h, spp),
+              f"row {k}: rendered {row['width']}x{row['height']} at {row['spp']} spp")
+        check(int(row["rays.primary"]) == w * h * spp, f"row {k}: {row['rays.primary']} primary rays")
+
+
+def test_kill(glanz, work):
+    # spp 4096 makes each 12x12 tile take seconds on one thread, so that
+    # one is still running when it is cancelled.
+    sets = ["--set", "image.width=24", "--set", "image.height=24", "--spp", "4096"]
+    out = work / "killed.exr"
+    proc = farm("render", SCENE, "-o", out, "--tiles", 4, "--glanz", glanz, "--", *sets,
+                cwd=work)
+    victim = None
+    deadline = time.time() + TIMEOUT_S
+    while victim is None and time.time() < deadline and proc.poll() is None:
+        q = subprocess.run(["squeue", "-h", "-r", "--me", "-o", "%F|%K|%T|%Z|%j"],
+                           capture_output=True, text=True).stdout.split()
+        for line in q:
+            job, index, state, cwd, name = line.split("|")
+            if cwd == str(work) and name == "glanz-render" and state == "RUNNING":
+                victim = (job, index)
+                break
+        time.sleep(0.1)
+    check(victim is not None, "no tile was seen running")
+    # Cancelled while running: the tile's first log has glanz's command
+    # line but no part was written.
+    subprocess.run(["scancel", f"{victim[0]}_{victim[1]}"], check=True)
+    rc, err = finish(proc)
+    check(rc == 0, f"glanz-farm render exited {rc}")
+    check(f"task {victim[1]} failed (CANCELLED" in err, "the cancelled tile was not reported")
+    logs = sorted((work / "killed.exr.parts" / "logs").glob(f"task_{victim[1]}.*.log"))
+    check(len(logs) == 2, f"task {victim[1]}: 2 attempts expected, logs {logs}")
+    reference(glanz, sets, work / "single_killed.exr")
+    check(same_pixels(out, work / "single_killed.exr"),
+          "the merge after a retried tile differs from one render")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("test", choices=["tiles", "sweep", "kill"])
+    ap.add_argument("--glanz", type=Path, required=True)
+    ap.add_argument("--work", type=Path, required=True)
+    ap.add_argument("--marker", required=True)
+    args = ap.parse_args()
+    cluster_or_skip(args.marker)
+    work = args.work.resolve() / args.test
+    work.mkdir(parents=True, exist_ok=True)
+    {"tiles": test_tiles, "sweep": test_sweep, "kill": test_kill}[args.test](args.glanz, work)
+    print(f"PASS: {args.test}")
+
+
+if __name__ == "__main__":
+    main()
