@@ -50,3 +50,8 @@ foreach(farm_test tiles sweep kill)
                    --glanz $<TARGET_FILE:glanz> --work ${CMAKE_BINARY_DIR}/farm-tests --marker ${FARM_MARKER})
   set_tests_properties(farm_${farm_test} PROPERTIES FIXTURES_REQUIRED slurm SKIP_RETURN_CODE 77 TIMEOUT 300)
 endforeach()
+foreach(farm_test usage incomplete)
+  add_test(NAME farm_${farm_test}
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/slurm/farm_test.py ${farm_test}
+                   --glanz $<TARGET_FILE:glanz> --work ${CMAKE_BINARY_DIR}/farm-tests)
+endforeach()

@@ -9,7 +9,10 @@ sweep: a 3-line sweep, sweep.csv checked against each task's own stats and
        against what the lines ask for;
 kill:  one tile cancelled while it runs is submitted again, and the merge is
        still equal to one glanz render.
-Exits 77 (skip) only when the fixture found that Slurm cannot start here.
+usage: bad arguments of glanz-farm end with a message and exit status 2;
+incomplete: the final job refuses to merge when a part is missing.
+The last two need no cluster. Exits 77 (skip) only when the fixture found
+that Slurm cannot start here.
 """
 import argparse
 import csv
@@ -169,17 +172,77 @@ def test_kill(glanz, work):
           "the merge after a retried tile differs from one render")
 
 
+def test_usage(glanz, work):
+    (work / "bad.txt").write_text("--set image.width=8 -o x.exr\n")
+    (work / "quote.txt").write_text("--set 'image.width=8\n")
+    render = ["render", SCENE, "-o", work / "u.exr", "--glanz", glanz]
+    cases = [
+        (["render", SCENE, "-o", work / "u.exr", "--glanz", glanz], "required: --tiles"),
+        (render + ["--tiles", "0"], "--tiles must be at least 1"),
+        (render + ["--tiles", "x"], "invalid int value"),
+        (render + ["--tiles", "2", "--retries", "-1"], "--retries must be 0 or more"),
+        (["render", SCENE, "-o", work / "u.png", "--tiles", 2, "--glanz", glanz], "must be an EXR"),
+        (render + ["--tiles", "2", "--", "--region", "0,0,1,1"], "sets --region itself"),
+        (render + ["--tiles", "2", "--glanz", work / "none"], "glanz executable not found"),
+        (["render", work / "none.json", "-o", work / "u.exr", "--tiles", 2, "--glanz", glanz],
+         "scene not found"),
+        # 8 x 8 pixels cannot be 65 tiles (65 = 5 x 13 needs 13 rows or columns).
+        (render + ["--tiles", "65", "--", "--set", "image.width=8", "--set", "image.height=8"],
+         "does not fit a 8x8 image"),
+        (["sweep", SCENE, "--sets", work / "bad.txt", "--out", work, "--glanz", glanz],
+         "sets -o itself"),
+        (["sweep", SCENE, "--sets", work / "quote.txt", "--out", work, "--glanz", glanz],
+         "quote.txt:1: No closing quotation"),
+        (["sweep", SCENE, "--sets", work / "none.txt", "--out", work, "--glanz", glanz],
+         "--sets file not found"),
+        (["frobnicate"], "invalid choice"),
+    ]
+    for args, message in cases:
+        out = subprocess.run([sys.executable, str(FARM), *map(str, args)], capture_output=True,
+                             text=True, cwd=work)
+        check(out.returncode == 2 and message in out.stderr,
+              f"{args}: exit {out.returncode}, {out.stderr!r}; expected 2 and {message!r}")
+    check(not (work / "u.exr.parts").exists(), "a refused render left a folder")
+
+
+def test_incomplete(glanz, work):
+    # Two tasks, the second without its status (killed): no merge runs.
+    folder, out = work / "parts", work / "merged.exr"
+    (folder / "status").mkdir(parents=True, exist_ok=True)
+    parts = [folder / "part_0.exr", folder / "part_1.exr"]
+    parts[0].write_text("a part")
+    (folder / "status" / "task_0.rc").write_text("0\n")
+    (folder / "status" / "task_1.rc").unlink(missing_ok=True)
+    spec = {"kind": "render", "tasks": [["true"], ["true"]], "products": [[str(p)] for p in parts],
+            "merge": ["touch", str(out)], "result": str(out)}
+    (folder / "farm.json").write_text(json.dumps(spec))
+    final = subprocess.run([sys.executable, str(FARM), "_final", str(folder)],
+                           capture_output=True, text=True)
+    check(final.returncode == 2 and "refusing to merge: missing task 1" in final.stderr,
+          f"final job on an incomplete set: exit {final.returncode}, {final.stderr!r}")
+    check(not out.exists(), "the merge ran on an incomplete set")
+    check((folder / "status" / "final.rc").read_text().strip() == "2", "final status not recorded")
+    # With both parts there, it does run.
+    parts[1].write_text("a part")
+    (folder / "status" / "task_1.rc").write_text("0\n")
+    final = subprocess.run([sys.executable, str(FARM), "_final", str(folder)])
+    check(final.returncode == 0 and out.exists(), "the merge did not run on a complete set")
+
+
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("test", choices=["tiles", "sweep", "kill"])
+    ap.add_argument("test", choices=["tiles", "sweep", "kill", "usage", "incomplete"])
     ap.add_argument("--glanz", type=Path, required=True)
     ap.add_argument("--work", type=Path, required=True)
-    ap.add_argument("--marker", required=True)
+    ap.add_argument("--marker")
     args = ap.parse_args()
-    cluster_or_skip(args.marker)
+    if args.test in ("tiles", "sweep", "kill"):
+        cluster_or_skip(args.marker)
     work = args.work.resolve() / args.test
     work.mkdir(parents=True, exist_ok=True)
-    {"tiles": test_tiles, "sweep": test_sweep, "kill": test_kill}[args.test](args.glanz, work)
+    tests = {"tiles": test_tiles, "sweep": test_sweep, "kill": test_kill, "usage": test_usage,
+             "incomplete": test_incomplete}
+    tests[args.test](args.glanz, work)
     print(f"PASS: {args.test}")
 
 
