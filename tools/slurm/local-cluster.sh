@@ -79,6 +79,11 @@ stop() {
   [ ${#pids[@]} -gt 0 ] && say "ending leftover processes ${pids[*]}"
   stop_pids 5 "${pids[@]}"
   rm -f "$dir"/run/*.pid
+  mapfile -t pids < <(leftovers)
+  if [ ${#pids[@]} -gt 0 ]; then
+    say "processes of the cluster are still there: ${pids[*]}"
+    return 1
+  fi
 }
 
 free_port() {
