@@ -40,7 +40,7 @@ def check(cond, msg):
 def cluster_or_skip(marker):
     cluster_dir = os.environ.get("GLANZ_CLUSTER_DIR", "/tmp/glanz-cluster")
     os.environ["SLURM_CONF"] = f"{cluster_dir}/slurm.conf"
-    text = Path(marker).read_text() if Path(marker).exists() else ""
+    text = Path(marker).read_text() if marker and Path(marker).exists() else ""
     if not text.startswith("unavailable") and \
             subprocess.run(["sinfo", "-h"], capture_output=True).returncode == 0:
         return
@@ -78,7 +78,7 @@ def reference(glanz, sets, out):
 
 
 def test_tiles(glanz, work):
-    sets = ["--set", "image.width=40", "--set", "image.height=30", "--spp", "4"]
+    sets = ["--set", "image.width=40", "--set", "image.height=30", "--spp", "9"]
     out = work / "tiles.exr"
     proc = farm("render", SCENE, "-o", out, "--tiles", 4, "--glanz", glanz, "--", *sets,
                 cwd=work)
@@ -181,7 +181,8 @@ def test_usage(glanz, work):
         (render + ["--tiles", "0"], "--tiles must be at least 1"),
         (render + ["--tiles", "x"], "invalid int value"),
         (render + ["--tiles", "2", "--retries", "-1"], "--retries must be 0 or more"),
-        (["render", SCENE, "-o", work / "u.png", "--tiles", 2, "--glanz", glanz], "must be an EXR"),
+        (["render", SCENE, "-o", work / "u.bmp", "--tiles", 2, "--glanz", glanz],
+         "u.bmp: the output must be .exr, .png, .jpg or .tif"),
         (render + ["--tiles", "2", "--", "--region", "0,0,1,1"], "sets --region itself"),
         (render + ["--tiles", "2", "--glanz", work / "none"], "glanz executable not found"),
         (["render", work / "none.json", "-o", work / "u.exr", "--tiles", 2, "--glanz", glanz],
@@ -209,6 +210,7 @@ def test_incomplete(glanz, work):
     # Two tasks, the second without its status (killed): no merge runs.
     folder, out = work / "parts", work / "merged.exr"
     (folder / "status").mkdir(parents=True, exist_ok=True)
+    out.unlink(missing_ok=True)
     parts = [folder / "part_0.exr", folder / "part_1.exr"]
     parts[0].write_text("a part")
     (folder / "status" / "task_0.rc").write_text("0\n")
