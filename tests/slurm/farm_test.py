@@ -86,6 +86,11 @@ def test_tiles(glanz, work):
     check(rc == 0, f"glanz-farm render exited {rc}")
     parts = sorted((work / "tiles.exr.parts").glob("part_*.exr"))
     check(len(parts) == 4, f"4 parts expected, found {len(parts)}")
+    # The merge sums the parts' stats: one primary ray per pixel sample means
+    # the tiles cover each pixel exactly once (overlaps that agree would
+    # merge to the same image).
+    stats = json.loads((work / "tiles.exr.parts" / "merge.stats.json").read_text())
+    check(stats["rays"]["primary"] == 40 * 30 * 9, f"{stats['rays']['primary']} primary rays")
     reference(glanz, sets, work / "single.exr")
     check(same_pixels(out, work / "single.exr"), "the merged tiles differ from one render")
 
