@@ -149,6 +149,8 @@ SelectType=select/cons_tres
 SelectTypeParameters=CR_CPU
 SchedulerType=sched/backfill
 MpiDefault=none
+# Listen on the loopback address only, not on every interface.
+CommunicationParameters=NoInAddrAny
 ReturnToService=2
 MailProg=/bin/true
 # Cancelled jobs go at once, and the controller looks at the queue often.
