@@ -13,7 +13,7 @@
 # any job still running, by their pids.
 set -euo pipefail
 
-dir=${GLANZ_CLUSTER_DIR:-/tmp/glanz-cluster}
+dir=$(realpath -m "${GLANZ_CLUSTER_DIR:-/tmp/glanz-cluster}")
 conf="$dir/slurm.conf"
 export SLURM_CONF="$conf"
 # Every daemon carries this in its environment, and so does every
@@ -118,6 +118,8 @@ start() {
     alive "$(pid_of munged)" || { say "munged did not start:"; cat "$dir/log/munged.out" >&2; return 1; }
     sleep 0.1
   done
+  munge -n -S "$sock" 2>/dev/null | unmunge -S "$sock" >/dev/null 2>&1 ||
+    { say "munged does not answer on $sock; its log:"; tail -n 5 "$dir/log/munged.log" >&2; return 1; }
 
   local host node
   host=$(hostname -s)
