@@ -78,7 +78,8 @@ def reference(glanz, sets, out):
 
 
 def test_tiles(glanz, work):
-    sets = ["--set", "image.width=40", "--set", "image.height=30", "--spp", "9"]
+    # A seed other than 0 (the scene's): every tile must use it.
+    sets = ["--set", "image.width=40", "--set", "image.height=30", "--spp", "9", "--seed", "5"]
     out = work / "tiles.exr"
     proc = farm("render", SCENE, "-o", out, "--tiles", 4, "--glanz", glanz, "--", *sets,
                 cwd=work)
@@ -105,8 +106,8 @@ def flat(value, prefix=""):
 
 
 def test_sweep(glanz, work):
-    lines = ["--set image.width=12 --set image.height=8",
-             "--set image.width=16 --set image.height=10 --spp 9",
+    lines = ["--set image.width=12 --set image.height=8 --seed 1",
+             "--set image.width=16 --set image.height=10 --spp 9 --seed 2",
              "--set image.width=8 --set image.height=8 --spp 4 --set 'materials.red.diffuse=[1, 0, 0]'"]
     # What each line asks for: width, height, spp (the scene's own is 4).
     asked = [(12, 8, 4), (16, 10, 9), (8, 8, 4)]
@@ -119,7 +120,7 @@ def test_sweep(glanz, work):
         reader = csv.DictReader(f)
         columns, rows = reader.fieldnames, list(reader)
     check(len(rows) == 3, f"3 rows expected, got {len(rows)}")
-    for col in ("task", "line", "set:image.width", "set:image.height", "--spp",
+    for col in ("task", "line", "set:image.width", "set:image.height", "--spp", "--seed",
                 "set:materials.red.diffuse", "width", "height", "spp", "rays.primary",
                 "time.total", "triangles"):
         check(col in columns, f"column {col} missing from {columns}")
@@ -137,6 +138,7 @@ def test_sweep(glanz, work):
         check(row["set:image.width"] == str(w) and row["set:image.height"] == str(h),
               f"row {k}: overrides {row['set:image.width']}x{row['set:image.height']}")
         check(row["--spp"] == ("" if k == 0 else str(spp)), f"row {k}: --spp {row['--spp']!r}")
+        check(row["--seed"] == ("" if k == 2 else str(k + 1)), f"row {k}: --seed {row['--seed']!r}")
         check(row["set:materials.red.diffuse"] == ("[1, 0, 0]" if k == 2 else ""),
               f"row {k}: red {row['set:materials.red.diffuse']!r}")
         # One primary ray per pixel sample: the stats belong to this line.
