@@ -514,11 +514,11 @@ TerminatorStep terminator_step(const std::vector<std::string>& overrides, float 
     return r;
 }
 
-// What glanz does now (docs/conventions.md, "Surfaces"): a
-// light behind the geometric normal is blocked, so each facet's terminator
+// Without the offset ("terminator": "none", docs/conventions.md, "Surfaces"):
+// a light behind the geometric normal is blocked, so each facet's terminator
 // edge is a hard step from the smooth value to black.
 TEST(Terminator, CoarseSmoothSphereShowsTheFacetedStep) {
-    const TerminatorStep st = terminator_step({}, 1.f / 255);
+    const TerminatorStep st = terminator_step({"objects.0.terminator=none"}, 1.f / 255);
     // 564 pixels (docs/robustness.md): a band along the facet edges the terminator
     // crosses; 400 leaves room for rounding to move a few of them.
     EXPECT_GE(st.pixels, 400);
@@ -535,13 +535,15 @@ TEST(Terminator, CoarseSmoothSphereShowsTheFacetedStep) {
 // Tracing Gems II, ch. 4) the shadow ray starts from the point lifted onto the
 // surface the vertex normals describe and the geometric-normal test goes; the
 // terminator then follows the smooth normals: no black pixel whose unshadowed
-// value is clearly visible (0.05). The object option is "terminator": "offset".
+// value is clearly visible (0.05). The object option is "terminator": "offset",
+// the default of a smooth-shaded mesh.
 TEST(Terminator, TerminatorOffsetRemovesTheStep) {
     // Not one black pixel whose smooth value would show in an 8-bit image
     // (1/255), where the same scene without the offset has hundreds.
     const TerminatorStep st = terminator_step({"objects.0.terminator=offset"}, 1.f / 255);
     EXPECT_EQ(st.pixels, 0) << "largest blacked-out value " << st.largest;
-    const TerminatorStep without = terminator_step({}, 1.f / 255);
+    EXPECT_EQ(terminator_step({}, 1.f / 255).pixels, 0) << "the default";
+    const TerminatorStep without = terminator_step({"objects.0.terminator=none"}, 1.f / 255);
     EXPECT_GE(without.pixels, 400);
     RecordProperty("largest_step_with_offset", std::to_string(st.largest));
 }

@@ -103,7 +103,9 @@ ImageSettings read_image(Object o, const ColorReader& cr) {
 
 OutputSettings read_output(Object o) {
     OutputSettings out;
-    if (o.has("tonemap")) out.tonemap = Tonemap(o["tonemap"].choice({"clamp", "preserve-hue"}));
+    if (o.has("tonemap")) out.tonemap = Tonemap(o["tonemap"].choice({"clamp", "preserve-hue", "filmic"}));
+    // ±64 stops scale any finite colour to a float or to 0 and back: wider than any display needs.
+    if (o.has("exposure")) out.exposure = float(o["exposure"].number(-64, 64));
     if (o.has("aovs")) {
         Field f = o["aovs"];
         if (!f.value.is_array()) f.fail("must be an array of AOV names");
@@ -332,7 +334,7 @@ struct ObjectCommon {
     NormalWeighting weighting = NormalWeighting::angle;
     float crease = 180;  // degrees; 180 averages across every edge
     bool two_sided = true;
-    bool terminator_offset = false;
+    std::optional<bool> terminator_offset;  // absent: terminator_offset_by_default
     std::optional<Shading> shading;
     std::optional<int> material;
 };
@@ -372,9 +374,21 @@ ObjectCommon read_common(Object& o, const std::map<std::string, int>& materials)
     return c;
 }
 
+// The terminator of an object without a "terminator" key: Hanika's offset
+// wherever vertex normals are interpolated across triangles (Phong shading
+// and every per-pixel evaluation with shadow rays read it; vertex lighting
+// ignores it), none where every triangle has its face normal (quads, boxes,
+// "normals": "face"), where the lift would be zero anyway. A scene-wide
+// conventions preset (OpenGL's, without shadows) would decide here.
+bool terminator_offset_by_default(NormalSource source, bool smooth_shape) {
+    return smooth_shape && source != NormalSource::face;
+}
+
 // How the mesh's normals are to be made (prepare() makes them), and what the
-// object's keys leave unused.
-void set_normal_recipe(Mesh& m, const ObjectCommon& c, bool has_file_normals, const std::string& where,
+// object's keys leave unused. `smooth_shape`: the shape's own normals vary
+// across its triangles (a tessellated sphere, a mesh file), unlike a quad's
+// or a box's.
+void set_normal_recipe(Mesh& m, const ObjectCommon& c, bool has_file_normals, bool smooth_shape, const std::string& where,
                        std::vector<std::string>& warnings) {
     NormalSource src = c.normals.value_or(has_file_normals ? NormalSource::file : NormalSource::average);
     if (src == NormalSource::file && !has_file_normals) {
@@ -387,7 +401,7 @@ void set_normal_recipe(Mesh& m, const ObjectCommon& c, bool has_file_normals, co
     if (src != NormalSource::file) m.normals.clear();
     m.label = where;
     m.two_sided = c.two_sided;
-    m.terminator_offset = c.terminator_offset;
+    m.terminator_offset = c.terminator_offset.value_or(terminator_offset_by_default(src, smooth_shape));
 }
 
 // A sphere's [u, v] segments.
@@ -462,11 +476,11 @@ struct Loader {
         return glm::translate(glm::dmat4(1.0), -scene.origin) * make_matrix(t) * glm::translate(glm::dmat4(1.0), dvec3(anchor));
     }
 
-    void add_mesh(Mesh m, const ObjectCommon& c, int material, bool has_file_normals, const std::string& where,
-                  bool counted = false, const vec3& anchor = vec3(0.f)) {
+    void add_mesh(Mesh m, const ObjectCommon& c, int material, bool has_file_normals, bool smooth_shape,
+                  const std::string& where, bool counted = false, const vec3& anchor = vec3(0.f)) {
         if (!counted) count_triangles(m.triangles.size(), where);
         apply_matrix(m, placement(c.transform, anchor));
-        set_normal_recipe(m, c, has_file_normals, where, scene.warnings);
+        set_normal_recipe(m, c, has_file_normals, smooth_shape, where, scene.warnings);
         m.material = material;
         m.object = scene.object_count;
         m.shading = c.shading.value_or(default_shading);
@@ -530,18 +544,18 @@ struct Loader {
                 // Made around 0 and moved to `center` in double: its points far
                 // from the origin would round to a coarse float grid.
                 add_mesh(make_uv_sphere(vec3(0.f), radius, u, v), c, material >= 0 ? material : fallback_material(), true,
-                         where, true, center);
+                         true, where, true, center);
             }
         } else if (shape == "quad") {
             const vec3 corner = o["corner"].vector(), e1 = o["edge1"].vector(), e2 = o["edge2"].vector();
             // In double, where the products of floats are exact: the cross
             // product is 0 only for parallel edges, and never overflows.
             if (glm::cross(dvec3(e1), dvec3(e2)) == dvec3(0.0)) o["edge2"].fail("edge1 and edge2 span no area");
-            add_mesh(make_quad(corner, e1, e2), c, material >= 0 ? material : fallback_material(), true, where);
+            add_mesh(make_quad(corner, e1, e2), c, material >= 0 ? material : fallback_material(), true, false, where);
         } else if (shape == "box") {
             const vec3 lo = o["min"].vector(), hi = o["max"].vector();
             if (!(hi.x > lo.x && hi.y > lo.y && hi.z > lo.z)) o["max"].fail("must exceed min in every axis");
-            add_mesh(make_box(lo, hi), c, material >= 0 ? material : fallback_material(), true, where);
+            add_mesh(make_box(lo, hi), c, material >= 0 ? material : fallback_material(), true, false, where);
         } else if (shape == "mesh") {
             Field f = o["file"];
             const std::filesystem::path path = base_dir / f.string();
@@ -564,7 +578,7 @@ struct Loader {
                     mat = sm;
                 }
                 const bool has_normals = !im.mesh.normals.empty();
-                add_mesh(im.mesh, c, mat >= 0 ? mat : fallback_material(), has_normals, where);
+                add_mesh(im.mesh, c, mat >= 0 ? mat : fallback_material(), has_normals, true, where);
             }
         } else {
             o["shape"].fail("must be one of sphere, quad, box, mesh, got \"" + shape + "\"");

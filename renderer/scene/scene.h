@@ -24,11 +24,14 @@ struct ImageSettings {
     Color background{0.f};
 };
 
-enum class Tonemap { clamp, preserve_hue };
+enum class Tonemap { clamp, preserve_hue, filmic };
 enum class Aov { depth, normal, position, albedo, object, lights };
 
+// How 8-bit outputs show the linear image (EXR ignores both): the image times
+// 2^exposure, then the tone map.
 struct OutputSettings {
     Tonemap tonemap = Tonemap::clamp;
+    float exposure = 0;  // stops
     std::vector<Aov> aovs;
 };
 
@@ -71,7 +74,8 @@ struct Mesh {
     bool two_sided = true;
     // Shadow rays start from the point lifted onto the vertices' tangent
     // planes (Hanika 2021) instead of the flat triangle: smooth shadow
-    // terminators on coarse meshes with smooth normals.
+    // terminators on coarse meshes with smooth normals. The loader sets it
+    // for smooth-shaded objects unless they say "terminator": "none".
     bool terminator_offset = false;
     // ≥ 0: this mesh is the visible surface of area light `emitter` (an index
     // into Scene::lights); the camera sees its radiance, nothing lights it.
