@@ -43,6 +43,10 @@ using ColorLayer = std::vector<Color, UninitializedAllocator<Color>>;
 struct Film {
     int width = 0, height = 0;
     ColorLayer color;
+    // For 8-bit outputs only (RenderOptions::display), else empty: each
+    // pixel the average of its samples' display_map (render/image_output.h),
+    // in [0, 1], before the sRGB encoding.
+    ColorLayer display;
     std::vector<float> depth;      // eye-space distance along the view axis, 0 for background
     std::vector<vec3> normal;      // shading normal, world space
     std::vector<vec3> position;    // world space
@@ -57,7 +61,7 @@ void advise_huge_pages(void* data, std::size_t bytes);
 
 // The bytes the film's layers hold.
 inline std::size_t film_bytes(const Film& f) {
-    std::size_t n = f.color.size() * sizeof(Color) + f.depth.size() * sizeof(float) + f.normal.size() * sizeof(vec3) +
+    std::size_t n = (f.color.size() + f.display.size()) * sizeof(Color) + f.depth.size() * sizeof(float) + f.normal.size() * sizeof(vec3) +
                     f.position.size() * sizeof(vec3) + f.albedo.size() * sizeof(Color) + f.object.size() * sizeof(float);
     for (const auto& l : f.lights) n += l.size() * sizeof(Color);
     return n;

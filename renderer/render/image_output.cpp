@@ -29,13 +29,37 @@ ImageFormat check_output_path(const std::filesystem::path& path) {
     return f;
 }
 
+// K. Narkowicz, "ACES Filmic Tone Mapping Curve" (blog post, 2016): a
+// rational fit of the ACES reference rendering and sRGB output transforms,
+//     f(x) = x·(2.51·x + 0.03) / (x·(2.43·x + 0.59) + 0.14),
+// clamped to [0, 1]. f(0) = 0; f rises monotonically for x ≥ 0 (the
+// numerator of f' is 1.408·x² + 0.7028·x + 0.0042 > 0) through f(1) =
+// 2.54/3.16 and reaches 1 at the white point x_w = (0.56 + √0.3584)/0.16 ≈
+// 7.24, the root of 0.08·x² − 0.56·x − 0.14; beyond it (towards the limit
+// 2.51/2.43) it is clamped to 1. Applied per channel, as in the post, without
+// the post's 0.6 pre-scale (that is the exposure's to choose).
+float filmic_curve(float x) {
+    if (!(x > 0.f)) return 0.f;
+    // Past the white point the curve is clamped, and x² would overflow.
+    if (x >= 8.f) return 1.f;
+    return std::min(1.f, x * (2.51f * x + 0.03f) / (x * (2.43f * x + 0.59f) + 0.14f));
+}
+
 Color tonemap(const Color& c, Tonemap mode) {
     Color x{std::max(c.r, 0.f), std::max(c.g, 0.f), std::max(c.b, 0.f)};
+    if (mode == Tonemap::filmic) return {filmic_curve(x.r), filmic_curve(x.g), filmic_curve(x.b)};
     if (mode == Tonemap::preserve_hue) {
         const float m = max_channel(x);
         if (m > 1.f) x = x / m;
     }
     return clamp01(x);
+}
+
+float exposure_scale(const OutputSettings& out) { return std::exp2(out.exposure); }
+
+Color display_map(const Color& c, Tonemap mode, float scale) {
+    // A colour near the float range times 2^64 overflows: saturated, it keeps its hue.
+    return tonemap(scale == 1.f ? c : saturate_finite(c * scale), mode);
 }
 
 float srgb_encode(float v) {
@@ -95,8 +119,10 @@ void write_image(const Film& film, const Scene& scene, const std::filesystem::pa
         spec.attribute("oiio:ColorSpace", "sRGB");
         if (format == ImageFormat::jpeg) spec.attribute("Compression", "jpeg:95");
         bdata.resize(std::size_t(film.width) * film.height * 3);
+        const bool resolved = film.display.size() == film.color.size();
+        const float scale = exposure_scale(scene.output);
         for (std::size_t k = 0; k < film.color.size(); ++k) {
-            const Color c = tonemap(film.color[k], scene.output.tonemap);
+            const Color c = resolved ? film.display[k] : display_map(film.color[k], scene.output.tonemap, scale);
             for (int ch = 0; ch < 3; ++ch)
                 bdata[3 * k + ch] = std::uint8_t(std::lround(255.f * srgb_encode((&c.r)[ch])));
         }

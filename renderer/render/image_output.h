@@ -23,9 +23,21 @@ enum class ImageFormat { exr, png, jpeg, tiff };
 // file (resolve_output_target), before anything is rendered.
 ImageFormat check_output_path(const std::filesystem::path& path);
 
-// The display mapping of one linear colour into [0, 1]: per-channel clamp, or
-// division by the largest channel when it exceeds 1 (which keeps the hue).
+// The tone map of one linear colour into [0, 1], negative channels first set
+// to 0: per-channel clamp; division by the largest channel when it exceeds 1
+// (which keeps the hue); or the filmic curve (filmic_curve) per channel.
 Color tonemap(const Color& c, Tonemap mode);
+
+// Narkowicz's fit of the ACES filmic curve (RRT and sRGB ODT), in [0, 1]
+// for x ≥ 0; see image_output.cpp.
+float filmic_curve(float x);
+
+// The factor 2^exposure of the output's exposure in stops.
+float exposure_scale(const OutputSettings& out);
+
+// What an 8-bit output shows of a linear colour, before the sRGB encoding:
+// the colour times `scale` (exposure_scale), then the tone map.
+Color display_map(const Color& c, Tonemap mode, float scale);
 
 // The sRGB transfer function (IEC 61966-2-1) of a value in [0, 1].
 float srgb_encode(float linear);
@@ -34,6 +46,10 @@ struct ImageMetadata {
     std::vector<std::pair<std::string, std::string>> attributes;  // name, value
 };
 
+// 8-bit outputs show film.display when the render made it (each pixel the
+// average of its samples' display_map, so an edge over a bright emitter is
+// antialiased), else display_map of film.color. EXR holds film.color and the
+// AOVs, linear: no exposure, no tone map.
 // Throws InputError "PATH: reason" when the file cannot be written (a full
 // disk, an unwritable place), std::runtime_error when the encoder fails.
 // The faults for testing are write_fault_after_bytes() (core/atomic_file.h)

@@ -2,6 +2,7 @@
 
 #include "core/fp_mode.h"
 #include "core/sequence.h"
+#include "render/image_output.h"
 #include "scene/camera.h"
 #include "shading/shade.h"
 #include "shading/vertex_cache.h"
@@ -33,6 +34,7 @@ struct Frame {
     int strata = 1;  // n, with spp = n·n
     bool jitter = false;
     const SpectralColors* spectral = nullptr;  // RenderOptions::spectral
+    const RenderOptions::Display* display = nullptr;  // RenderOptions::display
 };
 
 // Position of sample s of pixel (x, y) on the image plane, in pixels.
@@ -61,6 +63,7 @@ struct TileSums {
     int x0 = 0, y0 = 0;  // the tile's first pixel
     Channels<3> color[pixels];
     int samples[pixels] = {}, hits[pixels] = {};
+    Color display[pixels];  // with Frame::display only
     ShadedSample aov[pixels];
     std::vector<Channels<3>> lights;  // [j · pixels + k], for the `lights` AOV
 };
@@ -69,6 +72,21 @@ struct RayCounts {
     std::uint64_t primary = 0, packets = 0;
     LightingCounts lighting;
 };
+
+// Adds a sample's film colour (RGB; XYZ in a spectral frame) to its pixel's
+// display sum as an 8-bit output shows it, so that the pixel filter
+// averages displayed values: a pixel a quarter on a bright emitter is a
+// quarter white, not clipped to white.
+template <int N>
+void add_display_sample(const RenderOptions::Display& d, const Channels<3>& c, bool first, Color& sum) {
+    Color rgb = to_color(c);
+    if constexpr (N != 3) {
+        const glm::dvec3 v = d.to_rgb * glm::dvec3(rgb.r, rgb.g, rgb.b);
+        rgb = saturate_finite(Color(float(v.x), float(v.y), float(v.z)));
+    }
+    const Color shown = display_map(rgb, d.tonemap, d.scale);
+    sum = first ? shown : sum + shown;  // each ≤ 1: at most spp ≤ 4096
+}
 
 // Traces the queued samples as one packet, shades it in N channels, and adds
 // each sample to its pixel's sums in the order of the pixel's samples (so the
@@ -142,6 +160,7 @@ void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Channels<
         const bool first = sums.samples[k]++ == 0;
         const Channels<3>& c = film_color(i);
         sums.color[k] = first ? c : saturate_finite(sums.color[k] + c);
+        if (f.display) add_display_sample<N>(*f.display, c, first, sums.display[k]);
         for (std::size_t j = 0; j < nl; ++j) {
             if constexpr (N == 3) sums.lights[j * TileSums::pixels + k] += shares[j * W + i];
             else sums.lights[j * TileSums::pixels + k] += film_shares[j * W + i];
@@ -198,6 +217,7 @@ void resolve(const Frame& f, const TileSums& sums, int x1, int y1, Film& film) {
             const std::size_t k = film.index(x, y);
             const Channels<3> c = sums.color[i];
             film.color[k] = to_color(spp == 1 ? c : c * inv_spp);  // finite times ≤ 1
+            if (f.display) film.display[k] = spp == 1 ? sums.display[i] : sums.display[i] * inv_spp;
             for (std::size_t j = 0; j < nl; ++j)
                 film.lights[j][k] = to_color(sums.lights[j * TileSums::pixels + i] * inv_spp);
             if (!f.shade.aovs) continue;
@@ -251,6 +271,7 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
     f.strata = int(std::lround(std::sqrt(double(scene.image.spp))));
     f.jitter = scene.image.jitter && f.strata > 1;
     f.spectral = options.spectral;
+    if (options.display) f.display = &*options.display;
 
     for (unsigned g = 0; g < accel.geometry_count(); ++g) {
         const GeometryRef& ref = accel.geometry(g);
@@ -274,6 +295,7 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
     film.height = scene.image.height;
     const std::size_t n = std::size_t(film.width) * film.height;
     allocate_layer(film.color, n);  // every pixel is written by render_tile
+    if (f.display) allocate_layer(film.display, n);
     if (plan.aov_depth) allocate_layer(film.depth, n, 0.f);
     if (plan.aov_normal) allocate_layer(film.normal, n, vec3(0.f));
     if (plan.aov_position) allocate_layer(film.position, n, vec3(0.f));

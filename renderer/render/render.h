@@ -6,8 +6,11 @@
 #include "render/film.h"
 #include "render/plan.h"
 
+#include <glm/glm.hpp>
+
 #include <cstdint>
 #include <functional>
+#include <optional>
 
 namespace glanz {
 
@@ -22,6 +25,17 @@ struct RenderOptions {
     // samples (lighting/spectral_colors.h); the film is then CIE XYZ (the
     // `lights` layers too). Null: RGB. render/spectral.h sets it.
     const SpectralColors* spectral = nullptr;
+    // For an 8-bit output: also make Film::display from each pixel sample's
+    // colour, taken to linear sRGB by `to_rgb` (the identity in RGB; in a
+    // spectral frame XYZ to sRGB with the white balance, which
+    // render/spectral.h sets), times 2^exposure and tone mapped, so that the
+    // pixel filter averages what the display shows. Unset (EXR): no layer.
+    struct Display {
+        Tonemap tonemap = Tonemap::clamp;
+        float scale = 1;  // exposure_scale
+        glm::dmat3 to_rgb{1.0};
+    };
+    std::optional<Display> display;
 };
 
 struct RenderStats {

@@ -74,7 +74,7 @@ void check_stats_path(const RunConfig& c, const Scene& scene) {
 
 void run_render(const RunConfig& c) {
     const auto t_start = Clock::now();
-    check_output_path(c.output);  // fail before the work, not after
+    const ImageFormat format = check_output_path(c.output);  // fail before the work, not after
     std::unique_ptr<tbb::global_control> limit;
     if (c.threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, c.threads);
     const int threads = c.threads > 0 ? c.threads : tbb::info::default_concurrency();
@@ -96,6 +96,8 @@ void run_render(const RunConfig& c) {
     ProgressBar bar(!c.quiet);
     RenderOptions ro;
     ro.progress = [&bar](double f) { bar.update(f); };
+    // 8-bit outputs average what they show; an EXR keeps the linear average alone.
+    if (format != ImageFormat::exr) ro.display = RenderOptions::Display{scene.output.tonemap, exposure_scale(scene.output)};
     RenderStats rs;
     // A spectral scene is a set of passes of the same render (render/spectral.h).
     const Film film = scene.spectral ? render_spectral(scene, accel, plan, ro, rs) : render(scene, accel, plan, ro, rs);

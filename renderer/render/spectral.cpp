@@ -39,8 +39,12 @@ void convert(Layer& layer, const glm::dmat3& to_rgb) {
 SpectralFilm render_spectral_film(const Scene& scene, const Accel& accel, const Plan& plan,
                                   const RenderOptions& options, RenderStats& stats) {
     const SpectralColors colors = make_spectral_colors(scene);
+    const ColorSpace& cs = srgb_color_space();
+    glm::dmat3 to_rgb = cs.xyz_to_rgb;
+    if (scene.spectral->white_balance) to_rgb = make_white_balance(cs, *scene.spectral->white_balance, bins5()) * to_rgb;
     RenderOptions ro = options;
     ro.spectral = &colors;
+    if (ro.display) ro.display->to_rgb = to_rgb;  // the display layer is made in sRGB
     SpectralFilm out;
     Film& film = out.rgb;
     film = render(scene, accel, plan, ro, stats);
@@ -49,9 +53,6 @@ SpectralFilm render_spectral_film(const Scene& scene, const Accel& accel, const 
     for_each_pixel(film.color.size(), [&](std::size_t i) {
         out.xyz[i] = glm::dvec3(film.color[i].r, film.color[i].g, film.color[i].b);
     });
-    const ColorSpace& cs = srgb_color_space();
-    glm::dmat3 to_rgb = cs.xyz_to_rgb;
-    if (scene.spectral->white_balance) to_rgb = make_white_balance(cs, *scene.spectral->white_balance, bins5()) * to_rgb;
     convert(film.color, to_rgb);
     for (std::vector<Color>& l : film.lights) convert(l, to_rgb);
     return out;
