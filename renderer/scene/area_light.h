@@ -66,7 +66,7 @@ struct AreaLight {
     Color radiance{1.f};  // L
     bool two_sided = false;  // emit from the back side too (each side with L)
     int samples = 16;        // per shading point (stratified: rounded up to a square)
-    AreaSampling sampling = AreaSampling::solid_angle;
+    AreaSampling sampling = AreaSampling::analytic;  // the most efficient in docs/experiments/area.md
     bool shadows = true;
 };
 
@@ -77,7 +77,7 @@ struct AreaLightParams {
     bool by_intensity = true;  // emission is I (L = I / A), else L
     bool two_sided = false;
     int samples = 16;
-    AreaSampling sampling = AreaSampling::solid_angle;
+    AreaSampling sampling = AreaSampling::analytic;  // the most efficient in docs/experiments/area.md
     bool shadows = true;
 };
 
