@@ -185,9 +185,13 @@ void write_exr(const fs::path& file, const OIIO::ImageSpec& spec, const std::vec
 }
 
 // Each channel of `part` against the same channel and pixel of `full`
-// (looked up by name), bit for bit: the number of values that differ.
+// (looked up by name), bit for bit: the number of values that differ. A
+// region's part has one layer more, what an 8-bit merge shows ("display.").
 int differing_values(const Exr& full, const Exr& part) {
-    EXPECT_EQ(full.spec.channelnames, part.spec.channelnames);
+    std::vector<std::string> names;
+    for (const std::string& c : part.spec.channelnames)
+        if (c.rfind("display.", 0) != 0 || full.spec.channelindex(c) >= 0) names.push_back(c);
+    EXPECT_EQ(full.spec.channelnames, names);
     const int nc = full.spec.nchannels;
     int bad = 0;
     for (int c = 0; c < nc; ++c) {
@@ -353,6 +357,19 @@ TEST(Region, MergeOfFourPartsIsTheFullImageAndSumsTheStats) {
     // The merged header holds the same sums.
     const nlohmann::json hm = nlohmann::json::parse(merged.spec.get_string_attribute(part_attr::stats));
     EXPECT_EQ(hm["rays"], m["rays"]);
+}
+
+TEST(Region, AnEightBitMergeShowsWhatTheRenderShows) {
+    // The parts carry each pixel's displayed samples (spp 4 here), with the
+    // scene's exposure and filmic curve: the merged PNG is the render's.
+    const Farm f;
+    const std::string look = "--set output.tonemap=filmic --set output.exposure=1.5";
+    ASSERT_EQ(run_glanz(f.render("full.png", look)).exit_code, 0);
+    render_quarters(f, look);
+    const CliResult r = run_glanz(f.merge(quarter_files, "merged.png"));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(read_float_pixels(f.dir / "merged.png"), read_float_pixels(f.dir / "full.png"));
+    EXPECT_EQ(read_exr(f.dir / "q0.exr").spec.get_string_attribute(part_attr::exposure), "1.5");
 }
 
 TEST(Region, MergeAcceptsOverlapsThatAgree) {

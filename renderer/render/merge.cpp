@@ -8,8 +8,10 @@
 #include <OpenImageIO/imageio.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 
@@ -26,7 +28,22 @@ std::string scene_hash(const std::string& settings_json) {
     return text;
 }
 
-const char* tonemap_name(Tonemap t) { return t == Tonemap::preserve_hue ? "preserve-hue" : "clamp"; }
+// In the order of enum Tonemap, as the loader's choice reads them.
+constexpr const char* tonemap_names[] = {"clamp", "preserve-hue", "filmic"};
+
+const char* tonemap_name(Tonemap t) { return tonemap_names[int(t)]; }
+
+std::string exposure_text(float stops) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.9g", double(stops));  // round-trips a float
+    return text;
+}
+
+std::optional<Tonemap> tonemap_of_name(const std::string& name) {
+    for (int k = 0; k < int(std::size(tonemap_names)); ++k)
+        if (name == tonemap_names[k]) return Tonemap(k);
+    return std::nullopt;
+}
 
 void check_region(const PixelWindow& r, int width, int height) {
     if (r.x0 < 0 || r.x0 >= r.x1 || r.x1 > width || r.y0 < 0 || r.y0 >= r.y1 || r.y1 > height)
@@ -48,7 +65,8 @@ struct Part {
     PixelWindow data;                 // in the pixels of the full image
     int full_width = 0, full_height = 0;
     std::vector<std::string> channels;
-    std::string scene, settings, hash, options, tonemap;
+    std::string scene, settings, hash, options, tonemap, exposure_text;
+    float exposure = 0;
     nlohmann::ordered_json stats;
 };
 
@@ -71,8 +89,14 @@ Part read_header(const std::filesystem::path& path) {
     p.hash = text(part_attr::scene_hash);
     p.options = text(part_attr::options);
     p.tonemap = text(part_attr::tonemap);
-    if (p.tonemap != "clamp" && p.tonemap != "preserve-hue")
+    if (!tonemap_of_name(p.tonemap))
         throw InputError(name + ": not a glanz part: unknown " + part_attr::tonemap + " \"" + p.tonemap + "\"");
+    p.exposure_text = text(part_attr::exposure);
+    char* end = nullptr;
+    p.exposure = std::strtof(p.exposure_text.c_str(), &end);
+    if (p.exposure_text.empty() || *end != '\0' || !(std::fabs(p.exposure) <= 64))
+        throw InputError(name + ": not a glanz part: " + part_attr::exposure + " \"" + p.exposure_text +
+                         "\" is not a number of stops in [-64, 64]");
     p.stats = nlohmann::ordered_json::parse(text(part_attr::stats), nullptr, false);
     if (!p.stats.is_object()) throw InputError(name + ": not a glanz part: its " + part_attr::stats + " is not a JSON object");
     if (spec.deep || spec.full_x != 0 || spec.full_y != 0 || spec.x < 0 || spec.y < 0 ||
@@ -158,6 +182,10 @@ Film film_of(const Part& p, const std::vector<float>& px) {
     if (layer("albedo.", {"R", "G", "B"}, at)) {
         f.albedo.resize(n);
         for (std::size_t k = 0; k < n; ++k) f.albedo[k] = Color(value(k, at[0]), value(k, at[1]), value(k, at[2]));
+    }
+    if (layer("display.", {"R", "G", "B"}, at)) {
+        f.display.resize(n);
+        for (std::size_t k = 0; k < n; ++k) f.display[k] = Color(value(k, at[0]), value(k, at[1]), value(k, at[2]));
     }
     if (layer("depth.", {"Z"}, at)) {
         f.depth.resize(n);
@@ -263,9 +291,12 @@ void run_merge(const MergeConfig& c) {
                          " (x0,y0,x1,y1 as for --region)");
     }
 
-    const Film film = film_of(first, image);
+    Film film = film_of(first, image);
+    // The display layer is for 8-bit outputs; a merged EXR is the whole render's.
+    if (check_output_path(c.output) == ImageFormat::exr) film.display = {};
     Scene scene;  // write_image reads the tonemap from it
-    scene.output.tonemap = first.tonemap == "preserve-hue" ? Tonemap::preserve_hue : Tonemap::clamp;
+    scene.output.tonemap = *tonemap_of_name(first.tonemap);
+    scene.output.exposure = first.exposure;
     const nlohmann::ordered_json stats = summed_stats(parts);
     ImageMetadata meta;
     meta.attributes = {{"glanz:scene", first.scene},
@@ -273,6 +304,7 @@ void run_merge(const MergeConfig& c) {
                        {part_attr::scene_hash, first.hash},
                        {part_attr::options, first.options},
                        {part_attr::tonemap, first.tonemap},
+                       {part_attr::exposure, first.exposure_text},
                        {part_attr::stats, stats.dump()}};
     write_image(film, scene, c.output, meta);
     if (c.stats) write_stats_file(*c.stats, stats.dump(2) + "\n");

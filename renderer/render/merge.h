@@ -20,6 +20,7 @@ namespace part_attr {
 inline constexpr const char* scene_hash = "glanz:scene_hash";  // scene_hash() of the scene as rendered
 inline constexpr const char* options = "glanz:options";        // JSON: --set list, --shading, spp, seed
 inline constexpr const char* tonemap = "glanz:tonemap";        // the scene's output.tonemap
+inline constexpr const char* exposure = "glanz:exposure";      // the scene's output.exposure, in stops
 inline constexpr const char* stats = "glanz:stats";            // JSON: the part's --stats document
 }  // namespace part_attr
 
@@ -27,7 +28,11 @@ inline constexpr const char* stats = "glanz:stats";            // JSON: the part
 // --set and --shading), 16 hex digits.
 std::string scene_hash(const std::string& settings_json);
 
+// The scene format's name of a tone map, and back (none for an unknown name).
 const char* tonemap_name(Tonemap t);
+std::optional<Tonemap> tonemap_of_name(const std::string& name);
+// output.exposure as the header records it.
+std::string exposure_text(float stops);
 
 // Throws InputError naming --region unless 0 <= x0 < x1 <= width and
 // 0 <= y0 < y1 <= height.

@@ -6,6 +6,8 @@
 #include "render/film.h"
 #include "render/plan.h"
 
+#include <glm/glm.hpp>
+
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -26,6 +28,17 @@ struct RenderOptions {
     // Render only this window of the image (within it): the film holds its
     // pixels, each equal to the same pixel of the whole image. None: all.
     std::optional<PixelWindow> window;
+    // For an 8-bit output: also make Film::display from each pixel sample's
+    // colour, taken to linear sRGB by `to_rgb` (the identity in RGB; in a
+    // spectral frame XYZ to sRGB with the white balance, which
+    // render/spectral.h sets), times 2^exposure and tone mapped, so that the
+    // pixel filter averages what the display shows. Unset (EXR): no layer.
+    struct Display {
+        Tonemap tonemap = Tonemap::clamp;
+        float scale = 1;  // exposure_scale
+        glm::dmat3 to_rgb{1.0};
+    };
+    std::optional<Display> display;
 };
 
 struct RenderStats {

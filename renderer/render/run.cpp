@@ -114,6 +114,9 @@ void run_render(const RunConfig& c) {
     RenderOptions ro;
     ro.progress = [&bar](double f) { bar.update(f); };
     ro.window = c.region;
+    // 8-bit outputs average what they show; an EXR keeps the linear average
+    // alone, but for a region's part, which may be merged into an 8-bit image.
+    if (format != ImageFormat::exr || c.region) ro.display = RenderOptions::Display{scene.output.tonemap, exposure_scale(scene.output)};
     RenderStats rs;
     // A spectral scene is a set of passes of the same render (render/spectral.h).
     const Film film = scene.spectral ? render_spectral(scene, accel, plan, ro, rs) : render(scene, accel, plan, ro, rs);
@@ -127,6 +130,7 @@ void run_render(const RunConfig& c) {
     meta.attributes.push_back({part_attr::scene_hash, scene_hash(scene.settings_json)});
     meta.attributes.push_back({part_attr::options, options_json(c, scene)});
     meta.attributes.push_back({part_attr::tonemap, tonemap_name(scene.output.tonemap)});
+    meta.attributes.push_back({part_attr::exposure, exposure_text(scene.output.exposure)});
     // The header is made before the file is written: its stats have no
     // write time, and the total ends here.
     Timings header = t;
