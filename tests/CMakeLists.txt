@@ -35,3 +35,16 @@ else()
   message(STATUS "OSMesa not found: gl_reference is not built and its comparison test skips")
   target_compile_definitions(glanz_tests PRIVATE GL_REFERENCE_EXE="")
 endif()
+
+# The Python module's tests, one ctest entry per file, with the interpreter
+# the module was built for.
+if(TARGET glanz_python)
+  file(GLOB GLANZ_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(test IN LISTS GLANZ_PYTHON_TESTS)
+    get_filename_component(name ${test} NAME_WE)
+    add_test(NAME python.${name} COMMAND ${GLANZ_PYTHON} -m pytest -q -p no:cacheprovider ${test}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(python.${name} PROPERTIES TIMEOUT 900 ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GLANZ_EXE=$<TARGET_FILE:glanz>;GLANZ_TEST_TMP=${CMAKE_BINARY_DIR}/python-tests")
+  endforeach()
+endif()

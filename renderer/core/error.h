@@ -7,11 +7,19 @@
 // "scene.json: lights[2].cutoff: must be in (0, 90] degrees, got 120".
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace glanz {
 
 struct InputError : std::runtime_error {
     using std::runtime_error::runtime_error;
+    // Where, apart from the message, for callers that are not a terminal
+    // (the Python module): the file and the JSON path as the message names
+    // them ("lights[2].cutoff"; an override's key as written). Empty when the
+    // error has none.
+    InputError(const std::string& message, std::string file_, std::string path_)
+        : std::runtime_error(message), file(std::move(file_)), path(std::move(path_)) {}
+    std::string file, path;
 };
 
 }  // namespace glanz

@@ -293,6 +293,7 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
         const RenderFpMode fp_mode;
         RayCounts counts;
         for (int t = r.begin(); t != r.end(); ++t) {
+            if (options.cancel && options.cancel->load(std::memory_order_relaxed)) break;
             const int tx = t % tiles_x, ty = t / tiles_x;
             switch (channels) {
             case 4: render_tile<4>(f, film, tx, ty, counts); break;

@@ -6,6 +6,7 @@
 #include "render/film.h"
 #include "render/plan.h"
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 
@@ -22,6 +23,9 @@ struct RenderOptions {
     // samples (lighting/spectral_colors.h); the film is then CIE XYZ (the
     // `lights` layers too). Null: RGB. render/spectral.h sets it.
     const SpectralColors* spectral = nullptr;
+    // Set (from any thread) to stop: the tiles not yet begun are skipped and
+    // the film is incomplete, which the caller must check. Null for none.
+    const std::atomic<bool>* cancel = nullptr;
 };
 
 struct RenderStats {

@@ -3,9 +3,7 @@
 #include "accel/accel.h"
 #include "core/atomic_file.h"
 #include "render/image_output.h"
-#include "render/plan.h"
 #include "render/progress.h"
-#include "render/render.h"
 #include "render/spectral.h"
 
 #include <nlohmann/json.hpp>
@@ -27,20 +25,7 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 
 void write_stats(const std::filesystem::path& path, const Timings& t, const RenderStats& rs, const Scene& scene,
                  int threads) {
-    nlohmann::ordered_json j;
-    j["time"] = {{"load", t.load}, {"bvh", t.bvh}, {"render", t.render}, {"write", t.write}, {"total", t.total}};
-    j["rays"] = {{"primary", rs.primary_rays}, {"shadow", rs.shadow_rays}};
-    j["mrays_per_s"] = t.render > 0 ? double(rs.primary_rays + rs.shadow_rays) / t.render * 1e-6 : 0.0;
-    j["triangles"] = triangle_count(scene);
-    j["width"] = scene.image.width;
-    j["height"] = scene.image.height;
-    j["spp"] = scene.image.spp;
-    j["threads"] = threads;
-    j["vertex_evaluations"] = rs.vertex_evaluations;
-    j["highlights"] = rs.highlights;
-    j["film_bytes"] = rs.film_bytes;
-    j["warnings"] = scene.warnings;
-    const std::string text = j.dump(2) + "\n";
+    const std::string text = stats_json(t, rs, scene, threads).dump(2) + "\n";
     const std::span<const unsigned char> bytes(reinterpret_cast<const unsigned char*>(text.data()), text.size());
     if (path == "-") write_standard_output(bytes);
     else write_file_atomically(path, bytes);
@@ -72,44 +57,99 @@ void check_stats_path(const RunConfig& c, const Scene& scene) {
 
 }  // namespace
 
+nlohmann::ordered_json stats_json(const Timings& t, const RenderStats& rs, const Scene& scene, int threads) {
+    nlohmann::ordered_json j;
+    j["time"] = {{"load", t.load}, {"bvh", t.bvh}, {"render", t.render}, {"write", t.write}, {"total", t.total}};
+    j["rays"] = {{"primary", rs.primary_rays}, {"shadow", rs.shadow_rays}};
+    j["mrays_per_s"] = t.render > 0 ? double(rs.primary_rays + rs.shadow_rays) / t.render * 1e-6 : 0.0;
+    j["triangles"] = triangle_count(scene);
+    j["width"] = scene.image.width;
+    j["height"] = scene.image.height;
+    j["spp"] = scene.image.spp;
+    j["threads"] = threads;
+    j["vertex_evaluations"] = rs.vertex_evaluations;
+    j["highlights"] = rs.highlights;
+    j["film_bytes"] = rs.film_bytes;
+    j["warnings"] = scene.warnings;
+    return j;
+}
+
+Rendered render_loaded(const Scene& scene, const Plan& plan, int threads, const RenderOptions& options) {
+    std::unique_ptr<tbb::global_control> limit;
+    if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
+    Rendered r;
+    r.threads = threads > 0 ? threads : tbb::info::default_concurrency();
+    auto t0 = Clock::now();
+    const Accel accel(scene, accel_options(scene));
+    r.time.bvh = seconds_since(t0);
+    t0 = Clock::now();
+    // A spectral scene is a set of passes of the same render (render/spectral.h).
+    r.film = scene.spectral ? render_spectral(scene, accel, plan, options, r.stats)
+                            : render(scene, accel, plan, options, r.stats);
+    r.time.render = seconds_since(t0);
+    if (options.cancel && options.cancel->load()) throw RenderCancelled();
+    return r;
+}
+
+void write_rendered(const Film& film, const Scene& scene, const std::filesystem::path& output) {
+    ImageMetadata meta;
+    meta.attributes.push_back({"glanz:scene", scene.path});
+    meta.attributes.push_back({"glanz:settings", scene.settings_json});
+    write_image(film, scene, output, meta);
+}
+
 void run_render(const RunConfig& c) {
     const auto t_start = Clock::now();
     check_output_path(c.output);  // fail before the work, not after
     std::unique_ptr<tbb::global_control> limit;
     if (c.threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, c.threads);
-    const int threads = c.threads > 0 ? c.threads : tbb::info::default_concurrency();
 
-    Timings t;
     auto t0 = Clock::now();
     const Scene scene = load_scene(c.scene, c.load);
     if (c.stats) check_stats_path(c, scene);  // once the files the scene reads are known
     const Plan plan = make_plan(scene);
-    t.load = seconds_since(t0);
+    const double load = seconds_since(t0);
     if (!c.quiet)
         for (const std::string& w : scene.warnings) std::fprintf(stderr, "glanz: warning: %s\n", w.c_str());
 
-    t0 = Clock::now();
-    const Accel accel(scene, accel_options(scene));
-    t.bvh = seconds_since(t0);
-
-    t0 = Clock::now();
     ProgressBar bar(!c.quiet);
     RenderOptions ro;
     ro.progress = [&bar](double f) { bar.update(f); };
-    RenderStats rs;
-    // A spectral scene is a set of passes of the same render (render/spectral.h).
-    const Film film = scene.spectral ? render_spectral(scene, accel, plan, ro, rs) : render(scene, accel, plan, ro, rs);
+    const Rendered r = render_loaded(scene, plan, c.threads, ro);
     bar.finish();
-    t.render = seconds_since(t0);
+    Timings t = r.time;
+    t.load = load;
 
     t0 = Clock::now();
-    ImageMetadata meta;
-    meta.attributes.push_back({"glanz:scene", scene.path});
-    meta.attributes.push_back({"glanz:settings", scene.settings_json});
-    write_image(film, scene, c.output, meta);
+    write_rendered(r.film, scene, c.output);
     t.write = seconds_since(t0);
     t.total = seconds_since(t_start);
-    if (c.stats) write_stats(*c.stats, t, rs, scene, threads);
+    if (c.stats) write_stats(*c.stats, t, r.stats, scene, r.threads);
+}
+
+nlohmann::ordered_json info_json(const Scene& s, const Plan& p) {
+    nlohmann::ordered_json j;
+    j["scene"] = s.path;
+    j["image"] = {{"width", s.image.width}, {"height", s.image.height}, {"spp", s.image.spp},
+                  {"jitter", p.supersampling && s.image.jitter}};
+    j["camera"] = s.camera.type == CameraType::perspective ? "perspective" : "orthographic";
+    j["geometry"] = {{"triangles", p.triangles}, {"vertices", p.vertices}, {"meshes", p.meshes},
+                     {"exact_spheres", p.exact_spheres}};
+    j["lights"] = {{"ambient", p.ambient_lights}, {"point", p.point_lights}, {"directional", p.directional_lights},
+                   {"spot", p.spot_lights}, {"goniometric", p.goniometric_lights}, {"area", p.area_lights},
+                   {"area_samples", p.area_samples}};
+    j["triangles"] = s.triangles == TriangleTest::robust ? "robust" : s.triangles == TriangleTest::watertight ? "watertight" : "fast";
+    j["shadows"] = p.shadows;
+    j["specular"] = p.specular;
+    j["lighting"] = {{"per_pixel", p.per_pixel_lighting}, {"per_vertex", p.vertex_lighting}};
+    nlohmann::ordered_json aovs = nlohmann::ordered_json::array();
+    for (auto [on, name] : {std::pair{p.aov_depth, "depth"}, {p.aov_normal, "normal"}, {p.aov_position, "position"},
+                            {p.aov_albedo, "albedo"}, {p.aov_object, "object"}, {p.aov_lights, "lights"}})
+        if (on) aovs.push_back(name);
+    j["aovs"] = aovs;
+    j["memory_bytes"] = p.memory_bytes;
+    j["warnings"] = s.warnings;
+    return j;
 }
 
 std::string run_info(const std::filesystem::path& path, const LoadOptions& options) {

@@ -14,7 +14,7 @@ std::string index_path(const std::string& parent, std::size_t i) {
 }
 
 void Field::fail(const std::string& what) const {
-    throw InputError(file + ": " + (path.empty() ? std::string("(top level)") : path) + ": " + what);
+    throw InputError(file + ": " + (path.empty() ? std::string("(top level)") : path) + ": " + what, file, path);
 }
 
 std::string Field::shown() const {

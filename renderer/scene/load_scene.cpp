@@ -578,7 +578,14 @@ struct Loader {
 }  // namespace
 
 Scene load_scene_json(Json j, const std::string& label, const std::filesystem::path& base_dir, const LoadOptions& options) {
-    for (const std::string& a : options.overrides) apply_override(j, a);
+    for (const std::string& a : options.overrides) {
+        try {
+            apply_override(j, a);
+        } catch (InputError& e) {
+            e.file = label;  // the override's key is the path
+            throw;
+        }
+    }
     if (options.shading) {
         // --shading replaces the algorithm everywhere, options stay as written.
         static const char* names[] = {"flat", "gouraud", "phong"};
@@ -669,12 +676,15 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
     return scene;
 }
 
-Scene load_scene(const std::filesystem::path& file, const LoadOptions& options) {
+Json read_scene_file(const std::filesystem::path& file) {
     const std::string text = read_text_file(file, "scene file", max_scene_file_bytes);
     // A key given twice in one object would silently keep the last value:
     // as much a typo as an unknown key, so it is an error too.
-    Json j = parse_json_text(text, file.string());
-    return load_scene_json(std::move(j), file.string(), file.parent_path(), options);
+    return parse_json_text(text, file.string());
+}
+
+Scene load_scene(const std::filesystem::path& file, const LoadOptions& options) {
+    return load_scene_json(read_scene_file(file), file.string(), file.parent_path(), options);
 }
 
 }  // namespace glanz

@@ -23,6 +23,10 @@ struct LoadOptions {
 // Throws InputError naming the file and the JSON path.
 Scene load_scene(const std::filesystem::path& file, const LoadOptions& options = {});
 
+// The scene file's JSON as load_scene reads it (size limit, duplicate keys,
+// depth), for callers that keep it to change and load again.
+Json read_scene_file(const std::filesystem::path& file);
+
 // The same from JSON already in memory; `label` names it in messages and mesh
 // paths are relative to `base_dir`.
 Scene load_scene_json(Json j, const std::string& label, const std::filesystem::path& base_dir,

@@ -7,10 +7,10 @@
 namespace glanz {
 
 void apply_override(Json& scene, const std::string& assignment) {
-    auto fail = [&](const std::string& what) { throw InputError("--set " + assignment + ": " + what); };
     const auto eq = assignment.find('=');
-    if (eq == std::string::npos || eq == 0) fail("expected KEY=VALUE");
     const std::string key = assignment.substr(0, eq);
+    auto fail = [&](const std::string& what) { throw InputError("--set " + assignment + ": " + what, "", key); };
+    if (eq == std::string::npos || eq == 0) fail("expected KEY=VALUE");
     const std::string text = assignment.substr(eq + 1);
 
     // JSON, checked as the scene file is (depth, duplicate keys), or else a

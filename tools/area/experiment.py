@@ -1,35 +1,34 @@
 #!/usr/bin/python3
 """Area-light sampling strategies compared as error against render time.
 
-    tools/area/experiment.py --glanz build/glanz --scene scenes/area/occluder.json --light 1 \\
+    tools/area/experiment.py --scene scenes/area/occluder.json --light 1 \\
         --strategies uniform,stratified,solid-angle,sobol,analytic --samples 1,4,16,64 \\
-        --out docs/area/occluder [--compare scenes/area/far_light_point.json]
+        [--out area/occluder] [--compare scenes/area/far_light_point.json]
 
 Every image is rendered at the scene's size with spp 1 (the pixel centre), so
 all of the error comes from the light's samples. For each strategy and sample
 count (lights.N.sampling, lights.N.samples) it renders
 
-  - shadowed, three times; the time is the median of `time.render` from
-    --stats (all cores unless --threads), the image is the same each time
-    (renders are deterministic);
-  - unshadowed (lights.N.shadows=false), once.
+  - shadowed and unshadowed (lights.N.shadows=false), three times each, in
+    this process through the glanz module; the time is the median (and the
+    minimum) of `time.render` in the result's stats (all cores unless
+    --threads), without process start-up, loading or writing; the image is
+    the same each time (renders are deterministic).
 
 The unshadowed images are compared with the exact integral (sampling
 analytic, shadows false), the shadowed ones with a high-sample reference:
-sobol with 2 × --ref-samples points, rendered as two independent halves. Each
-half puts the light at another index of the light list (ambient lights of
-intensity 0 pad it), because the seeds come from pixel, sample and light
-index: a reference drawn with the light's own index would reuse the very
-Sobol points of the runs it judges. The halves' difference estimates the
-reference's own error, which is reported. References are cached under
-build/area-cache/, keyed by a hash of the scene file's content, the
-settings and the glanz executable.
+sobol with 2 × --ref-samples points, rendered as two independent halves
+with image.seed 1 and 2: the runs it judges have seed 0, and every random
+choice is keyed by the seed, so the reference shares no Sobol points with
+them. The halves' difference estimates the reference's own error, which is
+reported. References are cached under build/area-cache/, keyed by a hash of
+the scene file's content, the settings and the glanz module.
 
 Errors are over all pixels and channels of the linear, unclamped image:
 RMSE, relMSE = mean((x - ref)² / (ref² + 1e-3)), and max |x - ref|.
 Efficiency is 1 / (MSE · time in seconds).
 
-Writes to --out: results.csv, error_vs_time.png, error_16.png (false-colour
+Writes to --out (default: area/<scene> in the current directory): results.csv, error_vs_time.png, error_16.png (false-colour
 |x - ref| of the 16-sample renders; with --error-pngs also one full-size
 error_16_<strategy>.png each), reference.png, summary.md, and with --compare
 compare.png.
@@ -40,7 +39,6 @@ import json
 import math
 import statistics
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -51,7 +49,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tools"))
-from exr_io import render, read_exr, rgb, to_srgb  # noqa: E402
+from exr_io import to_srgb  # noqa: E402
+from glanz_py import glanz, load, timed  # noqa: E402
 
 AREA_TYPES = {"quad", "disk", "triangle", "mesh"}
 STRATEGIES = ["uniform", "stratified", "solid-angle", "sobol", "analytic"]
@@ -82,68 +81,44 @@ def time_at_rmse(rows, target):
 
 # ---- the reference ---------------------------------------------------------------
 
-def absolute_paths(value, base):
-    """The scene with its file references ("file", "ies") made absolute, so a
-    derived copy renders from any directory."""
-    if isinstance(value, dict):
-        return {k: (str((base / v).resolve()) if k in ("file", "ies") and isinstance(v, str) else absolute_paths(v, base))
-                for k, v in value.items()}
-    if isinstance(value, list):
-        return [absolute_paths(v, base) for v in value]
-    return value
+def cached_render(args, scene_text, sets, label, seed=0):
+    """Renders once and keeps the image in the cache, keyed by the scene text,
+    the settings, the seed and the glanz module's bytes (a rebuilt renderer
+    renders its references anew)."""
+    key = hashlib.sha256(json.dumps([scene_text, sets, seed, args.glanz_id], sort_keys=True).encode()).hexdigest()[:16]
+    npy = args.cache / f"{Path(args.scene).stem}-{label}-{key}.npy"
+    if not npy.exists():
+        print(f"  reference {label}: rendering {npy.name}", flush=True)
+        r = glanz.render(load(args.scene, sets), threads=args.threads or 0, seed=seed)
+        np.save(npy, r.image)
+    return np.load(npy)
 
 
-def cached_render(args, scene_path, scene_text, sets, label, derived=None):
-    """Renders once and keeps the EXR in the cache, keyed by the scene text,
-    the derived scene, the settings and the glanz executable's bytes (a
-    rebuilt renderer renders its references anew)."""
-    key = hashlib.sha256(json.dumps([scene_text, derived, sets, args.glanz_id], sort_keys=True).encode()).hexdigest()[:16]
-    exr = args.cache / f"{Path(scene_path).stem}-{label}-{key}.exr"
-    if not exr.exists():
-        src = scene_path
-        if derived is not None:
-            src = args.cache / f"{Path(scene_path).stem}-{label}-{key}.json"
-            src.write_text(json.dumps(derived, indent=1))
-        print(f"  reference {label}: rendering {exr.name}", flush=True)
-        render(args.glanz, src, exr, sets, threads=args.threads)
-    return rgb(read_exr(exr))
-
-
-def shadowed_reference(args, scene, scene_text, base_sets):
-    """Mean of two independent sobol halves and the estimated RMSE of that mean."""
-    base = Path(args.scene).resolve().parent
-    halves = []
-    for h in range(2):
-        d = absolute_paths(scene, base)
-        light = dict(d["lights"][args.light], sampling="sobol", samples=args.ref_samples)
-        pad = [{"type": "ambient", "intensity": 0}] * (h + 1)
-        d["lights"] = d["lights"][:args.light] + pad + [light] + d["lights"][args.light + 1:]
-        halves.append(cached_render(args, args.scene, scene_text, base_sets, f"sobol{args.ref_samples}-half{h}", d))
+def shadowed_reference(args, scene_text, base_sets):
+    """Mean of two independent sobol halves (seeds 1 and 2) and the estimated RMSE of that mean."""
+    n = args.light
+    sets = base_sets + [f"lights.{n}.sampling=sobol", f"lights.{n}.samples={args.ref_samples}"]
+    halves = [cached_render(args, scene_text, sets, f"sobol{args.ref_samples}-seed{h + 1}", seed=h + 1)
+              for h in range(2)]
     a, b = (x.astype(np.float64) for x in halves)
     return ((a + b) / 2).astype(np.float32), math.sqrt(float(np.mean((a - b) ** 2)) / 4)
 
 
 # ---- the sweep -------------------------------------------------------------------
 
-def sweep(args, base_sets, ref, ref_unshadowed, tmp):
+def sweep(args, base_sets, ref, ref_unshadowed):
     n = args.light
     rows, images = [], {}
     for strategy in args.strategies:
         for samples in args.samples:
             sets = base_sets + [f"lights.{n}.sampling={strategy}", f"lights.{n}.samples={samples}"]
             for shadows in (True, False):
-                exr, stats = tmp / "x.exr", tmp / "stats.json"
-                s = sets + ([] if shadows else [f"lights.{n}.shadows=false"])
-                times, rays = [], 0
-                for _ in range(REPEATS if shadows else 1):
-                    st = render(args.glanz, args.scene, exr, s, stats, threads=args.threads)
-                    times.append(st["time"]["render"])
-                    rays = st["rays"]["shadow"]
-                img = rgb(read_exr(exr))
+                scene = load(args.scene, sets + ([] if shadows else [f"lights.{n}.shadows=false"]))
+                r, t_min, t = timed(scene, REPEATS, threads=args.threads or 0)
+                img = r.image
                 e = errors(img, ref if shadows else ref_unshadowed)
-                t = statistics.median(times)
                 rows.append(dict(strategy=strategy, samples=samples, shadows=shadows, time_s=t,
-                                 time_min_s=min(times), time_max_s=max(times), shadow_rays=rays, **e,
+                                 time_min_s=t_min, shadow_rays=r.stats["rays"]["shadow"], **e,
                                  efficiency=(1 / (e["mse"] * t)) if e["mse"] > 0 else math.inf))
                 if samples == 16:
                     images[(strategy, shadows)] = img
@@ -174,7 +149,7 @@ def plot(args, rows, path, title):
             for r in rs:
                 ax.annotate(str(r["samples"]), (1e3 * r["time_s"], r["rmse"]), fontsize=7, xytext=(3, 3),
                             textcoords="offset points")
-        ax.set_xlabel(f"render time [ms] (median of {REPEATS if shadows else 1}, spp 1, "
+        ax.set_xlabel(f"render time [ms] (median of {REPEATS}, spp 1, "
                       f"{args.threads or 'all'} threads)")
         ax.set_ylabel("RMSE")
         ax.set_title(what, fontsize=10)
@@ -289,12 +264,14 @@ def default_targets(rows):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--glanz", default=str(ROOT / "build" / "glanz"))
+    ap.add_argument("--glanz", default=str(ROOT / "build" / "glanz"),
+                    help="unused: renders run in this process through the glanz module "
+                                                      "(PYTHONPATH, else build/python)")
     ap.add_argument("--scene", required=True)
     ap.add_argument("--light", type=int, required=True, help="index of the area light in the scene's lights")
     ap.add_argument("--strategies", default=",".join(STRATEGIES))
     ap.add_argument("--samples", default="1,4,16,64")
-    ap.add_argument("--out", required=True)
+    ap.add_argument("--out", default=None, help="default: area/<scene> in the current directory")
     ap.add_argument("--threads", type=int, default=None, help="render threads (default: all cores)")
     ap.add_argument("--ref-samples", type=int, default=1024, help="sobol samples in each reference half")
     ap.add_argument("--targets", default=None, help="RMSE values for the time-to-error table (default: two "
@@ -307,10 +284,10 @@ def main():
     args = ap.parse_args()
     args.strategies = [s for s in args.strategies.split(",") if s]
     args.samples = [int(s) for s in args.samples.split(",") if s]
-    args.glanz_id = hashlib.sha256(Path(args.glanz).read_bytes()).hexdigest()
+    args.glanz_id = hashlib.sha256(Path(glanz.__file__).read_bytes()).hexdigest()
     args.cache = Path(args.cache)
     args.cache.mkdir(parents=True, exist_ok=True)
-    out = Path(args.out)
+    out = Path(args.out) if args.out else Path.cwd() / "area" / Path(args.scene).stem
     out.mkdir(parents=True, exist_ok=True)
 
     scene_text = Path(args.scene).read_text()
@@ -321,25 +298,22 @@ def main():
     n = args.light
 
     print(f"{args.scene}: references", flush=True)
-    ref, ref_rmse = shadowed_reference(args, scene, scene_text, base_sets)
-    ref_unshadowed = cached_render(args, args.scene, scene_text,
+    ref, ref_rmse = shadowed_reference(args, scene_text, base_sets)
+    ref_unshadowed = cached_render(args, scene_text,
                                    base_sets + [f"lights.{n}.sampling=analytic", f"lights.{n}.shadows=false"],
                                    "analytic-unshadowed")
     plt.imsave(str(out / "reference.png"), to_srgb(ref))
     print(f"  reference RMSE (estimated from its halves) {ref_rmse:.2e}", flush=True)
 
-    with tempfile.TemporaryDirectory() as tmp:
-        tmp = Path(tmp)
-        rows, images = sweep(args, base_sets, ref, ref_unshadowed, tmp)
-        compare = None
-        if args.compare:
-            render(args.glanz, args.compare, tmp / "compare.exr", base_sets, threads=args.threads)
-            c = rgb(read_exr(tmp / "compare.exr"))
-            compare = dict(scene=Path(args.compare).name, **errors(c, ref))
-            lit = ref > 0.05
-            rel = np.abs(c - ref)[lit] / ref[lit]
-            compare.update(median_rel=float(np.median(rel)), p99_rel=float(np.percentile(rel, 99)))
-            plt.imsave(str(out / "compare.png"), to_srgb(c))
+    rows, images = sweep(args, base_sets, ref, ref_unshadowed)
+    compare = None
+    if args.compare:
+        c = glanz.render(load(args.compare, base_sets), threads=args.threads or 0).image
+        compare = dict(scene=Path(args.compare).name, **errors(c, ref))
+        lit = ref > 0.05
+        rel = np.abs(c - ref)[lit] / ref[lit]
+        compare.update(median_rel=float(np.median(rel)), p99_rel=float(np.percentile(rel, 99)))
+        plt.imsave(str(out / "compare.png"), to_srgb(c))
 
     write_csv(rows, out / "results.csv")
     plot(args, rows, out / "error_vs_time.png", f"{Path(args.scene).name}: error against render time")

@@ -2,16 +2,17 @@
 """Shading-algorithm experiments: flat, Gouraud and Phong against the exact
 sphere (tessellation sweep), the highlight Gouraud misses, and Mach bands.
 
-    tools/shading/experiments.py [--glanz build/glanz] [--out docs/shading]
+    tools/shading/experiments.py [--out shading]
 
-Renders with build/glanz (scene values changed with --set), reads the EXRs
-through OpenImageIO's Python bindings when installed, else through
-`oiiotool --dumpdata`, and writes CSV, markdown, plots and images to --out.
+Renders in this process through the glanz Python module (scene values
+changed as --set changes them; PYTHONPATH, else build/python) and writes CSV,
+markdown, plots and images to --out (default: shading/ in the current
+directory). Times are `time.render` from the results' stats: no process
+start-up, loading or writing.
 Errors are measured on linear values clamped to [0, 1] (what a display can
 show), over the pixels that both images cover. Runs in about a minute.
 """
 import argparse
-import statistics
 import subprocess
 import sys
 import tempfile
@@ -29,8 +30,14 @@ ALGORITHMS = ["flat", "gouraud", "phong"]
 COLORS = {"flat": "tab:orange", "gouraud": "tab:blue", "phong": "tab:green"}
 
 sys.path.insert(0, str(ROOT / "tools"))
-from exr_io import read_exr, render, to_srgb  # noqa: E402
+from exr_io import to_srgb  # noqa: E402
 import exr_io  # noqa: E402
+from glanz_py import glanz, load, channels, timed  # noqa: E402
+
+
+def render(scene, sets=(), **kw):
+    """The channels of a render, named as in the EXR (R, G, B, object.id, ...)."""
+    return channels(glanz.render(load(scene, sets), **kw))
 
 
 # ---- rendering and reading ---------------------------------------------------
@@ -53,30 +60,26 @@ def errors(img, ref, mask):
 SEGMENTS = [(3, 2), (5, 3), (10, 5), (20, 10), (40, 20), (80, 40), (160, 80)]
 
 
-def tessellation(glanz, tmp, out):
+def tessellation(tmp, out):
     scene = SCENES / "tessellation.json"
-    render(glanz, scene, tmp / "exact.exr", ["objects.0.exact=true"])
-    ex = read_exr(tmp / "exact.exr")
+    ex = render(scene, ["objects.0.exact=true"])
     ref, ref_mask = rgb(ex), ex["object.id"] >= 0
     save_png(tmp / "exact.png", ref)
     rows = []
     for alg in ALGORITHMS:
         for u, v in SEGMENTS:
             sets = [f"shading={alg}", f"objects.0.segments=[{u},{v}]"]
-            exr = tmp / f"{alg}_{u}x{v}.exr"
             # Timed at 16 spp on one thread: long enough (tens of ms) to rise
             # above the noise of a shared machine; the error image is 1 spp.
-            times = []
-            for _ in range(3):
-                st = render(glanz, scene, tmp / "timed.exr", sets + ["image.spp=16"], tmp / "stats.json", threads=1)
-                times.append(st["time"]["render"])
-            render(glanz, scene, exr, sets)
-            ch = read_exr(exr)
+            r, t_min, t_median = timed(load(scene, sets + ["image.spp=16"]), 3, threads=1)
+            st = r.stats
+            ch = render(scene, sets)
             img = rgb(ch)
             save_png(tmp / f"{alg}_{u}x{v}.png", img)
             rmse, mx = errors(img, ref, ref_mask & (ch["object.id"] >= 0))
             rows.append(dict(algorithm=alg, segments=f"{u}x{v}", triangles=st["triangles"],
-                             vertex_evaluations=st["vertex_evaluations"], render_ms=1e3 * statistics.median(times),
+                             vertex_evaluations=st["vertex_evaluations"], render_ms=1e3 * t_median,
+                             render_min_ms=1e3 * t_min,
                              rmse=rmse, max=mx))
     with open(out / "tessellation.csv", "w") as f:
         keys = list(rows[0])
@@ -98,7 +101,7 @@ def tessellation(glanz, tmp, out):
         ax.loglog([r["render_ms"] for r in rs], [r["rmse"] for r in rs], "o-", color=COLORS[alg], label=alg)
         for r in rs:
             ax.annotate(r["segments"], (r["render_ms"], r["rmse"]), fontsize=7, xytext=(3, 3), textcoords="offset points")
-    ax.set_xlabel("render time [ms] (median of 3; 256×256, 16 spp, 1 thread)")
+    ax.set_xlabel("render time [ms] (median of 3 in-process renders; 256×256, 16 spp, 1 thread)")
     ax.set_ylabel("RMSE against the exact sphere")
     ax.set_title("Error against time over the tessellation sweep")
     ax.grid(True, which="both", alpha=0.3)
@@ -134,17 +137,15 @@ def grid_obj(n, path):
     path.write_text("\n".join(lines) + "\n")
 
 
-def missed_highlight(glanz, tmp, out):
+def missed_highlight(tmp, out):
     scene = SCENES / "missed_highlight.json"
     # For a plane Phong shading is exact: the normal is the same everywhere.
     shots = {}
     for alg in ("gouraud", "phong"):
-        render(glanz, scene, tmp / f"mh_{alg}.exr", [f"shading={alg}"])
-        shots[alg] = read_exr(tmp / f"mh_{alg}.exr")
+        shots[alg] = render(scene, [f"shading={alg}"])
     grid_obj(64, tmp / "grid64.obj")
-    render(glanz, scene, tmp / "mh_ref.exr", ["shading=phong",
-           f'objects.0={{"shape": "mesh", "file": "{tmp / "grid64.obj"}", "material": "tile"}}'])
-    refc = read_exr(tmp / "mh_ref.exr")
+    refc = render(scene, ["shading=phong",
+                  f'objects.0={{"shape": "mesh", "file": "{tmp / "grid64.obj"}", "material": "tile"}}'])
     ref = rgb(refc)
     mask = refc["object.id"] >= 0
     g, p = rgb(shots["gouraud"]), rgb(shots["phong"])
@@ -171,9 +172,8 @@ def missed_highlight(glanz, tmp, out):
     sweep = []
     for n in ns:
         grid_obj(n, tmp / f"grid{n}.obj")
-        render(glanz, scene, tmp / "mh_g.exr", ["shading=gouraud",
-               f'objects.0={{"shape": "mesh", "file": "{tmp / f"grid{n}.obj"}", "material": "tile"}}'])
-        c = read_exr(tmp / "mh_g.exr")
+        c = render(scene, ["shading=gouraud",
+                   f'objects.0={{"shape": "mesh", "file": "{tmp / f"grid{n}.obj"}", "material": "tile"}}'])
         sweep.append((n, *errors(rgb(c), ref, mask & (c["object.id"] >= 0)), rgb(c)[y]))
     pr, pm = errors(p, ref, mask & (shots["phong"]["object.id"] >= 0))
 
@@ -205,16 +205,13 @@ def missed_highlight(glanz, tmp, out):
 
 # ---- c) Mach bands ------------------------------------------------------------
 
-def mach_bands(glanz, tmp, out):
-    render(glanz, SCENES / "mach_squares.json", tmp / "squares.exr")
-    sq = rgb(read_exr(tmp / "squares.exr"))
+def mach_bands(tmp, out):
+    sq = rgb(render(SCENES / "mach_squares.json"))
     save_png(out / "mach_squares.png", sq)
     shots = {}
     for alg in ("gouraud", "phong"):
-        render(glanz, SCENES / "mach_sphere.json", tmp / f"ms_{alg}.exr", [f"shading={alg}"])
-        shots[alg] = rgb(read_exr(tmp / f"ms_{alg}.exr"))
-    render(glanz, SCENES / "mach_sphere.json", tmp / "ms_exact.exr", ["shading=phong", "objects.0.exact=true"])
-    shots["exact"] = rgb(read_exr(tmp / "ms_exact.exr"))
+        shots[alg] = rgb(render(SCENES / "mach_sphere.json", [f"shading={alg}"]))
+    shots["exact"] = rgb(render(SCENES / "mach_sphere.json", ["shading=phong", "objects.0.exact=true"]))
     save_png(out / "mach_sphere_gouraud.png", shots["gouraud"])
     save_png(out / "mach_sphere_phong.png", shots["phong"])
     row = 90
@@ -246,21 +243,22 @@ def mach_bands(glanz, tmp, out):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--glanz", default=str(ROOT / "build" / "glanz"))
-    ap.add_argument("--out", default=str(ROOT / "docs" / "shading"))
+    ap.add_argument("--glanz", default=str(ROOT / "build" / "glanz"),
+                    help="unused: renders run in this process through the glanz module")
+    ap.add_argument("--out", default="shading", help="default: shading/ in the current directory")
     args = ap.parse_args()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="glanz_shading_") as t:
         tmp = Path(t)
-        tessellation(args.glanz, tmp, out)
+        tessellation(tmp, out)
         print((out / "tessellation.md").read_text())
-        sweep, (pr, pm) = missed_highlight(args.glanz, tmp, out)
+        sweep, (pr, pm) = missed_highlight(tmp, out)
         print("missed highlight: Gouraud on n×n grids (n, RMSE, max):")
         for n, r, m, _ in sweep:
             print(f"  {n:3d}  {r:.4f}  {m:.4f}")
         print(f"  Phong on 2 triangles: RMSE {pr:.2e}, max {pm:.2e}")
-        mach_bands(args.glanz, tmp, out)
+        mach_bands(tmp, out)
     print(f"wrote {out}")
 
 

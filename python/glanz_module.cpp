@@ -1,0 +1,309 @@
+// The Python module `glanz`: the scene, --set, the render and its writers of
+// the command line (render/run.h), on scenes held in memory.
+#include "core/error.h"
+#include "render/image_output.h"
+#include "render/progress.h"
+#include "render/run.h"
+#include "scene/json_text.h"
+#include "scene/overrides.h"
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+namespace py = pybind11;
+using namespace py::literals;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// render.cpp's tiles are 16 × 16 pixels; progress counts them (each finished
+// tile reports once), and the tests check that the last count is the total.
+constexpr int tile_size = 16;
+
+py::object json_module() { return py::module_::import("json"); }
+
+py::object to_python(const nlohmann::ordered_json& j) { return json_module().attr("loads")(j.dump()); }
+
+// A Python value as --set's VALUE: a str is that text (JSON, or else a
+// plain string); anything else becomes JSON (NumPy scalars and arrays too).
+std::string value_text(const std::string& key, const py::handle& value) {
+    if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+    const py::cpp_function plain([](py::object o) -> py::object {
+        if (py::hasattr(o, "tolist")) return o.attr("tolist")();
+        throw py::type_error("not JSON-able");
+    });
+    try {
+        return json_module().attr("dumps")(value, "allow_nan"_a = false, "default"_a = plain).cast<std::string>();
+    } catch (py::error_already_set& e) {
+        if (!e.matches(PyExc_TypeError) && !e.matches(PyExc_ValueError)) throw;
+        throw glanz::InputError("--set " + key + ": the value is not JSON (" + std::string(py::str(e.value())) + ")", "",
+                                key);
+    }
+}
+
+struct PyScene {
+    glanz::Json json;
+    std::string label;           // the file as given, or <dict> / <string>
+    std::filesystem::path base;  // mesh and data paths are relative to it
+    std::shared_ptr<const glanz::Scene> scene;
+    std::shared_ptr<const glanz::Plan> plan;
+    double load_seconds = 0;
+
+    // Loads `json` as the CLI loads its file after the overrides.
+    void load() {
+        const auto t0 = Clock::now();
+        auto s = std::make_shared<const glanz::Scene>(glanz::load_scene_json(json, label, base));
+        plan = std::make_shared<const glanz::Plan>(glanz::make_plan(*s));
+        scene = std::move(s);
+        load_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    }
+
+    static PyScene from_file(const std::filesystem::path& file) {
+        PyScene s{glanz::read_scene_file(file), file.string(), std::filesystem::absolute(file).parent_path(), {}, {}, 0};
+        s.load();
+        return s;
+    }
+
+    static PyScene from_python(const py::object& src, std::optional<std::filesystem::path> base) {
+        const bool text = py::isinstance<py::str>(src);
+        if (!text && !py::isinstance<py::dict>(src)) throw py::type_error("Scene: expected a dict or a JSON string");
+        const std::string label = text ? "<string>" : "<dict>";
+        const std::string s = text ? src.cast<std::string>() : json_module().attr("dumps")(src).cast<std::string>();
+        PyScene scene{glanz::parse_json_text(s, label), label,
+                      std::filesystem::absolute(base.value_or(std::filesystem::current_path())), {}, {}, 0};
+        scene.load();
+        return scene;
+    }
+
+    // --set KEY=VALUE, checked by loading the changed scene; on an error the
+    // scene stays as it was.
+    void set(const std::string& key, const py::handle& value) {
+        if (key.find('=') != std::string::npos)
+            throw glanz::InputError("--set " + key + ": a key has no '='", label, key);
+        PyScene changed = *this;
+        try {
+            glanz::apply_override(changed.json, key + "=" + value_text(key, value));
+        } catch (glanz::InputError& e) {
+            e.file = label;
+            throw;
+        }
+        changed.load();
+        *this = std::move(changed);
+    }
+};
+
+struct PyResult {
+    std::shared_ptr<const glanz::Film> film;
+    std::shared_ptr<const glanz::Scene> scene;
+    py::dict stats;
+
+    // A layer of the film as a read-only array over its own memory, which
+    // the array keeps alive.
+    template <class T, class A>
+    py::array layer(const std::vector<T, A>& v, int channels) const {
+        static_assert(sizeof(T) == std::size_t(1 + (sizeof(T) > 4) * 2) * sizeof(float));
+        const auto h = py::ssize_t(film->height), w = py::ssize_t(film->width);
+        auto* owner = new std::shared_ptr<const glanz::Film>(film);
+        py::capsule keep(owner, [](void* p) { delete static_cast<std::shared_ptr<const glanz::Film>*>(p); });
+        const auto* data = reinterpret_cast<const float*>(v.data());
+        const py::ssize_t px = sizeof(T);
+        py::array a = channels == 1 ? py::array(py::dtype::of<float>(), {h, w}, {w * px, px}, data, keep)
+                                    : py::array(py::dtype::of<float>(), {h, w, py::ssize_t(channels)},
+                                                {w * px, px, py::ssize_t(sizeof(float))}, data, keep);
+        py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+        return a;
+    }
+
+    py::array image() const {
+        static_assert(sizeof(glanz::Color) == 3 * sizeof(float));
+        return layer(film->color, 3);
+    }
+
+    py::dict aovs() const {
+        static_assert(sizeof(glanz::vec3) == 3 * sizeof(float));
+        const glanz::Film& f = *film;
+        py::dict d;
+        if (!f.albedo.empty()) d["albedo"] = layer(f.albedo, 3);
+        if (!f.depth.empty()) d["depth"] = layer(f.depth, 1);
+        if (!f.normal.empty()) d["normal"] = layer(f.normal, 3);
+        if (!f.position.empty()) d["position"] = layer(f.position, 3);
+        if (!f.object.empty()) d["object"] = layer(f.object, 1);
+        for (std::size_t j = 0; j < f.lights.size(); ++j) d[py::str("light" + std::to_string(j))] = layer(f.lights[j], 3);
+        return d;
+    }
+
+    void save(const std::filesystem::path& path) const {
+        glanz::check_output_path(path);
+        py::gil_scoped_release release;
+        glanz::write_rendered(*film, *scene, path);
+    }
+};
+
+// The Python error indicator, taken while the GIL is held and raised again
+// once the render has stopped.
+struct PendingError {
+    PyObject *type = nullptr, *value = nullptr, *trace = nullptr;
+    explicit operator bool() const { return type != nullptr; }
+    void take() { PyErr_Fetch(&type, &value, &trace); }
+    [[noreturn]] void raise() {
+        PyErr_Restore(type, value, trace);
+        throw py::error_already_set();
+    }
+};
+
+PyResult render(const PyScene& source, std::optional<int> spp, int threads, std::optional<std::uint64_t> seed,
+                const py::object& progress) {
+    if (threads < 0 || threads > 4096) throw py::value_error("render: threads must be in [0, 4096]");
+    const PyScene* s = &source;
+    PyScene changed;
+    if (spp || seed) {
+        changed = source;
+        if (spp) changed.set("image.spp", py::int_(*spp));
+        if (seed) changed.set("image.seed", py::int_(*seed));
+        s = &changed;
+    }
+    const bool bar_on = py::isinstance<py::bool_>(progress) && progress.cast<bool>();
+    const bool call = !progress.is_none() && !py::isinstance<py::bool_>(progress);
+    if (call && !PyCallable_Check(progress.ptr())) throw py::type_error("render: progress must be a bool or a callable");
+    const glanz::Scene& scene = *s->scene;
+    const int total = ((scene.image.width + tile_size - 1) / tile_size) * ((scene.image.height + tile_size - 1) / tile_size);
+
+    std::atomic<bool> cancel{false};
+    std::atomic<int> tiles_done{0};
+    glanz::ProgressBar bar(bar_on);
+    glanz::RenderOptions ro;
+    ro.cancel = &cancel;
+    ro.progress = [&](double f) {
+        ++tiles_done;
+        bar.update(f);
+    };
+
+    std::optional<glanz::Rendered> out;
+    std::exception_ptr failure;
+    PendingError pending;
+    std::mutex m;
+    std::condition_variable cv;
+    bool finished = false;
+    {
+        py::gil_scoped_release release;
+        // The render runs on a worker; this thread waits, and every few
+        // milliseconds takes the GIL to run Python's signal handlers
+        // (Ctrl-C) and the progress callable.
+        std::thread worker([&] {
+            try {
+                out.emplace(glanz::render_loaded(scene, *s->plan, threads, ro));
+            } catch (...) {
+                failure = std::current_exception();
+            }
+            std::lock_guard lock(m);
+            finished = true;
+            cv.notify_one();
+        });
+        int reported = 0;
+        for (bool last = false; !last;) {
+            {
+                std::unique_lock lock(m);
+                last = cv.wait_for(lock, std::chrono::milliseconds(5), [&] { return finished; });
+            }
+            if (pending) continue;
+            py::gil_scoped_acquire gil;
+            if (PyErr_CheckSignals() != 0) {
+                pending.take();
+            } else if (call && tiles_done.load() != reported) {
+                reported = tiles_done.load();
+                try {
+                    progress(reported, total);
+                } catch (py::error_already_set& e) {
+                    e.restore();
+                    pending.take();
+                }
+            }
+            if (pending) cancel = true;
+        }
+        worker.join();
+    }
+    bar.finish();
+    if (pending) pending.raise();
+    if (failure) std::rethrow_exception(failure);
+
+    glanz::Timings t = out->time;
+    t.load = s->load_seconds;
+    t.total = t.load + t.bvh + t.render;
+    PyResult r;
+    r.stats = to_python(glanz::stats_json(t, out->stats, scene, out->threads));
+    r.film = std::make_shared<const glanz::Film>(std::move(out->film));
+    r.scene = s->scene;
+    return r;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(glanz, m) {
+    m.doc() = "glanz, a renderer for local illumination (see docs/python.md)";
+
+    // InputError: bad input, with the file and the JSON path beside the CLI's message.
+    py::dict attrs;
+    attrs["file"] = py::none();
+    attrs["path"] = py::none();
+    attrs["__doc__"] = "Bad input (scene, value, path, file): .file and .path (the JSON path) say where.";
+    static py::handle input_error = PyErr_NewException("glanz.InputError", PyExc_ValueError, attrs.ptr());
+    m.add_object("InputError", input_error);
+    py::register_exception_translator([](std::exception_ptr p) {
+        try {
+            if (p) std::rethrow_exception(p);
+        } catch (const py::error_already_set&) {
+            throw;
+        } catch (const py::builtin_exception&) {
+            throw;
+        } catch (const glanz::InputError& e) {
+            py::object err = py::reinterpret_borrow<py::object>(input_error)(e.what());
+            if (!e.file.empty()) err.attr("file") = e.file;
+            if (!e.path.empty()) err.attr("path") = e.path;
+            PyErr_SetObject(input_error.ptr(), err.ptr());
+        } catch (const std::exception& e) {
+            // Anything else is an internal failure, as the CLI's exit status 1.
+            PyErr_SetString(PyExc_RuntimeError, e.what());
+        }
+    });
+
+    py::class_<PyScene>(m, "Scene", "A scene: loaded, checked and prepared as `glanz render` loads it.")
+        .def(py::init(&PyScene::from_python), "scene"_a, py::kw_only(), "base"_a = py::none(),
+             "A scene from a dict or a JSON string; relative paths in it resolve against `base` (default: the "
+             "current directory).")
+        .def_static("load", &PyScene::from_file, "file"_a, "A scene file; its paths resolve against its folder.")
+        .def("set", &PyScene::set, "path"_a, "value"_a,
+             "--set PATH=VALUE: a str is parsed as --set's VALUE (JSON, else a plain string), other values are "
+             "JSON. Raises InputError and leaves the scene as it was when the result does not load.")
+        .def("copy", [](const PyScene& s) { return s; })
+        .def_property_readonly("json", [](const PyScene& s) { return json_module().attr("loads")(s.json.dump()); },
+                               "The scene's JSON after every set, as Python values (a copy).")
+        .def_property_readonly("file", [](const PyScene& s) { return s.label; })
+        .def("__repr__", [](const PyScene& s) { return "<glanz.Scene " + s.label + ">"; });
+
+    py::class_<PyResult>(m, "Result", "A rendered film.")
+        .def_property_readonly("image", &PyResult::image,
+                               "float32 (H, W, 3), linear, before tone mapping; read-only, over the film's memory")
+        .def_property_readonly("aovs", &PyResult::aovs, "The AOV layers the scene asks for, by their EXR layer names")
+        .def_readonly("stats", &PyResult::stats, "What --stats writes (time.write is 0: nothing was written)")
+        .def("save", &PyResult::save, "path"_a, "Writes the image as `glanz render -o` does (EXR, PNG, JPEG, TIFF)");
+
+    m.def("render", &render, "scene"_a, py::kw_only(), "spp"_a = py::none(), "threads"_a = 0, "seed"_a = py::none(),
+          "progress"_a = false,
+          "Renders `scene` (spp and seed, when given, set image.spp and image.seed for this render; threads 0: all "
+          "cores). The GIL is released while it runs; Ctrl-C stops it within a tile and raises KeyboardInterrupt. "
+          "progress: True for the CLI's bar on stderr, or a callable (done, total) in tiles, called from this thread.");
+    m.def("info", [](const PyScene& s) { return to_python(glanz::info_json(*s.scene, *s.plan)); }, "scene"_a,
+          "The plan that `glanz info` prints, as a dict.");
+}

@@ -1,0 +1,22 @@
+"""glanz.render of every shipped scene is the CLI's image, bit for bit."""
+import numpy as np
+import pytest
+
+import glanz
+from conftest import ROOT, cli_render, read_channels, shipped_scenes
+
+
+@pytest.mark.parametrize("scene", shipped_scenes(), ids=str)
+def test_shipped_scene_equals_cli(scene, tmp_path, monkeypatch):
+    monkeypatch.chdir(ROOT)  # the scene's label (in the EXR header) is the path as given, as the CLI's
+    cli = tmp_path / "cli.exr"
+    stats = cli_render(scene, cli)
+    r = glanz.render(glanz.Scene.load(str(scene)))
+    assert r.image.shape == (stats["height"], stats["width"], 3) and r.image.dtype == np.float32
+    np.testing.assert_array_equal(r.image, read_channels(cli, "RGB", tmp_path))
+    # The writer is the CLI's: the same bytes, AOV layers and header included.
+    r.save(str(tmp_path / "py.exr"))
+    assert (tmp_path / "py.exr").read_bytes() == cli.read_bytes()
+    for key in ("rays", "triangles", "width", "height", "spp", "vertex_evaluations", "highlights", "film_bytes",
+                "warnings"):
+        assert r.stats[key] == stats[key], key

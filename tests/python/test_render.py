@@ -1,0 +1,161 @@
+"""The render call: threads, the GIL, Ctrl-C, progress, results, writers."""
+import signal
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import glanz
+from conftest import ROOT, cli_render
+
+OCCLUDER = "scenes/area/occluder.json"
+
+
+@pytest.fixture(autouse=True)
+def in_root(monkeypatch):
+    monkeypatch.chdir(ROOT)
+
+
+def long_scene():
+    """A render of many seconds: 1024 × 768 at 64 spp with a 64-sample area light."""
+    s = glanz.Scene.load(OCCLUDER)
+    s.set("image.width", 1024)
+    s.set("image.height", 768)
+    s.set("image.spp", 64)
+    s.set("lights.1.samples", 64)
+    return s
+
+
+def test_threads_give_equal_arrays():
+    s = glanz.Scene.load("scenes/area/cornell_area.json")
+    s.set("image.width", 96)
+    s.set("image.height", 96)
+    a, b = glanz.render(s, threads=1), glanz.render(s, threads=2)
+    np.testing.assert_array_equal(a.image, b.image)
+    assert a.stats["threads"] == 1 and b.stats["threads"] == 2
+
+
+def test_image_is_the_film_without_a_copy():
+    r = glanz.render(glanz.Scene.load("scenes/shading/tessellation.json"))
+    a, b = r.image, r.image
+    assert np.shares_memory(a, b) and not a.flags.owndata and not a.flags.writeable
+    del r
+    assert np.isfinite(a).all() and a.max() > 0  # the array keeps the film alive
+    r = glanz.render(glanz.Scene.load("scenes/shading/tessellation.json"))
+    h, w = r.image.shape[:2]
+    assert {k: v.shape for k, v in r.aovs.items()} == {"depth": (h, w), "normal": (h, w, 3), "object": (h, w)} or \
+        all(v.shape[:2] == (h, w) for v in r.aovs.values())
+    assert r.aovs  # tessellation.json asks for AOVs
+    for k, v in r.aovs.items():
+        assert v.dtype == np.float32 and v.shape[:2] == (h, w) and v.ndim == (2 if k in ("depth", "object") else 3)
+
+
+def test_gil_is_released():
+    s = glanz.Scene.load(OCCLUDER)
+    s.set("image.width", 320)
+    s.set("image.height", 240)
+    s.set("image.spp", 16)
+    ticks, stop = [0], threading.Event()
+
+    def count():
+        while not stop.is_set():
+            ticks[0] += 1
+            time.sleep(0.001)
+
+    t = threading.Thread(target=count)
+    t.start()
+    time.sleep(0.05)
+    before = ticks[0]
+    r = glanz.render(s, threads=1)
+    during = ticks[0] - before
+    stop.set()
+    t.join()
+    # Held for the whole render, the GIL would let the counter move by at most
+    # a few switch intervals (5 ms each); it ticks every millisecond or so.
+    render_s = r.stats["time"]["render"]
+    assert render_s > 0.1
+    assert during > 0.25 * render_s / 0.002
+
+
+def test_ctrl_c_stops_the_render():
+    s = long_scene()
+    total = ((1024 + 15) // 16) * ((768 + 15) // 16)
+    seen = []
+
+    def interrupt():
+        time.sleep(0.5)
+        seen.append(time.monotonic())
+        signal.pthread_kill(threading.main_thread().ident, signal.SIGINT)
+
+    threading.Thread(target=interrupt).start()
+    done = []
+    start = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        glanz.render(s, threads=2, progress=lambda d, t: done.append(d))
+    stopped = time.monotonic()
+    # A hang guard, not a timing: one tile of this scene takes milliseconds,
+    # the whole render tens of seconds.
+    assert stopped - seen[0] < 5.0
+    assert not done or done[-1] < total
+    # The module still works after an interrupted render.
+    small = glanz.Scene.load("scenes/shading/mach_squares.json")
+    glanz.render(small)
+
+
+def test_progress_callable():
+    s = glanz.Scene.load(OCCLUDER)
+    s.set("image.width", 200)
+    s.set("image.height", 150)
+    s.set("image.spp", 16)
+    calls, main = [], threading.get_ident()
+    r = glanz.render(s, progress=lambda done, total: calls.append((done, total, threading.get_ident())))
+    total = ((200 + 15) // 16) * ((150 + 15) // 16)  # 16×16 tiles
+    assert calls and calls[-1][:2] == (total, total)
+    assert all(c[1] == total and c[2] == main for c in calls)
+    assert all(a[0] < b[0] for a, b in zip(calls, calls[1:]))
+    assert r.image.shape == (150, 200, 3)
+
+    class Stop(Exception):
+        pass
+
+    def fail(done, total):
+        raise Stop()
+
+    with pytest.raises(Stop):
+        glanz.render(long_scene(), progress=fail)
+    glanz.render(s, progress=True)
+
+
+def test_stats_are_the_cli_stats(tmp_path):
+    s = glanz.Scene.load(OCCLUDER)
+    s.set("image.width", 64)
+    s.set("image.height", 48)
+    cli = cli_render(OCCLUDER, tmp_path / "a.exr", ["image.width=64", "image.height=48"], ["--threads", "2"])
+    r = glanz.render(s, threads=2)
+    assert list(r.stats) == list(cli) and list(r.stats["time"]) == list(cli["time"])
+    for k in cli:
+        if k not in ("time", "mrays_per_s"):
+            assert r.stats[k] == cli[k], k
+    t = r.stats["time"]
+    assert t["write"] == 0 and t["total"] == pytest.approx(t["load"] + t["bvh"] + t["render"])
+
+
+def test_save_png_and_errors(tmp_path):
+    s = glanz.Scene.load("scenes/phong_terms.json")
+    s.set("image.width", 80)
+    s.set("image.height", 40)
+    cli_render("scenes/phong_terms.json", tmp_path / "cli.png", ["image.width=80", "image.height=40"])
+    r = glanz.render(s)
+    r.save(str(tmp_path / "py.png"))
+    assert (tmp_path / "py.png").read_bytes() == (tmp_path / "cli.png").read_bytes()
+    with pytest.raises(glanz.InputError):
+        r.save(str(tmp_path / "x.bmp"))
+    with pytest.raises(glanz.InputError):
+        r.save(str(tmp_path / "no_dir" / "x.exr"))
+    assert sorted(p.name for p in tmp_path.iterdir() if p.suffix in (".png", ".exr")) == ["cli.png", "py.png"]
+    with pytest.raises(glanz.InputError) as e:
+        glanz.render(s, spp=3)
+    assert e.value.path == "image.spp"
+    with pytest.raises(ValueError):
+        glanz.render(s, threads=-1)
