@@ -94,7 +94,7 @@ def test_copy_is_independent():
     ("image.width", -5, "image.width", "must be"),
     ("image.width", 1.5, "image.width", ""),
     ("image.spp", 3, "image.spp", "square"),
-    ("image.colour", 1, "image", "colour"),                               # an unknown key, named by its object
+    ("image.colour", 1, "image.colour", "unknown key"),
     ("image.width", float("nan"), "image.width", "not JSON"),
     ("image.width", object(), "image.width", "not JSON"),
 ])
