@@ -18,11 +18,11 @@ def in_root(monkeypatch):
 
 
 def long_scene():
-    """A render of many seconds: 1024 × 768 at 64 spp with a 64-sample area light."""
+    """A render of tens of seconds on 2 cores: 640 × 480 at 16 spp with a 64-sample area light."""
     s = glanz.Scene.load(OCCLUDER)
-    s.set("image.width", 1024)
-    s.set("image.height", 768)
-    s.set("image.spp", 64)
+    s.set("image.width", 640)
+    s.set("image.height", 480)
+    s.set("image.spp", 16)
     s.set("lights.1.samples", 64)
     return s
 
@@ -80,7 +80,7 @@ def test_gil_is_released():
 
 def test_ctrl_c_stops_the_render():
     s = long_scene()
-    total = ((1024 + 15) // 16) * ((768 + 15) // 16)
+    total = ((640 + 15) // 16) * ((480 + 15) // 16)
     seen = []
 
     def interrupt():
