@@ -45,6 +45,6 @@ if(TARGET glanz_python)
     add_test(NAME python.${name} COMMAND ${GLANZ_PYTHON} -m pytest -q -p no:cacheprovider ${test}
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(python.${name} PROPERTIES TIMEOUT 900 ENVIRONMENT
-      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GLANZ_EXE=$<TARGET_FILE:glanz>;GLANZ_TEST_TMP=${CMAKE_BINARY_DIR}/python-tests")
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GLANZ_EXE=$<TARGET_FILE:glanz>")
   endforeach()
 endif()
