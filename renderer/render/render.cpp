@@ -328,6 +328,7 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
         const RenderFpMode fp_mode;
         RayCounts counts;
         for (int t = r.begin(); t != r.end(); ++t) {
+            if (options.cancel && options.cancel->load(std::memory_order_relaxed)) break;
             const int tx = tx0 + t % tiles_x, ty = ty0 + t / tiles_x;
             switch (channels) {
             case 4: render_tile<4>(f, window, film, tx, ty, counts); break;

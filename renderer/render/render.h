@@ -8,6 +8,7 @@
 
 #include <glm/glm.hpp>
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -39,6 +40,9 @@ struct RenderOptions {
         glm::dmat3 to_rgb{1.0};
     };
     std::optional<Display> display;
+    // Set (from any thread) to stop: the tiles not yet begun are skipped and
+    // the film is incomplete, which the caller must check. Null for none.
+    const std::atomic<bool>* cancel = nullptr;
 };
 
 struct RenderStats {

@@ -43,7 +43,7 @@ std::string Field::where() const {
     return o->option + " on " + file + ": " + shown_path;
 }
 
-void Field::fail(const std::string& what) const { throw FieldError(where() + ": " + what); }
+void Field::fail(const std::string& what) const { throw FieldError(where() + ": " + what, file, path); }
 
 std::string Field::shown() const {
     std::string s = value.dump(-1, ' ', false, Json::error_handler_t::replace);

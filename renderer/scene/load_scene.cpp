@@ -619,8 +619,12 @@ struct Loader {
 Scene load_scene_json(Json j, const std::string& label, const std::filesystem::path& base_dir, const LoadOptions& options) {
     std::vector<ValueOrigin> origins;
     for (const std::string& a : options.overrides) {
-        const std::string path = apply_override(j, a);
-        origins.push_back({path, "--set " + a});
+        try {
+            origins.push_back({apply_override(j, a), "--set " + a});
+        } catch (InputError& e) {
+            e.file = label;  // the override's key is the path
+            throw;
+        }
     }
     // Where image is not an object, reading it reports that.
     if (options.spp && j.is_object() && (!j.contains("image") || j["image"].is_object())) {
@@ -721,12 +725,15 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
     return scene;
 }
 
-Scene load_scene(const std::filesystem::path& file, const LoadOptions& options) {
+Json read_scene_file(const std::filesystem::path& file) {
     const std::string text = read_text_file(file, "scene file", max_scene_file_bytes);
     // A key given twice in one object would silently keep the last value:
     // as much a typo as an unknown key, so it is an error too.
-    Json j = parse_json_text(text, file.string());
-    return load_scene_json(std::move(j), file.string(), file.parent_path(), options);
+    return parse_json_text(text, file.string());
+}
+
+Scene load_scene(const std::filesystem::path& file, const LoadOptions& options) {
+    return load_scene_json(read_scene_file(file), file.string(), file.parent_path(), options);
 }
 
 }  // namespace glanz

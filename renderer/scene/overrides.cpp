@@ -34,10 +34,10 @@ std::vector<JsonPathPart> split_json_path(const std::string& key) {
 }
 
 std::string apply_override(Json& scene, const std::string& assignment) {
-    auto fail = [&](const std::string& what) { throw InputError("--set " + assignment + ": " + what); };
     const auto eq = assignment.find('=');
-    if (eq == std::string::npos || eq == 0) fail("expected KEY=VALUE");
     const std::string key = assignment.substr(0, eq);
+    auto fail = [&](const std::string& what) { throw InputError("--set " + assignment + ": " + what, "", key); };
+    if (eq == std::string::npos || eq == 0) fail("expected KEY=VALUE");
     const std::string text = assignment.substr(eq + 1);
     std::vector<JsonPathPart> parts;
     try {
