@@ -41,15 +41,19 @@ enum class Mode { flat, gouraud, phong };
 struct Camera {
     Vec3 eye{}, target{}, up{};
     double fovy = 0, near = 0, far = 0;
+    bool orthographic = false;
+    double height = 2;  // orthographic: the view height; the width follows the aspect
 };
 
 struct Light {
-    Vec3 position{}, color{};
+    Vec3 position{};
+    Vec3 diffuse{}, specular{};  // GL_DIFFUSE, GL_SPECULAR (both light.color unless given)
+    Vec3 ambient{};              // GL_AMBIENT
     Vec3 attenuation{1, 0, 0};
 };
 
 struct Material {
-    Vec3 ambient{}, diffuse{}, specular{};
+    Vec3 ambient{}, diffuse{}, specular{}, emission{};
     double shininess = 0;
 };
 
@@ -66,6 +70,7 @@ struct Input {
     bool provoking_last = true;
     bool two_sided = true;
     bool clamp_vertex_colors = true;
+    bool local_viewer = true;
     Vec3 background{};
 };
 
@@ -125,19 +130,28 @@ std::string str(double x) {
 double length(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
 Camera read_camera(const Reader& r, const json& j) {
-    r.check_keys(j, "camera", {"eye", "target", "up", "fovy", "near", "far"});
+    r.check_keys(j, "camera", {"type", "eye", "target", "up", "fovy", "height", "near", "far"});
     Camera c;
+    if (j.contains("type")) {
+        std::string t = r.string(j["type"], "camera.type");
+        if (t != "perspective" && t != "orthographic")
+            r.fail("camera.type", "must be \"perspective\" or \"orthographic\", got \"" + t + "\"");
+        c.orthographic = t == "orthographic";
+    }
     c.eye = r.vec3(r.member(j, "camera", "eye"), "camera.eye");
     c.target = r.vec3(r.member(j, "camera", "target"), "camera.target");
     c.up = r.vec3(r.member(j, "camera", "up"), "camera.up");
-    c.fovy = r.number(r.member(j, "camera", "fovy"), "camera.fovy");
+    // fovy for the perspective camera, height for the orthographic one.
+    if (c.orthographic) c.height = r.number(r.member(j, "camera", "height"), "camera.height");
+    else c.fovy = r.number(r.member(j, "camera", "fovy"), "camera.fovy");
     c.near = r.number(r.member(j, "camera", "near"), "camera.near");
     c.far = r.number(r.member(j, "camera", "far"), "camera.far");
     Vec3 f{c.target[0] - c.eye[0], c.target[1] - c.eye[1], c.target[2] - c.eye[2]};
     Vec3 s{f[1] * c.up[2] - f[2] * c.up[1], f[2] * c.up[0] - f[0] * c.up[2], f[0] * c.up[1] - f[1] * c.up[0]};
     if (length(f) == 0) r.fail("camera.target", "must differ from camera.eye");
     if (length(s) <= 1e-9 * length(f) * length(c.up)) r.fail("camera.up", "must not be parallel to the view direction");
-    if (!(c.fovy > 0 && c.fovy < 180))
+    if (c.orthographic && !(c.height > 0)) r.fail("camera.height", "must be > 0, got " + str(c.height));
+    if (!c.orthographic && !(c.fovy > 0 && c.fovy < 180))
         r.fail("camera.fovy", "must be in (0, 180) degrees, got " + str(c.fovy));
     if (!(c.near > 0)) r.fail("camera.near", "must be > 0, got " + str(c.near));
     if (!(c.far > c.near)) r.fail("camera.far", "must be > camera.near, got " + str(c.far));
@@ -191,7 +205,7 @@ Input read_input(const std::string& file) {
         throw InputError(file + ": " + e.what());
     }
     r.check_keys(j, "", {"width", "height", "camera", "mesh", "light", "ambient", "material", "mode", "provoking",
-                         "two_sided", "clamp_vertex_colors", "background"});
+                         "two_sided", "clamp_vertex_colors", "local_viewer", "background"});
     Input in;
     for (auto [key, out] : {std::pair{"width", &in.width}, std::pair{"height", &in.height}}) {
         const json& v = r.member(j, "", key);
@@ -203,9 +217,12 @@ Input read_input(const std::string& file) {
     read_mesh(r, r.member(j, "", "mesh"), in);
 
     const json& l = r.member(j, "", "light");
-    r.check_keys(l, "light", {"position", "color", "attenuation"});
+    r.check_keys(l, "light", {"position", "color", "diffuse", "specular", "ambient", "attenuation"});
     in.light.position = r.vec3(r.member(l, "light", "position"), "light.position");
-    in.light.color = r.vec3(r.member(l, "light", "color"), "light.color");
+    in.light.diffuse = in.light.specular = r.vec3(r.member(l, "light", "color"), "light.color");
+    if (l.contains("diffuse")) in.light.diffuse = r.vec3(l["diffuse"], "light.diffuse");
+    if (l.contains("specular")) in.light.specular = r.vec3(l["specular"], "light.specular");
+    if (l.contains("ambient")) in.light.ambient = r.vec3(l["ambient"], "light.ambient");
     if (l.contains("attenuation")) in.light.attenuation = r.vec3(l["attenuation"], "light.attenuation");
     const Vec3& a = in.light.attenuation;
     if (a[0] < 0 || a[1] < 0 || a[2] < 0 || (a[0] == 0 && a[1] == 0 && a[2] == 0))
@@ -214,11 +231,12 @@ Input read_input(const std::string& file) {
     in.ambient = r.vec3(r.member(j, "", "ambient"), "ambient");
 
     const json& m = r.member(j, "", "material");
-    r.check_keys(m, "material", {"ambient", "diffuse", "specular", "shininess"});
+    r.check_keys(m, "material", {"ambient", "diffuse", "specular", "emission", "shininess"});
     in.material.ambient = r.vec3(r.member(m, "material", "ambient"), "material.ambient");
     in.material.diffuse = r.vec3(r.member(m, "material", "diffuse"), "material.diffuse");
     in.material.specular = r.vec3(r.member(m, "material", "specular"), "material.specular");
     in.material.shininess = r.number(r.member(m, "material", "shininess"), "material.shininess");
+    if (m.contains("emission")) in.material.emission = r.vec3(m["emission"], "material.emission");
 
     std::string mode = r.string(r.member(j, "", "mode"), "mode");
     if (mode == "flat") in.mode = Mode::flat;
@@ -241,6 +259,7 @@ Input read_input(const std::string& file) {
     if (j.contains("two_sided")) in.two_sided = r.boolean(j["two_sided"], "two_sided");
     if (j.contains("clamp_vertex_colors"))
         in.clamp_vertex_colors = r.boolean(j["clamp_vertex_colors"], "clamp_vertex_colors");
+    if (j.contains("local_viewer")) in.local_viewer = r.boolean(j["local_viewer"], "local_viewer");
     in.background = r.vec3(r.member(j, "", "background"), "background");
     return in;
 }
@@ -288,6 +307,17 @@ Mat4 make_perspective(double fovy, double aspect, double near, double far) {
     return m;
 }
 
+// glOrtho(−w/2, w/2, −h/2, h/2, near, far), written out, w = h·aspect.
+Mat4 make_orthographic(double height, double aspect, double near, double far) {
+    Mat4 m{};
+    m[0] = static_cast<float>(2 / (height * aspect));
+    m[5] = static_cast<float>(2 / height);
+    m[10] = static_cast<float>(-2 / (far - near));
+    m[14] = static_cast<float>(-(far + near) / (far - near));
+    m[15] = 1;
+    return m;
+}
+
 std::array<float, 3> transform_point(const Mat4& m, const Vec3& p) {
     std::array<float, 3> r{};
     for (int row = 0; row < 3; ++row)
@@ -321,18 +351,17 @@ void render_fixed_function(const Input& in, const Mat4& view, const Mat4& projec
     auto position = std::array<float, 4>{static_cast<float>(in.light.position[0]),
                                          static_cast<float>(in.light.position[1]),
                                          static_cast<float>(in.light.position[2]), 1.0f};
-    auto zero = std::array<float, 4>{0, 0, 0, 1};
     glLightfv(GL_LIGHT0, GL_POSITION, position.data());
-    glLightfv(GL_LIGHT0, GL_AMBIENT, zero.data());
-    glLightfv(GL_LIGHT0, GL_DIFFUSE, rgba(in.light.color).data());
-    glLightfv(GL_LIGHT0, GL_SPECULAR, rgba(in.light.color).data());
+    glLightfv(GL_LIGHT0, GL_AMBIENT, rgba(in.light.ambient).data());
+    glLightfv(GL_LIGHT0, GL_DIFFUSE, rgba(in.light.diffuse).data());
+    glLightfv(GL_LIGHT0, GL_SPECULAR, rgba(in.light.specular).data());
     glLightf(GL_LIGHT0, GL_CONSTANT_ATTENUATION, static_cast<float>(in.light.attenuation[0]));
     glLightf(GL_LIGHT0, GL_LINEAR_ATTENUATION, static_cast<float>(in.light.attenuation[1]));
     glLightf(GL_LIGHT0, GL_QUADRATIC_ATTENUATION, static_cast<float>(in.light.attenuation[2]));
     glLightf(GL_LIGHT0, GL_SPOT_CUTOFF, 180.0f);  // not a spot light
 
     glLightModelfv(GL_LIGHT_MODEL_AMBIENT, rgba(in.ambient).data());
-    glLightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, GL_TRUE);
+    glLightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, in.local_viewer ? GL_TRUE : GL_FALSE);
     glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, in.two_sided ? GL_TRUE : GL_FALSE);
     glLightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, GL_SINGLE_COLOR);
 
@@ -340,7 +369,7 @@ void render_fixed_function(const Input& in, const Mat4& view, const Mat4& projec
     glMaterialfv(GL_FRONT_AND_BACK, GL_AMBIENT, rgba(in.material.ambient).data());
     glMaterialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, rgba(in.material.diffuse).data());
     glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, rgba(in.material.specular).data());
-    glMaterialfv(GL_FRONT_AND_BACK, GL_EMISSION, zero.data());
+    glMaterialfv(GL_FRONT_AND_BACK, GL_EMISSION, rgba(in.material.emission).data());
     glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, static_cast<float>(in.material.shininess));
 
     glEnable(GL_LIGHTING);
@@ -363,8 +392,7 @@ void render_fixed_function(const Input& in, const Mat4& view, const Mat4& projec
     check_gl("drawing (fixed function)");
 }
 
-// The fixed-function equation for one positional light (its GL_AMBIENT = 0),
-// evaluated per fragment in eye space with the interpolated normal renormalised.
+// The fixed-function equation for one positional light, evaluated per fragment in eye space with the interpolated normal renormalised.
 const char* vertex_shader = R"(#version 330
 layout(location = 0) in vec3 position;  // world
 layout(location = 1) in vec3 normal;    // world
@@ -385,7 +413,11 @@ const char* fragment_shader = R"(#version 330
 in vec3 eye_position;
 in vec3 eye_normal;
 uniform vec3 light_position;  // eye space
-uniform vec3 light_color;     // GL_DIFFUSE = GL_SPECULAR
+uniform vec3 light_diffuse;   // GL_DIFFUSE
+uniform vec3 light_specular;  // GL_SPECULAR
+uniform vec3 light_ambient;   // GL_AMBIENT
+uniform bool local_viewer;    // GL_LIGHT_MODEL_LOCAL_VIEWER
+uniform vec3 me;              // GL_EMISSION
 uniform vec3 attenuation;     // kc, kl, kq
 uniform vec3 global_ambient;  // GL_LIGHT_MODEL_AMBIENT
 uniform vec3 ma;
@@ -401,14 +433,16 @@ void main() {
     vec3 to_light = light_position - eye_position;
     float d = length(to_light);
     vec3 l = to_light / d;
-    vec3 v = normalize(-eye_position);  // local viewer: the eye is at the origin
+    // The local viewer is at the eye-space origin; the infinite one along +z.
+    vec3 v = local_viewer ? normalize(-eye_position) : vec3(0.0, 0.0, 1.0);
     vec3 h = normalize(l + v);
     float att = 1.0 / (attenuation.x + attenuation.y * d + attenuation.z * d * d);
     float n_dot_l = dot(n, l);
     float n_dot_h = max(dot(n, h), 0.0);
     // GL: the specular term counts only where n.l > 0; 0^0 is taken as 1.
     float spec = n_dot_l > 0.0 ? (shininess == 0.0 ? 1.0 : pow(n_dot_h, shininess)) : 0.0;
-    vec3 c = global_ambient * ma + att * (max(n_dot_l, 0.0) * light_color * md + spec * light_color * ms);
+    vec3 c = me + global_ambient * ma +
+             att * (light_ambient * ma + max(n_dot_l, 0.0) * light_diffuse * md + spec * light_specular * ms);
     color = vec4(c, 1.0);
 }
 )";
@@ -457,7 +491,11 @@ void render_phong(const Input& in, const Mat4& view, const Mat4& projection) {
     glUniformMatrix4fv(glGetUniformLocation(program, "projection"), 1, GL_FALSE, projection.data());
     glUniformMatrix3fv(glGetUniformLocation(program, "normal_matrix"), 1, GL_FALSE, normal_matrix.data());
     uniform3("light_position", transform_point(view, in.light.position));
-    uniform3("light_color", f3(in.light.color));
+    uniform3("light_diffuse", f3(in.light.diffuse));
+    uniform3("light_specular", f3(in.light.specular));
+    uniform3("light_ambient", f3(in.light.ambient));
+    uniform3("me", f3(in.material.emission));
+    glUniform1i(glGetUniformLocation(program, "local_viewer"), in.local_viewer ? 1 : 0);
     uniform3("attenuation", f3(in.light.attenuation));
     uniform3("global_ambient", f3(in.ambient));
     uniform3("ma", f3(in.material.ambient));
@@ -547,7 +585,10 @@ std::vector<float> render(const Input& in) {
     check_gl("clearing");
 
     Mat4 view = make_look_at(in.camera);
-    Mat4 projection = make_perspective(in.camera.fovy, double(in.width) / in.height, in.camera.near, in.camera.far);
+    const double aspect = double(in.width) / in.height;
+    Mat4 projection = in.camera.orthographic
+                          ? make_orthographic(in.camera.height, aspect, in.camera.near, in.camera.far)
+                          : make_perspective(in.camera.fovy, aspect, in.camera.near, in.camera.far);
     if (in.mode == Mode::phong) render_phong(in, view, projection);
     else render_fixed_function(in, view, projection);
     glFinish();
