@@ -78,26 +78,36 @@ std::string backdrop_obj() {
     return s.str();
 }
 
-std::string glanz_scene(const std::string& shading) {
+// One OpenGL state as both renderers spell it: text added to glanz's camera,
+// material and point light, and to gl_reference's camera, light, material
+// and top level. Empty: the states of FlatGouraudPhongMatchOpenGL.
+struct GlState {
+    std::string name;
+    std::string camera, material, light;             // glanz
+    std::string gl_camera, gl_light, gl_material, gl_top;  // gl_reference
+    double shininess = glanz::test::shininess;
+};
+
+std::string glanz_scene(const std::string& shading, const GlState& st = {}) {
     return std::string(R"({"camera": {"eye": )") + json3(eye) + R"(, "target": )" + json3(target) + R"(, "up": )" +
-           json3(up) + R"(, "fovy": )" + std::to_string(fovy) + R"(},
+           json3(up) + R"(, "fovy": )" + std::to_string(fovy) + st.camera + R"(},
         "image": {"width": )" + std::to_string(width) + R"(, "height": )" + std::to_string(height) +
            R"(, "background": )" + background + R"(},
         "output": {"aovs": ["object"]}, "shading": ")" + shading + R"(",
         "materials": {"m": {"ambient": )" + ma + R"(, "diffuse": )" + md + R"(, "specular": )" + ms +
-           R"(, "shininess": )" + std::to_string(shininess) + R"(, "highlight": "blinn"}},
+           R"(, "shininess": )" + std::to_string(st.shininess) + R"(, "highlight": "blinn")" + st.material + R"(}},
         "objects": [{"shape": "sphere", "center": [0, 1, 0], "radius": 1, "segments": [24, 12], "material": "m"},
                     {"shape": "mesh", "file": "ground.obj", "material": "m"},
                     {"shape": "mesh", "file": "backdrop.obj", "material": "m", "two_sided": true}],
         "lights": [{"type": "ambient", "intensity": )" + ambient + R"(},
                    {"type": "point", "position": )" + light_position + R"(, "intensity": )" + light_color +
-           R"(, "falloff": )" + attenuation + R"(, "shadows": false}]})";
+           R"(, "falloff": )" + attenuation + R"(, "shadows": false)" + st.light + R"(}]})";
 }
 constexpr float backdrop_object = 2;  // its index in "objects"
 
 // gl_reference's input: glanz's own meshes (after loading, so the vertex
 // order, normals and triangle order are the ones glanz renders), one mesh.
-std::string gl_input(const Scene& s, const std::string& mode) {
+std::string gl_input(const Scene& s, const std::string& mode, const GlState& st = {}) {
     std::ostringstream pos, nor, idx;
     pos.precision(9);  // round-trips a float
     nor.precision(9);
@@ -122,11 +132,12 @@ std::string gl_input(const Scene& s, const std::string& mode) {
     }
     return std::string(R"({"width": )") + std::to_string(width) + R"(, "height": )" + std::to_string(height) +
            R"(, "camera": {"eye": )" + json3(eye) + R"(, "target": )" + json3(target) + R"(, "up": )" + json3(up) + R"(, "fovy": )" +
-           std::to_string(fovy) + R"(, "near": 0.1, "far": 100},
+           std::to_string(fovy) + R"(, "near": 0.1, "far": 100)" + st.gl_camera + R"(},
         "light": {"position": )" + light_position + R"(, "color": )" + light_color + R"(, "attenuation": )" +
-           attenuation + R"(},
+           attenuation + st.gl_light + R"(},
         "ambient": )" + ambient + R"(, "material": {"ambient": )" + ma + R"(, "diffuse": )" + md +
-           R"(, "specular": )" + ms + R"(, "shininess": )" + std::to_string(shininess) + R"(},
+           R"(, "specular": )" + ms + R"(, "shininess": )" + std::to_string(st.shininess) + st.gl_material + R"(},)" +
+           st.gl_top + R"(
         "mode": ")" + mode + R"(", "provoking": "last", "two_sided": true, "clamp_vertex_colors": true,
         "background": )" + background + R"(,
         "mesh": {"positions": [)" + pos.str() + R"(], "normals": [)" + nor.str() + R"(], "indices": [)" +
@@ -186,6 +197,7 @@ std::vector<char> near_edges(const Scene& s, double tol) {
 struct Agreement {
     int compared = 0, back = 0;  // interior pixels; of them, on the backdrop's back side
     int excused = 0;             // of them, next to an edge (flat only)
+    int within = 0;              // of them, within 1.5/255 of OpenGL
     double max_diff = 0;         // over the compared pixels that are not excused
     double max_diff_excused = 0;
     double max_diff_back = 0;    // over the back-side pixels that are not excused
@@ -215,6 +227,7 @@ Agreement compare(const Film& g, const std::vector<float>& ref, const Color& bg,
             for (int k = 0; k < 3; ++k) d = std::max(d, std::abs(double((&c.r)[k]) - double(r[k])));
             ++a.compared;
             a.back += id == backdrop_object;
+            a.within += d <= 1.5 / 255;
             if (excuse[g.index(x, y)]) {
                 ++a.excused;
                 a.max_diff_excused = std::max(a.max_diff_excused, d);
@@ -274,6 +287,53 @@ TEST(GlReference, FlatGouraudPhongMatchOpenGL) {
         const double bound = mode == "flat" ? 2e-6 : 1e-5;
         EXPECT_LE(a.max_diff, bound) << mode << " at pixel (" << a.worst_x << ", " << a.worst_y << ")";
     }
+}
+
+// The fixed-function states glanz expresses beyond the ones above, each as
+// its scene key and its GL state, in Gouraud (the vertex lighting) and Phong
+// (the per-pixel lanes). Measured largest differences (Mesa 22.3.6,
+// llvmpipe) are in the table; the bound is 1e-4 for every state (about ten
+// times the worst of them) and at least 99.9 % of the pixels within 1.5/255.
+TEST(GlReference, FixedFunctionStatesMatchOpenGL) {
+    if (std::string(GL_REFERENCE_EXE).empty())
+        SKIP_WITHOUT("OSMesa (libosmesa6-dev)", "gl_reference was not built");
+    const char* ortho = R"(, "type": "orthographic", "height": 5)";
+    const std::vector<GlState> states = {
+        // GL_LIGHT_MODEL_LOCAL_VIEWER GL_FALSE with a perspective camera.
+        // Measured: Gouraud 4.6e-6, Phong 5.5e-6.
+        {"infinite viewer", R"(, "viewer": "infinite")", "", "", "", "", "", R"("local_viewer": false, )"},
+        // An orthographic camera, GL's glOrtho, with the infinite viewer (glanz's default
+        // there). Measured: Gouraud 2.4e-6, Phong 4.5e-6.
+        {"orthographic", ortho, "", "", ortho, "", "", R"("local_viewer": false, )"},
+        // GL_LIGHT_MODEL_LOCAL_VIEWER GL_TRUE with an orthographic camera.
+        // Measured: Gouraud 2.4e-6, Phong 5.6e-6.
+        {"orthographic, local viewer", std::string(ortho) + R"(, "viewer": "local")", "", "", ortho, "", "", ""},
+        // GL_AMBIENT of the light: ra·Ia_light·att, on both sides of the terminator.
+        // Measured: Gouraud 4.9e-6, Phong 5.0e-6.
+        {"light ambient", "", "", R"(, "ambient": [0.3, 0.2, 0.1])", "", R"(, "ambient": [0.3, 0.2, 0.1])", "", ""},
+    };
+    TempDir dir;
+    write_text(dir / "ground.obj", ground_obj());
+    write_text(dir / "backdrop.obj", backdrop_obj());
+    for (const GlState& st : states)
+        for (const std::string mode : {"gouraud", "phong"}) {
+            const Scene s = scene_from_json(glanz_scene(mode, st), {}, dir.path());
+            write_text(dir / "gl.json", gl_input(s, mode, st));
+            const fs::path out = dir / "gl.exr";
+            const std::string cmd = std::string("'") + GL_REFERENCE_EXE + "' " + quoted(dir / "gl.json") + " " +
+                                    quoted(out) + " 2>" + quoted(dir / "gl.log");
+            ASSERT_EQ(std::system(cmd.c_str()), 0) << st.name << ": " << read_bytes(dir / "gl.log");
+            const std::vector<float> ref = read_rgb(out, width, height);
+            ASSERT_FALSE(ref.empty());
+            const Film g = render_scene(s);
+            const Agreement a = compare(g, ref, s.image.background, std::vector<char>(std::size_t(width) * height, 0));
+            std::cout << "[ gl_reference ] " << st.name << ", " << mode << ": " << a.compared
+                      << " interior pixels, max |diff| " << a.max_diff << " at pixel (" << a.worst_x << ", "
+                      << a.worst_y << "), " << a.within << " within 1.5/255\n";
+            EXPECT_GT(a.compared, width * height / 4) << st.name << ", " << mode;
+            EXPECT_GE(a.within, 0.999 * a.compared) << st.name << ", " << mode;
+            EXPECT_LE(a.max_diff, 1e-4) << st.name << ", " << mode << " at pixel (" << a.worst_x << ", " << a.worst_y << ")";
+        }
 }
 
 }  // namespace

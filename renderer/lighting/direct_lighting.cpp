@@ -20,6 +20,7 @@ template <int N>
 struct LightLanes {
     Vec3Lanes l;
     float distance[W];
+    float factor[W];  // the falloff and spot factor the intensity carries
     ChannelLanes<N> intensity;
     int ok[W];
 };
@@ -44,7 +45,7 @@ void sample_lanes(const L& light, int source, const ShadeLanesN<N>& s, LightLane
         out.ok[i] = s.active[i] & ok;
         out.l.set(i, ls.l);
         out.distance[i] = ls.distance;
-        factor[i] = ls.factor;
+        factor[i] = out.factor[i] = ls.factor;
         if constexpr (N == 3) out.intensity.set(i, to_channels(ls.intensity));
     }
     spectral_intensity(source, s, factor, out);
@@ -62,7 +63,7 @@ void sample_lanes(const PointLight& light, int source, const ShadeLanesN<N>& s, 
         out.ok[i] = s.active[i] & ok;
         out.l.set(i, ls.l);
         out.distance[i] = ls.distance;
-        factor[i] = ls.factor;
+        factor[i] = out.factor[i] = ls.factor;
         if constexpr (N == 3) out.intensity.set(i, to_channels(ls.intensity));
     }
     spectral_intensity(source, s, factor, out);
@@ -123,6 +124,16 @@ void add_light(const LightingContext& ctx, const L& light, int source, const vec
                 for (int i = 0; i < W; ++i) term.c[c][i] = blocked[i] ? 0.f : term.c[c][i];
         }
     }
+    // The light's own ambient term (GL_AMBIENT of a light): ra·Ia_j, with the
+    // falloff and the spot factor but neither n·l nor a shadow ray. RGB only
+    // (the loader keeps it black in spectral mode).
+    if constexpr (N == 3 && requires { light.ambient; })
+        if (!is_black(light.ambient)) {
+            const float ia[3] = {light.ambient.r, light.ambient.g, light.ambient.b};
+            for (int c = 0; c < N; ++c)
+                for (int i = 0; i < W; ++i)
+                    term.c[c][i] += ll.ok[i] ? s.ambient.c[c][i] * (ia[c] * ll.factor[i]) : 0.f;
+        }
     // The terms of inactive lanes are 0 (ll.ok is 0 there). A finite
     // intensity times coefficients ≤ 3e38 can overflow to +inf but never
     // become NaN here; eval_lighting saturates the sums once.
@@ -143,8 +154,25 @@ std::vector<vec3> make_constant_half_vectors(const std::vector<Light>& lights, c
 }
 
 template <int N>
+void eval_lighting_own_view(const LightingContext& ctx, const ShadeLanesN<N>& s, bool shadows, ChannelLanes<N>& out,
+                            Channels<N>* per_light, LightingCounts& counts);
+
+template <int N>
 void eval_lighting(const LightingContext& ctx, const ShadeLanesN<N>& s, bool shadows, ChannelLanes<N>& out,
                    std::type_identity_t<Channels<N>>* per_light, LightingCounts& counts) {
+    if (ctx.view == LightingContext::View::own) return eval_lighting_own_view(ctx, s, shadows, out, per_light, counts);
+    // Another viewer than the points': a copy of the lanes with its e, so that
+    // every term below (point, spot and area lights alike) sees the same one.
+    ShadeLanesN<N> v = s;
+    for (int i = 0; i < W; ++i)
+        v.e.set(i, ctx.view == LightingContext::View::infinite ? ctx.view_axis
+                                                                : normalize_or(ctx.view_eye - s.p[i], ctx.view_axis));
+    eval_lighting_own_view(ctx, v, shadows, out, per_light, counts);
+}
+
+template <int N>
+void eval_lighting_own_view(const LightingContext& ctx, const ShadeLanesN<N>& s, bool shadows, ChannelLanes<N>& out,
+                            Channels<N>* per_light, LightingCounts& counts) {
     if constexpr (N == 3) {
         // Lane by lane, the channels inside: each lane's Ia is taken once.
         for (int i = 0; i < W; ++i) {

@@ -42,6 +42,15 @@ struct LightingContext {
     // distant) viewer — computed once per frame, as the lecture suggests;
     // (0, 0, 0) where it varies. Empty: none precomputed.
     std::vector<vec3> constant_half;
+    // The highlight's view vector where it is not the points' own e (their
+    // direction to the camera: the eye for perspective rays and vertices,
+    // −forward for orthographic ones): OpenGL's infinite viewer with a
+    // perspective camera (e = view_axis everywhere) or its local viewer with
+    // an orthographic one (e towards view_eye). Facing is decided before,
+    // by the points' own e, as a rasterizer decides it by winding.
+    enum class View { own, infinite, local } view = View::own;
+    vec3 view_axis{0, 0, 1};  // unit, towards the viewer at infinity
+    vec3 view_eye{0.f};       // the local viewer
 };
 
 // The half vectors that are constant over the frame for `lights` seen along

@@ -248,8 +248,15 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
     lighting.ambient = plan.ambient;
     lighting.specular = plan.specular;
     lighting.seed_key = f.seed_key = seed_key(scene.image.seed);
-    if (options.constant_half_vectors && f.camera.type == CameraType::orthographic)
+    const bool infinite = infinite_viewer(scene.camera);
+    if (options.constant_half_vectors && f.camera.type == CameraType::orthographic && infinite)
         lighting.constant_half = make_constant_half_vectors(scene.lights, -f.camera.forward);
+    // GL_LIGHT_MODEL_LOCAL_VIEWER where it differs from what the rays see.
+    if (infinite != (f.camera.type == CameraType::orthographic)) {
+        lighting.view = infinite ? LightingContext::View::infinite : LightingContext::View::local;
+        lighting.view_axis = -f.camera.forward;
+        lighting.view_eye = f.camera.eye;
+    }
     f.strata = int(std::lround(std::sqrt(double(scene.image.spp))));
     f.jitter = scene.image.jitter && f.strata > 1;
     f.spectral = options.spectral;

@@ -12,6 +12,12 @@ namespace glanz {
 
 enum class CameraType { perspective, orthographic };
 
+// Where the highlight's view vector points from (OpenGL's
+// GL_LIGHT_MODEL_LOCAL_VIEWER): `local`, from the point to the eye; `infinite`,
+// −forward everywhere (eye space (0, 0, 1)). `automatic` is local for a
+// perspective camera and infinite for an orthographic one, as the rays are.
+enum class Viewer { automatic, local, infinite };
+
 // gluLookAt(eye, target, up) with gluPerspective(fovy, aspect) or, for the
 // orthographic camera, glOrtho with a view `height` and the image's aspect.
 struct Camera {
@@ -21,6 +27,7 @@ struct Camera {
     vec3 up{0, 1, 0};
     float fovy = 45;    // degrees, vertical
     float height = 2;   // world units, orthographic only
+    Viewer viewer = Viewer::automatic;
 };
 
 // The camera as the renderer uses it: the gluLookAt basis and the image
@@ -92,6 +99,11 @@ void camera_ray_lanes(const CameraFrame f, const vec2* pix, const int* valid, Ra
 inline void make_camera_rays(const CameraFrame& f, const vec2* pix, const int* valid, RayPacket& ray) {
     if (f.type == CameraType::perspective) detail::camera_ray_lanes<true>(f, pix, valid, ray);
     else detail::camera_ray_lanes<false>(f, pix, valid, ray);
+}
+
+// Whether the viewer of `c` is at infinity.
+inline bool infinite_viewer(const Camera& c) {
+    return c.viewer == Viewer::infinite || (c.viewer == Viewer::automatic && c.type == CameraType::orthographic);
 }
 
 inline vec3 view_vector(const CameraFrame& f, const vec3& p) {

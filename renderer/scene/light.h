@@ -21,17 +21,22 @@ struct AmbientLight {
     Color intensity{0.f};  // Ia
 };
 
+// `ambient` on point, directional and spot lights is the light's own ambient
+// colour (OpenGL's GL_AMBIENT of a light): ra·ambient, scaled by the falloff
+// and the spot factor as the intensity is, but lit from every side.
 struct PointLight {
     vec3 position{0.f};
     Color intensity{1.f};
     Falloff falloff;
     bool shadows = true;
+    Color ambient{0.f};
 };
 
 struct DirectionalLight {
     vec3 direction{0, -1, 0};  // unit, the direction the light travels
     Color intensity{1.f};
     bool shadows = true;
+    Color ambient{0.f};
 };
 
 // The lecture's spot law: 0 where cos α < cos Θ, I·cosⁿα inside the cone.
@@ -43,6 +48,7 @@ struct SpotLight {
     Color intensity{1.f};
     Falloff falloff;
     bool shadows = true;
+    Color ambient{0.f};
 };
 
 // A goniometric light: its intensity per direction comes from a measured

@@ -70,6 +70,8 @@ Camera read_camera(Object o) {
         if (!(c.fovy > 0.f && c.fovy < 180.f)) f.fail("must be in (0, 180) degrees, got " + f.shown());
     }
     if (o.has("height")) c.height = float(o["height"].number(0, max_coordinate, true));
+    // GL_LIGHT_MODEL_LOCAL_VIEWER: "local" is GL_TRUE, "infinite" GL_FALSE.
+    if (o.has("viewer")) c.viewer = Viewer(1 + o["viewer"].choice({"local", "infinite"}));
     const vec3 f = c.target - c.eye;
     if (normalize_or(f, vec3(0.f)) == vec3(0.f)) o.self().fail("eye and target must differ");
     if (glm::length(glm::cross(glm::normalize(f), c.up)) < 1e-6f)
@@ -262,6 +264,15 @@ Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible,
     auto falloff = [&] { return o.has("falloff") ? read_falloff(o["falloff"]) : Falloff{}; };
     auto intensity = [&](Color def) { return cr.light_color(o, "intensity", def, spectrum); };
     auto position = [&] { return vec3(dvec3(o["position"].vector()) - origin); };
+    // GL_AMBIENT of a light (OpenGL's default for lights other than GL_LIGHT0's
+    // is black, and so is glanz's). RGB only: a spectral frame has one table
+    // per light, its intensity.
+    auto ambient = [&] {
+        if (!o.has("ambient")) return Color(0.f);
+        Field f = o["ambient"];
+        if (cr.spectral) f.fail("a light's ambient colour is not available in spectral mode");
+        return cr.read(f, SpectrumRole::emission).rgb;
+    };
     Light light;
     if (type == "ambient") {
         (void)o["intensity"];  // required
@@ -270,6 +281,7 @@ Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible,
         PointLight l;
         l.position = position();
         l.intensity = intensity(Color(1.f));
+        l.ambient = ambient();
         l.falloff = falloff();
         l.shadows = shadows();
         light = l;
@@ -277,6 +289,7 @@ Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible,
         DirectionalLight l;
         l.direction = o["direction"].direction();
         l.intensity = intensity(Color(1.f));
+        l.ambient = ambient();
         l.shadows = shadows();
         light = l;
     } else if (type == "spot") {
@@ -289,6 +302,7 @@ Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible,
         l.cos_cutoff = cutoff == 90 ? 0.f : float(std::cos(cutoff * M_PI / 180));
         l.exponent = o.has("exponent") ? float(o["exponent"].number(0, 1e6)) : 0.f;
         l.intensity = intensity(Color(1.f));
+        l.ambient = ambient();
         l.falloff = falloff();
         l.shadows = shadows();
         light = l;
