@@ -184,6 +184,8 @@ PyResult render(const PyScene& source, std::optional<int> spp, int threads, std:
     std::atomic<int> tiles_done{0};
     glanz::ProgressBar bar(bar_on);
     glanz::RenderOptions ro;
+    // What an 8-bit save shows, from each sample, as the CLI's 8-bit outputs.
+    ro.display = glanz::RenderOptions::Display{scene.output.tonemap, glanz::exposure_scale(scene.output)};
     ro.cancel = &cancel;
     ro.progress = [&](double f) {
         ++tiles_done;

@@ -906,7 +906,7 @@ TEST(Cli, InfoShowsCostAndFraming) {
                   "--set 'lights[3]={\"type\": \"quad\", \"corner\": [0, 3, 0], \"edge1\": [1, 0, 0], \"edge2\": [0, 0, 1], "
                   "\"intensity\": 1, \"samples\": 10, \"sampling\": \"stratified\"}' " +
                   "--set 'lights[4]={\"type\": \"disk\", \"center\": [0, 3, 0], \"normal\": [0, -1, 0], \"radius\": 1, "
-                  "\"intensity\": 1, \"samples\": 8, \"shadows\": false}'");
+                  "\"intensity\": 1, \"samples\": 8, \"sampling\": \"solid-angle\", \"shadows\": false}'");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     expect_contains(r.out, "orthographic, eye [0, 1.5, 5], target [0, 0.5, 0], up [0, 1, 0], view 4 x 3, 40x30 pixels");
     // ⌈√10⌉ = 4: a 4×4 grid.

@@ -291,7 +291,7 @@ TEST(Region, HeaderRecordsTheSceneHashOptionsAndStats) {
     EXPECT_EQ(s["shading"], "gouraud");
     EXPECT_EQ(s["lights"][1]["intensity"], 7);
     const nlohmann::json o = nlohmann::json::parse(a.spec.get_string_attribute(part_attr::options));
-    EXPECT_EQ(o["set"], nlohmann::json({"image.spp=9", "lights.1.intensity=7"}));
+    EXPECT_EQ(o["set"], nlohmann::json({"lights.1.intensity=7"}));  // --spp is not an override
     EXPECT_EQ(o["shading"], "gouraud");
     EXPECT_EQ(o["spp"], 9);
     EXPECT_EQ(o["seed"], 0);
@@ -409,7 +409,7 @@ TEST(Region, MergeRefusesSetsThatAreNotOneImage) {
     refused({"q0.exr", "q1.exr", "q2.exr", "other.exr"}, {"other.exr", "q0.exr", "different scenes"});
     // The same scene text (spp 4 already in the file) through an override:
     // the same hash, other options.
-    ASSERT_EQ(run_glanz(f.region("opts.exr", quarters[3], "--spp 4")).exit_code, 0);
+    ASSERT_EQ(run_glanz(f.region("opts.exr", quarters[3], "--set image.spp=4")).exit_code, 0);
     EXPECT_EQ(read_exr(f.dir / "opts.exr").spec.get_string_attribute(part_attr::scene_hash),
               read_exr(f.dir / "q0.exr").spec.get_string_attribute(part_attr::scene_hash));
     refused({"q0.exr", "q1.exr", "q2.exr", "opts.exr"}, {"opts.exr", "different options", "image.spp=4"});

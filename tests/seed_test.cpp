@@ -105,7 +105,9 @@ TEST(Seed, JitterAndVertexSamplesDependOnIt) {
     EXPECT_GT(differing_pixels(render_seeded(jittered, 1), render_seeded(jittered, 2)), 20u);
     EXPECT_TRUE(same_image(render_seeded(jittered, 3), render_seeded(jittered, 3)));
     // Gouraud lights vertices, whose area samples take the seed too.
-    const std::string gouraud = penumbra_scene("", R"(, "samples": 4)", "gouraud");
+    // (Without vertex shadows the unshadowed integral is exact under the
+    // default `analytic`: a sampled strategy.)
+    const std::string gouraud = penumbra_scene("", R"(, "samples": 4, "sampling": "sobol")", "gouraud");
     EXPECT_GT(differing_pixels(render_seeded(gouraud, 1), render_seeded(gouraud, 2)), 20u);
 }
 

@@ -69,7 +69,8 @@ float srgb_encode(float v) {
 namespace {
 
 // Builds the interleaved channels and their names for an EXR.
-void exr_channels(const Film& film, const Scene& scene, std::vector<std::string>& names, std::vector<float>& data) {
+void exr_channels(const Film& film, const Scene& scene, bool display_layer, std::vector<std::string>& names,
+                  std::vector<float>& data) {
     struct Layer {
         std::string name;
         std::vector<std::string> channels;
@@ -86,7 +87,7 @@ void exr_channels(const Film& film, const Scene& scene, std::vector<std::string>
         layers.push_back({"light" + std::to_string(j) + ".", {"R", "G", "B"},
                           [&, j](std::size_t k, int c) { return (&film.lights[j][k].r)[c]; }});
     // A region's part keeps what an 8-bit merge of it shows (render/merge.h).
-    if (!film.display.empty())
+    if (display_layer && !film.display.empty())
         layers.push_back({"display.", {"R", "G", "B"}, [&](std::size_t k, int c) { return (&film.display[k].r)[c]; }});
     (void)scene;
     for (const Layer& l : layers)
@@ -112,7 +113,7 @@ void write_image(const Film& film, const Scene& scene, const std::filesystem::pa
     std::vector<std::uint8_t> bdata;
     if (format == ImageFormat::exr) {
         std::vector<std::string> names;
-        exr_channels(film, scene, names, fdata);
+        exr_channels(film, scene, meta.display_layer, names, fdata);
         spec = OIIO::ImageSpec(film.width, film.height, int(names.size()), OIIO::TypeDesc::FLOAT);
         // A region keeps its place: the data window within the full image.
         spec.x = film.x0;

@@ -44,6 +44,9 @@ float srgb_encode(float linear);
 
 struct ImageMetadata {
     std::vector<std::pair<std::string, std::string>> attributes;  // name, value
+    // EXR: also film.display, as the layer `display.` (a region's part,
+    // which an 8-bit merge shows: render/merge.h).
+    bool display_layer = false;
 };
 
 // 8-bit outputs show film.display when the render made it (each pixel the

@@ -291,9 +291,8 @@ void run_merge(const MergeConfig& c) {
                          " (x0,y0,x1,y1 as for --region)");
     }
 
-    Film film = film_of(first, image);
-    // The display layer is for 8-bit outputs; a merged EXR is the whole render's.
-    if (check_output_path(c.output) == ImageFormat::exr) film.display = {};
+    // Its display layer is for 8-bit outputs; a merged EXR is the whole render's.
+    const Film film = film_of(first, image);
     Scene scene;  // write_image reads the tonemap from it
     scene.output.tonemap = *tonemap_of_name(first.tonemap);
     scene.output.exposure = first.exposure;

@@ -101,8 +101,9 @@ Rendered render_loaded(const Scene& scene, const Plan& plan, int threads, const 
 }
 
 void write_rendered(const Film& film, const Scene& scene, const std::filesystem::path& output,
-                    const std::string& options, const nlohmann::ordered_json& stats) {
+                    const std::string& options, const nlohmann::ordered_json& stats, bool part) {
     ImageMetadata meta;
+    meta.display_layer = part;
     meta.attributes.push_back({"glanz:scene", scene.path});
     meta.attributes.push_back({"glanz:settings", scene.settings_json});
     meta.attributes.push_back({part_attr::scene_hash, scene_hash(scene.settings_json)});
@@ -148,7 +149,8 @@ void run_render(const RunConfig& c) {
     // write time, and the total ends here.
     Timings header = t;
     header.total = seconds_since(t_start);
-    write_rendered(r.film, scene, c.output, options_json(c, scene), stats_json(header, r.stats, scene, r.threads));
+    write_rendered(r.film, scene, c.output, options_json(c, scene), stats_json(header, r.stats, scene, r.threads),
+                   c.region.has_value());
     t.write = seconds_since(t0);
     t.total = seconds_since(t_start);
     if (c.stats) write_stats_file(*c.stats, stats_json(t, r.stats, scene, r.threads).dump(2) + "\n");

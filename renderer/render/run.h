@@ -54,10 +54,10 @@ nlohmann::ordered_json stats_json(const Timings& t, const RenderStats& rs, const
 
 // The image as `glanz render -o` writes it (the format by the extension, the
 // scene, its hash, `options` (JSON) and `stats` in an EXR's header:
-// render/merge.h), atomically.
+// render/merge.h), atomically. A `part` (--region) keeps its display layer.
 void write_rendered(const Film& film, const Scene& scene, const std::filesystem::path& output,
                     const std::string& options = "{}",
-                    const nlohmann::ordered_json& stats = nlohmann::ordered_json::object());
+                    const nlohmann::ordered_json& stats = nlohmann::ordered_json::object(), bool part = false);
 
 // The plan as `glanz info` states it, as JSON.
 nlohmann::ordered_json info_json(const Scene& scene, const Plan& plan);

@@ -32,6 +32,6 @@ def test_shipped_scene_equals_cli(scene, tmp_path, monkeypatch):
     r.save(str(tmp_path / "py.exr"))
     assert subprocess.run(["idiff", "-q", "-a", "-fail", "0", "-warn", "0", str(tmp_path / "py.exr"), str(cli)]).returncode == 0
     assert header(tmp_path / "py.exr") == header(cli)
-    for key in ("rays", "triangles", "width", "height", "spp", "vertex_evaluations", "highlights", "film_bytes",
-                "warnings"):
+    for key in ("rays", "triangles", "width", "height", "spp", "vertex_evaluations", "highlights", "warnings"):
         assert r.stats[key] == stats[key], key
+    # and the film holds what an 8-bit save shows beside it (test_render.py)

@@ -135,8 +135,11 @@ def test_stats_are_the_cli_stats(tmp_path):
     r = glanz.render(s, threads=2)
     assert list(r.stats) == list(cli) and list(r.stats["time"]) == list(cli["time"])
     for k in cli:
-        if k not in ("time", "mrays_per_s"):
+        if k not in ("time", "mrays_per_s", "film_bytes"):
             assert r.stats[k] == cli[k], k
+    # The module's film also holds what an 8-bit save shows: the colour
+    # layer twice over, as the CLI's film for an 8-bit output.
+    assert r.stats["film_bytes"] == 2 * cli["film_bytes"]
     t = r.stats["time"]
     assert t["write"] == 0 and t["total"] == pytest.approx(t["load"] + t["bvh"] + t["render"])
 

@@ -86,7 +86,7 @@ def test_copy_is_independent():
 
 @pytest.mark.parametrize("path, value, where, words", [
     ("lights.9.sampling", "sobol", "lights.9.sampling", "no index 9"),   # an index past the end (no append)
-    ("lights.2.type", "point", "lights.2.type", "no index 2"),           # the index one past the end
+    ("lights.3.type", "point", "lights.3.type", "no index 3"),           # past the end (index 2 would append)
     ("image.width.x", 3, "image.width.x", "no member"),                   # a member of a number
     ("lights.one", 3, "lights.one", "not an index"),
     ("image..width", 3, "image..width", "empty component"),

@@ -29,6 +29,7 @@ def test_seeds_converge_to_the_exact_image(monkeypatch):
     s = glanz.Scene.load(OCCLUDER)
     s.set("image.width", 64)
     s.set("image.height", 48)
+    s.set("image.spp", 1)  # pixel centres: the seeds change the light samples alone
     s.set("lights.1.shadows", False)  # so that "analytic" is the exact integral
     s.set("lights.1.samples", 4)
     exact = s.copy()
