@@ -16,4 +16,6 @@ ninja -C "$build" "$jobs" glanz glanz_tests
 # not ours, and they keep threads and caches alive until exit.
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1:strict_string_checks=1:check_initialization_order=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
-ctest --test-dir "$build" --output-on-failure -j 2 --timeout 600
+# The Python module and the farm are the release build's (an ASan module
+# would need the runtime preloaded into Python); their tests run there.
+ctest --test-dir "$build" --output-on-failure -j 2 --timeout 600 -E '^(python\.|farm_)'
