@@ -28,10 +28,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// render.cpp's tiles are 16 × 16 pixels; progress counts them (each finished
-// tile reports once), and the tests check that the last count is the total.
-constexpr int tile_size = 16;
-
 py::object json_module() { return py::module_::import("json"); }
 
 py::object to_python(const nlohmann::ordered_json& j) { return json_module().attr("loads")(j.dump()); }
@@ -178,7 +174,9 @@ PyResult render(const PyScene& source, std::optional<int> spp, int threads, std:
     const bool call = !progress.is_none() && !py::isinstance<py::bool_>(progress);
     if (call && !PyCallable_Check(progress.ptr())) throw py::type_error("render: progress must be a bool or a callable");
     const glanz::Scene& scene = *s->scene;
-    const int total = ((scene.image.width + tile_size - 1) / tile_size) * ((scene.image.height + tile_size - 1) / tile_size);
+    // Each finished tile reports once; the tests check that the last count is the total.
+    constexpr int side = glanz::tile_size;
+    const int total = ((scene.image.width + side - 1) / side) * ((scene.image.height + side - 1) / side);
 
     std::atomic<bool> cancel{false};
     std::atomic<int> tiles_done{0};

@@ -48,7 +48,6 @@ namespace {
 
 using namespace glanz;
 
-constexpr int tile_size = 16;
 constexpr float inf = std::numeric_limits<float>::infinity();
 
 // Which hits get a shadow ray.

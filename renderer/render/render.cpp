@@ -20,7 +20,6 @@ namespace glanz {
 
 namespace {
 
-constexpr int tile_size = 16;
 // Samples queue in blocks of 4 × (packet_width / 4) pixels: neighbours, so
 // that a packet's rays are coherent.
 constexpr int block_w = 4, block_h = packet_width / block_w;

@@ -15,6 +15,10 @@
 
 namespace glanz {
 
+// The side of the square tiles a frame is rendered in; progress reports one
+// step per tile.
+constexpr int tile_size = 16;
+
 struct RenderOptions {
     // Called with the fraction done, from render threads, at most every few
     // tiles; must be thread-safe. Null for none.
