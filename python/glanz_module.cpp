@@ -129,19 +129,15 @@ struct PyResult {
 
     py::dict aovs() const {
         static_assert(sizeof(glanz::vec3) == 3 * sizeof(float));
-        const glanz::Film& f = *film;
         py::dict d;
-        if (!f.albedo.empty()) d["albedo"] = layer(f.albedo, 3);
-        if (!f.depth.empty()) d["depth"] = layer(f.depth, 1);
-        if (!f.normal.empty()) d["normal"] = layer(f.normal, 3);
-        if (!f.position.empty()) d["position"] = layer(f.position, 3);
-        if (!f.object.empty()) d["object"] = layer(f.object, 1);
-        for (std::size_t j = 0; j < f.lights.size(); ++j) d[py::str("light" + std::to_string(j))] = layer(f.lights[j], 3);
+        glanz::for_each_layer(*film, [&](const std::string& aov, const std::string&, auto channels, const auto& l) {
+            if (!aov.empty() && !l.empty()) d[py::str(aov)] = layer(l, int(channels.size()));
+        });
         return d;
     }
 
     void save(const std::filesystem::path& path) const {
-        glanz::check_output_path(path);
+        glanz::check_output(path, scene->output);
         py::gil_scoped_release release;
         glanz::write_rendered(*film, *scene, path);
     }

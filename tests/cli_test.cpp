@@ -305,7 +305,9 @@ TEST(Cli, SignalDuringTheWriteRemovesTheTemporaryFile) {
         int status = 0;
         ASSERT_EQ(::waitpid(pid, &status, 0), pid);
         EXPECT_TRUE(WIFSIGNALED(status)) << "signal " << sig << ": status " << status;
-        if (WIFSIGNALED(status)) EXPECT_EQ(WTERMSIG(status), sig);
+        if (WIFSIGNALED(status)) {
+            EXPECT_EQ(WTERMSIG(status), sig);
+        }
         EXPECT_EQ(listing(w.dir.path()), files) << "signal " << sig;
         EXPECT_TRUE(read_bytes(out) == before) << "signal " << sig;
     }

@@ -313,7 +313,6 @@ TEST(Region, HeaderRecordsTheSceneHashOptionsAndStats) {
 TEST(Region, MergeOfFourPartsIsTheFullImageAndSumsTheStats) {
     const Farm f;
     ASSERT_EQ(run_glanz(f.render("full.exr", "--set output.tonemap=preserve-hue")).exit_code, 0);
-    ASSERT_EQ(run_glanz(f.render("full.png", "--set output.tonemap=preserve-hue")).exit_code, 0);
     render_quarters(f, "--set output.tonemap=preserve-hue");
     const fs::path stats = f.dir / "merged.json";
     CliResult r = run_glanz(f.merge(quarter_files, "merged.exr", "--stats " + quoted(stats)));
@@ -323,13 +322,13 @@ TEST(Region, MergeOfFourPartsIsTheFullImageAndSumsTheStats) {
     EXPECT_EQ(merged.spec.width, 64);
     EXPECT_EQ(merged.spec.height, 48);
     EXPECT_EQ(differing_values(full, merged), 0);
-    // The PNG goes through the scene's tonemap as render's does: preserve-hue
-    // here, which differs from clamp where a channel passes 1.
+    // A PNG cannot hold the parts' depth, position, object and light
+    // layers, as a render to PNG cannot: refused before anything is written.
     r = run_glanz(f.merge(quarter_files, "merged.png"));
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_EQ(read_bytes(f.dir / "merged.png"), read_bytes(f.dir / "full.png"));
-    ASSERT_EQ(run_glanz(f.render("clamp.png")).exit_code, 0);
-    EXPECT_NE(read_bytes(f.dir / "clamp.png"), read_bytes(f.dir / "full.png"));
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("merged.png: the \"depth\" AOV"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(f.dir / "merged.png"));
+    EXPECT_FALSE(fs::exists(f.dir / "merged.normal.png"));
 
     // Counts and times are the sums of the parts'.
     const nlohmann::json m = nlohmann::json::parse(read_bytes(stats));
@@ -357,18 +356,36 @@ TEST(Region, MergeOfFourPartsIsTheFullImageAndSumsTheStats) {
     // The merged header holds the same sums.
     const nlohmann::json hm = nlohmann::json::parse(merged.spec.get_string_attribute(part_attr::stats));
     EXPECT_EQ(hm["rays"], m["rays"]);
+
+    // The PNG goes through the scene's tonemap as render's does: preserve-hue
+    // here, which differs from clamp where a channel passes 1.
+    const std::string png = "--set output.tonemap=preserve-hue --set output.aovs=[]";
+    ASSERT_EQ(run_glanz(f.render("full.png", png)).exit_code, 0);
+    render_quarters(f, png);
+    r = run_glanz(f.merge(quarter_files, "merged.png"));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(read_bytes(f.dir / "merged.png"), read_bytes(f.dir / "full.png"));
+    ASSERT_EQ(run_glanz(f.render("clamp.png", "--set output.aovs=[]")).exit_code, 0);
+    EXPECT_NE(read_bytes(f.dir / "clamp.png"), read_bytes(f.dir / "full.png"));
 }
 
 TEST(Region, AnEightBitMergeShowsWhatTheRenderShows) {
     // The parts carry each pixel's displayed samples (spp 4 here), with the
     // scene's exposure and filmic curve: the merged PNG is the render's.
     const Farm f;
-    const std::string look = "--set output.tonemap=filmic --set output.exposure=1.5";
-    ASSERT_EQ(run_glanz(f.render("full.png", look)).exit_code, 0);
+    // With the AOVs a PNG holds (its alpha, and files beside it), in 16 bits.
+    const std::string look = "--set output.tonemap=filmic --set output.exposure=1.5 --set output.bits=16 "
+                             "--set 'output.aovs=[\"alpha\", \"normal\", \"albedo\"]'";
+    const CliResult full = run_glanz(f.render("full.png", look));
+    ASSERT_EQ(full.exit_code, 0) << full.err;
     render_quarters(f, look);
     const CliResult r = run_glanz(f.merge(quarter_files, "merged.png"));
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_EQ(read_float_pixels(f.dir / "merged.png"), read_float_pixels(f.dir / "full.png"));
+    for (const char* name : {".png", ".normal.png", ".albedo.png"}) {
+        const std::vector<float> a = read_float_pixels(f.dir / ("merged" + std::string(name)));
+        EXPECT_FALSE(a.empty()) << name;
+        EXPECT_EQ(a, read_float_pixels(f.dir / ("full" + std::string(name)))) << name;
+    }
     EXPECT_EQ(read_exr(f.dir / "q0.exr").spec.get_string_attribute(part_attr::exposure), "1.5");
 }
 
@@ -433,7 +450,7 @@ TEST(Region, MergeRefusesSetsThatAreNotOneImage) {
     bare.channelnames = q3.spec.channelnames;
     write_exr(f.dir / "bare.exr", bare, q3.px);
     refused({"q0.exr", "bare.exr"}, {"bare.exr", "not a glanz part", "glanz:"});
-    ASSERT_EQ(run_glanz(f.render("full.png")).exit_code, 0);
+    ASSERT_EQ(run_glanz(f.render("full.png", "--set output.aovs=[]")).exit_code, 0);
     refused({"full.png"}, {"full.png", "not a glanz part", "not an EXR"});
     write_text(f.dir / "text.exr", "not an image\n");
     refused({"q0.exr", "text.exr"}, {"text.exr", "not a glanz part"});

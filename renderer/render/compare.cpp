@@ -96,7 +96,7 @@ CompareReport compare_images(const CompareOptions& o) {
     if (srgb_encoded(a) != srgb_encoded(b))
         throw InputError((srgb_encoded(a) ? o.a : o.b).string() + " is sRGB-encoded and " +
                          (srgb_encoded(a) ? o.b : o.a).string() +
-                         " linear: compare images of one encoding (render PNG against PNG, EXR against EXR)");
+                         " linear: compare images of one encoding (EXR against EXR, PNG against a PNG of the same output.encoding)");
     const Channels c = colour_channels(a, b, o);
     const int n = int(c.names.size());
     const OIIO::ImageBuf ca = IBA::channels(a, n, c.in_a), cb = IBA::channels(b, n, c.in_b);

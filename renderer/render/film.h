@@ -4,7 +4,9 @@
 #include "core/color.h"
 #include "core/math.h"
 
+#include <initializer_list>
 #include <memory>
+#include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -65,6 +67,10 @@ struct Film {
     std::vector<Color> albedo;     // rd of the surface
     std::vector<float> object;     // object index, −1 for background
     std::vector<std::vector<Color>> lights;  // one layer per scene light
+    // For comparisons with a rasterizer (docs/scene-format.md, "output"):
+    std::vector<float> window_depth;  // the GL depth buffer's value for camera.near/far, 1 for background
+    std::vector<vec3> eye_normal;     // the normal in eye space (x right, y up, z towards the eye)
+    std::vector<float> coverage;      // the share of the pixel's samples that hit something (alpha)
 
     std::size_t index(int x, int y) const { return std::size_t(y) * std::size_t(width) + std::size_t(x); }
     int display_width() const { return full_width > 0 ? full_width : width; }
@@ -73,11 +79,36 @@ struct Film {
 
 void advise_huge_pages(void* data, std::size_t bytes);
 
+// Every layer of a film, in the order files hold them: `visit(aov, prefix,
+// channels, layer)` with the layer's name in the scene format ("" for the
+// image and its displayed copy), the prefix and names of its channels, and
+// the layer itself (empty where the render did not make it). Files, merges
+// and the Python module all name and order the layers by this one list.
+template <class FilmT, class Visit>
+void for_each_layer(FilmT& f, Visit&& visit) {
+    using Names = std::initializer_list<const char*>;
+    visit(std::string(), std::string(), Names{"R", "G", "B"}, f.color);
+    visit(std::string("alpha"), std::string(), Names{"A"}, f.coverage);  // RGBA, as image files hold it
+    visit(std::string("albedo"), std::string("albedo."), Names{"R", "G", "B"}, f.albedo);
+    visit(std::string("depth"), std::string("depth."), Names{"Z"}, f.depth);
+    visit(std::string("normal"), std::string("normal."), Names{"X", "Y", "Z"}, f.normal);
+    visit(std::string("position"), std::string("position."), Names{"X", "Y", "Z"}, f.position);
+    visit(std::string("object"), std::string("object."), Names{"id"}, f.object);
+    visit(std::string("window_depth"), std::string("window_depth."), Names{"Z"}, f.window_depth);
+    visit(std::string("eye_normal"), std::string("eye_normal."), Names{"X", "Y", "Z"}, f.eye_normal);
+    for (std::size_t j = 0; j < f.lights.size(); ++j) {
+        const std::string name = "light" + std::to_string(j);
+        visit(name, name + ".", Names{"R", "G", "B"}, f.lights[j]);
+    }
+    visit(std::string(), std::string("display."), Names{"R", "G", "B"}, f.display);
+}
+
 // The bytes the film's layers hold.
 inline std::size_t film_bytes(const Film& f) {
-    std::size_t n = (f.color.size() + f.display.size()) * sizeof(Color) + f.depth.size() * sizeof(float) + f.normal.size() * sizeof(vec3) +
-                    f.position.size() * sizeof(vec3) + f.albedo.size() * sizeof(Color) + f.object.size() * sizeof(float);
-    for (const auto& l : f.lights) n += l.size() * sizeof(Color);
+    std::size_t n = 0;
+    for_each_layer(f, [&](const std::string&, const std::string&, auto, const auto& layer) {
+        n += layer.size() * sizeof(layer[0]);
+    });
     return n;
 }
 

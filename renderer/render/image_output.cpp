@@ -68,53 +68,105 @@ float srgb_encode(float v) {
 
 namespace {
 
+// The float components of a layer's pixel k, c of n.
+template <class Layer>
+float component(const Layer& layer, std::size_t k, std::size_t c) {
+    using T = typename Layer::value_type;
+    static_assert(sizeof(T) % sizeof(float) == 0);
+    return reinterpret_cast<const float*>(layer.data())[k * (sizeof(T) / sizeof(float)) + c];
+}
+
 // Builds the interleaved channels and their names for an EXR.
-void exr_channels(const Film& film, const Scene& scene, bool display_layer, std::vector<std::string>& names,
-                  std::vector<float>& data) {
-    struct Layer {
-        std::string name;
-        std::vector<std::string> channels;
-        std::function<float(std::size_t, int)> value;
-    };
-    std::vector<Layer> layers;
-    layers.push_back({"", {"R", "G", "B"}, [&](std::size_t k, int c) { return (&film.color[k].r)[c]; }});
-    if (!film.albedo.empty()) layers.push_back({"albedo.", {"R", "G", "B"}, [&](std::size_t k, int c) { return (&film.albedo[k].r)[c]; }});
-    if (!film.depth.empty()) layers.push_back({"depth.", {"Z"}, [&](std::size_t k, int) { return film.depth[k]; }});
-    if (!film.normal.empty()) layers.push_back({"normal.", {"X", "Y", "Z"}, [&](std::size_t k, int c) { return film.normal[k][c]; }});
-    if (!film.position.empty()) layers.push_back({"position.", {"X", "Y", "Z"}, [&](std::size_t k, int c) { return film.position[k][c]; }});
-    if (!film.object.empty()) layers.push_back({"object.", {"id"}, [&](std::size_t k, int) { return film.object[k]; }});
-    for (std::size_t j = 0; j < film.lights.size(); ++j)
-        layers.push_back({"light" + std::to_string(j) + ".", {"R", "G", "B"},
-                          [&, j](std::size_t k, int c) { return (&film.lights[j][k].r)[c]; }});
-    // A region's part keeps what an 8-bit merge of it shows (render/merge.h).
-    if (display_layer && !film.display.empty())
-        layers.push_back({"display.", {"R", "G", "B"}, [&](std::size_t k, int c) { return (&film.display[k].r)[c]; }});
-    (void)scene;
-    for (const Layer& l : layers)
-        for (const std::string& c : l.channels) names.push_back(l.name + c);
+void exr_channels(const Film& film, bool display_layer, std::vector<std::string>& names, std::vector<float>& data) {
     const std::size_t n = std::size_t(film.width) * film.height;
+    std::vector<std::function<float(std::size_t)>> values;
+    for_each_layer(film, [&](const std::string&, const std::string& prefix, auto channels, const auto& layer) {
+        // A region's part keeps what an 8-bit merge of it shows (render/merge.h).
+        if (layer.empty() || (prefix == "display." && !display_layer)) return;
+        std::size_t c = 0;
+        for (const char* ch : channels) {
+            names.push_back(prefix + ch);
+            values.push_back([&layer, c](std::size_t k) { return component(layer, k, c); });
+            ++c;
+        }
+    });
     data.resize(n * names.size());
     // The colour is saturated where it is summed; the layers are not (a
     // light's share summed over samples, the depth of a hit whose distance
     // overflowed), so every channel is saturated here, where all are written.
-    std::size_t ch = 0;
-    for (const Layer& l : layers) {
-        for (int c = 0; c < int(l.channels.size()); ++c, ++ch)
-            for (std::size_t k = 0; k < n; ++k) data[k * names.size() + ch] = saturate_finite(l.value(k, c));
+    for (std::size_t ch = 0; ch < values.size(); ++ch)
+        for (std::size_t k = 0; k < n; ++k) data[k * names.size() + ch] = saturate_finite(values[ch](k));
+}
+
+}  // namespace
+
+namespace {
+
+// How an AOV layer shows in a 16-bit linear PNG beside an 8- or 16-bit
+// image, or nullptr where it has no such form (a distance, an id, a colour
+// without a tone map).
+using SidecarMap = float (*)(float);
+
+float unit_interval(float v) { return std::clamp(v, 0.f, 1.f); }
+float signed_unit(float v) { return std::clamp(0.5f * v + 0.5f, 0.f, 1.f); }  // a unit vector's component
+
+SidecarMap sidecar_map(const std::string& aov) {
+    if (aov == "window_depth" || aov == "albedo") return unit_interval;
+    if (aov == "normal" || aov == "eye_normal") return signed_unit;
+    return nullptr;
+}
+
+[[noreturn]] void no_integer_form(const std::filesystem::path& path, const std::string& aov) {
+    throw InputError(path.string() + ": the \"" + aov + "\" AOV (output.aovs) has no form in an 8- or 16-bit image; "
+                     "write an EXR, or ask for window_depth, eye_normal, normal, albedo or alpha, which such outputs hold");
+}
+
+std::filesystem::path sidecar_path(const std::filesystem::path& path, const std::string& aov) {
+    return path.parent_path() / (path.stem().string() + "." + aov + ".png");
+}
+
+// n values in [0, 1], rounded to the integers of `bits` bits.
+template <class T>
+std::vector<T> quantised(const std::vector<float>& v, int bits) {
+    const float top = float((1u << bits) - 1);
+    std::vector<T> q(v.size());
+    for (std::size_t k = 0; k < v.size(); ++k) q[k] = T(std::lround(top * v[k]));
+    return q;
+}
+
+void write_integer_file(const std::filesystem::path& path, OIIO::ImageSpec spec, const std::vector<float>& unit, int bits) {
+    spec.attribute("Software", "glanz");
+    if (bits == 16) {
+        spec.set_format(OIIO::TypeDesc::UINT16);
+        write_image_file(path, spec, OIIO::TypeDesc::UINT16, quantised<std::uint16_t>(unit, 16).data());
+    } else {
+        spec.set_format(OIIO::TypeDesc::UINT8);
+        write_image_file(path, spec, OIIO::TypeDesc::UINT8, quantised<std::uint8_t>(unit, 8).data());
     }
 }
 
 }  // namespace
 
+void check_output(const std::filesystem::path& path, const OutputSettings& out) {
+    const ImageFormat format = check_output_path(path);
+    if (format == ImageFormat::exr) return;
+    if (format == ImageFormat::jpeg && out.bits == 16)
+        throw InputError(path.string() + ": JPEG holds 8 bits; output.bits 16 needs .png or .tif");
+    for (Aov a : out.aovs) {
+        const std::string name(aov_names[int(a)]);
+        if (a != Aov::alpha && !sidecar_map(name)) no_integer_form(path, name);
+    }
+    if (format == ImageFormat::jpeg && std::find(out.aovs.begin(), out.aovs.end(), Aov::alpha) != out.aovs.end())
+        throw InputError(path.string() + ": JPEG has no alpha channel; write .png, .tif or .exr for the alpha AOV");
+}
+
 void write_image(const Film& film, const Scene& scene, const std::filesystem::path& path, const ImageMetadata& meta) {
     const ImageFormat format = check_output_path(path);
-    OIIO::ImageSpec spec;
-    std::vector<float> fdata;
-    std::vector<std::uint8_t> bdata;
     if (format == ImageFormat::exr) {
         std::vector<std::string> names;
-        exr_channels(film, scene, meta.display_layer, names, fdata);
-        spec = OIIO::ImageSpec(film.width, film.height, int(names.size()), OIIO::TypeDesc::FLOAT);
+        std::vector<float> data;
+        exr_channels(film, meta.display_layer, names, data);
+        OIIO::ImageSpec spec(film.width, film.height, int(names.size()), OIIO::TypeDesc::FLOAT);
         // A region keeps its place: the data window within the full image.
         spec.x = film.x0;
         spec.y = film.y0;
@@ -125,24 +177,55 @@ void write_image(const Film& film, const Scene& scene, const std::filesystem::pa
         spec.channelnames = names;
         spec.attribute("compression", "zip");
         for (const auto& [k, v] : meta.attributes) spec.attribute(k, v);
-    } else {
-        if (film.width != film.display_width() || film.height != film.display_height())
-            throw InputError(path.string() + ": a region of the image can only be written as EXR");
-        spec = OIIO::ImageSpec(film.width, film.height, 3, OIIO::TypeDesc::UINT8);
-        spec.attribute("oiio:ColorSpace", "sRGB");
-        if (format == ImageFormat::jpeg) spec.attribute("Compression", "jpeg:95");
-        bdata.resize(std::size_t(film.width) * film.height * 3);
-        const bool resolved = film.display.size() == film.color.size();
-        const float scale = exposure_scale(scene.output);
-        for (std::size_t k = 0; k < film.color.size(); ++k) {
-            const Color c = resolved ? film.display[k] : display_map(film.color[k], scene.output.tonemap, scale);
-            for (int ch = 0; ch < 3; ++ch)
-                bdata[3 * k + ch] = std::uint8_t(std::lround(255.f * srgb_encode((&c.r)[ch])));
-        }
+        spec.attribute("Software", "glanz");
+        write_image_file(path, spec, OIIO::TypeDesc::FLOAT, data.data());
+        return;
     }
-    spec.attribute("Software", "glanz");
-    if (format == ImageFormat::exr) write_image_file(path, spec, OIIO::TypeDesc::FLOAT, fdata.data());
-    else write_image_file(path, spec, OIIO::TypeDesc::UINT8, bdata.data());
+    if (film.width != film.display_width() || film.height != film.display_height())
+        throw InputError(path.string() + ": a region of the image can only be written as EXR");
+    const OutputSettings& out = scene.output;
+    if (format == ImageFormat::jpeg) {
+        OutputSettings held = out;  // what the film holds, as check_output reads it
+        if (!film.coverage.empty()) held.aovs = {Aov::alpha};
+        check_output(path, held);
+    }
+    // Every layer is checked before any file is written.
+    std::vector<std::pair<std::string, std::vector<float>>> sidecars;
+    for_each_layer(film, [&](const std::string& aov, const std::string&, auto channels, const auto& layer) {
+        if (layer.empty() || aov.empty() || aov == "alpha") return;
+        const SidecarMap map = sidecar_map(aov);
+        if (!map) no_integer_form(path, aov);
+        std::vector<float>& v = sidecars.emplace_back(aov, std::vector<float>()).second;
+        v.resize(layer.size() * channels.size());
+        for (std::size_t k = 0; k < layer.size(); ++k)
+            for (std::size_t c = 0; c < channels.size(); ++c) v[k * channels.size() + c] = map(component(layer, k, c));
+    });
+
+    const bool alpha = !film.coverage.empty();
+    const int nc = alpha ? 4 : 3;
+    std::vector<float> unit(film.color.size() * std::size_t(nc));
+    const bool resolved = film.display.size() == film.color.size();
+    const float scale = exposure_scale(out);
+    for (std::size_t k = 0; k < film.color.size(); ++k) {
+        const Color c = resolved ? film.display[k] : display_map(film.color[k], out.tonemap, scale);
+        for (int ch = 0; ch < 3; ++ch) {
+            const float v = (&c.r)[ch];
+            unit[nc * k + ch] = out.encoding == Encoding::srgb ? srgb_encode(v) : v;
+        }
+        if (alpha) unit[nc * k + 3] = film.coverage[k];  // coverage is linear whatever the colour's encoding
+    }
+    OIIO::ImageSpec spec(film.width, film.height, nc, OIIO::TypeDesc::UINT8);
+    spec.attribute("oiio:ColorSpace", out.encoding == Encoding::srgb ? "sRGB" : "Linear");
+    // The colour as a GL framebuffer cleared to the background with alpha 0
+    // holds it, not divided by the alpha: OIIO must not un-premultiply it.
+    if (alpha) spec.attribute("oiio:UnassociatedAlpha", 1);
+    if (format == ImageFormat::jpeg) spec.attribute("Compression", "jpeg:95");
+    write_integer_file(path, spec, unit, out.bits);
+    for (const auto& [aov, v] : sidecars) {
+        OIIO::ImageSpec side(film.width, film.height, int(v.size() / film.color.size()), OIIO::TypeDesc::UINT16);
+        side.attribute("oiio:ColorSpace", "Linear");
+        write_integer_file(sidecar_path(path, aov), side, v, 16);
+    }
 }
 
 }  // namespace glanz

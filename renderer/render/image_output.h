@@ -42,6 +42,11 @@ Color display_map(const Color& c, Tonemap mode, float scale);
 // The sRGB transfer function (IEC 61966-2-1) of a value in [0, 1].
 float srgb_encode(float linear);
 
+// check_output_path, and that an 8- or 16-bit output can hold what the scene
+// asks for: a JPEG neither 16 bits nor alpha; AOVs only where they have a PNG
+// form beside the image (write_image). InputError "PATH: reason" otherwise.
+void check_output(const std::filesystem::path& path, const OutputSettings& out);
+
 struct ImageMetadata {
     std::vector<std::pair<std::string, std::string>> attributes;  // name, value
     // EXR: also film.display, as the layer `display.` (a region's part,
@@ -49,10 +54,15 @@ struct ImageMetadata {
     bool display_layer = false;
 };
 
-// 8-bit outputs show film.display when the render made it (each pixel the
-// average of its samples' display_map, so an edge over a bright emitter is
-// antialiased), else display_map of film.color. EXR holds film.color and the
-// AOVs, linear: no exposure, no tone map.
+// 8- and 16-bit outputs show film.display when the render made it (each
+// pixel the average of its samples' display_map, so an edge over a bright
+// emitter is antialiased), else display_map of film.color, sRGB- or
+// linearly encoded (output.encoding, output.bits), with the coverage as
+// alpha when the film has it. Their AOV layers go to 16-bit linear PNGs
+// beside the image, NAME.<aov>.png: window_depth and albedo clamped to
+// [0, 1], normals as (n + 1)/2; other layers are an InputError, before any
+// file is written. EXR holds film.color and the AOVs, linear: no exposure,
+// no tone map.
 // Throws InputError "PATH: reason" when the file cannot be written (a full
 // disk, an unwritable place), std::runtime_error when the encoder fails.
 // The faults for testing are write_fault_after_bytes() (core/atomic_file.h)

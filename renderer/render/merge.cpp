@@ -28,10 +28,7 @@ std::string scene_hash(const std::string& settings_json) {
     return text;
 }
 
-// In the order of enum Tonemap, as the loader's choice reads them.
-constexpr const char* tonemap_names[] = {"clamp", "preserve-hue", "filmic"};
-
-const char* tonemap_name(Tonemap t) { return tonemap_names[int(t)]; }
+std::string tonemap_name(Tonemap t) { return std::string(tonemap_names[int(t)]); }
 
 std::string exposure_text(float stops) {
     char text[32];
@@ -153,7 +150,7 @@ std::optional<PixelWindow> first_gap(const std::vector<int>& owner, int w, int h
 }
 
 // The merged channels as a film, layer by layer as write_image names them
-// (render/image_output.cpp), so that it writes them back the same.
+// (render/film.h, for_each_layer), so that it writes them back the same.
 Film film_of(const Part& p, const std::vector<float>& px) {
     Film f;
     f.width = p.full_width;
@@ -161,49 +158,23 @@ Film film_of(const Part& p, const std::vector<float>& px) {
     const std::size_t n = std::size_t(f.width) * std::size_t(f.height), nc = p.channels.size();
     std::map<std::string, std::size_t> index;
     for (std::size_t c = 0; c < nc; ++c) index[p.channels[c]] = c;
+    while (index.count("light" + std::to_string(f.lights.size()) + ".R")) f.lights.emplace_back();
     std::size_t used = 0;
-    // The channels' indices when the layer `prefix` is there with all of them.
-    const auto layer = [&](const std::string& prefix, std::vector<const char*> names, std::vector<std::size_t>& at) {
-        at.clear();
-        for (const char* c : names) {
+    // A layer is read when all of its channels are there.
+    for_each_layer(f, [&](const std::string&, const std::string& prefix, auto channels, auto& layer) {
+        std::vector<std::size_t> at;
+        for (const char* c : channels) {
             const auto it = index.find(prefix + c);
-            if (it == index.end()) return false;
+            if (it == index.end()) return;
             at.push_back(it->second);
         }
         used += at.size();
-        return true;
-    };
-    const auto value = [&](std::size_t k, std::size_t c) { return px[k * nc + c]; };
-    std::vector<std::size_t> at;
-    if (!layer("", {"R", "G", "B"}, at))
-        throw InputError(p.path.string() + ": not a glanz part: no R, G and B channels");
-    allocate_layer(f.color, n);
-    for (std::size_t k = 0; k < n; ++k) f.color[k] = Color(value(k, at[0]), value(k, at[1]), value(k, at[2]));
-    if (layer("albedo.", {"R", "G", "B"}, at)) {
-        f.albedo.resize(n);
-        for (std::size_t k = 0; k < n; ++k) f.albedo[k] = Color(value(k, at[0]), value(k, at[1]), value(k, at[2]));
-    }
-    if (layer("display.", {"R", "G", "B"}, at)) {
-        f.display.resize(n);
-        for (std::size_t k = 0; k < n; ++k) f.display[k] = Color(value(k, at[0]), value(k, at[1]), value(k, at[2]));
-    }
-    if (layer("depth.", {"Z"}, at)) {
-        f.depth.resize(n);
-        for (std::size_t k = 0; k < n; ++k) f.depth[k] = value(k, at[0]);
-    }
-    for (auto [prefix, layer_of] : {std::pair{"normal.", &f.normal}, std::pair{"position.", &f.position}}) {
-        if (!layer(prefix, {"X", "Y", "Z"}, at)) continue;
-        layer_of->resize(n);
-        for (std::size_t k = 0; k < n; ++k) (*layer_of)[k] = vec3(value(k, at[0]), value(k, at[1]), value(k, at[2]));
-    }
-    if (layer("object.", {"id"}, at)) {
-        f.object.resize(n);
-        for (std::size_t k = 0; k < n; ++k) f.object[k] = value(k, at[0]);
-    }
-    while (layer("light" + std::to_string(f.lights.size()) + ".", {"R", "G", "B"}, at)) {
-        std::vector<Color>& l = f.lights.emplace_back(n);
-        for (std::size_t k = 0; k < n; ++k) l[k] = Color(value(k, at[0]), value(k, at[1]), value(k, at[2]));
-    }
+        layer.resize(n);
+        float* dst = reinterpret_cast<float*>(layer.data());
+        for (std::size_t k = 0; k < n; ++k)
+            for (std::size_t c = 0; c < at.size(); ++c) dst[k * at.size() + c] = px[k * nc + at[c]];
+    });
+    if (f.color.empty()) throw InputError(p.path.string() + ": not a glanz part: no R, G and B channels");
     if (used != nc)
         throw InputError(p.path.string() + ": not a glanz part: channels glanz does not write (" + joined(p.channels) + ")");
     return f;
@@ -296,6 +267,14 @@ void run_merge(const MergeConfig& c) {
     Scene scene;  // write_image reads the tonemap from it
     scene.output.tonemap = *tonemap_of_name(first.tonemap);
     scene.output.exposure = first.exposure;
+    // The parts' scene was checked when they were rendered (their hash
+    // agrees); its 8- or 16-bit encoding is read from it as written.
+    const nlohmann::json settings = nlohmann::json::parse(first.settings, nullptr, false);
+    if (settings.is_object() && settings.contains("output") && settings["output"].is_object()) {
+        const nlohmann::json& o = settings["output"];
+        if (o.value("bits", nlohmann::json()) == 16) scene.output.bits = 16;
+        if (o.value("encoding", nlohmann::json()) == "linear") scene.output.encoding = Encoding::linear;
+    }
     const nlohmann::ordered_json stats = summed_stats(parts);
     ImageMetadata meta;
     meta.attributes = {{"glanz:scene", first.scene},

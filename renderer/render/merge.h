@@ -29,7 +29,7 @@ inline constexpr const char* stats = "glanz:stats";            // JSON: the part
 std::string scene_hash(const std::string& settings_json);
 
 // The scene format's name of a tone map, and back (none for an unknown name).
-const char* tonemap_name(Tonemap t);
+std::string tonemap_name(Tonemap t);
 std::optional<Tonemap> tonemap_of_name(const std::string& name);
 // output.exposure as the header records it.
 std::string exposure_text(float stops);

@@ -59,6 +59,9 @@ Plan make_plan(const Scene& s) {
             case Aov::albedo: p.aov_albedo = true; break;
             case Aov::object: p.aov_object = true; break;
             case Aov::lights: p.aov_lights = true; break;
+            case Aov::window_depth: p.aov_window_depth = true; break;
+            case Aov::eye_normal: p.aov_eye_normal = true; break;
+            case Aov::alpha: p.aov_alpha = true; break;
         }
     }
     // Memory, as the peak resident size of a render measured by
@@ -73,7 +76,8 @@ Plan make_plan(const Scene& s) {
     // every AOV), the vertex cache.
     const std::size_t pixels = std::size_t(s.image.width) * s.image.height;
     std::size_t layers = 3 + (p.aov_depth ? 1 : 0) + (p.aov_normal ? 3 : 0) + (p.aov_position ? 3 : 0) +
-                         (p.aov_albedo ? 3 : 0) + (p.aov_object ? 1 : 0) + (p.aov_lights ? 3 * s.lights.size() : 0);
+                         (p.aov_albedo ? 3 : 0) + (p.aov_object ? 1 : 0) + (p.aov_lights ? 3 * s.lights.size() : 0) +
+                         (p.aov_window_depth ? 1 : 0) + (p.aov_eye_normal ? 3 : 0) + (p.aov_alpha ? 1 : 0);
     const bool watertight = s.triangles == TriangleTest::watertight;
     const std::size_t copies = watertight ? 0 : 1, bvh = watertight ? 136 : 94;
     p.memory_bytes = (std::size_t(138) << 20) + p.vertices * (24 + copies * 12) + p.triangles * (12 + copies * 12 + bvh) +
@@ -195,13 +199,7 @@ std::string describe(const Scene& s, const Plan& p) {
        << (!p.per_pixel_lighting && !p.vertex_lighting ? "nothing to light" : "") << "\n"
        << "AOVs:       ";
     std::string aovs;
-    auto add = [&](bool on, const char* n) { if (on) aovs += (aovs.empty() ? "" : ", ") + std::string(n); };
-    add(p.aov_depth, "depth");
-    add(p.aov_normal, "normal");
-    add(p.aov_position, "position");
-    add(p.aov_albedo, "albedo");
-    add(p.aov_object, "object");
-    add(p.aov_lights, "lights");
+    for (Aov a : s.output.aovs) aovs += (aovs.empty() ? "" : ", ") + std::string(aov_names[int(a)]);
     os << (aovs.empty() ? "none" : aovs) << "\n"
        << "memory:     about " << (p.memory_bytes + (1 << 20) - 1) / (1 << 20) << " MiB\n";
     for (const std::string& w : s.warnings) os << "warning:    " << w << "\n";

@@ -36,6 +36,7 @@ struct Frame {
     std::uint32_t seed_key = 0;  // core/sequence.h
     const SpectralColors* spectral = nullptr;  // RenderOptions::spectral
     const RenderOptions::Display* display = nullptr;  // RenderOptions::display
+    DepthMap depth_map{};  // for the window_depth AOV
 };
 
 // Position of sample s of pixel (x, y) on the image plane, in pixels.
@@ -230,6 +231,9 @@ void resolve(const Frame& f, const TileSums& sums, int x1, int y1, Film& film) {
             if (!film.position.empty()) film.position[k] = vec3(dvec3(a.position * inv_hits) + f.scene.origin);
             if (!film.albedo.empty()) film.albedo[k] = a.albedo * inv_hits;
             if (!film.object.empty()) film.object[k] = a.object;
+            if (!film.window_depth.empty()) film.window_depth[k] = sums.hits[i] ? window_depth(f.depth_map, a.depth * inv_hits) : 1.f;
+            if (!film.eye_normal.empty()) film.eye_normal[k] = eye_vector(f.camera, normalize_or(a.normal, vec3(0.f)));
+            if (!film.coverage.empty()) film.coverage[k] = float(sums.hits[i]) * inv_spp;
         }
     }
 }
@@ -297,7 +301,9 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
     sf.mesh_of = f.mesh_of;
     sf.shadows = plan.shadows;
     sf.per_pixel_lighting = plan.per_pixel_lighting;
-    sf.aovs = plan.aov_depth || plan.aov_normal || plan.aov_position || plan.aov_albedo || plan.aov_object;
+    sf.aovs = plan.aov_depth || plan.aov_normal || plan.aov_position || plan.aov_albedo || plan.aov_object ||
+              plan.aov_window_depth || plan.aov_eye_normal || plan.aov_alpha;
+    if (plan.aov_window_depth) f.depth_map = make_depth_map(scene.camera);
     sf.light_shares = plan.aov_lights ? scene.lights.size() : 0;
 
     const PixelWindow window = options.window.value_or(PixelWindow{0, 0, scene.image.width, scene.image.height});
@@ -320,6 +326,9 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
     if (plan.aov_albedo) allocate_layer(film.albedo, n, Color(0.f));
     if (plan.aov_object) allocate_layer(film.object, n, -1.f);
     if (plan.aov_lights) film.lights.assign(scene.lights.size(), std::vector<Color>(n, Color(0.f)));
+    if (plan.aov_window_depth) allocate_layer(film.window_depth, n, 1.f);
+    if (plan.aov_eye_normal) allocate_layer(film.eye_normal, n, vec3(0.f));
+    if (plan.aov_alpha) allocate_layer(film.coverage, n, 0.f);
 
     // The tiles of the image that meet the window: the same grid whatever
     // the window, though nothing but the pixel decides a pixel's value.

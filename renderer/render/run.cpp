@@ -126,6 +126,7 @@ void run_render(const RunConfig& c) {
     auto t0 = Clock::now();
     const Scene scene = load_scene(c.scene, c.load);
     if (c.region) check_region(*c.region, scene.image.width, scene.image.height);
+    check_output(c.output, scene.output);  // what the format can hold of what the scene asks for
     if (c.stats) check_stats_path(c, scene);  // once the files the scene reads are known
     const Plan plan = make_plan(scene);
     const double load = seconds_since(t0);
@@ -172,9 +173,7 @@ nlohmann::ordered_json info_json(const Scene& s, const Plan& p) {
     j["specular"] = p.specular;
     j["lighting"] = {{"per_pixel", p.per_pixel_lighting}, {"per_vertex", p.vertex_lighting}};
     nlohmann::ordered_json aovs = nlohmann::ordered_json::array();
-    for (auto [on, name] : {std::pair{p.aov_depth, "depth"}, {p.aov_normal, "normal"}, {p.aov_position, "position"},
-                            {p.aov_albedo, "albedo"}, {p.aov_object, "object"}, {p.aov_lights, "lights"}})
-        if (on) aovs.push_back(name);
+    for (Aov a : s.output.aovs) aovs.push_back(aov_names[int(a)]);
     j["aovs"] = aovs;
     j["memory_bytes"] = p.memory_bytes;
     j["warnings"] = s.warnings;

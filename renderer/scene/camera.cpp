@@ -27,6 +27,28 @@ CameraFrame make_camera_frame(const Camera& c, int width, int height) {
     return f;
 }
 
+// With d = −z_eye, GL's window depth is (z_ndc + 1)/2 where
+//   glFrustum: z_ndc = (f + n)/(f − n) − 2fn/((f − n)·d), so a = f/(f − n), b = −fn/(f − n);
+//   f → ∞:     z_ndc = 1 − 2n/d,                            so a = 1,          b = −n;
+//   glOrtho:   z_ndc = (2d − f − n)/(f − n),                so a = −n/(f − n), b = 1/(f − n).
+// Both give 0 at d = n and 1 at d = f. The coefficients are formed in double.
+DepthMap make_depth_map(const Camera& c) {
+    const double n = c.near, f = c.far;
+    DepthMap m;
+    m.perspective = c.type == CameraType::perspective;
+    if (!m.perspective) {
+        m.a = float(-n / (f - n));
+        m.b = float(1 / (f - n));
+    } else if (std::isinf(f)) {
+        m.a = 1;
+        m.b = float(-n);
+    } else {
+        m.a = float(f / (f - n));
+        m.b = float(-f * n / (f - n));
+    }
+    return m;
+}
+
 vec3 project(const CameraFrame& f, const vec3& p) {
     const vec3 v = p - f.eye;
     const float depth = glm::dot(v, f.forward);

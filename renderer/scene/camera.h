@@ -28,6 +28,10 @@ struct Camera {
     float fovy = 45;    // degrees, vertical
     float height = 2;   // world units, orthographic only
     Viewer viewer = Viewer::automatic;
+    // The clip planes of the window_depth AOV, distances along the view
+    // axis; only that AOV reads them (glanz clips nothing). 0: not given.
+    float near = 0;
+    float far = std::numeric_limits<float>::infinity();  // perspective: the infinite projection
 };
 
 // The camera as the renderer uses it: the gluLookAt basis and the image
@@ -41,6 +45,23 @@ struct CameraFrame {
 };
 
 CameraFrame make_camera_frame(const Camera& c, int width, int height);
+
+// The GL depth buffer's value (glDepthRange(0, 1)) of eye-space depth d > 0
+// for the camera's clip planes: a + b/d for glFrustum (and for the infinite
+// projection when far is infinite), a + b·d for glOrtho; see camera.cpp.
+struct DepthMap {
+    bool perspective = true;
+    float a = 1, b = 0;
+};
+
+DepthMap make_depth_map(const Camera& c);
+
+inline float window_depth(const DepthMap& m, float d) { return m.perspective ? m.a + m.b / d : m.a + m.b * d; }
+
+// A world-space vector in eye space (gluLookAt's: x right, y up, z towards the eye).
+inline vec3 eye_vector(const CameraFrame& f, const vec3& v) {
+    return {glm::dot(v, f.right), glm::dot(v, f.up), -glm::dot(v, f.forward)};
+}
 
 // Normalised device coordinates of pixel position (px, py); y flips because
 // row 0 is the top.

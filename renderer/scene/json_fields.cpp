@@ -133,6 +133,10 @@ Color Field::color() const {
 }
 
 int Field::choice(std::initializer_list<std::string_view> names) const {
+    return choice(std::span<const std::string_view>(names.begin(), names.size()));
+}
+
+int Field::choice(std::span<const std::string_view> names) const {
     std::string options;
     int i = 0;
     if (value.is_string())

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <set>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -80,6 +81,7 @@ struct Field {
     Color color() const;            // a number or three, each finite and ≥ 0
     // One of `names`; returns its index.
     int choice(std::initializer_list<std::string_view> names) const;
+    int choice(std::span<const std::string_view> names) const;
 };
 
 class Object {

@@ -72,6 +72,13 @@ Camera read_camera(Object o) {
     if (o.has("height")) c.height = float(o["height"].number(0, max_coordinate, true));
     // GL_LIGHT_MODEL_LOCAL_VIEWER: "local" is GL_TRUE, "infinite" GL_FALSE.
     if (o.has("viewer")) c.viewer = Viewer(1 + o["viewer"].choice({"local", "infinite"}));
+    // The clip planes of the window_depth AOV, as glFrustum or glOrtho take them.
+    if (o.has("near")) c.near = float(o["near"].number(0, max_coordinate, true));
+    if (o.has("far")) {
+        Field f = o["far"];
+        c.far = float(f.number(0, max_coordinate, true));
+        if (c.near > 0 && !(c.far > c.near)) f.fail("must be greater than camera.near (" + std::to_string(c.near) + "), got " + f.shown());
+    }
     const vec3 f = c.target - c.eye;
     if (normalize_or(f, vec3(0.f)) == vec3(0.f)) o.self().fail("eye and target must differ");
     if (glm::length(glm::cross(glm::normalize(f), c.up)) < 1e-6f)
@@ -106,15 +113,21 @@ ImageSettings read_image(Object o, const ColorReader& cr) {
 
 OutputSettings read_output(Object o) {
     OutputSettings out;
-    if (o.has("tonemap")) out.tonemap = Tonemap(o["tonemap"].choice({"clamp", "preserve-hue", "filmic"}));
+    if (o.has("tonemap")) out.tonemap = Tonemap(o["tonemap"].choice(tonemap_names));
     // ±64 stops scale any finite colour to a float or to 0 and back: wider than any display needs.
     if (o.has("exposure")) out.exposure = float(o["exposure"].number(-64, 64));
+    if (o.has("encoding")) out.encoding = Encoding(o["encoding"].choice(encoding_names));
+    if (o.has("bits")) {
+        Field f = o["bits"];
+        out.bits = f.integer(8, 16);
+        if (out.bits != 8 && out.bits != 16) f.fail("must be 8 or 16, got " + f.shown());
+    }
     if (o.has("aovs")) {
         Field f = o["aovs"];
         if (!f.value.is_array()) f.fail("must be an array of AOV names");
         for (std::size_t i = 0; i < f.value.size(); ++i) {
             const Field e{f.value[i], index_path(f.path, i), f.file};
-            const Aov a = Aov(e.choice({"depth", "normal", "position", "albedo", "object", "lights"}));
+            const Aov a = Aov(e.choice(aov_names));
             for (Aov seen : out.aovs)
                 if (seen == a) e.fail("is listed twice");
             out.aovs.push_back(a);
@@ -122,6 +135,17 @@ OutputSettings read_output(Object o) {
     }
     o.finish();
     return out;
+}
+
+// The window_depth AOV maps depth through the clip planes: it needs them.
+void check_window_depth(const Scene& scene, Object& top) {
+    const auto& aovs = scene.output.aovs;
+    if (std::find(aovs.begin(), aovs.end(), Aov::window_depth) == aovs.end()) return;
+    const Camera& c = scene.camera;
+    const std::string where = top.has("camera") ? top["camera"].where() : top.self().where();
+    if (!(c.near > 0)) throw InputError(where + ": the window_depth AOV needs camera.near (and camera.far)");
+    if (c.type == CameraType::orthographic && std::isinf(c.far))
+        throw InputError(where + ": the window_depth AOV of an orthographic camera needs camera.far");
 }
 
 // ---- shading ---------------------------------------------------------------
@@ -447,7 +471,7 @@ struct Loader {
     MeshImportCache imports;
     std::size_t max_triangles = max_scene_triangles;
     std::size_t triangles = 0;  // so far, against max_triangles
-    std::set<std::string> warned_textures;  // mesh files whose texture maps were warned about
+    std::set<std::string> warned_textures{};  // mesh files whose texture maps were warned about
     bool warned_exact_shading = false;
 
     int fallback_material() {
@@ -688,6 +712,7 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
     scene.camera.eye = vec3(0.f);
     if (top.has("image")) scene.image = read_image(top["image"], cr);
     if (top.has("output")) scene.output = read_output(top["output"]);
+    check_window_depth(scene, top);
     if (top.has("triangles")) scene.triangles = TriangleTest(top["triangles"].choice({"robust", "watertight", "fast"}));
     if (top.has("shading")) ld.default_shading = read_shading(top["shading"]);
     if (top.has("materials")) {

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace glanz {
@@ -25,14 +26,23 @@ struct ImageSettings {
     Color background{0.f};
 };
 
+// The names of the scene format, in the order of each enum.
 enum class Tonemap { clamp, preserve_hue, filmic };
-enum class Aov { depth, normal, position, albedo, object, lights };
+inline constexpr std::string_view tonemap_names[] = {"clamp", "preserve-hue", "filmic"};
+enum class Aov { depth, normal, position, albedo, object, lights, window_depth, eye_normal, alpha };
+inline constexpr std::string_view aov_names[] = {"depth",  "normal",       "position",   "albedo", "object",
+                                                 "lights", "window_depth", "eye_normal", "alpha"};
+enum class Encoding { srgb, linear };
+inline constexpr std::string_view encoding_names[] = {"srgb", "linear"};
 
-// How 8-bit outputs show the linear image (EXR ignores both): the image times
-// 2^exposure, then the tone map.
+// How PNG, JPEG and TIFF files show the linear image (EXR ignores all but
+// the AOVs): the image times 2^exposure, then the tone map, then the
+// encoding, in 8 or 16 bits.
 struct OutputSettings {
     Tonemap tonemap = Tonemap::clamp;
     float exposure = 0;  // stops
+    Encoding encoding = Encoding::srgb;
+    int bits = 8;
     std::vector<Aov> aovs;
 };
 
