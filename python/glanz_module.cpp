@@ -132,6 +132,7 @@ struct PyResult {
         const glanz::Film& f = *film;
         py::dict d;
         if (!f.albedo.empty()) d["albedo"] = layer(f.albedo, 3);
+        if (!f.error.empty()) d["error"] = layer(f.error, 3);
         if (!f.depth.empty()) d["depth"] = layer(f.depth, 1);
         if (!f.normal.empty()) d["normal"] = layer(f.normal, 3);
         if (!f.position.empty()) d["position"] = layer(f.position, 3);
@@ -160,14 +161,15 @@ struct PendingError {
 };
 
 PyResult render(const PyScene& source, std::optional<int> spp, int threads, std::optional<std::uint64_t> seed,
-                const py::object& progress) {
+                const py::object& progress, std::optional<double> target_error) {
     if (threads < 0 || threads > 4096) throw py::value_error("render: threads must be in [0, 4096]");
     const PyScene* s = &source;
     PyScene changed;
-    if (spp || seed) {
+    if (spp || seed || target_error) {
         changed = source;
         if (spp) changed.set("image.spp", py::int_(*spp));
         if (seed) changed.set("image.seed", py::int_(*seed));
+        if (target_error) changed.set("image.target_error", py::float_(*target_error));
         s = &changed;
     }
     const bool bar_on = py::isinstance<py::bool_>(progress) && progress.cast<bool>();
@@ -242,7 +244,7 @@ PyResult render(const PyScene& source, std::optional<int> spp, int threads, std:
     t.load = s->load_seconds;
     t.total = t.load + t.bvh + t.render;
     PyResult r;
-    r.stats = to_python(glanz::stats_json(t, out->stats, scene, out->threads));
+    r.stats = to_python(glanz::stats_json(t, out->stats, scene, out->threads, out->error ? &*out->error : nullptr));
     r.film = std::make_shared<const glanz::Film>(std::move(out->film));
     r.scene = s->scene;
     return r;
@@ -300,8 +302,9 @@ PYBIND11_MODULE(glanz, m) {
         .def("save", &PyResult::save, "path"_a, "Writes the image as `glanz render -o` does (EXR, PNG, JPEG, TIFF)");
 
     m.def("render", &render, "scene"_a, py::kw_only(), "spp"_a = py::none(), "threads"_a = 0, "seed"_a = py::none(),
-          "progress"_a = false,
-          "Renders `scene` (spp and seed, when given, set image.spp and image.seed for this render; threads 0: all "
+          "progress"_a = false, "target_error"_a = py::none(),
+          "Renders `scene` (spp, seed and target_error, when given, set image.spp, image.seed and "
+          "image.target_error for this render; threads 0: all "
           "cores). The GIL is released while it runs; Ctrl-C stops it within a tile and raises KeyboardInterrupt. "
           "progress: True for the CLI's bar on stderr, or a callable (done, total) in tiles, called from this thread.");
     m.def("info", [](const PyScene& s) { return to_python(glanz::info_json(*s.scene, *s.plan)); }, "scene"_a,

@@ -19,6 +19,7 @@ add_library(glanz_core STATIC
   lighting/spherical_sampling.cpp
   scene/camera.cpp
   render/compare.cpp
+  render/error.cpp
   render/image_file.cpp
   render/image_output.cpp
   render/merge.cpp

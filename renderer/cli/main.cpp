@@ -39,6 +39,12 @@ constexpr const char* scene_options = R"(  --spp N               samples per pix
                         jitter, light samples, wavelengths), an integer in
                         [0, 2^53]; another seed gives an independent image,
                         0 (default) the usual one
+  --target-error E      image.target_error: render in rounds, adding
+                        batches of samples where the estimated error is
+                        largest, until the estimated relative RMSE of the
+                        image is below E, in (0, 1]; spp and the area
+                        lights' samples become upper bounds. Not with
+                        --region
 )";
 
 constexpr const char* render_options = R"(  -o, --output FILE     the image to write (required). EXR is linear float
@@ -275,6 +281,19 @@ bool parse_scene_option(ArgReader& a, glanz::LoadOptions& load) {
         else a.fail("--shading: expected flat, gouraud or phong, got \"" + std::string(v) + "\"");
     } else if (a.is("--set")) {
         load.overrides.emplace_back(a.value());
+    } else if (a.is("--target-error")) {
+        const std::string v(a.value());
+        double e = 0;
+        std::size_t used = 0;
+        try {
+            e = std::stod(v, &used);
+        } catch (...) {
+            used = 0;
+        }
+        // !(e > 0) also catches NaN.
+        if (used == 0 || used != v.size() || !(e > 0) || !(e <= 1))
+            a.fail("--target-error: expected a relative error in (0, 1], got \"" + v + "\"");
+        load.overrides.push_back("image.target_error=" + v);
     } else if (a.is("--seed")) {
         const std::string_view v = a.value();
         const bool digits = !v.empty() && v.size() <= 16 && v.find_first_not_of("0123456789") == std::string_view::npos;

@@ -65,6 +65,7 @@ struct Film {
     std::vector<Color> albedo;     // rd of the surface
     std::vector<float> object;     // object index, −1 for background
     std::vector<std::vector<Color>> lights;  // one layer per scene light
+    std::vector<Color> error;      // the estimated standard error of each pixel's colour (render/error.h)
 
     std::size_t index(int x, int y) const { return std::size_t(y) * std::size_t(width) + std::size_t(x); }
     int display_width() const { return full_width > 0 ? full_width : width; }
@@ -76,7 +77,8 @@ void advise_huge_pages(void* data, std::size_t bytes);
 // The bytes the film's layers hold.
 inline std::size_t film_bytes(const Film& f) {
     std::size_t n = (f.color.size() + f.display.size()) * sizeof(Color) + f.depth.size() * sizeof(float) + f.normal.size() * sizeof(vec3) +
-                    f.position.size() * sizeof(vec3) + f.albedo.size() * sizeof(Color) + f.object.size() * sizeof(float);
+                    f.position.size() * sizeof(vec3) + f.albedo.size() * sizeof(Color) + f.object.size() * sizeof(float) +
+                    f.error.size() * sizeof(Color);
     for (const auto& l : f.lights) n += l.size() * sizeof(Color);
     return n;
 }

@@ -83,6 +83,7 @@ void exr_channels(const Film& film, const Scene& scene, bool display_layer, std:
     if (!film.normal.empty()) layers.push_back({"normal.", {"X", "Y", "Z"}, [&](std::size_t k, int c) { return film.normal[k][c]; }});
     if (!film.position.empty()) layers.push_back({"position.", {"X", "Y", "Z"}, [&](std::size_t k, int c) { return film.position[k][c]; }});
     if (!film.object.empty()) layers.push_back({"object.", {"id"}, [&](std::size_t k, int) { return film.object[k]; }});
+    if (!film.error.empty()) layers.push_back({"error.", {"R", "G", "B"}, [&](std::size_t k, int c) { return (&film.error[k].r)[c]; }});
     for (std::size_t j = 0; j < film.lights.size(); ++j)
         layers.push_back({"light" + std::to_string(j) + ".", {"R", "G", "B"},
                           [&, j](std::size_t k, int c) { return (&film.lights[j][k].r)[c]; }});

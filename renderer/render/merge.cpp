@@ -183,6 +183,10 @@ Film film_of(const Part& p, const std::vector<float>& px) {
         f.albedo.resize(n);
         for (std::size_t k = 0; k < n; ++k) f.albedo[k] = Color(value(k, at[0]), value(k, at[1]), value(k, at[2]));
     }
+    if (layer("error.", {"R", "G", "B"}, at)) {
+        f.error.resize(n);
+        for (std::size_t k = 0; k < n; ++k) f.error[k] = Color(value(k, at[0]), value(k, at[1]), value(k, at[2]));
+    }
     if (layer("display.", {"R", "G", "B"}, at)) {
         f.display.resize(n);
         for (std::size_t k = 0; k < n; ++k) f.display[k] = Color(value(k, at[0]), value(k, at[1]), value(k, at[2]));

@@ -51,6 +51,7 @@ Plan make_plan(const Scene& s) {
     }
     p.shadows = any_shadow_light && (p.per_pixel_lighting || vertex_shadows);
     p.supersampling = s.image.spp > 1;
+    p.adaptive = s.image.target_error > 0;
     for (Aov a : s.output.aovs) {
         switch (a) {
             case Aov::depth: p.aov_depth = true; break;
@@ -59,6 +60,7 @@ Plan make_plan(const Scene& s) {
             case Aov::albedo: p.aov_albedo = true; break;
             case Aov::object: p.aov_object = true; break;
             case Aov::lights: p.aov_lights = true; break;
+            case Aov::error: p.aov_error = true; break;
         }
     }
     // Memory, as the peak resident size of a render measured by
@@ -73,7 +75,8 @@ Plan make_plan(const Scene& s) {
     // every AOV), the vertex cache.
     const std::size_t pixels = std::size_t(s.image.width) * s.image.height;
     std::size_t layers = 3 + (p.aov_depth ? 1 : 0) + (p.aov_normal ? 3 : 0) + (p.aov_position ? 3 : 0) +
-                         (p.aov_albedo ? 3 : 0) + (p.aov_object ? 1 : 0) + (p.aov_lights ? 3 * s.lights.size() : 0);
+                         (p.aov_albedo ? 3 : 0) + (p.aov_object ? 1 : 0) + (p.aov_lights ? 3 * s.lights.size() : 0) + (p.aov_error ? 3 : 0) +
+                         (p.aov_error || p.adaptive ? 14 : 0);  // the batches' moments: 56 bytes
     const bool watertight = s.triangles == TriangleTest::watertight;
     const std::size_t copies = watertight ? 0 : 1, bvh = watertight ? 136 : 94;
     p.memory_bytes = (std::size_t(138) << 20) + p.vertices * (24 + copies * 12) + p.triangles * (12 + copies * 12 + bvh) +
@@ -172,6 +175,9 @@ std::string describe(const Scene& s, const Plan& p) {
     os << "scene:      " << s.path << "\n"
        << "image:      " << s.image.width << "x" << s.image.height << ", " << s.image.spp << " spp"
        << (p.supersampling ? (s.image.jitter ? " (jittered strata)" : " (strata centres)") : " (pixel centres)") << "\n"
+       << (p.adaptive ? "adaptive:   rounds of batches until the estimated relative RMSE is below " +
+                            std::to_string(s.image.target_error) + " (spp and area samples are upper bounds)\n"
+                      : std::string())
        << "camera:     " << camera_text(s) << "\n"
        << "bounds:     " << bounds_text(s) << "\n"
        << "color:      " << color_text(s) << "\n"
@@ -202,6 +208,7 @@ std::string describe(const Scene& s, const Plan& p) {
     add(p.aov_albedo, "albedo");
     add(p.aov_object, "object");
     add(p.aov_lights, "lights");
+    add(p.aov_error, "error");
     os << (aovs.empty() ? "none" : aovs) << "\n"
        << "memory:     about " << (p.memory_bytes + (1 << 20) - 1) / (1 << 20) << " MiB\n";
     for (const std::string& w : s.warnings) os << "warning:    " << w << "\n";

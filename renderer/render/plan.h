@@ -20,7 +20,8 @@ struct Plan {
     bool vertex_lighting = false; // some mesh is flat or Gouraud shaded
     bool per_pixel_lighting = false;  // some surface is Phong shaded or exact
     bool aov_depth = false, aov_normal = false, aov_position = false, aov_albedo = false,
-         aov_object = false, aov_lights = false;
+         aov_object = false, aov_lights = false, aov_error = false;
+    bool adaptive = false;         // image.target_error: rounds until the estimated error is below it
     std::size_t memory_bytes = 0;  // estimate: geometry, BVH, film, AOVs, vertex cache
 };
 

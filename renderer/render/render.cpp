@@ -36,17 +36,24 @@ struct Frame {
     std::uint32_t seed_key = 0;  // core/sequence.h
     const SpectralColors* spectral = nullptr;  // RenderOptions::spectral
     const RenderOptions::Display* display = nullptr;  // RenderOptions::display
+    const RenderOptions::Batches* batches = nullptr;  // RenderOptions::batches
+    PixelWindow window{};  // the film's pixels
+    std::size_t index(int x, int y) const {
+        return std::size_t(y - window.y0) * std::size_t(window.width()) + std::size_t(x - window.x0);
+    }
 };
 
-// Position of sample s of pixel (x, y) on the image plane, in pixels.
-[[gnu::always_inline]] inline vec2 sample_position(const Frame& f, int x, int y, int s) {
+// Position of sample s of pixel (x, y) on the image plane, in pixels: in
+// stratum s, jittered with the numbers of the pixel's sample g (s, or the
+// sample of a batch: RenderOptions::batches).
+[[gnu::always_inline]] inline vec2 sample_position(const Frame& f, int x, int y, int s, std::uint32_t g) {
     if (f.strata == 1) return {x + 0.5f, y + 0.5f};
     const int sx = s % f.strata, sy = s / f.strata;
     float jx = 0.5f, jy = 0.5f;
     if (f.jitter) {
         const std::uint32_t pixel = std::uint32_t(y) * std::uint32_t(f.camera.width) + std::uint32_t(x);
-        jx = rng_uniform(keyed(pixel, f.seed_key), std::uint32_t(s), 0);
-        jy = rng_uniform(keyed(pixel, f.seed_key), std::uint32_t(s), 1);
+        jx = rng_uniform(keyed(pixel, f.seed_key), g, 0);
+        jy = rng_uniform(keyed(pixel, f.seed_key), g, 1);
     }
     return {x + (sx + jx) / f.strata, y + (sy + jy) / f.strata};
 }
@@ -54,6 +61,7 @@ struct Frame {
 // The pixel samples of one tile that wait for a packet, as arrays.
 struct SampleQueue {
     int x[packet_width], y[packet_width], s[packet_width];
+    std::uint32_t g[packet_width];  // the sample's index in the pixel's random numbers
     int n = 0;
 };
 
@@ -107,10 +115,11 @@ void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Channels<
         // Lanes past the queue repeat its first sample, inactive.
         const bool on = i < q.n;
         const int x = on ? q.x[i] : q.x[0], y = on ? q.y[i] : q.y[0], s = on ? q.s[i] : q.s[0];
+        const std::uint32_t g = on ? q.g[i] : q.g[0];
         valid[i] = on ? -1 : 0;
         pixel[i] = std::uint32_t(y) * std::uint32_t(f.camera.width) + std::uint32_t(x);
-        sample[i] = std::uint32_t(s);
-        pix[i] = sample_position(f, x, y, s);
+        sample[i] = g;
+        pix[i] = sample_position(f, x, y, s, g);
     }
     counts.primary += std::uint64_t(q.n);
     ++counts.packets;
@@ -182,9 +191,10 @@ void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Channels<
 
 // Queues the tile's pixel samples block by block (4×4 neighbours: coherent
 // packets), and within a block round by round, tracing each full packet.
+// With batches, the samples of the pixels' batch `b` of this call.
 template <int N>
 void queue_samples(const Frame& f, int x1, int y1, TileSums& sums, std::vector<Channels<N>>& shares,
-                   std::vector<Channels<3>>& film_shares, RayCounts& counts) {
+                   std::vector<Channels<3>>& film_shares, RayCounts& counts, int b = 0) {
     constexpr int W = packet_width;
     const int spp = f.strata * f.strata;
     SampleQueue q;
@@ -193,11 +203,19 @@ void queue_samples(const Frame& f, int x1, int y1, TileSums& sums, std::vector<C
             for (int s = 0; s < spp; ++s) {
                 for (int i = 0; i < W; ++i) {
                     const int x = bx + i % block_w, y = by + i / block_w;
+                    bool on = (x < x1) & (y < y1);
+                    std::uint32_t g = std::uint32_t(s);
+                    if (f.batches && on) {
+                        const std::size_t k = f.index(x, y);
+                        on = b < f.batches->count[k];
+                        g = f.batches->moments[k].n * std::uint32_t(spp) + std::uint32_t(s);
+                    }
                     // Written at the queue's end either way; counted only when valid.
                     q.x[q.n] = x;
                     q.y[q.n] = y;
                     q.s[q.n] = s;
-                    q.n += (x < x1) & (y < y1);
+                    q.g[q.n] = g;
+                    q.n += on;
                     if (q.n == W) trace(f, q, sums, shares, film_shares, counts);
                 }
             }
@@ -216,11 +234,17 @@ void resolve(const Frame& f, const TileSums& sums, int x1, int y1, Film& film) {
         for (int x = sums.x0; x < x1; ++x) {
             const int i = (y - sums.y0) * tile_size + (x - sums.x0);
             const std::size_t k = film.index(x - film.x0, y - film.y0);
-            const Channels<3> c = sums.color[i];
-            film.color[k] = to_color(spp == 1 ? c : c * inv_spp);  // finite times ≤ 1
-            if (f.display) film.display[k] = spp == 1 ? sums.display[i] : sums.display[i] * inv_spp;
-            for (std::size_t j = 0; j < nl; ++j)
-                film.lights[j][k] = to_color(sums.lights[j * TileSums::pixels + i] * inv_spp);
+            if (f.batches) {
+                // The batches are in the moments and the layers already.
+                const PixelMoments& m = f.batches->moments[k];
+                film.color[k] = Color(float(m.mean[0]), float(m.mean[1]), float(m.mean[2]));
+            } else {
+                const Channels<3> c = sums.color[i];
+                film.color[k] = to_color(spp == 1 ? c : c * inv_spp);  // finite times ≤ 1
+                if (f.display) film.display[k] = spp == 1 ? sums.display[i] : sums.display[i] * inv_spp;
+                for (std::size_t j = 0; j < nl; ++j)
+                    film.lights[j][k] = to_color(sums.lights[j * TileSums::pixels + i] * inv_spp);
+            }
             if (!f.shade.aovs) continue;
             const ShadedSample& a = sums.aov[i];
             const float inv_hits = sums.hits[i] ? 1.f / float(sums.hits[i]) : 0.f;
@@ -230,6 +254,35 @@ void resolve(const Frame& f, const TileSums& sums, int x1, int y1, Film& film) {
             if (!film.position.empty()) film.position[k] = vec3(dvec3(a.position * inv_hits) + f.scene.origin);
             if (!film.albedo.empty()) film.albedo[k] = a.albedo * inv_hits;
             if (!film.object.empty()) film.object[k] = a.object;
+        }
+    }
+}
+
+// One batch of the tile's pixels that have one (RenderOptions::batches):
+// its value joins the pixel's moments and its display and light shares the
+// film's sums; the colour sums start again for the next batch.
+void resolve_batch(const Frame& f, TileSums& sums, int x1, int y1, Film& film, int b) {
+    const std::size_t nl = f.shade.light_shares;
+    const float inv_spp = 1.f / float(f.strata * f.strata);
+    for (int y = sums.y0; y < y1; ++y) {
+        for (int x = sums.x0; x < x1; ++x) {
+            const std::size_t k = f.index(x, y);
+            if (b >= f.batches->count[k]) continue;
+            const int i = (y - sums.y0) * tile_size + (x - sums.x0);
+            const Color v = to_color(sums.color[i] * inv_spp);
+            PixelMoments& m = f.batches->moments[k];
+            ++m.n;
+            for (int c = 0; c < 3; ++c) {
+                const double d = double((&v.r)[c]) - m.mean[c];
+                m.mean[c] += d / m.n;
+                m.m2[c] += d * (double((&v.r)[c]) - m.mean[c]);
+            }
+            if (f.display) film.display[k] = film.display[k] + sums.display[i] * inv_spp;
+            for (std::size_t j = 0; j < nl; ++j) {
+                film.lights[j][k] = saturate_finite(film.lights[j][k] + to_color(sums.lights[j * TileSums::pixels + i] * inv_spp));
+                sums.lights[j * TileSums::pixels + i] = Channels<3>(0.f);
+            }
+            sums.samples[i] = 0;
         }
     }
 }
@@ -247,7 +300,17 @@ void render_tile(const Frame& f, const PixelWindow& window, Film& film, int tx, 
     sums.lights.assign(nl * TileSums::pixels, Channels<3>(0.f));
     if (f.shade.aovs)
         for (ShadedSample& a : sums.aov) clear_aovs(a);
-    queue_samples(f, x1, y1, sums, shares, film_shares, counts);
+    if (f.batches) {
+        int most = 0;
+        for (int y = sums.y0; y < y1; ++y)
+            for (int x = sums.x0; x < x1; ++x) most = std::max(most, int(f.batches->count[f.index(x, y)]));
+        for (int b = 0; b < most; ++b) {
+            queue_samples(f, x1, y1, sums, shares, film_shares, counts, b);
+            resolve_batch(f, sums, x1, y1, film, b);
+        }
+    } else {
+        queue_samples(f, x1, y1, sums, shares, film_shares, counts);
+    }
     resolve(f, sums, x1, y1, film);
 }
 
@@ -265,6 +328,15 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
     Frame f{scene, accel, plan, make_camera_frame(scene.camera, scene.image.width, scene.image.height), {}, {}};
     LightingContext& lighting = f.shade.lighting;
     lighting.lights = scene.lights;
+    // A batch takes its own number of each area light's samples.
+    std::vector<Light> batch_lights;
+    if (options.batches) {
+        batch_lights = scene.lights;
+        for (std::size_t j = 0; j < batch_lights.size(); ++j)
+            if (auto* a = std::get_if<AreaLight>(&batch_lights[j])) a->samples = options.batches->light_samples.at(j);
+        lighting.lights = batch_lights;
+    }
+    f.batches = options.batches;
     lighting.accel = &accel;
     lighting.ambient = plan.ambient;
     lighting.specular = plan.specular;
@@ -304,6 +376,7 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
     if (window.x0 < 0 || window.y0 < 0 || window.x1 > scene.image.width || window.y1 > scene.image.height ||
         window.width() <= 0 || window.height() <= 0)
         throw std::invalid_argument("render: the window is not a part of the image");
+    f.window = window;
     Film film;
     film.x0 = window.x0;
     film.y0 = window.y0;
@@ -313,7 +386,9 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
     film.full_height = scene.image.height;
     const std::size_t n = std::size_t(film.width) * film.height;
     allocate_layer(film.color, n);  // every pixel is written by render_tile
-    if (f.display) allocate_layer(film.display, n);
+    // Batches add to the display layer.
+    if (f.display && f.batches) allocate_layer(film.display, n, Color(0.f));
+    else if (f.display) allocate_layer(film.display, n);
     if (plan.aov_depth) allocate_layer(film.depth, n, 0.f);
     if (plan.aov_normal) allocate_layer(film.normal, n, vec3(0.f));
     if (plan.aov_position) allocate_layer(film.position, n, vec3(0.f));

@@ -12,12 +12,21 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <vector>
 
 namespace glanz {
 
 // The side of the square tiles a frame is rendered in; progress reports one
 // step per tile.
 constexpr int tile_size = 16;
+
+// One pixel's batches so far (render/error.h): their count, the running mean
+// and the sum of squared deviations of their values (Welford), per channel.
+// Batches of equal value leave m2 exactly 0.
+struct PixelMoments {
+    std::uint32_t n = 0;
+    double mean[3] = {0, 0, 0}, m2[3] = {0, 0, 0};
+};
 
 struct RenderOptions {
     // Called with the fraction done, from render threads, at most every few
@@ -47,6 +56,21 @@ struct RenderOptions {
     // Set (from any thread) to stop: the tiles not yet begun are skipped and
     // the film is incomplete, which the caller must check. Null for none.
     const std::atomic<bool>* cancel = nullptr;
+    // Independent batches of each pixel, for the error estimate
+    // (render/error.h). Pixel k of the window gets count[k] more batches;
+    // each batch is the pixel's spp samples with `light_samples[j]` samples
+    // of area light j, its samples keyed as sample b·spp + s of the pixel
+    // (b = moments[k].n when it starts), so that no two batches share a
+    // random number. Each batch's value goes into moments[k], and the film's
+    // colour is the mean of all the pixel's batches. Of the other layers,
+    // `display` and `lights` hold the sum of this call's batch values, the
+    // rest the averages over this call's samples. Null: one plain pass.
+    struct Batches {
+        const std::uint16_t* count = nullptr;
+        PixelMoments* moments = nullptr;
+        std::vector<int> light_samples;  // per scene light (area lights only)
+    };
+    const Batches* batches = nullptr;
 };
 
 struct RenderStats {

@@ -66,7 +66,8 @@ void write_stats_file(const std::filesystem::path& path, const std::string& text
     else write_file_atomically(path, bytes);
 }
 
-nlohmann::ordered_json stats_json(const Timings& t, const RenderStats& rs, const Scene& scene, int threads) {
+nlohmann::ordered_json stats_json(const Timings& t, const RenderStats& rs, const Scene& scene, int threads,
+                                  const ErrorReport* error) {
     nlohmann::ordered_json j;
     j["time"] = {{"load", t.load}, {"bvh", t.bvh}, {"render", t.render}, {"write", t.write}, {"total", t.total}};
     j["rays"] = {{"primary", rs.primary_rays}, {"shadow", rs.shadow_rays}};
@@ -80,6 +81,21 @@ nlohmann::ordered_json stats_json(const Timings& t, const RenderStats& rs, const
     j["highlights"] = rs.highlights;
     j["film_bytes"] = rs.film_bytes;
     j["warnings"] = scene.warnings;
+    if (error) {
+        const auto estimate = [](const ErrorEstimate& e) {
+            return nlohmann::ordered_json{{"rmse", e.rmse}, {"relative_rmse", e.relative_rmse}, {"max_pixel", e.max_pixel}};
+        };
+        j["error"] = estimate(error->estimate);
+        nlohmann::ordered_json a;
+        a["target_error"] = error->target;
+        a["max_batches"] = error->max_batches;
+        a["batch_light_samples"] = error->light_samples;
+        a["batches"] = error->batches;
+        a["pixel_samples"] = error->pixel_samples;
+        a["rounds"] = nlohmann::ordered_json::array();
+        for (const ErrorRound& r : error->rounds) a["rounds"].push_back({{"batches", r.batches}, {"error", estimate(r.estimate)}});
+        j["batches"] = a;
+    }
     return j;
 }
 
@@ -93,8 +109,13 @@ Rendered render_loaded(const Scene& scene, const Plan& plan, int threads, const 
     r.time.bvh = seconds_since(t0);
     t0 = Clock::now();
     // A spectral scene is a set of passes of the same render (render/spectral.h).
-    r.film = scene.spectral ? render_spectral(scene, accel, plan, options, r.stats)
-                            : render(scene, accel, plan, options, r.stats);
+    if (renders_batches(plan)) {
+        r.error.emplace();
+        r.film = render_with_error(scene, accel, plan, options, r.stats, *r.error);
+    } else {
+        r.film = scene.spectral ? render_spectral(scene, accel, plan, options, r.stats)
+                                : render(scene, accel, plan, options, r.stats);
+    }
     r.time.render = seconds_since(t0);
     if (options.cancel && options.cancel->load()) throw RenderCancelled();
     return r;
@@ -126,8 +147,12 @@ void run_render(const RunConfig& c) {
     auto t0 = Clock::now();
     const Scene scene = load_scene(c.scene, c.load);
     if (c.region) check_region(*c.region, scene.image.width, scene.image.height);
+    if (c.region && scene.image.target_error > 0)
+        throw InputError("--region: not supported with a target error (" + c.scene.string() +
+                         ": image.target_error): the rounds stop on the whole image's error");
     if (c.stats) check_stats_path(c, scene);  // once the files the scene reads are known
     const Plan plan = make_plan(scene);
+    if (renders_batches(plan)) check_error_supported(scene, plan);
     const double load = seconds_since(t0);
     if (!c.quiet)
         for (const std::string& w : scene.warnings) std::fprintf(stderr, "glanz: warning: %s\n", w.c_str());
@@ -149,11 +174,12 @@ void run_render(const RunConfig& c) {
     // write time, and the total ends here.
     Timings header = t;
     header.total = seconds_since(t_start);
-    write_rendered(r.film, scene, c.output, options_json(c, scene), stats_json(header, r.stats, scene, r.threads),
+    const ErrorReport* error = r.error ? &*r.error : nullptr;
+    write_rendered(r.film, scene, c.output, options_json(c, scene), stats_json(header, r.stats, scene, r.threads, error),
                    c.region.has_value());
     t.write = seconds_since(t0);
     t.total = seconds_since(t_start);
-    if (c.stats) write_stats_file(*c.stats, stats_json(t, r.stats, scene, r.threads).dump(2) + "\n");
+    if (c.stats) write_stats_file(*c.stats, stats_json(t, r.stats, scene, r.threads, error).dump(2) + "\n");
 }
 
 nlohmann::ordered_json info_json(const Scene& s, const Plan& p) {
@@ -173,9 +199,11 @@ nlohmann::ordered_json info_json(const Scene& s, const Plan& p) {
     j["lighting"] = {{"per_pixel", p.per_pixel_lighting}, {"per_vertex", p.vertex_lighting}};
     nlohmann::ordered_json aovs = nlohmann::ordered_json::array();
     for (auto [on, name] : {std::pair{p.aov_depth, "depth"}, {p.aov_normal, "normal"}, {p.aov_position, "position"},
-                            {p.aov_albedo, "albedo"}, {p.aov_object, "object"}, {p.aov_lights, "lights"}})
+                            {p.aov_albedo, "albedo"}, {p.aov_object, "object"}, {p.aov_lights, "lights"},
+                            {p.aov_error, "error"}})
         if (on) aovs.push_back(name);
     j["aovs"] = aovs;
+    j["adaptive"] = p.adaptive ? nlohmann::ordered_json{{"target_error", s.image.target_error}} : nlohmann::ordered_json(false);
     j["memory_bytes"] = p.memory_bytes;
     j["warnings"] = s.warnings;
     return j;

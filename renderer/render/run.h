@@ -1,6 +1,7 @@
 #pragma once
 // One whole render as the CLI runs it: load, plan, build, render, write,
 // report. Separate from argument parsing so tests and tools can call it.
+#include "render/error.h"
 #include "render/film.h"
 #include "render/plan.h"
 #include "render/render.h"
@@ -43,6 +44,7 @@ struct Rendered {
     RenderStats stats;
     Timings time;     // bvh and render
     int threads = 0;  // the threads it ran with
+    std::optional<ErrorReport> error;  // rendered in batches (render/error.h)
 };
 
 // Builds the BVH and renders (RGB or spectral) with `threads` (0: all cores).
@@ -50,7 +52,8 @@ struct Rendered {
 Rendered render_loaded(const Scene& scene, const Plan& plan, int threads, const RenderOptions& options);
 
 // What --stats writes.
-nlohmann::ordered_json stats_json(const Timings& t, const RenderStats& rs, const Scene& scene, int threads);
+nlohmann::ordered_json stats_json(const Timings& t, const RenderStats& rs, const Scene& scene, int threads,
+                                  const ErrorReport* error = nullptr);
 
 // The image as `glanz render -o` writes it (the format by the extension, the
 // scene, its hash, `options` (JSON) and `stats` in an EXR's header:

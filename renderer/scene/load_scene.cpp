@@ -95,6 +95,7 @@ ImageSettings read_image(Object o, const ColorReader& cr) {
     }
     if (o.has("jitter")) im.jitter = o["jitter"].boolean();
     if (o.has("seed")) im.seed = o["seed"].whole_number();
+    if (o.has("target_error")) im.target_error = o["target_error"].number(0, 1, true);
     if (o.has("background")) {
         SpectralColor c = cr.read(o["background"], SpectrumRole::emission);
         im.background = c.rgb;
@@ -114,7 +115,7 @@ OutputSettings read_output(Object o) {
         if (!f.value.is_array()) f.fail("must be an array of AOV names");
         for (std::size_t i = 0; i < f.value.size(); ++i) {
             const Field e{f.value[i], index_path(f.path, i), f.file};
-            const Aov a = Aov(e.choice({"depth", "normal", "position", "albedo", "object", "lights"}));
+            const Aov a = Aov(e.choice({"depth", "normal", "position", "albedo", "object", "lights", "error"}));
             for (Aov seen : out.aovs)
                 if (seen == a) e.fail("is listed twice");
             out.aovs.push_back(a);

@@ -23,10 +23,13 @@ struct ImageSettings {
     bool jitter = true;  // only used when spp > 1
     std::uint64_t seed = 0;
     Color background{0.f};
+    // Render in rounds until the estimated relative RMSE is below this
+    // (render/error.h); 0: a fixed number of samples.
+    double target_error = 0;
 };
 
 enum class Tonemap { clamp, preserve_hue, filmic };
-enum class Aov { depth, normal, position, albedo, object, lights };
+enum class Aov { depth, normal, position, albedo, object, lights, error };
 
 // How 8-bit outputs show the linear image (EXR ignores both): the image times
 // 2^exposure, then the tone map.
