@@ -8,6 +8,7 @@
 #include <OpenImageIO/imageio.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -300,7 +301,26 @@ void run_merge(const MergeConfig& c) {
     Scene scene;  // write_image reads the tonemap from it
     scene.output.tonemap = *tonemap_of_name(first.tonemap);
     scene.output.exposure = first.exposure;
-    const nlohmann::ordered_json stats = summed_stats(parts);
+    nlohmann::ordered_json stats = summed_stats(parts);
+    // A part's error estimate is of its own pixels: the whole image's comes
+    // from the merged error layer, as render/error.h defines it.
+    stats.erase("batches");
+    if (stats.contains("error")) {
+        if (film.error.empty()) {
+            stats.erase("error");
+        } else {
+            double var = 0, sum = 0, max_pixel = 0;
+            for (std::size_t k = 0; k < film.error.size(); ++k)
+                for (int ch = 0; ch < 3; ++ch) {
+                    const double e = (&film.error[k].r)[ch];
+                    var += e * e;
+                    max_pixel = std::max(max_pixel, e);
+                    sum += (&film.color[k].r)[ch];
+                }
+            const double values = 3.0 * double(film.error.size()), rmse = std::sqrt(var / values);
+            stats["error"] = {{"rmse", rmse}, {"relative_rmse", rmse == 0 ? 0.0 : rmse / (sum / values)}, {"max_pixel", max_pixel}};
+        }
+    }
     ImageMetadata meta;
     meta.attributes = {{"glanz:scene", first.scene},
                        {"glanz:settings", first.settings},

@@ -5,7 +5,7 @@
 
 Renders the scene at spp 1 with the `error` AOV for every strategy and
 sample count and compares the estimated relative RMSE (--stats
-error.relative_rmse) with the true one, RMSE(image − reference) / mean of
+error.relative_rmse) with the true one (both as mean squares over --seeds), RMSE(image − reference) / mean of
 the reference over all pixels and channels. The reference is the area
 experiment's (tools/area/experiment.py): sobol, 2 × --ref-samples, in two
 halves of seeds 1 and 2, cached in build/area-cache; its own RMSE (from
@@ -56,6 +56,8 @@ def main():
     ap.add_argument("--fixed", default="64,128,256")
     ap.add_argument("--cap", type=int, default=512)
     ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--seeds", default="0", help="seeds of the judged renders (not 1 or 2, the reference's): "
+                                                 "the MSEs, estimated and true, are averaged over them")
     args = ap.parse_args()
     args.glanz_id = hashlib.sha256(Path(glanz.__file__).read_bytes()).hexdigest()
     args.cache = Path(args.cache)
@@ -73,9 +75,12 @@ def main():
             for N in [int(x) for x in args.samples.split(",")]:
                 sc = load(args.scene, base + [f"lights.{n}.sampling={s}", f"lights.{n}.samples={N}",
                                               'output.aovs=["error"]'])
-                r = glanz.render(sc, threads=args.threads)
-                est = r.stats["error"]["relative_rmse"]
-                true, rmse = true_relative(r.image, ref, ref_mse)
+                est2, true2 = [], []
+                for seed in [int(x) for x in args.seeds.split(",")]:
+                    r = glanz.render(sc, threads=args.threads, seed=seed)
+                    est2.append(r.stats["error"]["relative_rmse"] ** 2)
+                    true2.append(true_relative(r.image, ref, ref_mse)[0] ** 2)
+                est, true = math.sqrt(statistics.mean(est2)), math.sqrt(statistics.mean(true2))
                 ratio = est / true if true > 0 else math.nan
                 rows.append((name, s, N, est, true, ratio))
                 print(f"| {name} | {s} | {N} | {est:.4f} | {true:.4f} | {ratio:.3f} |", flush=True)
