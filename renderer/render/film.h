@@ -71,6 +71,7 @@ struct Film {
     std::vector<float> window_depth;  // the GL depth buffer's value for camera.near/far, 1 for background
     std::vector<vec3> eye_normal;     // the normal in eye space (x right, y up, z towards the eye)
     std::vector<float> coverage;      // the share of the pixel's samples that hit something (alpha)
+    std::vector<Color> error;      // the estimated standard error of each pixel's colour (render/error.h)
 
     std::size_t index(int x, int y) const { return std::size_t(y) * std::size_t(width) + std::size_t(x); }
     int display_width() const { return full_width > 0 ? full_width : width; }
@@ -94,6 +95,7 @@ void for_each_layer(FilmT& f, Visit&& visit) {
     visit(std::string("normal"), std::string("normal."), Names{"X", "Y", "Z"}, f.normal);
     visit(std::string("position"), std::string("position."), Names{"X", "Y", "Z"}, f.position);
     visit(std::string("object"), std::string("object."), Names{"id"}, f.object);
+    visit(std::string("error"), std::string("error."), Names{"R", "G", "B"}, f.error);
     visit(std::string("window_depth"), std::string("window_depth."), Names{"Z"}, f.window_depth);
     visit(std::string("eye_normal"), std::string("eye_normal."), Names{"X", "Y", "Z"}, f.eye_normal);
     for (std::size_t j = 0; j < f.lights.size(); ++j) {

@@ -8,6 +8,7 @@
 #include <OpenImageIO/imageio.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -275,7 +276,14 @@ void run_merge(const MergeConfig& c) {
         if (o.value("bits", nlohmann::json()) == 16) scene.output.bits = 16;
         if (o.value("encoding", nlohmann::json()) == "linear") scene.output.encoding = Encoding::linear;
     }
-    const nlohmann::ordered_json stats = summed_stats(parts);
+    nlohmann::ordered_json stats = summed_stats(parts);
+    // A part's error estimate is of its own pixels: the whole image's comes
+    // from the merged error layer.
+    stats.erase("batches");
+    if (stats.contains("error")) {
+        if (film.error.empty()) stats.erase("error");
+        else stats["error"] = error_json(estimate_error(film));
+    }
     ImageMetadata meta;
     meta.attributes = {{"glanz:scene", first.scene},
                        {"glanz:settings", first.settings},

@@ -66,7 +66,12 @@ void write_stats_file(const std::filesystem::path& path, const std::string& text
     else write_file_atomically(path, bytes);
 }
 
-nlohmann::ordered_json stats_json(const Timings& t, const RenderStats& rs, const Scene& scene, int threads) {
+nlohmann::ordered_json error_json(const ErrorEstimate& e) {
+    return {{"rmse", e.rmse}, {"relative_rmse", e.relative_rmse}, {"max_pixel", e.max_pixel}};
+}
+
+nlohmann::ordered_json stats_json(const Timings& t, const RenderStats& rs, const Scene& scene, int threads,
+                                  const ErrorReport* error) {
     nlohmann::ordered_json j;
     j["time"] = {{"load", t.load}, {"bvh", t.bvh}, {"render", t.render}, {"write", t.write}, {"total", t.total}};
     j["rays"] = {{"primary", rs.primary_rays}, {"shadow", rs.shadow_rays}};
@@ -80,6 +85,18 @@ nlohmann::ordered_json stats_json(const Timings& t, const RenderStats& rs, const
     j["highlights"] = rs.highlights;
     j["film_bytes"] = rs.film_bytes;
     j["warnings"] = scene.warnings;
+    if (error) {
+        j["error"] = error_json(error->estimate);
+        nlohmann::ordered_json a;
+        a["target_error"] = error->target;
+        a["max_batches"] = error->max_batches;
+        a["batch_light_samples"] = error->light_samples;
+        a["batches"] = error->batches;
+        a["pixel_samples"] = error->pixel_samples;
+        a["rounds"] = nlohmann::ordered_json::array();
+        for (const ErrorRound& r : error->rounds) a["rounds"].push_back({{"batches", r.batches}, {"error", error_json(r.estimate)}});
+        j["batches"] = a;
+    }
     return j;
 }
 
@@ -93,8 +110,13 @@ Rendered render_loaded(const Scene& scene, const Plan& plan, int threads, const 
     r.time.bvh = seconds_since(t0);
     t0 = Clock::now();
     // A spectral scene is a set of passes of the same render (render/spectral.h).
-    r.film = scene.spectral ? render_spectral(scene, accel, plan, options, r.stats)
-                            : render(scene, accel, plan, options, r.stats);
+    if (renders_batches(plan)) {
+        r.error.emplace();
+        r.film = render_with_error(scene, accel, plan, options, r.stats, *r.error);
+    } else {
+        r.film = scene.spectral ? render_spectral(scene, accel, plan, options, r.stats)
+                                : render(scene, accel, plan, options, r.stats);
+    }
     r.time.render = seconds_since(t0);
     if (options.cancel && options.cancel->load()) throw RenderCancelled();
     return r;
@@ -127,8 +149,12 @@ void run_render(const RunConfig& c) {
     const Scene scene = load_scene(c.scene, c.load);
     if (c.region) check_region(*c.region, scene.image.width, scene.image.height);
     check_output(c.output, scene.output);  // what the format can hold of what the scene asks for
+    if (c.region && scene.image.target_error > 0)
+        throw InputError("--region: not supported with a target error (" + c.scene.string() +
+                         ": image.target_error): the rounds stop on the whole image's error");
     if (c.stats) check_stats_path(c, scene);  // once the files the scene reads are known
     const Plan plan = make_plan(scene);
+    if (renders_batches(plan)) check_error_supported(scene, plan);
     const double load = seconds_since(t0);
     if (!c.quiet)
         for (const std::string& w : scene.warnings) std::fprintf(stderr, "glanz: warning: %s\n", w.c_str());
@@ -150,11 +176,12 @@ void run_render(const RunConfig& c) {
     // write time, and the total ends here.
     Timings header = t;
     header.total = seconds_since(t_start);
-    write_rendered(r.film, scene, c.output, options_json(c, scene), stats_json(header, r.stats, scene, r.threads),
+    const ErrorReport* error = r.error ? &*r.error : nullptr;
+    write_rendered(r.film, scene, c.output, options_json(c, scene), stats_json(header, r.stats, scene, r.threads, error),
                    c.region.has_value());
     t.write = seconds_since(t0);
     t.total = seconds_since(t_start);
-    if (c.stats) write_stats_file(*c.stats, stats_json(t, r.stats, scene, r.threads).dump(2) + "\n");
+    if (c.stats) write_stats_file(*c.stats, stats_json(t, r.stats, scene, r.threads, error).dump(2) + "\n");
 }
 
 nlohmann::ordered_json info_json(const Scene& s, const Plan& p) {
@@ -175,6 +202,7 @@ nlohmann::ordered_json info_json(const Scene& s, const Plan& p) {
     nlohmann::ordered_json aovs = nlohmann::ordered_json::array();
     for (Aov a : s.output.aovs) aovs.push_back(aov_names[int(a)]);
     j["aovs"] = aovs;
+    j["adaptive"] = p.adaptive ? nlohmann::ordered_json{{"target_error", s.image.target_error}} : nlohmann::ordered_json(false);
     j["memory_bytes"] = p.memory_bytes;
     j["warnings"] = s.warnings;
     return j;

@@ -1,6 +1,7 @@
 #pragma once
 // One whole render as the CLI runs it: load, plan, build, render, write,
 // report. Separate from argument parsing so tests and tools can call it.
+#include "render/error.h"
 #include "render/film.h"
 #include "render/plan.h"
 #include "render/render.h"
@@ -34,6 +35,9 @@ struct Timings {
 // The parts of a run, for callers that hold a loaded scene (the Python module).
 
 // A render stopped by RenderOptions::cancel.
+// An error estimate as --stats records it.
+nlohmann::ordered_json error_json(const ErrorEstimate& e);
+
 struct RenderCancelled : std::runtime_error {
     RenderCancelled() : std::runtime_error("render cancelled") {}
 };
@@ -43,6 +47,7 @@ struct Rendered {
     RenderStats stats;
     Timings time;     // bvh and render
     int threads = 0;  // the threads it ran with
+    std::optional<ErrorReport> error;  // rendered in batches (render/error.h)
 };
 
 // Builds the BVH and renders (RGB or spectral) with `threads` (0: all cores).
@@ -50,7 +55,8 @@ struct Rendered {
 Rendered render_loaded(const Scene& scene, const Plan& plan, int threads, const RenderOptions& options);
 
 // What --stats writes.
-nlohmann::ordered_json stats_json(const Timings& t, const RenderStats& rs, const Scene& scene, int threads);
+nlohmann::ordered_json stats_json(const Timings& t, const RenderStats& rs, const Scene& scene, int threads,
+                                  const ErrorReport* error = nullptr);
 
 // The image as `glanz render -o` writes it (the format by the extension, the
 // scene, its hash, `options` (JSON) and `stats` in an EXR's header:

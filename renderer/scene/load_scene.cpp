@@ -102,6 +102,7 @@ ImageSettings read_image(Object o, const ColorReader& cr) {
     }
     if (o.has("jitter")) im.jitter = o["jitter"].boolean();
     if (o.has("seed")) im.seed = o["seed"].whole_number();
+    if (o.has("target_error")) im.target_error = o["target_error"].number(0, 1, true);
     if (o.has("background")) {
         SpectralColor c = cr.read(o["background"], SpectrumRole::emission);
         im.background = c.rgb;

@@ -24,14 +24,17 @@ struct ImageSettings {
     bool jitter = true;  // only used when spp > 1
     std::uint64_t seed = 0;
     Color background{0.f};
+    // Render in rounds until the estimated relative RMSE is below this
+    // (render/error.h); 0: a fixed number of samples.
+    double target_error = 0;
 };
 
 // The names of the scene format, in the order of each enum.
 enum class Tonemap { clamp, preserve_hue, filmic };
 inline constexpr std::string_view tonemap_names[] = {"clamp", "preserve-hue", "filmic"};
-enum class Aov { depth, normal, position, albedo, object, lights, window_depth, eye_normal, alpha };
+enum class Aov { depth, normal, position, albedo, object, lights, window_depth, eye_normal, alpha, error };
 inline constexpr std::string_view aov_names[] = {"depth",  "normal",       "position",   "albedo", "object",
-                                                 "lights", "window_depth", "eye_normal", "alpha"};
+                                                 "lights", "window_depth", "eye_normal", "alpha",  "error"};
 enum class Encoding { srgb, linear };
 inline constexpr std::string_view encoding_names[] = {"srgb", "linear"};
 
