@@ -56,10 +56,11 @@ void sample_lanes(const L& light, int source, const ShadeLanesN<N>& s, LightLane
 template <int N>
 void sample_lanes(const PointLight& light, int source, const ShadeLanesN<N>& s, LightLanes<N>& out) {
     const vec3 k = falloff_coefficients(light.falloff);
+    const float inv_range = inverse_range(light.range);
     float factor[W];
     for (int i = 0; i < W; ++i) {
         LightSample ls;
-        const bool ok = sample_point_light(light.position, light.intensity, k, s.p[i], ls);
+        const bool ok = sample_point_light(light.position, light.intensity, k, inv_range, s.p[i], ls);
         out.ok[i] = s.active[i] & ok;
         out.l.set(i, ls.l);
         out.distance[i] = ls.distance;

@@ -9,6 +9,7 @@
 #include "lighting/falloff.h"
 #include "scene/light.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace glanz {
@@ -32,6 +33,27 @@ inline float spot_factor(float cos_alpha, float cos_cutoff, float exponent) {
     return std::pow(cos_alpha, exponent);
 }
 
+// KHR_lights_punctual's recommended angular attenuation between the inner
+// angle θi and the outer angle θo, interpolated in the cosine and squared:
+//     t = clamp((cos α − cos θo) / max(0.001, cos θi − cos θo), 0, 1),   factor t²
+// (the 0.001 keeps a cone with θi = θo a steep step instead of a division by 0).
+inline float spot_cone(float cos_alpha, float cos_inner, float cos_outer) {
+    const float t = std::clamp((cos_alpha - cos_outer) / std::max(0.001f, cos_inner - cos_outer), 0.f, 1.f);
+    return t * t;
+}
+
+// KHR_lights_punctual's recommended window on top of the falloff for a
+// light of `range` r, at distance d:
+//     w = clamp(1 − (d/r)⁴, 0, 1)
+// 1 at the light, 0 from d = r on. Taken with inv_range = 1/r, or 0 for no
+// range, where it is exactly 1: the lane loops keep no branch.
+inline float range_window(float d, float inv_range) {
+    const float x = d * inv_range, x2 = x * x;
+    return std::clamp(1.f - x2 * x2, 0.f, 1.f);
+}
+
+inline float inverse_range(float range) { return range > 0.f ? 1.f / range : 0.f; }
+
 // Direction and distance to a light at q; false when p is at q (or so close
 // that the direction is lost, e.g. a squared distance flushed to zero). On
 // false, l and d are not meaningful. No branches: see eval_falloff.
@@ -48,19 +70,21 @@ inline bool direction_towards(const vec3& q, const vec3& p, vec3& l, float& d) {
 // direction and is the model's ra·Ia term).
 inline bool sample_light(const AmbientLight&, const vec3&, LightSample&) { return false; }
 
-// A point light at q with falloff coefficients k (falloff_coefficients).
-inline bool sample_point_light(const vec3& q, const Color& intensity, const vec3& k, const vec3& p, LightSample& out) {
+// A point light at q with falloff coefficients k (falloff_coefficients) and
+// the range window's inv_range (inverse_range).
+inline bool sample_point_light(const vec3& q, const Color& intensity, const vec3& k, float inv_range, const vec3& p,
+                               LightSample& out) {
     const bool ok = direction_towards(q, p, out.l, out.distance);
     // Accepted values can overflow (3e38 near the light, kc flushed to 0):
     // the light saturates as sums do, rather than going dark.
-    out.factor = eval_falloff(k, out.distance);
+    out.factor = eval_falloff(k, out.distance) * range_window(out.distance, inv_range);
     out.intensity = saturate_finite(intensity * out.factor);
     return ok;
 }
 
 inline bool sample_light(const PointLight& pl, const vec3& p, LightSample& out) {
     out.shadows = pl.shadows;
-    return sample_point_light(pl.position, pl.intensity, falloff_coefficients(pl.falloff), p, out);
+    return sample_point_light(pl.position, pl.intensity, falloff_coefficients(pl.falloff), inverse_range(pl.range), p, out);
 }
 
 inline bool sample_light(const DirectionalLight& dl, const vec3&, LightSample& out) {
@@ -74,9 +98,12 @@ inline bool sample_light(const DirectionalLight& dl, const vec3&, LightSample& o
 
 inline bool sample_light(const SpotLight& sl, const vec3& p, LightSample& out) {
     if (!direction_towards(sl.position, p, out.l, out.distance)) return false;
-    const float s = spot_factor(glm::dot(-out.l, sl.direction), sl.cos_cutoff, sl.exponent);
+    const float cos_alpha = glm::dot(-out.l, sl.direction);
+    float s = spot_factor(cos_alpha, sl.cos_cutoff, sl.exponent);
+    if (sl.smooth_cone) s *= spot_cone(cos_alpha, sl.cos_inner, sl.cos_cutoff);
     if (s == 0.f) return false;
-    out.factor = s * eval_falloff(sl.falloff, out.distance);
+    out.factor = s * eval_falloff(sl.falloff, out.distance) * range_window(out.distance, inverse_range(sl.range));
+    if (out.factor == 0.f) return false;
     out.intensity = saturate_finite(sl.intensity * out.factor);
     out.shadows = sl.shadows;
     return true;

@@ -24,10 +24,13 @@ struct AmbientLight {
 // `ambient` on point, directional and spot lights is the light's own ambient
 // colour (OpenGL's GL_AMBIENT of a light): ra·ambient, scaled by the falloff
 // and the spot factor as the intensity is, but lit from every side.
+// `range` > 0 (KHR_lights_punctual's): the falloff times the window
+// clamp(1 − (d/range)⁴, 0, 1), which is 0 from d = range on; 0 is no range.
 struct PointLight {
     vec3 position{0.f};
     Color intensity{1.f};
     Falloff falloff;
+    float range = 0;
     bool shadows = true;
     Color ambient{0.f};
 };
@@ -40,13 +43,19 @@ struct DirectionalLight {
 };
 
 // The lecture's spot law: 0 where cos α < cos Θ, I·cosⁿα inside the cone.
+// With `smooth_cone` it is also multiplied by KHR_lights_punctual's cone
+// between an inner angle and Θ (the outer one): see spot_cone in
+// lighting/light_sample.h. `range` as for PointLight.
 struct SpotLight {
     vec3 position{0.f};
     vec3 direction{0, -1, 0};  // unit cone axis
     float cos_cutoff = 0.f;    // cos Θ
     float exponent = 0;        // n
+    bool smooth_cone = false;
+    float cos_inner = 1.f;     // cos of the inner angle, with smooth_cone
     Color intensity{1.f};
     Falloff falloff;
+    float range = 0;
     bool shadows = true;
     Color ambient{0.f};
 };
