@@ -28,6 +28,7 @@ add_library(glanz_core STATIC
   render/run.cpp
   render/spectral.cpp
   scene/gltf_check.cpp
+  scene/gltf_import.cpp
   scene/isolated_import.cpp
   scene/json_fields.cpp
   scene/json_text.cpp

@@ -23,10 +23,12 @@
 #endif
 
 int main(int argc, char** argv) {
-    if (argc != 3) {
-        std::fprintf(stderr, "usage: glanz-import FILE WHERE (run by glanz to read a mesh file)\n");
+    // A fourth argument "gltf" reads the file with tinygltf instead of Assimp.
+    if (argc != 3 && !(argc == 4 && std::string(argv[3]) == "gltf")) {
+        std::fprintf(stderr, "usage: glanz-import FILE WHERE [gltf] (run by glanz to read a mesh file)\n");
         return 2;
     }
+    const glanz::MeshReader reader = argc == 4 ? glanz::MeshReader::gltf : glanz::MeshReader::assimp;
     // RLIMIT_DATA, not RLIMIT_AS: it counts what the process allocates (the
     // heap and private writable mappings, where every allocation of
     // Assimp's lands) and not the libraries' code or reserved address
@@ -42,7 +44,7 @@ int main(int argc, char** argv) {
     glanz::serve_import(
         [&] {
             try {
-                return glanz::import_mesh_file(argv[1], argv[2], {.isolated = false});
+                return glanz::import_mesh_file(argv[1], argv[2], {.isolated = false}, reader);
             } catch (const std::bad_alloc&) {
                 throw glanz::InputError(std::string(argv[2]) + ": " + argv[1] +
                                         ": the mesh importer needs more memory than its limit of " +

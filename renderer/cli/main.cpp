@@ -35,6 +35,11 @@ constexpr const char* scene_options = R"(  --spp N               samples per pix
                         May be repeated; applied in order, before --spp and
                         --shading. An error in a value an option set names
                         the option
+  --camera NAME|INDEX   the glTF camera to render, for a glTF file given as
+                        the scene or a scene whose camera is {"gltf": FILE}:
+                        an index into the file's cameras (all digits) or a
+                        camera's or its node's name (default: the first
+                        camera in node order)
   --seed N              image.seed: the seed of every random choice (pixel
                         jitter, light samples, wavelengths), an integer in
                         [0, 2^53]; another seed gives an independent image,
@@ -112,6 +117,7 @@ std::string overview_usage() {
 
 Usage:
   glanz render SCENE.json... -o OUT.(exr|png|jpg|tif) [options]
+                (a scene may also be a glTF 2.0 file, .gltf or .glb)
   glanz info SCENE.json [--set KEY=VALUE]... [--shading ALG] [--spp N]
   glanz merge PART.exr... -o OUT.(exr|png|jpg|tif) [--stats FILE.json]
   glanz compare A B [--tolerance T] [--edges K [--edges-from FILE]]
@@ -275,6 +281,8 @@ bool parse_scene_option(ArgReader& a, glanz::LoadOptions& load) {
         else a.fail("--shading: expected flat, gouraud or phong, got \"" + std::string(v) + "\"");
     } else if (a.is("--set")) {
         load.overrides.emplace_back(a.value());
+    } else if (a.is("--camera")) {
+        load.camera = std::string(a.value());
     } else if (a.is("--seed")) {
         const std::string_view v = a.value();
         const bool digits = !v.empty() && v.size() <= 16 && v.find_first_not_of("0123456789") == std::string_view::npos;

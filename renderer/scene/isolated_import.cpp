@@ -79,6 +79,7 @@ void write_file(Writer& w, const ImportedFile& f) {
         write_material(w, f.materials[i]);
         w.str(i < f.textures.size() ? f.textures[i] : std::string());
     }
+    w.vec(std::vector<char>(f.gltf.begin(), f.gltf.end()));
     w.u64(f.meshes.size());
     for (const ImportedMesh& im : f.meshes) {
         w.u64(std::uint64_t(std::int64_t(im.material_slot)));
@@ -180,6 +181,9 @@ ImportedFile read_file(Reader& r) {
         f.materials.push_back(read_material(r));
         f.textures.push_back(r.str());
     }
+    std::vector<char> gltf;
+    r.vec(gltf);  // grows as bytes arrive, like the meshes
+    f.gltf.assign(gltf.begin(), gltf.end());
     for (std::uint64_t n = r.u64(); n > 0; --n) {
         ImportedMesh im;
         const auto slot = std::int64_t(r.u64());

@@ -1,6 +1,7 @@
 #include "scene/load_scene.h"
 
 #include "core/text_file.h"
+#include "scene/gltf_import.h"
 #include "scene/json_text.h"
 #include "scene/mesh_import.h"
 #include "scene/normals.h"
@@ -180,6 +181,10 @@ Material read_material(Object o, const std::string& name, const ColorReader& cr)
 
 // ---- lights ------------------------------------------------------------------
 
+// The cosine of a spot's angle in degrees. cos(90°) in float is not exactly
+// 0; the cone of Θ = 90° is the whole front hemisphere, so make its edge exact.
+float spot_cos(double degrees) { return degrees == 90 ? 0.f : float(std::cos(degrees * M_PI / 180)); }
+
 Falloff read_falloff(const Field& f) {
     Falloff fo;
     if (f.value.is_string()) {
@@ -270,6 +275,7 @@ Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible,
     auto falloff = [&] { return o.has("falloff") ? read_falloff(o["falloff"]) : Falloff{}; };
     auto intensity = [&](Color def) { return cr.light_color(o, "intensity", def, spectrum); };
     auto position = [&] { return vec3(dvec3(o["position"].vector()) - origin); };
+    auto range = [&] { return o.has("range") ? float(o["range"].number(0, max_coordinate, true)) : 0.f; };
     // GL_AMBIENT of a light (OpenGL's default for lights other than GL_LIGHT0's
     // is black, and so is glanz's). RGB only: a spectral frame has one table
     // per light, its intensity.
@@ -289,6 +295,7 @@ Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible,
         l.intensity = intensity(Color(1.f));
         l.ambient = ambient();
         l.falloff = falloff();
+        l.range = range();
         l.shadows = shadows();
         light = l;
     } else if (type == "directional") {
@@ -303,13 +310,20 @@ Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible,
         l.position = position();
         l.direction = o["direction"].direction();
         const double cutoff = o["cutoff"].number(0, 90, true);
-        // cos(90°) in float is not exactly 0; the cone of Θ = 90° is the whole
-        // front hemisphere, so make its edge exact.
-        l.cos_cutoff = cutoff == 90 ? 0.f : float(std::cos(cutoff * M_PI / 180));
+        l.cos_cutoff = spot_cos(cutoff);
         l.exponent = o.has("exponent") ? float(o["exponent"].number(0, 1e6)) : 0.f;
+        // KHR_lights_punctual's smooth cone from `inner` out to the cutoff.
+        if (o.has("inner")) {
+            Field f = o["inner"];
+            const double inner = f.number(0, 90);
+            if (!(inner < cutoff)) f.fail("must be below the cutoff (" + std::to_string(cutoff) + "), got " + f.shown());
+            l.smooth_cone = true;
+            l.cos_inner = spot_cos(inner);
+        }
         l.intensity = intensity(Color(1.f));
         l.ambient = ambient();
         l.falloff = falloff();
+        l.range = range();
         l.shadows = shadows();
         light = l;
     } else if (type == "goniometric") {
@@ -437,6 +451,8 @@ std::pair<int, int> read_segments(Object& o, const std::string& file) {
     return {u, v};
 }
 
+std::string quoted_or_unnamed(const std::string& name) { return name.empty() ? "(unnamed)" : "\"" + name + "\""; }
+
 struct Loader {
     std::string file;
     std::filesystem::path base_dir;
@@ -448,6 +464,7 @@ struct Loader {
     std::size_t max_triangles = max_scene_triangles;
     std::size_t triangles = 0;  // so far, against max_triangles
     std::set<std::string> warned_textures;  // mesh files whose texture maps were warned about
+    std::set<std::string> warned_gltf;      // glTF files whose dropped parts were warned about
     bool warned_exact_shading = false;
 
     int fallback_material() {
@@ -511,7 +528,9 @@ struct Loader {
     // The emitter's surface as a mesh: the camera sees its radiance, and a
     // non-planar emitter shadows itself. (A hidden non-planar emitter must
     // still be in the BVH for its own shadows; it is seen black.)
-    void add_emitter(const AreaLight& light, int index, bool visible) {
+    // `index` is the light's place in the file, `light_index` in Scene::lights
+    // (a glTF lights entry may add several).
+    void add_emitter(const AreaLight& light, int index, int light_index, bool visible) {
         Mesh m;
         for (const AreaTriangle& t : make_emitter_triangles(light)) {
             const auto base = unsigned(m.positions.size());
@@ -523,7 +542,7 @@ struct Loader {
         m.material = fallback_material();
         m.object = -1;
         m.two_sided = light.two_sided;
-        m.emitter = visible ? index : -1;
+        m.emitter = visible ? light_index : -1;
         if (!visible) m.material = black_material();
         scene.meshes.push_back(std::move(m));
     }
@@ -534,6 +553,207 @@ struct Loader {
         m.ambient = m.diffuse = m.specular = Color(0.f);
         scene.materials.push_back(m);
         return int(scene.materials.size()) - 1;
+    }
+
+    // ---- glTF cameras and lights (docs/gltf.md) ----
+
+    // A glTF file named by `f`, read once per scene, its warnings once.
+    GltfContent gltf_file(const Field& f, const ImportedFile*& imp) {
+        const std::filesystem::path path = base_dir / f.string();
+        scene.inputs.push_back({"glTF file", file + ": " + f.path, path.string()});
+        imp = &imports.get(path, f.where(), MeshReader::gltf);
+        GltfContent g = gltf_content(*imp);
+        if (warned_gltf.insert(path.string()).second)
+            for (const std::string& w : g.warnings) scene.warnings.push_back(f.where() + ": " + path.string() + ": " + w);
+        return g;
+    }
+
+    // "camera": {"gltf": FILE, "name": N | "index": I, "viewer": ...}. The
+    // camera's aspect (perspective aspectRatio, orthographic xmag/ymag) goes
+    // to `aspect` when the file states one.
+    Camera read_gltf_camera(Object o, std::optional<double>& aspect) {
+        Field f = o["gltf"];
+        const ImportedFile* imp = nullptr;
+        const GltfContent g = gltf_file(f, imp);
+        Camera c;
+        if (o.has("viewer")) c.viewer = Viewer(1 + o["viewer"].choice({"local", "infinite"}));
+        const bool by_name = o.has("name"), by_index = o.has("index");
+        if (by_name && by_index) o.self().fail("give at most one of \"name\" and \"index\"");
+        std::string known;
+        for (const GltfCamera& gc : g.cameras)
+            known += (known.empty() ? "" : ", ") + std::to_string(gc.index) + " " + quoted_or_unnamed(gc.name) +
+                     " (node " + quoted_or_unnamed(gc.node) + ", " + (gc.orthographic ? "orthographic" : "perspective") + ")";
+        const GltfCamera* chosen = nullptr;
+        if (by_index) {
+            Field fi = o["index"];
+            const int i = fi.integer(0, std::numeric_limits<int>::max());
+            for (const GltfCamera& gc : g.cameras)
+                if (!chosen && gc.index == i) chosen = &gc;
+            if (!chosen)
+                fi.fail("no camera with index " + std::to_string(i) + " is placed by a node of the file; its cameras: " +
+                        (known.empty() ? "none" : known));
+        } else if (by_name) {
+            Field fn = o["name"];
+            const std::string name = fn.string();
+            for (const GltfCamera& gc : g.cameras)
+                if (!chosen && gc.name == name) chosen = &gc;
+            for (const GltfCamera& gc : g.cameras)
+                if (!chosen && gc.node == name) chosen = &gc;
+            if (!chosen)
+                fn.fail("no camera or camera node named \"" + name + "\"; the file's cameras: " + (known.empty() ? "none" : known));
+        } else if (!g.cameras.empty()) {
+            chosen = &g.cameras.front();
+        }
+        o.finish();
+        if (!chosen) return default_gltf_camera(*imp, f, c);
+        const GltfCamera& gc = *chosen;
+        c.eye = vec3(gc.eye);
+        c.target = vec3(gc.eye + gc.forward);
+        c.up = vec3(gc.up);
+        if (gc.orthographic) {
+            c.type = CameraType::orthographic;
+            c.height = float(2 * std::abs(gc.ymag));
+            aspect = std::abs(gc.xmag / gc.ymag);
+            if (gc.xmag < 0 || gc.ymag < 0)
+                scene.warnings.push_back(f.where() + ": camera " + std::to_string(gc.index) +
+                                         ": a negative xmag or ymag is taken by its magnitude");
+        } else {
+            c.type = CameraType::perspective;
+            c.fovy = float(gc.yfov * 180 / M_PI);
+            if (gc.aspect > 0) aspect = gc.aspect;
+        }
+        if (gc.znear != 0 || gc.zfar != 0)
+            scene.warnings.push_back(f.where() + ": camera " + std::to_string(gc.index) +
+                                     ": znear and zfar are not used (glanz's camera rays have no clipping planes)");
+        if (normalize_or(c.target - c.eye, vec3(0.f)) == vec3(0.f) ||
+            glm::length(glm::cross(glm::normalize(c.target - c.eye), c.up)) < 1e-6f)
+            f.fail("camera " + std::to_string(gc.index) + ": its node's transform leaves no usable view direction and up");
+        return c;
+    }
+
+    // No camera in the file: look along −z at the centre of the meshes'
+    // bounding box, from far enough that their bounding sphere fills the
+    // smaller of the two fields of view (45° vertical).
+    Camera default_gltf_camera(const ImportedFile& imp, const Field& f, Camera c) {
+        glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+        for (const ImportedMesh& im : imp.meshes)
+            for (const uvec3& t : im.mesh.triangles)
+                for (int k = 0; k < 3; ++k) {
+                    lo = glm::min(lo, dvec3(im.mesh.positions[t[k]]));
+                    hi = glm::max(hi, dvec3(im.mesh.positions[t[k]]));
+                }
+        if (lo.x > hi.x) {
+            scene.warnings.push_back(f.where() + ": the file has no camera and no triangles: glanz's default camera is used");
+            return c;
+        }
+        const glm::dvec3 centre = (lo + hi) / 2.0;
+        const double r = std::max(glm::length(hi - lo) / 2, 1e-6 * std::max(1.0, glm::length(centre)));
+        const double half_v = 22.5 * M_PI / 180;
+        const double half_h = std::atan(std::tan(half_v) * double(scene.image.width) / scene.image.height);
+        const double dist = r / std::sin(std::min(half_v, half_h));
+        c.type = CameraType::perspective;
+        c.fovy = 45;
+        c.eye = vec3(centre + glm::dvec3(0, 0, dist));
+        c.target = vec3(centre);
+        c.up = vec3(0, 1, 0);
+        if (c.eye == c.target) c.eye.z = std::nextafter(c.target.z, std::numeric_limits<float>::max());
+        scene.warnings.push_back(f.where() + ": the file has no camera: looking along -z at the centre of its bounding box (" +
+                                 std::to_string(centre.x) + ", " + std::to_string(centre.y) + ", " + std::to_string(centre.z) +
+                                 ") from distance " + std::to_string(dist) + ", fovy 45");
+        return c;
+    }
+
+    // {"type": "gltf", "file": FILE, "shadows": B}: the file's
+    // KHR_lights_punctual lights as glanz lights, placed relative to the eye.
+    void read_gltf_lights(Object o, SpectralScene* spectral) {
+        (void)o["type"].string();
+        Field f = o["file"];
+        const bool shadows = o.has("shadows") ? o["shadows"].boolean() : true;
+        o.finish();
+        const ImportedFile* imp = nullptr;
+        const GltfContent g = gltf_file(f, imp);
+        auto add = [&](const Light& l, const Color& intensity) {
+            scene.lights.push_back(l);
+            if (spectral) spectral->lights.push_back(make_rgb_spectrum(intensity, SpectrumRole::emission));
+        };
+        // Rounded to float first, as a scene file's vectors are.
+        auto place = [&](const glm::dvec3& p) { return vec3(dvec3(vec3(p)) - scene.origin); };
+        for (const GltfLight& gl : g.lights) {
+            const Color intensity(float(gl.intensity.x), float(gl.intensity.y), float(gl.intensity.z));
+            if (gl.type == "directional") {
+                DirectionalLight l;
+                l.direction = glm::normalize(vec3(gl.direction));
+                l.intensity = intensity;
+                l.shadows = shadows;
+                add(l, intensity);
+            } else if (gl.type == "point") {
+                PointLight l;
+                l.position = place(gl.position);
+                l.intensity = intensity;
+                l.range = float(gl.range);
+                l.shadows = shadows;
+                add(l, intensity);
+            } else {
+                SpotLight l;
+                l.position = place(gl.position);
+                l.direction = glm::normalize(vec3(gl.direction));
+                // Through degrees, as a scene file's spot is read.
+                l.cos_cutoff = spot_cos(gl.outer * 180 / M_PI);
+                l.smooth_cone = true;
+                l.cos_inner = spot_cos(gl.inner * 180 / M_PI);
+                l.intensity = intensity;
+                l.range = float(gl.range);
+                l.shadows = shadows;
+                add(l, intensity);
+            }
+        }
+        if (g.lights.empty()) {
+            // A headlight: white surfaces facing it show their baseColor (π lx on baseColor/π).
+            DirectionalLight l;
+            l.direction = normalize_or(scene.camera.target - scene.camera.eye, vec3(0, 0, -1));
+            l.intensity = Color(float(M_PI));
+            l.shadows = shadows;
+            add(l, l.intensity);
+            scene.warnings.push_back(f.where() + ": the file has no KHR_lights_punctual lights: a directional light of " +
+                                     "intensity π along the view direction is used");
+        }
+    }
+
+    // A file's meshes with its materials (or the object's `material`). A
+    // glTF file's meshes are one- or two-sided as their materials say,
+    // unless the object sets `two_sided`.
+    void add_imported(const ImportedFile& imp, const ObjectCommon& c, int material, const std::string& where,
+                      const std::filesystem::path& path, const std::vector<char>* two_sided, bool object_sides) {
+        if (imp.skipped_nonfinite)
+            scene.warnings.push_back(where + ": skipped " + std::to_string(imp.skipped_nonfinite) +
+                                     " triangles with NaN or Inf vertices");
+        if (imp.skipped_non_triangles)
+            scene.warnings.push_back(where + ": ignored " + std::to_string(imp.skipped_non_triangles) + " points and lines");
+        std::vector<int> slot_material(imp.materials.size(), -1);
+        std::string textures;  // of the file's materials that are used
+        for (std::size_t k = 0; k < imp.meshes.size(); ++k) {
+            const ImportedMesh& im = imp.meshes[k];
+            int mat = material;
+            if (mat < 0 && im.material_slot >= 0) {
+                int& sm = slot_material[im.material_slot];
+                if (sm < 0) {
+                    sm = int(scene.materials.size());
+                    scene.materials.push_back(imp.materials[im.material_slot]);
+                    if (const std::string& t = imp.textures[im.material_slot]; !t.empty())
+                        textures += (textures.empty() ? "" : "; ") + std::string("material ") +
+                                    imp.materials[im.material_slot].name + " (" + t + ")";
+                }
+                mat = sm;
+            }
+            const bool has_normals = !im.mesh.normals.empty();
+            add_mesh(im.mesh, c, mat >= 0 ? mat : fallback_material(), has_normals, true, where);
+            if (two_sided && !object_sides) scene.meshes.back().two_sided = (*two_sided)[k] != 0;
+        }
+        // Once per file: another object with the same file adds nothing to know.
+        if (!textures.empty() && warned_textures.insert(path.string()).second)
+            scene.warnings.push_back(where + ": " + path.string() +
+                                     ": texture maps are not applied (glanz has no textures), only the colours: " +
+                                     textures);
     }
 
     void read_object(Object o) {
@@ -587,41 +807,22 @@ struct Loader {
             const vec3 lo = o["min"].vector(), hi = o["max"].vector();
             if (!(hi.x > lo.x && hi.y > lo.y && hi.z > lo.z)) o["max"].fail("must exceed min in every axis");
             add_mesh(make_box(lo, hi), c, material >= 0 ? material : fallback_material(), true, false, where);
-        } else if (shape == "mesh") {
+        } else if (shape == "mesh" || shape == "gltf") {
             Field f = o["file"];
             const std::filesystem::path path = base_dir / f.string();
-            scene.inputs.push_back({"mesh file", file + ": " + f.path, path.string()});
-            const ImportedFile& imp = imports.get(path, f.where());
-            if (imp.skipped_nonfinite)
-                scene.warnings.push_back(where + ": skipped " + std::to_string(imp.skipped_nonfinite) +
-                                         " triangles with NaN or Inf vertices");
-            if (imp.skipped_non_triangles)
-                scene.warnings.push_back(where + ": ignored " + std::to_string(imp.skipped_non_triangles) + " points and lines");
-            std::vector<int> slot_material(imp.materials.size(), -1);
-            std::string textures;  // of the file's materials that are used
-            for (const ImportedMesh& im : imp.meshes) {
-                int mat = material;
-                if (mat < 0 && im.material_slot >= 0) {
-                    int& sm = slot_material[im.material_slot];
-                    if (sm < 0) {
-                        sm = int(scene.materials.size());
-                        scene.materials.push_back(imp.materials[im.material_slot]);
-                        if (const std::string& t = imp.textures[im.material_slot]; !t.empty())
-                            textures += (textures.empty() ? "" : "; ") + std::string("material ") +
-                                        imp.materials[im.material_slot].name + " (" + t + ")";
-                    }
-                    mat = sm;
-                }
-                const bool has_normals = !im.mesh.normals.empty();
-                add_mesh(im.mesh, c, mat >= 0 ? mat : fallback_material(), has_normals, true, where);
+            const bool gltf = shape == "gltf";
+            scene.inputs.push_back({gltf ? "glTF file" : "mesh file", file + ": " + f.path, path.string()});
+            const ImportedFile& imp = imports.get(path, f.where(), gltf ? MeshReader::gltf : MeshReader::assimp);
+            std::optional<GltfContent> content;
+            if (gltf) {
+                content = gltf_content(imp);
+                // Once per file, as the texture maps below.
+                if (warned_gltf.insert(path.string()).second)
+                    for (const std::string& w : content->warnings) scene.warnings.push_back(where + ": " + path.string() + ": " + w);
             }
-            // Once per file: another object with the same file adds nothing to know.
-            if (!textures.empty() && warned_textures.insert(path.string()).second)
-                scene.warnings.push_back(where + ": " + path.string() +
-                                         ": texture maps are not applied (glanz has no textures), only the colours: " +
-                                         textures);
+            add_imported(imp, c, material, where, path, content ? &content->two_sided : nullptr, o.has("two_sided"));
         } else {
-            o["shape"].fail("must be one of sphere, quad, box, mesh, got \"" + shape + "\"");
+            o["shape"].fail("must be one of sphere, quad, box, mesh, gltf, got \"" + shape + "\"");
         }
         o.finish();
         ++scene.object_count;
@@ -662,6 +863,21 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
                         force(o["shading"], index_path("objects", i) + ".shading");
         }
     }
+    if (options.camera) {
+        // --camera picks one of a glTF camera's file cameras: an index when
+        // it is all digits, else a name.
+        const std::string& v = *options.camera;
+        const bool digits = !v.empty() && v.size() <= 9 && v.find_first_not_of("0123456789") == std::string::npos;
+        if (!(j.is_object() && j.contains("camera") && j["camera"].is_object() && j["camera"].contains("gltf")))
+            throw InputError("--camera " + v + " on " + label +
+                             ": the scene's camera does not come from a glTF file (\"camera\": {\"gltf\": FILE})");
+        Json& c = j["camera"];
+        c.erase("name");
+        c.erase("index");
+        if (digits) c["index"] = std::stoi(v);
+        else c["name"] = v;
+        origins.push_back({digits ? "camera.index" : "camera.name", "--camera " + v});
+    }
     const ValueOrigins scope(std::move(origins));
 
     Scene scene;
@@ -680,13 +896,34 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
     std::optional<SpectralScene> spectral;
     if (top.has("color")) spectral = read_color_mode(top["color"]);
     const ColorReader cr{base_dir, spectral ? &*spectral : nullptr, &scene.inputs};
-    if (top.has("camera")) scene.camera = read_camera(top["camera"]);
+    // The image first: a glTF camera may set its height, a default glTF camera frames its aspect.
+    if (top.has("image")) scene.image = read_image(top["image"], cr);
+    if (top.has("camera")) {
+        Field f = top["camera"];
+        std::optional<double> aspect;
+        if (f.value.is_object() && f.value.contains("gltf")) scene.camera = ld.read_gltf_camera(f, aspect);
+        else scene.camera = read_camera(f);
+        if (aspect) {
+            // The file's aspect decides the image's height unless the scene sets one.
+            const bool height_set = j.contains("image") && j["image"].is_object() && j["image"].contains("height");
+            const long fit = std::lround(double(scene.image.width) / *aspect);
+            if (!height_set) {
+                if (fit < 1 || fit > max_image_side || long(scene.image.width) * fit > max_image_pixels)
+                    f.fail("the glTF camera's aspect " + std::to_string(*aspect) + " makes an image of " +
+                           std::to_string(scene.image.width) + " by " + std::to_string(fit) + " pixels: set image.height");
+                scene.image.height = int(fit);
+            } else if (fit != scene.image.height) {
+                scene.warnings.push_back(f.where() + ": the glTF camera's aspect " + std::to_string(*aspect) + " differs from the image's " +
+                                         std::to_string(scene.image.width) + "x" + std::to_string(scene.image.height) +
+                                         ": glanz keeps the vertical field of view (orthographic: the height) and the image's aspect");
+            }
+        }
+    }
     // Everything from here on is placed relative to the eye (Scene::origin),
     // in double before it is rounded to float.
     scene.origin = dvec3(scene.camera.eye);
     scene.camera.target = vec3(dvec3(scene.camera.target) - scene.origin);
     scene.camera.eye = vec3(0.f);
-    if (top.has("image")) scene.image = read_image(top["image"], cr);
     if (top.has("output")) scene.output = read_output(top["output"]);
     if (top.has("triangles")) scene.triangles = TriangleTest(top["triangles"].choice({"robust", "watertight", "fast"}));
     if (top.has("shading")) ld.default_shading = read_shading(top["shading"]);
@@ -708,13 +945,17 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
         Field f = top["lights"];
         if (!f.value.is_array()) f.fail("must be an array of lights");
         for (std::size_t i = 0; i < f.value.size(); ++i) {
+            const Field lf{f.value[i], index_path(f.path, i), label};
+            if (lf.value.is_object() && lf.value.contains("type") && lf.value["type"] == "gltf") {
+                ld.read_gltf_lights(lf, spectral ? &*spectral : nullptr);
+                continue;
+            }
             bool visible = false;
             Spectrum spectrum;
-            scene.lights.push_back(read_light(Field{f.value[i], index_path(f.path, i), label}, base_dir, visible, cr, spectrum,
-                                              ld.imports, scene.origin));
+            scene.lights.push_back(read_light(lf, base_dir, visible, cr, spectrum, ld.imports, scene.origin));
             if (spectral) spectral->lights.push_back(std::move(spectrum));
             if (const auto* al = std::get_if<AreaLight>(&scene.lights.back()); al && (visible || needs_emitter_in_accel(*al)))
-                ld.add_emitter(*al, int(i), visible);
+                ld.add_emitter(*al, int(i), int(scene.lights.size()) - 1, visible);
         }
     }
     top.finish();
@@ -746,7 +987,17 @@ Json read_scene_file(const std::filesystem::path& file) {
     return parse_json_text(text, file.string());
 }
 
+Json gltf_scene_json(const std::filesystem::path& file) {
+    const std::string name = file.filename().string();
+    return Json{{"camera", {{"gltf", name}}},
+                {"objects", Json::array({{{"shape", "gltf"}, {"file", name}}})},
+                {"lights", Json::array({{{"type", "gltf"}, {"file", name}}})}};
+}
+
 Scene load_scene(const std::filesystem::path& file, const LoadOptions& options) {
+    // A glTF file where a scene is expected is the scene of its meshes, its
+    // first camera and its lights (docs/gltf.md).
+    if (is_gltf_path(file)) return load_scene_json(gltf_scene_json(file), file.string(), file.parent_path(), options);
     return load_scene_json(read_scene_file(file), file.string(), file.parent_path(), options);
 }
 

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "scene/gltf_check.h"
+#include "scene/gltf_import.h"
 #include "scene/isolated_import.h"
 
 #include <assimp/Importer.hpp>
@@ -207,9 +208,9 @@ void check_expansion(const std::filesystem::path& file, const std::string& ext,
     }
 }
 
-// Merges vertices with bit-identical position and normal (what a file
-// repeats per face, e.g. OBJ's v/vn pairs) so that averaged normals see the
-// faces around a vertex, and drops vertices no triangle uses.
+}  // namespace
+
+// What a file repeats per face (OBJ's v/vn pairs) becomes one vertex.
 void weld_vertices(Mesh& m) {
     struct Key {
         vec3 p, n;
@@ -248,6 +249,8 @@ void weld_vertices(Mesh& m) {
     m.positions = std::move(positions);
     m.normals = std::move(out_normals);
 }
+
+namespace {
 
 // Everything that touches the file's content: in the helper process when
 // the import is isolated.
@@ -339,7 +342,7 @@ double import_time_limit(std::uintmax_t bytes) { return 10 + 2 * double(bytes) /
 std::uintmax_t import_memory_limit(std::uintmax_t bytes) { return (std::uintmax_t(1) << 30) + 64 * bytes; }
 
 ImportedFile import_mesh_file(const std::filesystem::path& file, const std::string& where,
-                              const MeshImportParams& params) {
+                              const MeshImportParams& params, MeshReader reader) {
     // The cheap checks stay in this process: no helper for a missing file.
     auto fail = [&](const std::string& what) { throw InputError(where + ": " + what); };
     std::error_code ec;
@@ -347,31 +350,35 @@ ImportedFile import_mesh_file(const std::filesystem::path& file, const std::stri
     if (!std::filesystem::is_regular_file(file, ec)) fail("mesh file not found: " + file.string());
     if (!std::ifstream(file).good()) fail("mesh file not readable: " + file.string());
     ++imports_started;
-    if (!params.isolated) return import_in_process(file, where);
+    auto in_process = [&] { return reader == MeshReader::gltf ? import_gltf_in_process(file, where) : import_in_process(file, where); };
+    if (!params.isolated) return in_process();
     const double timeout = params.timeout > 0 ? params.timeout : import_time_limit(std::filesystem::file_size(file, ec));
     const std::string helper = import_helper_path();
     if (!helper.empty())
-        if (std::optional<ImportedFile> f = run_isolated({helper, file.string(), where}, where, file.string(), timeout))
+        if (std::optional<ImportedFile> f =
+                run_isolated(reader == MeshReader::gltf ? std::vector<std::string>{helper, file.string(), where, "gltf"}
+                                                        : std::vector<std::string>{helper, file.string(), where},
+                             where, file.string(), timeout))
             return std::move(*f);
     // No helper to run (a glanz binary copied without it) or no process to
     // run it in: the import goes ahead here, without the safety net.
     static std::once_flag warned;
     if (helper.empty())
         std::call_once(warned, [] { std::fprintf(stderr, "glanz: warning: glanz-import not found; meshes are imported in-process\n"); });
-    return import_in_process(file, where);
+    return in_process();
 }
 
 }  // namespace glanz
 
 namespace glanz {
 
-const ImportedFile& MeshImportCache::get(const std::filesystem::path& file, const std::string& where) {
+const ImportedFile& MeshImportCache::get(const std::filesystem::path& file, const std::string& where, MeshReader reader) {
     std::error_code ec;
     const std::filesystem::path canonical = std::filesystem::canonical(file, ec);
     // A path that does not resolve fails in the import, which names the error.
-    const auto key = std::make_tuple(ec ? file.string() : canonical.string(), params_.isolated, params_.timeout);
+    const auto key = std::make_tuple(ec ? file.string() : canonical.string(), params_.isolated, params_.timeout, reader);
     if (const auto it = files_.find(key); it != files_.end()) return it->second;
-    return files_.emplace(key, import_mesh_file(file, where, params_)).first->second;
+    return files_.emplace(key, import_mesh_file(file, where, params_, reader)).first->second;
 }
 
 }  // namespace glanz

@@ -29,7 +29,14 @@ struct ImportedFile {
     std::vector<std::string> textures;
     std::size_t skipped_nonfinite = 0;   // triangles with a NaN/Inf vertex
     std::size_t skipped_non_triangles = 0;  // points and lines
+    // A glTF file read by tinygltf (scene/gltf_import.h): its cameras,
+    // lights, sidedness and warnings as JSON text; empty from Assimp.
+    std::string gltf;
 };
+
+// Which reader a mesh file goes through: Assimp (a "mesh" object) or
+// tinygltf (a "gltf" object, a glTF scene).
+enum class MeshReader { assimp, gltf };
 
 struct MeshImportParams {
     // Assimp runs in a helper process (see isolated_import.h): a crash or a
@@ -59,12 +66,13 @@ class MeshImportCache {
 public:
     explicit MeshImportCache(const MeshImportParams& params) : params_(params) {}
     // As import_mesh_file; `where` names the first use in messages.
-    const ImportedFile& get(const std::filesystem::path& file, const std::string& where);
+    const ImportedFile& get(const std::filesystem::path& file, const std::string& where,
+                            MeshReader reader = MeshReader::assimp);
     void clear() { files_.clear(); }
 
 private:
     MeshImportParams params_;
-    std::map<std::tuple<std::string, bool, double>, ImportedFile> files_;
+    std::map<std::tuple<std::string, bool, double, MeshReader>, ImportedFile> files_;
 };
 
 // `where` names the scene location for messages ("scene.json: objects[3].file").
@@ -72,7 +80,11 @@ private:
 // on, glTF accessors outside their buffers, out-of-range indices and files
 // without triangles.
 ImportedFile import_mesh_file(const std::filesystem::path& file, const std::string& where,
-                              const MeshImportParams& params = {});
+                              const MeshImportParams& params = {}, MeshReader reader = MeshReader::assimp);
+
+// Merges vertices with bit-identical position and normal and drops those no
+// triangle uses, so that averaged normals see the faces around a vertex.
+void weld_vertices(Mesh& m);
 
 // How many imports import_mesh_file has started in this process (each
 // starts a helper, when isolated): what MeshImportCache saves is counted.
