@@ -457,8 +457,42 @@ bool is_gltf_path(const std::filesystem::path& file) {
     return ext == ".gltf" || ext == ".glb";
 }
 
+// The file's extensionsRequired, read before tinygltf reads the rest: a
+// Draco file's accessors have no buffer views, which tinygltf reports first.
+std::vector<std::string> required_extensions(const std::filesystem::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    std::string text;
+    char head[20] = {};
+    in.read(head, 20);
+    if (in.gcount() == 20 && std::memcmp(head, "glTF", 4) == 0) {
+        std::uint32_t length = 0;
+        std::memcpy(&length, head + 12, 4);
+        if (length > (1u << 30)) return {};
+        text.resize(length);
+        in.read(text.data(), std::streamsize(length));
+        text.resize(std::size_t(in.gcount()));
+    } else {
+        in.clear();
+        in.seekg(0);
+        text.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    const Json j = Json::parse(text, nullptr, false);
+    std::vector<std::string> out;
+    if (j.is_object() && j.contains("extensionsRequired") && j["extensionsRequired"].is_array())
+        for (const Json& e : j["extensionsRequired"])
+            if (e.is_string()) out.push_back(e.get<std::string>());
+    return out;
+}
+
 ImportedFile import_gltf_in_process(const std::filesystem::path& file, const std::string& where) {
-    // glanz's own checks of the accessors, buffer views and indices first:
+    const Reader pre{tinygltf::Model{}, where, file.string()};
+    for (const std::string& e : required_extensions(file)) {
+        if (e == "KHR_lights_punctual") continue;
+        if (e == "KHR_draco_mesh_compression")
+            pre.fail("extensionsRequired", "KHR_draco_mesh_compression is required, but glanz does not decode Draco-compressed meshes");
+        pre.fail("extensionsRequired", e + " is required, but glanz does not support it");
+    }
+    // glanz's own checks of the accessors, buffer views and indices next:
     // tinygltf does not make all of them.
     check_gltf(file, where);
     tinygltf::Model model;
@@ -476,12 +510,6 @@ ImportedFile import_gltf_in_process(const std::filesystem::path& file, const std
         throw InputError(where + ": glTF " + file.string() + ": " + (err.empty() ? "tinygltf cannot read it" : err));
     }
     Import im{r, {}, {}, {}, {}, {}, {}};
-    for (const std::string& e : model.extensionsRequired) {
-        if (e == "KHR_lights_punctual") continue;
-        if (e == "KHR_draco_mesh_compression")
-            r.fail("extensionsRequired", "KHR_draco_mesh_compression is required, but glanz does not decode Draco-compressed meshes");
-        r.fail("extensionsRequired", e + " is required, but glanz does not support it");
-    }
     std::vector<std::string> unread;
     for (const std::string& e : model.extensionsUsed)
         if (e != "KHR_lights_punctual" && std::find(model.extensionsRequired.begin(), model.extensionsRequired.end(), e) ==

@@ -608,7 +608,9 @@ struct Loader {
         if (!chosen) return default_gltf_camera(*imp, f, c);
         const GltfCamera& gc = *chosen;
         c.eye = vec3(gc.eye);
-        c.target = vec3(gc.eye + gc.forward);
+        // A target as far as the eye is from the origin: the view direction
+        // keeps float precision relative to the eye's coordinates.
+        c.target = vec3(gc.eye + gc.forward * std::max(1.0, glm::length(gc.eye)));
         c.up = vec3(gc.up);
         if (gc.orthographic) {
             c.type = CameraType::orthographic;
