@@ -30,9 +30,9 @@ struct PointLight {
     vec3 position{0.f};
     Color intensity{1.f};
     Falloff falloff;
-    float range = 0;
     bool shadows = true;
     Color ambient{0.f};
+    float range = 0;  // last: aggregate initialisers of the older fields stay valid
 };
 
 struct DirectionalLight {
@@ -55,9 +55,9 @@ struct SpotLight {
     float cos_inner = 1.f;     // cos of the inner angle, with smooth_cone
     Color intensity{1.f};
     Falloff falloff;
-    float range = 0;
     bool shadows = true;
     Color ambient{0.f};
+    float range = 0;  // last: aggregate initialisers of the older fields stay valid
 };
 
 // A goniometric light: its intensity per direction comes from a measured
