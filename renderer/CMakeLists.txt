@@ -18,6 +18,7 @@ add_library(glanz_core STATIC
   lighting/spectral_colors.cpp
   lighting/spherical_sampling.cpp
   scene/camera.cpp
+  scene/conventions.cpp
   render/compare.cpp
   render/image_file.cpp
   render/image_output.cpp

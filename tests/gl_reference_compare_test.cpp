@@ -57,7 +57,9 @@ std::string ground_obj() {
 // negated normal, and the light is on that side.
 constexpr dvec3 backdrop_centre{0, 1, 0};
 constexpr double backdrop_radius = 2.8;
-std::string backdrop_obj() {
+// `scaled`: each normal multiplied by a length between 0.6 and 1.4 that
+// varies over the vertices, for GL_NORMALIZE off.
+std::string backdrop_obj(bool scaled = false) {
     constexpr int nu = 8, nv = 4;
     std::ostringstream s;
     s.precision(17);
@@ -66,7 +68,8 @@ std::string backdrop_obj() {
             const double az = (-60 + 120.0 * i / nu) * M_PI / 180, el = (-15 + 50.0 * j / nv) * M_PI / 180;
             const dvec3 n{std::cos(el) * std::sin(az), std::sin(el), -std::cos(el) * std::cos(az)};
             const dvec3 p = backdrop_centre + backdrop_radius * n;
-            s << "v " << p.x << ' ' << p.y << ' ' << p.z << "\nvn " << n.x << ' ' << n.y << ' ' << n.z << '\n';
+            const dvec3 vn = scaled ? (0.6 + 0.8 * std::fmod(0.37 * (i + 3 * j), 1.0)) * n : n;
+            s << "v " << p.x << ' ' << p.y << ' ' << p.z << "\nvn " << vn.x << ' ' << vn.y << ' ' << vn.z << '\n';
         }
     for (int j = 0; j < nv; ++j)
         for (int i = 0; i < nu; ++i) {
@@ -86,6 +89,13 @@ struct GlState {
     std::string camera, material, light;             // glanz
     std::string gl_camera, gl_light, gl_material, gl_top;  // gl_reference
     double shininess = glanz::test::shininess;
+    std::vector<std::string> modes = {"gouraud", "phong"};
+    std::string shading;    // glanz: options of the shading object
+    std::string materials;  // glanz: more materials
+    std::string objects;    // glanz: keys of every object
+    std::string backdrop = R"(, "two_sided": true)";  // glanz: keys of the backdrop
+    std::string backdrop_file = "backdrop.obj";
+    std::string gl_flags = R"("two_sided": true, "clamp_vertex_colors": true)";  // gl_reference
 };
 
 std::string glanz_scene(const std::string& shading, const GlState& st = {}) {
@@ -93,12 +103,15 @@ std::string glanz_scene(const std::string& shading, const GlState& st = {}) {
            json3(up) + R"(, "fovy": )" + std::to_string(fovy) + st.camera + R"(},
         "image": {"width": )" + std::to_string(width) + R"(, "height": )" + std::to_string(height) +
            R"(, "background": )" + background + R"(},
-        "output": {"aovs": ["object"]}, "shading": ")" + shading + R"(",
+        "output": {"aovs": ["object"]}, "shading": {"algorithm": ")" + shading + "\"" + st.shading + R"(},
         "materials": {"m": {"ambient": )" + ma + R"(, "diffuse": )" + md + R"(, "specular": )" + ms +
-           R"(, "shininess": )" + std::to_string(st.shininess) + R"(, "highlight": "blinn")" + st.material + R"(}},
-        "objects": [{"shape": "sphere", "center": [0, 1, 0], "radius": 1, "segments": [24, 12], "material": "m"},
-                    {"shape": "mesh", "file": "ground.obj", "material": "m"},
-                    {"shape": "mesh", "file": "backdrop.obj", "material": "m", "two_sided": true}],
+           R"(, "shininess": )" + std::to_string(st.shininess) + R"(, "highlight": "blinn")" + st.material + R"(})" +
+           st.materials + R"(},
+        "objects": [{"shape": "sphere", "center": [0, 1, 0], "radius": 1, "segments": [24, 12], "material": "m")" +
+           st.objects + R"(},
+                    {"shape": "mesh", "file": "ground.obj", "material": "m")" + st.objects + R"(},
+                    {"shape": "mesh", "file": ")" + st.backdrop_file + R"(", "material": "m")" + st.objects +
+           st.backdrop + R"(}],
         "lights": [{"type": "ambient", "intensity": )" + ambient + R"(},
                    {"type": "point", "position": )" + light_position + R"(, "intensity": )" + light_color +
            R"(, "falloff": )" + attenuation + R"(, "shadows": false)" + st.light + R"(}]})";
@@ -138,7 +151,7 @@ std::string gl_input(const Scene& s, const std::string& mode, const GlState& st 
         "ambient": )" + ambient + R"(, "material": {"ambient": )" + ma + R"(, "diffuse": )" + md +
            R"(, "specular": )" + ms + R"(, "shininess": )" + std::to_string(st.shininess) + st.gl_material + R"(},)" +
            st.gl_top + R"(
-        "mode": ")" + mode + R"(", "provoking": "last", "two_sided": true, "clamp_vertex_colors": true,
+        "mode": ")" + mode + R"(", "provoking": "last", )" + st.gl_flags + R"(,
         "background": )" + background + R"(,
         "mesh": {"positions": [)" + pos.str() + R"(], "normals": [)" + nor.str() + R"(], "indices": [)" +
            idx.str() + "]}}";
@@ -311,12 +324,56 @@ TEST(GlReference, FixedFunctionStatesMatchOpenGL) {
         // GL_AMBIENT of the light: ra·Ia_light·att, on both sides of the terminator.
         // Measured: Gouraud 4.9e-6, Phong 5.0e-6.
         {"light ambient", "", "", R"(, "ambient": [0.3, 0.2, 0.1])", "", R"(, "ambient": [0.3, 0.2, 0.1])", "", ""},
+        // GL_SPECULAR of the light ≠ GL_DIFFUSE (6): a coloured highlight.
+        // Measured: Gouraud 4.5e-6, Phong 6.0e-6.
+        {.name = "light specular colour", .light = R"(, "specular": [1.5, 3, 4.5])",
+         .gl_light = R"(, "specular": [1.5, 3, 4.5])"},
+        // GL_EMISSION: added to the lit colour, clamped with it at the
+        // vertices (the highlight pushes sums past 1 there).
+        // Measured: Gouraud 4.5e-6, Phong 6.0e-6.
+        {.name = "material emission", .material = R"(, "emission": [0.3, 0.1, 0.5])",
+         .gl_material = R"(, "emission": [0.3, 0.1, 0.5])"},
+        // A GL_BACK material with GL_LIGHT_MODEL_TWO_SIDE: the backdrop's back
+        // side (the side the camera sees) has its own colours and shininess.
+        // Measured: Gouraud 4.5e-6, Phong 6.0e-6.
+        {.name = "back material, two-sided",
+         .gl_top = R"("back_material": {"ambient": [0.1, 0.3, 0.6], "diffuse": [0.2, 0.6, 0.9], "specular": [0.9, 0.7, 0.2], "emission": [0.05, 0, 0.1], "shininess": 8}, )",
+         .materials = R"(, "b": {"ambient": [0.1, 0.3, 0.6], "diffuse": [0.2, 0.6, 0.9], "specular": [0.9, 0.7, 0.2], "emission": [0.05, 0, 0.1], "shininess": 8, "highlight": "blinn"})",
+         .backdrop = R"(, "two_sided": true, "back_material": "b")"},
+        // One-sided (TWO_SIDE off): GL lights the back with the front material
+        // and the normal as given; the back material is unused.
+        // Measured: Gouraud 4.5e-6, Phong 6.0e-6.
+        {.name = "back material, one-sided",
+         .gl_top = R"("back_material": {"ambient": [0.1, 0.3, 0.6], "diffuse": [0.2, 0.6, 0.9], "specular": [0.9, 0.7, 0.2], "shininess": 8}, )",
+         .materials = R"(, "b": {"ambient": [0.1, 0.3, 0.6], "diffuse": [0.2, 0.6, 0.9], "specular": [0.9, 0.7, 0.2], "shininess": 8, "highlight": "blinn"})",
+         .objects = R"(, "two_sided": false)", .backdrop = R"(, "back_material": "b")",
+         .gl_flags = R"("two_sided": false, "clamp_vertex_colors": true)"},
+        // GL_SEPARATE_SPECULAR_COLOR: the specular sum clamped apart and added
+        // after; at the highlight the two sums reach past 1 together.
+        // Measured: Gouraud 4.5e-6.
+        {.name = "separate specular colour", .gl_top = R"("separate_specular": true, )", .modes = {"gouraud"},
+         .shading = R"(, "separate_specular": true)"},
+        // Flat shading without the vertex colour clamp (glClampColor
+        // GL_CLAMP_VERTEX_COLOR false): the provoking vertex's sum as it is.
+        // Measured: 1.1e-6 (the pixels within 1e-3 px of an edge left out).
+        {.name = "flat, unclamped", .modes = {"flat"}, .shading = R"(, "clamp_vertex_colors": false)",
+         .gl_flags = R"("two_sided": true, "clamp_vertex_colors": false)"},
+        // GL_NORMALIZE off, the backdrop's normals 0.6 to 1.4 long: n·l and
+        // n·h scale with |n| (and n·h passes 1). Phong renormalises per pixel
+        // in both. Measured: Gouraud 4.5e-6, Phong 6.0e-6.
+        {.name = "GL_NORMALIZE off", .gl_top = R"("normalize": false, )", .objects = R"(, "normalize": false)",
+         .backdrop_file = "backdrop_raw.obj"},
+        // Shininess 0: the highlight is rs·Is wherever n·l > 0, also where
+        // n·h ≤ 0 (measured in Mesa's fixed function, docs/conventions.md).
+        // Measured: Gouraud 4.5e-6, Phong 6.0e-6.
+        {.name = "shininess 0", .shininess = 0},
     };
     TempDir dir;
     write_text(dir / "ground.obj", ground_obj());
     write_text(dir / "backdrop.obj", backdrop_obj());
+    write_text(dir / "backdrop_raw.obj", backdrop_obj(true));
     for (const GlState& st : states)
-        for (const std::string mode : {"gouraud", "phong"}) {
+        for (const std::string& mode : st.modes) {
             const Scene s = scene_from_json(glanz_scene(mode, st), {}, dir.path());
             write_text(dir / "gl.json", gl_input(s, mode, st));
             const fs::path out = dir / "gl.exr";
@@ -326,7 +383,10 @@ TEST(GlReference, FixedFunctionStatesMatchOpenGL) {
             const std::vector<float> ref = read_rgb(out, width, height);
             ASSERT_FALSE(ref.empty());
             const Film g = render_scene(s);
-            const Agreement a = compare(g, ref, s.image.background, std::vector<char>(std::size_t(width) * height, 0));
+            // As in FlatGouraudPhongMatchOpenGL: flat colours jump at edges.
+            const std::vector<char> excuse =
+                mode == "flat" ? near_edges(s, 1e-3) : std::vector<char>(std::size_t(width) * height, 0);
+            const Agreement a = compare(g, ref, s.image.background, excuse);
             std::cout << "[ gl_reference ] " << st.name << ", " << mode << ": " << a.compared
                       << " interior pixels, max |diff| " << a.max_diff << " at pixel (" << a.worst_x << ", "
                       << a.worst_y << "), " << a.within << " within 1.5/255\n";

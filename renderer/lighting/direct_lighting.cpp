@@ -22,8 +22,21 @@ struct LightLanes {
     float distance[W];
     float factor[W];  // the falloff and spot factor the intensity carries
     ChannelLanes<N> intensity;
+    ChannelLanes<N> specular;  // the highlight's colour with the same factor, where the light has its own (RGB)
     int ok[W];
 };
+
+// A light with a specular colour of its own (GL_SPECULAR ≠ GL_DIFFUSE):
+// that colour times each lane's factor. RGB only (the loader's rule).
+template <class L, int N>
+bool specular_lanes(const L& light, LightLanes<N>& out) {
+    if constexpr (N == 3 && requires { light.specular; }) {
+        if (!light.specular) return false;
+        for (int i = 0; i < W; ++i) out.specular.set(i, to_channels(saturate_finite(*light.specular * out.factor[i])));
+        return true;
+    }
+    return false;
+}
 
 // The intensities of a spectral frame: the light's spectrum at every lane's
 // wavelengths times the lane's factor, in one loop over the lanes.
@@ -81,38 +94,73 @@ void lane_cosines(const ShadeLanesN<N>& s, const LightLanes<N>& ll, const vec3& 
     }
 }
 
+// Whether OpenGL would attenuate the light (kc, kl, kq other than 1, 0, 0,
+// or a spot cone): Mesa's rule for shininess 0 depends on it (eval_lobe).
+inline bool attenuated_falloff(const Falloff& f) {
+    return f.kind == Falloff::Kind::inverse_square ||
+           (f.kind == Falloff::Kind::polynomial && (f.kc != 1 || f.kl != 0 || f.kq != 0));
+}
+inline bool attenuated_in_opengl(const PointLight& l) { return attenuated_falloff(l.falloff); }
+inline bool attenuated_in_opengl(const SpotLight&) { return true; }
+inline bool attenuated_in_opengl(const GoniometricLight& l) { return attenuated_falloff(l.falloff); }
+inline bool attenuated_in_opengl(const DirectionalLight&) { return false; }
+
 // One light's terms at the active points, with its shadow rays as one
 // packet. Templated on the light type so that the lane loops have no type
 // dispatch in them; each loop does one step for all lanes, with selects
 // instead of branches where it can, so that it becomes SIMD code.
+// With `secondary`, the highlight goes there and the rest to `out`
+// (GL_SEPARATE_SPECULAR_COLOR); else both to `out`.
 template <class L, int N>
 void add_light(const LightingContext& ctx, const L& light, int source, const vec3* half, const ShadeLanesN<N>& s,
-               bool shadows, ChannelLanes<N>& out, Channels<N>* share, LightingCounts& counts) {
+               bool shadows, ChannelLanes<N>& out, Channels<N>* share, LightingCounts& counts,
+               ChannelLanes<N>* secondary) {
     LightLanes<N> ll;
     sample_lanes(light, source, s, ll);
+    const bool own_specular = specular_lanes(light, ll);
 
     float ndotl[W], cosine[W];
     if (half) lane_cosines<true>(s, ll, *half, ndotl, cosine);
     else lane_cosines<false>(s, ll, vec3(0.f), ndotl, cosine);
     // The power, one lane at a time: only where a highlight can show.
     float spec[W];
-    for (int i = 0; i < W; ++i) spec[i] = eval_lobe(ndotl[i], cosine[i], s.shininess[i], s.has_specular[i] != 0);
+    const bool attenuated = attenuated_in_opengl(light);
+    for (int i = 0; i < W; ++i)
+        spec[i] = eval_lobe(ndotl[i], cosine[i], s.shininess[i], s.has_specular[i] != 0, s.raw_normal[i] == 0, attenuated);
     for (int i = 0; i < W; ++i) counts.highlights += std::uint64_t((s.has_specular[i] != 0) & (ndotl[i] > 0.f));
 
     // The term per channel (without a highlight rs is 0 and adds an exact 0).
-    ChannelLanes<N> term;
-    for (int c = 0; c < N; ++c)
-        for (int i = 0; i < W; ++i)
-            term.c[c][i] = eval_term(s.diffuse.c[c][i], s.specular.c[c][i], ndotl[i], spec[i], ll.intensity.c[c][i]);
+    // The highlight's part apart where it is summed apart, or lit by its own
+    // colour; `hi` then holds it and `term` the rest.
+    ChannelLanes<N> term, hi;
+    const ChannelLanes<N>& is = own_specular ? ll.specular : ll.intensity;
+    if (secondary) {
+        for (int c = 0; c < N; ++c)
+            for (int i = 0; i < W; ++i) {
+                term.c[c][i] = eval_diffuse_term(s.diffuse.c[c][i], ndotl[i], ll.intensity.c[c][i]);
+                hi.c[c][i] = eval_specular_term(s.specular.c[c][i], ndotl[i], spec[i], is.c[c][i]);
+            }
+    } else if (own_specular) {
+        for (int c = 0; c < N; ++c)
+            for (int i = 0; i < W; ++i)
+                term.c[c][i] = eval_term(s.diffuse.c[c][i], s.specular.c[c][i], ndotl[i], spec[i],
+                                         ll.intensity.c[c][i], is.c[c][i]);
+    } else {
+        for (int c = 0; c < N; ++c)
+            for (int i = 0; i < W; ++i)
+                term.c[c][i] = eval_term(s.diffuse.c[c][i], s.specular.c[c][i], ndotl[i], spec[i], ll.intensity.c[c][i]);
+    }
 
     if (shadows && light.shadows) {
         ShadowPacket packet;
         for (int i = 0; i < W; ++i) {
             const vec3 l = ll.l[i], ng = s.ng[i];
             bool nonzero = false;
-            for (int c = 0; c < N; ++c) nonzero |= term.c[c][i] != 0.f;
+            for (int c = 0; c < N; ++c) nonzero |= term.c[c][i] != 0.f || (secondary && hi.c[c][i] != 0.f);
             const bool behind = blocked_by_surface(ng, l, s.lifted[i] != 0);
             for (int c = 0; c < N; ++c) term.c[c][i] = behind ? 0.f : term.c[c][i];
+            if (secondary)
+                for (int c = 0; c < N; ++c) hi.c[c][i] = behind ? 0.f : hi.c[c][i];
             const vec3 o = shadow_origin(s.p_shadow[i], s.p_error[i], ng, l);
             packet.set(i, nonzero & !behind, o, segment_to_light(s.p[i], l, ll.distance[i], o));
         }
@@ -122,6 +170,9 @@ void add_light(const LightingContext& ctx, const L& light, int source, const vec
             for (int i = 0; i < W; ++i) blocked[i] = packet.blocked(i);
             for (int c = 0; c < N; ++c)
                 for (int i = 0; i < W; ++i) term.c[c][i] = blocked[i] ? 0.f : term.c[c][i];
+            if (secondary)
+                for (int c = 0; c < N; ++c)
+                    for (int i = 0; i < W; ++i) hi.c[c][i] = blocked[i] ? 0.f : hi.c[c][i];
         }
     }
     // The light's own ambient term (GL_AMBIENT of a light): ra·Ia_j, with the
@@ -139,8 +190,11 @@ void add_light(const LightingContext& ctx, const L& light, int source, const vec
     // become NaN here; eval_lighting saturates the sums once.
     for (int c = 0; c < N; ++c)
         for (int i = 0; i < W; ++i) out.c[c][i] += term.c[c][i];
+    if (secondary)
+        for (int c = 0; c < N; ++c)
+            for (int i = 0; i < W; ++i) secondary->c[c][i] += hi.c[c][i];
     if (share)
-        for (int i = 0; i < W; ++i) share[i] = saturate_finite(term[i]);
+        for (int i = 0; i < W; ++i) share[i] = saturate_finite(secondary ? term[i] + hi[i] : term[i]);
 }
 
 }  // namespace
@@ -155,29 +209,37 @@ std::vector<vec3> make_constant_half_vectors(const std::vector<Light>& lights, c
 
 template <int N>
 void eval_lighting_own_view(const LightingContext& ctx, const ShadeLanesN<N>& s, bool shadows, ChannelLanes<N>& out,
-                            Channels<N>* per_light, LightingCounts& counts);
+                            Channels<N>* per_light, LightingCounts& counts, ChannelLanes<N>* secondary);
 
 template <int N>
 void eval_lighting(const LightingContext& ctx, const ShadeLanesN<N>& s, bool shadows, ChannelLanes<N>& out,
-                   std::type_identity_t<Channels<N>>* per_light, LightingCounts& counts) {
-    if (ctx.view == LightingContext::View::own) return eval_lighting_own_view(ctx, s, shadows, out, per_light, counts);
+                   std::type_identity_t<Channels<N>>* per_light, LightingCounts& counts,
+                   std::type_identity_t<ChannelLanes<N>>* secondary) {
+    if (ctx.view == LightingContext::View::own)
+        return eval_lighting_own_view(ctx, s, shadows, out, per_light, counts, secondary);
     // Another viewer than the points': a copy of the lanes with its e, so that
     // every term below (point, spot and area lights alike) sees the same one.
     ShadeLanesN<N> v = s;
     for (int i = 0; i < W; ++i)
         v.e.set(i, ctx.view == LightingContext::View::infinite ? ctx.view_axis
                                                                 : normalize_or(ctx.view_eye - s.p[i], ctx.view_axis));
-    eval_lighting_own_view(ctx, v, shadows, out, per_light, counts);
+    eval_lighting_own_view(ctx, v, shadows, out, per_light, counts, secondary);
 }
 
 template <int N>
 void eval_lighting_own_view(const LightingContext& ctx, const ShadeLanesN<N>& s, bool shadows, ChannelLanes<N>& out,
-                            Channels<N>* per_light, LightingCounts& counts) {
+                            Channels<N>* per_light, LightingCounts& counts, ChannelLanes<N>* secondary) {
+    if (secondary)
+        for (int c = 0; c < N; ++c)
+            for (int i = 0; i < W; ++i) secondary->c[c][i] = 0.f;
     if constexpr (N == 3) {
         // Lane by lane, the channels inside: each lane's Ia is taken once.
+        // The material's emission (GL_EMISSION) starts the sum: no light
+        // scales or shadows it.
         for (int i = 0; i < W; ++i) {
             const Channels<N> ia = light_channels(ctx.ambient, ambient_source, 1.f, s, i);
-            for (int c = 0; c < N; ++c) out.c[c][i] = s.active[i] ? s.ambient.c[c][i] * ia.c[c] : 0.f;
+            for (int c = 0; c < N; ++c)
+                out.c[c][i] = s.active[i] ? s.emission.c[c][i] + s.ambient.c[c][i] * ia.c[c] : 0.f;
         }
     } else {
         // Ia at every lane's wavelengths, then ra · Ia.
@@ -218,7 +280,7 @@ void eval_lighting_own_view(const LightingContext& ctx, const ShadeLanesN<N>& s,
                 } else {
                     const vec3* half = nullptr;
                     if (j < ctx.constant_half.size() && ctx.constant_half[j] != vec3(0.f)) half = &ctx.constant_half[j];
-                    add_light(ctx, light, int(j), half, s, shadows, out, share, counts);
+                    add_light(ctx, light, int(j), half, s, shadows, out, share, counts, secondary);
                 }
             },
             lights[j]);
@@ -227,27 +289,34 @@ void eval_lighting_own_view(const LightingContext& ctx, const ShadeLanesN<N>& s,
     // stay finite (and a later 0·inf must not make a NaN).
     for (int c = 0; c < N; ++c)
         for (int i = 0; i < W; ++i) out.c[c][i] = saturate_finite(out.c[c][i]);
+    if (secondary)
+        for (int c = 0; c < N; ++c)
+            for (int i = 0; i < W; ++i) secondary->c[c][i] = saturate_finite(secondary->c[c][i]);
 }
 
 template <int N>
 void eval_lighting(const LightingContext& ctx, const ShadePoint* pts, const bool* active, bool shadows,
-                   Channels<N>* out, std::type_identity_t<Channels<N>>* per_light, LightingCounts& counts) {
+                   Channels<N>* out, std::type_identity_t<Channels<N>>* per_light, LightingCounts& counts,
+                   std::type_identity_t<Channels<N>>* secondary) {
     ShadeLanesN<N> s;
     clear_lanes(s);
     for (int i = 0; i < W; ++i)
         if (active[i]) set_lane(s, i, pts[i], ctx.specular);
-    ChannelLanes<N> c;
-    eval_lighting(ctx, s, shadows, c, per_light, counts);
+    ChannelLanes<N> c, sec;
+    eval_lighting(ctx, s, shadows, c, per_light, counts, secondary ? &sec : nullptr);
     for (int i = 0; i < W; ++i)
-        if (active[i]) out[i] = c[i];
+        if (active[i]) {
+            out[i] = c[i];
+            if (secondary) secondary[i] = sec[i];
+        }
 }
 
 #define GLANZ_INSTANTIATE(N)                                                                                 \
     template void eval_lighting<N>(const LightingContext&, const ShadeLanesN<N>&, bool, ChannelLanes<N>&,     \
-                                   Channels<N>*, LightingCounts&);
+                                   Channels<N>*, LightingCounts&, ChannelLanes<N>*);
 GLANZ_FOR_CHANNEL_COUNTS(GLANZ_INSTANTIATE)
 #undef GLANZ_INSTANTIATE
 template void eval_lighting<3>(const LightingContext&, const ShadePoint*, const bool*, bool, Channels<3>*,
-                               Channels<3>*, LightingCounts&);
+                               Channels<3>*, LightingCounts&, Channels<3>*);
 
 }  // namespace glanz

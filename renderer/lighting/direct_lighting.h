@@ -70,17 +70,22 @@ using ColorLanes = ChannelLanes<3>;
 // out[i] receives the total; when per_light is not null,
 // per_light[j·packet_width + i] gets light j's share (the ambient light's
 // share is ra·Ia). `shadows` false skips visibility (as a rasterizer does).
-// Adds what it did to `counts`. Instantiated for N = 3 (RGB); N is taken
-// from `out` (per_light may be a plain nullptr). The lanes version is
+// Adds what it did to `counts`. With `secondary`, the point-like lights'
+// highlights go there and the rest (emission, ambient, diffuse, area
+// lights) to `out`: OpenGL's GL_SEPARATE_SPECULAR_COLOR, for vertex colours
+// that are clamped apart. Instantiated for N = 3 (RGB); N is taken from
+// `out` (per_light may be a plain nullptr). The lanes version is
 // instantiated for every GLANZ_FOR_CHANNEL_COUNTS.
 template <int N>
 void eval_lighting(const LightingContext& ctx, const ShadePoint* points, const bool* active, bool shadows,
-                   Channels<N>* out, std::type_identity_t<Channels<N>>* per_light, LightingCounts& counts);
+                   Channels<N>* out, std::type_identity_t<Channels<N>>* per_light, LightingCounts& counts,
+                   std::type_identity_t<Channels<N>>* secondary = nullptr);
 
 // The same at the active lanes of a packet laid out as arrays, which is how
 // the render loop hands over its hits; the inactive lanes of `out` get 0.
 template <int N>
 void eval_lighting(const LightingContext& ctx, const ShadeLanesN<N>& lanes, bool shadows, ChannelLanes<N>& out,
-                   std::type_identity_t<Channels<N>>* per_light, LightingCounts& counts);
+                   std::type_identity_t<Channels<N>>* per_light, LightingCounts& counts,
+                   std::type_identity_t<ChannelLanes<N>>* secondary = nullptr);
 
 }  // namespace glanz

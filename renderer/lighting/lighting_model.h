@@ -15,18 +15,23 @@
 #include "core/math.h"
 #include "scene/material.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace glanz {
 
 // max(0, x)^p that is finite and in [0, 1] for every p ≥ 0 and every x,
-// including x = ±0, x = 1 ± 1 ulp and NaN-free inputs at huge p.
+// including x = ±0, x = 1 ± 1 ulp and NaN-free inputs at huge p. `unit`
+// false: the cosine comes from a normal of any length (a mesh with
+// "normalize": false, as OpenGL with GL_NORMALIZE off), so x > 1 is real
+// and gives x^p, saturated at the largest float.
 template <class T>
-T lobe_power(T x, T p) {
-    if (!(x > T(0))) return T(0);  // outside the lobe (also catches −0)
-    if (x >= T(1)) return T(1);    // 1 + ulp from rounding is still the peak
+T lobe_power(T x, T p, bool unit = true) {
+    if (!(x > T(0))) return T(0);        // outside the lobe (also catches −0)
+    if (unit && x >= T(1)) return T(1);  // 1 + ulp from rounding is still the peak
     if (p == T(0)) return T(1);
-    return std::pow(x, p);
+    return std::min(std::pow(x, p), std::numeric_limits<T>::max());
 }
 
 // The unit half vector of l and e, or false when l = −e (no half vector: the
@@ -61,10 +66,16 @@ auto highlight_cosine(bool blinn, const V& n, const V& l, const V& e) {
 }
 
 // The weight of rs: the lobe, where the light is in front (n·l > 0) and
-// the surface has a highlight at all.
+// the surface has a highlight at all. A shininess of 0 follows Mesa's fixed
+// function (docs/conventions.md, "Agreement with OpenGL"): 1 wherever
+// n·l > 0, whatever the cosine (OpenGL's max(0, n·h)^0 with 0^0 = 1), except
+// for a light with distance or spot attenuation (`attenuated`), where Mesa
+// raises n·l to the power n·l instead, (n·l)^(n·l) in [0.69, 1].
 template <class T>
-T eval_lobe(T ndotl, T cosine, T shininess, bool specular) {
-    return specular && ndotl > T(0) ? lobe_power(cosine, shininess) : T(0);
+T eval_lobe(T ndotl, T cosine, T shininess, bool specular, bool unit = true, bool attenuated = false) {
+    if (!(specular && ndotl > T(0))) return T(0);
+    if (shininess == T(0)) return attenuated ? std::pow(ndotl, ndotl) : T(1);
+    return lobe_power(cosine, shininess, unit);
 }
 
 // The weight of rd: max(0, n·l).
@@ -79,6 +90,23 @@ T eval_diffuse_weight(T ndotl) {
 template <class T>
 T eval_term(T rd, T rs, T ndotl, T spec, T intensity) {
     return ndotl > T(0) ? (rd * ndotl + rs * spec) * intensity : T(0);
+}
+
+// The two parts of the term where the light's diffuse and specular colours
+// differ (OpenGL's GL_DIFFUSE and GL_SPECULAR of a light): rd·n·l·Id and
+// rs·spec·Is, each exactly 0 where the light is behind. Kept apart where the
+// specular sum is clamped on its own (GL_SEPARATE_SPECULAR_COLOR).
+template <class T>
+T eval_diffuse_term(T rd, T ndotl, T diffuse) {
+    return ndotl > T(0) ? rd * ndotl * diffuse : T(0);
+}
+template <class T>
+T eval_specular_term(T rs, T ndotl, T spec, T specular) {
+    return ndotl > T(0) ? rs * spec * specular : T(0);
+}
+template <class T>
+T eval_term(T rd, T rs, T ndotl, T spec, T diffuse, T specular) {
+    return eval_diffuse_term(rd, ndotl, diffuse) + eval_specular_term(rs, ndotl, spec, specular);
 }
 
 inline Color eval_term(const Color& rd, const Color& rs, float ndotl, float spec, const Color& intensity) {

@@ -73,6 +73,7 @@ using Lanes = typename LanesOf<T>::type;
 template <int N>
 struct LaneMaterials {
     ChannelLanes<N> ambient{}, diffuse{}, specular{};  // ra, rd and rs of each lane's material
+    ChannelLanes<N> emission{};  // GL_EMISSION (RGB only: 0 in a spectral frame)
     std::array<float, packet_width> shininess{};
     std::array<int, packet_width> active{};
     std::array<int, packet_width> blinn{};         // Blinn-Phong highlight, else Phong
@@ -140,6 +141,7 @@ void set_lane_material(ShadeLanesN<N>& s, int i, const Material& m, bool specula
         }
         return;
     }
+    if constexpr (N == 3) s.emission.set(i, to_channels(m.emission));
     s.ambient.set(i, material_channels(m, m.ambient, MaterialTerm::ambient, s, i));
     s.diffuse.set(i, material_channels(m, m.diffuse, MaterialTerm::diffuse, s, i));
     s.specular.set(i, s.has_specular[i] ? material_channels(m, m.specular, MaterialTerm::specular, s, i)

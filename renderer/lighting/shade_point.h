@@ -24,6 +24,7 @@ struct ShadeFields {
     Slot<vec3> p_shadow{};  // where shadow rays start (p, or p lifted by the terminator offset)
     Slot<int> lifted{};     // p_shadow is lifted: let the shadow ray, not ng, decide the light's side
     Slot<int> back{};       // the viewer sees the surface's back side
+    Slot<int> raw_normal{}; // n is not unit (a file's normals kept as given): no cap on the highlight's cosine
     Slot<const Material*> material{};
     // Which pixel (or vertex) and sample this point is: the seed of area-light
     // sampling, so random numbers depend on these alone.
@@ -41,6 +42,7 @@ void zip_fields(A& a, B& b, F&& f) {
     f(a.p_shadow, b.p_shadow);
     f(a.lifted, b.lifted);
     f(a.back, b.back);
+    f(a.raw_normal, b.raw_normal);
     f(a.material, b.material);
     f(a.pixel, b.pixel);
     f(a.sample, b.sample);

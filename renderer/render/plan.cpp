@@ -188,6 +188,7 @@ std::string describe(const Scene& s, const Plan& p) {
            : s.triangles == TriangleTest::watertight ? "watertight (glanz's test: watertight at edges and vertices)"
                                                      : "fast (Embree's fast test: not watertight)")
        << "\n"
+       << "conventions: " << s.conventions << "\n"
        << "shadows:    " << yes(p.shadows) << "\n"
        << "specular:   " << yes(p.specular) << "\n"
        << "lighting:   " << (p.per_pixel_lighting ? "per pixel (Phong, exact)" : "")

@@ -6,6 +6,7 @@
 #include "scene/ies.h"
 
 #include <memory>
+#include <optional>
 
 #include <variant>
 
@@ -24,12 +25,16 @@ struct AmbientLight {
 // `ambient` on point, directional and spot lights is the light's own ambient
 // colour (OpenGL's GL_AMBIENT of a light): ra·ambient, scaled by the falloff
 // and the spot factor as the intensity is, but lit from every side.
+// `specular`, where set, is the colour of the highlight (GL_SPECULAR), the
+// intensity then lighting only the diffuse term (GL_DIFFUSE); unset, the
+// intensity lights both.
 struct PointLight {
     vec3 position{0.f};
     Color intensity{1.f};
     Falloff falloff;
     bool shadows = true;
     Color ambient{0.f};
+    std::optional<Color> specular;
 };
 
 struct DirectionalLight {
@@ -37,6 +42,7 @@ struct DirectionalLight {
     Color intensity{1.f};
     bool shadows = true;
     Color ambient{0.f};
+    std::optional<Color> specular;
 };
 
 // The lecture's spot law: 0 where cos α < cos Θ, I·cosⁿα inside the cone.
@@ -49,6 +55,7 @@ struct SpotLight {
     Falloff falloff;
     bool shadows = true;
     Color ambient{0.f};
+    std::optional<Color> specular;
 };
 
 // A goniometric light: its intensity per direction comes from a measured

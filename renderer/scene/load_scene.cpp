@@ -1,6 +1,7 @@
 #include "scene/load_scene.h"
 
 #include "core/text_file.h"
+#include "scene/conventions.h"
 #include "scene/json_text.h"
 #include "scene/mesh_import.h"
 #include "scene/normals.h"
@@ -145,7 +146,15 @@ Shading read_shading(const Field& f) {
     if (auto v = option("flat_at", ShadingAlgorithm::flat, "flat")) s.flat_at = FlatAt(v->choice({"last", "first", "centroid"}));
     if (auto v = option("interpolation", ShadingAlgorithm::gouraud, "Gouraud"))
         s.interpolation = Interpolation(v->choice({"perspective", "screen"}));
-    if (auto v = option("clamp_vertex_colors", ShadingAlgorithm::gouraud, "Gouraud")) s.clamp_vertex_colors = v->boolean();
+    // Vertex colours: flat at its provoking vertex and Gouraud.
+    auto vertex_option = [&](const char* key) -> std::optional<Field> {
+        if (!o.has(key)) return std::nullopt;
+        Field v = o[key];
+        if (s.algorithm == ShadingAlgorithm::phong) v.fail("is an option of flat and Gouraud shading");
+        return v;
+    };
+    if (auto v = vertex_option("clamp_vertex_colors")) s.clamp_vertex_colors = v->boolean();
+    if (auto v = vertex_option("separate_specular")) s.separate_specular = v->boolean();
     if (auto v = option("vertex_shadows", ShadingAlgorithm::gouraud, "Gouraud")) s.vertex_shadows = v->boolean();
     if (auto v = option("normalize", ShadingAlgorithm::phong, "Phong")) s.normalize = v->boolean();
     o.finish();
@@ -172,6 +181,12 @@ Material read_material(Object o, const std::string& name, const ColorReader& cr)
     m.ambient = ambient.rgb;
     m.specular = specular.rgb;
     if (cr.spectral) cr.spectral->materials.push_back({ambient.spectrum, diffuse.spectrum, specular.spectrum});
+    if (o.has("emission")) {
+        // GL_EMISSION. RGB only: a spectral frame has tables for ra, rd, rs.
+        Field f = o["emission"];
+        m.emission = cr.read(f, SpectrumRole::emission).rgb;
+        if (cr.spectral && !is_black(m.emission)) f.fail("a material's emission is not available in spectral mode");
+    }
     if (o.has("shininess")) m.shininess = float(o["shininess"].number(0, 1e7));
     if (o.has("highlight")) m.highlight = Highlight(o["highlight"].choice({"phong", "blinn"}));
     o.finish();
@@ -279,6 +294,14 @@ Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible,
         if (cr.spectral) f.fail("a light's ambient colour is not available in spectral mode");
         return cr.read(f, SpectrumRole::emission).rgb;
     };
+    // GL_SPECULAR of a light, where it differs from GL_DIFFUSE (the
+    // intensity). RGB only, as `ambient`.
+    auto specular = [&]() -> std::optional<Color> {
+        if (!o.has("specular")) return std::nullopt;
+        Field f = o["specular"];
+        if (cr.spectral) f.fail("a light's specular colour is not available in spectral mode");
+        return cr.read(f, SpectrumRole::emission).rgb;
+    };
     Light light;
     if (type == "ambient") {
         (void)o["intensity"];  // required
@@ -288,6 +311,7 @@ Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible,
         l.position = position();
         l.intensity = intensity(Color(1.f));
         l.ambient = ambient();
+        l.specular = specular();
         l.falloff = falloff();
         l.shadows = shadows();
         light = l;
@@ -296,6 +320,7 @@ Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible,
         l.direction = o["direction"].direction();
         l.intensity = intensity(Color(1.f));
         l.ambient = ambient();
+        l.specular = specular();
         l.shadows = shadows();
         light = l;
     } else if (type == "spot") {
@@ -309,6 +334,7 @@ Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible,
         l.exponent = o.has("exponent") ? float(o["exponent"].number(0, 1e6)) : 0.f;
         l.intensity = intensity(Color(1.f));
         l.ambient = ambient();
+        l.specular = specular();
         l.falloff = falloff();
         l.shadows = shadows();
         light = l;
@@ -356,6 +382,8 @@ struct ObjectCommon {
     std::optional<bool> terminator_offset;  // absent: terminator_offset_by_default
     std::optional<Shading> shading;
     std::optional<int> material;
+    std::optional<int> back_material;
+    bool normalize = true;
 };
 
 ObjectCommon read_common(Object& o, const std::map<std::string, int>& materials) {
@@ -379,8 +407,8 @@ ObjectCommon read_common(Object& o, const std::map<std::string, int>& materials)
     if (o.has("two_sided")) c.two_sided = o["two_sided"].boolean();
     if (o.has("terminator")) c.terminator_offset = o["terminator"].choice({"none", "offset"}) == 1;
     if (o.has("shading")) c.shading = read_shading(o["shading"]);
-    if (o.has("material")) {
-        Field f = o["material"];
+    auto material = [&](const char* key) {
+        Field f = o[key];
         const std::string name = f.string();
         const auto it = materials.find(name);
         if (it == materials.end()) {
@@ -388,8 +416,11 @@ ObjectCommon read_common(Object& o, const std::map<std::string, int>& materials)
             for (const auto& [n, i] : materials) known += (known.empty() ? "" : ", ") + n;
             f.fail("unknown material \"" + name + "\" (defined: " + (known.empty() ? "none" : known) + ")");
         }
-        c.material = it->second;
-    }
+        return it->second;
+    };
+    if (o.has("material")) c.material = material("material");
+    if (o.has("back_material")) c.back_material = material("back_material");
+    if (o.has("normalize")) c.normalize = o["normalize"].boolean();
     return c;
 }
 
@@ -449,12 +480,14 @@ struct Loader {
     std::size_t triangles = 0;  // so far, against max_triangles
     std::set<std::string> warned_textures;  // mesh files whose texture maps were warned about
     bool warned_exact_shading = false;
+    Json default_material_keys = Json::object();  // the conventions preset's material defaults
 
+    // The material of objects without one: glanz's defaults, or the
+    // conventions preset's (read in RGB; a spectral frame upsamples it).
     int fallback_material() {
         if (default_material < 0) {
             default_material = int(scene.materials.size());
-            Material m;
-            m.name = "(default)";
+            Material m = read_material(Object(Field{default_material_keys, "conventions", file}), "(default)", ColorReader{});
             scene.materials.push_back(m);
         }
         return default_material;
@@ -500,9 +533,11 @@ struct Loader {
     void add_mesh(Mesh m, const ObjectCommon& c, int material, bool has_file_normals, bool smooth_shape,
                   const std::string& where, bool counted = false, const vec3& anchor = vec3(0.f)) {
         if (!counted) count_triangles(m.triangles.size(), where);
+        m.normalize = c.normalize;
         apply_matrix(m, placement(c.transform, anchor));
         set_normal_recipe(m, c, has_file_normals, smooth_shape, where, scene.warnings);
         m.material = material;
+        m.back_material = c.back_material.value_or(-1);
         m.object = scene.object_count;
         m.shading = c.shading.value_or(default_shading);
         scene.meshes.push_back(std::move(m));
@@ -541,6 +576,9 @@ struct Loader {
         const std::string shape = o["shape"].string();
         ObjectCommon c = read_common(o, material_index);
         const int material = c.material.value_or(-1);
+        if (c.back_material && !c.two_sided)
+            scene.warnings.push_back(where + ": back_material is unused: the object is one-sided (GL_LIGHT_MODEL_TWO_SIDE "
+                                     "off lights the back with the front material)");
         if (shape == "sphere") {
             const vec3 center = o.has("center") ? o["center"].vector() : vec3(0.f);
             const float radius = o.has("radius") ? float(o["radius"].number(0, max_coordinate, true)) : 1.f;
@@ -567,6 +605,7 @@ struct Loader {
                 if (!is_finite(sp.center) || !(sp.radius > 0) || !std::isfinite(sp.radius))
                     o.self().fail("the transformed sphere is out of range");
                 sp.material = material >= 0 ? material : fallback_material();
+                sp.back_material = c.back_material.value_or(-1);
                 sp.object = scene.object_count;
                 sp.two_sided = c.two_sided;
                 scene.spheres.push_back(sp);
@@ -673,9 +712,13 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
         // checked by the parser, so it came from an override.
         throw InputError(label + ": a --set override contains text that is not valid UTF-8");
     }
+    // The preset's defaults go into the JSON itself, where it has no value.
+    const Json preset = apply_conventions(j, label, scene.conventions);
     Loader ld{label, base_dir, scene, {}, {}, -1, MeshImportCache(options.mesh_import), options.max_triangles};
+    if (preset.contains("materials")) ld.default_material_keys = preset["materials"];
     Object top(Field{j, "", label});
     if (top.has("description")) (void)top["description"].string();
+    if (top.has("conventions")) (void)top["conventions"].string();
     // The colour mode first: it decides how every colour below is read.
     std::optional<SpectralScene> spectral;
     if (top.has("color")) spectral = read_color_mode(top["color"]);
@@ -732,8 +775,14 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
     prepare(scene, {options.max_triangles});
 
     std::vector<bool> used(scene.materials.size(), false);
-    for (const Mesh& m : scene.meshes) used[m.material] = true;
-    for (const Sphere& s : scene.spheres) used[s.material] = true;
+    for (const Mesh& m : scene.meshes) {
+        used[m.material] = true;
+        if (m.back_material >= 0) used[m.back_material] = true;
+    }
+    for (const Sphere& s : scene.spheres) {
+        used[s.material] = true;
+        if (s.back_material >= 0) used[s.back_material] = true;
+    }
     for (std::size_t i = 0; i < used.size(); ++i)
         if (!used[i]) scene.warnings.push_back(label + ": materials." + scene.materials[i].name + ": defined but not used");
     return scene;

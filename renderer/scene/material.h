@@ -13,6 +13,7 @@ struct Material {
     Color ambient{0.8f};   // ra
     Color diffuse{0.8f};   // rd
     Color specular{0.f};   // rs
+    Color emission{0.f};   // OpenGL's GL_EMISSION: added to the lit colour, lit by nothing
     float shininess = 32;  // p (Phong) or q (Blinn-Phong)
     Highlight highlight = Highlight::phong;
 };

@@ -170,7 +170,9 @@ std::size_t repair_normals(Mesh& m) {
     if (bad == 0)
         for (const vec3& n : m.normals) bad += usable(n) ? 0 : 1;
     // Normals that are unit already stay bit for bit as the file gave them.
-    auto unit = [](const vec3& n) {
+    // A mesh that keeps its normals' lengths (GL_NORMALIZE off) keeps them as given.
+    auto unit = [&m](const vec3& n) {
+        if (!m.normalize) return n;
         const float l2 = glm::dot(n, n);
         return std::abs(l2 - 1.f) < 4e-7f ? n : vec3(glm::normalize(dvec3(n)));
     };

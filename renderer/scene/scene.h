@@ -45,7 +45,10 @@ struct Shading {
     ShadingAlgorithm algorithm = ShadingAlgorithm::phong;
     FlatAt flat_at = FlatAt::last;
     Interpolation interpolation = Interpolation::perspective;
-    bool clamp_vertex_colors = true;
+    bool clamp_vertex_colors = true;  // flat at a vertex and Gouraud
+    // GL_LIGHT_MODEL_COLOR_CONTROL = GL_SEPARATE_SPECULAR_COLOR: a vertex's
+    // specular sum is clamped apart from the rest and added after.
+    bool separate_specular = false;
     bool vertex_shadows = false;
     bool normalize = true;
 };
@@ -70,9 +73,13 @@ struct Mesh {
     bool prepared = false;  // prepare() has made its normals
     std::string label;      // names it in messages ("scene.json: objects[2]"); empty: "meshes[i]"
     int material = 0;
+    int back_material = -1;  // lights the back side of a two-sided mesh (GL_BACK); −1: `material`
     int object = 0;  // index of the scene object it came from
     Shading shading;
     bool two_sided = true;
+    // false: the file's normals keep their length (OpenGL with GL_NORMALIZE
+    // off), and the dot products of the model scale with it.
+    bool normalize = true;
     // Shadow rays start from the point lifted onto the vertices' tangent
     // planes (Hanika 2021) instead of the flat triangle: smooth shadow
     // terminators on coarse meshes with smooth normals. The loader sets it
@@ -88,6 +95,7 @@ struct Sphere {
     vec3 center{0.f};
     float radius = 1;
     int material = 0;
+    int back_material = -1;  // as Mesh::back_material
     int object = 0;
     bool two_sided = true;
 };
@@ -111,6 +119,7 @@ struct Scene {
     ImageSettings image;
     OutputSettings output;
     TriangleTest triangles = TriangleTest::robust;
+    std::string conventions = "glanz";  // the preset of defaults (scene/conventions.h)
     std::vector<Material> materials;
     std::vector<Mesh> meshes;
     std::vector<Sphere> spheres;
@@ -129,6 +138,11 @@ struct Scene {
     // copies, so the passes of a spectral render copy only the RGB values.
     std::shared_ptr<const SpectralScene> spectral;
 };
+
+// The material that lights the side of a two-sided surface the viewer sees.
+inline int side_material(int material, int back_material, bool two_sided, bool back) {
+    return back && two_sided && back_material >= 0 ? back_material : material;
+}
 
 inline std::size_t triangle_count(const Scene& s) {
     std::size_t n = 0;

@@ -17,7 +17,9 @@ void apply_matrix(Mesh& m, const glm::dmat4& M) {
     // A translation keeps the normals as they are, unit or not.
     if (glm::dmat3(M) == glm::dmat3(1.0)) return;
     const glm::dmat3 N = glm::transpose(glm::inverse(glm::dmat3(M)));
-    for (vec3& n : m.normals) n = normalize_or(vec3(N * dvec3(n)), n);
+    // Without normalisation (GL_NORMALIZE off) the normals scale with the
+    // transform, as OpenGL's inverse transpose of the modelview scales them.
+    for (vec3& n : m.normals) n = m.normalize ? normalize_or(vec3(N * dvec3(n)), n) : vec3(N * dvec3(n));
     if (glm::determinant(glm::dmat3(M)) < 0)
         for (uvec3& tri : m.triangles) std::swap(tri.y, tri.z);
 }

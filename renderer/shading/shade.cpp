@@ -55,8 +55,9 @@ void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeL
         const Material* material = nullptr;
         if (!hits[i].mesh) {
             const Sphere& s = scene.spheres[rh.hit.primID[i]];
-            material = &scene.materials[s.material];
-            ShadePoint sp = shade_point_on_sphere(s, rh.ray.origin(i), d, rh.ray.tfar[i], *material);
+            ShadePoint sp = shade_point_on_sphere(s, rh.ray.origin(i), d, rh.ray.tfar[i], scene.materials[s.material]);
+            material = &scene.materials[side_material(s.material, s.back_material, s.two_sided, sp.back != 0)];
+            sp.material = material;
             sp.pixel = h.pixel[i];
             sp.sample = h.sample[i];
             set_lane(lanes, i, sp, specular);
@@ -64,7 +65,7 @@ void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeL
         } else {
             const Mesh& m = *hits[i].mesh;
             const int mi = int(&m - scene.meshes.data());
-            material = &scene.materials[m.material];
+            material = &scene.materials[side_material(m.material, m.back_material, m.two_sided, lanes.back[i] != 0)];
             set_lane_material(lanes, i, *material, specular);
             lanes.pixel[i] = h.pixel[i];
             lanes.sample[i] = h.sample[i];

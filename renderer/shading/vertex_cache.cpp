@@ -26,6 +26,7 @@ VertexCache::VertexCache(const Scene& scene, const LightingContext& ctx, const C
         MeshEntry& e = meshes_[mi];
         e.shadows = vertex_shadows(m, options.shadows);
         e.clamp = m.shading.clamp_vertex_colors;
+        e.separate_specular = m.shading.separate_specular;
         const std::size_t nv = m.positions.size();
         for (int s = 0; s < (m.two_sided ? 2 : 1); ++s) {
             Side& side = e.side[s];
@@ -71,7 +72,8 @@ ShadePoint vertex_point(const Scene& scene, const CameraFrame& camera, int mesh,
     sp.e = view_vector(camera, sp.p);
     sp.p_shadow = sp.p;
     sp.lifted = false;
-    sp.material = &scene.materials[m.material];
+    sp.raw_normal = !m.normalize;
+    sp.material = &scene.materials[side_material(m.material, m.back_material, m.two_sided, back)];
     sp.pixel = v;  // area lights sample per vertex, the same at every frame
     sp.sample = std::uint32_t(mesh);
     return sp;
@@ -87,12 +89,20 @@ void VertexCache::light(int mesh, unsigned v, int s) {
     bool active[packet_width] = {};
     active[0] = true;
     pts[0] = vertex_point(scene_, camera_, mesh, v, s == 1);
-    Channels<3> col[packet_width];
+    Channels<3> col[packet_width], spec[packet_width];
     std::vector<Channels<3>> shares(lights_ * packet_width);
     LightingCounts counts;
-    eval_lighting(ctx_, pts, active, e.shadows, col, lights_ ? shares.data() : nullptr, counts);
+    eval_lighting(ctx_, pts, active, e.shadows, col, lights_ ? shares.data() : nullptr, counts,
+                  e.separate_specular ? spec : nullptr);
     const Color c = to_color(col[0]);
-    e.side[s].color[v] = e.clamp ? clamp01(c) : c;
+    // With the specular colour apart, each colour is clamped on its own and
+    // the two are added: interpolating the sum is interpolating each.
+    if (e.separate_specular) {
+        const Color h = to_color(spec[0]);
+        e.side[s].color[v] = saturate_finite(e.clamp ? clamp01(c) + clamp01(h) : c + h);
+    } else {
+        e.side[s].color[v] = e.clamp ? clamp01(c) : c;
+    }
     for (std::size_t j = 0; j < lights_; ++j) e.side[s].shares[v * lights_ + j] = to_color(shares[j * packet_width]);
     ++evaluations_;
     if (counts.shadow_rays) shadow_rays_ += counts.shadow_rays;

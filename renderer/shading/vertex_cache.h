@@ -53,7 +53,7 @@ private:
     };
     struct MeshEntry {
         Side side[2];
-        bool shadows = false, clamp = true;
+        bool shadows = false, clamp = true, separate_specular = false;
     };
     struct Ref {
         const Color& color;

@@ -27,17 +27,18 @@ Channels<N> light_vertices(const ShadeFrame& f, int mesh, const unsigned* v, con
             }
     for (int i = 0; i < count; ++i)
         set_lane(lanes, i, vertex_point(*f.scene, f.camera, mesh, v[i], back && m.two_sided), f.lighting.specular);
-    ChannelLanes<N> col;
+    ChannelLanes<N> col, spec;
     std::vector<Channels<N>> per_light(light_shares * W);
+    const bool separate = m.shading.separate_specular;
     eval_lighting(f.lighting, lanes, vertex_shadows(m, f.shadows), col, light_shares ? per_light.data() : nullptr,
-                  counts);
-    Channels<N> out(0.f);
-    for (int i = 0; i < count; ++i) {
-        Channels<N> c = col[i];
+                  counts, separate ? &spec : nullptr);
+    auto clamped = [&](Channels<N> c) {
         if (m.shading.clamp_vertex_colors)
             for (int k = 0; k < N; ++k) c.c[k] = std::clamp(c.c[k], 0.f, 1.f);
-        out += c * w[i];
-    }
+        return c;
+    };
+    Channels<N> out(0.f);
+    for (int i = 0; i < count; ++i) out += (separate ? clamped(col[i]) + clamped(spec[i]) : clamped(col[i])) * w[i];
     for (std::size_t j = 0; j < light_shares; ++j) {
         Channels<N> sum(0.f);
         for (int i = 0; i < count; ++i) sum += per_light[j * W + std::size_t(i)] * w[i];

@@ -23,6 +23,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -61,11 +62,18 @@ struct Input {
     int width = 0, height = 0;
     Camera camera;
     std::vector<float> positions;  // 3 per vertex, world space
-    std::vector<float> normals;    // 3 per vertex, normalised on load
+    std::vector<float> normals;    // 3 per vertex, normalised on load unless `normalize` is false
     std::vector<unsigned> indices;  // 3 per triangle
     Light light;
     Vec3 ambient{};
     Material material;
+    std::optional<Material> back_material;  // GL_BACK, where it differs from GL_FRONT
+    bool separate_specular = false;          // GL_LIGHT_MODEL_COLOR_CONTROL
+    bool normalize = true;                   // GL_NORMALIZE, and the normals as given
+    // Every state the input leaves out stays at GL's own default: nothing
+    // but the light's position (and what is given) is set.
+    bool gl_defaults = false;
+    std::set<std::string> given;  // with gl_defaults: the keys that were given
     Mode mode = Mode::phong;
     bool provoking_last = true;
     bool two_sided = true;
@@ -158,7 +166,7 @@ Camera read_camera(const Reader& r, const json& j) {
     return c;
 }
 
-void read_mesh(const Reader& r, const json& j, Input& in) {
+void read_mesh(const Reader& r, const json& j, Input& in, bool normalize) {
     r.check_keys(j, "mesh", {"positions", "normals", "indices"});
     const json& p = r.member(j, "mesh", "positions");
     const json& n = r.member(j, "mesh", "normals");
@@ -177,7 +185,7 @@ void read_mesh(const Reader& r, const json& j, Input& in) {
         if (!(len > 0)) r.fail("mesh.normals" + at, "must not be the zero vector");
         for (int k = 0; k < 3; ++k) {
             in.positions.push_back(static_cast<float>(pos[k]));
-            in.normals.push_back(static_cast<float>(nor[k] / len));
+            in.normals.push_back(static_cast<float>(normalize ? nor[k] / len : nor[k]));
         }
     }
     for (size_t i = 0; i < t.size(); ++i) {
@@ -204,9 +212,14 @@ Input read_input(const std::string& file) {
     } catch (const json::parse_error& e) {
         throw InputError(file + ": " + e.what());
     }
-    r.check_keys(j, "", {"width", "height", "camera", "mesh", "light", "ambient", "material", "mode", "provoking",
-                         "two_sided", "clamp_vertex_colors", "local_viewer", "background"});
+    r.check_keys(j, "", {"width", "height", "camera", "mesh", "light", "ambient", "material", "back_material", "mode",
+                         "provoking", "two_sided", "clamp_vertex_colors", "local_viewer", "separate_specular",
+                         "normalize", "gl_defaults", "background"});
     Input in;
+    if (j.contains("gl_defaults")) in.gl_defaults = r.boolean(j["gl_defaults"], "gl_defaults");
+    if (j.contains("normalize")) in.normalize = r.boolean(j["normalize"], "normalize");
+    if (j.contains("separate_specular")) in.separate_specular = r.boolean(j["separate_specular"], "separate_specular");
+    for (const auto& [key, value] : j.items()) in.given.insert(key);
     for (auto [key, out] : {std::pair{"width", &in.width}, std::pair{"height", &in.height}}) {
         const json& v = r.member(j, "", key);
         if (!v.is_number_integer() || v.get<long long>() < 1 || v.get<long long>() > 16384)
@@ -214,12 +227,14 @@ Input read_input(const std::string& file) {
         *out = v.get<int>();
     }
     in.camera = read_camera(r, r.member(j, "", "camera"));
-    read_mesh(r, r.member(j, "", "mesh"), in);
+    read_mesh(r, r.member(j, "", "mesh"), in, in.normalize);
 
     const json& l = r.member(j, "", "light");
     r.check_keys(l, "light", {"position", "color", "diffuse", "specular", "ambient", "attenuation"});
     in.light.position = r.vec3(r.member(l, "light", "position"), "light.position");
-    in.light.diffuse = in.light.specular = r.vec3(r.member(l, "light", "color"), "light.color");
+    if (l.contains("color") || !in.gl_defaults)
+        in.light.diffuse = in.light.specular = r.vec3(r.member(l, "light", "color"), "light.color");
+    for (const auto& [key, value] : l.items()) in.given.insert("light." + key);
     if (l.contains("diffuse")) in.light.diffuse = r.vec3(l["diffuse"], "light.diffuse");
     if (l.contains("specular")) in.light.specular = r.vec3(l["specular"], "light.specular");
     if (l.contains("ambient")) in.light.ambient = r.vec3(l["ambient"], "light.ambient");
@@ -228,15 +243,30 @@ Input read_input(const std::string& file) {
     if (a[0] < 0 || a[1] < 0 || a[2] < 0 || (a[0] == 0 && a[1] == 0 && a[2] == 0))
         r.fail("light.attenuation", "must be [kc, kl, kq] >= 0, not all zero");
 
-    in.ambient = r.vec3(r.member(j, "", "ambient"), "ambient");
+    if (j.contains("ambient") || !in.gl_defaults) in.ambient = r.vec3(r.member(j, "", "ambient"), "ambient");
 
-    const json& m = r.member(j, "", "material");
-    r.check_keys(m, "material", {"ambient", "diffuse", "specular", "emission", "shininess"});
-    in.material.ambient = r.vec3(r.member(m, "material", "ambient"), "material.ambient");
-    in.material.diffuse = r.vec3(r.member(m, "material", "diffuse"), "material.diffuse");
-    in.material.specular = r.vec3(r.member(m, "material", "specular"), "material.specular");
-    in.material.shininess = r.number(r.member(m, "material", "shininess"), "material.shininess");
-    if (m.contains("emission")) in.material.emission = r.vec3(m["emission"], "material.emission");
+    auto read_material = [&](const json& m, const std::string& path) {
+        r.check_keys(m, path, {"ambient", "diffuse", "specular", "emission", "shininess"});
+        Material out;
+        // With gl_defaults only the given coefficients are set (and read).
+        auto coefficient = [&](const char* key, Vec3& v) {
+            if (m.contains(key) || !in.gl_defaults) v = r.vec3(r.member(m, path, key), path + "." + key);
+            if (m.contains(key)) in.given.insert(path + "." + key);
+        };
+        coefficient("ambient", out.ambient);
+        coefficient("diffuse", out.diffuse);
+        coefficient("specular", out.specular);
+        if (m.contains("shininess") || !in.gl_defaults)
+            out.shininess = r.number(r.member(m, path, "shininess"), path + ".shininess");
+        if (m.contains("shininess")) in.given.insert(path + ".shininess");
+        if (m.contains("emission")) {
+            out.emission = r.vec3(m["emission"], path + ".emission");
+            in.given.insert(path + ".emission");
+        }
+        return out;
+    };
+    if (j.contains("material") || !in.gl_defaults) in.material = read_material(r.member(j, "", "material"), "material");
+    if (j.contains("back_material")) in.back_material = read_material(j["back_material"], "back_material");
 
     std::string mode = r.string(r.member(j, "", "mode"), "mode");
     if (mode == "flat") in.mode = Mode::flat;
@@ -247,6 +277,8 @@ Input read_input(const std::string& file) {
     // OpenGL rejects GL_SHININESS outside [0, 128] (GL_INVALID_VALUE); the
     // shader has no such limit.
     double s = in.material.shininess;
+    if (in.gl_defaults && in.mode == Mode::phong)
+        r.fail("gl_defaults", "is for fixed-function GL (flat, gouraud): the shader has no defaults");
     if (s < 0 || (in.mode != Mode::phong && s > 128))
         r.fail("material.shininess", "must be in [0, 128] for fixed-function GL (any >= 0 for phong), got " +
                                          str(s));
@@ -352,29 +384,40 @@ void render_fixed_function(const Input& in, const Mat4& view, const Mat4& projec
                                          static_cast<float>(in.light.position[1]),
                                          static_cast<float>(in.light.position[2]), 1.0f};
     glLightfv(GL_LIGHT0, GL_POSITION, position.data());
-    glLightfv(GL_LIGHT0, GL_AMBIENT, rgba(in.light.ambient).data());
-    glLightfv(GL_LIGHT0, GL_DIFFUSE, rgba(in.light.diffuse).data());
-    glLightfv(GL_LIGHT0, GL_SPECULAR, rgba(in.light.specular).data());
-    glLightf(GL_LIGHT0, GL_CONSTANT_ATTENUATION, static_cast<float>(in.light.attenuation[0]));
-    glLightf(GL_LIGHT0, GL_LINEAR_ATTENUATION, static_cast<float>(in.light.attenuation[1]));
-    glLightf(GL_LIGHT0, GL_QUADRATIC_ATTENUATION, static_cast<float>(in.light.attenuation[2]));
-    glLightf(GL_LIGHT0, GL_SPOT_CUTOFF, 180.0f);  // not a spot light
+    // With gl_defaults a state is set only where the input gives it; GL's
+    // own defaults hold everywhere else.
+    auto set = [&](const std::string& key) { return !in.gl_defaults || in.given.count(key); };
+    if (set("light.ambient")) glLightfv(GL_LIGHT0, GL_AMBIENT, rgba(in.light.ambient).data());
+    if (set("light.color") || set("light.diffuse")) glLightfv(GL_LIGHT0, GL_DIFFUSE, rgba(in.light.diffuse).data());
+    if (set("light.color") || set("light.specular")) glLightfv(GL_LIGHT0, GL_SPECULAR, rgba(in.light.specular).data());
+    if (set("light.attenuation")) {
+        glLightf(GL_LIGHT0, GL_CONSTANT_ATTENUATION, static_cast<float>(in.light.attenuation[0]));
+        glLightf(GL_LIGHT0, GL_LINEAR_ATTENUATION, static_cast<float>(in.light.attenuation[1]));
+        glLightf(GL_LIGHT0, GL_QUADRATIC_ATTENUATION, static_cast<float>(in.light.attenuation[2]));
+    }
+    if (!in.gl_defaults) glLightf(GL_LIGHT0, GL_SPOT_CUTOFF, 180.0f);  // not a spot light (GL's default)
 
-    glLightModelfv(GL_LIGHT_MODEL_AMBIENT, rgba(in.ambient).data());
-    glLightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, in.local_viewer ? GL_TRUE : GL_FALSE);
-    glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, in.two_sided ? GL_TRUE : GL_FALSE);
-    glLightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, GL_SINGLE_COLOR);
+    if (set("ambient")) glLightModelfv(GL_LIGHT_MODEL_AMBIENT, rgba(in.ambient).data());
+    if (set("local_viewer")) glLightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, in.local_viewer ? GL_TRUE : GL_FALSE);
+    if (set("two_sided")) glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, in.two_sided ? GL_TRUE : GL_FALSE);
+    if (set("separate_specular"))
+        glLightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, in.separate_specular ? GL_SEPARATE_SPECULAR_COLOR : GL_SINGLE_COLOR);
 
     glDisable(GL_COLOR_MATERIAL);
-    glMaterialfv(GL_FRONT_AND_BACK, GL_AMBIENT, rgba(in.material.ambient).data());
-    glMaterialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, rgba(in.material.diffuse).data());
-    glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, rgba(in.material.specular).data());
-    glMaterialfv(GL_FRONT_AND_BACK, GL_EMISSION, rgba(in.material.emission).data());
-    glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, static_cast<float>(in.material.shininess));
+    auto material = [&](GLenum face, const Material& m, const std::string& path) {
+        if (set(path + ".ambient")) glMaterialfv(face, GL_AMBIENT, rgba(m.ambient).data());
+        if (set(path + ".diffuse")) glMaterialfv(face, GL_DIFFUSE, rgba(m.diffuse).data());
+        if (set(path + ".specular")) glMaterialfv(face, GL_SPECULAR, rgba(m.specular).data());
+        if (set(path + ".emission")) glMaterialfv(face, GL_EMISSION, rgba(m.emission).data());
+        if (set(path + ".shininess")) glMaterialf(face, GL_SHININESS, static_cast<float>(m.shininess));
+    };
+    material(GL_FRONT_AND_BACK, in.material, "material");
+    if (in.back_material) material(GL_BACK, *in.back_material, "back_material");
 
     glEnable(GL_LIGHTING);
     glEnable(GL_LIGHT0);
-    glEnable(GL_NORMALIZE);
+    if (in.normalize) glEnable(GL_NORMALIZE);
+    else glDisable(GL_NORMALIZE);
     glShadeModel(in.mode == Mode::flat ? GL_FLAT : GL_SMOOTH);
     glProvokingVertex(in.provoking_last ? GL_LAST_VERTEX_CONVENTION : GL_FIRST_VERTEX_CONVENTION);
     // GL clamps lit vertex colours to [0, 1] by default; with false the
@@ -424,12 +467,18 @@ uniform vec3 ma;
 uniform vec3 md;
 uniform vec3 ms;
 uniform float shininess;
+uniform vec3 back_me, back_ma, back_md, back_ms;  // the GL_BACK material
+uniform float back_shininess;
 uniform bool two_sided;
 out vec4 color;
 void main() {
     vec3 n = normalize(eye_normal);
-    // As GL_LIGHT_MODEL_TWO_SIDE: back-facing (by window-space winding) uses -n.
-    if (two_sided && !gl_FrontFacing) n = -n;
+    // As GL_LIGHT_MODEL_TWO_SIDE: back-facing (by window-space winding) uses -n
+    // and the back material.
+    bool back = two_sided && !gl_FrontFacing;
+    if (back) n = -n;
+    vec3 me = back ? back_me : me, ma = back ? back_ma : ma, md = back ? back_md : md, ms = back ? back_ms : ms;
+    float shininess = back ? back_shininess : shininess;
     vec3 to_light = light_position - eye_position;
     float d = length(to_light);
     vec3 l = to_light / d;
@@ -439,8 +488,12 @@ void main() {
     float att = 1.0 / (attenuation.x + attenuation.y * d + attenuation.z * d * d);
     float n_dot_l = dot(n, l);
     float n_dot_h = max(dot(n, h), 0.0);
-    // GL: the specular term counts only where n.l > 0; 0^0 is taken as 1.
-    float spec = n_dot_l > 0.0 ? (shininess == 0.0 ? 1.0 : pow(n_dot_h, shininess)) : 0.0;
+    // GL: the specular term counts only where n.l > 0. Shininess 0 as Mesa's
+    // fixed function computes it (README.md): 1, or (n.l)^(n.l) for an
+    // attenuated light (Mesa's LIT then reads n.l for n.h and the exponent).
+    bool attenuated = attenuation != vec3(1.0, 0.0, 0.0);
+    float zero = attenuated ? pow(max(n_dot_l, 0.0), n_dot_l) : 1.0;
+    float spec = n_dot_l > 0.0 ? (shininess == 0.0 ? zero : pow(n_dot_h, shininess)) : 0.0;
     vec3 c = me + global_ambient * ma +
              att * (light_ambient * ma + max(n_dot_l, 0.0) * light_diffuse * md + spec * light_specular * ms);
     color = vec4(c, 1.0);
@@ -502,6 +555,12 @@ void render_phong(const Input& in, const Mat4& view, const Mat4& projection) {
     uniform3("md", f3(in.material.diffuse));
     uniform3("ms", f3(in.material.specular));
     glUniform1f(glGetUniformLocation(program, "shininess"), static_cast<float>(in.material.shininess));
+    const Material& back = in.back_material ? *in.back_material : in.material;
+    uniform3("back_me", f3(back.emission));
+    uniform3("back_ma", f3(back.ambient));
+    uniform3("back_md", f3(back.diffuse));
+    uniform3("back_ms", f3(back.specular));
+    glUniform1f(glGetUniformLocation(program, "back_shininess"), static_cast<float>(back.shininess));
     glUniform1i(glGetUniformLocation(program, "two_sided"), in.two_sided ? 1 : 0);
     check_gl("setting shader uniforms");
 
