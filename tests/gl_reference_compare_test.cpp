@@ -375,6 +375,16 @@ TEST(GlReference, FixedFunctionStatesMatchOpenGL) {
     for (const GlState& st : states)
         for (const std::string& mode : st.modes) {
             const Scene s = scene_from_json(glanz_scene(mode, st), {}, dir.path());
+            if (st.backdrop_file == "backdrop_raw.obj") {
+                // The file's lengths reach both renderers (nothing on the way normalised them).
+                float lo = 2, hi = 0;
+                for (const vec3& n : s.meshes[2].normals) {
+                    lo = std::min(lo, glm::length(n));
+                    hi = std::max(hi, glm::length(n));
+                }
+                EXPECT_LT(lo, 0.7f);
+                EXPECT_GT(hi, 1.3f);
+            }
             write_text(dir / "gl.json", gl_input(s, mode, st));
             const fs::path out = dir / "gl.exr";
             const std::string cmd = std::string("'") + GL_REFERENCE_EXE + "' " + quoted(dir / "gl.json") + " " +
@@ -394,6 +404,61 @@ TEST(GlReference, FixedFunctionStatesMatchOpenGL) {
             EXPECT_GE(a.within, 0.999 * a.compared) << st.name << ", " << mode;
             EXPECT_LE(a.max_diff, 1e-4) << st.name << ", " << mode << " at pixel (" << a.worst_x << ", " << a.worst_y << ")";
         }
+}
+
+}  // namespace
+}  // namespace glanz::test
+
+namespace glanz::test {
+namespace {
+
+// "conventions": "opengl" against a GL program that sets only the light's
+// position and colour and the material's GL_SPECULAR and GL_SHININESS, and
+// leaves every other state at OpenGL's default (gl_reference's
+// gl_defaults: it calls nothing else). The scene writes what that program
+// sets and nothing more: the preset must supply the rest (one-sided
+// lighting, the infinite viewer, attenuation (1, 0, 0), the Blinn
+// highlight, GL_LIGHT_MODEL_AMBIENT 0.2, the material's ambient 0.2 and
+// diffuse 0.8, no shadows). Measured (Mesa 22.3.6, llvmpipe): 2.4e-6; the
+// bound is the 1e-4 of the other states.
+TEST(GlReference, OpenGlPresetMatchesOpenGlDefaults) {
+    if (std::string(GL_REFERENCE_EXE).empty())
+        SKIP_WITHOUT("OSMesa (libosmesa6-dev)", "gl_reference was not built");
+    TempDir dir;
+    write_text(dir / "ground.obj", ground_obj());
+    write_text(dir / "backdrop.obj", backdrop_obj());
+    const std::string scene = std::string(R"({"conventions": "opengl", "camera": {"eye": )") + json3(eye) +
+                              R"(, "target": )" + json3(target) + R"(, "up": )" + json3(up) + R"(, "fovy": )" +
+                              std::to_string(fovy) + R"(},
+        "image": {"width": )" + std::to_string(width) + R"(, "height": )" + std::to_string(height) +
+                              R"(, "background": )" + background + R"(},
+        "output": {"aovs": ["object"]}, "shading": "gouraud",
+        "materials": {"m": {"specular": [0.5, 0.4, 0.3], "shininess": 16}},
+        "objects": [{"shape": "sphere", "center": [0, 1, 0], "radius": 1, "segments": [24, 12], "material": "m"},
+                    {"shape": "mesh", "file": "ground.obj", "material": "m"},
+                    {"shape": "mesh", "file": "backdrop.obj", "material": "m"}],
+        "lights": [{"type": "point", "position": )" + light_position + R"(, "intensity": [0.9, 0.8, 0.7]}]})";
+    const Scene s = scene_from_json(scene, {}, dir.path());
+    // gl_input's GL part without the states the program leaves alone.
+    Json gl = Json::parse(gl_input(s, "gouraud"));
+    for (const char* key : {"ambient", "two_sided", "clamp_vertex_colors"}) gl.erase(key);
+    gl["light"] = {{"position", Json::parse(light_position)}, {"color", {0.9, 0.8, 0.7}}};
+    gl["material"] = {{"specular", {0.5, 0.4, 0.3}}, {"shininess", 16}};
+    gl["gl_defaults"] = true;
+    write_text(dir / "gl.json", gl.dump());
+    const fs::path out = dir / "gl.exr";
+    const std::string cmd = std::string("'") + GL_REFERENCE_EXE + "' " + quoted(dir / "gl.json") + " " + quoted(out) +
+                            " 2>" + quoted(dir / "gl.log");
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << read_bytes(dir / "gl.log");
+    const std::vector<float> ref = read_rgb(out, width, height);
+    ASSERT_FALSE(ref.empty());
+    const Film g = render_scene(s);
+    const Agreement a = compare(g, ref, s.image.background, std::vector<char>(std::size_t(width) * height, 0));
+    std::cout << "[ gl_reference ] opengl preset, gouraud: " << a.compared << " interior pixels, max |diff| "
+              << a.max_diff << " at pixel (" << a.worst_x << ", " << a.worst_y << "), " << a.within << " within 1.5/255\n";
+    EXPECT_GT(a.compared, width * height / 4);
+    EXPECT_GE(a.within, 0.999 * a.compared);
+    EXPECT_LE(a.max_diff, 1e-4) << "at pixel (" << a.worst_x << ", " << a.worst_y << ")";
 }
 
 }  // namespace
