@@ -357,7 +357,7 @@ using glm::dvec3;
 dvec3 to_d(const Color& c) { return {c.r, c.g, c.b}; }
 double channel(const Color& c, int k) { return k == 0 ? c.r : (k == 1 ? c.g : c.b); }
 
-// max(0, c)^p with the lobe taken as zero outside (c ≤ 0) also for p = 0.
+// max(0, c)^p with the lobe taken as zero outside (c ≤ 0); p = 0 is ref_term's.
 double ref_lobe(double c, double p) { return c > 0 ? std::pow(std::min(c, 1.0), p) : 0.0; }
 
 // I_j(p) and the unit direction to the light, or false where it delivers nothing.
@@ -413,7 +413,18 @@ dvec3 ref_term(const Light& light, const ShadePoint& sp) {
     double c;
     if (m.highlight == Highlight::phong) c = glm::dot(2 * ndotl * n - l, e);
     else c = glm::dot(n, glm::normalize(l + e));
-    return (to_d(m.diffuse) * ndotl + to_d(m.specular) * ref_lobe(c, m.shininess)) * I;
+    // Shininess 0 as Mesa's fixed function: 1 where n·l > 0, but (n·l)^(n·l)
+    // for a light OpenGL attenuates (a falloff other than none or (1, 0, 0),
+    // or a spot cone); docs/conventions.md.
+    auto attenuates = [](const Falloff& f) {
+        return f.kind == Falloff::Kind::inverse_square ||
+               (f.kind == Falloff::Kind::polynomial && !(f.kc == 1 && f.kl == 0 && f.kq == 0));
+    };
+    bool attenuated = std::holds_alternative<SpotLight>(light);
+    if (const auto* pl = std::get_if<PointLight>(&light)) attenuated = attenuates(pl->falloff);
+    if (const auto* gl = std::get_if<GoniometricLight>(&light)) attenuated = attenuates(gl->falloff);
+    const double lobe = m.shininess == 0 ? (attenuated ? std::pow(ndotl, ndotl) : 1.0) : ref_lobe(c, m.shininess);
+    return (to_d(m.diffuse) * ndotl + to_d(m.specular) * lobe) * I;
 }
 
 // The scale of light j's term at a point: (rd + rs)·I_j(p), the bound the

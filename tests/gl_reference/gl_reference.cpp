@@ -489,7 +489,7 @@ void main() {
     float n_dot_l = dot(n, l);
     float n_dot_h = max(dot(n, h), 0.0);
     // GL: the specular term counts only where n.l > 0. Shininess 0 as Mesa's
-    // fixed function computes it (README.md): 1, or (n.l)^(n.l) for an
+    // fixed function computes it (docs/conventions.md): 1, or (n.l)^(n.l) for an
     // attenuated light (Mesa's LIT then reads n.l for n.h and the exponent).
     bool attenuated = attenuation != vec3(1.0, 0.0, 0.0);
     float zero = attenuated ? pow(max(n_dot_l, 0.0), n_dot_l) : 1.0;
