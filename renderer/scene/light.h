@@ -6,6 +6,7 @@
 #include "scene/ies.h"
 
 #include <memory>
+#include <optional>
 
 #include <variant>
 
@@ -26,12 +27,16 @@ struct AmbientLight {
 // and the spot factor as the intensity is, but lit from every side.
 // `range` > 0 (KHR_lights_punctual's): the falloff times the window
 // clamp(1 − (d/range)⁴, 0, 1), which is 0 from d = range on; 0 is no range.
+// `specular`, where set, is the colour of the highlight (GL_SPECULAR), the
+// intensity then lighting only the diffuse term (GL_DIFFUSE); unset, the
+// intensity lights both.
 struct PointLight {
     vec3 position{0.f};
     Color intensity{1.f};
     Falloff falloff;
     bool shadows = true;
     Color ambient{0.f};
+    std::optional<Color> specular;
     float range = 0;  // last: aggregate initialisers of the older fields stay valid
 };
 
@@ -40,6 +45,7 @@ struct DirectionalLight {
     Color intensity{1.f};
     bool shadows = true;
     Color ambient{0.f};
+    std::optional<Color> specular;
 };
 
 // The lecture's spot law: 0 where cos α < cos Θ, I·cosⁿα inside the cone.
@@ -57,6 +63,7 @@ struct SpotLight {
     Falloff falloff;
     bool shadows = true;
     Color ambient{0.f};
+    std::optional<Color> specular;
     float range = 0;  // last: aggregate initialisers of the older fields stay valid
 };
 
