@@ -33,16 +33,6 @@ std::vector<T> read_pixels(const fs::path& file, OIIO::TypeDesc type, int& chann
     return px;
 }
 
-void render_to(const fs::path& scene, const fs::path& out, const std::vector<std::string>& sets = {}) {
-    RunConfig c;
-    c.scene = scene;
-    c.output = out;
-    c.quiet = true;
-    c.threads = 2;
-    c.load.overrides = sets;
-    run_render(c);
-}
-
 // A white triangle light of radiance 6 seen head-on by an orthographic
 // camera, on black: its oblique edges cut pixels at every fraction of the
 // 2×2 strata (stratum centres: no jitter, so each pixel covers k/4 exactly).

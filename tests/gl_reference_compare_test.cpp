@@ -89,6 +89,7 @@ struct GlState {
     std::string camera, material, light;             // glanz
     std::string gl_camera, gl_light, gl_material, gl_top;  // gl_reference
     double shininess = glanz::test::shininess;
+    std::string falloff = attenuation;  // GL's kc, kl, kq
     std::vector<std::string> modes = {"gouraud", "phong"};
     std::string shading;    // glanz: options of the shading object
     std::string materials;  // glanz: more materials
@@ -114,7 +115,7 @@ std::string glanz_scene(const std::string& shading, const GlState& st = {}) {
            st.backdrop + R"(}],
         "lights": [{"type": "ambient", "intensity": )" + ambient + R"(},
                    {"type": "point", "position": )" + light_position + R"(, "intensity": )" + light_color +
-           R"(, "falloff": )" + attenuation + R"(, "shadows": false)" + st.light + R"(}]})";
+           R"(, "falloff": )" + st.falloff + R"(, "shadows": false)" + st.light + R"(}]})";
 }
 constexpr float backdrop_object = 2;  // its index in "objects"
 
@@ -147,7 +148,7 @@ std::string gl_input(const Scene& s, const std::string& mode, const GlState& st 
            R"(, "camera": {"eye": )" + json3(eye) + R"(, "target": )" + json3(target) + R"(, "up": )" + json3(up) + R"(, "fovy": )" +
            std::to_string(fovy) + R"(, "near": 0.1, "far": 100)" + st.gl_camera + R"(},
         "light": {"position": )" + light_position + R"(, "color": )" + light_color + R"(, "attenuation": )" +
-           attenuation + st.gl_light + R"(},
+           st.falloff + st.gl_light + R"(},
         "ambient": )" + ambient + R"(, "material": {"ambient": )" + ma + R"(, "diffuse": )" + md +
            R"(, "specular": )" + ms + R"(, "shininess": )" + std::to_string(st.shininess) + st.gl_material + R"(},)" +
            st.gl_top + R"(
@@ -364,9 +365,10 @@ TEST(GlReference, FixedFunctionStatesMatchOpenGL) {
         {.name = "GL_NORMALIZE off", .gl_top = R"("normalize": false, )", .objects = R"(, "normalize": false)",
          .backdrop_file = "backdrop_raw.obj"},
         // Shininess 0: the highlight is rs·Is wherever n·l > 0, also where
-        // n·h ≤ 0 (measured in Mesa's fixed function, docs/conventions.md).
-        // Measured: Gouraud 4.5e-6, Phong 6.0e-6.
-        {.name = "shininess 0", .shininess = 0},
+        // n·h ≤ 0, as OpenGL's equation says. The light is unattenuated:
+        // Mesa's fixed function computes (n·l)^(n·l) for an attenuated one
+        // (docs/conventions.md), glanz and the specification 1.
+        {.name = "shininess 0", .shininess = 0, .falloff = "[1, 0, 0]"},
     };
     TempDir dir;
     write_text(dir / "ground.obj", ground_obj());

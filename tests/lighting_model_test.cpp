@@ -413,17 +413,8 @@ dvec3 ref_term(const Light& light, const ShadePoint& sp) {
     double c;
     if (m.highlight == Highlight::phong) c = glm::dot(2 * ndotl * n - l, e);
     else c = glm::dot(n, glm::normalize(l + e));
-    // Shininess 0 as Mesa's fixed function: 1 where n·l > 0, but (n·l)^(n·l)
-    // for a light OpenGL attenuates (a falloff other than none or (1, 0, 0),
-    // or a spot cone); docs/conventions.md.
-    auto attenuates = [](const Falloff& f) {
-        return f.kind == Falloff::Kind::inverse_square ||
-               (f.kind == Falloff::Kind::polynomial && !(f.kc == 1 && f.kl == 0 && f.kq == 0));
-    };
-    bool attenuated = std::holds_alternative<SpotLight>(light);
-    if (const auto* pl = std::get_if<PointLight>(&light)) attenuated = attenuates(pl->falloff);
-    if (const auto* gl = std::get_if<GoniometricLight>(&light)) attenuated = attenuates(gl->falloff);
-    const double lobe = m.shininess == 0 ? (attenuated ? std::pow(ndotl, ndotl) : 1.0) : ref_lobe(c, m.shininess);
+    // Shininess 0: OpenGL's max(0, c)^0 = 1 wherever n·l > 0.
+    const double lobe = m.shininess == 0 ? 1.0 : ref_lobe(c, m.shininess);
     return (to_d(m.diffuse) * ndotl + to_d(m.specular) * lobe) * I;
 }
 

@@ -17,16 +17,6 @@
 namespace glanz::test {
 namespace {
 
-void render_to(const fs::path& scene, const fs::path& out, const std::vector<std::string>& sets = {}) {
-    RunConfig c;
-    c.scene = scene;
-    c.output = out;
-    c.quiet = true;
-    c.threads = 2;
-    c.load.overrides = sets;
-    run_render(c);
-}
-
 // Every channel of an integer image as the file stores it, without OIIO's
 // association of the alpha.
 std::vector<std::uint16_t> read_codes(const fs::path& file, int& channels, int& bits) {

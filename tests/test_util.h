@@ -7,6 +7,7 @@
 #include "render/film.h"
 #include "render/plan.h"
 #include "render/render.h"
+#include "render/run.h"
 #include "scene/load_scene.h"
 
 #include <OpenImageIO/imageio.h>
@@ -189,6 +190,18 @@ inline std::string quoted(const fs::path& p) {
     s += p.string();
     s += '\'';
     return s;
+}
+
+// Renders `scene` to `out` as `glanz render --quiet --threads 2` does, with
+// the --set overrides `sets`.
+inline void render_to(const fs::path& scene, const fs::path& out, const std::vector<std::string>& sets = {}) {
+    RunConfig c;
+    c.scene = scene;
+    c.output = out;
+    c.quiet = true;
+    c.threads = 2;
+    c.load.overrides = sets;
+    run_render(c);
 }
 
 // Every channel of an image file's pixels as float, interleaved; empty when

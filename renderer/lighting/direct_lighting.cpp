@@ -95,17 +95,6 @@ void lane_cosines(const ShadeLanesN<N>& s, const LightLanes<N>& ll, const vec3& 
     }
 }
 
-// Whether OpenGL would attenuate the light (kc, kl, kq other than 1, 0, 0,
-// or a spot cone): Mesa's rule for shininess 0 depends on it (eval_lobe).
-inline bool attenuated_falloff(const Falloff& f) {
-    return f.kind == Falloff::Kind::inverse_square ||
-           (f.kind == Falloff::Kind::polynomial && (f.kc != 1 || f.kl != 0 || f.kq != 0));
-}
-inline bool attenuated_in_opengl(const PointLight& l) { return attenuated_falloff(l.falloff); }
-inline bool attenuated_in_opengl(const SpotLight&) { return true; }
-inline bool attenuated_in_opengl(const GoniometricLight& l) { return attenuated_falloff(l.falloff); }
-inline bool attenuated_in_opengl(const DirectionalLight&) { return false; }
-
 // One light's terms at the active points, with its shadow rays as one
 // packet. Templated on the light type so that the lane loops have no type
 // dispatch in them; each loop does one step for all lanes, with selects
@@ -125,9 +114,8 @@ void add_light(const LightingContext& ctx, const L& light, int source, const vec
     else lane_cosines<false>(s, ll, vec3(0.f), ndotl, cosine);
     // The power, one lane at a time: only where a highlight can show.
     float spec[W];
-    const bool attenuated = attenuated_in_opengl(light);
     for (int i = 0; i < W; ++i)
-        spec[i] = eval_lobe(ndotl[i], cosine[i], s.shininess[i], s.has_specular[i] != 0, s.raw_normal[i] == 0, attenuated);
+        spec[i] = eval_lobe(ndotl[i], cosine[i], s.shininess[i], s.has_specular[i] != 0, s.raw_normal[i] == 0);
     for (int i = 0; i < W; ++i) counts.highlights += std::uint64_t((s.has_specular[i] != 0) & (ndotl[i] > 0.f));
 
     // The term per channel (without a highlight rs is 0 and adds an exact 0).

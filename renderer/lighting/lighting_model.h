@@ -66,15 +66,13 @@ auto highlight_cosine(bool blinn, const V& n, const V& l, const V& e) {
 }
 
 // The weight of rs: the lobe, where the light is in front (n·l > 0) and
-// the surface has a highlight at all. A shininess of 0 follows Mesa's fixed
-// function (docs/conventions.md, "Agreement with OpenGL"): 1 wherever
-// n·l > 0, whatever the cosine (OpenGL's max(0, n·h)^0 with 0^0 = 1), except
-// for a light with distance or spot attenuation (`attenuated`), where Mesa
-// raises n·l to the power n·l instead, (n·l)^(n·l) in [0.69, 1].
+// the surface has a highlight at all. A shininess of 0 is OpenGL's
+// max(0, n·h)^0 with 0^0 = 1: 1 wherever n·l > 0, whatever the cosine.
+// (Mesa's fixed function deviates for attenuated lights, docs/conventions.md.)
 template <class T>
-T eval_lobe(T ndotl, T cosine, T shininess, bool specular, bool unit = true, bool attenuated = false) {
+T eval_lobe(T ndotl, T cosine, T shininess, bool specular, bool unit = true) {
     if (!(specular && ndotl > T(0))) return T(0);
-    if (shininess == T(0)) return attenuated ? std::pow(ndotl, ndotl) : T(1);
+    if (shininess == T(0)) return T(1);
     return lobe_power(cosine, shininess, unit);
 }
 

@@ -488,12 +488,8 @@ void main() {
     float att = 1.0 / (attenuation.x + attenuation.y * d + attenuation.z * d * d);
     float n_dot_l = dot(n, l);
     float n_dot_h = max(dot(n, h), 0.0);
-    // GL: the specular term counts only where n.l > 0. Shininess 0 as Mesa's
-    // fixed function computes it (docs/conventions.md): 1, or (n.l)^(n.l) for an
-    // attenuated light (Mesa's LIT then reads n.l for n.h and the exponent).
-    bool attenuated = attenuation != vec3(1.0, 0.0, 0.0);
-    float zero = attenuated ? pow(max(n_dot_l, 0.0), n_dot_l) : 1.0;
-    float spec = n_dot_l > 0.0 ? (shininess == 0.0 ? zero : pow(n_dot_h, shininess)) : 0.0;
+    // GL: the specular term counts only where n.l > 0; max(0, n.h)^0 is 1.
+    float spec = n_dot_l > 0.0 ? (shininess == 0.0 ? 1.0 : pow(n_dot_h, shininess)) : 0.0;
     vec3 c = me + global_ambient * ma +
              att * (light_ambient * ma + max(n_dot_l, 0.0) * light_diffuse * md + spec * light_specular * ms);
     color = vec4(c, 1.0);
