@@ -162,3 +162,23 @@ def test_save_png_and_errors(tmp_path):
     assert e.value.path == "image.spp"
     with pytest.raises(ValueError):
         glanz.render(s, threads=-1)
+
+
+def test_target_error_renders_in_rounds_and_bad_values_raise():
+    # A small area-light render: the target is reached in rounds, and the
+    # stats' final estimate is below it (the stop rule), as in the CLI.
+    s = glanz.Scene.load(OCCLUDER)
+    s.set("image.width", 64)
+    s.set("image.height", 48)
+    r = glanz.render(s, target_error=0.05)
+    est = r.stats["error"]["relative_rmse"]
+    rounds = r.stats["batches"]["rounds"]
+    assert len(rounds) >= 1
+    assert rounds[-1]["error"]["relative_rmse"] == est
+    assert 0 < est < 0.05
+    # The scene itself is unchanged by the call.
+    assert "target_error" not in s.json.get("image", {})
+    for bad in (0.0, -1.0, float("nan"), 2.0):
+        with pytest.raises(glanz.InputError) as e:
+            glanz.render(s, target_error=bad)
+        assert e.value.path == "image.target_error"
