@@ -198,6 +198,11 @@ TEST(RasterOutputs, AlphaIsTheCoverageOfTheSamples) {
             EXPECT_EQ(l["A"][y * 8 + x], float(col * row)) << x << "," << y;
         }
 
+    // With the error AOV the pixel is rendered as batches (render/error.h);
+    // at strata centres every batch takes the same samples: the same coverage.
+    render_to(dir / "s.json", dir / "e.exr", {R"(output.aovs=["alpha", "error"])"});
+    EXPECT_EQ(read_layers(dir / "e.exr")["A"], l["A"]);
+
     // In a PNG: RGBA, the colour not divided by the alpha (a GL framebuffer
     // cleared to the background with alpha 0 holds the same).
     render_to(dir / "s.json", dir / "s.png");

@@ -257,7 +257,11 @@ void resolve(const Frame& f, const TileSums& sums, int x1, int y1, Film& film) {
             if (!film.object.empty()) film.object[k] = a.object;
             if (!film.window_depth.empty()) film.window_depth[k] = sums.hits[i] ? window_depth(f.depth_map, a.depth * inv_hits) : 1.f;
             if (!film.eye_normal.empty()) film.eye_normal[k] = eye_vector(f.camera, normalize_or(a.normal, vec3(0.f)));
-            if (!film.coverage.empty()) film.coverage[k] = float(sums.hits[i]) * inv_spp;
+            if (!film.coverage.empty()) {
+                // With batches the hits are over every batch this call traced.
+                const float traced = f.batches ? float(f.batches->count[k]) * float(spp) : float(spp);
+                film.coverage[k] = float(sums.hits[i]) / traced;
+            }
         }
     }
 }
