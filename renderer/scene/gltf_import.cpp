@@ -283,7 +283,8 @@ struct Import {
             }
         }
         for (std::size_t t = 0; t < nt; ++t) {
-            const uvec3 tri(unsigned(I[3 * t]), unsigned(I[3 * t + (flip ? 2 : 1)]), unsigned(I[3 * t + (flip ? 1 : 2)]));
+            const uvec3 tri(static_cast<unsigned>(I[3 * t]), static_cast<unsigned>(I[3 * t + (flip ? 2 : 1)]),
+                            static_cast<unsigned>(I[3 * t + (flip ? 1 : 2)]));
             if (!(is_finite(m.positions[tri.x]) && is_finite(m.positions[tri.y]) && is_finite(m.positions[tri.z]))) {
                 ++out.skipped_nonfinite;
                 continue;
