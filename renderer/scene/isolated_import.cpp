@@ -67,9 +67,10 @@ void write_material(Writer& w, const Material& m) {
     for (const Color& c : {m.ambient, m.diffuse, m.specular}) w.bytes(&c, sizeof c);
     w.bytes(&m.shininess, sizeof m.shininess);
     w.u32(std::uint32_t(m.highlight));
+    w.str(m.diffuse_texture);
 }
 
-// The importer fills only positions, normals and triangles of a Mesh (the
+// The importer fills only positions, normals, texture coordinates and triangles of a Mesh (the
 // scene sets the rest), so only those travel.
 void write_file(Writer& w, const ImportedFile& f) {
     w.u64(f.skipped_nonfinite);
@@ -85,6 +86,7 @@ void write_file(Writer& w, const ImportedFile& f) {
         w.u64(std::uint64_t(std::int64_t(im.material_slot)));
         w.vec(im.mesh.positions);
         w.vec(im.mesh.normals);
+        w.vec(im.mesh.uvs);
         w.vec(im.mesh.triangles);
     }
 }
@@ -168,6 +170,7 @@ Material read_material(Reader& r) {
     const std::uint32_t h = r.u32();
     if (h > std::uint32_t(Highlight::blinn)) throw BadReply{"an unknown highlight"};
     m.highlight = Highlight(h);
+    m.diffuse_texture = r.str();
     return m;
 }
 
@@ -191,6 +194,7 @@ ImportedFile read_file(Reader& r) {
         im.material_slot = int(slot);
         r.vec(im.mesh.positions);
         r.vec(im.mesh.normals);
+        r.vec(im.mesh.uvs);
         r.vec(im.mesh.triangles);
         f.meshes.push_back(std::move(im));
     }

@@ -14,6 +14,9 @@ struct Material {
     Color diffuse{0.8f};   // rd
     Color specular{0.f};   // rs
     Color emission{0.f};   // OpenGL's GL_EMISSION: added to the lit colour, lit by nothing
+    // An image whose colour multiplies the diffuse coefficient, looked up at
+    // the mesh's texture coordinates; empty: none. A path as opened.
+    std::string diffuse_texture;
     float shininess = 32;  // p (Phong) or q (Blinn-Phong)
     Highlight highlight = Highlight::phong;
 };

@@ -214,32 +214,37 @@ void check_expansion(const std::filesystem::path& file, const std::string& ext,
 void weld_vertices(Mesh& m) {
     struct Key {
         vec3 p, n;
+        vec2 uv;
         bool operator==(const Key& o) const {
             return std::memcmp(this, &o, sizeof(Key)) == 0;
         }
     };
     struct Hash {
         std::size_t operator()(const Key& k) const {
-            std::uint32_t w[6];
+            std::uint32_t w[sizeof(Key) / 4];
             std::memcpy(w, &k, sizeof w);
             std::size_t h = 1469598103934665603ull;
             for (std::uint32_t x : w) h = (h ^ x) * 1099511628211ull;
             return h;
         }
     };
+    static_assert(sizeof(Key) == 8 * sizeof(float), "no padding: keys compare and hash as bytes");
     const bool normals = m.normals.size() == m.positions.size();
+    const bool uvs = m.uvs.size() == m.positions.size();
     std::unordered_map<Key, unsigned, Hash> index;
     std::vector<vec3> positions, out_normals;
+    std::vector<vec2> out_uvs;
     std::vector<unsigned> remap(m.positions.size(), ~0u);
     for (uvec3& t : m.triangles) {
         for (int k = 0; k < 3; ++k) {
             unsigned& r = remap[t[k]];
             if (r == ~0u) {
-                Key key{m.positions[t[k]], normals ? m.normals[t[k]] : vec3(0.f)};
+                Key key{m.positions[t[k]], normals ? m.normals[t[k]] : vec3(0.f), uvs ? m.uvs[t[k]] : vec2(0.f)};
                 const auto [it, fresh] = index.emplace(key, unsigned(positions.size()));
                 if (fresh) {
                     positions.push_back(key.p);
                     if (normals) out_normals.push_back(key.n);
+                    if (uvs) out_uvs.push_back(key.uv);
                 }
                 r = it->second;
             }
@@ -248,6 +253,7 @@ void weld_vertices(Mesh& m) {
     }
     m.positions = std::move(positions);
     m.normals = std::move(out_normals);
+    m.uvs = std::move(out_uvs);
 }
 
 namespace {

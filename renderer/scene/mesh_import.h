@@ -82,8 +82,9 @@ private:
 ImportedFile import_mesh_file(const std::filesystem::path& file, const std::string& where,
                               const MeshImportParams& params = {}, MeshReader reader = MeshReader::assimp);
 
-// Merges vertices with bit-identical position and normal and drops those no
-// triangle uses, so that averaged normals see the faces around a vertex.
+// Merges vertices with bit-identical position, normal and texture
+// coordinates and drops those no triangle uses, so that averaged normals see
+// the faces around a vertex.
 void weld_vertices(Mesh& m);
 
 // How many imports import_mesh_file has started in this process (each

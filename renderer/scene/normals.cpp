@@ -59,6 +59,7 @@ void average_normals(Mesh& m, NormalWeighting w, float crease_degrees) {
     // With a crease angle each corner sums only the faces around its vertex
     // whose normals are within the angle of its own face's normal.
     const std::size_t nv = m.positions.size(), nt = m.triangles.size();
+    const bool has_uvs = m.uvs.size() == nv;
     std::vector<vec3> unit(nt);
     std::vector<float> area(nt);
     for (std::size_t t = 0; t < nt; ++t) {
@@ -135,6 +136,7 @@ void average_normals(Mesh& m, NormalWeighting w, float crease_degrees) {
                     index = unsigned(m.positions.size());
                     m.positions.push_back(m.positions[v]);
                     m.normals.push_back(n);
+                    if (has_uvs) m.uvs.push_back(m.uvs[v]);
                 }
                 made.push_back({n, index});
             }
@@ -146,6 +148,7 @@ void average_normals(Mesh& m, NormalWeighting w, float crease_degrees) {
 
 void make_face_normals(Mesh& m) {
     Mesh out;
+    const bool has_uvs = m.uvs.size() == m.positions.size();
     out.positions.reserve(3 * m.triangles.size());
     out.normals.reserve(3 * m.triangles.size());
     for (const uvec3& t : m.triangles) {
@@ -154,11 +157,13 @@ void make_face_normals(Mesh& m) {
         for (int k = 0; k < 3; ++k) {
             out.positions.push_back(m.positions[t[k]]);
             out.normals.push_back(n);
+            if (has_uvs) out.uvs.push_back(m.uvs[t[k]]);
         }
         out.triangles.push_back({base, base + 1, base + 2});
     }
     m.positions = std::move(out.positions);
     m.normals = std::move(out.normals);
+    m.uvs = std::move(out.uvs);
     m.triangles = std::move(out.triangles);
 }
 

@@ -82,6 +82,7 @@ struct Mesh {
     std::vector<vec3> positions;
     std::vector<vec3> normals;  // one per position, unit length (after prepare)
     std::vector<uvec3> triangles;
+    std::vector<vec2> uvs;  // texture coordinates, one per position; empty: none
     NormalRecipe normal_recipe;
     bool prepared = false;  // prepare() has made its normals
     std::string label;      // names it in messages ("scene.json: objects[2]"); empty: "meshes[i]"
