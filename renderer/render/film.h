@@ -47,6 +47,10 @@ struct PixelWindow {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
     int width() const { return x1 - x0; }
     int height() const { return y1 - y0; }
+    // Pixel (x, y) of the full image, in the window's row-major order.
+    std::size_t index(int x, int y) const {
+        return std::size_t(y - y0) * std::size_t(width()) + std::size_t(x - x0);
+    }
 };
 
 struct Film {

@@ -38,10 +38,7 @@ struct Frame {
     const RenderOptions::Display* display = nullptr;  // RenderOptions::display
     DepthMap depth_map{};  // for the window_depth AOV
     const RenderOptions::Batches* batches = nullptr;  // RenderOptions::batches
-    PixelWindow window{};  // the film's pixels
-    std::size_t index(int x, int y) const {
-        return std::size_t(y - window.y0) * std::size_t(window.width()) + std::size_t(x - window.x0);
-    }
+    PixelWindow window{};  // the film's pixels: window.index(x, y) is a pixel's place in every layer
 };
 
 // Position of sample s of pixel (x, y) on the image plane, in pixels: in
@@ -207,7 +204,7 @@ void queue_samples(const Frame& f, int x1, int y1, TileSums& sums, std::vector<C
                     bool on = (x < x1) & (y < y1);
                     std::uint32_t g = std::uint32_t(s);
                     if (f.batches && on) {
-                        const std::size_t k = f.index(x, y);
+                        const std::size_t k = f.window.index(x, y);
                         on = b < f.batches->count[k];
                         g = f.batches->moments[k].n * std::uint32_t(spp) + std::uint32_t(s);
                     }
@@ -234,7 +231,7 @@ void resolve(const Frame& f, const TileSums& sums, int x1, int y1, Film& film) {
     for (int y = sums.y0; y < y1; ++y) {
         for (int x = sums.x0; x < x1; ++x) {
             const int i = (y - sums.y0) * tile_size + (x - sums.x0);
-            const std::size_t k = film.index(x - film.x0, y - film.y0);
+            const std::size_t k = f.window.index(x, y);
             if (f.batches) {
                 // The batches are in the moments and the layers already.
                 const PixelMoments& m = f.batches->moments[k];
@@ -250,13 +247,14 @@ void resolve(const Frame& f, const TileSums& sums, int x1, int y1, Film& film) {
             const ShadedSample& a = sums.aov[i];
             const float inv_hits = sums.hits[i] ? 1.f / float(sums.hits[i]) : 0.f;
             if (!film.depth.empty()) film.depth[k] = a.depth * inv_hits;
-            if (!film.normal.empty()) film.normal[k] = normalize_or(a.normal, vec3(0.f));
+            const vec3 n = normalize_or(a.normal, vec3(0.f));
+            if (!film.normal.empty()) film.normal[k] = n;
             // In world coordinates: the scene's are relative to Scene::origin.
             if (!film.position.empty()) film.position[k] = vec3(dvec3(a.position * inv_hits) + f.scene.origin);
             if (!film.albedo.empty()) film.albedo[k] = a.albedo * inv_hits;
             if (!film.object.empty()) film.object[k] = a.object;
             if (!film.window_depth.empty()) film.window_depth[k] = sums.hits[i] ? window_depth(f.depth_map, a.depth * inv_hits) : 1.f;
-            if (!film.eye_normal.empty()) film.eye_normal[k] = eye_vector(f.camera, normalize_or(a.normal, vec3(0.f)));
+            if (!film.eye_normal.empty()) film.eye_normal[k] = eye_vector(f.camera, n);
             if (!film.coverage.empty()) {
                 // With batches the hits are over every batch this call traced.
                 const float traced = f.batches ? float(f.batches->count[k]) * float(spp) : float(spp);
@@ -274,7 +272,7 @@ void resolve_batch(const Frame& f, TileSums& sums, int x1, int y1, Film& film, i
     const float inv_spp = 1.f / float(f.strata * f.strata);
     for (int y = sums.y0; y < y1; ++y) {
         for (int x = sums.x0; x < x1; ++x) {
-            const std::size_t k = f.index(x, y);
+            const std::size_t k = f.window.index(x, y);
             if (b >= f.batches->count[k]) continue;
             const int i = (y - sums.y0) * tile_size + (x - sums.x0);
             const Color v = to_color(sums.color[i] * inv_spp);
@@ -311,7 +309,7 @@ void render_tile(const Frame& f, const PixelWindow& window, Film& film, int tx, 
     if (f.batches) {
         int most = 0;
         for (int y = sums.y0; y < y1; ++y)
-            for (int x = sums.x0; x < x1; ++x) most = std::max(most, int(f.batches->count[f.index(x, y)]));
+            for (int x = sums.x0; x < x1; ++x) most = std::max(most, int(f.batches->count[f.window.index(x, y)]));
         for (int b = 0; b < most; ++b) {
             queue_samples(f, x1, y1, sums, shares, film_shares, counts, b);
             resolve_batch(f, sums, x1, y1, film, b);
