@@ -145,19 +145,23 @@ void write_integer_file(const std::filesystem::path& path, OIIO::ImageSpec spec,
     }
 }
 
+// What JPEG cannot hold: 16 bits and an alpha channel.
+void check_jpeg(const std::filesystem::path& path, ImageFormat format, int bits, bool alpha) {
+    if (format != ImageFormat::jpeg) return;
+    if (bits == 16) throw InputError(path.string() + ": JPEG holds 8 bits; output.bits 16 needs .png or .tif");
+    if (alpha) throw InputError(path.string() + ": JPEG has no alpha channel; write .png, .tif or .exr for the alpha AOV");
+}
+
 }  // namespace
 
 void check_output(const std::filesystem::path& path, const OutputSettings& out) {
     const ImageFormat format = check_output_path(path);
     if (format == ImageFormat::exr) return;
-    if (format == ImageFormat::jpeg && out.bits == 16)
-        throw InputError(path.string() + ": JPEG holds 8 bits; output.bits 16 needs .png or .tif");
+    check_jpeg(path, format, out.bits, std::find(out.aovs.begin(), out.aovs.end(), Aov::alpha) != out.aovs.end());
     for (Aov a : out.aovs) {
         const std::string name(aov_names[int(a)]);
         if (a != Aov::alpha && !sidecar_map(name)) no_integer_form(path, name);
     }
-    if (format == ImageFormat::jpeg && std::find(out.aovs.begin(), out.aovs.end(), Aov::alpha) != out.aovs.end())
-        throw InputError(path.string() + ": JPEG has no alpha channel; write .png, .tif or .exr for the alpha AOV");
 }
 
 void write_image(const Film& film, const Scene& scene, const std::filesystem::path& path, const ImageMetadata& meta) {
@@ -184,11 +188,7 @@ void write_image(const Film& film, const Scene& scene, const std::filesystem::pa
     if (film.width != film.display_width() || film.height != film.display_height())
         throw InputError(path.string() + ": a region of the image can only be written as EXR");
     const OutputSettings& out = scene.output;
-    if (format == ImageFormat::jpeg) {
-        OutputSettings held = out;  // what the film holds, as check_output reads it
-        if (!film.coverage.empty()) held.aovs = {Aov::alpha};
-        check_output(path, held);
-    }
+    check_jpeg(path, format, out.bits, !film.coverage.empty());
     // Every layer is checked before any file is written.
     std::vector<std::pair<std::string, std::vector<float>>> sidecars;
     for_each_layer(film, [&](const std::string& aov, const std::string&, auto channels, const auto& layer) {
