@@ -63,8 +63,10 @@ struct Part {
     PixelWindow data;                 // in the pixels of the full image
     int full_width = 0, full_height = 0;
     std::vector<std::string> channels;
-    std::string scene, settings, hash, options, tonemap, exposure_text;
+    std::string scene, settings, hash, options, tonemap, exposure_text, encoding_text, bits_text;
     float exposure = 0;
+    Encoding encoding = Encoding::srgb;
+    int bits = 8;
     nlohmann::ordered_json stats;
 };
 
@@ -95,6 +97,15 @@ Part read_header(const std::filesystem::path& path) {
     if (p.exposure_text.empty() || *end != '\0' || !(std::fabs(p.exposure) <= 64))
         throw InputError(name + ": not a glanz part: " + part_attr::exposure + " \"" + p.exposure_text +
                          "\" is not a number of stops in [-64, 64]");
+    p.encoding_text = text(part_attr::encoding);
+    const auto* e = std::find(std::begin(encoding_names), std::end(encoding_names), p.encoding_text);
+    if (e == std::end(encoding_names))
+        throw InputError(name + ": not a glanz part: unknown " + part_attr::encoding + " \"" + p.encoding_text + "\"");
+    p.encoding = Encoding(e - std::begin(encoding_names));
+    p.bits_text = text(part_attr::bits);
+    if (p.bits_text != "8" && p.bits_text != "16")
+        throw InputError(name + ": not a glanz part: " + part_attr::bits + " \"" + p.bits_text + "\" is neither 8 nor 16");
+    p.bits = p.bits_text == "16" ? 16 : 8;
     p.stats = nlohmann::ordered_json::parse(text(part_attr::stats), nullptr, false);
     if (!p.stats.is_object()) throw InputError(name + ": not a glanz part: its " + part_attr::stats + " is not a JSON object");
     if (spec.deep || spec.full_x != 0 || spec.full_y != 0 || spec.x < 0 || spec.y < 0 ||
@@ -268,14 +279,8 @@ void run_merge(const MergeConfig& c) {
     Scene scene;  // write_image reads the tonemap from it
     scene.output.tonemap = *tonemap_of_name(first.tonemap);
     scene.output.exposure = first.exposure;
-    // The parts' scene was checked when they were rendered (their hash
-    // agrees); its 8- or 16-bit encoding is read from it as written.
-    const nlohmann::json settings = nlohmann::json::parse(first.settings, nullptr, false);
-    if (settings.is_object() && settings.contains("output") && settings["output"].is_object()) {
-        const nlohmann::json& o = settings["output"];
-        if (o.value("bits", nlohmann::json()) == 16) scene.output.bits = 16;
-        if (o.value("encoding", nlohmann::json()) == "linear") scene.output.encoding = Encoding::linear;
-    }
+    scene.output.encoding = first.encoding;
+    scene.output.bits = first.bits;
     nlohmann::ordered_json stats = summed_stats(parts);
     // A part's error estimate is of its own pixels: the whole image's comes
     // from the merged error layer.
@@ -291,6 +296,8 @@ void run_merge(const MergeConfig& c) {
                        {part_attr::options, first.options},
                        {part_attr::tonemap, first.tonemap},
                        {part_attr::exposure, first.exposure_text},
+                       {part_attr::encoding, first.encoding_text},
+                       {part_attr::bits, first.bits_text},
                        {part_attr::stats, stats.dump()}};
     write_image(film, scene, c.output, meta);
     if (c.stats) write_stats_file(*c.stats, stats.dump(2) + "\n");

@@ -21,6 +21,8 @@ inline constexpr const char* scene_hash = "glanz:scene_hash";  // scene_hash() o
 inline constexpr const char* options = "glanz:options";        // JSON: --set list, --shading, spp, seed
 inline constexpr const char* tonemap = "glanz:tonemap";        // the scene's output.tonemap
 inline constexpr const char* exposure = "glanz:exposure";      // the scene's output.exposure, in stops
+inline constexpr const char* encoding = "glanz:encoding";      // the scene's output.encoding
+inline constexpr const char* bits = "glanz:bits";              // the scene's output.bits, "8" or "16"
 inline constexpr const char* stats = "glanz:stats";            // JSON: the part's --stats document
 }  // namespace part_attr
 

@@ -132,6 +132,8 @@ void write_rendered(const Film& film, const Scene& scene, const std::filesystem:
     meta.attributes.push_back({part_attr::options, options});
     meta.attributes.push_back({part_attr::tonemap, tonemap_name(scene.output.tonemap)});
     meta.attributes.push_back({part_attr::exposure, exposure_text(scene.output.exposure)});
+    meta.attributes.push_back({part_attr::encoding, std::string(encoding_names[int(scene.output.encoding)])});
+    meta.attributes.push_back({part_attr::bits, std::to_string(scene.output.bits)});
     meta.attributes.push_back({part_attr::stats, stats.dump()});
     write_image(film, scene, output, meta);
 }
@@ -208,8 +210,10 @@ nlohmann::ordered_json info_json(const Scene& s, const Plan& p) {
     return j;
 }
 
-std::string run_info(const std::filesystem::path& path, const LoadOptions& options) {
+std::string run_info(const std::filesystem::path& path, const LoadOptions& options,
+                     const std::optional<std::filesystem::path>& output) {
     const Scene scene = load_scene(path, options);
+    if (output) check_output(*output, scene.output);
     return describe(scene, make_plan(scene));
 }
 
