@@ -477,7 +477,7 @@ TEST(Cli, RepeatedOrMisplacedOutputOptionsExitTwo) {
         {"render " + quoted(w.scene) + " -o " + a + " -o " + b, "-o given twice"},
         {"render " + quoted(w.scene) + " --output " + a + " -o " + b, "-o given twice"},
         {"render " + quoted(w.scene) + " -o " + a + " --stats " + quoted(w.dir / "x.json") + " --stats " + quoted(w.dir / "y.json"), "--stats given twice"},
-        {"info " + quoted(w.scene) + " -o " + a, "unknown option \"-o\" for info"},
+        {"info " + quoted(w.scene) + " -o " + a + " -o " + b, "-o given twice"},
         {"ies x.ies -o " + a + " -o " + b, "-o given twice"},
     };
     for (const Case& c : cases) {
@@ -485,6 +485,24 @@ TEST(Cli, RepeatedOrMisplacedOutputOptionsExitTwo) {
         EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.err;
         expect_contains(r.err, c.part);
     }
+    EXPECT_EQ(listing(w.dir.path()), (std::set<std::string>{"scene.json"}));
+}
+
+// info -o checks what render -o would refuse before any work (a farm asks
+// before it submits): an AOV without an 8-bit form, JPEG's 16 bits. It
+// writes nothing, and an output that a render could write passes.
+TEST(Cli, InfoChecksTheOutputItIsGiven) {
+    const Workspace w;
+    const std::string depth = " --set 'output.aovs=[\"depth\"]'";
+    const CliResult png = run_glanz("info " + quoted(w.scene) + " -o " + quoted(w.dir / "a.png") + depth);
+    EXPECT_EQ(png.exit_code, 2) << png.err;
+    expect_contains(png.err, "a.png: the \"depth\" AOV (output.aovs) has no form in an 8- or 16-bit image");
+    const CliResult jpeg = run_glanz("info " + quoted(w.scene) + " -o " + quoted(w.dir / "a.jpg") + " --set output.bits=16");
+    EXPECT_EQ(jpeg.exit_code, 2) << jpeg.err;
+    expect_contains(jpeg.err, "a.jpg: JPEG holds 8 bits");
+    const CliResult exr = run_glanz("info " + quoted(w.scene) + " -o " + quoted(w.dir / "a.exr") + depth);
+    EXPECT_EQ(exr.exit_code, 0) << exr.err;
+    expect_contains(exr.out, "image:");
     EXPECT_EQ(listing(w.dir.path()), (std::set<std::string>{"scene.json"}));
 }
 

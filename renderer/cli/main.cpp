@@ -99,7 +99,8 @@ writes its polar candela plot (C 0/180 red, C 90/270 blue, nadir down).
 constexpr const char* info_description = R"(info prints what the scene needs and what the renderer will therefore run:
 geometry and light counts, the colour mode and its passes, each area light's
 sampling, the tonemap, the camera and its framing, the scene's bounding box,
-shadows, specular, supersampling, AOVs, memory.
+shadows, specular, supersampling, AOVs, memory. With -o OUT it first checks
+that a render could write OUT (its format, bits and AOVs), exiting 2 if not.
 )";
 
 constexpr const char* merge_description = R"(merge assembles the EXR parts of one render (from --region, any split, with
@@ -124,7 +125,7 @@ std::string overview_usage() {
 Usage:
   glanz render SCENE.json... -o OUT.(exr|png|jpg|tif) [options]
                 (a scene may also be a glTF 2.0 file, .gltf or .glb)
-  glanz info SCENE.json [--set KEY=VALUE]... [--shading ALG] [--spp N]
+  glanz info SCENE.json [-o OUT] [--set KEY=VALUE]... [--shading ALG] [--spp N]
   glanz merge PART.exr... -o OUT.(exr|png|jpg|tif) [--stats FILE.json]
   glanz compare A B [--tolerance T] [--edges K [--edges-from FILE]]
                 [--fail PERCENT] [--diff OUT]
@@ -150,7 +151,9 @@ Options:
 std::string info_usage() {
     return std::string(R"(Usage: glanz info SCENE.json [options]
 
-)") + info_description + "\nOptions:\n" + scene_options + "  -h, --help            this text\n\n" +
+)") + info_description + "\nOptions:\n" +
+           "  -o, --output FILE     check that a render could write FILE\n" + scene_options +
+           "  -h, --help            this text\n\n" +
            value_forms("--spp=4, --set=KEY=VALUE", false) + "\n" + "Exit status: 0 success, 2 bad input, 1 internal failure.\n";
 }
 
@@ -539,12 +542,17 @@ int run_render_command(int argc, char** argv) {
 
 int run_info_command(int argc, char** argv) {
     glanz::LoadOptions load;
-    std::optional<std::filesystem::path> scene;
+    std::optional<std::filesystem::path> scene, output;
     ArgReader a(argc, argv, "info");
     while (a.next()) {
         if (a.flag("--help") || a.flag("-h")) {
             std::fputs(info_usage().c_str(), stdout);
             return 0;
+        }
+        if (a.is("-o") || a.is("--output")) {
+            if (output) a.fail(std::string(a.name()) + " given twice");
+            output = std::string(a.value());
+            continue;
         }
         if (parse_scene_option(a, load)) continue;
         if (!a.positional()) a.unknown();
@@ -552,7 +560,7 @@ int run_info_command(int argc, char** argv) {
         scene = std::string(a.arg());
     }
     if (!scene) a.fail("missing SCENE.json");
-    std::fputs(glanz::run_info(*scene, load).c_str(), stdout);
+    std::fputs(glanz::run_info(*scene, load, output).c_str(), stdout);
     return 0;
 }
 

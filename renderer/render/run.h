@@ -80,7 +80,10 @@ bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
 // is written atomically.
 void write_stats_file(const std::filesystem::path& path, const std::string& text);
 
-// `glanz info`: the plan of a scene as text.
-std::string run_info(const std::filesystem::path& scene, const LoadOptions& options);
+// `glanz info`: the plan of a scene as text. With `output`, first checks
+// that a render of the scene could be written there (as render checks
+// before it starts), so that a farm can refuse a job before it submits it.
+std::string run_info(const std::filesystem::path& scene, const LoadOptions& options,
+                     const std::optional<std::filesystem::path>& output = std::nullopt);
 
 }  // namespace glanz

@@ -204,13 +204,18 @@ def test_usage(glanz, work):
         (["sweep", SCENE, "--sets", work / "none.txt", "--out", work, "--glanz", glanz],
          "--sets file not found"),
         (["frobnicate"], "invalid choice"),
+        # What the merge could not write is refused before anything is submitted.
+        (["render", SCENE, "-o", work / "u.png", "--tiles", 2, "--glanz", glanz, "--",
+          "--set", 'output.aovs=["depth"]'],
+         'u.png: the "depth" AOV (output.aovs) has no form in an 8- or 16-bit image'),
     ]
     for args, message in cases:
         out = subprocess.run([sys.executable, str(FARM), *map(str, args)], capture_output=True,
                              text=True, cwd=work)
         check(out.returncode == 2 and message in out.stderr,
               f"{args}: exit {out.returncode}, {out.stderr!r}; expected 2 and {message!r}")
-    check(not (work / "u.exr.parts").exists(), "a refused render left a folder")
+    check(not (work / "u.exr.parts").exists() and not (work / "u.png.parts").exists(),
+          "a refused render left a folder")
 
 
 def test_incomplete(glanz, work):
