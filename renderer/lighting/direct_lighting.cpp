@@ -141,17 +141,28 @@ void add_light(const LightingContext& ctx, const L& light, int source, const vec
     }
 
     if (shadows && light.shadows) {
+        // Loops without branches, each one step for all lanes, so that they
+        // become SIMD code (a test of `secondary` inside one keeps it scalar).
+        int nonzero[W], behind[W];
+        for (int i = 0; i < W; ++i) {
+            int nz = 0;
+            for (int c = 0; c < N; ++c) nz |= int(term.c[c][i] != 0.f);
+            nonzero[i] = nz;
+            behind[i] = blocked_by_surface(s.ng[i], ll.l[i], s.lifted[i] != 0);
+        }
+        if (secondary)
+            for (int c = 0; c < N; ++c)
+                for (int i = 0; i < W; ++i) nonzero[i] |= int(hi.c[c][i] != 0.f);
+        for (int c = 0; c < N; ++c)
+            for (int i = 0; i < W; ++i) term.c[c][i] = behind[i] ? 0.f : term.c[c][i];
+        if (secondary)
+            for (int c = 0; c < N; ++c)
+                for (int i = 0; i < W; ++i) hi.c[c][i] = behind[i] ? 0.f : hi.c[c][i];
         ShadowPacket packet;
         for (int i = 0; i < W; ++i) {
-            const vec3 l = ll.l[i], ng = s.ng[i];
-            bool nonzero = false;
-            for (int c = 0; c < N; ++c) nonzero |= term.c[c][i] != 0.f || (secondary && hi.c[c][i] != 0.f);
-            const bool behind = blocked_by_surface(ng, l, s.lifted[i] != 0);
-            for (int c = 0; c < N; ++c) term.c[c][i] = behind ? 0.f : term.c[c][i];
-            if (secondary)
-                for (int c = 0; c < N; ++c) hi.c[c][i] = behind ? 0.f : hi.c[c][i];
-            const vec3 o = shadow_origin(s.p_shadow[i], s.p_error[i], ng, l);
-            packet.set(i, nonzero & !behind, o, segment_to_light(s.p[i], l, ll.distance[i], o));
+            const vec3 l = ll.l[i];
+            const vec3 o = shadow_origin(s.p_shadow[i], s.p_error[i], s.ng[i], l);
+            packet.set(i, nonzero[i] & !behind[i], o, segment_to_light(s.p[i], l, ll.distance[i], o));
         }
         if (packet.trace(*ctx.accel, ctx.coherent, counts.shadow_rays)) {
             // The mask first: a per-lane test inside the channel loop keeps it scalar.
