@@ -87,6 +87,68 @@ TEST(Conventions, ExplicitValuesWinOverThePreset) {
     EXPECT_EQ(v.camera.viewer, Viewer::local);
 }
 
+// glTF 2.0's defaults: the colour is a baseColor (white by default) whose
+// Lambertian BRDF is baseColor/π, no highlight; doubleSided false;
+// KHR_lights_punctual's inverse-square lights, spots of outerConeAngle π/4
+// and innerConeAngle 0 with the smooth cone; shadows; no ambient light.
+TEST(Conventions, GltfPresetGivesGltfsDefaults) {
+    const double pi = 3.14159265358979323846;
+    const Scene s = scene_from_json(scene_text(R"("conventions": "gltf", )", R"("diffuse": [0.8, 0.4, 0.2])", "", "",
+                                               R"(, {"type": "spot", "position": [0, 3, 3], "direction": [0, -1, 0]})"));
+    EXPECT_EQ(s.conventions, "gltf");
+    ASSERT_EQ(s.materials.size(), 2u);
+    const Color base(float(double(0.8f) / pi), float(double(0.4f) / pi), float(double(0.2f) / pi));
+    EXPECT_EQ(s.materials[0].diffuse, base);
+    EXPECT_EQ(s.materials[0].ambient, base);  // follows the diffuse colour, as in the glTF import
+    EXPECT_EQ(s.materials[0].specular, Color(0.f));
+    // The default material: glTF's white baseColor.
+    EXPECT_EQ(s.materials[1].diffuse, Color(float(1 / pi)));
+    EXPECT_EQ(s.materials[1].specular, Color(0.f));
+    for (const Mesh& m : s.meshes) {
+        if (m.emitter < 0) EXPECT_FALSE(m.two_sided);
+    }
+    // The scene's five lights and no ambient light added.
+    ASSERT_EQ(s.lights.size(), 5u);
+    for (const Light& l : s.lights) EXPECT_FALSE(std::holds_alternative<AmbientLight>(l));
+    for (int j : {0, 1, 4}) {
+        const Falloff f = j == 0 ? std::get<PointLight>(s.lights[j]).falloff : std::get<SpotLight>(s.lights[j]).falloff;
+        EXPECT_EQ(f.kind, Falloff::Kind::inverse_square) << j;
+    }
+    for (int j = 0; j < 4; ++j) EXPECT_TRUE(casts_shadows(s.lights[j])) << j;
+    // The spot without cone keys: outer π/4, inner 0, smooth.
+    const SpotLight& sp = std::get<SpotLight>(s.lights[4]);
+    EXPECT_FLOAT_EQ(sp.cos_cutoff, float(std::cos(pi / 4)));
+    EXPECT_TRUE(sp.smooth_cone);
+    EXPECT_EQ(sp.cos_inner, 1.f);
+    // The spot with a cutoff keeps it, inner 0 below it.
+    const SpotLight& sp30 = std::get<SpotLight>(s.lights[1]);
+    EXPECT_FLOAT_EQ(sp30.cos_cutoff, float(std::cos(pi / 6)));
+    EXPECT_TRUE(sp30.smooth_cone);
+}
+
+TEST(Conventions, ExplicitValuesWinOverTheGltfPreset) {
+    const Scene s = scene_from_json(scene_text(
+        R"("conventions": "gltf", )", R"("diffuse": 0.3, "ambient": 0.1, "specular": 0.4, "over_pi": false)",
+        R"(, "two_sided": true)", R"(, "falloff": "none", "shadows": false)",
+        R"(, {"type": "spot", "position": [0, 3, 3], "direction": [0, -1, 0], "cutoff": 20, "inner": 10},
+             {"type": "ambient", "intensity": 0.05})"));
+    expect_material(s.materials[0], 0.1f, 0.3f, 0.4f, 0.f, 32.f, Highlight::phong, "materials.m");
+    for (const Mesh& m : s.meshes) {
+        if (m.emitter < 0) EXPECT_TRUE(m.two_sided);
+    }
+    EXPECT_EQ(std::get<PointLight>(s.lights[0]).falloff.kind, Falloff::Kind::none);
+    EXPECT_FALSE(casts_shadows(s.lights[0]));
+    ASSERT_EQ(s.lights.size(), 6u);
+    EXPECT_FLOAT_EQ(std::get<SpotLight>(s.lights[4]).cos_inner, float(std::cos(10 * 3.14159265358979323846 / 180)));
+    EXPECT_FLOAT_EQ(std::get<SpotLight>(s.lights[4]).cos_cutoff, float(std::cos(20 * 3.14159265358979323846 / 180)));
+    EXPECT_EQ(std::get<AmbientLight>(s.lights[5]).intensity, Color(0.05f));
+    // "over_pi" on its own, in the default preset: rd = diffuse/π, ra = ambient/π.
+    const Scene g = scene_from_json(R"({"materials": {"m": {"diffuse": 0.5, "ambient": 0.25, "over_pi": true}},
+        "objects": [{"shape": "sphere", "material": "m"}]})");
+    EXPECT_EQ(g.materials[0].diffuse, Color(float(0.5 / 3.14159265358979323846)));
+    EXPECT_EQ(g.materials[0].ambient, Color(float(0.25 / 3.14159265358979323846)));
+}
+
 TEST(Conventions, GlanzPresetIsTheDefault) {
     const Scene a = scene_from_json(scene_text("", "", "", ""));
     const Scene b = scene_from_json(scene_text(R"("conventions": "glanz", )", "", "", ""));
@@ -101,7 +163,7 @@ TEST(Conventions, GlanzPresetIsTheDefault) {
         EXPECT_EQ(s->camera.viewer, Viewer::automatic);
     }
     EXPECT_NE(input_error_of([] { scene_from_json(R"({"conventions": "vulkan"})"); })
-                  .find("conventions: must be one of glanz, opengl, got \"vulkan\""),
+                  .find("conventions: must be one of glanz, opengl, gltf, got \"vulkan\""),
               std::string::npos);
 }
 

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -147,6 +148,8 @@ int add_floor_mesh(GltfWriter& w, int material) {
     w.j["meshes"].push_back({{"primitives", {prim}}});
     return int(w.j["meshes"].size()) - 1;
 }
+
+float channel(const Color& c, int k) { return k == 0 ? c.r : k == 1 ? c.g : c.b; }
 
 std::string num(double x) {
     char b[40];
@@ -522,4 +525,101 @@ TEST(GltfScene, FuzzCorpusAndBrokenSamplesAreReadOrRejected) {
     }
     EXPECT_GT(read, 10);
     EXPECT_GT(rejected, 5);
+}
+
+// A scene file with "conventions": "gltf" written in glTF's terms (the
+// baseColor as `diffuse`, candela as `intensity`, no cone angles, no
+// sidedness) lights as the glTF file does: one-sided surfaces, the 1/π of
+// the diffuse BRDF, inverse-square lights, the spot's default cone. The
+// camera sees the back of a panel that the lights face, which only a
+// one-sided surface leaves black, and the floor in both lights' cones.
+TEST(GltfScene, GltfConventionsSceneRendersAsTheGltfFile) {
+    TempDir dir;
+    GltfWriter w;
+    w.j["materials"] = {{{"name", "floor"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.6, 0.4, 1.0}}}}}};
+    w.node({{"mesh", add_floor_mesh(w, 0)}});
+    // The panel: corner (-0.8, 0.3, -0.6), edges (0, 0.8, 0) and (1, 0, 0), facing −z; no material (white).
+    const int pos = w.floats3({-0.8f, 0.3f, -0.6f, -0.8f, 1.1f, -0.6f, 0.2f, 1.1f, -0.6f, 0.2f, 0.3f, -0.6f});
+    const int nrm = w.floats3({0, 0, -1, 0, 0, -1, 0, 0, -1, 0, 0, -1});
+    const int ind = w.indices({0, 1, 2, 0, 2, 3});
+    const Json prim = {{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}}}, {"indices", ind}};
+    w.j["meshes"].push_back({{"primitives", {prim}}});
+    w.node({{"mesh", int(w.j["meshes"].size()) - 1}});
+    w.j["cameras"] = {{{"type", "perspective"}, {"perspective", {{"yfov", 0.9}, {"aspectRatio", 4.0 / 3.0}, {"znear", 0.01}}}}};
+    w.node({{"camera", 0}, {"translation", {0, 1.5, 3}}});
+    w.light({{"type", "point"}, {"color", {1.0, 0.9, 0.8}}, {"intensity", 3.0}});
+    w.light({{"type", "spot"}, {"intensity", 5.0}, {"spot", Json::object()}});
+    const double h = std::sqrt(0.5);
+    w.node({{"translation", {0.5, 0.75, 0.25}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+    w.node({{"translation", {-0.3, 2.0, 0.2}}, {"rotation", {-h, 0, 0, h}}, {"extensions", {{"KHR_lights_punctual", {{"light", 1}}}}}});
+    LoadOptions o = in_process();
+    o.overrides = {"image.width=64"};
+    const Scene from_gltf = load_scene(w.write(dir.path(), "conv"), o);
+
+    const std::string json = R"({
+      "conventions": "gltf",
+      "camera": {"eye": [0, 1.5, 3], "target": [0, 1.5, 2], "up": [0, 1, 0], "fovy": )" + num(0.9 * 180 / kPi) + R"(},
+      "image": {"width": 64, "height": 48},
+      "materials": {"floor": {"diffuse": [0.8, 0.6, 0.4]}},
+      "objects": [{"shape": "quad", "corner": [-1, 0, 1], "edge1": [2, 0, 0], "edge2": [0, 0, -2], "material": "floor"},
+                  {"shape": "quad", "corner": [-0.8, 0.3, -0.6], "edge1": [0, 0.8, 0], "edge2": [1, 0, 0]}],
+      "lights": [
+        {"type": "point", "position": [0.5, 0.75, 0.25], "intensity": [3, )" + num(0.9 * 3.0) + ", " + num(0.8 * 3.0) + R"(]},
+        {"type": "spot", "position": [-0.3, 2, 0.2], "direction": [0, -1, 0], "intensity": 5}
+      ]
+    })";
+    const Scene by_hand = scene_from_json(json, in_process(), dir.path());
+    ASSERT_EQ(from_gltf.image.height, 48);
+    const Film a = render_scene(from_gltf), b = render_scene(by_hand);
+    ASSERT_EQ(a.color.size(), b.color.size());
+    // The colours differ only by the rounding of baseColor/π (from the
+    // file's double or from the float colour: 1 ulp, 6e-8 relative).
+    double worst = 0, sum = 0;
+    for (std::size_t i = 0; i < a.color.size(); ++i)
+        for (int k = 0; k < 3; ++k) {
+            const double x = channel(a.color[i], k), y = channel(b.color[i], k);
+            worst = std::max(worst, std::abs(x - y) / std::max({std::abs(x), std::abs(y), 1e-30}));
+            sum += x;
+        }
+    std::printf("[ gltf ] conventions scene against the file: max relative difference %.3g\n", worst);
+    EXPECT_LE(worst, 1e-6);
+    EXPECT_GT(sum, 100);  // lit at all
+
+    // The panel's back (row 34, x 22..32 sees it) is black; the floor point
+    // under pixel (44, 46) against the closed form: baseColor/π times each
+    // light's I·cos θ/d², the spot's times its smooth cone t² with
+    // t = (cos α − cos 45°)/(1 − cos 45°). Both lights are in front of the
+    // panel (z > −0.6), as is the point, so nothing shadows it.
+    Camera cam;
+    cam.eye = vec3(0, 1.5f, 3);
+    cam.target = vec3(0, 1.5f, 2);
+    cam.fovy = float(0.9 * 180 / kPi);
+    auto floor_point = [&](int x, int y) {
+        const GlRay r = gl_ray(cam, 64, 48, x + 0.5, y + 0.5);
+        return r.origin + r.dir * (-r.origin.y / r.dir.y);
+    };
+    for (int x = 22; x <= 32; ++x) {
+        const GlRay r = gl_ray(cam, 64, 48, x + 0.5, 34.5);
+        const double t = (-0.6 - r.origin.z) / r.dir.z;
+        const dvec3 p = r.origin + t * r.dir;
+        ASSERT_TRUE(p.x > -0.8 && p.x < 0.2 && p.y > 0.3 && p.y < 1.1) << x;
+        EXPECT_EQ(b.color[std::size_t(34 * 64 + x)].r, 0.f) << x;
+    }
+    const dvec3 p = floor_point(44, 46);
+    ASSERT_TRUE(p.z > -0.6 && p.z < 1 && std::abs(p.x) < 1);
+    auto lambert = [&](dvec3 light, double intensity, double cone) {
+        const dvec3 d = light - p;
+        return intensity * cone * (d.y / glm::length(d)) / glm::dot(d, d);
+    };
+    const dvec3 spot(-0.3, 2, 0.2);
+    const double cos_alpha = (spot - p).y / glm::length(spot - p);
+    const double t = std::clamp((cos_alpha - std::cos(kPi / 4)) / (1 - std::cos(kPi / 4)), 0.0, 1.0);
+    const double bc[3] = {0.8, 0.6, 0.4}, ip[3] = {3, 2.7, 2.4};
+    for (int k = 0; k < 3; ++k) {
+        const double want = bc[k] / kPi * (lambert({0.5, 0.75, 0.25}, ip[k], 1) + lambert(spot, 5, t * t));
+        // Float hit points and lighting, a few ulps each: measured 4.9e-7.
+        std::printf("[ gltf ] closed form, channel %d: %.9g, relative error %.3g\n", k, want,
+                    channel(b.color[std::size_t(46 * 64 + 44)], k) / want - 1);
+        EXPECT_NEAR(channel(b.color[std::size_t(46 * 64 + 44)], k), want, 2e-6 * want) << k;
+    }
 }

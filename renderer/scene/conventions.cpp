@@ -26,9 +26,25 @@ constexpr const char* opengl = R"({
   "ambient": 0.2
 })";
 
+// glTF 2.0's (docs/gltf.md): a material's diffuse is its baseColor, white by
+// default, with the Lambertian 1/π ("over_pi") and no highlight;
+// doubleSided false; KHR_lights_punctual's inverse-square lights with
+// shadows, spots of outerConeAngle π/4 and innerConeAngle 0 with the
+// extension's smooth cone. glTF has no ambient light, so none is added.
+constexpr const char* gltf = R"({
+  "materials": {"diffuse": 1, "specular": 0, "over_pi": true},
+  "objects": {"two_sided": false},
+  "lights": {
+    "point": {"falloff": "inverse-square", "shadows": true},
+    "spot": {"falloff": "inverse-square", "cutoff": 45, "inner": 0, "shadows": true},
+    "directional": {"shadows": true}
+  }
+})";
+
 constexpr ConventionsPreset presets[] = {
     {"glanz", "{}"},
     {"opengl", opengl},
+    {"gltf", gltf},
 };
 
 // The keys of `defaults` that `target` (an object) does not have.

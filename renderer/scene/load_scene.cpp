@@ -200,9 +200,17 @@ Material read_material(Object o, const std::string& name, const ColorReader& cr)
     auto rgb_default = [&](const Color& c) {
         return SpectralColor{c, cr.spectral ? make_rgb_spectrum(c, SpectrumRole::reflectance) : Spectrum{}};
     };
-    const SpectralColor diffuse = coefficient("diffuse", rgb_default(m.diffuse));
-    const SpectralColor ambient = coefficient("ambient", diffuse);
+    SpectralColor diffuse = coefficient("diffuse", rgb_default(m.diffuse));
+    SpectralColor ambient = coefficient("ambient", diffuse);
     const SpectralColor specular = coefficient("specular", rgb_default(m.specular));
+    // "over_pi": diffuse and ambient are reflectances (glTF's baseColor), and
+    // the model takes the Lambertian BRDF's 1/π of them, in double as the
+    // glTF import does.
+    if (o.has("over_pi") && o["over_pi"].boolean())
+        for (SpectralColor* c : {&diffuse, &ambient}) {
+            c->rgb = Color(float(c->rgb.r / M_PI), float(c->rgb.g / M_PI), float(c->rgb.b / M_PI));
+            if (cr.spectral) c->spectrum = scale_spectrum(c->spectrum, 1 / M_PI);
+        }
     m.diffuse = diffuse.rgb;
     m.ambient = ambient.rgb;
     m.specular = specular.rgb;
