@@ -465,3 +465,100 @@ TEST(GlReference, OpenGlPresetMatchesOpenGlDefaults) {
 
 }  // namespace
 }  // namespace glanz::test
+
+namespace glanz::test {
+namespace {
+
+// The depth buffer as gl_reference reads it back (glReadPixels
+// GL_DEPTH_COMPONENT as GL_FLOAT): one float channel, row 0 at the top.
+std::vector<float> read_depth(const fs::path& file, int w, int h) {
+    auto in = OIIO::ImageInput::open(file.string());
+    EXPECT_TRUE(in) << "cannot open " << file;
+    if (!in) return {};
+    EXPECT_EQ(in->spec().width, w);
+    EXPECT_EQ(in->spec().height, h);
+    EXPECT_EQ(in->spec().nchannels, 1);
+    std::vector<float> px(std::size_t(w) * h);
+    EXPECT_TRUE(in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, px.data()));
+    return px;
+}
+
+// glanz's window_depth AOV against OpenGL's depth buffer for the same
+// near and far, on the sphere, the ground square (tilted to the view) and
+// the backdrop, for glFrustum and glOrtho, at the pixel centres whose 3 × 3
+// neighbourhood shows one object in both renderers (away from silhouettes).
+//
+// The tolerance. OSMesa's depth buffer has 24 bits: the stored value is
+// round(z·(2^24 − 1)), off by at most 2^-25 = 3.0e-8. Before that, GL
+// transforms the vertices with float matrices, divides by w and
+// interpolates z_ndc across the triangle in float (z/w is affine in window
+// space, so the interpolation is exact but for rounding): about four
+// roundings of values near 1, 4 × 6e-8. glanz forms a + b/d (or a + b·d)
+// with float coefficients from its float ray hit d: d's relative error
+// ~1e-7 times |b/d| ≤ 0.12 (perspective) or |b·d| ≤ 0.45 (orthographic),
+// plus the sum's rounding, 6e-8. The budget: 3e-8 + 2.4e-7 + 4.5e-8 + 6e-8
+// ≈ 3.8e-7. Measured (Mesa 22.3.6, llvmpipe, depth 24 bits):
+// perspective 1.8e-7, orthographic 1.5e-7 (3 and 2.5 steps of 2^-24); the
+// bound 5e-7 is the budget rounded up, about three times either. A far plane off by 1 %
+// moves the depth by 2.5e-4 (perspective) and 4.5e-3 (orthographic), linear
+// depth in the perspective camera by up to 0.72.
+TEST(GlReference, WindowDepthMatchesTheDepthBuffer) {
+    if (std::string(GL_REFERENCE_EXE).empty())
+        SKIP_WITHOUT("OSMesa (libosmesa6-dev)", "gl_reference was not built");
+    TempDir dir;
+    write_text(dir / "ground.obj", ground_obj());
+    write_text(dir / "backdrop.obj", backdrop_obj());
+    struct Case {
+        const char* name;
+        std::string camera;  // the keys both renderers read
+    };
+    const Case cases[] = {{"perspective", R"(, "near": 0.5, "far": 20)"},
+                          {"orthographic", R"(, "type": "orthographic", "height": 5, "near": 0.5, "far": 20)"}};
+    for (const Case& c : cases) {
+        GlState st;
+        st.camera = c.camera;
+        Json j = Json::parse(glanz_scene("phong", st));
+        j["output"]["aovs"] = Json::array({"object", "window_depth"});
+        const Scene s = scene_from_json(j.dump(), {}, dir.path());
+        Json gl = Json::parse(gl_input(s, "phong"));
+        const Json camera = Json::parse("{" + c.camera.substr(1) + "}");
+        for (auto& [k, v] : camera.items()) gl["camera"][k] = v;
+        write_text(dir / "gl.json", gl.dump());
+        const std::string cmd = std::string("'") + GL_REFERENCE_EXE + "' " + quoted(dir / "gl.json") + " " +
+                                quoted(dir / "gl.exr") + " " + quoted(dir / "depth.exr") + " 2>" + quoted(dir / "gl.log");
+        ASSERT_EQ(std::system(cmd.c_str()), 0) << c.name << ": " << read_bytes(dir / "gl.log");
+        ASSERT_NE(read_bytes(dir / "gl.log").find("depth 24 bits"), std::string::npos) << read_bytes(dir / "gl.log");
+        const std::vector<float> ref = read_depth(dir / "depth.exr", width, height);
+        ASSERT_FALSE(ref.empty());
+        const Film g = render_scene(s);
+        ASSERT_EQ(g.window_depth.size(), ref.size());
+        int compared = 0, wx = -1, wy = -1;
+        double worst = 0, lo = 1, hi = 0;
+        for (int y = 1; y + 1 < height; ++y)
+            for (int x = 1; x + 1 < width; ++x) {
+                const float id = g.object[g.index(x, y)];
+                bool interior = id >= 0;
+                for (int dy = -1; dy <= 1 && interior; ++dy)
+                    for (int dx = -1; dx <= 1 && interior; ++dx)
+                        interior = g.object[g.index(x + dx, y + dy)] == id && ref[g.index(x + dx, y + dy)] < 1;
+                if (!interior) continue;
+                ++compared;
+                const double z = ref[g.index(x, y)], d = std::abs(double(g.window_depth[g.index(x, y)]) - z);
+                lo = std::min(lo, z);
+                hi = std::max(hi, z);
+                if (d > worst) {
+                    worst = d;
+                    wx = x;
+                    wy = y;
+                }
+            }
+        std::cout << "[ gl_reference ] window depth, " << c.name << ": " << compared << " interior pixels, depth "
+                  << lo << " to " << hi << ", max |diff| " << worst << " at pixel (" << wx << ", " << wy << ")\n";
+        EXPECT_GT(compared, width * height / 3) << c.name;
+        EXPECT_GT(hi - lo, 0.01) << c.name;  // varied depths, not one plane
+        EXPECT_LE(worst, 5e-7) << c.name << " at pixel (" << wx << ", " << wy << ")";
+    }
+}
+
+}  // namespace
+}  // namespace glanz::test

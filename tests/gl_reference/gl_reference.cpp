@@ -15,6 +15,7 @@
 #include <OpenImageIO/imageio.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <charconv>
@@ -579,8 +580,10 @@ void render_phong(const Input& in, const Mat4& view, const Mat4& projection) {
 }
 
 // Renders into a 32-bit float RGBA buffer that OSMesa draws into directly, and
-// returns it as RGB with row 0 = the top row of the image.
-std::vector<float> render(const Input& in) {
+// returns it as RGB with row 0 = the top row of the image. With `depth`, also
+// the depth buffer, read back as GL_FLOAT (the buffer's integer over
+// 2^bits − 1), row 0 at the top.
+std::vector<float> render(const Input& in, std::vector<float>* depth = nullptr) {
     // Declared before the context, so that it outlives it.
     std::vector<float> buffer(static_cast<size_t>(in.width) * in.height * 4);
     const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
@@ -656,6 +659,16 @@ std::vector<float> render(const Input& in) {
         for (int x = 0; x < in.width; ++x)
             for (int k = 0; k < 3; ++k) dst[x * 3 + k] = src[x * 4 + k];
     }
+    if (depth) {
+        std::vector<float> z(static_cast<size_t>(in.width) * in.height);
+        glPixelStorei(GL_PACK_ALIGNMENT, 1);
+        glReadPixels(0, 0, in.width, in.height, GL_DEPTH_COMPONENT, GL_FLOAT, z.data());
+        check_gl("reading the depth buffer");
+        depth->resize(z.size());
+        for (int row = 0; row < in.height; ++row)
+            std::copy_n(&z[static_cast<size_t>(in.height - 1 - row) * in.width], in.width,
+                        &(*depth)[static_cast<size_t>(row) * in.width]);
+    }
     // A NaN would poison any comparison made with this image; d = 0 (a vertex
     // at the light) is the usual cause.
     size_t bad = 0;
@@ -671,33 +684,34 @@ void check_output_name(const std::string& file) {
 
 // PFM by hand: OpenImageIO 2.4 reads it but has no writer for it. The format
 // stores the bottom row first; a negative scale means little-endian floats.
-void write_pfm(const std::string& file, int width, int height, const std::vector<float>& rgb) {
+void write_pfm(const std::string& file, int width, int height, int channels, const std::vector<float>& rgb) {
     static_assert(std::endian::native == std::endian::little);
     std::ofstream out(file, std::ios::binary);
-    out << "PF\n" << width << " " << height << "\n-1.0\n";
+    out << (channels == 3 ? "PF" : "Pf") << "\n" << width << " " << height << "\n-1.0\n";
     for (int row = height - 1; row >= 0; --row)
-        out.write(reinterpret_cast<const char*>(&rgb[static_cast<size_t>(row) * width * 3]),
-                  static_cast<std::streamsize>(sizeof(float)) * width * 3);
+        out.write(reinterpret_cast<const char*>(&rgb[static_cast<size_t>(row) * width * channels]),
+                  static_cast<std::streamsize>(sizeof(float)) * width * channels);
     if (!out.flush()) throw std::runtime_error(file + ": writing failed");
 }
 
-void write_exr(const std::string& file, int width, int height, const std::vector<float>& rgb) {
+void write_exr(const std::string& file, int width, int height, int channels, const std::vector<float>& rgb) {
     auto out = OIIO::ImageOutput::create(file);
     if (!out) throw std::runtime_error(file + ": OpenImageIO cannot write this format: " + OIIO::geterror());
-    OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::FLOAT);
+    OIIO::ImageSpec spec(width, height, channels, OIIO::TypeDesc::FLOAT);
+    if (channels == 1) spec.channelnames = {"Z"};
     if (!out->open(file, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, rgb.data()) || !out->close())
         throw std::runtime_error(file + ": writing failed: " + out->geterror());
 }
 
 // Writes through a temporary file next to the output, so that a failed run
-// leaves an earlier image intact.
-void write_image(const std::string& file, int width, int height, const std::vector<float>& rgb) {
+// leaves an earlier image intact. `channels`: 3 (RGB) or 1 (the depth, Z).
+void write_image(const std::string& file, int width, int height, const std::vector<float>& rgb, int channels = 3) {
     std::filesystem::path path(file);
     std::string ext = path.extension().string();
     std::filesystem::path partial = path;
     partial.replace_extension(".partial" + ext);
-    if (ext == ".pfm") write_pfm(partial.string(), width, height, rgb);
-    else write_exr(partial.string(), width, height, rgb);
+    if (ext == ".pfm") write_pfm(partial.string(), width, height, channels, rgb);
+    else write_exr(partial.string(), width, height, channels, rgb);
     std::filesystem::rename(partial, path);
 }
 
@@ -705,15 +719,18 @@ void write_image(const std::string& file, int width, int height, const std::vect
 
 int main(int argc, char** argv) {
     using namespace glanz::gl_reference;
-    if (argc != 3) {
-        std::cerr << "usage: gl_reference INPUT.json OUTPUT.exr|OUTPUT.pfm\n";
+    if (argc != 3 && argc != 4) {
+        std::cerr << "usage: gl_reference INPUT.json OUTPUT.exr|OUTPUT.pfm [DEPTH.exr|DEPTH.pfm]\n";
         return 2;
     }
     try {
         check_output_name(argv[2]);
+        if (argc == 4) check_output_name(argv[3]);
         Input in = read_input(argv[1]);
-        std::vector<float> rgb = render(in);
+        std::vector<float> depth;
+        std::vector<float> rgb = render(in, argc == 4 ? &depth : nullptr);
         write_image(argv[2], in.width, in.height, rgb);
+        if (argc == 4) write_image(argv[3], in.width, in.height, depth, 1);
     } catch (const glanz::InputError& e) {
         std::cerr << "error: " << e.what() << "\n";
         return 2;
