@@ -4,6 +4,8 @@
 // default preset changes nothing.
 #include "test_util.h"
 
+#include "scene/spectral_scene.h"
+
 namespace glanz::test {
 namespace {
 
@@ -147,6 +149,24 @@ TEST(Conventions, ExplicitValuesWinOverTheGltfPreset) {
         "objects": [{"shape": "sphere", "material": "m"}]})");
     EXPECT_EQ(g.materials[0].diffuse, Color(float(0.5 / 3.14159265358979323846)));
     EXPECT_EQ(g.materials[0].ambient, Color(float(0.25 / 3.14159265358979323846)));
+}
+
+// In the spectral mode "over_pi" divides the reflectance spectra too: the
+// same colour with and without it, at every tabulated wavelength.
+TEST(Conventions, OverPiDividesTheSpectra) {
+    const Scene s = scene_from_json(R"({"color": "spectral", "materials": {"a": {"diffuse": [0.7, 0.4, 0.2], "over_pi": true},
+        "b": {"diffuse": [0.7, 0.4, 0.2]}}, "objects": [{"shape": "sphere", "material": "a"}, {"shape": "sphere", "material": "b"}]})");
+    ASSERT_TRUE(s.spectral);
+    for (auto part : {&SpectralMaterial::diffuse, &SpectralMaterial::ambient}) {
+        const Spectrum& a = s.spectral->materials[0].*part;
+        const Spectrum& b = s.spectral->materials[1].*part;
+        ASSERT_EQ(a.values.size(), b.values.size());
+        ASSERT_FALSE(a.values.empty());
+        for (std::size_t i = 0; i < a.values.size(); ++i) {
+            EXPECT_EQ(a.wavelengths[i], b.wavelengths[i]);
+            EXPECT_NEAR(a.values[i], b.values[i] / 3.14159265358979323846, 1e-15) << i;
+        }
+    }
 }
 
 TEST(Conventions, GlanzPresetIsTheDefault) {
