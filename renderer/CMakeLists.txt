@@ -41,12 +41,14 @@ add_library(glanz_core STATIC
   scene/prepare.cpp
   scene/shapes.cpp
   scene/spectral_scene.cpp
+  scene/textures.cpp
   scene/transform.cpp
   shading/flat.cpp
   shading/gouraud.cpp
   shading/phong.cpp
   shading/shade.cpp
   shading/surface.cpp
+  shading/texture.cpp
   shading/vertex_cache.cpp
   shading/vertex_lighting.cpp
 )

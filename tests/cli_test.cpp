@@ -938,23 +938,22 @@ TEST(Cli, SilentNoOpsAreWarnedOnce) {
         EXPECT_EQ(count(run_glanz("info " + quoted(w.scene) + " " + quiet).out, "exact spheres:"), 0) << quiet;
 
     w.write("tri.obj", "mtllib tri.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl wood\nf 1 2 3\n");
-    w.write("tri.mtl", "newmtl wood\nKd 0.5 0.3 0.1\nmap_Kd wood.png\n");
+    w.write("tri.mtl", "newmtl wood\nKd 0.5 0.3 0.1\nmap_Ks wood.png\n");
     const fs::path scene = w.write("tex.json", R"({"objects": [{"shape": "mesh", "file": "tri.obj"},
         {"shape": "mesh", "file": "tri.obj", "translate": [2, 0, 0]}]})");
     r = run_glanz("info " + quoted(scene));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(count(r.out, "texture maps are not applied"), 1) << r.out;
-    expect_contains(r.out, (w.dir / "tri.obj").string() + ": texture maps are not applied (glanz has no textures), only the "
-                                                         "colours: material tri.obj:wood (Diffuse wood.png)");
+    expect_contains(r.out, (w.dir / "tri.obj").string() + ": texture maps are not applied (glanz applies diffuse colour "
+                                                         "maps only): material tri.obj:wood (Specular wood.png)");
     // The object's own material replaces the file's: nothing is dropped.
     r = run_glanz("info " + quoted(scene) + " --set 'materials={\"m\": {}}' --set objects.0.material=m --set objects.1.material=m");
     EXPECT_EQ(count(r.out, "texture"), 0) << r.out;
-    // A glTF's baseColorTexture, as Assimp reports it.
+    // A glTF's baseColorTexture, as Assimp reports it, is applied: nothing to warn about.
     const fs::path gltf = "/usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf";
     if (!fs::exists(gltf)) GTEST_SKIP() << gltf << " is not installed (assimp-testmodels)";
     const fs::path g = w.write("gltf.json", R"({"objects": [{"shape": "mesh", "file": ")" + gltf.string() + R"("}]})");
     r = run_glanz("info " + quoted(g));
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_EQ(count(r.out, "texture maps are not applied"), 1) << r.out;
-    expect_contains(r.out, "material BoxTextured.gltf:Texture (Diffuse CesiumLogoFlat.png)");
+    EXPECT_EQ(count(r.out, "texture maps are not applied"), 0) << r.out;
 }

@@ -232,10 +232,12 @@ TEST(GltfScene, DroppedPartsAreWarnedAbout) {
     const Scene skin = load_scene(samples / "simple_skin/simple_skin.gltf", in_process());
     EXPECT_TRUE(has_warning(skin, "skins are ignored")) << all_warnings(skin);
     const Scene box = load_scene(samples / "BoxTextured-glTF/BoxTextured.gltf", in_process());
-    EXPECT_TRUE(has_warning(box, "texture maps are not applied")) << all_warnings(box);
-    EXPECT_TRUE(has_warning(box, "baseColorTexture textures[0] (CesiumLogoFlat.png)")) << all_warnings(box);
+    // The base colour texture is applied; a texture transform is not.
+    EXPECT_FALSE(has_warning(box, "texture maps are not applied")) << all_warnings(box);
+    EXPECT_FALSE(has_warning(box, "baseColorTexture")) << all_warnings(box);
     const Scene tt = load_scene(samples / "textureTransform/TextureTransformTest.gltf", in_process());
     EXPECT_TRUE(has_warning(tt, "extensionsUsed: not read: KHR_texture_transform")) << all_warnings(tt);
+    EXPECT_TRUE(has_warning(tt, "has a KHR_texture_transform, which is ignored")) << all_warnings(tt);
 }
 
 // The material parts glanz drops, each named with its material.

@@ -9,8 +9,9 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <nlohmann/json.hpp>
 
-// Textures are not applied, so tinygltf decodes no images (no stb_image) and
-// reads no image files; its JSON parser is the system's nlohmann-json.
+// Base colour textures are read by the renderer from their files, so
+// tinygltf decodes no images (no stb_image) and reads no image files; its
+// JSON parser is the system's nlohmann-json.
 #define TINYGLTF_IMPLEMENTATION
 #define TINYGLTF_NO_STB_IMAGE
 #define TINYGLTF_NO_STB_IMAGE_WRITE
@@ -18,6 +19,7 @@
 #include <tiny_gltf.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -249,6 +251,22 @@ struct Import {
             N = r.read(nit->second, 3, false, path + ".attributes.NORMAL");
             if (N.size() != P.size()) r.fail(path + ".attributes.NORMAL", "must have as many elements as POSITION");
         }
+        // The texture coordinates of the base colour's set (glTF's v runs
+        // down from the image's top, glanz's up from its bottom), read
+        // where the set has floats.
+        std::vector<double> T;
+        const int set = prim.material >= 0 && std::size_t(prim.material) < r.model.materials.size()
+                            ? std::max(0, r.model.materials[std::size_t(prim.material)].pbrMetallicRoughness.baseColorTexture.texCoord)
+                            : 0;
+        if (const auto tit = prim.attributes.find("TEXCOORD_" + std::to_string(set)); tit != prim.attributes.end()) {
+            const tinygltf::Accessor& ta = r.at(r.model.accessors, tit->second, "accessors", path + ".attributes." + tit->first);
+            if (ta.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT && !ta.normalized) {
+                T = r.read(tit->second, 2, false, path + ".attributes." + tit->first);
+                if (T.size() / 2 != nv) r.fail(path + ".attributes." + tit->first, "must have as many elements as POSITION");
+            } else if (first) {
+                warn(path + ": " + tit->first + " is not read: only float texture coordinates are (KHR_mesh_quantization is not)");
+            }
+        }
         std::vector<double> I;
         if (prim.indices >= 0) I = r.read(prim.indices, 1, true, path + ".indices");
         else
@@ -281,6 +299,10 @@ struct Import {
                 const double len = glm::length(n);
                 m.normals[v] = len > 0 && std::isfinite(len) ? vec3(n / len) : vec3(n);
             }
+        }
+        if (!T.empty()) {
+            m.uvs.resize(nv);
+            for (std::size_t v = 0; v < nv; ++v) m.uvs[v] = vec2(float(T[2 * v]), float(1.0 - T[2 * v + 1]));
         }
         for (std::size_t t = 0; t < nt; ++t) {
             const uvec3 tri(static_cast<unsigned>(I[3 * t]), static_cast<unsigned>(I[3 * t + (flip ? 2 : 1)]),
@@ -412,7 +434,52 @@ struct Import {
     }
 };
 
-Material convert_material(const Reader& r, const tinygltf::Material& m, int i, const std::string& prefix, std::string& textures) {
+// A URI's %XX escapes decoded (tinygltf keeps the URI as written).
+std::string decode_uri(const std::string& uri) {
+    std::string out;
+    for (std::size_t k = 0; k < uri.size(); ++k) {
+        if (uri[k] == '%' && k + 2 < uri.size() && std::isxdigit((unsigned char)uri[k + 1]) && std::isxdigit((unsigned char)uri[k + 2])) {
+            out += char(std::stoi(uri.substr(k + 1, 2), nullptr, 16));
+            k += 2;
+        } else {
+            out += uri[k];
+        }
+    }
+    return out;
+}
+
+// The baseColorTexture as a file beside the glTF file, or "" (with a
+// warning naming the material) where glanz cannot apply it.
+std::string base_color_file(const Reader& r, const tinygltf::TextureInfo& ti, const std::string& material,
+                            std::vector<std::string>& warnings) {
+    if (ti.index < 0) return "";
+    const std::string not_applied = "material " + material + ": its baseColorTexture (textures[" + std::to_string(ti.index) + "]) ";
+    if (std::size_t(ti.index) >= r.model.textures.size()) return "";
+    const tinygltf::Texture& tex = r.model.textures[std::size_t(ti.index)];
+    if (tex.source < 0 || std::size_t(tex.source) >= r.model.images.size()) return "";
+    const tinygltf::Image& image = r.model.images[std::size_t(tex.source)];
+    if (image.uri.empty() || image.uri.rfind("data:", 0) == 0) {
+        warnings.push_back(not_applied + "is an image embedded in the file, which glanz does not read: not applied");
+        return "";
+    }
+    if (ti.texCoord < 0 || ti.texCoord > 1) {
+        warnings.push_back(not_applied + "reads TEXCOORD_" + std::to_string(ti.texCoord) + ": only TEXCOORD_0 and _1 are read; not applied");
+        return "";
+    }
+    if (ti.extensions.count("KHR_texture_transform"))
+        warnings.push_back(not_applied + "has a KHR_texture_transform, which is ignored: the texture coordinates are used as they are");
+    if (tex.sampler >= 0 && std::size_t(tex.sampler) < r.model.samplers.size()) {
+        const tinygltf::Sampler& sm = r.model.samplers[std::size_t(tex.sampler)];
+        if (sm.wrapS != TINYGLTF_TEXTURE_WRAP_REPEAT || sm.wrapT != TINYGLTF_TEXTURE_WRAP_REPEAT)
+            warnings.push_back(not_applied + "asks for a wrap mode other than REPEAT: REPEAT is used");
+    }
+    const std::filesystem::path dir = std::filesystem::path(r.name).parent_path();
+    std::error_code ec;
+    return std::filesystem::exists(dir / image.uri, ec) ? (dir / image.uri).string() : (dir / decode_uri(image.uri)).string();
+}
+
+Material convert_material(const Reader& r, const tinygltf::Material& m, int i, const std::string& prefix, std::string& textures,
+                          std::vector<std::string>& warnings) {
     Material out;
     out.name = prefix + (m.name.empty() ? "materials[" + std::to_string(i) + "]" : m.name);
     const std::string path = "materials[" + std::to_string(i) + "].pbrMetallicRoughness.baseColorFactor";
@@ -434,7 +501,8 @@ Material convert_material(const Reader& r, const tinygltf::Material& m, int i, c
         }
         maps.push_back(s);
     };
-    tex("baseColorTexture", m.pbrMetallicRoughness.baseColorTexture.index);
+    out.diffuse_texture = base_color_file(r, m.pbrMetallicRoughness.baseColorTexture, out.name, warnings);
+    if (out.diffuse_texture.empty()) tex("baseColorTexture", m.pbrMetallicRoughness.baseColorTexture.index);
     tex("metallicRoughnessTexture", m.pbrMetallicRoughness.metallicRoughnessTexture.index);
     tex("normalTexture", m.normalTexture.index);
     tex("occlusionTexture", m.occlusionTexture.index);
@@ -526,7 +594,7 @@ ImportedFile import_gltf_in_process(const std::filesystem::path& file, const std
     const std::string prefix = file.filename().string() + ":";
     for (std::size_t i = 0; i < model.materials.size(); ++i) {
         std::string textures;
-        im.out.materials.push_back(convert_material(r, model.materials[i], int(i), prefix, textures));
+        im.out.materials.push_back(convert_material(r, model.materials[i], int(i), prefix, textures, im.content.warnings));
         im.out.textures.push_back(textures);
     }
 

@@ -9,6 +9,7 @@
 #include "scene/overrides.h"
 #include "scene/shapes.h"
 #include "scene/spectral_scene.h"
+#include "scene/textures.h"
 #include "scene/transform.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -215,6 +216,13 @@ Material read_material(Object o, const std::string& name, const ColorReader& cr)
     }
     if (o.has("shininess")) m.shininess = float(o["shininess"].number(0, 1e7));
     if (o.has("highlight")) m.highlight = Highlight(o["highlight"].choice({"phong", "blinn"}));
+    if (o.has("diffuse_texture")) {
+        Field f = o["diffuse_texture"];
+        const std::string t = f.string();
+        if (t.empty()) f.fail("must name an image file");
+        if (cr.spectral) f.fail("diffuse textures are RGB: not available in spectral mode");
+        m.diffuse_texture = (cr.base_dir / t).string();
+    }
     o.finish();
     return m;
 }
@@ -811,13 +819,23 @@ struct Loader {
                 mat = sm;
             }
             const bool has_normals = !im.mesh.normals.empty();
-            add_mesh(im.mesh, c, mat >= 0 ? mat : fallback_material(), has_normals, true, where);
+            const int used = mat >= 0 ? mat : fallback_material();
+            auto textured = [&](int i) { return !scene.materials[std::size_t(i)].diffuse_texture.empty(); };
+            Mesh mesh = im.mesh;
+            // Texture coordinates that no texture reads would split the
+            // vertices at their seams, and with them the averaged normals:
+            // dropped, and the vertices welded as without them.
+            if (!mesh.uvs.empty() && !textured(used) && !(c.back_material && textured(*c.back_material))) {
+                mesh.uvs.clear();
+                weld_vertices(mesh);
+            }
+            add_mesh(std::move(mesh), c, used, has_normals, true, where);
             if (two_sided && !object_sides) scene.meshes.back().two_sided = (*two_sided)[k] != 0;
         }
         // Once per file: another object with the same file adds nothing to know.
         if (!textures.empty() && warned_textures.insert(path.string()).second)
             scene.warnings.push_back(where + ": " + path.string() +
-                                     ": texture maps are not applied (glanz has no textures), only the colours: " +
+                                     ": texture maps are not applied (glanz applies diffuse colour maps only): " +
                                      textures);
     }
 
@@ -1045,6 +1063,7 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
     }
 
     prepare(scene, {options.max_triangles});
+    check_textures(scene);
 
     std::vector<bool> used(scene.materials.size(), false);
     for (const Mesh& m : scene.meshes) {

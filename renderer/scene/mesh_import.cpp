@@ -76,8 +76,9 @@ Material convert_material(const aiMaterial& am, const std::string& prefix, const
 }
 
 // The texture maps of a material as Assimp reports them (an OBJ's map_Kd,
-// a glTF's baseColorTexture), each path once.
-std::string texture_maps(const aiMaterial& am) {
+// a glTF's baseColorTexture), each path once, but the diffuse map that is
+// applied (`applied`).
+std::string texture_maps(const aiMaterial& am, bool applied) {
     std::string out;
     std::set<std::string> seen;
     for (int t = aiTextureType_DIFFUSE; t <= AI_TEXTURE_TYPE_MAX; ++t) {
@@ -85,6 +86,7 @@ std::string texture_maps(const aiMaterial& am) {
         for (unsigned k = 0; k < am.GetTextureCount(type); ++k) {
             aiString path;
             if (am.GetTexture(type, k, &path) != AI_SUCCESS || !seen.insert(path.C_Str()).second) continue;
+            if (applied && type == aiTextureType_DIFFUSE && k == 0) continue;
             out += (out.empty() ? "" : ", ") + std::string(aiTextureTypeToString(type)) + " " + path.C_Str();
         }
     }
@@ -289,8 +291,17 @@ ImportedFile import_in_process(const std::filesystem::path& file, const std::str
     const std::string prefix = file.filename().string() + ":";
     const std::set<std::string> obj_ka = ext == ".obj" ? mtl_materials_with_ka(file) : std::set<std::string>{};
     for (unsigned i = 0; i < s->mNumMaterials; ++i) {
-        out.materials.push_back(convert_material(*s->mMaterials[i], prefix, ext == ".obj" ? &obj_ka : nullptr));
-        out.textures.push_back(texture_maps(*s->mMaterials[i]));
+        Material m = convert_material(*s->mMaterials[i], prefix, ext == ".obj" ? &obj_ka : nullptr);
+        // The diffuse map, relative to the file's directory; an embedded
+        // one ("*0") is not read and stays in the warning.
+        aiString map;
+        if (s->mMaterials[i]->GetTexture(aiTextureType_DIFFUSE, 0, &map) == AI_SUCCESS && map.length && map.C_Str()[0] != '*') {
+            std::string rel = map.C_Str();
+            std::replace(rel.begin(), rel.end(), '\\', '/');
+            m.diffuse_texture = (file.parent_path() / rel).string();
+        }
+        out.textures.push_back(texture_maps(*s->mMaterials[i], !m.diffuse_texture.empty()));
+        out.materials.push_back(std::move(m));
     }
 
     for (unsigned mi = 0; mi < s->mNumMeshes; ++mi) {
@@ -304,6 +315,10 @@ ImportedFile import_in_process(const std::filesystem::path& file, const std::str
         if (am.mNormals)
             for (unsigned v = 0; v < am.mNumVertices; ++v)
                 m.normals.push_back({am.mNormals[v].x, am.mNormals[v].y, am.mNormals[v].z});
+        // As Assimp gives them: OBJ's and OpenGL's, (0, 0) at the image's bottom left.
+        if (am.mTextureCoords[0] && am.mNumUVComponents[0] >= 2)
+            for (unsigned v = 0; v < am.mNumVertices; ++v)
+                m.uvs.push_back({am.mTextureCoords[0][v].x, am.mTextureCoords[0][v].y});
         for (unsigned f = 0; f < am.mNumFaces; ++f) {
             const aiFace& face = am.mFaces[f];
             if (face.mNumIndices < 3 || !face.mIndices) {

@@ -80,6 +80,16 @@ void prepare(Scene& scene, const PrepareLimits& limits) {
         if (m.emitter >= 0 &&
             (std::size_t(m.emitter) >= scene.lights.size() || !std::holds_alternative<AreaLight>(scene.lights[m.emitter])))
             throw InputError(label + ": emitter " + std::to_string(m.emitter) + " is not an area light of the scene");
+        if (!m.uvs.empty() && m.uvs.size() != m.positions.size())
+            throw InputError(label + ": " + std::to_string(m.uvs.size()) + " texture coordinates for " +
+                             std::to_string(m.positions.size()) + " positions (one per position, or none)");
+        std::size_t bad_uvs = 0;
+        for (vec2& t : m.uvs)
+            if (!(std::isfinite(t.x) && std::isfinite(t.y))) {
+                t = vec2(0.f);
+                ++bad_uvs;
+            }
+        if (bad_uvs) scene.warnings.push_back(label + ": replaced " + std::to_string(bad_uvs) + " non-finite texture coordinates by (0, 0)");
         triangles += m.triangles.size();
         if (triangles > limits.max_triangles)
             throw InputError(label + ": the scene would have " + std::to_string(triangles) +

@@ -51,6 +51,8 @@ Mesh make_quad(const vec3& corner, const vec3& edge1, const vec3& edge2) {
     m.positions = {corner, corner + edge1, corner + edge1 + edge2, corner + edge2};
     m.normals = {n, n, n, n};
     m.triangles = {{0, 1, 2}, {0, 2, 3}};
+    // (0, 0) at the corner, u along edge1, v along edge2.
+    m.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
     return m;
 }
 
@@ -72,6 +74,7 @@ Mesh make_box(const vec3& lo, const vec3& hi) {
         const auto base = static_cast<unsigned>(m.positions.size());
         m.positions.insert(m.positions.end(), q.positions.begin(), q.positions.end());
         m.normals.insert(m.normals.end(), q.normals.begin(), q.normals.end());
+        m.uvs.insert(m.uvs.end(), q.uvs.begin(), q.uvs.end());
         for (const uvec3& t : q.triangles) m.triangles.push_back(t + uvec3(base));
     }
     return m;

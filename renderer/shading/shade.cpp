@@ -27,6 +27,26 @@ void prepare_packet(const ShadeFrame& f, const PacketHits& h, PacketGeometry<N>&
     else clear_lanes(out.lanes);
 }
 
+namespace {
+
+// The texel at lane i scales its rd (and its ra where that follows rd);
+// `albedo` gets the texel.
+template <int N>
+void texture_lane(const ShadeFrame& f, const Mesh& m, unsigned prim, const Material& material, const RayHitPacket& rh,
+                  int i, ShadeLanesN<N>& lanes, Color& albedo) {
+    const int mi = int(&material - f.scene->materials.data());
+    if (!f.textures->textured(mi)) return;
+    albedo = f.textures->lookup(mi, m, prim, rh.hit.u[i], rh.hit.v[i], lanes.p[i], rh.ray.origin(i), rh.ray.direction(i));
+    const float t[3] = {albedo.r, albedo.g, albedo.b};
+    const bool ambient = f.textures->scales_ambient(mi);
+    for (int k = 0; k < 3; ++k) {
+        lanes.diffuse.c[k][i] *= t[k];
+        if (ambient) lanes.ambient.c[k][i] *= t[k];
+    }
+}
+
+}  // namespace
+
 template <int N>
 void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeLanesN<N>& lanes,
            const LaneWavelengths<N>& wavelengths, ShadedSampleN<N>* res, Channels<N>* shares, LightingCounts& counts) {
@@ -53,6 +73,7 @@ void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeL
         res[i].hit = true;
         if (f.aovs) res[i].depth = rh.ray.tfar[i] * glm::dot(d, f.camera.forward);
         const Material* material = nullptr;
+        Color albedo(1.f);  // the texture's share of the albedo
         if (!hits[i].mesh) {
             const Sphere& s = scene.spheres[rh.hit.primID[i]];
             ShadePoint sp = shade_point_on_sphere(s, rh.ray.origin(i), d, rh.ray.tfar[i], scene.materials[s.material]);
@@ -76,6 +97,9 @@ void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeL
                 material = nullptr;  // an emitter has no albedo
             } else if (sh.algorithm == ShadingAlgorithm::phong) {
                 lanes.active[i] = 1;
+                // Textures are RGB and Phong shaded only (the loader refuses the rest).
+                if constexpr (N == 3)
+                    if (f.textures) texture_lane(f, m, hits[i].prim, *material, rh, i, lanes, albedo);
             } else if constexpr (N != 3) {
                 // Flat at a vertex or Gouraud, at this sample's wavelengths.
                 const uvec3 tri = m.triangles[hits[i].prim];
@@ -107,7 +131,7 @@ void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeL
         if (f.aovs) {
             res[i].normal = lanes.n[i];
             res[i].position = lanes.p[i];
-            res[i].albedo = material ? material->diffuse : Color(0.f);
+            res[i].albedo = material ? (f.textures ? material->diffuse * albedo : material->diffuse) : Color(0.f);
         }
     }
 

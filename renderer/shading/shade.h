@@ -15,6 +15,7 @@
 #include "scene/camera.h"
 #include "scene/scene.h"
 #include "shading/surface.h"
+#include "shading/texture.h"
 #include "shading/vertex_cache.h"
 
 #include <cstdint>
@@ -33,6 +34,7 @@ struct ShadeFrame {
     bool per_pixel_lighting = false;      // some surface is Phong shaded or exact
     bool aovs = false;                    // any per-pixel AOV besides the lights layers
     std::size_t light_shares = 0;         // lights with a layer of their own (the `lights` AOV), else 0
+    const DiffuseTextures* textures = nullptr;  // null: no material has a texture
 };
 
 // One packet of camera rays after intersection.

@@ -1,0 +1,57 @@
+#include "scene/textures.h"
+
+#include "core/error.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <filesystem>
+
+namespace glanz {
+
+void check_textures(Scene& scene) {
+    const std::string at = (scene.path.empty() ? std::string("scene") : scene.path) + ": ";
+    std::vector<char> textured(scene.materials.size(), 0);
+    for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+        const Material& m = scene.materials[i];
+        if (m.diffuse_texture.empty()) continue;
+        textured[i] = 1;
+        const std::string where = at + "material " + m.name;
+        const std::string& file = m.diffuse_texture;
+        scene.inputs.push_back({"texture file", where, file});
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(file, ec)) throw InputError(where + ": diffuse texture file not found: " + file);
+        auto in = OIIO::ImageInput::open(file);
+        if (!in) throw InputError(where + ": cannot read diffuse texture " + file + ": " + OIIO::geterror());
+        const OIIO::ImageSpec& spec = in->spec();
+        if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1)
+            throw InputError(where + ": diffuse texture " + file + " has no pixels");
+        if (std::size_t(spec.width) * std::size_t(spec.height) > max_texture_texels)
+            throw InputError(where + ": diffuse texture " + file + " has " + std::to_string(spec.width) + "×" +
+                             std::to_string(spec.height) + " texels, more than the limit of " +
+                             std::to_string(max_texture_texels));
+        if (scene.spectral) throw InputError(where + ": diffuse textures are RGB: not available in spectral mode");
+    }
+    auto uses = [&](int material, int back, bool two_sided) -> const Material* {
+        if (material >= 0 && textured[std::size_t(material)]) return &scene.materials[std::size_t(material)];
+        if (two_sided && back >= 0 && textured[std::size_t(back)]) return &scene.materials[std::size_t(back)];
+        return nullptr;
+    };
+    for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
+        const Mesh& m = scene.meshes[i];
+        const Material* t = uses(m.material, m.back_material, m.two_sided);
+        if (!t) continue;
+        const std::string label = m.label.empty() ? at + "meshes[" + std::to_string(i) + "]" : m.label;
+        if (m.uvs.size() != m.positions.size())
+            throw InputError(label + ": material " + t->name + " has a diffuse texture, but the mesh has no texture coordinates");
+        if (m.shading.algorithm != ShadingAlgorithm::phong)
+            throw InputError(label + ": material " + t->name + " has a diffuse texture, which only Phong shading applies (" +
+                             (m.shading.algorithm == ShadingAlgorithm::flat ? "flat" : "gouraud") +
+                             " shading interpolates lit colours)");
+    }
+    for (const Sphere& s : scene.spheres)
+        if (const Material* t = uses(s.material, s.back_material, s.two_sided))
+            throw InputError(at + "objects[" + std::to_string(s.object) + "]: material " + t->name +
+                             " has a diffuse texture, but an exact sphere has no texture coordinates");
+}
+
+}  // namespace glanz

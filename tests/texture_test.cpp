@@ -1,0 +1,283 @@
+// Diffuse colour textures: orientation from the JSON quad, OBJ and glTF
+// files, sRGB decoding, filtering under minification, the albedo AOV, and
+// the load-time checks (missing files, meshes without texture coordinates,
+// shading other than Phong).
+#include "scene/prepare.h"
+#include "test_util.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <cmath>
+
+namespace glanz::test {
+namespace {
+
+// A 4×2 texture of distinct 8-bit colours, row 0 at the image's top. 128
+// is among them, for the decoding check.
+constexpr int tex_w = 4, tex_h = 2;
+const unsigned char texels[tex_h][tex_w][3] = {
+    {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {128, 128, 128}},
+    {{255, 255, 0}, {0, 255, 255}, {255, 0, 255}, {64, 32, 200}},
+};
+
+// The sRGB decoding (IEC 61966-2-1) in double, written out here.
+double srgb_decode(unsigned char byte) {
+    const double c = byte / 255.0;
+    return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+
+void write_image(const fs::path& file, int w, int h, int channels, OIIO::TypeDesc type, const void* data) {
+    auto out = OIIO::ImageOutput::create(file.string());
+    ASSERT_TRUE(out) << OIIO::geterror();
+    ASSERT_TRUE(out->open(file.string(), OIIO::ImageSpec(w, h, channels, type))) << out->geterror();
+    ASSERT_TRUE(out->write_image(type, data)) << out->geterror();
+    ASSERT_TRUE(out->close());
+}
+
+void write_texture_png(const fs::path& file) { write_image(file, tex_w, tex_h, 3, OIIO::TypeDesc::UINT8, texels); }
+
+// 15 pixels a texel: an odd count puts the centre of pixel (15c + 7, 15r + 7)
+// on the centre of texel (c, r), where bilinear filtering returns the texel
+// itself. The orthographic view is the 4×2 quad exactly, seen along −z.
+constexpr int px_per_texel = 15;
+const std::string camera_and_light = R"(
+    "camera": {"type": "orthographic", "eye": [0, 0, 5], "target": [0, 0, 0], "up": [0, 1, 0], "height": 2},
+    "image": {"width": 60, "height": 30},
+    "lights": [{"type": "directional", "direction": [0, 0, -1], "intensity": 1.25}])";
+
+// Every texel centre's pixel against rd·texel·I (n·l = 1, no ambient light):
+// the texture's row 0 at the top of the image, column 0 at the left. The
+// float path (a barycentric uv, the bilinear weights, three products) is
+// good to a few ulps of values ≤ 1.25; 1e-5 leaves room for the uv's
+// rounding moving the sample by ~1e-6 texel off the centre.
+void expect_texel_centres(const Film& film, float rd, float intensity, bool srgb, const char* what) {
+    ASSERT_EQ(film.width, tex_w * px_per_texel);
+    for (int r = 0; r < tex_h; ++r)
+        for (int c = 0; c < tex_w; ++c) {
+            const Color got = film.color[film.index(c * px_per_texel + 7, r * px_per_texel + 7)];
+            const float e[3] = {got.r, got.g, got.b};
+            for (int k = 0; k < 3; ++k) {
+                const double t = srgb ? srgb_decode(texels[r][c][k]) : texels[r][c][k] / 255.0;
+                EXPECT_NEAR(e[k], rd * t * intensity, 1e-5) << what << ": texel (" << c << ", " << r << ") channel " << k;
+            }
+        }
+}
+
+TEST(Texture, QuadShowsTheImageUpright) {
+    const TempDir dir;
+    write_texture_png(dir / "tex.png");
+    const Scene s = load_scene_json(Json::parse(R"({"materials": {"m": {"diffuse": 0.8, "diffuse_texture": "tex.png"}},
+        "objects": [{"shape": "quad", "corner": [-2, -1, 0], "edge1": [4, 0, 0], "edge2": [0, 2, 0], "material": "m"}],)" +
+                                                camera_and_light + "}"),
+                                    "test.json", dir.path());
+    expect_texel_centres(render_scene(s), 0.8f, 1.25f, true, "quad");
+    // The file is an input of the scene, which no output may replace.
+    bool listed = false;
+    for (const Scene::InputFile& f : s.inputs) listed |= f.kind == "texture file" && f.path == (dir / "tex.png").string();
+    EXPECT_TRUE(listed);
+}
+
+// 8-bit 128 is 0.2158605 in linear sRGB (the formula, checked against the
+// published value to its 7 digits); the texel that holds it shows it.
+TEST(Texture, EightBitTexelsAreSrgbDecoded) {
+    EXPECT_NEAR(srgb_decode(128), 0.2158605, 5e-8);
+    const TempDir dir;
+    write_texture_png(dir / "tex.png");
+    const Scene s = load_scene_json(Json::parse(R"({"materials": {"m": {"diffuse": 1, "diffuse_texture": "tex.png"}},
+        "objects": [{"shape": "quad", "corner": [-2, -1, 0], "edge1": [4, 0, 0], "edge2": [0, 2, 0], "material": "m"}],
+        "camera": {"type": "orthographic", "eye": [0, 0, 5], "target": [0, 0, 0], "height": 2},
+        "image": {"width": 60, "height": 30}, "output": {"aovs": ["albedo"]},
+        "lights": [{"type": "directional", "direction": [0, 0, -1], "intensity": 1}]})"),
+                                    "test.json", dir.path());
+    const Film film = render_scene(s);
+    const std::size_t k = film.index(3 * px_per_texel + 7, 7);  // texel (3, 0): 128, 128, 128
+    EXPECT_NEAR(film.color[k].g, 0.2158605, 1e-6);
+    // The albedo AOV holds rd·texel.
+    ASSERT_FALSE(film.albedo.empty());
+    EXPECT_NEAR(film.albedo[k].r, 0.2158605, 1e-6);
+    EXPECT_NEAR(film.albedo[film.index(7, 7)].g, 0.0, 1e-6);  // texel (0, 0) is red
+}
+
+// A float EXR texture is linear: no decoding.
+TEST(Texture, FloatTexturesAreLinear) {
+    const TempDir dir;
+    float linear[tex_h][tex_w][3];
+    for (int r = 0; r < tex_h; ++r)
+        for (int c = 0; c < tex_w; ++c)
+            for (int k = 0; k < 3; ++k) linear[r][c][k] = float(texels[r][c][k] / 255.0);
+    write_image(dir / "tex.exr", tex_w, tex_h, 3, OIIO::TypeDesc::FLOAT, linear);
+    const Scene s = load_scene_json(Json::parse(R"({"materials": {"m": {"diffuse": 0.8, "diffuse_texture": "tex.exr"}},
+        "objects": [{"shape": "quad", "corner": [-2, -1, 0], "edge1": [4, 0, 0], "edge2": [0, 2, 0], "material": "m"}],)" +
+                                                camera_and_light + "}"),
+                                    "test.json", dir.path());
+    expect_texel_centres(render_scene(s), 0.8f, 1.25f, false, "exr");
+}
+
+// OBJ's vt has (0, 0) at the image's bottom left, as OpenGL's texture
+// coordinates: the map_Kd image stands upright on a quad whose vt follow
+// its corners.
+TEST(Texture, ObjMapKdIsUpright) {
+    const TempDir dir;
+    write_texture_png(dir / "tex.png");
+    write_text(dir / "quad.obj", "mtllib quad.mtl\nv -2 -1 0\nv 2 -1 0\nv 2 1 0\nv -2 1 0\n"
+                                 "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nusemtl painted\nf 1/1 2/2 3/3 4/4\n");
+    write_text(dir / "quad.mtl", "newmtl painted\nKd 0.8 0.8 0.8\nmap_Kd tex.png\n");
+    for (const bool isolated : {false, true}) {
+        LoadOptions o;
+        o.mesh_import.isolated = isolated;
+        const Scene s = load_scene_json(Json::parse(R"({"objects": [{"shape": "mesh", "file": "quad.obj"}],)" + camera_and_light + "}"),
+                                        "test.json", dir.path(), o);
+        expect_texel_centres(render_scene(s), 0.8f, 1.25f, true, isolated ? "obj, helper" : "obj");
+        for (const std::string& w : s.warnings) EXPECT_EQ(w.find("texture"), std::string::npos) << w;
+    }
+}
+
+// glTF's texture coordinates have (0, 0) at the image's top left: the
+// same quad with glTF's uv, read by tinygltf, shows the same image.
+TEST(Texture, GltfBaseColorTextureIsUpright) {
+    const TempDir dir;
+    write_texture_png(dir / "tex.png");
+    // Positions (4 VEC3), TEXCOORD_1 (4 VEC2), indices (6 unsigned short).
+    const float pos[12] = {-2, -1, 0, 2, -1, 0, 2, 1, 0, -2, 1, 0};
+    const float uv[8] = {0, 1, 1, 1, 1, 0, 0, 0};
+    const std::uint16_t idx[6] = {0, 1, 2, 0, 2, 3};
+    std::string bin(reinterpret_cast<const char*>(pos), sizeof pos);
+    bin.append(reinterpret_cast<const char*>(uv), sizeof uv);
+    bin.append(reinterpret_cast<const char*>(idx), sizeof idx);
+    write_text(dir / "quad.bin", bin);
+    // The texture reads set 1; set 0 holds wrong coordinates that must not be read.
+    const float wrong[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    std::string bin0(reinterpret_cast<const char*>(wrong), sizeof wrong);
+    write_text(dir / "wrong.bin", bin0);
+    write_text(dir / "quad.gltf", R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_1": 1, "TEXCOORD_0": 3}, "indices": 2, "material": 0}]}],
+      "materials": [{"name": "painted", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0, "texCoord": 1}, "metallicFactor": 0}}],
+      "textures": [{"source": 0}], "images": [{"uri": "tex.png"}],
+      "buffers": [{"uri": "quad.bin", "byteLength": 92}, {"uri": "wrong.bin", "byteLength": 32}],
+      "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 32},
+                      {"buffer": 0, "byteOffset": 80, "byteLength": 12}, {"buffer": 1, "byteOffset": 0, "byteLength": 32}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-2, -1, 0], "max": [2, 1, 0]},
+                    {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
+                    {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"},
+                    {"bufferView": 3, "componentType": 5126, "count": 4, "type": "VEC2"}]})");
+    const Scene s = load_scene_json(Json::parse(R"({"objects": [{"shape": "gltf", "file": "quad.gltf"}],)" + camera_and_light + "}"),
+                                    "test.json", dir.path());
+    // baseColorFactor 1: rd = 1/π (docs/conventions.md).
+    expect_texel_centres(render_scene(s), float(1 / M_PI), 1.25f, true, "gltf");
+    for (const std::string& w : s.warnings) EXPECT_EQ(w.find("baseColorTexture"), std::string::npos) << w;
+}
+
+// A 256×256 checkerboard of 0 and 255 on 8×8 pixels: 32 texels a pixel
+// side. Filtered by the footprint each pixel is the mean, rd·I/2 (0 and 1
+// decode to themselves). Every MIP level from the 2×2 averages down is 1/2
+// exactly; the filter's weights sum to 1 up to rounding, and the bound of 2%
+// is 40× the largest deviation measured (5e-4), where an unfiltered lookup
+// is 0 or 1, off by 100%.
+TEST(Texture, MinifiedCheckerboardAveragesToTheMean) {
+    const TempDir dir;
+    constexpr int n = 256;
+    std::vector<unsigned char> board(std::size_t(n) * n);
+    for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) board[std::size_t(y) * n + std::size_t(x)] = (x + y) % 2 ? 255 : 0;
+    write_image(dir / "board.png", n, n, 1, OIIO::TypeDesc::UINT8, board.data());
+    const Scene s = load_scene_json(Json::parse(R"({"materials": {"m": {"diffuse": 1, "diffuse_texture": "board.png"}},
+        "objects": [{"shape": "quad", "corner": [-1, -1, 0], "edge1": [2, 0, 0], "edge2": [0, 2, 0], "material": "m"}],
+        "camera": {"type": "orthographic", "eye": [0, 0, 5], "target": [0, 0, 0], "height": 2},
+        "image": {"width": 8, "height": 8},
+        "lights": [{"type": "directional", "direction": [0, 0, -1], "intensity": 1}]})"),
+                                    "test.json", dir.path());
+    const Film film = render_scene(s);
+    double worst = 0;
+    for (const Color& c : film.color) worst = std::max({worst, std::abs(c.r - 0.5), std::abs(c.g - 0.5), std::abs(c.b - 0.5)});
+    EXPECT_LT(worst, 0.01) << "the largest deviation from the mean 0.5";
+    RecordProperty("worst_deviation", std::to_string(worst));
+}
+
+Scene load_in(const TempDir& dir, const std::string& text) { return load_scene_json(Json::parse(text), "test.json", dir.path()); }
+
+TEST(Texture, MissingOrUnreadableFilesAreInputErrors) {
+    const TempDir dir;
+    const std::string scene = R"({"materials": {"wood": {"diffuse_texture": "FILE"}},
+        "objects": [{"shape": "quad", "corner": [-1, -1, 0], "edge1": [2, 0, 0], "edge2": [0, 2, 0], "material": "wood"}]})";
+    auto with = [&](const std::string& file) {
+        std::string t = scene;
+        return t.replace(t.find("FILE"), 4, file);
+    };
+    std::string e = input_error_of([&] { load_in(dir, with("missing.png")); });
+    EXPECT_NE(e.find("material wood"), std::string::npos) << e;
+    EXPECT_NE(e.find((dir / "missing.png").string()), std::string::npos) << e;
+    write_text(dir / "bad.png", "not an image");
+    e = input_error_of([&] { load_in(dir, with("bad.png")); });
+    EXPECT_NE(e.find("material wood"), std::string::npos) << e;
+    EXPECT_NE(e.find("bad.png"), std::string::npos) << e;
+    // An OBJ's map_Kd that is not there names the file's material.
+    write_text(dir / "tri.obj", "mtllib tri.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl oak\nf 1/1 2/2 3/3\n");
+    write_text(dir / "tri.mtl", "newmtl oak\nKd 0.5 0.3 0.1\nmap_Kd oak.png\n");
+    e = input_error_of([&] { load_in(dir, R"({"objects": [{"shape": "mesh", "file": "tri.obj"}]})"); });
+    EXPECT_NE(e.find("material tri.obj:oak"), std::string::npos) << e;
+    EXPECT_NE(e.find((dir / "oak.png").string()), std::string::npos) << e;
+}
+
+// The CLI's exit code for a missing texture is that of an input error, 2,
+// and its message names the material and the file.
+TEST(Texture, CliExitsTwoForAMissingTexture) {
+    const TempDir dir;
+    write_text(dir / "s.json", R"({"materials": {"wood": {"diffuse_texture": "nowhere.png"}},
+        "objects": [{"shape": "quad", "corner": [-1, -1, 0], "edge1": [2, 0, 0], "edge2": [0, 2, 0], "material": "wood"}]})");
+    const CliResult r = run_glanz("render " + quoted(dir / "s.json") + " -o " + quoted(dir / "o.png") + " --quiet");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("material wood"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("nowhere.png"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "o.png"));
+}
+
+TEST(Texture, SurfacesThatCannotShowATextureAreInputErrors) {
+    const TempDir dir;
+    write_texture_png(dir / "tex.png");
+    const std::string mat = R"("materials": {"m": {"diffuse_texture": "tex.png"}}, )";
+    // A tessellated sphere has no texture coordinates, an exact one neither.
+    std::string e = input_error_of([&] { load_in(dir, "{" + mat + R"("objects": [{"shape": "sphere", "material": "m"}]})"); });
+    EXPECT_NE(e.find("objects[0]"), std::string::npos) << e;
+    EXPECT_NE(e.find("no texture coordinates"), std::string::npos) << e;
+    e = input_error_of([&] { load_in(dir, "{" + mat + R"("objects": [{"shape": "sphere", "exact": true, "material": "m"}]})"); });
+    EXPECT_NE(e.find("objects[0]"), std::string::npos) << e;
+    // Gouraud and flat shading interpolate lit colours: refused.
+    for (const char* sh : {"gouraud", "flat"}) {
+        e = input_error_of([&] {
+            load_in(dir, "{" + mat + R"("objects": [{"shape": "quad", "corner": [0, 0, 0], "edge1": [1, 0, 0], "edge2": [0, 1, 0],
+                 "material": "m", "shading": ")" + sh + R"("}]})");
+        });
+        EXPECT_NE(e.find("only Phong shading"), std::string::npos) << e;
+    }
+    // Spectral mode has no RGB texel to multiply a spectrum with.
+    e = input_error_of([&] {
+        load_in(dir, R"({"color": {"mode": "spectral"}, "materials": {"m": {"diffuse_texture": "tex.png"}}})");
+    });
+    EXPECT_NE(e.find("spectral"), std::string::npos) << e;
+}
+
+// prepare: one texture coordinate per position or none; non-finite ones
+// become (0, 0) with a warning.
+TEST(Texture, PrepareChecksTextureCoordinates) {
+    Scene s;
+    s.materials.push_back(Material{});
+    Mesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    m.triangles = {{0, 1, 2}};
+    m.uvs = {{0, 0}, {NAN, 1}, {0, INFINITY}};
+    s.meshes.push_back(m);
+    prepare(s);
+    EXPECT_EQ(s.meshes[0].uvs[1], vec2(0.f));
+    EXPECT_EQ(s.meshes[0].uvs[2], vec2(0.f));
+    ASSERT_EQ(s.warnings.size(), 1u);
+    EXPECT_NE(s.warnings[0].find("2 non-finite texture coordinates"), std::string::npos) << s.warnings[0];
+    Scene bad;
+    bad.materials.push_back(Material{});
+    m.uvs = {{0, 0}};
+    bad.meshes.push_back(m);
+    const std::string e = input_error_of([&] { prepare(bad); });
+    EXPECT_NE(e.find("1 texture coordinates for 3 positions"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace glanz::test
