@@ -232,9 +232,11 @@ TEST(GltfScene, DroppedPartsAreWarnedAbout) {
     const Scene skin = load_scene(samples / "simple_skin/simple_skin.gltf", in_process());
     EXPECT_TRUE(has_warning(skin, "skins are ignored")) << all_warnings(skin);
     const Scene box = load_scene(samples / "BoxTextured-glTF/BoxTextured.gltf", in_process());
-    // The base colour texture is applied; a texture transform is not.
+    // The base colour texture is applied, with REPEAT for its sampler's
+    // MIRRORED_REPEAT and CLAMP_TO_EDGE; a texture transform is not applied.
     EXPECT_FALSE(has_warning(box, "texture maps are not applied")) << all_warnings(box);
-    EXPECT_FALSE(has_warning(box, "baseColorTexture")) << all_warnings(box);
+    EXPECT_TRUE(has_warning(box, "material BoxTextured.gltf:Texture: its baseColorTexture (textures[0]) asks for a wrap mode "
+                                 "other than REPEAT")) << all_warnings(box);
     const Scene tt = load_scene(samples / "textureTransform/TextureTransformTest.gltf", in_process());
     EXPECT_TRUE(has_warning(tt, "extensionsUsed: not read: KHR_texture_transform")) << all_warnings(tt);
     EXPECT_TRUE(has_warning(tt, "has a KHR_texture_transform, which is ignored")) << all_warnings(tt);

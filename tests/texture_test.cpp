@@ -169,10 +169,12 @@ TEST(Texture, GltfBaseColorTextureIsUpright) {
 
 // A 256×256 checkerboard of 0 and 255 on 8×8 pixels: 32 texels a pixel
 // side. Filtered by the footprint each pixel is the mean, rd·I/2 (0 and 1
-// decode to themselves). Every MIP level from the 2×2 averages down is 1/2
-// exactly; the filter's weights sum to 1 up to rounding, and the bound of 2%
-// is 40× the largest deviation measured (5e-4), where an unfiltered lookup
-// is 0 or 1, off by 100%.
+// decode to themselves). The quad is moved by half a texel (1/256) so that
+// the pixel centres meet texel centres, where an unfiltered lookup is a
+// texel's 0 or 1, off by 0.5 (at texel corners it would be the mean of
+// four). Every MIP level made by 2×2 averages of this board is 1/2 exactly
+// and the filter's weights sum to 1, so the deviation measured is 0; the
+// bound 1e-3 allows for weights that sum to 1 only up to float rounding.
 TEST(Texture, MinifiedCheckerboardAveragesToTheMean) {
     const TempDir dir;
     constexpr int n = 256;
@@ -181,7 +183,7 @@ TEST(Texture, MinifiedCheckerboardAveragesToTheMean) {
         for (int x = 0; x < n; ++x) board[std::size_t(y) * n + std::size_t(x)] = (x + y) % 2 ? 255 : 0;
     write_image(dir / "board.png", n, n, 1, OIIO::TypeDesc::UINT8, board.data());
     const Scene s = load_scene_json(Json::parse(R"({"materials": {"m": {"diffuse": 1, "diffuse_texture": "board.png"}},
-        "objects": [{"shape": "quad", "corner": [-1, -1, 0], "edge1": [2, 0, 0], "edge2": [0, 2, 0], "material": "m"}],
+        "objects": [{"shape": "quad", "corner": [-1.00390625, -1.00390625, 0], "edge1": [2, 0, 0], "edge2": [0, 2, 0], "material": "m"}],
         "camera": {"type": "orthographic", "eye": [0, 0, 5], "target": [0, 0, 0], "height": 2},
         "image": {"width": 8, "height": 8},
         "lights": [{"type": "directional", "direction": [0, 0, -1], "intensity": 1}]})"),
@@ -189,8 +191,10 @@ TEST(Texture, MinifiedCheckerboardAveragesToTheMean) {
     const Film film = render_scene(s);
     double worst = 0;
     for (const Color& c : film.color) worst = std::max({worst, std::abs(c.r - 0.5), std::abs(c.g - 0.5), std::abs(c.b - 0.5)});
-    EXPECT_LT(worst, 0.01) << "the largest deviation from the mean 0.5";
-    RecordProperty("worst_deviation", std::to_string(worst));
+    EXPECT_LT(worst, 1e-3) << "the largest deviation from the mean 0.5";
+    std::ostringstream text;
+    text << std::scientific << worst;
+    RecordProperty("worst_deviation", text.str());
 }
 
 Scene load_in(const TempDir& dir, const std::string& text) { return load_scene_json(Json::parse(text), "test.json", dir.path()); }
@@ -229,6 +233,10 @@ TEST(Texture, CliExitsTwoForAMissingTexture) {
     EXPECT_NE(r.err.find("material wood"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("nowhere.png"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir / "o.png"));
+    // Found when the scene is loaded, before any render: `info` reports it too.
+    const CliResult info = run_glanz("info " + quoted(dir / "s.json"));
+    EXPECT_EQ(info.exit_code, 2) << info.out;
+    EXPECT_NE(info.err.find("material wood"), std::string::npos) << info.err;
 }
 
 TEST(Texture, SurfacesThatCannotShowATextureAreInputErrors) {
