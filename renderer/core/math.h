@@ -8,7 +8,6 @@
 namespace glanz {
 
 using glm::vec2;
-using glm::vec2;
 using glm::vec3;
 using glm::dvec3;
 using glm::uvec3;
