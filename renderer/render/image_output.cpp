@@ -62,10 +62,6 @@ Color display_map(const Color& c, Tonemap mode, float scale) {
     return tonemap(scale == 1.f ? c : saturate_finite(c * scale), mode);
 }
 
-float srgb_encode(float v) {
-    return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.f / 2.4f) - 0.055f;
-}
-
 namespace {
 
 // The float components of a layer's pixel k, c of n.

@@ -5,6 +5,7 @@
 // target, renamed at the end (render/image_file.h, core/atomic_file.h), so a
 // failed render or write never destroys an earlier image.
 #include "core/atomic_file.h"
+#include "core/srgb.h"
 #include "render/film.h"
 #include "scene/scene.h"
 
@@ -38,9 +39,6 @@ float exposure_scale(const OutputSettings& out);
 // What an 8-bit output shows of a linear colour, before the sRGB encoding:
 // the colour times `scale` (exposure_scale), then the tone map.
 Color display_map(const Color& c, Tonemap mode, float scale);
-
-// The sRGB transfer function (IEC 61966-2-1) of a value in [0, 1].
-float srgb_encode(float linear);
 
 // check_output_path, and that an 8- or 16-bit output can hold what the scene
 // asks for: a JPEG neither 16 bits nor alpha; AOVs only where they have a PNG

@@ -1,6 +1,7 @@
 #include "shading/texture.h"
 
 #include "core/error.h"
+#include "core/srgb.h"
 
 #include <OpenImageIO/imagecache.h>
 #include <OpenImageIO/imageio.h>
@@ -13,8 +14,6 @@
 #include <mutex>
 
 namespace glanz {
-
-float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
 
 namespace {
 
@@ -84,7 +83,7 @@ std::shared_ptr<Pixels> read_linear(const std::string& path, const std::string& 
     for (std::size_t i = 0, n = std::size_t(spec.width) * std::size_t(spec.height); i < n; ++i)
         for (int c = 0; c < 3; ++c) {
             const float x = raw[i * std::size_t(nc) + std::size_t(nc >= 3 ? c : 0)];
-            out->rgb[i * 3 + std::size_t(c)] = encoded ? srgb_to_linear(x) : x;
+            out->rgb[i * 3 + std::size_t(c)] = encoded ? srgb_decode(x) : x;
         }
     return out;
 }

@@ -52,7 +52,4 @@ private:
     float stratum_ = 1;  // a sample's share of a pixel's side: 1/√spp
 };
 
-// The sRGB transfer function's inverse (IEC 61966-2-1), for encoded values in [0, 1].
-float srgb_to_linear(float c);
-
 }  // namespace glanz
