@@ -36,8 +36,10 @@ add_library(glanz_core STATIC
   scene/json_text.cpp
   scene/load_scene.cpp
   scene/mesh_import.cpp
+  scene/mesh_weld.cpp
   scene/normals.cpp
   scene/overrides.cpp
+  scene/ply_reader.cpp
   scene/prepare.cpp
   scene/shapes.cpp
   scene/spectral_scene.cpp

@@ -4,6 +4,7 @@
 #include "scene/gltf_check.h"
 #include "scene/gltf_import.h"
 #include "scene/isolated_import.h"
+#include "scene/ply_reader.h"
 
 #include <assimp/Importer.hpp>
 #include <assimp/material.h>
@@ -356,6 +357,10 @@ ImportedFile import_mesh_file(const std::filesystem::path& file, const std::stri
     if (!std::filesystem::is_regular_file(file, ec)) fail("mesh file not found: " + file.string());
     if (!std::ifstream(file).good()) fail("mesh file not readable: " + file.string());
     ++imports_started;
+    // glanz's own PLY reader is bounded code that checks what it reads: it
+    // runs here, without the helper (scene/ply_reader.h).
+    if (reader == MeshReader::assimp)
+        if (std::optional<ImportedFile> f = read_ply(file, where)) return std::move(*f);
     auto in_process = [&] { return reader == MeshReader::gltf ? import_gltf_in_process(file, where) : import_in_process(file, where); };
     if (!params.isolated) return in_process();
     const double timeout = params.timeout > 0 ? params.timeout : import_time_limit(std::filesystem::file_size(file, ec));
