@@ -232,7 +232,15 @@ Accel::Accel(const Scene& s, Options options) : impl_(std::make_unique<Impl>()) 
     if (!m.device) throw std::runtime_error("cannot create the Embree device (error " + std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
     rtcSetDeviceErrorFunction(m.device, on_error, &m.log);
     m.scene = rtcNewScene(m.device);
-    rtcSetSceneFlags(m.scene, options.robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE);
+    // Compact leaves index the vertex buffer instead of holding copies of
+    // the vertices: 51 instead of 114 bytes a triangle for BVH and mesh
+    // together on a 1 M-triangle mesh, for about 10 % more render time
+    // (docs/performance.md); worth it only for large scenes.
+    std::size_t triangles = 0;
+    for (const Mesh& mesh : s.meshes) triangles += mesh.triangles.size();
+    const bool compact = triangles >= compact_bvh_triangles;
+    rtcSetSceneFlags(m.scene, RTCSceneFlags((options.robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE) |
+                                            (compact ? RTC_SCENE_FLAG_COMPACT : RTC_SCENE_FLAG_NONE)));
     rtcSetSceneBuildQuality(m.scene, RTC_BUILD_QUALITY_HIGH);
 
     for (std::size_t mi = 0; mi < s.meshes.size(); ++mi) {
@@ -243,15 +251,31 @@ Accel::Accel(const Scene& s, Options options) : impl_(std::make_unique<Impl>()) 
             continue;
         }
         RTCGeometry g = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
-        // Embree-owned buffers: Embree reads vertex buffers 16 bytes at a time,
-        // so it pads them itself.
-        auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                              3 * sizeof(float), mesh.positions.size()));
-        auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                                 3 * sizeof(unsigned), mesh.triangles.size()));
-        m.check("allocating mesh buffers");
-        std::memcpy(v, mesh.positions.data(), mesh.positions.size() * sizeof(vec3));
-        std::memcpy(t, mesh.triangles.data(), mesh.triangles.size() * sizeof(uvec3));
+        // The scene's own arrays, not copies (the scene outlives the Accel):
+        // 12 bytes a triangle less. Embree reads a vertex 16 bytes at a
+        // time, so the last one needs 4 readable bytes after it: shared when
+        // the vector's storage has room past its end, else copied into a
+        // buffer that Embree pads itself.
+        if (mesh.triangles.empty()) {
+            // No storage to share; the geometry keeps the mesh's id.
+            rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, sizeof(vec3), 0);
+            rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, sizeof(uvec3), 0);
+            m.check("allocating mesh buffers");
+            m.attach(g, ref);
+            continue;
+        }
+        if (mesh.positions.capacity() > mesh.positions.size()) {
+            rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh.positions.data(), 0,
+                                       sizeof(vec3), mesh.positions.size());
+        } else {
+            void* v = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, sizeof(vec3),
+                                              mesh.positions.size());
+            m.check("allocating mesh buffers");
+            std::memcpy(v, mesh.positions.data(), mesh.positions.size() * sizeof(vec3));
+        }
+        rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.triangles.data(), 0,
+                                   sizeof(uvec3), mesh.triangles.size());
+        m.check("setting mesh buffers");
         m.attach(g, ref);
     }
     if (!s.spheres.empty())

@@ -18,6 +18,12 @@ struct GeometryRef {
     int index;  // into Scene::meshes (kind mesh)
 };
 
+// From this many triangles in a scene the BVH is compact (Embree's
+// RTC_SCENE_FLAG_COMPACT): below it the saving (about 63 bytes a triangle)
+// is under 17 MB, small against what glanz occupies before it loads a
+// scene (about 140 MB), and not worth the slower traversal.
+constexpr std::size_t compact_bvh_triangles = std::size_t(1) << 18;
+
 class Accel {
 public:
     struct Options {
@@ -30,7 +36,8 @@ public:
         bool watertight = false;
     };
     // Builds the BVH over all meshes and exact spheres of `scene`, which must
-    // outlive the Accel (the spheres are read during traversal).
+    // outlive the Accel unchanged (the spheres are read during traversal;
+    // Embree reads the meshes' triangles, and often their positions, in place).
     Accel(const Scene& scene, Options options);
     explicit Accel(const Scene& scene) : Accel(scene, Options{}) {}
     ~Accel();

@@ -85,6 +85,9 @@ void prepare(Scene& scene, const PrepareLimits& limits) {
             throw InputError(label + ": the scene would have " + std::to_string(triangles) +
                              " triangles, more than the limit of " + std::to_string(limits.max_triangles));
         if (!m.prepared) finish_mesh(m, label, scene.warnings);
+        // Embree reads a vertex 16 bytes at a time: room after the last one
+        // lets the BVH use the positions in place instead of a copy (accel.cpp).
+        if (m.positions.capacity() == m.positions.size()) m.positions.reserve(m.positions.size() + 1);
     }
     std::erase_if(scene.meshes, [](const Mesh& m) { return m.triangles.empty(); });
     for (std::size_t i = 0; i < scene.spheres.size(); ++i) {
