@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "scene/mesh_weld.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -44,10 +45,12 @@ struct Element {
 
 enum class Format { ascii, little, big };
 
-// The file through a 1 MiB window: the whole file is never held.
+// The file through a window of at most 1 MiB: the whole file is never held.
+// At least 4 KiB, more than the longest word or value read at once.
 class Input {
 public:
-    explicit Input(const std::filesystem::path& file) : f_(std::fopen(file.c_str(), "rb")), buf_(1 << 20) {}
+    Input(const std::filesystem::path& file, std::uintmax_t size)
+        : f_(std::fopen(file.c_str(), "rb")), buf_(std::size_t(std::clamp<std::uintmax_t>(size + 1, 4096, 1 << 20))) {}
     ~Input() {
         if (f_) std::fclose(f_);
     }
@@ -277,14 +280,15 @@ struct Reader {
 }  // namespace
 
 std::optional<ImportedFile> read_ply(const std::filesystem::path& file, const std::string& where) {
-    Reader r{file, where, Input(file)};
-    if (!r.in.is_open()) return std::nullopt;  // Assimp names the error
+    std::error_code ec;
+    const std::uintmax_t size = std::filesystem::file_size(file, ec);
+    if (ec) return std::nullopt;  // Assimp names the error
+    Reader r{file, where, Input(file, size), size};
+    if (!r.in.is_open()) return std::nullopt;
     // Only the lowercase magic word on a line of its own: the spellings
     // Assimp also accepts stay with Assimp.
     if (!r.in.fill(4) || std::memcmp(r.in.data(), "ply", 3) != 0) return std::nullopt;
     if (r.in.data()[3] != '\n' && !(r.in.data()[3] == '\r' && r.in.fill(5) && r.in.data()[4] == '\n')) return std::nullopt;
-    std::error_code ec;
-    r.size = std::filesystem::file_size(file, ec);
     const std::optional<std::vector<Element>> elements = r.header();
     if (!elements) return std::nullopt;
 
