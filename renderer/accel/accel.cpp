@@ -233,9 +233,9 @@ Accel::Accel(const Scene& s, Options options) : impl_(std::make_unique<Impl>()) 
     rtcSetDeviceErrorFunction(m.device, on_error, &m.log);
     m.scene = rtcNewScene(m.device);
     // Compact leaves index the vertex buffer instead of holding copies of
-    // the vertices: 51 instead of 114 bytes a triangle for BVH and mesh
-    // together on a 1 M-triangle mesh, for about 10 % more render time
-    // (docs/performance.md); worth it only for large scenes.
+    // the vertices: 52 instead of about 117 bytes a triangle for BVH and
+    // mesh together on a 1 M-triangle mesh, for about 13 % more render time
+    // (docs/performance.md, Large meshes); worth it only for large scenes.
     std::size_t triangles = 0;
     for (const Mesh& mesh : s.meshes) triangles += mesh.triangles.size();
     const bool compact = triangles >= compact_bvh_triangles;

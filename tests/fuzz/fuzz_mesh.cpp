@@ -1,4 +1,4 @@
-// Fuzz target: mesh files through Assimp and glanz's import, normals and
+// Fuzz target: mesh files through Assimp (PLY: glanz's own reader) and glanz's import, normals and
 // checks, as a scene's `mesh` object reads them.
 //
 // Input: the first byte picks the file's extension (obj, ply, gltf, off,
