@@ -157,9 +157,25 @@ bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
     return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
-void expect_same_mesh(const Mesh& a, const Mesh& b) {
-    EXPECT_EQ(a.positions.size(), b.positions.size());
-    EXPECT_TRUE(same_bits(a.positions, b.positions));
+// How many floats lie between a and b (0: the same bits).
+std::int64_t ulps(float a, float b) {
+    auto ordered = [](float f) {
+        std::int32_t i;
+        std::memcpy(&i, &f, sizeof i);
+        return i < 0 ? std::int64_t(std::numeric_limits<std::int32_t>::min()) - i : std::int64_t(i);
+    };
+    return std::abs(ordered(a) - ordered(b));
+}
+
+// position_ulps > 0: the positions may differ by that many floats (ASCII
+// numbers that Assimp reads an ulp off), the rest must be the same bits.
+void expect_same_mesh(const Mesh& a, const Mesh& b, std::int64_t position_ulps = 0) {
+    ASSERT_EQ(a.positions.size(), b.positions.size());
+    if (position_ulps == 0) EXPECT_TRUE(same_bits(a.positions, b.positions));
+    std::int64_t worst = 0;
+    for (std::size_t i = 0; i < a.positions.size(); ++i)
+        for (int k = 0; k < 3; ++k) worst = std::max(worst, ulps(a.positions[i][k], b.positions[i][k]));
+    EXPECT_LE(worst, position_ulps);
     EXPECT_TRUE(same_bits(a.normals, b.normals));
     EXPECT_TRUE(same_bits(a.uvs, b.uvs));
     EXPECT_EQ(a.triangles.size(), b.triangles.size());
@@ -209,10 +225,10 @@ TEST(PlyReader, GeneratedFilesInEveryFormatGiveTheExpectedMesh) {
 // Everything of the result that the scene reads (positions, normals,
 // triangles, the material, the counts), the same as from Assimp: exactly
 // for binary files and ASCII numbers that are exact in float.
-void expect_as_assimp(const ImportedFile& ours, const ImportedFile& theirs) {
+void expect_as_assimp(const ImportedFile& ours, const ImportedFile& theirs, std::int64_t position_ulps = 0) {
     ASSERT_EQ(ours.meshes.size(), 1u);
     ASSERT_EQ(theirs.meshes.size(), 1u);
-    expect_same_mesh(without_uvs(ours.meshes[0].mesh), theirs.meshes[0].mesh);
+    expect_same_mesh(without_uvs(ours.meshes[0].mesh), theirs.meshes[0].mesh, position_ulps);
     EXPECT_EQ(ours.meshes[0].material_slot, theirs.meshes[0].material_slot);
     ASSERT_EQ(ours.materials.size(), theirs.materials.size());
     for (std::size_t i = 0; i < ours.materials.size(); ++i) {
@@ -248,15 +264,25 @@ TEST(PlyReader, AssimpTestModelsGiveWhatAssimpGives) {
         const std::optional<ImportedFile> ours = read_ply(models / "PLY" / name, where);
         ASSERT_TRUE(ours.has_value());
         const ImportedFile theirs = assimp_ply(dir / "assimp", read_bytes(models / "PLY" / name), name);
-        expect_as_assimp(*ours, theirs);
+        // Assimp's ASCII numbers: the integer part plus the fraction rounded
+        // to float, rounded again, so within 1 ulp of the nearest float that
+        // glanz reads. Wuson.ply's numbers have 6 decimals; its normals
+        // (all below 1 in magnitude: no integer part) come out the same.
+        expect_as_assimp(*ours, theirs, std::string(name) == "Wuson.ply" ? 1 : 0);
         ++compared;
     }
     EXPECT_EQ(compared, 5);
-    // Files without faces: no triangles from either reader.
-    for (const char* name : {"points.ply", "pond.0.ply", "issue623.ply"}) {
+    // Files that neither reader takes: without faces, shorter than their
+    // header says (by 69 bytes), a vertex list property with floats in it.
+    const std::pair<const char*, std::string> rejected[] = {
+        {"points.ply", " contains no usable triangles"},
+        {"pond.0.ply", ": its header promises more vertices and faces than its 2171788 bytes can hold"},
+        {"issue623.ply", "\"7.941797\" is not a number of the property's type"}};
+    for (const auto& [name, part] : rejected) {
         SCOPED_TRACE(name);
         const std::string e = input_error_of([&] { read_ply(models / "PLY" / name, where); });
-        EXPECT_EQ(e, where + ": mesh " + (models / "PLY" / name).string() + " contains no usable triangles");
+        EXPECT_NE(e.find(part), std::string::npos) << e;
+        EXPECT_NE(e.find((models / "PLY" / name).string()), std::string::npos) << e;
         EXPECT_NE(input_error_of([&] { assimp_ply(dir / "assimp", read_bytes(models / "PLY" / name), name); }), "");
     }
 }
@@ -268,12 +294,21 @@ TEST(PlyReader, TruncatedFilesNameWhatIsMissing) {
         SCOPED_TRACE(fmt_names[int(fmt)]);
         const std::string bytes = Generated(1).file(fmt, 0);
         const std::size_t body = bytes.find("end_header\n") + 11;
-        // Cut in the vertices and in the faces (the last 5 bytes: the last face).
-        for (const auto& [cut, element] : {std::pair{body + 20, "vertex"}, {bytes.size() - 5, "face"}}) {
+        // Cut in the last face (its last 5 bytes), and in ASCII in the last
+        // vertex line (in binary, a cut there leaves fewer bytes than the
+        // vertices need, which the count check reports).
+        std::size_t last_vertex = body;
+        for (int line = 0; line < 50; ++line) last_vertex = bytes.find('\n', last_vertex) + 1;
+        const std::string at = where + ": PLY file " + (dir / "t.ply").string() + ": the file ends in element ";
+        std::vector<std::pair<std::size_t, std::string>> cuts = {{bytes.size() - 5, at + "face 59 of 60 (it is truncated)"}};
+        if (fmt == Fmt::ascii) cuts.push_back({last_vertex + 3, at + "vertex 50 of 51 (it is truncated)"});
+        else
+            cuts.push_back({body + 20, where + ": mesh " + (dir / "t.ply").string() +
+                                           ": its header promises more vertices and faces than its " +
+                                           std::to_string(body + 20) + " bytes can hold"});
+        for (const auto& [cut, message] : cuts) {
             write_text(dir / "t.ply", bytes.substr(0, cut));
-            const std::string e = input_error_of([&] { read_ply(dir / "t.ply", where); });
-            EXPECT_EQ(e.rfind(where + ": PLY file " + (dir / "t.ply").string() + ": the file ends in element " + element + " ", 0), 0u) << e;
-            EXPECT_NE(e.find("(it is truncated)"), std::string::npos) << e;
+            EXPECT_EQ(input_error_of([&] { read_ply(dir / "t.ply", where); }), message);
         }
     }
 }
