@@ -69,11 +69,10 @@ Plan make_plan(const Scene& s) {
     // Memory, as the peak resident size of a render measured by
     // /usr/bin/time (docs/performance.md): the process itself (libraries,
     // threads, a trivial scene: 138 MiB), the meshes in our arrays
-    // (positions and normals, indices), Embree's copy of positions and
-    // indices (none with glanz's watertight test, which reads our arrays),
-    // the BVH at the peak of its build (94 bytes per triangle for Embree's
-    // triangles, 136 for the watertight test's user geometry with its
-    // padded boxes), the film and every AOV layer with the image's copy and
+    // (positions and normals, indices; Embree reads them in place), the BVH
+    // at the peak of its build (94 bytes per triangle for Embree's
+    // triangles, 32 in a compact BVH from compact_bvh_triangles on, 136 for
+    // the watertight test's user geometry with its padded boxes), the film and every AOV layer with the image's copy and
     // encoding in memory (2.25 times the layers, as measured for EXR with
     // every AOV), the vertex cache.
     const std::size_t pixels = std::size_t(s.image.width) * s.image.height;
@@ -82,8 +81,8 @@ Plan make_plan(const Scene& s) {
                          (p.aov_window_depth ? 1 : 0) + (p.aov_eye_normal ? 3 : 0) + (p.aov_alpha ? 1 : 0) + (p.aov_error ? 3 : 0) +
                          (p.aov_error || p.adaptive ? 14 : 0);  // the batches' moments: 56 bytes
     const bool watertight = s.triangles == TriangleTest::watertight;
-    const std::size_t copies = watertight ? 0 : 1, bvh = watertight ? 136 : 94;
-    p.memory_bytes = (std::size_t(138) << 20) + p.vertices * (24 + copies * 12) + p.triangles * (12 + copies * 12 + bvh) +
+    const std::size_t bvh = watertight ? 136 : p.triangles >= compact_bvh_triangles ? 32 : 94;
+    p.memory_bytes = (std::size_t(138) << 20) + p.vertices * 24 + p.triangles * (12 + bvh) +
                      pixels * layers * 4 * 9 / 4;
     if (p.vertex_lighting) p.memory_bytes += p.vertices * 12 * 2 * (1 + (p.aov_lights ? s.lights.size() : 0));
     return p;
