@@ -191,13 +191,6 @@ ImportedFile assimp_ply(const fs::path& dir, const std::string& bytes, const std
     return import_mesh_file(dir / name, where, {.isolated = false});
 }
 
-// Assimp's reader keeps no texture coordinates (yet): glanz's mesh
-// without them, welded again, is what Assimp gives.
-Mesh without_uvs(Mesh m) {
-    m.uvs.clear();
-    weld_vertices(m);
-    return m;
-}
 
 TEST(PlyReader, GeneratedFilesInEveryFormatGiveTheExpectedMesh) {
     TempDir dir;
@@ -228,7 +221,7 @@ TEST(PlyReader, GeneratedFilesInEveryFormatGiveTheExpectedMesh) {
 void expect_as_assimp(const ImportedFile& ours, const ImportedFile& theirs, std::int64_t position_ulps = 0) {
     ASSERT_EQ(ours.meshes.size(), 1u);
     ASSERT_EQ(theirs.meshes.size(), 1u);
-    expect_same_mesh(without_uvs(ours.meshes[0].mesh), theirs.meshes[0].mesh, position_ulps);
+    expect_same_mesh(ours.meshes[0].mesh, theirs.meshes[0].mesh, position_ulps);
     EXPECT_EQ(ours.meshes[0].material_slot, theirs.meshes[0].material_slot);
     ASSERT_EQ(ours.materials.size(), theirs.materials.size());
     for (std::size_t i = 0; i < ours.materials.size(); ++i) {
