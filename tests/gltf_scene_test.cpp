@@ -255,12 +255,49 @@ TEST(GltfScene, DroppedMaterialPartsAreWarnedAbout) {
                          {"pbrMetallicRoughness", {{"metallicFactor", 1.0}, {"roughnessFactor", 0.25}}}}};
     w.node({{"mesh", add_floor_mesh(w, 0)}});
     const Scene s = load_scene(w.write(dir.path(), "mat"), in_process());
-    EXPECT_TRUE(has_warning(s, "emission is dropped (glanz materials do not emit): mat.gltf:shiny")) << all_warnings(s);
+    EXPECT_FALSE(has_warning(s, "emissiveTexture")) << all_warnings(s);
     EXPECT_TRUE(has_warning(s, "alphaMode is treated as OPAQUE: mat.gltf:shiny (BLEND)")) << all_warnings(s);
     EXPECT_TRUE(has_warning(s, "metallic-roughness is not modelled (diffuse baseColor/π, no highlight): mat.gltf:shiny (metallic 1.0, roughness 0.25)"))
         << all_warnings(s);
     EXPECT_TRUE(has_warning(s, "material extensions are not read: mat.gltf:shiny (KHR_materials_clearcoat)")) << all_warnings(s);
     EXPECT_TRUE(has_warning(s, "extensionsUsed: not read: KHR_materials_clearcoat")) << all_warnings(s);
+}
+
+// emissiveFactor times KHR_materials_emissive_strength is the material's
+// emission: lit by nothing, the floor shows it exactly (an emission of
+// (1, 0.5, 0.25) and a black base colour; through the import helper, so its
+// reply carries the emission too). An emissiveTexture is named as not applied.
+TEST(GltfScene, EmissionIsEmissiveFactorTimesItsStrength) {
+    TempDir dir;
+    GltfWriter w;
+    w.j["extensionsUsed"] = {"KHR_materials_emissive_strength"};
+    w.j["materials"] = {{{"name", "glow"}, {"emissiveFactor", {0.5, 0.25, 0.125}},
+                         {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 2.0}}}}},
+                         {"pbrMetallicRoughness", {{"baseColorFactor", {0.0, 0.0, 0.0, 1.0}}, {"metallicFactor", 0.0}}}},
+                        {{"name", "glow_tex"}, {"emissiveFactor", {1.0, 1.0, 1.0}}, {"emissiveTexture", {{"index", 0}}},
+                         {"pbrMetallicRoughness", {{"metallicFactor", 0.0}}}}};
+    w.j["textures"] = {{{"source", 0}}};
+    w.j["images"] = {{{"uri", "none.png"}}};
+    w.node({{"mesh", add_floor_mesh(w, 0)}});
+    w.j["cameras"] = {{{"type", "perspective"}, {"perspective", {{"yfov", 0.5}, {"aspectRatio", 1.0}, {"znear", 0.01}}}}};
+    const double h = std::sqrt(0.5);
+    w.node({{"camera", 0}, {"translation", {0, 3, 0}}, {"rotation", {-h, 0, 0, h}}});
+    const fs::path file = w.write(dir.path(), "glow");
+    LoadOptions lo;
+    lo.overrides = {"image.width=16", "image.height=16", "lights=[]"};
+    const Scene s = load_scene(file, lo);
+    EXPECT_FALSE(has_warning(s, "KHR_materials_emissive_strength")) << all_warnings(s);
+    const Film f = render_scene(s);
+    for (int k : {0, 7 * 16 + 8, 255}) {
+        EXPECT_EQ(f.color[std::size_t(k)].r, 1.f) << k;
+        EXPECT_EQ(f.color[std::size_t(k)].g, 0.5f) << k;
+        EXPECT_EQ(f.color[std::size_t(k)].b, 0.25f) << k;
+    }
+    GltfWriter t = w;
+    t.j["meshes"][0]["primitives"][0]["material"] = 1;
+    const Scene st = load_scene(t.write(dir.path(), "glow_tex"), in_process());
+    EXPECT_TRUE(has_warning(st, "emissiveTexture is not applied (the emission is emissiveFactor alone): glow_tex.gltf:glow_tex"))
+        << all_warnings(st);
 }
 
 // A perspective camera under a chain of nodes (matrix, then TRS), an

@@ -416,17 +416,16 @@ struct Import {
         for (int i : used_materials) {
             const tinygltf::Material& m = r.model.materials[std::size_t(i)];
             const std::string nm = out.materials[std::size_t(i)].name;
-            const std::vector<double>& e = m.emissiveFactor;
-            if (m.emissiveTexture.index >= 0 || std::any_of(e.begin(), e.end(), [](double x) { return x != 0; }))
-                emissive.push_back(nm);
+            if (m.emissiveTexture.index >= 0) emissive.push_back(nm);
             if (m.alphaMode == "MASK" || m.alphaMode == "BLEND") alpha.push_back(nm + " (" + m.alphaMode + ")");
             const auto& pbr = m.pbrMetallicRoughness;
             if (pbr.metallicFactor != 0 || pbr.metallicRoughnessTexture.index >= 0 || pbr.roughnessFactor != 1)
                 metal.push_back(nm + " (metallic " + Json(pbr.metallicFactor).dump() + ", roughness " +
                                 Json(pbr.roughnessFactor).dump() + ")");
-            for (const auto& [ext, v] : m.extensions) exts.push_back(nm + " (" + ext + ")");
+            for (const auto& [ext, v] : m.extensions)
+                if (ext != "KHR_materials_emissive_strength") exts.push_back(nm + " (" + ext + ")");
         }
-        if (!emissive.empty()) warn("emission is dropped (glanz materials do not emit): " + list(emissive));
+        if (!emissive.empty()) warn("emissiveTexture is not applied (the emission is emissiveFactor alone): " + list(emissive));
         if (!alpha.empty()) warn("alphaMode is treated as OPAQUE: " + list(alpha));
         if (!metal.empty())
             warn("metallic-roughness is not modelled (diffuse baseColor/π, no highlight): " + list(metal));
@@ -489,6 +488,20 @@ Material convert_material(const Reader& r, const tinygltf::Material& m, int i, c
     out.diffuse = Color(float(base.x / pi), float(base.y / pi), float(base.z / pi));
     out.ambient = out.diffuse;
     out.specular = Color(0.f);
+    // The emitted radiance is emissiveFactor times KHR_materials_emissive_strength's
+    // factor, in the units of the reflected light: glanz's emission (GL_EMISSION).
+    const std::string epath = "materials[" + std::to_string(i) + "]";
+    glm::dvec3 emission = color3(r, m.emissiveFactor, epath + ".emissiveFactor", glm::dvec3(0.0));
+    if (const auto it = m.extensions.find("KHR_materials_emissive_strength"); it != m.extensions.end()) {
+        const tinygltf::Value& k = it->second.Get("emissiveStrength");
+        if (k.IsNumber()) {
+            const double f = k.GetNumberAsDouble();
+            if (!std::isfinite(f) || f < 0)
+                r.fail(epath + ".extensions.KHR_materials_emissive_strength.emissiveStrength", "must be finite and non-negative");
+            emission *= f;
+        }
+    }
+    out.emission = saturate_finite(Color(float(emission.x), float(emission.y), float(emission.z)));
     std::vector<std::string> maps;
     auto tex = [&](const char* kind, int index) {
         if (index < 0) return;
@@ -556,7 +569,7 @@ std::vector<std::string> required_extensions(const std::filesystem::path& file) 
 ImportedFile import_gltf_in_process(const std::filesystem::path& file, const std::string& where) {
     const Reader pre{tinygltf::Model{}, where, file.string()};
     for (const std::string& e : required_extensions(file)) {
-        if (e == "KHR_lights_punctual") continue;
+        if (e == "KHR_lights_punctual" || e == "KHR_materials_emissive_strength") continue;
         if (e == "KHR_draco_mesh_compression")
             pre.fail("extensionsRequired", "KHR_draco_mesh_compression is required, but glanz does not decode Draco-compressed meshes");
         pre.fail("extensionsRequired", e + " is required, but glanz does not support it");
@@ -581,7 +594,7 @@ ImportedFile import_gltf_in_process(const std::filesystem::path& file, const std
     Import im{r, {}, {}, {}, {}, {}, {}};
     std::vector<std::string> unread;
     for (const std::string& e : model.extensionsUsed)
-        if (e != "KHR_lights_punctual" && std::find(model.extensionsRequired.begin(), model.extensionsRequired.end(), e) ==
+        if (e != "KHR_lights_punctual" && e != "KHR_materials_emissive_strength" && std::find(model.extensionsRequired.begin(), model.extensionsRequired.end(), e) ==
                                               model.extensionsRequired.end())
             unread.push_back(e);
     if (!unread.empty()) im.warn("extensionsUsed: not read: " + list(unread));

@@ -64,7 +64,7 @@ struct Writer {
 
 void write_material(Writer& w, const Material& m) {
     w.str(m.name);
-    for (const Color& c : {m.ambient, m.diffuse, m.specular}) w.bytes(&c, sizeof c);
+    for (const Color& c : {m.ambient, m.diffuse, m.specular, m.emission}) w.bytes(&c, sizeof c);
     w.bytes(&m.shininess, sizeof m.shininess);
     w.u32(std::uint32_t(m.highlight));
     w.str(m.diffuse_texture);
@@ -165,7 +165,7 @@ struct Reader {
 Material read_material(Reader& r) {
     Material m;
     m.name = r.str();
-    for (Color* c : {&m.ambient, &m.diffuse, &m.specular}) r.bytes(c, sizeof *c);
+    for (Color* c : {&m.ambient, &m.diffuse, &m.specular, &m.emission}) r.bytes(c, sizeof *c);
     r.bytes(&m.shininess, sizeof m.shininess);
     const std::uint32_t h = r.u32();
     if (h > std::uint32_t(Highlight::blinn)) throw BadReply{"an unknown highlight"};
