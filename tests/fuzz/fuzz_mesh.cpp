@@ -6,40 +6,19 @@
 // InputError or becomes meshes whose every triangle indexes existing
 // vertices with finite positions and finite unit normals.
 #include "core/error.h"
+#include "fuzz_files.h"
 #include "scene/load_scene.h"
 
-#include <unistd.h>
-
 #include <cmath>
-#include <cstdint>
-#include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <string>
 
-namespace {
-
-void fail(const char* what) {
-    std::fprintf(stderr, "%s\n", what);
-    std::abort();
-}
-
-}  // namespace
+using glanz_fuzz::fail;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     if (size < 1) return 0;
     static const char* const exts[] = {"obj", "ply", "gltf", "off", "stl", "glb"};
-    static const std::filesystem::path dir = [] {
-        const auto d = std::filesystem::temp_directory_path() / ("glanz_fuzz_mesh_" + std::to_string(::getpid()));
-        std::filesystem::create_directories(d);
-        return d;
-    }();
+    static const std::filesystem::path dir = glanz_fuzz::own_dir("fuzz_mesh");
     const std::string name = std::string("input.") + exts[data[0] % 6];
-    {
-        std::ofstream out(dir / name, std::ios::binary | std::ios::trunc);
-        out.write(reinterpret_cast<const char*>(data + 1), std::streamsize(size - 1));
-    }
+    glanz_fuzz::write_input(dir / name, data + 1, size - 1);
     glanz::Json j = {{"objects", glanz::Json::array({{{"shape", "mesh"}, {"file", name}}})}};
     glanz::Scene scene;
     try {

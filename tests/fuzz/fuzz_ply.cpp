@@ -6,38 +6,17 @@
 // vertices with finite positions, whose normals and texture coordinates are
 // none or one per position, and whose vertices are all distinct (welded).
 #include "core/error.h"
+#include "fuzz_files.h"
 #include "scene/ply_reader.h"
 
-#include <unistd.h>
-
-#include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <set>
-#include <string>
 
-namespace {
-
-void fail(const char* what) {
-    std::fprintf(stderr, "%s\n", what);
-    std::abort();
-}
-
-}  // namespace
+using glanz_fuzz::fail;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    static const std::filesystem::path file = [] {
-        const auto d = std::filesystem::temp_directory_path() / ("glanz_fuzz_ply_" + std::to_string(::getpid()));
-        std::filesystem::create_directories(d);
-        return d / "input.ply";
-    }();
-    {
-        std::ofstream out(file, std::ios::binary | std::ios::trunc);
-        out.write(reinterpret_cast<const char*>(data), std::streamsize(size));
-    }
+    static const std::filesystem::path file = glanz_fuzz::own_dir("fuzz_ply") / "input.ply";
+    glanz_fuzz::write_input(file, data, size);
     std::optional<glanz::ImportedFile> f;
     try {
         f = glanz::read_ply(file, "fuzz.json: objects[0].file");
