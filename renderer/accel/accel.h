@@ -19,9 +19,9 @@ struct GeometryRef {
 };
 
 // From this many triangles in a scene the BVH is compact (Embree's
-// RTC_SCENE_FLAG_COMPACT): below it the saving (about 63 bytes a triangle)
+// RTC_SCENE_FLAG_COMPACT): below it the saving (about 65 bytes a triangle)
 // is under 17 MB, small against what glanz occupies before it loads a
-// scene (about 140 MB), and not worth the slower traversal.
+// scene (about 147 MB), and not worth the slower traversal.
 constexpr std::size_t compact_bvh_triangles = std::size_t(1) << 18;
 
 class Accel {

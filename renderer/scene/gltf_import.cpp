@@ -54,10 +54,6 @@ std::string list(const std::vector<std::string>& items) {
     return out;
 }
 
-std::string quoted_or(const std::string& name, const std::string& fallback) {
-    return name.empty() ? fallback : "\"" + name + "\"";
-}
-
 struct Reader {
     const tinygltf::Model& model;
     std::string where, name;
