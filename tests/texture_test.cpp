@@ -8,6 +8,8 @@
 #include <OpenImageIO/imageio.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 
 namespace glanz::test {
 namespace {
@@ -165,6 +167,80 @@ TEST(Texture, GltfBaseColorTextureIsUpright) {
     // baseColorFactor 1: rd = 1/π (docs/conventions.md).
     expect_texel_centres(render_scene(s), float(1 / M_PI), 1.25f, true, "gltf");
     for (const std::string& w : s.warnings) EXPECT_EQ(w.find("baseColorTexture"), std::string::npos) << w;
+}
+
+std::string read_bytes(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Base64 (RFC 4648), for a data: URI written by the test.
+std::string base64(const std::string& bytes) {
+    static const char* const digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (std::size_t i = 0; i < bytes.size(); i += 3) {
+        const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
+        std::uint32_t v = 0;
+        for (std::size_t k = 0; k < 3; ++k) v = v << 8 | (k < n ? std::uint8_t(bytes[i + k]) : 0u);
+        for (std::size_t k = 0; k < 4; ++k) out += k <= n ? digits[(v >> (18 - 6 * k)) & 63] : '=';
+    }
+    return out;
+}
+
+// Images embedded in the glTF file, as .glb files and data: URIs hold them,
+// are applied like files: the same texel centres through a buffer view (the
+// PNG's bytes after the geometry in the buffer) and through a data: URI,
+// read by the import helper and sent back with the materials. No file
+// beside the glTF is needed, and none is counted as an input.
+TEST(Texture, GltfEmbeddedImagesAreApplied) {
+    const TempDir dir;
+    write_texture_png(dir / "tex.png");
+    const std::string png = read_bytes(dir / "tex.png");
+    fs::remove(dir / "tex.png");
+    const float pos[12] = {-2, -1, 0, 2, -1, 0, 2, 1, 0, -2, 1, 0};
+    const float uv[8] = {0, 1, 1, 1, 1, 0, 0, 0};
+    const std::uint16_t idx[6] = {0, 1, 2, 0, 2, 3};
+    std::string bin(reinterpret_cast<const char*>(pos), sizeof pos);
+    bin.append(reinterpret_cast<const char*>(uv), sizeof uv);
+    bin.append(reinterpret_cast<const char*>(idx), sizeof idx);
+    const std::size_t png_at = bin.size() + 4 - bin.size() % 4;
+    bin.resize(png_at, '\0');
+    bin += png;
+    write_text(dir / "quad.bin", bin);
+    const std::string head = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2, "material": 0}]}],
+      "materials": [{"name": "painted", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0}, "metallicFactor": 0}}],
+      "textures": [{"source": 0}],
+      "buffers": [{"uri": "quad.bin", "byteLength": )" + std::to_string(bin.size()) + R"(}],
+      "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 32},
+                      {"buffer": 0, "byteOffset": 80, "byteLength": 12},
+                      {"buffer": 0, "byteOffset": )" + std::to_string(png_at) + R"(, "byteLength": )" + std::to_string(png.size()) + R"(}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-2, -1, 0], "max": [2, 1, 0]},
+                    {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
+                    {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}],)";
+    write_text(dir / "view.gltf", head + R"("images": [{"bufferView": 3, "mimeType": "image/png"}]})");
+    write_text(dir / "uri.gltf", head + R"("images": [{"uri": "data:image/png;base64,)" + base64(png) + R"("}]})");
+    for (const char* file : {"view.gltf", "uri.gltf"}) {
+        SCOPED_TRACE(file);
+        const Scene s = load_scene_json(
+            Json::parse(R"({"objects": [{"shape": "gltf", "file": ")" + std::string(file) + R"("}],)" + camera_and_light + "}"),
+            "test.json", dir.path());
+        for (const Scene::InputFile& in : s.inputs) EXPECT_NE(in.kind, "texture file") << in.path;
+        expect_texel_centres(render_scene(s), float(1 / M_PI), 1.25f, true, file);
+        for (const std::string& w : s.warnings) EXPECT_EQ(w.find("baseColorTexture"), std::string::npos) << w;
+    }
+    // A view past its buffer's end is an input error naming it, before any image is read.
+    std::string bad = head + R"("images": [{"bufferView": 3, "mimeType": "image/png"}]})";
+    const std::string len = R"("byteLength": )" + std::to_string(png.size()) + "}";
+    bad.replace(bad.find(len), len.size(), R"("byteLength": )" + std::to_string(png.size() + 100000) + "}");
+    write_text(dir / "bad.gltf", bad);
+    try {
+        load_scene_json(Json::parse(R"({"objects": [{"shape": "gltf", "file": "bad.gltf"}],)" + camera_and_light + "}"),
+                        "test.json", dir.path());
+        ADD_FAILURE() << "a buffer view past its buffer was accepted";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("bufferViews[3]"), std::string::npos) << e.what();
+    }
 }
 
 // A 256×256 checkerboard of 0 and 255 on 8×8 pixels: 32 texels a pixel

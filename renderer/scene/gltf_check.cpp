@@ -355,6 +355,16 @@ void check_gltf(const std::filesystem::path& file, const std::string& where) {
                 for (std::size_t k = 0; k < o[sub].size(); ++k) check(o[sub][k], path + "." + sub + "[" + std::to_string(k) + "]");
         }
     };
+    // Images in buffer views are read (embedded textures): their views must
+    // lie within their buffers.
+    if (const auto images = g.json.find("images"); images != g.json.end() && images->is_array())
+        for (std::size_t i = 0; i < images->size(); ++i) {
+            const Json& im = (*images)[i];
+            const std::string path = "images[" + std::to_string(i) + "]";
+            if (!im.is_object() || !im.contains("bufferView")) continue;
+            if (!im["bufferView"].is_number_unsigned()) g.fail_at(path + ".bufferView", "must be a buffer view index");
+            check_span(g, im["bufferView"].get<std::uint64_t>(), 0, 0, 1, 0, path + ".bufferView");
+        }
     check_users("skins", nullptr, {"inverseBindMatrices"});
     check_users("animations", "samplers", {"input", "output"});
     const auto meshes = g.json.find("meshes");

@@ -443,23 +443,27 @@ std::string decode_uri(const std::string& uri) {
     return out;
 }
 
-// The baseColorTexture as a file beside the glTF file, or "" (with a
-// warning naming the material) where glanz cannot apply it.
-std::string base_color_file(const Reader& r, const tinygltf::TextureInfo& ti, const std::string& material,
-                            std::vector<std::string>& warnings) {
-    if (ti.index < 0) return "";
+// The baseColorTexture into `out`: a file beside the glTF file, or the
+// bytes of an image embedded in it (a data: URI or a buffer view, as the
+// image loader kept them); nothing (with a warning naming the material)
+// where glanz cannot apply it.
+void base_color_texture(const Reader& r, const tinygltf::TextureInfo& ti, Material& out,
+                        std::vector<std::string>& warnings) {
+    const std::string& material = out.name;
+    if (ti.index < 0) return;
     const std::string not_applied = "material " + material + ": its baseColorTexture (textures[" + std::to_string(ti.index) + "]) ";
-    if (std::size_t(ti.index) >= r.model.textures.size()) return "";
+    if (std::size_t(ti.index) >= r.model.textures.size()) return;
     const tinygltf::Texture& tex = r.model.textures[std::size_t(ti.index)];
-    if (tex.source < 0 || std::size_t(tex.source) >= r.model.images.size()) return "";
+    if (tex.source < 0 || std::size_t(tex.source) >= r.model.images.size()) return;
     const tinygltf::Image& image = r.model.images[std::size_t(tex.source)];
-    if (image.uri.empty() || image.uri.rfind("data:", 0) == 0) {
-        warnings.push_back(not_applied + "is an image embedded in the file, which glanz does not read: not applied");
-        return "";
+    const bool embedded = image.uri.empty() || image.uri.rfind("data:", 0) == 0;
+    if (embedded && image.image.empty()) {
+        warnings.push_back(not_applied + "is an embedded image without data: not applied");
+        return;
     }
     if (ti.texCoord < 0 || ti.texCoord > 1) {
         warnings.push_back(not_applied + "reads TEXCOORD_" + std::to_string(ti.texCoord) + ": only TEXCOORD_0 and _1 are read; not applied");
-        return "";
+        return;
     }
     if (ti.extensions.count("KHR_texture_transform"))
         warnings.push_back(not_applied + "has a KHR_texture_transform, which is ignored: the texture coordinates are used as they are");
@@ -468,9 +472,19 @@ std::string base_color_file(const Reader& r, const tinygltf::TextureInfo& ti, co
         if (sm.wrapS != TINYGLTF_TEXTURE_WRAP_REPEAT || sm.wrapT != TINYGLTF_TEXTURE_WRAP_REPEAT)
             warnings.push_back(not_applied + "asks for a wrap mode other than REPEAT: REPEAT is used");
     }
+    if (embedded) {
+        // Named for messages as the image of the file, with the extension of
+        // its type so that OpenImageIO picks its reader.
+        const std::string& mime = image.mimeType;
+        const std::string ext = mime == "image/png" ? ".png" : mime == "image/jpeg" ? ".jpg" : "";
+        out.diffuse_texture = r.name + ": images[" + std::to_string(tex.source) + "]" + ext;
+        out.diffuse_texture_bytes = std::make_shared<const std::vector<unsigned char>>(image.image);
+        return;
+    }
     const std::filesystem::path dir = std::filesystem::path(r.name).parent_path();
     std::error_code ec;
-    return std::filesystem::exists(dir / image.uri, ec) ? (dir / image.uri).string() : (dir / decode_uri(image.uri)).string();
+    out.diffuse_texture =
+        std::filesystem::exists(dir / image.uri, ec) ? (dir / image.uri).string() : (dir / decode_uri(image.uri)).string();
 }
 
 Material convert_material(const Reader& r, const tinygltf::Material& m, int i, const std::string& prefix, std::string& textures,
@@ -510,7 +524,7 @@ Material convert_material(const Reader& r, const tinygltf::Material& m, int i, c
         }
         maps.push_back(s);
     };
-    out.diffuse_texture = base_color_file(r, m.pbrMetallicRoughness.baseColorTexture, out.name, warnings);
+    base_color_texture(r, m.pbrMetallicRoughness.baseColorTexture, out, warnings);
     if (out.diffuse_texture.empty()) tex("baseColorTexture", m.pbrMetallicRoughness.baseColorTexture.index);
     tex("metallicRoughnessTexture", m.pbrMetallicRoughness.metallicRoughnessTexture.index);
     tex("normalTexture", m.normalTexture.index);
@@ -520,7 +534,12 @@ Material convert_material(const Reader& r, const tinygltf::Material& m, int i, c
     return out;
 }
 
-bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+// Keeps an embedded image's file bytes as they are (tinygltf calls this for
+// data: URIs and buffer views only): OpenImageIO decodes them later, with
+// the other textures.
+bool keep_image_bytes(tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes,
+                      int size, void*) {
+    if (size > 0) image->image.assign(bytes, bytes + size);
     return true;
 }
 
@@ -575,7 +594,7 @@ ImportedFile import_gltf_in_process(const std::filesystem::path& file, const std
     check_gltf(file, where);
     tinygltf::Model model;
     tinygltf::TinyGLTF loader;
-    loader.SetImageLoader(skip_image, nullptr);
+    loader.SetImageLoader(keep_image_bytes, nullptr);
     std::string err, warn;
     char magic[4] = {};
     std::ifstream(file, std::ios::binary).read(magic, 4);

@@ -68,6 +68,7 @@ void write_material(Writer& w, const Material& m) {
     w.bytes(&m.shininess, sizeof m.shininess);
     w.u32(std::uint32_t(m.highlight));
     w.str(m.diffuse_texture);
+    w.vec(m.diffuse_texture_bytes ? *m.diffuse_texture_bytes : std::vector<unsigned char>());
 }
 
 // The importer fills only positions, normals, texture coordinates and triangles of a Mesh (the
@@ -171,6 +172,9 @@ Material read_material(Reader& r) {
     if (h > std::uint32_t(Highlight::blinn)) throw BadReply{"an unknown highlight"};
     m.highlight = Highlight(h);
     m.diffuse_texture = r.str();
+    std::vector<unsigned char> bytes;
+    r.vec(bytes);
+    if (!bytes.empty()) m.diffuse_texture_bytes = std::make_shared<const std::vector<unsigned char>>(std::move(bytes));
     return m;
 }
 

@@ -2,7 +2,9 @@
 // A Phong material: the reflection coefficients of the lecture's model.
 #include "core/color.h"
 
+#include <memory>
 #include <string>
+#include <vector>
 
 namespace glanz {
 
@@ -17,6 +19,10 @@ struct Material {
     // An image whose colour multiplies the diffuse coefficient, looked up at
     // the mesh's texture coordinates; empty: none. A path as opened.
     std::string diffuse_texture;
+    // The image file's bytes where a mesh file embeds it (glTF's data: URIs
+    // and buffer views); diffuse_texture then only names it, with the
+    // extension of its type. Null: the image is the file diffuse_texture.
+    std::shared_ptr<const std::vector<unsigned char>> diffuse_texture_bytes;
     float shininess = 32;  // p (Phong) or q (Blinn-Phong)
     Highlight highlight = Highlight::phong;
 };

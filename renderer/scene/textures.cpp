@@ -8,6 +8,18 @@
 
 namespace glanz {
 
+TextureImage open_texture_image(const Material& m) {
+    TextureImage t;
+    if (!m.diffuse_texture_bytes) {
+        t.in = OIIO::ImageInput::open(m.diffuse_texture);
+        return t;
+    }
+    const std::vector<unsigned char>& b = *m.diffuse_texture_bytes;
+    t.proxy = std::make_unique<OIIO::Filesystem::IOMemReader>(b.data(), b.size());
+    t.in = OIIO::ImageInput::open(m.diffuse_texture, nullptr, t.proxy.get());
+    return t;
+}
+
 void check_textures(Scene& scene) {
     const std::string at = (scene.path.empty() ? std::string("scene") : scene.path) + ": ";
     std::vector<char> textured(scene.materials.size(), 0);
@@ -17,12 +29,14 @@ void check_textures(Scene& scene) {
         textured[i] = 1;
         const std::string where = at + "material " + m.name;
         const std::string& file = m.diffuse_texture;
-        scene.inputs.push_back({"texture file", where, file});
-        std::error_code ec;
-        if (!std::filesystem::is_regular_file(file, ec)) throw InputError(where + ": diffuse texture file not found: " + file);
-        auto in = OIIO::ImageInput::open(file);
-        if (!in) throw InputError(where + ": cannot read diffuse texture " + file + ": " + OIIO::geterror());
-        const OIIO::ImageSpec& spec = in->spec();
+        if (!m.diffuse_texture_bytes) {  // an embedded image is no file of its own
+            scene.inputs.push_back({"texture file", where, file});
+            std::error_code ec;
+            if (!std::filesystem::is_regular_file(file, ec)) throw InputError(where + ": diffuse texture file not found: " + file);
+        }
+        const TextureImage image = open_texture_image(m);
+        if (!image.in) throw InputError(where + ": cannot read diffuse texture " + file + ": " + OIIO::geterror());
+        const OIIO::ImageSpec& spec = image.in->spec();
         if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1)
             throw InputError(where + ": diffuse texture " + file + " has no pixels");
         if (std::size_t(spec.width) * std::size_t(spec.height) > max_texture_texels)

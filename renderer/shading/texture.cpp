@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "core/srgb.h"
+#include "scene/textures.h"
 
 #include <OpenImageIO/imagecache.h>
 #include <OpenImageIO/imageio.h>
@@ -62,11 +63,12 @@ OIIO::ImageInput* make_memory_input() { return new MemoryInput; }
 // The image as linear RGB: integer formats decoded from sRGB (unless the
 // file says it is linear), float formats as they are; one channel is grey,
 // a fourth (alpha) is ignored.
-std::shared_ptr<Pixels> read_linear(const std::string& path, const std::string& material) {
+std::shared_ptr<Pixels> read_linear(const Material& m) {
     auto fail = [&](const std::string& why) {
-        throw InputError("material " + material + ": cannot read its diffuse texture " + path + ": " + why);
+        throw InputError("material " + m.name + ": cannot read its diffuse texture " + m.diffuse_texture + ": " + why);
     };
-    auto in = OIIO::ImageInput::open(path);
+    const TextureImage image = open_texture_image(m);
+    OIIO::ImageInput* in = image.in.get();
     if (!in) fail(OIIO::geterror());
     const OIIO::ImageSpec spec = in->spec();
     const int nc = spec.nchannels;
@@ -129,7 +131,7 @@ std::unique_ptr<DiffuseTextures> DiffuseTextures::make(const Scene& scene, const
             const std::string name = "glanz-texture:" + std::to_string(frame) + ":" + std::to_string(s.names.size());
             {
                 const std::lock_guard lock(registry_mutex);
-                registry[name] = read_linear(m.diffuse_texture, m.name);
+                registry[name] = read_linear(m);
                 s.names.push_back(name);
             }
             const OIIO::ustring uname(name);
