@@ -300,6 +300,26 @@ TEST(GltfScene, EmissionIsEmissiveFactorTimesItsStrength) {
         << all_warnings(st);
 }
 
+// BoxTextured three ways: its image as a file, in the .glb's binary chunk
+// and as a data: URI. The same texels, so the same image, bit for bit, and
+// through the import helper (its reply carries the embedded bytes). The
+// texture shows: the image differs from the untextured box's.
+TEST(GltfScene, EmbeddedImagesRenderAsTheirFiles) {
+    if (!fs::exists(samples)) GTEST_SKIP() << "assimp-testmodels is not installed";
+    LoadOptions lo;
+    lo.overrides = {"image.width=64", "image.height=48"};
+    const Film file = render_scene(load_scene(samples / "BoxTextured-glTF/BoxTextured.gltf", lo));
+    for (const char* other : {"BoxTextured-glTF-Binary/BoxTextured.glb", "BoxTextured-glTF-Embedded/BoxTextured.gltf"}) {
+        const Film f = render_scene(load_scene(samples / other, lo));
+        ASSERT_EQ(f.color.size(), file.color.size()) << other;
+        EXPECT_EQ(std::memcmp(f.color.data(), file.color.data(), f.color.size() * sizeof(Color)), 0) << other;
+    }
+    Scene untextured = load_scene(samples / "BoxTextured-glTF/BoxTextured.gltf", lo);
+    for (Material& m : untextured.materials) m.diffuse_texture.clear();
+    const Film u = render_scene(untextured);
+    EXPECT_NE(std::memcmp(u.color.data(), file.color.data(), u.color.size() * sizeof(Color)), 0);
+}
+
 // A perspective camera under a chain of nodes (matrix, then TRS), an
 // orthographic one, and the aspect that sets the image's height.
 TEST(GltfScene, CamerasFollowTheirNodeChain) {
