@@ -14,7 +14,10 @@ ninja -C "$build" "$jobs" glanz glanz_tests
 
 # Embree, TBB and OpenImageIO are not instrumented: leaks inside them are
 # not ours, and they keep threads and caches alive until exit.
-export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1:strict_string_checks=1:check_initialization_order=1}"
+# OpenImageIO 2.4's TextureSystem::destroy frees its implementation through
+# the base class with a sized delete, a type mismatch inside the library
+# (reported from OpenImageIO's own frame), so that check is off.
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1:strict_string_checks=1:check_initialization_order=1:new_delete_type_mismatch=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 # The Python module and the farm are the release build's (an ASan module
 # would need the runtime preloaded into Python); their tests run there.
