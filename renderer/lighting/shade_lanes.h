@@ -99,7 +99,7 @@ Channels<N> material_channels(const Material& m, const Color& rgb, MaterialTerm 
         return to_channels(rgb);
     } else {
         Channels<N> out;
-        for (int k = 0; k < N; ++k) out.c[k] = quad_lane(material_quad(s, m, k, i), int(term));
+        material_values(s, m, term, i, out.c);
         return out;
     }
 }
@@ -131,13 +131,14 @@ void set_lane_material(ShadeLanesN<N>& s, int i, const Material& m, bool specula
     s.shininess[i] = m.shininess;
     s.blinn[i] = m.highlight == Highlight::blinn;
     if constexpr (N != 3) {
-        // The three coefficients from one interpolation per wavelength.
+        float a[N], d[N], r[N] = {};
+        material_values(s, m, MaterialTerm::ambient, i, a);
+        material_values(s, m, MaterialTerm::diffuse, i, d);
+        if (s.has_specular[i]) material_values(s, m, MaterialTerm::specular, i, r);
         for (int k = 0; k < N; ++k) {
-            alignas(16) float q[4];
-            _mm_store_ps(q, material_quad(s, m, k, i));
-            s.ambient.c[k][i] = q[0];
-            s.diffuse.c[k][i] = q[1];
-            s.specular.c[k][i] = s.has_specular[i] ? q[2] : 0.f;
+            s.ambient.c[k][i] = a[k];
+            s.diffuse.c[k][i] = d[k];
+            s.specular.c[k][i] = r[k];
         }
         return;
     }

@@ -4,6 +4,7 @@
 #include "core/color_space.h"
 #include "core/sequence.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace glanz {
@@ -65,14 +66,45 @@ std::vector<SpectralPass> make_passes(const SpectralColors& c, const WavelengthS
         for (std::size_t t = 0; t < tables; ++t)
             for (int k = 0; k < max_wavelengths; ++k) p.values[t * max_wavelengths + k] = c.table(int(t))[at(k)];
         const std::size_t materials = c.material_quads.size() / SpectralColors::grid;
-        p.materials.assign(materials * max_wavelengths, {});
+        p.materials.assign(materials * 3 * max_wavelengths, 0.f);
         for (std::size_t m = 0; m < materials; ++m)
-            for (int k = 0; k < max_wavelengths; ++k)
-                p.materials[m * max_wavelengths + k] = c.material_quads[m * SpectralColors::grid + at(k)];
+            for (std::size_t term = 0; term < 3; ++term)
+                for (int k = 0; k < max_wavelengths; ++k)
+                    p.materials[(m * 3 + term) * max_wavelengths + std::size_t(k)] =
+                        c.material_quads[m * SpectralColors::grid + at(k)][term];
         for (int k = 0; k < max_wavelengths; ++k)
             for (int a = 0; a < 4; ++a) p.xyz[k][a] = p.weight[k] * c.cmf[at(k)][a];
     }
     return passes;
+}
+
+// A 1 nm table (values at v[0], v[stride], …) as a row table of c: linear
+// interpolation between the whole nanometres, in double, at every row step.
+void add_row_table(const SpectralColors& c, std::vector<float>& out, const float* v, std::size_t stride) {
+    const int n = c.count;
+    for (int r = 0; r <= c.rows; ++r)
+        for (int k = 0; k < n; ++k) {
+            const int step = k * c.rows + r;  // in 1/8 nm above lambda_min
+            const int nm = std::min(step / SpectralColors::row_steps_per_nm, SpectralColors::grid - 2);
+            const double t = double(step - nm * SpectralColors::row_steps_per_nm) / SpectralColors::row_steps_per_nm;
+            const double a = v[std::size_t(nm) * stride], b = v[std::size_t(nm + 1) * stride];
+            out.push_back(float(a + t * (b - a)));
+        }
+}
+
+void add_row_tables(SpectralColors& c) {
+    constexpr int strata_steps = int(lambda_max - lambda_min) * SpectralColors::row_steps_per_nm;
+    static_assert(strata_steps % 16 == 0 && strata_steps % 8 == 0 && strata_steps % 4 == 0);
+    c.rows = strata_steps / c.count;
+    const std::size_t materials = c.material_quads.size() / SpectralColors::grid;
+    c.row_materials.reserve(materials * 3 * c.row_table_size());
+    for (std::size_t m = 0; m < materials; ++m)
+        for (int term = 0; term < 3; ++term)
+            add_row_table(c, c.row_materials, c.material_quads[m * SpectralColors::grid].data() + term, 4);
+    const std::size_t tables = c.tables.size() / SpectralColors::grid;
+    c.row_tables.reserve(tables * c.row_table_size());
+    for (std::size_t t = 0; t < tables; ++t) add_row_table(c, c.row_tables, c.table(int(t)), 1);
+    for (int a = 0; a < 3; ++a) add_row_table(c, c.row_cmf, c.cmf[0].data() + a, 4);
 }
 
 }  // namespace
@@ -115,6 +147,7 @@ SpectralColors make_spectral_colors(const Scene& scene) {
     c.seed = keyed(c.seed, seed_key(scene.image.seed));
     c.count = ss.wavelengths.kind == WavelengthSampling::Kind::stratified ? ss.wavelengths.count : pass_wavelengths;
     c.passes = make_passes(c, ss.wavelengths);
+    if (ss.wavelengths.kind == WavelengthSampling::Kind::stratified) add_row_tables(c);
     return c;
 }
 

@@ -23,6 +23,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 #include <xmmintrin.h>
 
@@ -41,7 +42,7 @@ struct SpectralPass {
     // Fixed: every table at the pass's wavelengths, so that the lanes read
     // them without interpolating.
     std::vector<float> values;     // [t · max_wavelengths + k]
-    std::vector<std::array<float, 4>> materials;  // [m · max_wavelengths + k]
+    std::vector<float> materials;  // [(m · 3 + term) · max_wavelengths + k]
     std::array<std::array<float, 4>, max_wavelengths> xyz{};  // weight_k · cmf(lambda_k)
 };
 
@@ -53,7 +54,7 @@ struct SpectralColors {
     // finer detail is resampled to 1 nm.
     static constexpr int grid = int(lambda_max - lambda_min) + 1;
 
-    // Four values per grid point, read together with one interpolation.
+    // Four values per grid point, read together.
     using Quad = std::array<float, 4>;
 
     const Material* materials = nullptr;  // the scene's: a lane's material index is its offset
@@ -70,8 +71,24 @@ struct SpectralColors {
     std::uint32_t seed = 0;
     std::vector<SpectralPass> passes;  // one (stratified), or the bins' groups of 16
 
+    // Stratified sampling reads the tables again, laid out by stratum: in a
+    // "row table", row r holds the `count` values at
+    //     lambda_min + (k · rows + r) / row_steps_per_nm,    k = 0 … count−1,
+    // for r = 0 … rows, at [r · count + k]. A pixel sample's wavelengths sit
+    // at the same place inside their strata, so they are one row and a
+    // fraction: one interpolation of `count` contiguous values. Rows 1/8 nm
+    // apart put every whole nanometre on the grid, so that interpolating
+    // them gives the 1 nm tables' values (up to float rounding).
+    static constexpr int row_steps_per_nm = 8;
+    int rows = 0;                        // row steps per stratum: 470 · 8 / count
+    std::vector<float> row_materials;    // [(m · 3 + term) · row_table_size() + …]
+    std::vector<float> row_tables;       // [t · row_table_size() + …], t as in `tables`
+    std::vector<float> row_cmf;          // x̄, ȳ, z̄: [a · row_table_size() + …]
+
     const float* table(int t) const { return tables.data() + std::size_t(t) * grid; }
     std::size_t material_index(const Material& m) const { return std::size_t(&m - materials); }
+    std::size_t row_table_size() const { return std::size_t(rows + 1) * std::size_t(count); }
+    const float* row_table(const std::vector<float>& v, std::size_t t) const { return v.data() + t * row_table_size(); }
 };
 
 // The tables of `scene` (whose `spectral` is set) and its passes.
@@ -80,54 +97,84 @@ SpectralColors make_spectral_colors(const Scene& scene);
 // Passes per packet: the bins reference's groups of 16 wavelengths; 1 for stratified.
 int spectral_pass_count(const WavelengthSampling& sampling);
 
-// The wavelengths of N lanes: where each lane's lambda_k falls in the grid.
+// The wavelengths of N lanes. Stratified: lane i's sit at row offset
+// row[i] (r · N) and fraction frac[i] of every row table. The bins' passes
+// (pass->fixed) give every lane the same wavelengths, read from the pass.
 // Empty for RGB (N = 3), which reads the scene's colours directly.
 template <int N>
 struct LaneWavelengths {
     const SpectralColors* colors = nullptr;
     const SpectralPass* pass = nullptr;
-    int index[N][packet_width];    // grid cell: lambda_k in [index, index + 1] nm above lambda_min
-    float frac[N][packet_width];   // position inside the cell, in [0, 1]
+    int row[packet_width];
+    float frac[packet_width];  // in [0, 1]
 };
 template <>
 struct LaneWavelengths<3> {};
 
-// Table t at lane i's wavelength k.
+// N floats as one vector (GCC's vector extension; N = 4, 8, 16): the
+// interpolation of a row and the sums of to_xyz over the N wavelengths are
+// vector operations, which the compiler does not find in the loops.
+// (The attribute is spelled per N: GCC drops it in a dependent alias.)
+// They are passed by reference: a 64-byte vector by value would be an ABI
+// question.
 template <int N>
-inline float spectral_value(const LaneWavelengths<N>& w, int t, int k, int i) {
-    if (w.pass->fixed) return w.pass->values[std::size_t(t) * max_wavelengths + std::size_t(k)];
-    const float* v = w.colors->table(t) + w.index[k][i];
-    return v[0] + w.frac[k][i] * (v[1] - v[0]);
+struct RowVectorOf;
+template <>
+struct RowVectorOf<4> {
+    typedef float type __attribute__((vector_size(16)));
+};
+template <>
+struct RowVectorOf<8> {
+    typedef float type __attribute__((vector_size(32)));
+};
+template <>
+struct RowVectorOf<16> {
+    typedef float type __attribute__((vector_size(64)));
+};
+template <int N>
+using RowVector = typename RowVectorOf<N>::type;
+static_assert(sizeof(RowVector<4>) == 16 && sizeof(RowVector<8>) == 32 && sizeof(RowVector<16>) == 64);
+
+template <int N>
+inline void load_row(const float* p, RowVector<N>& v) {
+    std::memcpy(&v, p, sizeof v);
 }
 
-// A table of quads at lane i's wavelength k, as one SSE register: the four
-// interpolations in one instruction each (the compiler does not find this).
+// Lane i's N values of a row table.
 template <int N>
-inline __m128 spectral_quad(const LaneWavelengths<N>& w, const SpectralColors::Quad* table, int k, int i) {
-    const float* q = table[w.index[k][i]].data();
-    const __m128 a = _mm_loadu_ps(q), b = _mm_loadu_ps(q + 4);
-    return _mm_add_ps(a, _mm_mul_ps(_mm_set1_ps(w.frac[k][i]), _mm_sub_ps(b, a)));
+inline void row_vector(const LaneWavelengths<N>& w, const float* table, int i, RowVector<N>& out) {
+    RowVector<N> a, b;
+    load_row<N>(table + w.row[i], a);
+    load_row<N>(table + w.row[i] + N, b);
+    out = a + w.frac[i] * (b - a);
+}
+template <int N>
+inline void row_values(const LaneWavelengths<N>& w, const float* table, int i, float* out) {
+    RowVector<N> v;
+    row_vector(w, table, i, v);
+    std::memcpy(out, &v, sizeof v);
 }
 
-// Material m's (ambient, diffuse, specular, 0) at lane i's wavelength k.
+// Coefficient `term` of material m at lane i's N wavelengths.
 template <int N>
-inline __m128 material_quad(const LaneWavelengths<N>& w, const Material& m, int k, int i) {
+inline void material_values(const LaneWavelengths<N>& w, const Material& m, MaterialTerm term, int i, float* out) {
     const SpectralColors& c = *w.colors;
     const std::size_t mi = c.material_index(m);
-    if (w.pass->fixed) return _mm_loadu_ps(w.pass->materials[mi * max_wavelengths + std::size_t(k)].data());
-    return spectral_quad(w, c.material_quads.data() + mi * SpectralColors::grid, k, i);
-}
-inline float quad_lane(__m128 q, int c) {
-    alignas(16) float v[4];
-    _mm_store_ps(v, q);
-    return v[c];
+    if (w.pass->fixed) {
+        std::memcpy(out, &w.pass->materials[(mi * 3 + std::size_t(term)) * max_wavelengths], N * sizeof(float));
+        return;
+    }
+    row_values(w, c.row_table(c.row_materials, mi * 3 + std::size_t(term)), i, out);
 }
 
 // Table t at all of lane i's wavelengths.
 template <int N>
 inline Channels<N> spectral_channels(const LaneWavelengths<N>& w, int t, int i) {
     Channels<N> out;
-    for (int k = 0; k < N; ++k) out.c[k] = spectral_value(w, t, k, i);
+    if (w.pass->fixed)
+        for (int k = 0; k < N; ++k) out.c[k] = w.pass->values[std::size_t(t) * max_wavelengths + std::size_t(k)];
+    else
+        row_values(w, w.colors->row_table(w.colors->row_tables, std::size_t(t)), i, out.c);
     return out;
 }
 
@@ -151,20 +198,16 @@ void set_lane_wavelengths(LaneWavelengths<N>& w, const SpectralColors& colors, c
     w.colors = &colors;
     w.pass = &pass;
     if (pass.fixed) return;  // the lanes read the pass's values
-    float u[packet_width];
-    for (int i = 0; i < packet_width; ++i) u[i] = hero_offset(colors.seed, pixel[i], sample[i]);
-    constexpr float stratum = float(lambda_max - lambda_min) / float(N);
-    for (int k = 0; k < N; ++k)
-        for (int i = 0; i < packet_width; ++i) {
-            const float x = stratum * (float(k) + u[i]);
-            const int cell = std::min(std::max(int(x), 0), SpectralColors::grid - 2);
-            w.index[k][i] = cell;
-            w.frac[k][i] = std::min(std::max(x - float(cell), 0.f), 1.f);
-        }
+    const int rows = colors.rows;
+    for (int i = 0; i < packet_width; ++i) {
+        const float x = float(rows) * hero_offset(colors.seed, pixel[i], sample[i]);
+        const int r = std::min(std::max(int(x), 0), rows - 1);
+        w.row[i] = r * N;
+        w.frac[i] = std::min(std::max(x - float(r), 0.f), 1.f);
+    }
 }
 
-// Table t at every lane's wavelength k, times factor[i]: a loop over the
-// lanes, which compiles to gathers.
+// Table t at every lane's wavelength k, times factor[i].
 template <int N>
 inline void spectral_lanes(const LaneWavelengths<N>& w, int t, const float* factor, float (*out)[packet_width]) {
     if (w.pass->fixed) {
@@ -173,27 +216,44 @@ inline void spectral_lanes(const LaneWavelengths<N>& w, int t, const float* fact
                 out[k][i] = w.pass->values[std::size_t(t) * max_wavelengths + std::size_t(k)] * factor[i];
         return;
     }
-    const float* v = w.colors->table(t);
-    for (int k = 0; k < N; ++k)
-        for (int i = 0; i < packet_width; ++i) {
-            const int c = w.index[k][i];
-            out[k][i] = (v[c] + w.frac[k][i] * (v[c + 1] - v[c])) * factor[i];
-        }
+    const float* table = w.colors->row_table(w.colors->row_tables, std::size_t(t));
+    for (int i = 0; i < packet_width; ++i) {
+        float v[N];
+        row_values(w, table, i, v);
+        for (int k = 0; k < N; ++k) out[k][i] = v[k] * factor[i];
+    }
 }
 
 // Lane i's N channels as CIE XYZ: sum over k of weight_k · cmf(lambda_k) · v_k.
 template <int N>
 Channels<3> to_xyz(const LaneWavelengths<N>& w, int i, const Channels<N>& v) {
     const SpectralPass& p = *w.pass;
-    __m128 sum = _mm_setzero_ps();
-    if (p.fixed)
+    float xyz[3];
+    if (p.fixed) {
+        // The bins: in the order of the wavelengths.
+        __m128 sum = _mm_setzero_ps();
         for (int k = 0; k < N; ++k)
             sum = _mm_add_ps(sum, _mm_mul_ps(_mm_set1_ps(v.c[k]), _mm_loadu_ps(p.xyz[std::size_t(k)].data())));
-    else
-        for (int k = 0; k < N; ++k)
-            sum = _mm_add_ps(sum, _mm_mul_ps(_mm_set1_ps(p.weight[k] * v.c[k]), spectral_quad(w, w.colors->cmf.data(), k, i)));
-    alignas(16) float xyz[4];
-    _mm_store_ps(xyz, sum);
+        alignas(16) float q[4];
+        _mm_store_ps(q, sum);
+        for (int a = 0; a < 3; ++a) xyz[a] = q[a];
+    } else {
+        // Stratified: the N products at once, then summed pairwise.
+        const SpectralColors& c = *w.colors;
+        RowVector<N> wv, vv, t;
+        load_row<N>(p.weight.data(), wv);
+        load_row<N>(v.c, vv);
+        wv *= vv;
+        for (int a = 0; a < 3; ++a) {
+            row_vector(w, c.row_table(c.row_cmf, std::size_t(a)), i, t);
+            t *= wv;
+            float h[N];
+            std::memcpy(h, &t, sizeof h);
+            for (int n = N / 2; n >= 1; n /= 2)
+                for (int k = 0; k < n; ++k) h[k] += h[k + n];
+            xyz[a] = h[0];
+        }
+    }
     Channels<3> out;
     for (int a = 0; a < 3; ++a) out.c[a] = saturate_finite(xyz[a]);
     return out;

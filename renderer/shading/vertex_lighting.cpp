@@ -20,11 +20,10 @@ Channels<N> light_vertices(const ShadeFrame& f, int mesh, const unsigned* v, con
     lw.colors = wavelengths.colors;
     lw.pass = wavelengths.pass;
     if (!lw.pass->fixed)
-        for (int i = 0; i < W; ++i)
-            for (int k = 0; k < N; ++k) {
-                lw.index[k][i] = wavelengths.index[k][lane];
-                lw.frac[k][i] = wavelengths.frac[k][lane];
-            }
+        for (int i = 0; i < W; ++i) {
+            lw.row[i] = wavelengths.row[lane];
+            lw.frac[i] = wavelengths.frac[lane];
+        }
     for (int i = 0; i < count; ++i)
         set_lane(lanes, i, vertex_point(*f.scene, f.camera, mesh, v[i], back && m.two_sided), f.lighting.specular);
     ChannelLanes<N> col, spec;
