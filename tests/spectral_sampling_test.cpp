@@ -14,6 +14,7 @@
 #include <tbb/global_control.h>
 
 #include <algorithm>
+#include <functional>
 #include <set>
 
 namespace glanz {
@@ -37,8 +38,9 @@ std::string card(const std::string& wavelengths, int spp, int size = 8, const st
       "lights": [{"type": "directional", "direction": [0, 0, -1], "intensity": {"illuminant": "F11"}}]})";
 }
 
-double lambda_of(const LaneWavelengths<8>& w, int k, int i) {
-    return lambda_min + w.index[k][i] + double(w.frac[k][i]);
+// Lane i's wavelength k: row r of stratum k, plus the fraction, in row steps.
+double lambda_of(const SpectralColors& c, const LaneWavelengths<8>& w, int k, int i) {
+    return lambda_min + (double(k) * c.rows + w.row[i] / 8 + double(w.frac[i])) / SpectralColors::row_steps_per_nm;
 }
 
 TEST(SpectralSampling, EachSampleHasEquidistantWavelengthsOfItsOwn) {
@@ -55,11 +57,11 @@ TEST(SpectralSampling, EachSampleHasEquidistantWavelengthsOfItsOwn) {
     const double spacing = 470.0 / 8;
     std::set<double> heroes;
     for (int i = 0; i < 4; ++i) {
-        const double hero = lambda_of(w, 0, i);
+        const double hero = lambda_of(colors, w, 0, i);
         EXPECT_GE(hero, 360.0);
         EXPECT_LT(hero, 360.0 + spacing);
         // float positions over a 470 nm range: 3e-5 nm of rounding.
-        for (int k = 1; k < 8; ++k) EXPECT_NEAR(lambda_of(w, k, i) - lambda_of(w, k - 1, i), spacing, 1e-4);
+        for (int k = 1; k < 8; ++k) EXPECT_NEAR(lambda_of(colors, w, k, i) - lambda_of(colors, w, k - 1, i), spacing, 1e-4);
         heroes.insert(hero);
     }
     EXPECT_EQ(heroes.size(), 4u);  // no two lanes share their wavelengths
@@ -77,6 +79,64 @@ TEST(SpectralSampling, EachSampleHasEquidistantWavelengthsOfItsOwn) {
     // Another seed moves every hero.
     const SpectralColors other = make_spectral_colors(scene_from_json(card(R"({"stratified": 8, "seed": 6})", 1)));
     EXPECT_NE(hero_offset(other.seed, 0, 0), hero_offset(colors.seed, 0, 0));
+}
+
+// The row tables that stratified samples read give each spectrum's own
+// value at the sample's wavelengths: eval_spectrum there, to float rounding
+// and the wavelength's own rounding.
+TEST(SpectralSampling, RowTablesGiveTheSpectraAtTheSamplesWavelengths) {
+    const Scene scene = scene_from_json(card(R"({"stratified": 8, "seed": 3})", 1));
+    const SpectralColors colors = make_spectral_colors(scene);
+    ASSERT_EQ(colors.rows, 470);
+    ASSERT_EQ(scene.materials[0].name, "m");
+    const SpectralScene& ss = *scene.spectral;
+    std::uint32_t pixel[packet_width], sample[packet_width];
+    for (int i = 0; i < packet_width; ++i) pixel[i] = sample[i] = std::uint32_t(i);
+    struct Case {
+        const char* what;
+        const float* table;
+        std::function<double(double)> truth;
+    };
+    const std::vector<Case> cases = {
+        {"F11", colors.row_table(colors.row_tables, std::size_t(colors.light0)),
+         [&](double l) { return eval_spectrum(ss.lights[0], l); }},
+        {"TCS 9", colors.row_table(colors.row_materials, 0 * 3 + std::size_t(MaterialTerm::diffuse)),
+         [&](double l) { return eval_spectrum(ss.materials[0].diffuse, l); }},
+        {"ybar", colors.row_table(colors.row_cmf, 1), [](double l) { return eval_cmf(l).y; }}};
+    for (std::uint32_t s = 0; s < 64; ++s) {
+        for (int i = 0; i < packet_width; ++i) sample[i] = s;
+        LaneWavelengths<8> w;
+        set_lane_wavelengths(w, colors, colors.passes[0], pixel, sample);
+        for (const Case& c : cases) {
+            // The bound: the wavelength is good to 1e-4 nm (float over the
+            // range), times the steepest slope between whole nanometres,
+            // plus 4 float roundings of the value.
+            double slope = 0, top = 0;
+            for (int nm = 360; nm < 830; ++nm) {
+                slope = std::max(slope, std::abs(c.truth(nm + 1) - c.truth(nm)));
+                top = std::max(top, std::abs(c.truth(nm)));
+            }
+            const double bound = 1e-4 * slope + 4 * 0x1p-24 * top;
+            for (int i = 0; i < packet_width; ++i) {
+                float v[8];
+                row_values(w, c.table, i, v);
+                for (int k = 0; k < 8; ++k)
+                    ASSERT_NEAR(v[k], c.truth(lambda_of(colors, w, k, i)), bound) << c.what << " sample " << s << " lane " << i << " k " << k;
+            }
+        }
+    }
+}
+
+// The memory estimate's share of the spectral tables is what they hold.
+TEST(SpectralSampling, TableBytesAreWhatTheTablesHold) {
+    for (const char* mode : {R"({"stratified": 4})", R"({"stratified": 16})", R"({"bins": 5})"}) {
+        const Scene scene = scene_from_json(card(mode, 1));
+        const SpectralColors c = make_spectral_colors(scene);
+        std::size_t bytes = (c.material_quads.size() + c.cmf.size()) * sizeof(SpectralColors::Quad) +
+                            (c.tables.size() + c.row_materials.size() + c.row_tables.size() + c.row_cmf.size()) * sizeof(float);
+        for (const SpectralPass& p : c.passes) bytes += (p.values.size() + p.materials.size()) * sizeof(float);
+        EXPECT_EQ(spectral_colors_bytes(scene), bytes) << mode;
+    }
 }
 
 // The bins in groups of 16 wavelengths, each group with every table at its

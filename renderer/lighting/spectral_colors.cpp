@@ -27,6 +27,19 @@ void add_table(SpectralColors& c, const Spectrum& s) {
 
 }  // namespace
 
+std::size_t spectral_colors_bytes(const Scene& scene) {
+    const WavelengthSampling& w = scene.spectral->wavelengths;
+    const std::size_t materials = scene.materials.size(), tables = scene.lights.size() + 2;
+    std::size_t floats = (materials + 1) * 4 * SpectralColors::grid + tables * SpectralColors::grid;
+    if (w.kind == WavelengthSampling::Kind::stratified) {
+        const std::size_t rows = std::size_t(lambda_max - lambda_min) * SpectralColors::row_steps_per_nm / std::size_t(w.count);
+        floats += (materials * 3 + tables + 3) * (rows + 1) * std::size_t(w.count);
+    } else {
+        floats += std::size_t(spectral_pass_count(w)) * (materials * 3 + tables) * max_wavelengths;
+    }
+    return floats * sizeof(float);
+}
+
 int spectral_pass_count(const WavelengthSampling& s) {
     if (s.kind == WavelengthSampling::Kind::stratified) return 1;
     const int n = int(make_spectral_bins(s.step).wavelengths.size());

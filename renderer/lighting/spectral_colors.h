@@ -94,6 +94,9 @@ struct SpectralColors {
 // The tables of `scene` (whose `spectral` is set) and its passes.
 SpectralColors make_spectral_colors(const Scene& scene);
 
+// The bytes make_spectral_colors(scene) allocates (for the memory estimate).
+std::size_t spectral_colors_bytes(const Scene& scene);
+
 // Passes per packet: the bins reference's groups of 16 wavelengths; 1 for stratified.
 int spectral_pass_count(const WavelengthSampling& sampling);
 

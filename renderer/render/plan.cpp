@@ -85,6 +85,7 @@ Plan make_plan(const Scene& s) {
     p.memory_bytes = (std::size_t(138) << 20) + p.vertices * 24 + p.triangles * (12 + bvh) +
                      pixels * layers * 4 * 9 / 4;
     if (p.vertex_lighting) p.memory_bytes += p.vertices * 12 * 2 * (1 + (p.aov_lights ? s.lights.size() : 0));
+    if (s.spectral) p.memory_bytes += spectral_colors_bytes(s);
     return p;
 }
 
