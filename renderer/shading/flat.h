@@ -14,15 +14,26 @@ inline unsigned provoking_vertex(const Mesh& m, const uvec3& tri) {
 }
 
 // Lane `lane`: a hit on triangle `prim` of mesh `mesh` (index mi), seen
-// from the back side when `back`, takes its provoking vertex's colour.
-// Inline: it runs per lane. RGB only, as the vertex cache.
+// from the back side when `back`, takes its provoking vertex's colour;
+// with a `texel`, its primary colour times the texel plus its secondary
+// colour (GL_MODULATE and the colour sum). Inline: it runs per lane. RGB
+// only, as the vertex cache.
 inline void shade_flat_vertex(const ShadeFrame& frame, const Mesh& m, int mi, unsigned prim, bool back, ShadedSample& out,
-                       Channels<3>* shares, int lane) {
+                       Channels<3>* shares, int lane, const Color* texel = nullptr) {
     const uvec3 tri = m.triangles[prim];
     const unsigned v = provoking_vertex(m, tri);
-    out.color = to_channels(frame.vertex_cache->color(mi, v, back));
+    VertexCache& vc = *frame.vertex_cache;
+    if (texel) {
+        const Color p = vc.color(mi, v, back);  // lights the vertex: before secondary()
+        out.color = to_channels(saturate_finite(p * *texel + vc.secondary(mi, v, back)));
+        for (std::size_t j = 0; j < frame.light_shares; ++j)
+            shares[j * packet_width + lane] =
+                to_channels(vc.share(mi, v, back, j) * *texel + vc.secondary_share(mi, v, back, j));
+        return;
+    }
+    out.color = to_channels(vc.color(mi, v, back));
     for (std::size_t j = 0; j < frame.light_shares; ++j)
-        shares[j * packet_width + lane] = to_channels(frame.vertex_cache->share(mi, v, back, j));
+        shares[j * packet_width + lane] = to_channels(vc.share(mi, v, back, j));
 }
 
 // The lanes whose centroid[i] is set: the model at the triangle's centroid

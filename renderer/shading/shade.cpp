@@ -29,14 +29,24 @@ void prepare_packet(const ShadeFrame& f, const PacketHits& h, PacketGeometry<N>&
 
 namespace {
 
+// Whether lane i's material is textured; if so, `albedo` gets the texel
+// at its hit.
+template <int N>
+bool texel_lane(const ShadeFrame& f, const Mesh& m, unsigned prim, const Material& material, const RayHitPacket& rh,
+                int i, const ShadeLanesN<N>& lanes, Color& albedo) {
+    const int mi = int(&material - f.scene->materials.data());
+    if (!f.textures || !f.textures->textured(mi)) return false;
+    albedo = f.textures->lookup(mi, m, prim, rh.hit.u[i], rh.hit.v[i], lanes.p[i], rh.ray.origin(i), rh.ray.direction(i));
+    return true;
+}
+
 // The texel at lane i scales its rd (and its ra where that follows rd);
 // `albedo` gets the texel.
 template <int N>
 void texture_lane(const ShadeFrame& f, const Mesh& m, unsigned prim, const Material& material, const RayHitPacket& rh,
                   int i, ShadeLanesN<N>& lanes, Color& albedo) {
+    if (!texel_lane(f, m, prim, material, rh, i, lanes, albedo)) return;
     const int mi = int(&material - f.scene->materials.data());
-    if (!f.textures->textured(mi)) return;
-    albedo = f.textures->lookup(mi, m, prim, rh.hit.u[i], rh.hit.v[i], lanes.p[i], rh.ray.origin(i), rh.ray.direction(i));
     const float t[3] = {albedo.r, albedo.g, albedo.b};
     const bool ambient = f.textures->scales_ambient(mi);
     for (int k = 0; k < 3; ++k) {
@@ -97,7 +107,7 @@ void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeL
                 material = nullptr;  // an emitter has no albedo
             } else if (sh.algorithm == ShadingAlgorithm::phong) {
                 lanes.active[i] = 1;
-                // Textures are RGB and Phong shaded only (the loader refuses the rest).
+                // Textures are RGB only (the loader refuses them in spectral mode).
                 if constexpr (N == 3)
                     if (f.textures) texture_lane(f, m, hits[i].prim, *material, rh, i, lanes, albedo);
             } else if constexpr (N != 3) {
@@ -117,15 +127,22 @@ void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeL
                     res[i].color = light_vertices(f, mi, &v, &w, 1, lanes.back[i] != 0, wavelengths, i, shares,
                                                   f.light_shares, counts);
                 }
-            } else if (sh.algorithm == ShadingAlgorithm::gouraud) {
-                shade_gouraud(f, m, mi, hits[i].prim, rh.hit.u[i], rh.hit.v[i], h.pix[i], lanes.back[i] != 0, res[i],
-                              shares, i);
-            } else if (sh.flat_at == FlatAt::centroid) {
+            } else if (sh.algorithm == ShadingAlgorithm::flat && sh.flat_at == FlatAt::centroid) {
                 // Lit below, in a copy of the lanes, after the AOVs took the
-                // hit's own geometry.
+                // hit's own geometry; a texel scales rd as under Phong, at
+                // the hit's own point.
                 centroid[i] = any_centroid = true;
+                if (f.textures) texture_lane(f, m, hits[i].prim, *material, rh, i, lanes, albedo);
             } else {
-                shade_flat_vertex(f, m, mi, hits[i].prim, lanes.back[i] != 0, res[i], shares, i);
+                // The vertex colours from the cache; a texel modulates them
+                // per pixel (GL_MODULATE).
+                const bool textured = texel_lane(f, m, hits[i].prim, *material, rh, i, lanes, albedo);
+                const Color* texel = textured ? &albedo : nullptr;
+                if (sh.algorithm == ShadingAlgorithm::gouraud)
+                    shade_gouraud(f, m, mi, hits[i].prim, rh.hit.u[i], rh.hit.v[i], h.pix[i], lanes.back[i] != 0,
+                                  res[i], shares, i, texel);
+                else
+                    shade_flat_vertex(f, m, mi, hits[i].prim, lanes.back[i] != 0, res[i], shares, i, texel);
             }
         }
         if (f.aovs) {

@@ -32,6 +32,15 @@ VertexCache::VertexCache(const Scene& scene, const LightingContext& ctx, const C
             Side& side = e.side[s];
             side.color.resize(nv);
             side.shares.resize(nv * lights_);
+            const Material& mat = scene.materials[side_material(m.material, m.back_material, m.two_sided, s == 1)];
+            if (e.separate_specular && !mat.diffuse_texture.empty()) {
+                side.secondary.resize(nv);
+                side.secondary_shares.resize(nv * lights_);
+                if (lights_ && !unspecular_) {
+                    unspecular_ = ctx;
+                    unspecular_->specular = false;
+                }
+            }
             side.state = std::make_unique<std::atomic<std::uint8_t>[]>(nv);
             for (std::size_t v = 0; v < nv; ++v) side.state[v].store(0, std::memory_order_relaxed);
         }
@@ -60,6 +69,18 @@ const Color& VertexCache::share(int mesh, unsigned v, bool back, std::size_t j) 
     const MeshEntry& e = meshes_[mesh];
     const int s = back && e.side[1].state ? 1 : 0;
     return e.side[s].shares[v * lights_ + j];
+}
+
+Color VertexCache::secondary(int mesh, unsigned v, bool back) const {
+    const MeshEntry& e = meshes_[mesh];
+    const Side& side = e.side[back && e.side[1].state ? 1 : 0];
+    return side.secondary.empty() ? Color(0.f) : side.secondary[v];
+}
+
+Color VertexCache::secondary_share(int mesh, unsigned v, bool back, std::size_t j) const {
+    const MeshEntry& e = meshes_[mesh];
+    const Side& side = e.side[back && e.side[1].state ? 1 : 0];
+    return side.secondary_shares.empty() ? Color(0.f) : side.secondary_shares[v * lights_ + j];
 }
 
 ShadePoint vertex_point(const Scene& scene, const CameraFrame& camera, int mesh, unsigned v, bool back) {
@@ -95,15 +116,39 @@ void VertexCache::light(int mesh, unsigned v, int s) {
     eval_lighting(ctx_, pts, active, e.shadows, col, lights_ ? shares.data() : nullptr, counts,
                   e.separate_specular ? spec : nullptr);
     const Color c = to_color(col[0]);
+    Side& side = e.side[s];
+    const bool split = !side.secondary.empty();
     // With the specular colour apart, each colour is clamped on its own and
-    // the two are added: interpolating the sum is interpolating each.
-    if (e.separate_specular) {
+    // the two are added: interpolating the sum is interpolating each. Under
+    // a texture they stay apart, as the texel multiplies the primary only.
+    if (split) {
         const Color h = to_color(spec[0]);
-        e.side[s].color[v] = saturate_finite(e.clamp ? clamp01(c) + clamp01(h) : c + h);
+        side.color[v] = e.clamp ? clamp01(c) : c;
+        side.secondary[v] = e.clamp ? clamp01(h) : h;
+    } else if (e.separate_specular) {
+        const Color h = to_color(spec[0]);
+        side.color[v] = saturate_finite(e.clamp ? clamp01(c) + clamp01(h) : c + h);
     } else {
-        e.side[s].color[v] = e.clamp ? clamp01(c) : c;
+        side.color[v] = e.clamp ? clamp01(c) : c;
     }
-    for (std::size_t j = 0; j < lights_; ++j) e.side[s].shares[v * lights_ + j] = to_color(shares[j * packet_width]);
+    for (std::size_t j = 0; j < lights_; ++j) side.shares[v * lights_ + j] = to_color(shares[j * packet_width]);
+    if (split && lights_) {
+        // The shares' primary parts: the model once more without highlights,
+        // whose terms are the same numbers (the stats count one evaluation).
+        // An area light's highlight is in the primary colour, as all of its
+        // share.
+        Channels<3> unlit[packet_width];
+        std::vector<Channels<3>> primary(lights_ * packet_width);
+        LightingCounts again;
+        eval_lighting(*unspecular_, pts, active, e.shadows, col, primary.data(), again, unlit);
+        for (std::size_t j = 0; j < lights_; ++j) {
+            if (std::holds_alternative<AreaLight>(ctx_.lights[j])) continue;
+            Color& share = side.shares[v * lights_ + j];
+            const Color p = to_color(primary[j * packet_width]);
+            side.secondary_shares[v * lights_ + j] = share - p;
+            share = p;
+        }
+    }
     ++evaluations_;
     if (counts.shadow_rays) shadow_rays_ += counts.shadow_rays;
     if (counts.highlights) highlights_ += counts.highlights;

@@ -12,6 +12,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace glanz {
@@ -40,6 +41,14 @@ public:
     const Color& color(int mesh, unsigned v, bool back) { return entry(mesh, v, back).color; }
     // Light j's share there (the `lights` AOV), after color() of that vertex.
     const Color& share(int mesh, unsigned v, bool back, std::size_t j) const;
+    // A side whose material is textured and whose mesh sums the specular
+    // colour apart keeps that secondary colour (the point-like lights'
+    // highlights, clamped on its own) out of color(), which is then the
+    // primary colour alone: OpenGL's texel multiplies the primary only
+    // (GL_MODULATE, then the colour sum). The same split for light j's
+    // share. 0 on every other side. After color() of that vertex.
+    Color secondary(int mesh, unsigned v, bool back) const;
+    Color secondary_share(int mesh, unsigned v, bool back, std::size_t j) const;
 
     std::uint64_t evaluations() const { return evaluations_; }
     std::uint64_t shadow_rays() const { return shadow_rays_; }
@@ -49,6 +58,7 @@ private:
     struct Side {
         std::vector<Color> color;
         std::vector<Color> shares;  // [v · lights + j]
+        std::vector<Color> secondary, secondary_shares;  // as color and shares, where kept apart; else empty
         std::unique_ptr<std::atomic<std::uint8_t>[]> state;  // 0 unlit, 1 being lit, 2 lit
     };
     struct MeshEntry {
@@ -65,6 +75,8 @@ private:
     const LightingContext& ctx_;
     const CameraFrame& camera_;
     std::size_t lights_ = 0;  // shares per vertex, 0 without the `lights` AOV
+    // ctx_ without highlights, for the primary parts of split shares.
+    std::optional<LightingContext> unspecular_;
     std::vector<MeshEntry> meshes_;
     std::atomic<std::uint64_t> evaluations_{0}, shadow_rays_{0}, highlights_{0};
 };
