@@ -1,7 +1,7 @@
 // Diffuse colour textures: orientation from the JSON quad, OBJ and glTF
-// files, sRGB decoding, filtering under minification, the albedo AOV, and
-// the load-time checks (missing files, meshes without texture coordinates,
-// shading other than Phong).
+// files, sRGB decoding, filtering under minification, the albedo AOV,
+// textures under flat and Gouraud shading (GL_MODULATE), and the load-time
+// checks (missing files, meshes without texture coordinates).
 #include "scene/prepare.h"
 #include "test_util.h"
 
@@ -273,6 +273,141 @@ TEST(Texture, MinifiedCheckerboardAveragesToTheMean) {
     RecordProperty("worst_deviation", text.str());
 }
 
+// ---- Flat and Gouraud: OpenGL's GL_MODULATE and colour sum ---------------
+
+// A quad in z = 0 seen orthographically along −z, a constant texel t (a
+// float image: linear), an ambient light and an unattenuated point light
+// near one corner, so that the four vertex colours differ and the nearest
+// one passes 1 in red (the clamp matters). Per pixel OpenGL makes
+//   single colour:   clamp(d + s) · t         (d: emission-free ambient and
+//   separate colour: clamp(d) · t + clamp(s)   diffuse, s: the highlight)
+// with each clamp per vertex, before the interpolation; flat takes the last
+// vertex's colours. The expected values are the lighting model in double
+// (n = +z, the orthographic view vector e = +z, Blinn's h = (l + e)/|l + e|)
+// and the pixel centre's own barycentrics.
+dvec3 rgb(const Color& c) { return {c.r, c.g, c.b}; }
+double max_abs(const dvec3& a) { return std::max({std::abs(a.x), std::abs(a.y), std::abs(a.z)}); }
+
+struct ModulateSetup {
+    static constexpr double t[3] = {0.5, 0.25, 0.75};
+    static constexpr double ia = 0.1, I[3] = {2.0, 1.2, 0.8}, rd[3] = {0.9, 0.6, 0.8}, rs = 0.6, q = 4;
+    static constexpr dvec3 light{0.6, -0.5, 0.5};
+    struct Vertex {
+        dvec3 d, s;  // the diffuse-and-ambient colour and the highlight
+        dvec3 point;  // the point light's part of d (its `lights` layer without the highlight)
+    };
+    static Vertex vertex(const vec3& p) {
+        const dvec3 l = glm::normalize(light - dvec3(p)), h = glm::normalize(l + dvec3(0, 0, 1));
+        const double nl = l.z, spec = std::pow(h.z, q);
+        Vertex v;
+        for (int k = 0; k < 3; ++k) {
+            v.point[k] = rd[k] * I[k] * nl;
+            v.d[k] = rd[k] * ia + v.point[k];
+            v.s[k] = rs * I[k] * spec;
+        }
+        return v;
+    }
+    static dvec3 clamp01(const dvec3& c) { return glm::clamp(c, dvec3(0.0), dvec3(1.0)); }
+};
+
+TEST(Texture, FlatAndGouraudModulateTheVertexColours) {
+    using S = ModulateSetup;
+    const TempDir dir;
+    const float tex[2][2][3] = {{{0.5f, 0.25f, 0.75f}, {0.5f, 0.25f, 0.75f}}, {{0.5f, 0.25f, 0.75f}, {0.5f, 0.25f, 0.75f}}};
+    write_image(dir / "t.exr", 2, 2, 3, OIIO::TypeDesc::FLOAT, tex);
+    constexpr int n = 64;  // pixels a side: the quad fills the image
+    int cases = 0;
+    for (const char* algorithm : {"gouraud", "flat"})
+        for (const bool separate : {false, true}) {
+            const std::string what = std::string(algorithm) + (separate ? ", separate specular" : ", single colour");
+            const Scene s = scene_from_json(std::string(R"({"materials": {"m": {"diffuse": [0.9, 0.6, 0.8], "specular": 0.6,
+                    "shininess": 4, "highlight": "blinn", "diffuse_texture": "t.exr"}},
+                "objects": [{"shape": "quad", "corner": [-1, -1, 0], "edge1": [2, 0, 0], "edge2": [0, 2, 0], "material": "m"}],
+                "shading": {"algorithm": ")") + algorithm + R"(", "separate_specular": )" + (separate ? "true" : "false") + R"(},
+                "camera": {"type": "orthographic", "eye": [0, 0, 5], "target": [0, 0, 0], "up": [0, 1, 0], "height": 2},
+                "image": {"width": 64, "height": 64, "spp": 1}, "output": {"aovs": ["lights", "albedo"]},
+                "lights": [{"type": "ambient", "intensity": 0.1},
+                           {"type": "point", "position": [0.6, -0.5, 0.5], "intensity": [2.0, 1.2, 0.8],
+                            "falloff": [1, 0, 0], "shadows": false}]})",
+                                            {}, dir.path());
+            ASSERT_EQ(s.meshes.size(), 1u);
+            const Mesh& m = s.meshes[0];
+            S::Vertex v[4];
+            ASSERT_EQ(m.positions.size(), 4u);
+            for (int k = 0; k < 4; ++k) v[k] = S::vertex(to_world(s, m.positions[std::size_t(k)]));
+            double red = 0;
+            for (const S::Vertex& x : v) red = std::max(red, x.d.r + (separate ? 0 : x.s.r));
+            ASSERT_GT(red, 1.05) << "the clamp must matter";
+            const Film f = render_scene(s);
+            ASSERT_EQ(f.lights.size(), 2u);
+            const dvec3 t(S::t[0], S::t[1], S::t[2]);
+            double worst = 0, worst_aov = 0, gap = 0;
+            int checked = 0;
+            for (int y = 0; y < n; ++y)
+                for (int x = 0; x < n; ++x) {
+                    // The pixel centre on the quad, and its triangle's barycentrics.
+                    const glm::dvec2 p(-1 + (x + 0.5) * 2 / n, 1 - (y + 0.5) * 2 / n);
+                    const uvec3* tri = nullptr;
+                    dvec3 b(0.0);
+                    for (const uvec3& tr : m.triangles) {
+                        const glm::dvec2 a(to_world(s, m.positions[tr.x])), bb(to_world(s, m.positions[tr.y])),
+                            c(to_world(s, m.positions[tr.z]));
+                        const double area = (bb.x - a.x) * (c.y - a.y) - (c.x - a.x) * (bb.y - a.y);
+                        const double b1 = ((p.x - a.x) * (c.y - a.y) - (c.x - a.x) * (p.y - a.y)) / area;
+                        const double b2 = ((bb.x - a.x) * (p.y - a.y) - (p.x - a.x) * (bb.y - a.y)) / area;
+                        if (std::min({1 - b1 - b2, b1, b2}) > 1e-4) {
+                            tri = &tr;
+                            b = {1 - b1 - b2, b1, b2};
+                        }
+                    }
+                    if (!tri) continue;  // on an edge: either triangle may take it
+                    const unsigned idx[3] = {tri->x, tri->y, tri->z};
+                    const dvec3 w = std::string(algorithm) == "flat" ? dvec3(0, 0, 1) : b;  // flat: the last vertex
+                    dvec3 primary(0.0), secondary(0.0), point(0.0), highlight(0.0);
+                    for (int k = 0; k < 3; ++k) {
+                        const S::Vertex& c = v[idx[k]];
+                        primary += w[k] * (separate ? S::clamp01(c.d) : S::clamp01(c.d + c.s));
+                        secondary += w[k] * (separate ? S::clamp01(c.s) : dvec3(0.0));
+                        point += w[k] * c.point;
+                        highlight += w[k] * c.s;
+                    }
+                    const dvec3 want = primary * t + secondary;
+                    const std::size_t i = f.index(x, y);
+                    worst = std::max(worst, max_abs(rgb(f.color[i]) - want));
+                    // The `lights` layers: the ambient light's ra·Ia and the
+                    // point light's share, unclamped, textured as the colour.
+                    const dvec3 ambient_layer = dvec3(S::rd[0], S::rd[1], S::rd[2]) * S::ia * t;
+                    const dvec3 point_layer = separate ? point * t + highlight : (point + highlight) * t;
+                    worst_aov = std::max({worst_aov, max_abs(rgb(f.lights[0][i]) - ambient_layer),
+                                          max_abs(rgb(f.lights[1][i]) - point_layer),
+                                          max_abs(rgb(f.albedo[i]) - dvec3(S::rd[0], S::rd[1], S::rd[2]) * t)});
+                    // The same with the texel multiplying the highlight too:
+                    // how far the separate colour is from it.
+                    if (separate) gap = std::max(gap, max_abs(want - (primary + secondary) * t));
+                    ++checked;
+                }
+            std::cout << "[ modulate ] " << what << ": " << checked << " pixels, max |diff| " << worst
+                      << ", AOVs " << worst_aov << (separate ? ", specular not textured by " : "")
+                      << (separate ? std::to_string(gap) : "") << "\n";
+            EXPECT_GT(checked, n * n * 9 / 10) << what;
+            // Float against double: the vertex colours are a few float
+            // operations (a normalised l, the power, products and sums) on
+            // values ≤ 2, each rounding ≤ 1.2e-7; Embree's float (u, v) on
+            // this axis-aligned view are good to ~1e-7 times the colours'
+            // spread (≤ 1); the texel is 4 bilinear weights that sum to 1
+            // within 2 ulps times t; the product and the sum round once
+            // each. About 1e-6 at most. Measured: 2.1e-7 (Gouraud,
+            // separate), AOVs 1.6e-7.
+            EXPECT_LT(worst, 1e-6) << what;
+            EXPECT_LT(worst_aov, 1e-6) << what;
+            if (separate) {
+                EXPECT_GT(gap, 0.1) << what;
+            }
+            ++cases;
+        }
+    EXPECT_EQ(cases, 4);
+}
+
 Scene load_in(const TempDir& dir, const std::string& text) { return load_scene_json(Json::parse(text), "test.json", dir.path()); }
 
 TEST(Texture, MissingOrUnreadableFilesAreInputErrors) {
@@ -325,13 +460,16 @@ TEST(Texture, SurfacesThatCannotShowATextureAreInputErrors) {
     EXPECT_NE(e.find("no texture coordinates"), std::string::npos) << e;
     e = input_error_of([&] { load_in(dir, "{" + mat + R"("objects": [{"shape": "sphere", "exact": true, "material": "m"}]})"); });
     EXPECT_NE(e.find("objects[0]"), std::string::npos) << e;
-    // Gouraud and flat shading interpolate lit colours: refused.
+    // Gouraud and flat shading modulate their vertex colours with the texel:
+    // accepted; without texture coordinates still refused.
     for (const char* sh : {"gouraud", "flat"}) {
-        e = input_error_of([&] {
-            load_in(dir, "{" + mat + R"("objects": [{"shape": "quad", "corner": [0, 0, 0], "edge1": [1, 0, 0], "edge2": [0, 1, 0],
+        const Scene ok = load_in(dir, "{" + mat + R"("objects": [{"shape": "quad", "corner": [0, 0, 0], "edge1": [1, 0, 0], "edge2": [0, 1, 0],
                  "material": "m", "shading": ")" + sh + R"("}]})");
+        EXPECT_EQ(ok.meshes.size(), 1u);
+        e = input_error_of([&] {
+            load_in(dir, "{" + mat + R"("objects": [{"shape": "sphere", "material": "m", "shading": ")" + sh + R"("}]})");
         });
-        EXPECT_NE(e.find("only Phong shading"), std::string::npos) << e;
+        EXPECT_NE(e.find("no texture coordinates"), std::string::npos) << e;
     }
     // Spectral mode has no RGB texel to multiply a spectrum with.
     e = input_error_of([&] {

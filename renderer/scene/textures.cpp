@@ -57,10 +57,6 @@ void check_textures(Scene& scene) {
         const std::string label = m.label.empty() ? at + "meshes[" + std::to_string(i) + "]" : m.label;
         if (m.uvs.size() != m.positions.size())
             throw InputError(label + ": material " + t->name + " has a diffuse texture, but the mesh has no texture coordinates");
-        if (m.shading.algorithm != ShadingAlgorithm::phong)
-            throw InputError(label + ": material " + t->name + " has a diffuse texture, which only Phong shading applies (" +
-                             (m.shading.algorithm == ShadingAlgorithm::flat ? "flat" : "gouraud") +
-                             " shading interpolates lit colours)");
     }
     for (const Sphere& s : scene.spheres)
         if (const Material* t = uses(s.material, s.back_material, s.two_sided))

@@ -19,10 +19,8 @@ constexpr std::size_t max_texture_texels = std::size_t(1) << 26;
 // Every material with a diffuse texture: the file must exist and open as an
 // image of at most max_texture_texels, and is added to Scene::inputs
 // ("texture file"). Every surface that shows such a material must carry
-// texture coordinates and be Phong shaded (flat and Gouraud shading
-// interpolate lit colours, with no texel to multiply), and the scene must be
-// in RGB mode. Throws InputError naming the material and the file, or the
-// object.
+// texture coordinates, and the scene must be in RGB mode. Throws InputError
+// naming the material and the file, or the object.
 void check_textures(Scene& scene);
 
 // Material m's diffuse texture opened for reading: its file, or its
