@@ -59,11 +59,21 @@ struct Material {
     double shininess = 0;
 };
 
+// A diffuse texture for fixed-function GL_MODULATE: a float image (its
+// values are linear, as uploaded), row 0 = the image's top.
+struct Texture {
+    int width = 0, height = 0;
+    std::vector<float> rgb;  // 3 per texel, row 0 at the top
+    bool linear = false;     // GL_LINEAR, else GL_NEAREST (both without MIP levels)
+};
+
 struct Input {
     int width = 0, height = 0;
     Camera camera;
     std::vector<float> positions;  // 3 per vertex, world space
     std::vector<float> normals;    // 3 per vertex, normalised on load unless `normalize` is false
+    std::vector<float> uvs;        // 2 per vertex with a texture, else empty
+    std::optional<Texture> texture;
     std::vector<unsigned> indices;  // 3 per triangle
     Light light;
     Vec3 ambient{};
@@ -168,7 +178,7 @@ Camera read_camera(const Reader& r, const json& j) {
 }
 
 void read_mesh(const Reader& r, const json& j, Input& in, bool normalize) {
-    r.check_keys(j, "mesh", {"positions", "normals", "indices"});
+    r.check_keys(j, "mesh", {"positions", "normals", "uvs", "indices"});
     const json& p = r.member(j, "mesh", "positions");
     const json& n = r.member(j, "mesh", "normals");
     const json& t = r.member(j, "mesh", "indices");
@@ -187,6 +197,16 @@ void read_mesh(const Reader& r, const json& j, Input& in, bool normalize) {
         for (int k = 0; k < 3; ++k) {
             in.positions.push_back(static_cast<float>(pos[k]));
             in.normals.push_back(static_cast<float>(normalize ? nor[k] / len : nor[k]));
+        }
+    }
+    if (j.contains("uvs")) {
+        const json& uv = j["uvs"];
+        if (!uv.is_array() || uv.size() != p.size())
+            r.fail("mesh.uvs", "must have one [u, v] per position (" + std::to_string(p.size()) + ")");
+        for (size_t i = 0; i < uv.size(); ++i) {
+            const std::string at = "mesh.uvs[" + std::to_string(i) + "]";
+            if (!uv[i].is_array() || uv[i].size() != 2) r.fail(at, "must be an array of 2 numbers, got " + uv[i].dump());
+            for (int k = 0; k < 2; ++k) in.uvs.push_back(static_cast<float>(r.number(uv[i][k], at)));
         }
     }
     for (size_t i = 0; i < t.size(); ++i) {
@@ -215,7 +235,7 @@ Input read_input(const std::string& file) {
     }
     r.check_keys(j, "", {"width", "height", "camera", "mesh", "light", "ambient", "material", "back_material", "mode",
                          "provoking", "two_sided", "clamp_vertex_colors", "local_viewer", "separate_specular",
-                         "normalize", "gl_defaults", "background"});
+                         "normalize", "gl_defaults", "background", "texture"});
     Input in;
     if (j.contains("gl_defaults")) in.gl_defaults = r.boolean(j["gl_defaults"], "gl_defaults");
     if (j.contains("normalize")) in.normalize = r.boolean(j["normalize"], "normalize");
@@ -294,6 +314,36 @@ Input read_input(const std::string& file) {
         in.clamp_vertex_colors = r.boolean(j["clamp_vertex_colors"], "clamp_vertex_colors");
     if (j.contains("local_viewer")) in.local_viewer = r.boolean(j["local_viewer"], "local_viewer");
     in.background = r.vec3(r.member(j, "", "background"), "background");
+    if (j.contains("texture")) {
+        const json& t = j["texture"];
+        r.check_keys(t, "texture", {"file", "filter"});
+        if (in.mode == Mode::phong) r.fail("texture", "is for fixed-function GL (flat, gouraud)");
+        if (in.uvs.empty()) r.fail("mesh.uvs", "missing: the texture needs texture coordinates");
+        Texture tex;
+        if (t.contains("filter")) {
+            const std::string f = r.string(t["filter"], "texture.filter");
+            if (f != "nearest" && f != "linear") r.fail("texture.filter", "must be \"nearest\" or \"linear\", got \"" + f + "\"");
+            tex.linear = f == "linear";
+        }
+        // Relative to the input file, as a scene's files are.
+        std::filesystem::path file = r.string(r.member(t, "texture", "file"), "texture.file");
+        if (file.is_relative()) file = std::filesystem::path(r.file).parent_path() / file;
+        auto image = OIIO::ImageInput::open(file.string());
+        if (!image) r.fail("texture.file", "cannot read " + file.string() + ": " + OIIO::geterror());
+        const OIIO::ImageSpec& spec = image->spec();
+        // Integer images would be uploaded as they are stored, which is not
+        // the linear value a renderer that decodes sRGB uses.
+        if (!spec.format.is_floating_point()) r.fail("texture.file", file.string() + " must be a float image (linear values)");
+        if (spec.nchannels < 3) r.fail("texture.file", file.string() + " must have 3 or 4 channels");
+        tex.width = spec.width;
+        tex.height = spec.height;
+        tex.rgb.resize(static_cast<size_t>(tex.width) * tex.height * 3);
+        if (!image->read_image(0, 0, 0, 3, OIIO::TypeDesc::FLOAT, tex.rgb.data()))
+            r.fail("texture.file", "cannot read " + file.string() + ": " + image->geterror());
+        in.texture = std::move(tex);
+    } else if (!in.uvs.empty()) {
+        r.fail("mesh.uvs", "given without a texture");
+    }
     return in;
 }
 
@@ -426,6 +476,32 @@ void render_fixed_function(const Input& in, const Mat4& view, const Mat4& projec
     glClampColor(GL_CLAMP_VERTEX_COLOR, in.clamp_vertex_colors ? GL_TRUE : GL_FALSE);
     check_gl("setting fixed-function state");
 
+    if (in.texture) {
+        // GL_MODULATE: the lit primary colour times the texel; the secondary
+        // colour (GL_SEPARATE_SPECULAR_COLOR) is added after, by the colour
+        // sum. Texture coordinates have t = 0 at the first row uploaded, so
+        // the image goes up bottom row first: (0, 0) is its bottom left.
+        const Texture& t = *in.texture;
+        std::vector<float> rows(t.rgb.size());
+        const size_t row = static_cast<size_t>(t.width) * 3;
+        for (int y = 0; y < t.height; ++y)
+            std::copy_n(&t.rgb[static_cast<size_t>(t.height - 1 - y) * row], row, &rows[static_cast<size_t>(y) * row]);
+        GLuint name = 0;
+        glGenTextures(1, &name);
+        glBindTexture(GL_TEXTURE_2D, name);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, t.width, t.height, 0, GL_RGB, GL_FLOAT, rows.data());
+        const GLint filter = t.linear ? GL_LINEAR : GL_NEAREST;
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);  // no MIP levels
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+        glEnable(GL_TEXTURE_2D);
+        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+        glTexCoordPointer(2, GL_FLOAT, 0, in.uvs.data());
+        check_gl("setting up the texture");
+    }
     glEnableClientState(GL_VERTEX_ARRAY);
     glEnableClientState(GL_NORMAL_ARRAY);
     glVertexPointer(3, GL_FLOAT, 0, in.positions.data());
@@ -433,6 +509,7 @@ void render_fixed_function(const Input& in, const Mat4& view, const Mat4& projec
     glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(in.indices.size()), GL_UNSIGNED_INT, in.indices.data());
     glDisableClientState(GL_VERTEX_ARRAY);
     glDisableClientState(GL_NORMAL_ARRAY);
+    if (in.texture) glDisableClientState(GL_TEXTURE_COORD_ARRAY);
     check_gl("drawing (fixed function)");
 }
 
