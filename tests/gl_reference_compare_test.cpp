@@ -121,10 +121,15 @@ constexpr float backdrop_object = 2;  // its index in "objects"
 
 // gl_reference's input: glanz's own meshes (after loading, so the vertex
 // order, normals and triangle order are the ones glanz renders), one mesh.
+// With texture coordinates where every mesh has them (glanz keeps them only
+// where a texture is applied).
 std::string gl_input(const Scene& s, const std::string& mode, const GlState& st = {}) {
-    std::ostringstream pos, nor, idx;
+    std::ostringstream pos, nor, idx, uvs;
     pos.precision(9);  // round-trips a float
     nor.precision(9);
+    uvs.precision(9);
+    bool textured = true;
+    for (const Mesh& m : s.meshes) textured &= m.uvs.size() == m.positions.size();
     unsigned base = 0;
     auto sep = [](std::ostringstream& o) {
         if (o.tellp() > 0) o << ", ";
@@ -137,6 +142,10 @@ std::string gl_input(const Scene& s, const std::string& mode, const GlState& st 
             const vec3 p = to_world(s, m.positions[i]);
             pos << '[' << p.x << ", " << p.y << ", " << p.z << ']';
             nor << '[' << m.normals[i].x << ", " << m.normals[i].y << ", " << m.normals[i].z << ']';
+            if (textured) {
+                sep(uvs);
+                uvs << '[' << m.uvs[i].x << ", " << m.uvs[i].y << ']';
+            }
         }
         for (const uvec3& t : m.triangles) {
             sep(idx);
@@ -154,8 +163,8 @@ std::string gl_input(const Scene& s, const std::string& mode, const GlState& st 
            st.gl_top + R"(
         "mode": ")" + mode + R"(", "provoking": "last", )" + st.gl_flags + R"(,
         "background": )" + background + R"(,
-        "mesh": {"positions": [)" + pos.str() + R"(], "normals": [)" + nor.str() + R"(], "indices": [)" +
-           idx.str() + "]}}";
+        "mesh": {"positions": [)" + pos.str() + R"(], "normals": [)" + nor.str() + "]" +
+           (textured ? R"(, "uvs": [)" + uvs.str() + "]" : std::string()) + R"(, "indices": [)" + idx.str() + "]}}";
 }
 
 // The image as stored: gl_reference writes OSMesa's 32-bit float buffer, and
@@ -220,7 +229,9 @@ struct Agreement {
 
 // The largest difference per channel between glanz's and GL's float values,
 // unclamped, over interior pixels; pixels marked in `excuse` are counted apart.
-Agreement compare(const Film& g, const std::vector<float>& ref, const Color& bg, const std::vector<char>& excuse) {
+// `back`: the object whose back side the camera sees.
+Agreement compare(const Film& g, const std::vector<float>& ref, const Color& bg, const std::vector<char>& excuse,
+                  float back = backdrop_object) {
     const int w = g.width, h = g.height;
     auto ref_is_bg = [&](int x, int y) {
         const float* p = &ref[3 * g.index(x, y)];
@@ -240,14 +251,14 @@ Agreement compare(const Film& g, const std::vector<float>& ref, const Color& bg,
             double d = 0;
             for (int k = 0; k < 3; ++k) d = std::max(d, std::abs(double((&c.r)[k]) - double(r[k])));
             ++a.compared;
-            a.back += id == backdrop_object;
+            a.back += id == back;
             a.within += d <= 1.5 / 255;
             if (excuse[g.index(x, y)]) {
                 ++a.excused;
                 a.max_diff_excused = std::max(a.max_diff_excused, d);
                 continue;
             }
-            if (id == backdrop_object) a.max_diff_back = std::max(a.max_diff_back, d);
+            if (id == back) a.max_diff_back = std::max(a.max_diff_back, d);
             if (d > a.max_diff) {
                 a.max_diff = d;
                 a.worst_x = x;
@@ -557,6 +568,191 @@ TEST(GlReference, WindowDepthMatchesTheDepthBuffer) {
         EXPECT_GT(compared, width * height / 3) << c.name;
         EXPECT_GT(hi - lo, 0.01) << c.name;  // varied depths, not one plane
         EXPECT_LE(worst, 5e-7) << c.name << " at pixel (" << wx << ", " << wy << ")";
+    }
+}
+
+}  // namespace
+}  // namespace glanz::test
+
+namespace glanz::test {
+namespace {
+
+// A grid of nu × nv quads over corner + [0, 1]·e1 + [0, 1]·e2, wound
+// counter-clockwise about e1 × e2, with texture coordinates (i/nu, j/nv)
+// and vertex normals bent outward from the centre (a low bulge), so that the
+// vertex colours vary across it.
+std::string textured_grid_obj(const dvec3& corner, const dvec3& e1, const dvec3& e2, int nu, int nv) {
+    std::ostringstream s;
+    s.precision(17);
+    const dvec3 n = glm::normalize(glm::cross(e1, e2));
+    for (int j = 0; j <= nv; ++j)
+        for (int i = 0; i <= nu; ++i) {
+            const double a = double(i) / nu, b = double(j) / nv;
+            const dvec3 p = corner + a * e1 + b * e2;
+            const dvec3 vn = glm::normalize(n + 0.8 * ((a - 0.5) * glm::normalize(e1) + (b - 0.5) * glm::normalize(e2)));
+            s << "v " << p.x << ' ' << p.y << ' ' << p.z << "\nvt " << a << ' ' << b << "\nvn " << vn.x << ' ' << vn.y
+              << ' ' << vn.z << '\n';
+        }
+    for (int j = 0; j < nv; ++j)
+        for (int i = 0; i < nu; ++i) {
+            const int a = 1 + j * (nu + 1) + i, b = a + 1, c = a + nu + 2, d = a + nu + 1;
+            auto v = [](int k) { return std::to_string(k) + "/" + std::to_string(k) + "/" + std::to_string(k); };
+            s << "f " << v(a) << ' ' << v(b) << ' ' << v(c) << "\nf " << v(a) << ' ' << v(c) << ' ' << v(d) << '\n';
+        }
+    return s.str();
+}
+
+// The texture: 4 × 4 blocks of 8 × 8 equal texels, each block its own
+// colour (multiples of 1/64, exact in every float format).
+constexpr int tex_size = 32, block = 8;
+std::vector<float> block_texels() {
+    std::vector<float> t(std::size_t(tex_size) * tex_size * 3);
+    for (int y = 0; y < tex_size; ++y)
+        for (int x = 0; x < tex_size; ++x) {
+            const int k = (y / block) * (tex_size / block) + x / block;
+            for (int c = 0; c < 3; ++c)
+                t[(std::size_t(y) * tex_size + std::size_t(x)) * 3 + std::size_t(c)] =
+                    float(8 + (k * 23 + c * 37) % 57) / 64.f;  // 0.125 to 1
+        }
+    return t;
+}
+
+// For each pixel centre, whether its camera ray (in double) meets a mesh
+// where the texture coordinate lies within `margin` texels of a block's
+// border: there glanz's bilinear lookup mixes two blocks' colours and
+// GL_NEAREST takes one. Inside a block, more than half a texel from its
+// border, bilinear weights mix only the block's equal texels.
+std::vector<char> near_block_borders(const Scene& s, double margin) {
+    std::vector<char> near(std::size_t(width) * height, 0);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const GlRay r = gl_ray(s.camera, width, height, x + 0.5, y + 0.5);
+            double best = INFINITY;
+            glm::dvec2 uv(0.0);
+            for (const Mesh& m : s.meshes)
+                for (const uvec3& t : m.triangles) {
+                    // Möller–Trumbore in double.
+                    // The scene's coordinates, as its camera's.
+                    const dvec3 p0(m.positions[t.x]), p1(m.positions[t.y]), p2(m.positions[t.z]);
+                    const dvec3 e1 = p1 - p0, e2 = p2 - p0, pv = glm::cross(r.dir, e2);
+                    const double det = glm::dot(e1, pv);
+                    if (std::abs(det) < 1e-12) continue;
+                    const dvec3 tv = r.origin - p0, qv = glm::cross(tv, e1);
+                    const double u = glm::dot(tv, pv) / det, v = glm::dot(r.dir, qv) / det, d = glm::dot(e2, qv) / det;
+                    if (u < 0 || v < 0 || u + v > 1 || d <= 0 || d >= best) continue;
+                    best = d;
+                    uv = (1 - u - v) * glm::dvec2(m.uvs[t.x]) + u * glm::dvec2(m.uvs[t.y]) + v * glm::dvec2(m.uvs[t.z]);
+                }
+            if (best == INFINITY) continue;
+            for (const double c : {uv.x * tex_size, uv.y * tex_size}) {
+                const double in_block = c - block * std::floor(c / block);
+                if (std::min(in_block, block - in_block) < margin) near[std::size_t(y) * width + x] = 1;
+            }
+        }
+    return near;
+}
+
+// A diffuse texture under fixed-function lighting, GL_TEXTURE_ENV_MODE
+// GL_MODULATE: the lit vertex colours (clamped per vertex) interpolated,
+// or the provoking vertex's, times the texel, plus the secondary colour
+// with GL_SEPARATE_SPECULAR_COLOR (GL's colour sum). Two textured grids,
+// one facing the camera and one showing its back (two-sided lighting),
+// lit by the attenuated point light; gl_reference uploads the same float
+// image (GL_RGB32F, GL_NEAREST), so no value passes through 8 bits or sRGB.
+// Compared where both renderers show one block's texel: more than 1.5
+// texels from a block border (the texture is magnified ~2 pixels a texel,
+// so glanz's footprint is ~0.6 texel and its bilinear lookup there mixes
+// only one block's equal texels), and for flat shading not within 1e-3 px
+// of a triangle edge, as FlatGouraudPhongMatchOpenGL.
+//
+// The bound: each of the primary and the secondary colour is a lit and
+// interpolated colour as in the untextured comparison, good to its bound
+// there (Gouraud 1e-5, flat 2e-6); the texel ≤ 1 scales the primary's
+// error down, the product and the sum add a rounding each (2.4e-7 of
+// values ≤ 2), and glanz's bilinear weights sum to 1 within a few ulps
+// (3e-7 of the texel): twice the untextured bound, plus 1e-6, rounded to
+// Gouraud 2e-5 and flat 6e-6. Measured (Mesa 22.3.6, llvmpipe): Gouraud
+// 6.8e-6 (single colour) and 7.7e-6 (separate), larger than untextured
+// since these triangles are larger and their vertex colours further apart
+// (GL interpolates in float across ~40 px); flat 1.2e-6 and 2.9e-6. A
+// wrong answer is far off: without the clamp OpenGL's own image moves by
+// 0.4 to 0.9 here, and the pixels next to block borders differ by 0.31.
+TEST(GlReference, TexturedFlatAndGouraudMatchOpenGlModulate) {
+    if (std::string(GL_REFERENCE_EXE).empty())
+        SKIP_WITHOUT("OSMesa (libosmesa6-dev)", "gl_reference was not built");
+    TempDir dir;
+    const std::vector<float> texels = block_texels();
+    {
+        auto out = OIIO::ImageOutput::create((dir / "blocks.exr").string());
+        ASSERT_TRUE(out);
+        ASSERT_TRUE(out->open((dir / "blocks.exr").string(), OIIO::ImageSpec(tex_size, tex_size, 3, OIIO::TypeDesc::FLOAT)));
+        ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, texels.data()));
+        ASSERT_TRUE(out->close());
+    }
+    // Facing the camera, and turned away from it (its back is seen).
+    write_text(dir / "front.obj", textured_grid_obj({-2.6, 0.0, 0.6}, {2.4, 0, 0}, {0, 2.0, -0.9}, 3, 3));
+    write_text(dir / "back.obj", textured_grid_obj({0.2, 0.0, 0.6}, {0, 2.0, -0.9}, {2.4, 0, 0}, 3, 3));
+    struct Case {
+        const char* name;
+        const char* mode;
+        bool separate;
+        double bound;
+    };
+    const Case cases[] = {{"gouraud, single colour", "gouraud", false, 2e-5},
+                          {"gouraud, separate specular", "gouraud", true, 2e-5},
+                          {"flat, single colour", "flat", false, 6e-6},
+                          {"flat, separate specular", "flat", true, 6e-6}};
+    for (const Case& c : cases) {
+        const std::string scene = std::string(R"({"camera": {"eye": )") + json3(eye) + R"(, "target": )" + json3(target) +
+                                  R"(, "up": )" + json3(up) + R"(, "fovy": )" + std::to_string(fovy) + R"(},
+            "image": {"width": )" + std::to_string(width) + R"(, "height": )" + std::to_string(height) +
+                                  R"(, "background": )" + background + R"(},
+            "output": {"aovs": ["object"]},
+            "shading": {"algorithm": ")" + c.mode + R"(", "separate_specular": )" + (c.separate ? "true" : "false") + R"(},
+            "materials": {"m": {"ambient": )" + ma + R"(, "diffuse": )" + md + R"(, "specular": )" + ms +
+                                  R"(, "shininess": )" + std::to_string(shininess) + R"(, "highlight": "blinn", "diffuse_texture": "blocks.exr"}},
+            "objects": [{"shape": "mesh", "file": "front.obj", "material": "m", "two_sided": true},
+                        {"shape": "mesh", "file": "back.obj", "material": "m", "two_sided": true}],
+            "lights": [{"type": "ambient", "intensity": )" + ambient + R"(},
+                       {"type": "point", "position": )" + light_position + R"(, "intensity": )" + light_color +
+                                  R"(, "falloff": )" + attenuation + R"(, "shadows": false}]})";
+        const Scene s = scene_from_json(scene, {}, dir.path());
+        ASSERT_EQ(s.meshes.size(), 2u);
+        GlState st;
+        st.gl_top = std::string(R"("texture": {"file": "blocks.exr", "filter": "nearest"}, )") +
+                    (c.separate ? R"("separate_specular": true, )" : "");
+        // And OpenGL without the vertex colours' clamp, to see that the clamp
+        // matters here (a texel applied before it would show).
+        std::vector<float> ref, unclamped;
+        for (const bool clamp : {true, false}) {
+            st.gl_flags = std::string(R"("two_sided": true, "clamp_vertex_colors": )") + (clamp ? "true" : "false");
+            write_text(dir / "gl.json", gl_input(s, c.mode, st));
+            const std::string cmd = std::string("'") + GL_REFERENCE_EXE + "' " + quoted(dir / "gl.json") + " " +
+                                    quoted(dir / "gl.exr") + " 2>" + quoted(dir / "gl.log");
+            ASSERT_EQ(std::system(cmd.c_str()), 0) << c.name << ": " << read_bytes(dir / "gl.log");
+            (clamp ? ref : unclamped) = read_rgb(dir / "gl.exr", width, height);
+        }
+        ASSERT_FALSE(ref.empty());
+        ASSERT_FALSE(unclamped.empty());
+        const Film g = render_scene(s);
+        std::vector<char> excuse = near_block_borders(s, 1.5);
+        if (std::string(c.mode) == "flat") {
+            const std::vector<char> edges = near_edges(s, 1e-3);
+            for (std::size_t i = 0; i < excuse.size(); ++i) excuse[i] |= edges[i];
+        }
+        const Agreement a = compare(g, ref, s.image.background, excuse, 1);
+        double clamp_matters = 0;
+        for (std::size_t i = 0; i < ref.size(); ++i)
+            if (!excuse[i / 3]) clamp_matters = std::max(clamp_matters, double(std::abs(unclamped[i] - ref[i])));
+        std::cout << "[ gl_reference ] textured, " << c.name << ": " << a.compared - a.excused
+                  << " pixels inside blocks, max |diff| " << a.max_diff << " at pixel (" << a.worst_x << ", "
+                  << a.worst_y << "), max on the back side " << a.max_diff_back << "; " << a.excused
+                  << " near block borders or edges, max there " << a.max_diff_excused << "; unclamped GL differs by "
+                  << clamp_matters << "\n";
+        EXPECT_GT(a.compared - a.excused, 4000) << c.name;
+        EXPECT_GT(a.back, 2000) << c.name;
+        EXPECT_GT(clamp_matters, 0.1) << c.name;
+        EXPECT_LE(a.max_diff, c.bound) << c.name << " at pixel (" << a.worst_x << ", " << a.worst_y << ")";
     }
 }
 
