@@ -3,6 +3,7 @@ add_library(glanz_core STATIC
   core/atomic_file.cpp
   core/cie_data.cpp
   core/color_space.cpp
+  core/image_plugin.cpp
   core/rgb_to_spectrum.cpp
   core/sequence.cpp
   core/spectrum.cpp
@@ -21,7 +22,6 @@ add_library(glanz_core STATIC
   scene/conventions.cpp
   render/compare.cpp
   render/error.cpp
-  render/image_file.cpp
   render/image_output.cpp
   render/merge.cpp
   render/plan.cpp
@@ -57,7 +57,32 @@ add_library(glanz_core STATIC
 target_include_directories(glanz_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(glanz_core
   PUBLIC glm::glm nlohmann_json::nlohmann_json TBB::tbb
-  PRIVATE embree OpenImageIO::OpenImageIO assimp::assimp)
+  PRIVATE embree assimp::assimp ${CMAKE_DL_LIBS})
+
+# The code on OpenImageIO (core/image_plugin.h). Linked into the programs
+# that start rarely (tests, tools, the Python module); for glanz it is the
+# plugin glanz_oiio.so beside the executable, loaded on first use, since
+# loading libOpenImageIO's ~260 libraries costs any process 0.5 s.
+add_library(glanz_oiio_objects OBJECT
+  oiio/compare.cpp
+  oiio/ies_plot.cpp
+  oiio/image_file.cpp
+  oiio/plugin.cpp
+  oiio/textures.cpp
+)
+set_target_properties(glanz_oiio_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(glanz_oiio_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(glanz_oiio_objects PUBLIC OpenImageIO::OpenImageIO glm::glm nlohmann_json::nlohmann_json)
+
+# The plugin holds only renderer/oiio/ (no glanz_core: --no-undefined
+# proves it needs none, so no state of glanz's exists twice) and exports
+# only glanz_image_plugin (exports.map): the executable and the plugin
+# cannot interpose on each other's symbols.
+add_library(glanz_oiio MODULE)
+target_link_libraries(glanz_oiio PRIVATE glanz_oiio_objects)
+set_target_properties(glanz_oiio PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+                      LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/oiio/exports.map)
+target_link_options(glanz_oiio PRIVATE -Wl,--no-undefined -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/oiio/exports.map)
 
 # The helper that imports one mesh file in a process of its own
 # (scene/isolated_import.h). --as-needed: it links only what the import uses
@@ -71,4 +96,4 @@ set_source_files_properties(scene/isolated_import.cpp PROPERTIES
 
 add_executable(glanz cli/main.cpp)
 target_link_libraries(glanz PRIVATE glanz_core)
-add_dependencies(glanz glanz-import)
+add_dependencies(glanz glanz-import glanz_oiio)

@@ -3,7 +3,7 @@
 // encoding after each tonemap, read back with OpenImageIO.
 #include "test_util.h"
 
-#include "render/image_file.h"
+#include "core/image_plugin.h"
 #include "render/image_output.h"
 
 #include <OpenImageIO/imageio.h>

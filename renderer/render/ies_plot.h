@@ -17,7 +17,7 @@ struct IesPlotParams {
 };
 
 // Writes an 8-bit RGB image (format from the extension, e.g. .png) through a
-// temporary file renamed at the end (render/image_file.h), so a failure
+// temporary file renamed at the end (core/atomic_file.h), so a failure
 // leaves an older plot intact. A file that cannot be written (a full disk,
 // an unwritable place, a special file) is an InputError naming the path.
 void write_ies_polar_plot(const IesProfile& profile, const std::string& output_path,

@@ -2,9 +2,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "render/image_file.h"
-
-#include <OpenImageIO/imageio.h>
+#include "core/image_plugin.h"
 
 #include <algorithm>
 #include <cmath>
@@ -130,15 +128,25 @@ std::vector<T> quantised(const std::vector<float>& v, int bits) {
     return q;
 }
 
-void write_integer_file(const std::filesystem::path& path, OIIO::ImageSpec spec, const std::vector<float>& unit, int bits) {
-    spec.attribute("Software", "glanz");
+// Encoded by the image code (core/image_plugin.h), written here.
+void write_encoded(const std::filesystem::path& path, const ImageOut& image) {
+    write_file_atomically(path, image_plugin().encode(path, image, encoder_fault_after_bytes()));
+}
+
+void write_integer_file(const std::filesystem::path& path, ImageOut image, const std::vector<float>& unit, int bits) {
+    image.attributes.emplace_back("Software", "glanz");
+    std::vector<std::uint16_t> wide;
+    std::vector<std::uint8_t> narrow;
     if (bits == 16) {
-        spec.set_format(OIIO::TypeDesc::UINT16);
-        write_image_file(path, spec, OIIO::TypeDesc::UINT16, quantised<std::uint16_t>(unit, 16).data());
+        wide = quantised<std::uint16_t>(unit, 16);
+        image.type = PixelType::u16;
+        image.pixels = wide.data();
     } else {
-        spec.set_format(OIIO::TypeDesc::UINT8);
-        write_image_file(path, spec, OIIO::TypeDesc::UINT8, quantised<std::uint8_t>(unit, 8).data());
+        narrow = quantised<std::uint8_t>(unit, 8);
+        image.type = PixelType::u8;
+        image.pixels = narrow.data();
     }
+    write_encoded(path, image);
 }
 
 // What JPEG cannot hold: 16 bits and an alpha channel.
@@ -166,19 +174,22 @@ void write_image(const Film& film, const Scene& scene, const std::filesystem::pa
         std::vector<std::string> names;
         std::vector<float> data;
         exr_channels(film, meta.display_layer, names, data);
-        OIIO::ImageSpec spec(film.width, film.height, int(names.size()), OIIO::TypeDesc::FLOAT);
+        ImageOut image;
+        image.width = film.width;
+        image.height = film.height;
+        image.channels = int(names.size());
+        image.type = PixelType::f32;
+        image.pixels = data.data();
         // A region keeps its place: the data window within the full image.
-        spec.x = film.x0;
-        spec.y = film.y0;
-        spec.full_x = 0;
-        spec.full_y = 0;
-        spec.full_width = film.display_width();
-        spec.full_height = film.display_height();
-        spec.channelnames = names;
-        spec.attribute("compression", "zip");
-        for (const auto& [k, v] : meta.attributes) spec.attribute(k, v);
-        spec.attribute("Software", "glanz");
-        write_image_file(path, spec, OIIO::TypeDesc::FLOAT, data.data());
+        image.x = film.x0;
+        image.y = film.y0;
+        image.full_width = film.display_width();
+        image.full_height = film.display_height();
+        image.channel_names = names;
+        image.attributes.emplace_back("compression", "zip");
+        for (const auto& kv : meta.attributes) image.attributes.push_back(kv);
+        image.attributes.emplace_back("Software", "glanz");
+        write_encoded(path, image);
         return;
     }
     if (film.width != film.display_width() || film.height != film.display_height())
@@ -210,16 +221,22 @@ void write_image(const Film& film, const Scene& scene, const std::filesystem::pa
         }
         if (alpha) unit[nc * k + 3] = film.coverage[k];  // coverage is linear whatever the colour's encoding
     }
-    OIIO::ImageSpec spec(film.width, film.height, nc, OIIO::TypeDesc::UINT8);
-    spec.attribute("oiio:ColorSpace", out.encoding == Encoding::srgb ? "sRGB" : "Linear");
+    ImageOut image;
+    image.width = film.width;
+    image.height = film.height;
+    image.channels = nc;
+    image.attributes.emplace_back("oiio:ColorSpace", out.encoding == Encoding::srgb ? "sRGB" : "Linear");
     // The colour as a GL framebuffer cleared to the background with alpha 0
     // holds it, not divided by the alpha: OIIO must not un-premultiply it.
-    if (alpha) spec.attribute("oiio:UnassociatedAlpha", 1);
-    if (format == ImageFormat::jpeg) spec.attribute("Compression", "jpeg:95");
-    write_integer_file(path, spec, unit, out.bits);
+    image.unassociated_alpha = alpha;
+    if (format == ImageFormat::jpeg) image.attributes.emplace_back("Compression", "jpeg:95");
+    write_integer_file(path, image, unit, out.bits);
     for (const auto& [aov, v] : sidecars) {
-        OIIO::ImageSpec side(film.width, film.height, int(v.size() / film.color.size()), OIIO::TypeDesc::UINT16);
-        side.attribute("oiio:ColorSpace", "Linear");
+        ImageOut side;
+        side.width = film.width;
+        side.height = film.height;
+        side.channels = int(v.size() / film.color.size());
+        side.attributes.emplace_back("oiio:ColorSpace", "Linear");
         write_integer_file(sidecar_path(path, aov), side, v, 16);
     }
 }

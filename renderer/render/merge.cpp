@@ -2,10 +2,10 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/image_plugin.h"
 #include "render/image_output.h"
 #include "render/run.h"
 
-#include <OpenImageIO/imageio.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -72,17 +72,17 @@ struct Part {
 
 Part read_header(const std::filesystem::path& path) {
     const std::string name = path.string();
-    auto in = OIIO::ImageInput::open(name);
-    if (!in) throw InputError(name + ": not a glanz part: cannot read it as an image (" + OIIO::geterror() + ")");
-    if (std::strcmp(in->format_name(), "openexr") != 0)
-        throw InputError(name + ": not a glanz part: not an EXR (" + std::string(in->format_name()) + ")");
-    const OIIO::ImageSpec& spec = in->spec();
+    ImageIn spec;
+    std::string why;
+    if (!image_plugin().read(path, false, spec, why))
+        throw InputError(name + ": not a glanz part: cannot read it as an image (" + why + ")");
+    if (spec.format != "openexr") throw InputError(name + ": not a glanz part: not an EXR (" + spec.format + ")");
     Part p;
     p.path = path;
     const auto text = [&](const char* key) {
-        const OIIO::ParamValue* v = spec.find_attribute(key, OIIO::TypeDesc::STRING);
+        const std::string* v = spec.attribute(key);
         if (!v) throw InputError(name + ": not a glanz part: its header has no " + key);
-        return spec.get_string_attribute(key);
+        return *v;
     };
     p.scene = text("glanz:scene");
     p.settings = text("glanz:settings");
@@ -116,7 +116,7 @@ Part read_header(const std::filesystem::path& path) {
     p.data = {spec.x, spec.y, spec.x + spec.width, spec.y + spec.height};
     p.full_width = spec.full_width;
     p.full_height = spec.full_height;
-    p.channels = spec.channelnames;
+    p.channels = spec.channel_names;
     return p;
 }
 
@@ -240,11 +240,15 @@ void run_merge(const MergeConfig& c) {
     std::vector<int> owner(std::size_t(w) * std::size_t(h), -1);
     for (std::size_t i = 0; i < parts.size(); ++i) {
         const Part& p = parts[i];
-        auto in = OIIO::ImageInput::open(p.path.string());
         const int pw = p.data.width(), ph = p.data.height();
-        std::vector<float> px(std::size_t(pw) * std::size_t(ph) * nc);
-        if (!in || !in->read_image(0, 0, 0, int(nc), OIIO::TypeDesc::FLOAT, px.data()))
-            throw InputError(p.path.string() + ": cannot read its pixels: " + (in ? in->geterror() : OIIO::geterror()));
+        ImageIn read;
+        std::string why;
+        if (!image_plugin().read(p.path, true, read, why))
+            throw InputError(p.path.string() + ": cannot read its pixels: " + why);
+        // The file may have changed since its header was read.
+        if (read.width != pw || read.height != ph || std::size_t(read.channels) != nc)
+            throw InputError(p.path.string() + ": cannot read its pixels: the file changed while merging");
+        const std::vector<float>& px = read.pixels;
         for (int y = 0; y < ph; ++y)
             for (int x = 0; x < pw; ++x) {
                 const std::size_t k = std::size_t(p.data.y0 + y) * w + std::size_t(p.data.x0 + x);

@@ -1,24 +1,11 @@
 #include "scene/textures.h"
 
 #include "core/error.h"
-
-#include <OpenImageIO/imageio.h>
+#include "core/image_plugin.h"
 
 #include <filesystem>
 
 namespace glanz {
-
-TextureImage open_texture_image(const Material& m) {
-    TextureImage t;
-    if (!m.diffuse_texture_bytes) {
-        t.in = OIIO::ImageInput::open(m.diffuse_texture);
-        return t;
-    }
-    const std::vector<unsigned char>& b = *m.diffuse_texture_bytes;
-    t.proxy = std::make_unique<OIIO::Filesystem::IOMemReader>(b.data(), b.size());
-    t.in = OIIO::ImageInput::open(m.diffuse_texture, nullptr, t.proxy.get());
-    return t;
-}
 
 void check_textures(Scene& scene) {
     const std::string at = (scene.path.empty() ? std::string("scene") : scene.path) + ": ";
@@ -34,10 +21,11 @@ void check_textures(Scene& scene) {
             std::error_code ec;
             if (!std::filesystem::is_regular_file(file, ec)) throw InputError(where + ": diffuse texture file not found: " + file);
         }
-        const TextureImage image = open_texture_image(m);
-        if (!image.in) throw InputError(where + ": cannot read diffuse texture " + file + ": " + OIIO::geterror());
-        const OIIO::ImageSpec& spec = image.in->spec();
-        if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1)
+        ImagePlugin::TextureHeader spec;
+        std::string why;
+        if (!image_plugin().texture_header(m, spec, why))
+            throw InputError(where + ": cannot read diffuse texture " + file + ": " + why);
+        if (spec.width < 1 || spec.height < 1 || spec.channels < 1)
             throw InputError(where + ": diffuse texture " + file + " has no pixels");
         if (std::size_t(spec.width) * std::size_t(spec.height) > max_texture_texels)
             throw InputError(where + ": diffuse texture " + file + " has " + std::to_string(spec.width) + "×" +

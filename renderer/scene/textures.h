@@ -4,11 +4,7 @@
 // texture it cannot apply.
 #include "scene/scene.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
-
 #include <cstddef>
-#include <memory>
 
 namespace glanz {
 
@@ -24,15 +20,5 @@ constexpr std::size_t max_texture_texels = std::size_t(1) << 26;
 // in RGB mode. Throws InputError naming the material and the file, or the
 // object.
 void check_textures(Scene& scene);
-
-// Material m's diffuse texture opened for reading: its file, or its
-// embedded bytes (Material::diffuse_texture_bytes) through a memory proxy
-// that lives as long as the reader. `in` is null when the image cannot be
-// opened (OIIO::geterror() says why).
-struct TextureImage {
-    std::unique_ptr<OIIO::Filesystem::IOMemReader> proxy;
-    std::unique_ptr<OIIO::ImageInput> in;  // after proxy: closed before it
-};
-TextureImage open_texture_image(const Material& m);
 
 }  // namespace glanz

@@ -1,109 +1,15 @@
 #include "shading/texture.h"
 
-#include "core/error.h"
-#include "core/srgb.h"
-#include "scene/textures.h"
+#include "core/image_plugin.h"
 
-#include <OpenImageIO/imagecache.h>
-#include <OpenImageIO/imageio.h>
-#include <OpenImageIO/texture.h>
-
-#include <atomic>
 #include <cmath>
-#include <cstring>
 #include <map>
-#include <mutex>
 
 namespace glanz {
 
-namespace {
-
-// Linear RGB images in memory, by the name the TextureSystem knows them by.
-struct Pixels {
-    int width = 0, height = 0;
-    std::vector<float> rgb;
-};
-std::mutex registry_mutex;
-std::map<std::string, std::shared_ptr<const Pixels>> registry;
-
-// The TextureSystem's ImageCache opens an image through this instead of a
-// file: one untiled, unmipped float image, whose MIP levels the cache makes
-// itself ("automip") from these linear values.
-class MemoryInput final : public OIIO::ImageInput {
-public:
-    const char* format_name() const override { return "glanz-linear-rgb"; }
-    bool open(const std::string& name, OIIO::ImageSpec& spec) override {
-        {
-            const std::lock_guard lock(registry_mutex);
-            const auto it = registry.find(name);
-            if (it == registry.end()) return false;
-            pixels_ = it->second;
-        }
-        m_spec = OIIO::ImageSpec(pixels_->width, pixels_->height, 3, OIIO::TypeDesc::FLOAT);
-        spec = m_spec;
-        return true;
-    }
-    bool close() override {
-        pixels_.reset();
-        return true;
-    }
-    bool read_native_scanline(int subimage, int miplevel, int y, int, void* data) override {
-        if (!pixels_ || subimage != 0 || miplevel != 0 || y < 0 || y >= pixels_->height) return false;
-        const std::size_t row = std::size_t(pixels_->width) * 3;
-        std::memcpy(data, pixels_->rgb.data() + std::size_t(y) * row, row * sizeof(float));
-        return true;
-    }
-
-private:
-    std::shared_ptr<const Pixels> pixels_;
-};
-
-OIIO::ImageInput* make_memory_input() { return new MemoryInput; }
-
-// The image as linear RGB: integer formats decoded from sRGB (unless the
-// file says it is linear), float formats as they are; one channel is grey,
-// a fourth (alpha) is ignored.
-std::shared_ptr<Pixels> read_linear(const Material& m) {
-    auto fail = [&](const std::string& why) {
-        throw InputError("material " + m.name + ": cannot read its diffuse texture " + m.diffuse_texture + ": " + why);
-    };
-    const TextureImage image = open_texture_image(m);
-    OIIO::ImageInput* in = image.in.get();
-    if (!in) fail(OIIO::geterror());
-    const OIIO::ImageSpec spec = in->spec();
-    const int nc = spec.nchannels;
-    if (nc < 1 || spec.width < 1 || spec.height < 1) fail("the image has no pixels");
-    auto out = std::make_shared<Pixels>();
-    out->width = spec.width;
-    out->height = spec.height;
-    std::vector<float> raw(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(nc));
-    if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, raw.data())) fail(in->geterror());
-    const bool floating = spec.format.is_floating_point();
-    const std::string space = spec.get_string_attribute("oiio:ColorSpace");
-    const bool encoded = !floating && !OIIO::Strutil::iequals(space, "linear");
-    out->rgb.resize(std::size_t(spec.width) * std::size_t(spec.height) * 3);
-    for (std::size_t i = 0, n = std::size_t(spec.width) * std::size_t(spec.height); i < n; ++i)
-        for (int c = 0; c < 3; ++c) {
-            const float x = raw[i * std::size_t(nc) + std::size_t(nc >= 3 ? c : 0)];
-            out->rgb[i * 3 + std::size_t(c)] = encoded ? srgb_decode(x) : x;
-        }
-    return out;
-}
-
-std::atomic<unsigned> frames{0};
-
-}  // namespace
-
+// OpenImageIO's TextureSystem, through the image code (core/image_plugin.h).
 struct DiffuseTextures::State {
-    // A private system per frame: nothing a previous frame cached (a file
-    // since changed) is seen again.
-    OIIO::TextureSystem* ts = nullptr;
-    std::vector<std::string> names;  // in the registry, removed with the frame
-    ~State() {
-        const std::lock_guard lock(registry_mutex);
-        for (const std::string& n : names) registry.erase(n);
-        if (ts) OIIO::TextureSystem::destroy(ts);
-    }
+    std::unique_ptr<TextureSampler> sampler;
 };
 
 DiffuseTextures::~DiffuseTextures() = default;
@@ -117,30 +23,14 @@ std::unique_ptr<DiffuseTextures> DiffuseTextures::make(const Scene& scene, const
     t->stratum_ = 1.f / float(std::max(1L, std::lround(std::sqrt(double(scene.image.spp)))));
     t->state_ = std::make_unique<State>();
     State& s = *t->state_;
-    s.ts = OIIO::TextureSystem::create(false);
-    s.ts->attribute("automip", 1);
-    s.ts->attribute("accept_untiled", 1);
-    const unsigned frame = frames++;
+    s.sampler = image_plugin().texture_sampler();
     std::map<std::string, void*> by_path;  // one image for the materials that share a file
     t->entries_.resize(scene.materials.size());
     for (std::size_t i = 0; i < scene.materials.size(); ++i) {
         const Material& m = scene.materials[i];
         if (m.diffuse_texture.empty()) continue;
         void*& handle = by_path[m.diffuse_texture];
-        if (!handle) {
-            const std::string name = "glanz-texture:" + std::to_string(frame) + ":" + std::to_string(s.names.size());
-            {
-                const std::lock_guard lock(registry_mutex);
-                registry[name] = read_linear(m);
-                s.names.push_back(name);
-            }
-            const OIIO::ustring uname(name);
-            if (!s.ts->imagecache()->add_file(uname, make_memory_input, nullptr, true))
-                throw InputError("material " + m.name + ": diffuse texture " + m.diffuse_texture + ": " + s.ts->geterror());
-            handle = s.ts->get_texture_handle(uname);
-            if (!handle || !s.ts->good(static_cast<OIIO::TextureSystem::TextureHandle*>(handle)))
-                throw InputError("material " + m.name + ": diffuse texture " + m.diffuse_texture + ": " + s.ts->geterror());
-        }
+        if (!handle) handle = s.sampler->add(m);
         t->entries_[i] = {handle, m.ambient == m.diffuse};
     }
     return t;
@@ -173,17 +63,11 @@ Color DiffuseTextures::lookup(int material, const Mesh& mesh, unsigned prim, flo
         // finest level then.
         if (!(std::isfinite(duv[k].x) && std::isfinite(duv[k].y))) duv[k] = vec2(0.f);
     }
-    OIIO::TextureOpt opt;
-    opt.swrap = opt.twrap = OIIO::TextureOpt::WrapPeriodic;
-    // Bilinear within a level, so that a magnified texel's centre shows
-    // the texel itself (the default smart bicubic would blur it).
-    opt.interpmode = OIIO::TextureOpt::InterpBilinear;
-    OIIO::TextureSystem* ts = state_->ts;
     float rgb[3] = {0, 0, 0};
     // The image's row 0 is its top, t = 0; texture coordinates have v = 0
     // at the bottom (docs/conventions.md), hence t = 1 − v.
-    ts->texture(static_cast<OIIO::TextureSystem::TextureHandle*>(entries_[std::size_t(material)].handle),
-                ts->get_perthread_info(), opt, uv.x, 1.f - uv.y, duv[0].x, -duv[0].y, duv[1].x, -duv[1].y, 3, rgb);
+    state_->sampler->sample(entries_[std::size_t(material)].handle, uv.x, 1.f - uv.y, duv[0].x, -duv[0].y, duv[1].x,
+                            -duv[1].y, rgb);
     return {rgb[0], rgb[1], rgb[2]};
 }
 

@@ -13,6 +13,10 @@ set(GLANZ_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefine
 get_target_property(_core_sources glanz_core SOURCES)
 get_target_property(_core_dir glanz_core SOURCE_DIR)
 list(TRANSFORM _core_sources PREPEND "${_core_dir}/")
+# The image code too (linked in, as in the tests: core/image_plugin.h).
+get_target_property(_oiio_sources glanz_oiio_objects SOURCES)
+list(TRANSFORM _oiio_sources PREPEND "${_core_dir}/")
+list(APPEND _core_sources ${_oiio_sources})
 add_library(glanz_core_fuzz STATIC ${_core_sources})
 target_include_directories(glanz_core_fuzz PUBLIC ${_core_dir})
 target_compile_options(glanz_core_fuzz PRIVATE -fsanitize=fuzzer-no-link ${GLANZ_FUZZ_FLAGS})
@@ -24,6 +28,8 @@ foreach(_target fuzz_scene fuzz_mesh fuzz_ply)
   add_executable(${_target} ${_target}.cpp)
   target_link_libraries(${_target} PRIVATE glanz_core_fuzz embree OpenImageIO::OpenImageIO assimp::assimp)
   target_compile_options(${_target} PRIVATE -fsanitize=fuzzer ${GLANZ_FUZZ_FLAGS})
-  target_link_options(${_target} PRIVATE -fsanitize=fuzzer ${GLANZ_FUZZ_FLAGS})
+  # From the static library: image_plugin() looks for it by a weak reference,
+  # which alone would not pull it in.
+  target_link_options(${_target} PRIVATE -Wl,--undefined=glanz_image_plugin -fsanitize=fuzzer ${GLANZ_FUZZ_FLAGS})
   target_compile_definitions(${_target} PRIVATE GLANZ_SCENES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../scenes")
 endforeach()

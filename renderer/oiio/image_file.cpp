@@ -1,6 +1,5 @@
-#include "render/image_file.h"
+#include "oiio/image_file.h"
 
-#include "core/atomic_file.h"
 #include "core/error.h"
 
 #include <OpenImageIO/filesystem.h>
@@ -22,7 +21,7 @@ namespace glanz {
 namespace {
 
 // A growing buffer the encoder writes into (and may read back), with the
-// optional byte budget of encoder_fault_after_bytes().
+// optional byte budget of encoder_fault_after_bytes() (core/image_plugin.h).
 class MemoryStream final : public OIIO::Filesystem::IOProxy {
 public:
     explicit MemoryStream(std::optional<std::uint64_t> budget) : IOProxy("", Write), budget_(budget) {}
@@ -107,13 +106,8 @@ private:
 
 }  // namespace
 
-std::optional<std::uint64_t>& encoder_fault_after_bytes() {
-    static std::optional<std::uint64_t> bytes;
-    return bytes;
-}
-
 std::vector<unsigned char> encode_image(const std::filesystem::path& path, const OIIO::ImageSpec& spec,
-                                        OIIO::TypeDesc type, const void* pixels) {
+                                        OIIO::TypeDesc type, const void* pixels, std::optional<std::uint64_t> budget) {
     auto fail = [&](const std::string& why) -> std::runtime_error {
         return std::runtime_error(path.string() + ": cannot encode the image: " + why);
     };
@@ -130,7 +124,7 @@ std::vector<unsigned char> encode_image(const std::filesystem::path& path, const
             name = file->name();
         } else {
             if (!out->supports("ioproxy")) throw fail("the writer cannot write to memory");
-            stream = std::make_unique<MemoryStream>(encoder_fault_after_bytes());
+            stream = std::make_unique<MemoryStream>(budget);
             if (!out->set_ioproxy(stream.get())) throw fail(out->geterror());
         }
         ok = out->open(name, spec) && out->write_image(type, pixels) && out->close();
@@ -142,12 +136,6 @@ std::vector<unsigned char> encode_image(const std::filesystem::path& path, const
     if (stream && stream->refused()) throw InputError(path.string() + ": no space left on device");
     if (!ok) throw fail(error.empty() ? "unknown error" : error);
     return stream ? stream->take() : file->take(path);
-}
-
-void write_image_file(const std::filesystem::path& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc type,
-                      const void* pixels) {
-    const std::vector<unsigned char> bytes = encode_image(path, spec, type, pixels);
-    write_file_atomically(path, bytes);
 }
 
 }  // namespace glanz
