@@ -1,8 +1,8 @@
 // The image plugin (core/image_plugin.h) as the glanz executable uses it:
-// glanz links no OpenImageIO and does not load it to print its usage, a
-// glanz without its plugin still starts and fails a render with exit 2
-// naming the plugin, and an InputError thrown inside the plugin reaches the
-// user as one.
+// glanz links no OpenImageIO and does not load it to print its usage, read
+// a scene or write a PNG; a glanz without its plugin still starts, writes
+// PNGs and fails a TIFF with exit 2 naming the plugin; and an InputError
+// thrown inside the plugin reaches the user as one.
 #include "test_util.h"
 
 #include <gtest/gtest.h>
@@ -114,16 +114,18 @@ TEST(ImagePlugin, HelpAndInfoDoNotLoadOpenImageIO) {
     write_text(dir / "scene.json", scene_text);
     // LD_DEBUG=files makes the dynamic loader name every object it loads
     // (on stderr), dlopen'ed ones too.
-    for (const std::string& args : {std::string("--help"), "info " + quoted(dir / "scene.json")}) {
+    // PNG is written without the plugin (render/png_file.h).
+    for (const std::string& args : {std::string("--help"), "info " + quoted(dir / "scene.json"),
+                                    "render " + quoted(dir / "scene.json") + " -o " + quoted(dir / "out.png") + " --quiet"}) {
         const CliResult r = run(GLANZ_EXE, args, "LD_DEBUG=files");
         ASSERT_EQ(r.exit_code, 0) << args << ": " << r.err;
         expect_contains(r.err, "libembree3");  // what the loader reports is seen
         EXPECT_EQ(r.err.find("OpenImageIO"), std::string::npos) << args;
         EXPECT_EQ(r.err.find("glanz_oiio"), std::string::npos) << args;
     }
-    // A render loads the plugin, and the plugin OpenImageIO.
+    // A TIFF loads the plugin, and the plugin OpenImageIO.
     const CliResult r =
-        run(GLANZ_EXE, "render " + quoted(dir / "scene.json") + " -o " + quoted(dir / "out.png") + " --quiet", "LD_DEBUG=files");
+        run(GLANZ_EXE, "render " + quoted(dir / "scene.json") + " -o " + quoted(dir / "out.tif") + " --quiet", "LD_DEBUG=files");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     expect_contains(r.err, "glanz_oiio.so");
     expect_contains(r.err, "libOpenImageIO.so");
@@ -143,25 +145,29 @@ TEST(ImagePlugin, GlanzWithoutItsPluginStartsAndRefusesToWriteImages) {
     EXPECT_EQ(r.exit_code, 0) << r.err;
     expect_contains(r.out, "16x12");
 
-    const std::string render = "render " + quoted(dir / "scene.json") + " -o " + quoted(dir / "out.png") + " --quiet";
+    // PNG needs no plugin (render/png_file.h); TIFF does.
+    r = run(exe, "render " + quoted(dir / "scene.json") + " -o " + quoted(dir / "out.png") + " --quiet");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(dir / "out.png"));
+    const std::string render = "render " + quoted(dir / "scene.json") + " -o " + quoted(dir / "out.tif") + " --quiet";
     r = run(exe, render);
     EXPECT_EQ(r.exit_code, 2) << r.err;
     expect_contains(r.err, plugin.string());
-    EXPECT_FALSE(fs::exists(dir / "out.png"));
+    EXPECT_FALSE(fs::exists(dir / "out.tif"));
 
     // Not a shared library: the same, with the loader's reason.
     write_text(plugin, "not a shared library");
     r = run(exe, render);
     EXPECT_EQ(r.exit_code, 2) << r.err;
     expect_contains(r.err, plugin.string());
-    EXPECT_FALSE(fs::exists(dir / "out.png"));
+    EXPECT_FALSE(fs::exists(dir / "out.tif"));
 
     // Found beside the copy, not where glanz was built.
     fs::remove(plugin);
     fs::copy_file(plugin_beside_glanz, plugin);
     r = run(exe, render);
     EXPECT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_TRUE(fs::exists(dir / "out.png"));
+    EXPECT_TRUE(fs::exists(dir / "out.tif"));
 }
 
 TEST(ImagePlugin, InputErrorsFromInsideThePluginExitTwo) {

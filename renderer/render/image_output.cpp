@@ -3,6 +3,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/image_plugin.h"
+#include "render/png_file.h"
 
 #include <algorithm>
 #include <cmath>
@@ -128,9 +129,12 @@ std::vector<T> quantised(const std::vector<float>& v, int bits) {
     return q;
 }
 
-// Encoded by the image code (core/image_plugin.h), written here.
+// Encoded here (PNG: render/png_file.h) or by the image code
+// (core/image_plugin.h), and written here.
 void write_encoded(const std::filesystem::path& path, const ImageOut& image) {
-    write_file_atomically(path, image_plugin().encode(path, image, encoder_fault_after_bytes()));
+    const std::optional<std::uint64_t> budget = encoder_fault_after_bytes();
+    write_file_atomically(path, check_output_path(path) == ImageFormat::png ? encode_png(path, image, budget)
+                                                                            : image_plugin().encode(path, image, budget));
 }
 
 void write_integer_file(const std::filesystem::path& path, ImageOut image, const std::vector<float>& unit, int bits) {
