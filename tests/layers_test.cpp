@@ -1,5 +1,5 @@
 // The renderer's layers include downwards only:
-//   core < scene < accel < lighting < shading < render < cli
+//   core < scene < accel < lighting < shading < render < oiio < cli
 // (docs/architecture.md). Each folder of renderer/ is one layer; a file may
 // include its own layer and those below it, never one above.
 #include <gtest/gtest.h>
@@ -15,7 +15,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> layers = {"core", "scene", "accel", "lighting", "shading", "render", "cli"};
+const std::vector<std::string> layers = {"core", "scene", "accel", "lighting", "shading", "render", "oiio", "cli"};
 
 int rank_of(const std::string& layer) {
     for (std::size_t i = 0; i < layers.size(); ++i)
