@@ -3,6 +3,7 @@
 #include "lighting/spectral_colors.h"
 #include "scene/spectral_scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -68,7 +69,10 @@ Plan make_plan(const Scene& s) {
     }
     // Memory, as the peak resident size of a render measured by
     // /usr/bin/time (docs/performance.md): the process itself (libraries,
-    // threads, a trivial scene: 138 MiB), the meshes in our arrays
+    // threads, a trivial scene: 14 MiB), the larger of the BVH and the image
+    // plugin (OpenImageIO's libraries, 125 MiB, loaded only to write an EXR,
+    // JPEG or TIFF, after the BVH is gone; counted always, as the scene
+    // does not know its output), the meshes in our arrays
     // (positions and normals, indices; Embree reads them in place), the BVH
     // at the peak of its build (94 bytes per triangle for Embree's
     // triangles, 32 in a compact BVH from compact_bvh_triangles on, 136 for
@@ -82,8 +86,8 @@ Plan make_plan(const Scene& s) {
                          (p.aov_error || p.adaptive ? 14 : 0);  // the batches' moments: 56 bytes
     const bool watertight = s.triangles == TriangleTest::watertight;
     const std::size_t bvh = watertight ? 136 : p.triangles >= compact_bvh_triangles ? 32 : 94;
-    p.memory_bytes = (std::size_t(138) << 20) + p.vertices * 24 + p.triangles * (12 + bvh) +
-                     pixels * layers * 4 * 9 / 4;
+    p.memory_bytes = (std::size_t(14) << 20) + p.vertices * 24 + p.triangles * 12 +
+                     std::max(p.triangles * bvh, std::size_t(125) << 20) + pixels * layers * 4 * 9 / 4;
     if (p.vertex_lighting) p.memory_bytes += p.vertices * 12 * 2 * (1 + (p.aov_lights ? s.lights.size() : 0));
     return p;
 }
