@@ -30,6 +30,7 @@ add_library(glanz_core STATIC
   render/run.cpp
   render/spectral.cpp
   scene/gltf_check.cpp
+  scene/gltf_draco.cpp
   scene/gltf_import.cpp
   scene/isolated_import.cpp
   scene/json_fields.cpp
@@ -58,6 +59,17 @@ target_include_directories(glanz_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(glanz_core
   PUBLIC glm::glm nlohmann_json::nlohmann_json TBB::tbb
   PRIVATE embree OpenImageIO::OpenImageIO assimp::assimp)
+# libdraco (Debian's libdraco-dev) decodes KHR_draco_mesh_compression
+# (scene/gltf_draco.h), found by its header and library.
+find_path(DRACO_INCLUDE_DIR draco/compression/decode.h)
+find_library(DRACO_LIBRARY draco)
+if(NOT DRACO_INCLUDE_DIR OR NOT DRACO_LIBRARY)
+  message(FATAL_ERROR "libdraco not found: install libdraco-dev (tools/setup.sh)")
+endif()
+add_library(glanz_draco INTERFACE)
+target_include_directories(glanz_draco SYSTEM INTERFACE ${DRACO_INCLUDE_DIR})
+target_link_libraries(glanz_draco INTERFACE ${DRACO_LIBRARY})
+target_link_libraries(glanz_core PRIVATE glanz_draco)
 
 # The helper that imports one mesh file in a process of its own
 # (scene/isolated_import.h). --as-needed: it links only what the import uses

@@ -1,7 +1,7 @@
 # One test binary: every tests/*_test.cpp, linked to the library.
 file(GLOB GLANZ_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(glanz_tests ${GLANZ_TEST_SOURCES})
-target_link_libraries(glanz_tests PRIVATE glanz_core OpenImageIO::OpenImageIO GTest::gtest_main)
+target_link_libraries(glanz_tests PRIVATE glanz_core OpenImageIO::OpenImageIO GTest::gtest_main glanz_draco)
 # Tests that run the command line need the executable and the shipped files.
 target_compile_definitions(glanz_tests PRIVATE
   GLANZ_EXE="$<TARGET_FILE:glanz>"

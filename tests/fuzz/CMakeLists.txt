@@ -18,11 +18,11 @@ target_include_directories(glanz_core_fuzz PUBLIC ${_core_dir})
 target_compile_options(glanz_core_fuzz PRIVATE -fsanitize=fuzzer-no-link ${GLANZ_FUZZ_FLAGS})
 target_link_libraries(glanz_core_fuzz
   PUBLIC glm::glm nlohmann_json::nlohmann_json TBB::tbb
-  PRIVATE embree OpenImageIO::OpenImageIO assimp::assimp)
+  PRIVATE embree OpenImageIO::OpenImageIO assimp::assimp glanz_draco)
 
 foreach(_target fuzz_scene fuzz_mesh fuzz_ply)
   add_executable(${_target} ${_target}.cpp)
-  target_link_libraries(${_target} PRIVATE glanz_core_fuzz embree OpenImageIO::OpenImageIO assimp::assimp)
+  target_link_libraries(${_target} PRIVATE glanz_core_fuzz embree OpenImageIO::OpenImageIO assimp::assimp glanz_draco)
   target_compile_options(${_target} PRIVATE -fsanitize=fuzzer ${GLANZ_FUZZ_FLAGS})
   target_link_options(${_target} PRIVATE -fsanitize=fuzzer ${GLANZ_FUZZ_FLAGS})
   target_compile_definitions(${_target} PRIVATE GLANZ_SCENES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../scenes")
