@@ -228,6 +228,41 @@ void check_accessor(const Gltf& g, std::uint64_t a, const std::string& from, con
     }
 }
 
+// A KHR_draco_mesh_compression primitive's extension: its buffer view
+// exists and lies inside its buffer (the decoder reads all of it), and its
+// attributes map names to Draco unique ids. Its accessors may lack buffer
+// views (the spec allows it): check_accessor skips those.
+void check_draco(const Gltf& g, const Json& prim, const std::string& ppath) {
+    const auto exts = prim.find("extensions");
+    if (exts == prim.end() || !exts->is_object()) return;
+    const auto ext = exts->find("KHR_draco_mesh_compression");
+    if (ext == exts->end()) return;
+    const std::string path = ppath + ".extensions.KHR_draco_mesh_compression";
+    if (!ext->is_object()) g.fail_at(path, "must be an object");
+    const auto view = ext->find("bufferView");
+    if (view == ext->end() || !view->is_number_unsigned()) g.fail_at(path + ".bufferView", "must be a buffer view index");
+    const std::uint64_t v = view->get<std::uint64_t>();
+    if (const auto views = g.json.find("bufferViews"); views == g.json.end() || !views->is_array() || v >= views->size())
+        g.fail_at(path + ".bufferView", "refers to bufferViews[" + std::to_string(v) + "], which does not exist");
+    const Json& bv = element(g.json, "bufferViews", v, path + ".bufferView", g.fail);
+    const std::string bv_path = "bufferViews[" + std::to_string(v) + "]";
+    const std::uint64_t buffer = uint_member(bv, "buffer", ~0ull, bv_path, g.fail);
+    if (buffer >= g.buffers.size()) g.fail_at(bv_path + ".buffer", "refers to a buffer that does not exist");
+    if (!g.buffers[buffer].problem.empty()) g.fail_at("buffers[" + std::to_string(buffer) + "]", g.buffers[buffer].problem);
+    const std::uint64_t offset = uint_member(bv, "byteOffset", 0, bv_path, g.fail);
+    const std::uint64_t length = uint_member(bv, "byteLength", ~0ull, bv_path, g.fail);
+    if (length == ~0ull) g.fail_at(bv_path, "has no byteLength");
+    if ((long double)offset + (long double)length > (long double)g.buffers[buffer].size)
+        g.fail_at(path + ".bufferView", bv_path + " (bytes " + std::to_string(offset) + " to " + std::to_string(offset + length) +
+                                            ") lies outside buffers[" + std::to_string(buffer) + "], which has " +
+                                            std::to_string(g.buffers[buffer].size));
+    const auto attrs = ext->find("attributes");
+    if (attrs == ext->end() || !attrs->is_object()) g.fail_at(path + ".attributes", "must be an object");
+    for (const auto& [name, id] : attrs->items())
+        if (!id.is_number_unsigned() || id.get<std::uint64_t>() > 0xffffffffu)
+            g.fail_at(path + ".attributes." + name, "must be a Draco attribute id (a non-negative integer)");
+}
+
 // The buffers and where their bytes are; a .glb's BIN chunk is buffer 0's.
 void locate_buffers(Gltf& g, const std::filesystem::path& file, std::uint64_t bin_offset, std::uint64_t bin_size, bool glb) {
     const auto it = g.json.find("buffers");
@@ -391,6 +426,7 @@ void check_gltf(const std::filesystem::path& file, const std::string& where) {
                             if (value.is_number_unsigned())
                                 check_accessor(g, value.get<std::uint64_t>(),
                                                ppath + ".targets[" + std::to_string(t) + "]." + name, nullptr);
+            check_draco(g, prim, ppath);
             const auto ind = prim.find("indices");
             if (ind == prim.end()) continue;
             if (!ind->is_number_unsigned()) g.fail_at(ppath + ".indices", "must be an accessor index");
