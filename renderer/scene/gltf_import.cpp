@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "scene/gltf_check.h"
+#include "scene/gltf_draco.h"
 #include "scene/json_fields.h"
 #include "scene/prepare.h"
 
@@ -195,6 +196,10 @@ struct Import {
     std::set<int> used_materials, warned_modes_meshes, warned_morph, warned_colors;
     std::size_t visits = 0, triangles = 0;
     int default_material = -1;
+    // The "indices" of Draco primitives, which tinygltf does not see (see
+    // strip_draco_indices), and the decoded primitives.
+    std::map<std::pair<int, int>, int> draco_indices{};
+    std::map<std::pair<int, int>, DracoPrimitive> draco{};
 
     void warn(const std::string& w) { content.warnings.push_back(w); }
 
@@ -217,6 +222,52 @@ struct Import {
         return m;
     }
 
+    // The geometry of a KHR_draco_mesh_compression primitive, decoded once
+    // per primitive however many nodes instance it. The accessors the
+    // primitive names must agree with the Draco data in their counts.
+    void read_draco(int mesh_index, int p, const tinygltf::Value& ext, const std::string& texcoord, const std::string& path,
+                    std::vector<double>& P, std::vector<double>& N, std::vector<double>& T, std::vector<double>& I) {
+        const tinygltf::Primitive& prim = r.model.meshes[std::size_t(mesh_index)].primitives[std::size_t(p)];
+        const std::string dpath = path + ".extensions.KHR_draco_mesh_compression";
+        auto it = draco.find({mesh_index, p});
+        if (it == draco.end()) {
+            // check_gltf made sure of the extension's form and its buffer view's range.
+            const tinygltf::Value& view = ext.Get("bufferView");
+            const tinygltf::Value& attrs = ext.Get("attributes");
+            if (!view.IsNumber() || !attrs.IsObject()) r.fail(dpath, "needs a bufferView and attributes");
+            const int v = int(view.GetNumberAsDouble());
+            const tinygltf::BufferView& bv = r.at(r.model.bufferViews, v, "bufferViews", dpath + ".bufferView");
+            const unsigned char* bytes = r.span(v, 0, bv.byteLength, 1, 1, dpath + ".bufferView");
+            std::map<std::string, std::uint32_t> ids;
+            for (const std::string& name : attrs.Keys()) {
+                const tinygltf::Value& id = attrs.Get(name);
+                if (!id.IsNumber() || !(id.GetNumberAsDouble() >= 0 && id.GetNumberAsDouble() <= 0xffffffffu))
+                    r.fail(dpath + ".attributes." + name, "must be a Draco attribute id (a non-negative integer)");
+                ids[name] = std::uint32_t(id.GetNumberAsDouble());
+            }
+            it = draco.emplace(std::make_pair(mesh_index, p),
+                               decode_draco(bytes, bv.byteLength, ids, ids.count(texcoord) ? texcoord : "", max_scene_triangles * 3,
+                                            max_scene_triangles, r.where + ": glTF " + r.name + ": " + dpath))
+                     .first;
+            const DracoPrimitive& d = it->second;
+            auto agree = [&](int accessor, const std::string& from, std::size_t want, const char* what) {
+                const tinygltf::Accessor& a = r.at(r.model.accessors, accessor, "accessors", from);
+                if (a.count != want)
+                    r.fail("accessors[" + std::to_string(accessor) + "]", "count " + std::to_string(a.count) + " disagrees with the " +
+                                                                               std::to_string(want) + " " + what + " of the Draco data in " + dpath);
+            };
+            for (const auto& [name, accessor] : prim.attributes)
+                if (ids.count(name)) agree(accessor, path + ".attributes." + name, d.points, "points");
+            if (const auto ind = draco_indices.find({mesh_index, p}); ind != draco_indices.end())
+                agree(ind->second, path + ".indices", d.indices.size(), "indices");
+        }
+        const DracoPrimitive& d = it->second;
+        P.assign(d.positions.begin(), d.positions.end());
+        N.assign(d.normals.begin(), d.normals.end());
+        T.assign(d.texcoords.begin(), d.texcoords.end());
+        I.assign(d.indices.begin(), d.indices.end());
+    }
+
     void add_primitive(int mesh_index, int p, const dmat4& world) {
         const tinygltf::Mesh& mesh = r.model.meshes[std::size_t(mesh_index)];
         const tinygltf::Primitive& prim = mesh.primitives[std::size_t(p)];
@@ -233,40 +284,41 @@ struct Import {
         for (const auto& [attr, acc] : prim.attributes)
             if (attr.rfind("COLOR_", 0) == 0 && warned_colors.insert(mesh_index).second)
                 warn("meshes[" + std::to_string(mesh_index) + "]: vertex colours (" + attr + ") are not applied");
-        if (prim.extensions.count("KHR_draco_mesh_compression") && first)
-            warn(path + ": KHR_draco_mesh_compression is not decoded; its uncompressed accessors are read");
         const auto pos = prim.attributes.find("POSITION");
         if (pos == prim.attributes.end()) {
             if (first) warn(path + ": has no POSITION and is skipped");
             return;
         }
-        const std::vector<double> P = r.read(pos->second, 3, false, path + ".attributes.POSITION");
-        const std::size_t nv = P.size() / 3;
-        std::vector<double> N;
-        if (const auto nit = prim.attributes.find("NORMAL"); nit != prim.attributes.end()) {
-            N = r.read(nit->second, 3, false, path + ".attributes.NORMAL");
-            if (N.size() != P.size()) r.fail(path + ".attributes.NORMAL", "must have as many elements as POSITION");
-        }
         // The texture coordinates of the base colour's set (glTF's v runs
         // down from the image's top, glanz's up from its bottom), read
         // where the set has floats.
-        std::vector<double> T;
         const int set = prim.material >= 0 && std::size_t(prim.material) < r.model.materials.size()
                             ? std::max(0, r.model.materials[std::size_t(prim.material)].pbrMetallicRoughness.baseColorTexture.texCoord)
                             : 0;
-        if (const auto tit = prim.attributes.find("TEXCOORD_" + std::to_string(set)); tit != prim.attributes.end()) {
-            const tinygltf::Accessor& ta = r.at(r.model.accessors, tit->second, "accessors", path + ".attributes." + tit->first);
-            if (ta.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT && !ta.normalized) {
-                T = r.read(tit->second, 2, false, path + ".attributes." + tit->first);
-                if (T.size() / 2 != nv) r.fail(path + ".attributes." + tit->first, "must have as many elements as POSITION");
-            } else if (first) {
-                warn(path + ": " + tit->first + " is not read: only float texture coordinates are (KHR_mesh_quantization is not)");
+        const std::string texcoord = "TEXCOORD_" + std::to_string(set);
+        std::vector<double> P, N, T, I;
+        if (const auto dx = prim.extensions.find("KHR_draco_mesh_compression"); dx != prim.extensions.end()) {
+            read_draco(mesh_index, p, dx->second, texcoord, path, P, N, T, I);
+        } else {
+            P = r.read(pos->second, 3, false, path + ".attributes.POSITION");
+            if (const auto nit = prim.attributes.find("NORMAL"); nit != prim.attributes.end()) {
+                N = r.read(nit->second, 3, false, path + ".attributes.NORMAL");
+                if (N.size() != P.size()) r.fail(path + ".attributes.NORMAL", "must have as many elements as POSITION");
             }
+            if (const auto tit = prim.attributes.find(texcoord); tit != prim.attributes.end()) {
+                const tinygltf::Accessor& ta = r.at(r.model.accessors, tit->second, "accessors", path + ".attributes." + tit->first);
+                if (ta.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT && !ta.normalized) {
+                    T = r.read(tit->second, 2, false, path + ".attributes." + tit->first);
+                    if (T.size() / 2 != P.size() / 3) r.fail(path + ".attributes." + tit->first, "must have as many elements as POSITION");
+                } else if (first) {
+                    warn(path + ": " + tit->first + " is not read: only float texture coordinates are (KHR_mesh_quantization is not)");
+                }
+            }
+            if (prim.indices >= 0) I = r.read(prim.indices, 1, true, path + ".indices");
+            else
+                for (std::size_t i = 0; i < P.size() / 3; ++i) I.push_back(double(i));
         }
-        std::vector<double> I;
-        if (prim.indices >= 0) I = r.read(prim.indices, 1, true, path + ".indices");
-        else
-            for (std::size_t i = 0; i < nv; ++i) I.push_back(double(i));
+        const std::size_t nv = P.size() / 3;
         if (I.size() % 3 && first)
             warn(path + ": " + std::to_string(I.size()) + " indices are not a multiple of 3: the last " +
                  std::to_string(I.size() % 3) + " are ignored");
@@ -581,12 +633,65 @@ std::vector<std::string> required_extensions(const std::filesystem::path& file) 
     return out;
 }
 
+// tinygltf 2.7 refuses an indices accessor without a buffer view, which a
+// Draco primitive's may be: the JSON tinygltf reads has the "indices" of
+// Draco primitives taken out (into `indices`, by mesh and primitive, for
+// the count check), and `bytes` is the file so changed. False, with nothing
+// read, where no Draco primitive has indices.
+bool strip_draco_indices(const std::filesystem::path& file, bool glb, std::string& bytes,
+                         std::map<std::pair<int, int>, int>& indices) {
+    std::ifstream in(file, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+    std::uint32_t json_length = 0;
+    std::size_t json_from = 0;
+    if (glb) {
+        if (bytes.size() < 20) return false;  // tinygltf reports it
+        std::memcpy(&json_length, bytes.data() + 12, 4);
+        if (json_length > bytes.size() - 20) return false;
+        json_from = 20;
+    } else {
+        json_length = std::uint32_t(std::min<std::size_t>(bytes.size(), 0xffffffffu));
+    }
+    Json j = Json::parse(bytes.begin() + std::ptrdiff_t(json_from), bytes.begin() + std::ptrdiff_t(json_from + json_length), nullptr, false);
+    if (!j.is_object() || !j.contains("meshes") || !j["meshes"].is_array()) return false;
+    for (std::size_t m = 0; m < j["meshes"].size(); ++m) {
+        Json& mesh = j["meshes"][m];
+        if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
+        for (std::size_t p = 0; p < mesh["primitives"].size(); ++p) {
+            Json& prim = mesh["primitives"][p];
+            if (!prim.is_object() || !prim.contains("indices") || !prim["indices"].is_number_unsigned() || prim["indices"].get<std::uint64_t>() > 0x7fffffff ||
+                !prim.contains("extensions") || !prim["extensions"].is_object() ||
+                !prim["extensions"].contains("KHR_draco_mesh_compression"))
+                continue;
+            indices[{int(m), int(p)}] = prim["indices"].get<int>();
+            prim.erase("indices");
+        }
+    }
+    if (indices.empty()) return false;
+    std::string text = j.dump(-1, ' ', false, Json::error_handler_t::replace);
+    if (!glb) {
+        bytes = std::move(text);
+        return true;
+    }
+    // The JSON chunk padded with spaces to 4 bytes, as the format asks, then
+    // the chunks that followed it.
+    while (text.size() % 4) text += ' ';
+    const std::size_t rest = std::min(bytes.size(), 20 + ((std::size_t(json_length) + 3) & ~std::size_t(3)));
+    std::string out = bytes.substr(0, 12);
+    const std::uint32_t chunk = std::uint32_t(text.size()), total = std::uint32_t(20 + text.size() + (bytes.size() - rest));
+    std::memcpy(out.data() + 8, &total, 4);
+    out.append(reinterpret_cast<const char*>(&chunk), 4);
+    out += "JSON";
+    out += text;
+    out.append(bytes, rest);
+    bytes = std::move(out);
+    return true;
+}
+
 ImportedFile import_gltf_in_process(const std::filesystem::path& file, const std::string& where) {
     const Reader pre{tinygltf::Model{}, where, file.string()};
     for (const std::string& e : required_extensions(file)) {
-        if (e == "KHR_lights_punctual" || e == "KHR_materials_emissive_strength") continue;
-        if (e == "KHR_draco_mesh_compression")
-            pre.fail("extensionsRequired", "KHR_draco_mesh_compression is required, but glanz does not decode Draco-compressed meshes");
+        if (e == "KHR_lights_punctual" || e == "KHR_materials_emissive_strength" || e == "KHR_draco_mesh_compression") continue;
         pre.fail("extensionsRequired", e + " is required, but glanz does not support it");
     }
     // glanz's own checks of the accessors, buffer views and indices next:
@@ -599,17 +704,31 @@ ImportedFile import_gltf_in_process(const std::filesystem::path& file, const std
     char magic[4] = {};
     std::ifstream(file, std::ios::binary).read(magic, 4);
     const bool glb = std::memcmp(magic, "glTF", 4) == 0;
-    const bool ok = glb ? loader.LoadBinaryFromFile(&model, &err, &warn, file.string())
-                        : loader.LoadASCIIFromFile(&model, &err, &warn, file.string());
+    std::map<std::pair<int, int>, int> draco_indices;
+    std::string bytes;
+    bool ok;
+    if (strip_draco_indices(file, glb, bytes, draco_indices)) {
+        const std::string dir = tinygltf::GetBaseDir(file.string());
+        if (bytes.size() > 0xffffffffu) throw InputError(where + ": glTF " + file.string() + ": is larger than 4 GiB");
+        ok = glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                               unsigned(bytes.size()), dir)
+                 : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), dir);
+        bytes.clear();
+        bytes.shrink_to_fit();
+    } else {
+        ok = glb ? loader.LoadBinaryFromFile(&model, &err, &warn, file.string())
+                 : loader.LoadASCIIFromFile(&model, &err, &warn, file.string());
+    }
     const Reader r{model, where, file.string()};
     if (!ok) {
         while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
         throw InputError(where + ": glTF " + file.string() + ": " + (err.empty() ? "tinygltf cannot read it" : err));
     }
     Import im{r, {}, {}, {}, {}, {}, {}};
+    im.draco_indices = std::move(draco_indices);
     std::vector<std::string> unread;
     for (const std::string& e : model.extensionsUsed)
-        if (e != "KHR_lights_punctual" && e != "KHR_materials_emissive_strength" && std::find(model.extensionsRequired.begin(), model.extensionsRequired.end(), e) ==
+        if (e != "KHR_lights_punctual" && e != "KHR_materials_emissive_strength" && e != "KHR_draco_mesh_compression" && std::find(model.extensionsRequired.begin(), model.extensionsRequired.end(), e) ==
                                               model.extensionsRequired.end())
             unread.push_back(e);
     if (!unread.empty()) im.warn("extensionsUsed: not read: " + list(unread));
