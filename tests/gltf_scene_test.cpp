@@ -223,6 +223,29 @@ TEST(GltfScene, SampleModelsLoadWithTheirCountsAndCameras) {
     EXPECT_EQ(ortho.image.height, 640);
 }
 
+// The Draco-compressed engine decodes (through the import helper) to the
+// triangles its indices accessors count (decode_draco's face count must
+// agree with them) and renders. It is another export than the .glb (110336
+// triangles here, 121496 there), but its camera sits where the .glb's does.
+TEST(GltfScene, DracoSampleDecodesToItsAccessorCounts) {
+    if (!fs::exists(samples)) GTEST_SKIP() << "assimp-testmodels is not installed";
+    const fs::path draco = samples / "draco/2CylinderEngine.gltf", glb = samples / "2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
+    const Counts want = count(draco);
+    ASSERT_GT(want.triangles, 0u);
+    LoadOptions lo;
+    lo.overrides = {"image.width=64", "image.height=48"};
+    const Scene s = load_scene(draco, lo);
+    EXPECT_EQ(triangle_count(s), want.triangles);
+    const Scene u = load_scene(glb, lo);
+    EXPECT_FALSE(has_warning(s, "Draco")) << all_warnings(s);
+    const Camera cd = world_camera(s), cu = world_camera(u);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(cd.eye[k], cu.eye[k], 1e-3 * std::max(1.0f, glm::length(cu.eye)));
+    const Film f = render_scene(s);
+    std::size_t lit = 0;
+    for (const Color& c : f.color) lit += c.r > 0;
+    EXPECT_GT(lit, f.color.size() / 10);
+}
+
 // What glanz drops is named: primitive modes, morph targets, skins,
 // animations, textures, the metallic-roughness part.
 TEST(GltfScene, DroppedPartsAreWarnedAbout) {
@@ -500,9 +523,11 @@ TEST(GltfScene, BadInputIsAnInputErrorNamingIt) {
         w.j["extensionsUsed"] = w.j["extensionsRequired"] = {"KHR_unknown_thing"};
         const fs::path f = w.write(dir.path(), "ext");
         expect_error(render(f), {f.string(), "extensionsRequired: KHR_unknown_thing is required, but glanz does not support it"});
+        // Draco is decoded: requiring it is no error, even where no primitive uses it.
         w.j["extensionsUsed"] = w.j["extensionsRequired"] = {"KHR_draco_mesh_compression"};
         const fs::path g = w.write(dir.path(), "draco");
-        expect_error(render(g), {g.string(), "glanz does not decode Draco-compressed meshes"});
+        const CliResult r = render(g);
+        EXPECT_EQ(r.exit_code, 0) << r.err;
     }
     {  // a node cycle
         GltfWriter w = good();
@@ -527,7 +552,6 @@ TEST(GltfScene, BadInputIsAnInputErrorNamingIt) {
     if (fs::exists(samples)) {
         expect_error(render(samples / "MissingBin/BoxTextured.gltf"), {"MissingBin/BoxTextured.gltf", "buffers[0]", "BoxTextured0.bin"});
         expect_error(render(samples / "IndexOutOfRange/IndexOutOfRange.gltf"), {"IndexOutOfRange.gltf", "out of range"});
-        expect_error(render(samples / "draco/2CylinderEngine.gltf"), {"KHR_draco_mesh_compression is required"});
         expect_error(render(samples / "RecursiveNodes/RecursiveNodes.gltf"), {"RecursiveNodes.gltf", "its own ancestor"});
     }
 }
