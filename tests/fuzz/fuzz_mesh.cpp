@@ -2,7 +2,7 @@
 // checks, as a scene's `mesh` object reads them.
 //
 // Input: the first byte picks the file's extension (obj, ply, gltf, off,
-// stl, glb); the rest is the file. The file is either rejected with an
+// stl, glb; then glb and gltf for glanz's glTF reader); the rest is the file. The file is either rejected with an
 // InputError or becomes meshes whose every triangle indexes existing
 // vertices with finite positions and finite unit normals.
 #include "core/error.h"
@@ -15,11 +15,14 @@ using glanz_fuzz::fail;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     if (size < 1) return 0;
-    static const char* const exts[] = {"obj", "ply", "gltf", "off", "stl", "glb"};
+    // 6 and 7: glb and gltf as a "gltf" object, read by glanz's glTF import
+    // (tinygltf, and libdraco for KHR_draco_mesh_compression) instead of Assimp.
+    static const char* const exts[] = {"obj", "ply", "gltf", "off", "stl", "glb", "glb", "gltf"};
     static const std::filesystem::path dir = glanz_fuzz::own_dir("fuzz_mesh");
-    const std::string name = std::string("input.") + exts[data[0] % 6];
+    const std::string name = std::string("input.") + exts[data[0] % 8];
     glanz_fuzz::write_input(dir / name, data + 1, size - 1);
-    glanz::Json j = {{"objects", glanz::Json::array({{{"shape", "mesh"}, {"file", name}}})}};
+    const char* shape = data[0] % 8 >= 6 ? "gltf" : "mesh";
+    glanz::Json j = {{"objects", glanz::Json::array({{{"shape", shape}, {"file", name}}})}};
     glanz::Scene scene;
     try {
         // In-process, so that the fuzzer sees (and steers by) the coverage of
