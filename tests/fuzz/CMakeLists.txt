@@ -22,11 +22,11 @@ target_include_directories(glanz_core_fuzz PUBLIC ${_core_dir})
 target_compile_options(glanz_core_fuzz PRIVATE -fsanitize=fuzzer-no-link ${GLANZ_FUZZ_FLAGS})
 target_link_libraries(glanz_core_fuzz
   PUBLIC glm::glm nlohmann_json::nlohmann_json TBB::tbb
-  PRIVATE embree OpenImageIO::OpenImageIO assimp::assimp PNG::PNG ${CMAKE_DL_LIBS})
+  PRIVATE embree OpenImageIO::OpenImageIO assimp::assimp PNG::PNG ${CMAKE_DL_LIBS} glanz_draco)
 
 foreach(_target fuzz_scene fuzz_mesh fuzz_ply)
   add_executable(${_target} ${_target}.cpp)
-  target_link_libraries(${_target} PRIVATE glanz_core_fuzz embree OpenImageIO::OpenImageIO assimp::assimp)
+  target_link_libraries(${_target} PRIVATE glanz_core_fuzz embree OpenImageIO::OpenImageIO assimp::assimp glanz_draco)
   target_compile_options(${_target} PRIVATE -fsanitize=fuzzer ${GLANZ_FUZZ_FLAGS})
   # From the static library: image_plugin() looks for it by a weak reference,
   # which alone would not pull it in.
