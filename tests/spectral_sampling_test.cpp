@@ -81,9 +81,11 @@ TEST(SpectralSampling, EachSampleHasEquidistantWavelengthsOfItsOwn) {
     EXPECT_NE(hero_offset(other.seed, 0, 0), hero_offset(colors.seed, 0, 0));
 }
 
-// The row tables that stratified samples read give each spectrum's own
-// value at the sample's wavelengths: eval_spectrum there, to float rounding
-// and the wavelength's own rounding.
+// The row tables that stratified samples read give each spectrum's value at
+// the sample's wavelengths as the spectral mode defines it: eval_spectrum at
+// the whole nanometres, linear in between (computed here in double), to
+// float rounding and the wavelength's own rounding. (Where a spectrum's data
+// ends, as F11's at 780 nm, that is a ramp over a nanometre, not a step.)
 TEST(SpectralSampling, RowTablesGiveTheSpectraAtTheSamplesWavelengths) {
     const Scene scene = scene_from_json(card(R"({"stratified": 8, "seed": 3})", 1));
     const SpectralColors colors = make_spectral_colors(scene);
@@ -117,11 +119,15 @@ TEST(SpectralSampling, RowTablesGiveTheSpectraAtTheSamplesWavelengths) {
                 top = std::max(top, std::abs(c.truth(nm)));
             }
             const double bound = 1e-4 * slope + 4 * 0x1p-24 * top;
+            const auto linear = [&](double l) {
+                const double nm = std::min(std::floor(l), lambda_max - 1), t = l - nm;
+                return c.truth(nm) + t * (c.truth(nm + 1) - c.truth(nm));
+            };
             for (int i = 0; i < packet_width; ++i) {
                 float v[8];
                 row_values(w, c.table, i, v);
                 for (int k = 0; k < 8; ++k)
-                    ASSERT_NEAR(v[k], c.truth(lambda_of(colors, w, k, i)), bound) << c.what << " sample " << s << " lane " << i << " k " << k;
+                    ASSERT_NEAR(v[k], linear(lambda_of(colors, w, k, i)), bound) << c.what << " sample " << s << " lane " << i << " k " << k;
             }
         }
     }
