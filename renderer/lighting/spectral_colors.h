@@ -114,12 +114,11 @@ struct LaneWavelengths {
 template <>
 struct LaneWavelengths<3> {};
 
-// N floats as one vector (GCC's vector extension; N = 4, 8, 16): the
-// interpolation of a row and the sums of to_xyz over the N wavelengths are
-// vector operations, which the compiler does not find in the loops.
-// (The attribute is spelled per N: GCC drops it in a dependent alias.)
-// They are passed by reference: a 64-byte vector by value would be an ABI
-// question.
+// Up to 8 floats as one vector (GCC's vector extension): the interpolation
+// of a row and the sums of to_xyz over the N wavelengths are vector
+// operations, which the compiler does not find in the loops. 16 values are
+// two vectors of 8 (GCC's generic 64-byte vectors go through memory on AVX2).
+// (The attribute is spelled per size: GCC drops it in a dependent alias.)
 template <int N>
 struct RowVectorOf;
 template <>
@@ -130,32 +129,29 @@ template <>
 struct RowVectorOf<8> {
     typedef float type __attribute__((vector_size(32)));
 };
-template <>
-struct RowVectorOf<16> {
-    typedef float type __attribute__((vector_size(64)));
-};
 template <int N>
-using RowVector = typename RowVectorOf<N>::type;
-static_assert(sizeof(RowVector<4>) == 16 && sizeof(RowVector<8>) == 32 && sizeof(RowVector<16>) == 64);
+constexpr int row_chunk = N < 8 ? N : 8;
+template <int N>
+using RowChunk = typename RowVectorOf<row_chunk<N>>::type;
 
 template <int N>
-inline void load_row(const float* p, RowVector<N>& v) {
+inline RowChunk<N> load_chunk(const float* p) {
+    RowChunk<N> v;
     std::memcpy(&v, p, sizeof v);
+    return v;
 }
 
 // Lane i's N values of a row table.
 template <int N>
-inline void row_vector(const LaneWavelengths<N>& w, const float* table, int i, RowVector<N>& out) {
-    RowVector<N> a, b;
-    load_row<N>(table + w.row[i], a);
-    load_row<N>(table + w.row[i] + N, b);
-    out = a + w.frac[i] * (b - a);
-}
-template <int N>
 inline void row_values(const LaneWavelengths<N>& w, const float* table, int i, float* out) {
-    RowVector<N> v;
-    row_vector(w, table, i, v);
-    std::memcpy(out, &v, sizeof v);
+    constexpr int C = row_chunk<N>;
+    const float* a = table + w.row[i];
+    const float f = w.frac[i];
+    for (int c = 0; c < N; c += C) {
+        const RowChunk<N> lo = load_chunk<N>(a + c), hi = load_chunk<N>(a + N + c);
+        const RowChunk<N> v = lo + f * (hi - lo);
+        std::memcpy(out + c, &v, sizeof v);
+    }
 }
 
 // Coefficient `term` of material m at lane i's N wavelengths.
@@ -241,18 +237,19 @@ Channels<3> to_xyz(const LaneWavelengths<N>& w, int i, const Channels<N>& v) {
         _mm_store_ps(q, sum);
         for (int a = 0; a < 3; ++a) xyz[a] = q[a];
     } else {
-        // Stratified: the N products at once, then summed pairwise.
+        // Stratified: the N products a vector at a time, then summed pairwise.
         const SpectralColors& c = *w.colors;
-        RowVector<N> wv, vv, t;
-        load_row<N>(p.weight.data(), wv);
-        load_row<N>(v.c, vv);
-        wv *= vv;
+        constexpr int C = row_chunk<N>;
+        float wv[N];
+        for (int k = 0; k < N; ++k) wv[k] = p.weight[std::size_t(k)] * v.c[k];
         for (int a = 0; a < 3; ++a) {
-            row_vector(w, c.row_table(c.row_cmf, std::size_t(a)), i, t);
-            t *= wv;
-            float h[N];
-            std::memcpy(h, &t, sizeof h);
-            for (int n = N / 2; n >= 1; n /= 2)
+            float cmf[N];
+            row_values(w, c.row_table(c.row_cmf, std::size_t(a)), i, cmf);
+            RowChunk<N> sum = load_chunk<N>(wv) * load_chunk<N>(cmf);
+            for (int k = C; k < N; k += C) sum += load_chunk<N>(wv + k) * load_chunk<N>(cmf + k);
+            float h[C];
+            std::memcpy(h, &sum, sizeof h);
+            for (int n = C / 2; n >= 1; n /= 2)
                 for (int k = 0; k < n; ++k) h[k] += h[k + n];
             xyz[a] = h[0];
         }
