@@ -122,34 +122,47 @@ struct Gltf {
 };
 
 // A span of `count` elements of `element_bytes`, `stride` apart, from
+// Buffer view `view` (referred to at `from`): its buffer, which must exist
+// and be readable, its byte offset, length and stride. Whether the view lies
+// inside its buffer is for the caller to check, naming what it needs.
+struct ViewRange {
+    std::string path;
+    std::uint64_t buffer = 0, offset = 0, length = 0, stride = 0;
+};
+ViewRange view_range(const Gltf& g, std::uint64_t view, const std::string& from) {
+    const Json& bv = element(g.json, "bufferViews", view, from, g.fail);
+    ViewRange r;
+    r.path = "bufferViews[" + std::to_string(view) + "]";
+    r.buffer = uint_member(bv, "buffer", ~0ull, r.path, g.fail);
+    if (r.buffer >= g.buffers.size()) g.fail_at(r.path + ".buffer", "refers to a buffer that does not exist");
+    if (!g.buffers[r.buffer].problem.empty()) g.fail_at("buffers[" + std::to_string(r.buffer) + "]", g.buffers[r.buffer].problem);
+    r.offset = uint_member(bv, "byteOffset", 0, r.path, g.fail);
+    r.length = uint_member(bv, "byteLength", ~0ull, r.path, g.fail);
+    if (r.length == ~0ull) g.fail_at(r.path, "has no byteLength");
+    r.stride = uint_member(bv, "byteStride", 0, r.path, g.fail);
+    return r;
+}
+
 // `offset` in buffer view `view`: checks that it fits and returns the
 // buffer and the byte offset of its first element there.
 std::pair<std::uint64_t, std::uint64_t> check_span(const Gltf& g, std::uint64_t view, std::uint64_t offset,
                                                    std::uint64_t count, std::uint64_t element_bytes,
                                                    std::uint64_t stride, const std::string& path) {
-    const Json& bv = element(g.json, "bufferViews", view, path, g.fail);
-    const std::string bv_path = "bufferViews[" + std::to_string(view) + "]";
-    const std::uint64_t buffer = uint_member(bv, "buffer", ~0ull, bv_path, g.fail);
-    if (buffer >= g.buffers.size()) g.fail_at(bv_path + ".buffer", "refers to a buffer that does not exist");
-    if (!g.buffers[buffer].problem.empty()) g.fail_at("buffers[" + std::to_string(buffer) + "]", g.buffers[buffer].problem);
-    const std::uint64_t bv_offset = uint_member(bv, "byteOffset", 0, bv_path, g.fail);
-    const std::uint64_t bv_length = uint_member(bv, "byteLength", ~0ull, bv_path, g.fail);
-    if (bv_length == ~0ull) g.fail_at(bv_path, "has no byteLength");
-    const std::uint64_t byte_stride = uint_member(bv, "byteStride", 0, bv_path, g.fail);
-    if (stride == 0) stride = byte_stride ? byte_stride : element_bytes;
+    const ViewRange r = view_range(g, view, path);
+    if (stride == 0) stride = r.stride ? r.stride : element_bytes;
     // Done in long double: counts and offsets from a file may overflow 64 bits.
     const long double need =
         count == 0 ? 0.0L : (long double)offset + (long double)stride * (long double)(count - 1) + (long double)element_bytes;
-    if (need > (long double)bv_length)
+    if (need > (long double)r.length)
         g.fail_at(path, std::to_string(count) + " elements of " + std::to_string(element_bytes) + " bytes, " +
                             std::to_string(stride) + " apart, from byte " + std::to_string(offset) + " need " +
-                            std::to_string((unsigned long long)need) + " bytes, but " + bv_path + " has " +
-                            std::to_string(bv_length));
-    if ((long double)bv_offset + (long double)bv_length > (long double)g.buffers[buffer].size)
-        g.fail_at(bv_path, "bytes " + std::to_string(bv_offset) + " to " + std::to_string(bv_offset + bv_length) +
-                               " lie outside buffers[" + std::to_string(buffer) + "], which has " +
-                               std::to_string(g.buffers[buffer].size));
-    return {buffer, bv_offset + offset};
+                            std::to_string((unsigned long long)need) + " bytes, but " + r.path + " has " +
+                            std::to_string(r.length));
+    if ((long double)r.offset + (long double)r.length > (long double)g.buffers[r.buffer].size)
+        g.fail_at(r.path, "bytes " + std::to_string(r.offset) + " to " + std::to_string(r.offset + r.length) +
+                               " lie outside buffers[" + std::to_string(r.buffer) + "], which has " +
+                               std::to_string(g.buffers[r.buffer].size));
+    return {r.buffer, r.offset + offset};
 }
 
 // The largest of `count` unsigned integers of `type` (5121, 5123, 5125),
@@ -244,18 +257,12 @@ void check_draco(const Gltf& g, const Json& prim, const std::string& ppath) {
     const std::uint64_t v = view->get<std::uint64_t>();
     if (const auto views = g.json.find("bufferViews"); views == g.json.end() || !views->is_array() || v >= views->size())
         g.fail_at(path + ".bufferView", "refers to bufferViews[" + std::to_string(v) + "], which does not exist");
-    const Json& bv = element(g.json, "bufferViews", v, path + ".bufferView", g.fail);
-    const std::string bv_path = "bufferViews[" + std::to_string(v) + "]";
-    const std::uint64_t buffer = uint_member(bv, "buffer", ~0ull, bv_path, g.fail);
-    if (buffer >= g.buffers.size()) g.fail_at(bv_path + ".buffer", "refers to a buffer that does not exist");
-    if (!g.buffers[buffer].problem.empty()) g.fail_at("buffers[" + std::to_string(buffer) + "]", g.buffers[buffer].problem);
-    const std::uint64_t offset = uint_member(bv, "byteOffset", 0, bv_path, g.fail);
-    const std::uint64_t length = uint_member(bv, "byteLength", ~0ull, bv_path, g.fail);
-    if (length == ~0ull) g.fail_at(bv_path, "has no byteLength");
-    if ((long double)offset + (long double)length > (long double)g.buffers[buffer].size)
-        g.fail_at(path + ".bufferView", bv_path + " (bytes " + std::to_string(offset) + " to " + std::to_string(offset + length) +
-                                            ") lies outside buffers[" + std::to_string(buffer) + "], which has " +
-                                            std::to_string(g.buffers[buffer].size));
+    const ViewRange r = view_range(g, v, path + ".bufferView");
+    if ((long double)r.offset + (long double)r.length > (long double)g.buffers[r.buffer].size)
+        g.fail_at(path + ".bufferView", r.path + " (bytes " + std::to_string(r.offset) + " to " +
+                                            std::to_string(r.offset + r.length) + ") lies outside buffers[" +
+                                            std::to_string(r.buffer) + "], which has " +
+                                            std::to_string(g.buffers[r.buffer].size));
     const auto attrs = ext->find("attributes");
     if (attrs == ext->end() || !attrs->is_object()) g.fail_at(path + ".attributes", "must be an object");
     for (const auto& [name, id] : attrs->items())
