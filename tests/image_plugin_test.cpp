@@ -82,18 +82,6 @@ std::string joined(const std::vector<std::string>& v) {
     return s;
 }
 
-CliResult run(const fs::path& exe, const std::string& args, const std::string& env = "") {
-    TempDir capture;
-    const fs::path out = capture / "stdout.txt", err = capture / "stderr.txt";
-    const std::string cmd = env + " " + quoted(exe) + " " + args + " >" + quoted(out) + " 2>" + quoted(err);
-    const int status = std::system(cmd.c_str());
-    CliResult r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = read_bytes(out);
-    r.err = read_bytes(err);
-    return r;
-}
-
 const fs::path plugin_beside_glanz = fs::path(GLANZ_EXE).parent_path() / "glanz_oiio.so";
 
 }  // namespace
@@ -117,7 +105,7 @@ TEST(ImagePlugin, HelpAndInfoDoNotLoadOpenImageIO) {
     // PNG is written without the plugin (render/png_file.h).
     for (const std::string& args : {std::string("--help"), "info " + quoted(dir / "scene.json"),
                                     "render " + quoted(dir / "scene.json") + " -o " + quoted(dir / "out.png") + " --quiet"}) {
-        const CliResult r = run(GLANZ_EXE, args, "LD_DEBUG=files");
+        const CliResult r = run_program(GLANZ_EXE, args, "LD_DEBUG=files");
         ASSERT_EQ(r.exit_code, 0) << args << ": " << r.err;
         expect_contains(r.err, "libembree3");  // what the loader reports is seen
         EXPECT_EQ(r.err.find("OpenImageIO"), std::string::npos) << args;
@@ -125,7 +113,7 @@ TEST(ImagePlugin, HelpAndInfoDoNotLoadOpenImageIO) {
     }
     // A TIFF loads the plugin, and the plugin OpenImageIO.
     const CliResult r =
-        run(GLANZ_EXE, "render " + quoted(dir / "scene.json") + " -o " + quoted(dir / "out.tif") + " --quiet", "LD_DEBUG=files");
+        run_program(GLANZ_EXE, "render " + quoted(dir / "scene.json") + " -o " + quoted(dir / "out.tif") + " --quiet", "LD_DEBUG=files");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     expect_contains(r.err, "glanz_oiio.so");
     expect_contains(r.err, "libOpenImageIO.so");
@@ -138,26 +126,26 @@ TEST(ImagePlugin, GlanzWithoutItsPluginStartsAndRefusesToWriteImages) {
     write_text(dir / "scene.json", scene_text);
     ASSERT_FALSE(fs::exists(plugin));
 
-    CliResult r = run(exe, "--help");
+    CliResult r = run_program(exe, "--help");
     EXPECT_EQ(r.exit_code, 0) << r.err;
     expect_contains(r.out, "glanz render");
-    r = run(exe, "info " + quoted(dir / "scene.json"));
+    r = run_program(exe, "info " + quoted(dir / "scene.json"));
     EXPECT_EQ(r.exit_code, 0) << r.err;
     expect_contains(r.out, "16x12");
 
     // PNG needs no plugin (render/png_file.h); TIFF does.
-    r = run(exe, "render " + quoted(dir / "scene.json") + " -o " + quoted(dir / "out.png") + " --quiet");
+    r = run_program(exe, "render " + quoted(dir / "scene.json") + " -o " + quoted(dir / "out.png") + " --quiet");
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_TRUE(fs::exists(dir / "out.png"));
     const std::string render = "render " + quoted(dir / "scene.json") + " -o " + quoted(dir / "out.tif") + " --quiet";
-    r = run(exe, render);
+    r = run_program(exe, render);
     EXPECT_EQ(r.exit_code, 2) << r.err;
     expect_contains(r.err, plugin.string());
     EXPECT_FALSE(fs::exists(dir / "out.tif"));
 
     // Not a shared library: the same, with the loader's reason.
     write_text(plugin, "not a shared library");
-    r = run(exe, render);
+    r = run_program(exe, render);
     EXPECT_EQ(r.exit_code, 2) << r.err;
     expect_contains(r.err, plugin.string());
     EXPECT_FALSE(fs::exists(dir / "out.tif"));
@@ -165,7 +153,7 @@ TEST(ImagePlugin, GlanzWithoutItsPluginStartsAndRefusesToWriteImages) {
     // Found beside the copy, not where glanz was built.
     fs::remove(plugin);
     fs::copy_file(plugin_beside_glanz, plugin);
-    r = run(exe, render);
+    r = run_program(exe, render);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_TRUE(fs::exists(dir / "out.tif"));
 }
@@ -174,11 +162,11 @@ TEST(ImagePlugin, InputErrorsFromInsideThePluginExitTwo) {
     const TempDir dir;
     write_text(dir / "scene.json", scene_text);
     const fs::path png = dir / "out.png";
-    ASSERT_EQ(run(GLANZ_EXE, "render " + quoted(dir / "scene.json") + " -o " + quoted(png) + " --quiet").exit_code, 0);
+    ASSERT_EQ(run_program(GLANZ_EXE, "render " + quoted(dir / "scene.json") + " -o " + quoted(png) + " --quiet").exit_code, 0);
 
     // compare's reader fails inside the plugin (oiio/compare.cpp).
     write_text(dir / "text.png", "not an image");
-    CliResult r = run(GLANZ_EXE, "compare " + quoted(png) + " " + quoted(dir / "text.png"));
+    CliResult r = run_program(GLANZ_EXE, "compare " + quoted(png) + " " + quoted(dir / "text.png"));
     EXPECT_EQ(r.exit_code, 2) << r.err;
     expect_contains(r.err, (dir / "text.png").string() + ": cannot read the image");
 
@@ -198,7 +186,7 @@ TEST(ImagePlugin, InputErrorsFromInsideThePluginExitTwo) {
       "objects": [{"shape": "quad", "corner": [-1, -1, 0], "edge1": [2, 0, 0], "edge2": [0, 2, 0], "material": "wood"}],
       "lights": [{"type": "point", "position": [2, 4, 3], "intensity": 20}]
     })");
-    r = run(GLANZ_EXE, "render " + quoted(dir / "textured.json") + " -o " + quoted(dir / "t.png") + " --quiet");
+    r = run_program(GLANZ_EXE, "render " + quoted(dir / "textured.json") + " -o " + quoted(dir / "t.png") + " --quiet");
     EXPECT_EQ(r.exit_code, 2) << r.err;
     expect_contains(r.err, "material wood: cannot read its diffuse texture");
     expect_contains(r.err, "cut.png");

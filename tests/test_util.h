@@ -171,12 +171,19 @@ struct CliResult {
     std::string out, err;
 };
 
-// Runs build/glanz with `args` (already shell-quoted where needed).
-inline CliResult run_glanz(const std::string& args) {
+inline std::string quoted(const fs::path& p) {
+    std::string s(1, '\'');
+    s += p.string();
+    s += '\'';
+    return s;
+}
+
+// Runs the program `exe` with `args` (already shell-quoted where needed),
+// after the environment assignments `env` (e.g. "LD_DEBUG=files").
+inline CliResult run_program(const fs::path& exe, const std::string& args, const std::string& env = "") {
     TempDir capture;
     const fs::path out = capture / "stdout.txt", err = capture / "stderr.txt";
-    const std::string cmd = std::string("'") + GLANZ_EXE + "' " + args + " >'" + out.string() + "' 2>'" +
-                            err.string() + "'";
+    const std::string cmd = env + " " + quoted(exe) + " " + args + " >" + quoted(out) + " 2>" + quoted(err);
     const int status = std::system(cmd.c_str());
     CliResult r;
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -185,12 +192,8 @@ inline CliResult run_glanz(const std::string& args) {
     return r;
 }
 
-inline std::string quoted(const fs::path& p) {
-    std::string s(1, '\'');
-    s += p.string();
-    s += '\'';
-    return s;
-}
+// Runs build/glanz with `args` (already shell-quoted where needed).
+inline CliResult run_glanz(const std::string& args) { return run_program(GLANZ_EXE, args); }
 
 // Renders `scene` to `out` as `glanz render --quiet --threads 2` does, with
 // the --set overrides `sets`.
