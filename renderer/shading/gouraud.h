@@ -33,25 +33,20 @@ inline void shade_gouraud(const ShadeFrame& frame, const Mesh& m, int mi, unsign
     const uvec3 tri = m.triangles[prim];
     const vec3 b = gouraud_weights(frame, m, tri, u, v, pix);
     VertexCache& vc = *frame.vertex_cache;
+    // A value of the triangle's vertices, weighted by b.
+    const auto mix = [&](auto at) { return at(tri.x) * b.x + at(tri.y) * b.y + at(tri.z) * b.z; };
     if (texel) {
-        const Color p = vc.color(mi, tri.x, back) * b.x + vc.color(mi, tri.y, back) * b.y + vc.color(mi, tri.z, back) * b.z;
-        const Color s = vc.secondary(mi, tri.x, back) * b.x + vc.secondary(mi, tri.y, back) * b.y +
-                        vc.secondary(mi, tri.z, back) * b.z;
+        const Color p = mix([&](unsigned k) { return vc.color(mi, k, back); });  // lights the vertices: first
+        const Color s = mix([&](unsigned k) { return vc.secondary(mi, k, back); });
         out.color = to_channels(saturate_finite(saturate_finite(p) * *texel + s));
-        for (std::size_t j = 0; j < frame.light_shares; ++j) {
-            const Color sp = vc.share(mi, tri.x, back, j) * b.x + vc.share(mi, tri.y, back, j) * b.y +
-                             vc.share(mi, tri.z, back, j) * b.z;
-            const Color ss = vc.secondary_share(mi, tri.x, back, j) * b.x +
-                             vc.secondary_share(mi, tri.y, back, j) * b.y + vc.secondary_share(mi, tri.z, back, j) * b.z;
-            shares[j * W + lane] = to_channels(sp * *texel + ss);
-        }
+        for (std::size_t j = 0; j < frame.light_shares; ++j)
+            shares[j * W + lane] = to_channels(mix([&](unsigned k) { return vc.share(mi, k, back, j); }) * *texel +
+                                               mix([&](unsigned k) { return vc.secondary_share(mi, k, back, j); }));
         return;
     }
-    out.color = to_channels(saturate_finite(vc.color(mi, tri.x, back) * b.x + vc.color(mi, tri.y, back) * b.y +
-                                            vc.color(mi, tri.z, back) * b.z));
+    out.color = to_channels(saturate_finite(mix([&](unsigned k) { return vc.color(mi, k, back); })));
     for (std::size_t j = 0; j < frame.light_shares; ++j)
-        shares[j * W + lane] = to_channels(vc.share(mi, tri.x, back, j) * b.x + vc.share(mi, tri.y, back, j) * b.y +
-                                           vc.share(mi, tri.z, back, j) * b.z);
+        shares[j * W + lane] = to_channels(mix([&](unsigned k) { return vc.share(mi, k, back, j); }));
 }
 
 }  // namespace glanz
