@@ -42,6 +42,19 @@ TEST(Sequence, UnscrambledSobolValues) {
     EXPECT_TRUE(is_net(pts, 10));
 }
 
+TEST(Sequence, SobolDimensionOneIsTheXorOfItsDirectionNumbers) {
+    // The generator's recurrence v_j = v_{j-1} ^ (v_{j-1} >> 1), one bit at a
+    // time, for indices with bits in every byte (the shuffled indices are
+    // full 32-bit numbers): the tabulated dimension must agree to the bit.
+    for (std::uint32_t k = 0; k < 20000; ++k) {
+        const std::uint32_t index = k < 64 ? (1u << (k % 32)) | (k >= 32 ? 0x80000000u : 0u) : hash_u32(k);
+        std::uint32_t expected = 0, v = 0x80000000u;
+        for (std::uint32_t i = index; i != 0; i >>= 1, v ^= v >> 1)
+            if (i & 1u) expected ^= v;
+        ASSERT_EQ(sobol_bits(index, 1), expected) << "index " << index;
+    }
+}
+
 TEST(Sequence, ScrambledSobolIsStratifiedForEveryPowerOfTwo) {
     for (std::uint32_t seed : {0u, 1u, 12345u, make_sequence_seed(77, 3)}) {
         for (int k = 0; k <= 10; ++k) {

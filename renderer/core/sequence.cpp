@@ -17,6 +17,26 @@ constexpr double plastic = 1.32471795724474602596;
 constexpr std::uint32_t r2_step_x = static_cast<std::uint32_t>(4294967296.0 / plastic);
 constexpr std::uint32_t r2_step_y = static_cast<std::uint32_t>(4294967296.0 / (plastic * plastic));
 
+// Sobol dimension 1 is linear over GF(2) in the index bits: the XOR of the
+// direction numbers of the set bits. Tabulated a byte at a time, so that a
+// full 32-bit (shuffled) index costs four lookups, not 32 steps.
+struct Dimension1Table {
+    std::uint32_t bytes[4][256];
+    constexpr Dimension1Table() : bytes{} {
+        std::uint32_t v[32] = {};
+        v[0] = 0x80000000u;
+        for (int j = 1; j < 32; ++j) v[j] = v[j - 1] ^ (v[j - 1] >> 1);
+        for (int b = 0; b < 4; ++b)
+            for (int x = 0; x < 256; ++x) {
+                std::uint32_t r = 0;
+                for (int j = 0; j < 8; ++j)
+                    if (x >> j & 1) r ^= v[8 * b + j];
+                bytes[b][x] = r;
+            }
+    }
+};
+constexpr Dimension1Table dimension1;
+
 }  // namespace
 
 float rng_uniform(std::uint32_t pixel, std::uint32_t sample, std::uint32_t dimension) {
@@ -37,10 +57,8 @@ std::uint32_t sobol_bits(std::uint32_t index, int dimension) {
     if (dimension == 0) return reverse_bits(index);
     // Dimension 1: primitive polynomial x + 1, all initial m = 1, so each
     // direction number is the previous one XOR itself shifted by one.
-    std::uint32_t result = 0, v = 0x80000000u;
-    for (; index != 0; index >>= 1, v ^= v >> 1)
-        if (index & 1u) result ^= v;
-    return result;
+    const auto& t = dimension1.bytes;
+    return t[0][index & 0xffu] ^ t[1][index >> 8 & 0xffu] ^ t[2][index >> 16 & 0xffu] ^ t[3][index >> 24];
 }
 
 std::uint32_t owen_scramble(std::uint32_t bits, std::uint32_t seed) {
@@ -56,13 +74,21 @@ std::uint32_t owen_scramble(std::uint32_t bits, std::uint32_t seed) {
     return reverse_bits(x);
 }
 
-glm::vec2 sample_sobol(std::uint32_t index, std::uint32_t seed) {
+SobolScramble make_sobol_scramble(std::uint32_t seed) {
+    return {hash_combine(seed, 0u), hash_combine(seed, 1u), hash_combine(seed, 2u)};
+}
+
+glm::vec2 sample_sobol(std::uint32_t index, const SobolScramble& s) {
     // Shuffling the index with the same scramble keeps the first 2^k indices
     // inside one aligned block of 2^k Sobol points, which is still a net.
-    std::uint32_t shuffled = owen_scramble(index, hash_combine(seed, 0u));
-    std::uint32_t x = owen_scramble(sobol_bits(shuffled, 0), hash_combine(seed, 1u));
-    std::uint32_t y = owen_scramble(sobol_bits(shuffled, 1), hash_combine(seed, 2u));
+    std::uint32_t shuffled = owen_scramble(index, s.shuffle);
+    std::uint32_t x = owen_scramble(sobol_bits(shuffled, 0), s.x);
+    std::uint32_t y = owen_scramble(sobol_bits(shuffled, 1), s.y);
     return {to_unit_float(x), to_unit_float(y)};
+}
+
+glm::vec2 sample_sobol(std::uint32_t index, std::uint32_t seed) {
+    return sample_sobol(index, make_sobol_scramble(seed));
 }
 
 glm::vec2 sample_r2(std::uint32_t index, std::uint32_t seed) {

@@ -56,6 +56,15 @@ std::uint32_t owen_scramble(std::uint32_t bits, std::uint32_t seed);
 // area 2^-k, and different seeds give independent-looking sets.
 glm::vec2 sample_sobol(std::uint32_t index, std::uint32_t seed);
 
+// The three scramble seeds sample_sobol derives from its seed (the index
+// shuffle's and each coordinate's), made once for all the points of one seed.
+struct SobolScramble {
+    std::uint32_t shuffle, x, y;
+};
+SobolScramble make_sobol_scramble(std::uint32_t seed);
+// sample_sobol(index, seed) for s = make_sobol_scramble(seed), to the bit.
+glm::vec2 sample_sobol(std::uint32_t index, const SobolScramble& s);
+
 // Roberts' R2 (additive recurrence on the plastic number) with a
 // Cranley-Patterson shift from `seed`. Exact 32-bit fixed-point arithmetic, so
 // no drift for large indices.
