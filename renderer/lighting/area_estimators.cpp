@@ -36,7 +36,30 @@ struct Integrand {
 // Sums of one estimate. `all` is over every sample, `lit` over the visible ones.
 struct Sums {
     double diffuse_all = 0, spec_all = 0, diffuse_lit = 0, spec_lit = 0;
+    int weighted = 0, visible = 0;  // samples with weight, and of those the visible ones
 };
+
+// The pilot's samples agree: every weighted one visible, or every one blocked.
+bool agree(const Sums& s) { return s.weighted > 0 && (s.visible == 0 || s.visible == s.weighted); }
+
+// Heitz et al.'s ratios of one lane's sums; a term none of whose samples
+// carries weight borrows the diffuse ratio, and without any weighted sample
+// the exact value stays (no evidence of a shadow).
+struct Ratios {
+    double diffuse, spec;
+};
+Ratios ratios(const Sums& s) {
+    const double d = s.diffuse_all > 0.0 ? s.diffuse_lit / s.diffuse_all : 1.0;
+    return {d, s.spec_all > 0.0 ? s.spec_lit / s.spec_all : d};
+}
+
+// Where the ratio's samples may be taken by area (nearly_uniform_by_area):
+// a weight spread of 3 raises a ratio's variance by a few per cent at
+// most, against a spherical rectangle that costs several times an area sample.
+constexpr double ratio_map_spread = 3.0;
+
+// The chance that an agreeing pilot goes on anyway (AreaAdaptive::unbiased).
+constexpr double roulette = 1.0 / 8.0;
 
 // Shadow rays of the samples of the lanes, `lanes` rays to a packet. A
 // lane's entries are accumulated in its sample order whatever the packet
@@ -50,11 +73,13 @@ public:
 
     // A sample whose visibility is known without a ray (tfar ≤ 0) takes a
     // lane without a ray, so that its place in the order is kept.
-    void add(int lane, double wd, double ws, const vec3& o, const ShadowSegment& segment) {
+    // A probe (probe true) counts towards the lane's visible samples only.
+    void add(int lane, double wd, double ws, const vec3& o, const ShadowSegment& segment, bool probe = false) {
         const int i = count_++;
         lane_[i] = lane;
         wd_[i] = wd;
         ws_[i] = ws;
+        probe_[i] = probe;
         packet_.set(i, segment.tfar > 0.f, o, segment);
         if (count_ == lanes_) flush();
     }
@@ -65,6 +90,8 @@ public:
         packet_.trace(*accel_, coherent_, rays_);
         for (int i = 0; i < count_; ++i) {
             if (packet_.blocked(i)) continue;
+            ++sums_[lane_[i]].visible;
+            if (probe_[i]) continue;
             sums_[lane_[i]].diffuse_lit += wd_[i];
             sums_[lane_[i]].spec_lit += ws_[i];
         }
@@ -80,6 +107,7 @@ private:
     ShadowPacket packet_;
     int lane_[packet_width];
     double wd_[packet_width], ws_[packet_width];
+    bool probe_[packet_width];
     int count_ = 0;
 };
 
@@ -96,11 +124,13 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
     const bool by_solid_angle = kind == AreaSampling::solid_angle || kind == AreaSampling::sobol;
     const int grid = int(std::ceil(std::sqrt(double(light.samples))));
     const int count = kind == AreaSampling::stratified ? grid * grid : light.samples;
-    auto point = [&](int i, std::uint32_t seed) -> std::array<double, 2> {
+    SobolScramble scramble[W];
+    auto point = [&](int i, int lane) -> std::array<double, 2> {
         if (kind == AreaSampling::sobol) {
-            const glm::vec2 u = sample_sobol(std::uint32_t(i), seed);
+            const glm::vec2 u = sample_sobol(std::uint32_t(i), scramble[lane]);
             return {u.x, u.y};
         }
+        const std::uint32_t seed = seeds[lane];
         const double j1 = rng_uniform(seed, std::uint32_t(i), 0u), j2 = rng_uniform(seed, std::uint32_t(i), 1u);
         if (kind != AreaSampling::stratified) return {j1, j2};
         return {((i % grid) + j1) / grid, ((i / grid) + j2) / grid};
@@ -142,35 +172,89 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
                 continue;
             }
         }
-        sampler[i] = make_sampler(shape, p, by_solid_angle);
+        // The ratio needs no solid-angle map where area sampling is nearly
+        // one: the same Sobol points on the area are several times cheaper.
+        const bool flat = analytic && nearly_uniform_by_area(shape, p, ratio_map_spread);
+        sampler[i] = make_sampler(shape, p, by_solid_angle && !flat);
+        if (kind == AreaSampling::sobol) scramble[i] = make_sobol_scramble(seeds[i]);
         sampled[i] = true;
     }
 
     ShadowBatch batch(accel, options, sums, counts.shadow_rays);
-    for (int k = 0; k < count; ++k)
-        for (int i = 0; i < W; ++i) {
-            if (!sampled[i]) continue;
-            const std::array<double, 2> u = point(k, seeds[i]);
-            const Direction d = sample(sampler[i], u[0], u[1]);
-            if (!(d.pdf > 0.0)) continue;
-            // Emission from the front side only, unless two-sided.
-            if (!light.two_sided && !(glm::dot(d.light_normal, d.direction) < 0.0)) continue;
-            const double c = f[i].cosine(d.direction);
-            if (!(c > 0.0)) continue;
-            const double wd = c / d.pdf, ws = f[i].spec(d.direction) / d.pdf;
-            counts.highlights += f[i].specular;
-            sums[i].diffuse_all += wd;
-            sums[i].spec_all += ws;
-            if (!shadows) {
-                sums[i].diffuse_lit += wd;
-                sums[i].spec_lit += ws;
-                continue;
-            }
-            const vec3 w(d.direction), ng = s.ng[i];
-            if (blocked_by_surface(ng, w, s.lifted[i] != 0)) continue;
-            const vec3 o = shadow_origin(s.p_shadow[i], s.p_error[i], ng, w);
-            batch.add(i, wd, ws, o, segment_to_area_point(d.point, d.light_normal, o));
+    auto take = [&](int k, int i) {
+        const std::array<double, 2> u = point(k, i);
+        const Direction d = sample(sampler[i], u[0], u[1]);
+        if (!(d.pdf > 0.0)) return;
+        // Emission from the front side only, unless two-sided.
+        if (!light.two_sided && !(glm::dot(d.light_normal, d.direction) < 0.0)) return;
+        const double c = f[i].cosine(d.direction);
+        if (!(c > 0.0)) return;
+        const double wd = c / d.pdf, ws = f[i].spec(d.direction) / d.pdf;
+        counts.highlights += f[i].specular;
+        sums[i].diffuse_all += wd;
+        sums[i].spec_all += ws;
+        ++sums[i].weighted;
+        if (!shadows) {
+            sums[i].diffuse_lit += wd;
+            sums[i].spec_lit += ws;
+            return;
         }
+        const vec3 w(d.direction), ng = s.ng[i];
+        if (blocked_by_surface(ng, w, s.lifted[i] != 0)) return;
+        const vec3 o = shadow_origin(s.p_shadow[i], s.p_error[i], ng, w);
+        batch.add(i, wd, ws, o, segment_to_area_point(d.point, d.light_normal, o));
+    };
+    auto take_all = [&](int from, int to, const bool* lanes) {
+        for (int k = from; k < to; ++k)
+            for (int i = 0; i < W; ++i)
+                if (lanes[i]) take(k, i);
+    };
+
+    // Adaptive (analytic with shadows): after the pilot's samples a lane
+    // whose samples agree has its ratio, 1 or 0, and the exact terms
+    // (every one but Blinn-Phong's sampled highlight) are final. A shadow
+    // that begins to cover the light, or begins to uncover it, does so at
+    // its outline, where the pilot's points, spread over the area, are
+    // sparse: as many probe rays to points evenly spaced along the outline
+    // (from a random start) must agree too. They decide only.
+    const bool adaptive = analytic && shadows && light.adaptive != AreaAdaptive::off && light.pilot < count;
+    const int pilot = adaptive ? light.pilot : count;
+    take_all(0, pilot, sampled);
+    const Outline outline = adaptive ? make_outline(shape) : Outline{};
+    auto probe = [&](int j, int i) {
+        const double start = to_unit_float(hash_combine(seeds[i], 0x6f75746cu));
+        const dvec3 point = outline.point((j + start) / area_probes);
+        const dvec3 v = point - dvec3(s.p[i]);
+        const double dist = glm::length(v);
+        if (!(dist > 0.0)) return;
+        const dvec3 w = v / dist;
+        if (!light.two_sided && !(glm::dot(outline.normal, w) < 0.0)) return;
+        if (!(f[i].cosine(w) > 0.0)) return;
+        ++sums[i].weighted;
+        const vec3 ng = s.ng[i];
+        if (blocked_by_surface(ng, vec3(w), s.lifted[i] != 0)) return;
+        const vec3 o = shadow_origin(s.p_shadow[i], s.p_error[i], ng, vec3(w));
+        batch.add(i, 0.0, 0.0, o, segment_to_area_point(point, outline.normal, o), true);
+    };
+    if (outline.size > 0)
+        for (int j = 0; j < area_probes; ++j)
+            for (int i = 0; i < W; ++i)
+                if (sampled[i]) probe(j, i);
+    bool going[W], reweighted[W] = {};
+    Sums at_pilot[W];
+    if (adaptive) {
+        batch.flush();
+        for (int i = 0; i < W; ++i) {
+            going[i] = sampled[i];
+            if (!sampled[i] || !agree(sums[i]) || (f[i].specular && !phong_exact[i])) continue;
+            const bool on = light.adaptive == AreaAdaptive::unbiased &&
+                            to_unit_float(hash_combine(seeds[i], 0x726f756cu)) < roulette;
+            going[i] = on;
+            reweighted[i] = on;
+            at_pilot[i] = sums[i];
+        }
+        take_all(pilot, count, going);
+    }
     batch.flush();
 
     for (int i = 0; i < W; ++i) {
@@ -182,13 +266,15 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
             diffuse = sum.diffuse_lit / count;
             spec = sum.spec_lit / count;
         } else {
-            // Heitz et al.'s ratio; a term none of whose samples carries weight
-            // borrows the diffuse ratio, and without any weighted sample the
-            // exact value stays (no evidence of a shadow).
-            const double ratio_d = sum.diffuse_all > 0.0 ? sum.diffuse_lit / sum.diffuse_all : 1.0;
-            const double ratio_s = sum.spec_all > 0.0 ? sum.spec_lit / sum.spec_all : ratio_d;
-            diffuse = shadows ? exact_d[i] * ratio_d : exact_d[i];
-            spec = phong_exact[i] ? (shadows ? exact_s[i] * ratio_s : exact_s[i]) : sum.spec_lit / count;
+            Ratios r = ratios(sum);
+            if (reweighted[i]) {
+                // The pilot's ratios plus what the other samples changed,
+                // divided by the chance of taking them.
+                const Ratios p = ratios(at_pilot[i]);
+                r = {p.diffuse + (r.diffuse - p.diffuse) / roulette, p.spec + (r.spec - p.spec) / roulette};
+            }
+            diffuse = shadows ? exact_d[i] * r.diffuse : exact_d[i];
+            spec = phong_exact[i] ? (shadows ? exact_s[i] * r.spec : exact_s[i]) : sum.spec_lit / count;
         }
         out.set(i, eval_term(material_channels(m, m.diffuse, MaterialTerm::diffuse, s, i),
                                      material_channels(m, m.specular, MaterialTerm::specular, s, i),

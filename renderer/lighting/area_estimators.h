@@ -36,6 +36,26 @@
 //                of whose samples has f > 0 (a narrow highlight) takes the
 //                diffuse ratio; with no weighted sample at all it stays
 //                unshadowed (no evidence of a shadow).
+//   adaptive     (AreaLight::adaptive, analytic only; on by default) N is a
+//                budget: a point stops after its first `pilot` Sobol samples
+//                (default 4, a net spread over the light) when they and 8
+//                probe rays to points evenly spaced along the light's
+//                outline (from a random start; a disk's polygon, none for
+//                a mesh) all agree: every one with weight visible, or every
+//                one blocked. Its ratio is then 1 or 0, which all N samples
+//                agreeing would give too, and the probes only decide.
+//                Biased where a partial shadow is missed by all of them
+//                (a small shadow inside the light, a sliver at its edge
+//                between two probes): such a point is counted fully lit or
+//                fully dark, an error of at most its missed share. With
+//                `unbiased` an agreeing point goes on with probability 1/8
+//                and adds 8 × what the other samples change, so that its
+//                expectation is that of all N samples. A point whose
+//                highlight is sampled (Blinn-Phong) takes all N. Where the
+//                light is nearly uniform by area seen from the point
+//                (nearly_uniform_by_area, spread ≤ 3) the samples of the
+//                ratio are the same Sobol points mapped by area, which
+//                is several times cheaper than by solid angle.
 // Every strategy shares the 24-bit quantisation of its random numbers, a
 // bias of order 2^-24 that is ignored above.
 //
@@ -57,6 +77,12 @@ namespace glanz {
 // The seed of one light's samples at one pixel sample: a hash of the three
 // indices, so neighbouring pixels, samples and lights get independent sets.
 std::uint32_t make_area_seed(std::uint32_t pixel, std::uint32_t sample, std::uint32_t light);
+
+// Probe rays along a light's outline, for the adaptive estimator: spaced an
+// eighth of the outline apart, they see the edge of a round shadow entering
+// a unit square light over about 1 % of its area (a circular segment whose
+// chord is at least half a side), where a pilot of 4 points sees about 25 %.
+inline constexpr int area_probes = 8;
 
 struct AreaEvalOptions {
     // Shadow rays per Accel::occluded call, 1 … packet_width; the result does

@@ -123,6 +123,64 @@ Direction sample(const QuadSampler& s, double u1, double u2) {
     return from_area_sample(sample_parallelogram(q.corner, q.edge1, q.edge2, u1, u2), s.origin, 1.0);
 }
 
+namespace {
+
+Outline closed_polygon(std::span<const dvec3> v, const dvec3& normal) {
+    Outline o;
+    o.size = int(v.size());
+    o.normal = normal;
+    for (int i = 0; i < o.size; ++i) {
+        o.v[i] = v[i];
+        o.at[i + 1] = o.at[i] + glm::length(v[(i + 1) % v.size()] - v[i]);
+    }
+    return o;
+}
+
+}  // namespace
+
+dvec3 Outline::point(double t) const {
+    const double s = t * at[size];
+    const int i = int(std::upper_bound(at.begin() + 1, at.begin() + size, s) - (at.begin() + 1));
+    const double len = at[i + 1] - at[i];
+    const dvec3 next = v[(i + 1) % size];
+    return v[i] + (next - v[i]) * std::clamp(len > 0.0 ? (s - at[i]) / len : 0.0, 0.0, 1.0);
+}
+
+bool nearly_uniform_by_area(const QuadEmitter& q, const dvec3& p, double spread) {
+    const double l1 = glm::dot(q.edge1, q.edge1), l2 = glm::dot(q.edge2, q.edge2);
+    if (!(std::abs(glm::dot(q.edge1, q.edge2)) <= 1e-9 * std::sqrt(l1 * l2))) return false;
+    const dvec3 v = p - q.corner;
+    const dvec3 nearest = q.corner + std::clamp(glm::dot(v, q.edge1) / l1, 0.0, 1.0) * q.edge1 +
+                          std::clamp(glm::dot(v, q.edge2) / l2, 0.0, 1.0) * q.edge2;
+    const double d_near = glm::length(p - nearest);
+    double d_far = 0.0;
+    for (const dvec3& c : {q.corner, q.corner + q.edge1, q.corner + q.edge2, q.corner + q.edge1 + q.edge2})
+        d_far = std::max(d_far, glm::length(p - c));
+    const double r = d_far / d_near;
+    return d_near > 0.0 && r * r * r <= spread;
+}
+
+Outline make_outline(const QuadEmitter& q) {
+    const std::array<dvec3, 4> v = {q.corner, q.corner + q.edge1, q.corner + q.edge1 + q.edge2, q.corner + q.edge2};
+    return closed_polygon(v, glm::normalize(glm::cross(q.edge1, q.edge2)));
+}
+
+Outline make_outline(const DiskEmitter& d) {
+    // The fan's outer vertices, in order around the centre.
+    std::array<dvec3, disk_polygon_segments> v;
+    if (d.fan.size() != v.size()) return {};
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = d.fan[i].v1;
+    return closed_polygon(v, d.normal);
+}
+
+Outline make_outline(const TriangleEmitter& t) {
+    const AreaTriangle& v = t.triangle;
+    const std::array<dvec3, 3> p = {v.v0, v.v1, v.v2};
+    return closed_polygon(p, triangle_normal(v));
+}
+
+Outline make_outline(const MeshEmitter&) { return {}; }
+
 Direction sample(const DiskSampler& s, double u1, double u2) {
     const DiskEmitter& d = *s.disk;
     return from_area_sample(sample_disk(d.center, d.normal, d.radius, u1, u2), s.origin, 1.0);

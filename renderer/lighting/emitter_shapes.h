@@ -11,6 +11,8 @@
 #include "lighting/spherical_sampling.h"
 #include "scene/area_light.h"
 
+#include <array>
+
 namespace glanz {
 
 // One direction towards the light, with what the shadow ray needs.
@@ -57,6 +59,34 @@ Direction sample(const QuadSampler& s, double u1, double u2);
 Direction sample(const DiskSampler& s, double u1, double u2);
 Direction sample(const TriangleSampler& s, double u1, double u2);
 Direction sample(const MeshSampler& s, double u1, double u2);
+
+// Whether, seen from p, sampling by area is nearly sampling by solid angle:
+// the factor cos θ_light / d² between the two varies over the emitter by at
+// most `spread` (max/min). A planar emitter's is h/d³ with h the distance
+// to its plane, so the bound is (d_far / d_near)³. Only a rectangle says
+// yes (its nearest point is the clamped foot of p); the other shapes keep
+// their maps.
+bool nearly_uniform_by_area(const QuadEmitter& q, const glm::dvec3& p, double spread);
+template <class Shape>
+bool nearly_uniform_by_area(const Shape&, const glm::dvec3&, double) {
+    return false;
+}
+
+// The emitter's outline (a disk's: its polygon), for the adaptive
+// estimator's probes (area_estimators.h): made once per call, then a point
+// at t in [0, 1), by length along it, with the emitter's front normal.
+// A mesh has none (size 0).
+struct Outline {
+    std::array<glm::dvec3, disk_polygon_segments> v{};
+    std::array<double, disk_polygon_segments + 1> at{};  // length up to v[i]
+    int size = 0;
+    glm::dvec3 normal{0.0};
+    glm::dvec3 point(double t) const;
+};
+Outline make_outline(const QuadEmitter& q);
+Outline make_outline(const DiskEmitter& d);
+Outline make_outline(const TriangleEmitter& t);
+Outline make_outline(const MeshEmitter& m);
 
 // The front of the planar emitter faces p (p strictly on its front side).
 // A mesh, which need not be planar, faces every point: its triangles are

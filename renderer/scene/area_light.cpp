@@ -48,6 +48,11 @@ void apply_params(AreaLight& light, const AreaLightParams& params) {
     light.two_sided = params.two_sided;
     light.samples = params.samples;
     light.sampling = params.sampling;
+    light.adaptive = params.sampling == AreaSampling::analytic ? params.adaptive : AreaAdaptive::off;
+    if (params.pilot < 1 || params.pilot > max_area_samples)
+        throw InputError("pilot: must be in [1, " + std::to_string(max_area_samples) + "], got " +
+                         std::to_string(params.pilot));
+    light.pilot = params.pilot;
     light.shadows = params.shadows;
 }
 

@@ -26,6 +26,13 @@ namespace glanz {
 // How the integral over the emitter is estimated (see area_estimators.h).
 enum class AreaSampling { uniform, stratified, solid_angle, sobol, analytic };
 
+// Whether an analytic light's samples are a budget (area_estimators.h): a
+// shading point whose first `pilot` samples all agree (all visible or all
+// blocked) stops there (`pilot`), or goes on with probability 1/8 and
+// reweights what the rest change (`unbiased`: the expectation of all N).
+enum class AreaAdaptive { off, pilot, unbiased };
+inline constexpr int default_area_pilot = 4;
+
 struct AreaTriangle {
     glm::dvec3 v0{0.0}, v1{0.0}, v2{0.0};  // counter-clockwise seen from the front
 };
@@ -67,6 +74,8 @@ struct AreaLight {
     bool two_sided = false;  // emit from the back side too (each side with L)
     int samples = 16;        // per shading point (stratified: rounded up to a square)
     AreaSampling sampling = AreaSampling::analytic;  // the most efficient in docs/experiments/area.md
+    AreaAdaptive adaptive = AreaAdaptive::pilot;     // analytic only; off for the other strategies
+    int pilot = default_area_pilot;                  // in [1, samples]
     bool shadows = true;
 };
 
@@ -78,6 +87,8 @@ struct AreaLightParams {
     bool two_sided = false;
     int samples = 16;
     AreaSampling sampling = AreaSampling::analytic;  // the most efficient in docs/experiments/area.md
+    AreaAdaptive adaptive = AreaAdaptive::pilot;     // applies to analytic only
+    int pilot = default_area_pilot;
     bool shadows = true;
 };
 

@@ -272,6 +272,20 @@ AreaLight read_area_light(Object& o, const std::string& type, const std::filesys
     if (o.has("samples")) p.samples = o["samples"].integer(1, max_area_samples);
     if (o.has("sampling"))
         p.sampling = AreaSampling(o["sampling"].choice({"uniform", "stratified", "solid-angle", "sobol", "analytic"}));
+    if (o.has("adaptive")) {
+        Field f = o["adaptive"];
+        if (f.value.is_boolean())
+            p.adaptive = f.boolean() ? AreaAdaptive::pilot : AreaAdaptive::off;
+        else if (f.value.is_string() && f.value.get<std::string>() == "unbiased")
+            p.adaptive = AreaAdaptive::unbiased;
+        else
+            f.fail("must be true, false or \"unbiased\"");
+        // Only an exact unshadowed integral makes agreeing samples final.
+        if (p.adaptive != AreaAdaptive::off && p.sampling != AreaSampling::analytic)
+            f.fail("needs \"sampling\": \"analytic\", whose unshadowed integral is exact; other strategies "
+                   "estimate it from every sample");
+    }
+    if (o.has("pilot")) p.pilot = o["pilot"].integer(1, max_area_samples);
     if (o.has("shadows")) p.shadows = o["shadows"].boolean();
     visible = o.has("visible") ? o["visible"].boolean() : true;
     const Field where = o.self();
