@@ -13,6 +13,13 @@ inline unsigned provoking_vertex(const Mesh& m, const uvec3& tri) {
     return m.shading.flat_at == FlatAt::last ? tri.z : tri.x;
 }
 
+// The colour of a hit on triangle `prim` of mesh `mesh` (index mi), seen
+// from the back side when `back`, whose provoking vertex is lit
+// (VertexCache::light_vertices). No texel, no shares.
+inline Channels<3> flat_vertex_color(const ShadeFrame& frame, const Mesh& m, int mi, unsigned prim, bool back) {
+    return to_channels(frame.vertex_cache->colors(mi, back)[provoking_vertex(m, m.triangles[prim])]);
+}
+
 // Lane `lane`: a hit on triangle `prim` of mesh `mesh` (index mi), seen
 // from the back side when `back`, takes its provoking vertex's colour;
 // with a `texel`, its primary colour times the texel plus its secondary

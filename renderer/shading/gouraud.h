@@ -22,6 +22,19 @@ inline vec3 gouraud_weights(const ShadeFrame& frame, const Mesh& m, const uvec3&
     return screen_barycentrics(frame.camera, m.positions[tri.x], m.positions[tri.y], m.positions[tri.z], pix.x, pix.y, b);
 }
 
+// The colour of a hit on triangle `prim` of mesh `mesh` (index mi), seen from
+// the back side when `back`, whose vertices are lit (VertexCache::
+// light_vertices): the vertex colours weighted at Embree's (u, v),
+// image-plane point `pix`. No texel, no shares: the common case, read
+// straight from the cache's arrays.
+inline Channels<3> gouraud_color(const ShadeFrame& frame, const Mesh& m, int mi, unsigned prim, float u, float v,
+                                 vec2 pix, bool back) {
+    const uvec3 tri = m.triangles[prim];
+    const vec3 b = gouraud_weights(frame, m, tri, u, v, pix);
+    const Color* c = frame.vertex_cache->colors(mi, back);
+    return to_channels(saturate_finite(c[tri.x] * b.x + c[tri.y] * b.y + c[tri.z] * b.z));
+}
+
 // Lane `lane` of a packet: a hit on triangle `prim` of mesh `mesh` (index
 // mi) at Embree's (u, v), image-plane point `pix`, seen from the back side
 // when `back`. Writes out.color and the lane's shares. With a `texel`

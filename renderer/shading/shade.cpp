@@ -16,11 +16,23 @@ void prepare_packet(const ShadeFrame& f, const PacketHits& h, PacketGeometry<N>&
     const RayHitPacket& rh = *h.rh;
     // The mesh hits first, all lanes at once.
     bool any_mesh = false;
+    // Whether a lane reads its hit's geometry: lit per pixel, flat at the
+    // centroid, an AOV or a texel. Else (vertex colours, emitters, the
+    // background) the lanes need only their side, in RGB.
+    bool geometry = N != 3 || f.per_pixel_lighting || f.aovs || f.textures;
     for (int i = 0; i < W; ++i) {
         const unsigned g = rh.hit.geomID[i];
         const Mesh* m = h.valid[i] && g != invalid_id ? f.mesh_of[g] : nullptr;
         out.hits[i] = {m, rh.hit.primID[i], m && (m->shading.algorithm != ShadingAlgorithm::phong || m->shading.normalize)};
         any_mesh |= m != nullptr;
+        geometry |= m && m->shading.algorithm == ShadingAlgorithm::flat && m->shading.flat_at == FlatAt::centroid;
+    }
+    if constexpr (N == 3) {
+        if (!geometry) {
+            // The lanes' materials and flags are zero from construction.
+            if (any_mesh) make_mesh_sides(out.hits, rh, out.lanes);
+            return;
+        }
     }
     // The mesh frames fill every lane's geometry, else it is cleared.
     if (any_mesh) make_mesh_lanes(out.hits, rh, out.lanes);
@@ -55,6 +67,121 @@ void texture_lane(const ShadeFrame& f, const Mesh& m, unsigned prim, const Mater
     }
 }
 
+// The lanes lane[0 … n) take their colours from the vertex cache (flat at
+// a vertex, Gouraud): first their vertices are lit, those of a run of lanes
+// on one mesh and side together, then each lane reads them; a lane with
+// textured[i] is modulated by texel[i].
+void shade_vertex_lanes(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, const ShadeLanes& lanes,
+                        const int* lane, int n, const Color* texel, const bool* textured, ShadedSample* res,
+                        Channels<3>* shares) {
+    const Mesh* const meshes = f.scene->meshes.data();
+    VertexCache& vc = *f.vertex_cache;
+    unsigned v[3 * packet_width];
+    int nv = 0;
+    const Mesh* run = hits[lane[0]].mesh;
+    bool run_back = lanes.back[lane[0]] != 0;
+    for (int k = 0; k < n; ++k) {
+        const int i = lane[k];
+        const Mesh& m = *hits[i].mesh;
+        const bool back = lanes.back[i] != 0;
+        if (&m != run || back != run_back) {
+            vc.light_vertices(int(run - meshes), v, nv, run_back);
+            nv = 0;
+            run = &m;
+            run_back = back;
+        }
+        const uvec3 tri = m.triangles[hits[i].prim];
+        if (m.shading.algorithm == ShadingAlgorithm::gouraud) {
+            v[nv++] = tri.x;
+            v[nv++] = tri.y;
+            v[nv++] = tri.z;
+        } else {
+            v[nv++] = provoking_vertex(m, tri);
+        }
+    }
+    vc.light_vertices(int(run - meshes), v, nv, run_back);
+
+    const RayHitPacket& rh = *h.rh;
+    for (int k = 0; k < n; ++k) {
+        const int i = lane[k];
+        const Mesh& m = *hits[i].mesh;
+        const int mi = int(&m - meshes);
+        const unsigned prim = hits[i].prim;
+        const bool back = lanes.back[i] != 0;
+        const bool gouraud = m.shading.algorithm == ShadingAlgorithm::gouraud;
+        if (!textured[i] && !f.light_shares) {
+            res[i].color = gouraud ? gouraud_color(f, m, mi, prim, rh.hit.u[i], rh.hit.v[i], h.pix[i], back)
+                                   : flat_vertex_color(f, m, mi, prim, back);
+        } else {
+            const Color* t = textured[i] ? &texel[i] : nullptr;
+            if (gouraud)
+                shade_gouraud(f, m, mi, prim, rh.hit.u[i], rh.hit.v[i], h.pix[i], back, res[i], shares, i, t);
+            else
+                shade_flat_vertex(f, m, mi, prim, back, res[i], shares, i, t);
+        }
+    }
+}
+
+// A packet whose every hit takes a vertex colour, on one mesh and side,
+// without textures, AOVs or light shares (as a frame of flat or Gouraud
+// shading mostly has): its lanes in plain loops, without the dispatch lane
+// by lane. Returns false, having done nothing, for any other packet.
+bool shade_vertex_packet(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, const ShadeLanes& lanes,
+                         ShadedSample* res) {
+    constexpr int W = packet_width;
+    const Mesh* m = nullptr;
+    int back = 0;
+    for (int i = 0; i < W; ++i) {
+        if (!hits[i].mesh) {
+            if (h.valid[i] && h.rh->hit.geomID[i] != invalid_id) return false;  // an exact sphere
+            continue;
+        }
+        if (!m) {
+            m = hits[i].mesh;
+            back = lanes.back[i];
+        }
+        if (hits[i].mesh != m || lanes.back[i] != back) return false;
+    }
+    if (m) {
+        const Shading& sh = m->shading;
+        if (m->emitter >= 0 || (sh.algorithm == ShadingAlgorithm::flat && sh.flat_at == FlatAt::centroid)) return false;
+        // The packet's vertices lit first, together; a lane on the
+        // triangle of the lane before adds none.
+        const bool gouraud = sh.algorithm == ShadingAlgorithm::gouraud;
+        unsigned v[3 * W];
+        int nv = 0;
+        unsigned last = invalid_id;
+        for (int i = 0; i < W; ++i) {
+            if (!hits[i].mesh || hits[i].prim == last) continue;
+            last = hits[i].prim;
+            const uvec3 tri = m->triangles[last];
+            if (gouraud) {
+                v[nv++] = tri.x;
+                v[nv++] = tri.y;
+                v[nv++] = tri.z;
+            } else {
+                v[nv++] = provoking_vertex(*m, tri);
+            }
+        }
+        const int mi = int(m - f.scene->meshes.data());
+        f.vertex_cache->light_vertices(mi, v, nv, back != 0);
+        const RayHitPacket& rh = *h.rh;
+        for (int i = 0; i < W; ++i) {
+            if (!hits[i].mesh) continue;
+            res[i].color = gouraud ? gouraud_color(f, *m, mi, hits[i].prim, rh.hit.u[i], rh.hit.v[i], h.pix[i], back)
+                                   : flat_vertex_color(f, *m, mi, hits[i].prim, back);
+        }
+    }
+    // The lanes without a hit: the background, or nothing.
+    const Channels<3> background = to_channels(f.scene->image.background);
+    for (int i = 0; i < W; ++i) {
+        res[i].hit = hits[i].mesh != nullptr;
+        if (res[i].hit) continue;
+        res[i].color = h.valid[i] && h.rh->hit.geomID[i] == invalid_id ? background : Channels<3>(0.f);
+    }
+    return true;
+}
+
 }  // namespace
 
 template <int N>
@@ -66,7 +193,17 @@ void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeL
     const bool specular = f.lighting.specular;
     // lanes[i] active: lit per pixel (Phong shading, spheres).
     if constexpr (N != 3) static_cast<LaneWavelengths<N>&>(lanes) = wavelengths;
+    // The frames of flat and Gouraud shading alone: most packets at once.
+    if constexpr (N == 3)
+        if (!f.per_pixel_lighting && !f.aovs && !f.textures && !f.light_shares &&
+            shade_vertex_packet(f, h, hits, lanes, res))
+            return;
     bool centroid[W] = {}, any_centroid = false;
+    // The lanes that read the vertex cache (RGB), shaded after this loop.
+    int vertex_lane[W];
+    int vertex_lanes = 0;
+    bool textured[W];
+    Color texel[W];
 
     // Each lane to its algorithm; those that read the vertex cache or show
     // an emitter are done here, lane by lane.
@@ -97,15 +234,20 @@ void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeL
             const Mesh& m = *hits[i].mesh;
             const int mi = int(&m - scene.meshes.data());
             material = &scene.materials[side_material(m.material, m.back_material, m.two_sided, lanes.back[i] != 0)];
-            set_lane_material(lanes, i, *material, specular);
-            lanes.pixel[i] = h.pixel[i];
-            lanes.sample[i] = h.sample[i];
+            // What the lighting model reads of a lane lit per pixel (Phong,
+            // flat at the centroid); the other lanes do without.
+            const auto lit_per_pixel = [&] {
+                set_lane_material(lanes, i, *material, specular);
+                lanes.pixel[i] = h.pixel[i];
+                lanes.sample[i] = h.sample[i];
+            };
             if (f.aovs) res[i].object = float(m.object);
             const Shading& sh = m.shading;
             if (m.emitter >= 0) {
                 shade_emitter(f, m, lanes.back[i] != 0, lanes, res[i], shares, i);
                 material = nullptr;  // an emitter has no albedo
             } else if (sh.algorithm == ShadingAlgorithm::phong) {
+                lit_per_pixel();
                 lanes.active[i] = 1;
                 // Textures are RGB only (the loader refuses them in spectral mode).
                 if constexpr (N == 3)
@@ -120,6 +262,7 @@ void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeL
                     res[i].color = light_vertices(f, mi, v, w, 3, lanes.back[i] != 0, wavelengths, i, shares,
                                                   f.light_shares, counts);
                 } else if (sh.flat_at == FlatAt::centroid) {
+                    lit_per_pixel();
                     centroid[i] = any_centroid = true;
                 } else {
                     const unsigned v = provoking_vertex(m, tri);
@@ -131,18 +274,15 @@ void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeL
                 // Lit below, in a copy of the lanes, after the AOVs took the
                 // hit's own geometry; a texel scales rd as under Phong, at
                 // the hit's own point.
+                lit_per_pixel();
                 centroid[i] = any_centroid = true;
                 if (f.textures) texture_lane(f, m, hits[i].prim, *material, rh, i, lanes, albedo);
             } else {
-                // The vertex colours from the cache; a texel modulates them
-                // per pixel (GL_MODULATE).
-                const bool textured = texel_lane(f, m, hits[i].prim, *material, rh, i, lanes, albedo);
-                const Color* texel = textured ? &albedo : nullptr;
-                if (sh.algorithm == ShadingAlgorithm::gouraud)
-                    shade_gouraud(f, m, mi, hits[i].prim, rh.hit.u[i], rh.hit.v[i], h.pix[i], lanes.back[i] != 0,
-                                  res[i], shares, i, texel);
-                else
-                    shade_flat_vertex(f, m, mi, hits[i].prim, lanes.back[i] != 0, res[i], shares, i, texel);
+                // The vertex colours from the cache, below; a texel
+                // modulates them per pixel (GL_MODULATE).
+                textured[i] = f.textures && texel_lane(f, m, hits[i].prim, *material, rh, i, lanes, albedo);
+                texel[i] = albedo;
+                vertex_lane[vertex_lanes++] = i;
             }
         }
         if (f.aovs) {
@@ -151,6 +291,10 @@ void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeL
             res[i].albedo = material ? (f.textures ? material->diffuse * albedo : material->diffuse) : Color(0.f);
         }
     }
+
+    if constexpr (N == 3)
+        if (vertex_lanes)
+            shade_vertex_lanes(f, h, hits, lanes, vertex_lane, vertex_lanes, texel, textured, res, shares);
 
     bool any_lit = false;
     for (int i = 0; i < W; ++i) any_lit = any_lit || lanes.active[i];

@@ -97,6 +97,30 @@ void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanesN<N>
     }
 }
 
+void make_mesh_sides(const MeshHit* hits, const RayHitPacket& rh, ShadeLanes& lanes) {
+    constexpr int W = packet_width;
+    const Mesh* first = nullptr;
+    for (int i = W - 1; i >= 0; --i) first = hits[i].mesh ? hits[i].mesh : first;
+    if (!first) return;
+    bool uniform = true;
+    for (int i = 0; i < W; ++i) uniform &= !hits[i].mesh | (hits[i].mesh == first);
+    // As make_mesh_lanes: gathered lane by lane, then one loop over the lanes.
+    Vec3Lanes v0, v1, v2, d;
+    auto gather = [&](auto mesh_of) {
+        for (int i = 0; i < W; ++i) {
+            const Mesh& m = mesh_of(i);
+            const uvec3 t = m.triangles[hits[i].mesh ? hits[i].prim : 0u];
+            v0.set(i, m.positions[t.x]);
+            v1.set(i, m.positions[t.y]);
+            v2.set(i, m.positions[t.z]);
+            d.set(i, rh.ray.direction(i));
+        }
+    };
+    if (uniform) gather([&](int) -> const Mesh& { return *first; });
+    else gather([&](int i) -> const Mesh& { return hits[i].mesh ? *hits[i].mesh : *first; });
+    for (int i = 0; i < W; ++i) lanes.back[i] = mesh_facing(v0[i], v1[i], v2[i], d[i]).back;
+}
+
 #define GLANZ_INSTANTIATE(N) template void make_mesh_lanes<N>(const MeshHit*, const RayHitPacket&, ShadeLanesN<N>&);
 GLANZ_FOR_CHANNEL_COUNTS(GLANZ_INSTANTIATE)
 #undef GLANZ_INSTANTIATE

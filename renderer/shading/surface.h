@@ -24,6 +24,27 @@ bool orient_to_viewer(bool two_sided, const vec3& view, vec3& ng, vec3& n);
 // material and the pixel sample are the caller's. Selects, no branches: one
 // function for the point-by-point path and the lane loop of make_mesh_lanes
 // (always inlined: a call in that loop would keep it scalar).
+// The viewer direction e of ray direction d, the unit geometric normal ng of
+// the triangle (v0, v1, v2) (e for a sliver whose normal is lost), and
+// whether the viewer sees its back (ng·e < 0), before any flip. Shared by
+// eval_mesh_hit and the lanes that need only the side (vertex colours):
+// one computation, so both agree to the bit.
+struct MeshFacing {
+    vec3 e, ng;
+    bool back;
+};
+[[gnu::always_inline]] inline MeshFacing mesh_facing(const vec3& v0, const vec3& v1, const vec3& v2, const vec3& d) {
+    MeshFacing f;
+    // The viewer direction: camera rays always have a usable direction.
+    f.e = -d * (1.f / std::sqrt(glm::dot(d, d)));
+    const vec3 c = glm::cross(v1 - v0, v2 - v0);
+    const float c2 = glm::dot(c, c);
+    const bool has_normal = c2 > std::numeric_limits<float>::min() && c2 <= std::numeric_limits<float>::max();
+    f.ng = select(has_normal, c * (1.f / std::sqrt(c2)), f.e);
+    f.back = glm::dot(f.ng, f.e) < 0;
+    return f;
+}
+
 [[gnu::always_inline]] inline ShadePoint eval_mesh_hit(const vec3& v0, const vec3& v1, const vec3& v2, const vec3& n0,
                                                         const vec3& n1, const vec3& n2, float u, float v,
                                                         const vec3& d, bool normalize_normal, bool two_sided) {
@@ -33,19 +54,16 @@ bool orient_to_viewer(bool two_sided, const vec3& view, vec3& ng, vec3& n);
     // bounded rounding error; o + t·d would be off by far more.
     f.p = b0 * v0 + u * v1 + v * v2;
     f.p_error = barycentric_error(v0, v1, v2, b0, u, v);
-    // The viewer direction: camera rays always have a usable direction.
-    f.e = -d * (1.f / std::sqrt(glm::dot(d, d)));
-    const vec3 c = glm::cross(v1 - v0, v2 - v0);
-    const float c2 = glm::dot(c, c);
-    const bool has_normal = c2 > std::numeric_limits<float>::min() && c2 <= std::numeric_limits<float>::max();
-    const vec3 ng = select(has_normal, c * (1.f / std::sqrt(c2)), f.e);
+    const MeshFacing facing = mesh_facing(v0, v1, v2, d);
+    f.e = facing.e;
+    const vec3 ng = facing.ng;
     // Phong shading: the vertex normals interpolated, renormalised unless
     // asked not to (the shortened normal is what the lecture warns about: it
     // darkens the middle of every triangle). A zero, NaN or cancelled normal
     // falls back to ng.
     const vec3 ni = b0 * n0 + u * n1 + v * n2;
     const vec3 n = normalize_normal ? normalize_or(ni, ng) : select(is_finite(ni), ni, ng);
-    const bool back = glm::dot(ng, f.e) < 0;
+    const bool back = facing.back;
     f.back = back;
     const bool flip = back & two_sided;
     f.ng = select(flip, -ng, ng);
@@ -71,6 +89,12 @@ struct MeshHit {
 // flags are the caller's. Instantiated for every GLANZ_FOR_CHANNEL_COUNTS.
 template <int N>
 void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanesN<N>& lanes);
+
+// Only lanes.back of the mesh hits (as make_mesh_lanes computes it), for a
+// packet whose hits read nothing else of their geometry: vertex colours
+// (flat at a vertex, Gouraud) without AOVs or textures. The other fields are
+// left unwritten. RGB frames (the vertex cache is RGB only).
+void make_mesh_sides(const MeshHit* hits, const RayHitPacket& rh, ShadeLanes& lanes);
 
 // A hit on triangle t of mesh m at Embree's (u, v), seen along ray direction d,
 // written into `sp` (in place: this is the hot path of every pixel).

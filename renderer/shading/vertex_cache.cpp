@@ -54,7 +54,7 @@ VertexCache::Ref VertexCache::entry(int mesh, unsigned v, bool back) {
     if (state.load(std::memory_order_acquire) != 2) {
         std::uint8_t expected = 0;
         if (state.compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
-            light(mesh, v, s);
+            light(mesh, &v, 1, s);
             state.store(2, std::memory_order_release);
         } else {
             // Another thread is lighting this vertex: a few hundred
@@ -63,6 +63,43 @@ VertexCache::Ref VertexCache::entry(int mesh, unsigned v, bool back) {
         }
     }
     return {e.side[s].color[v]};
+}
+
+void VertexCache::light_vertices(int mesh, const unsigned* v, int count, bool back) {
+    MeshEntry& e = meshes_[mesh];
+    const int s = back && e.side[1].state ? 1 : 0;
+    std::atomic<std::uint8_t>* state = e.side[s].state.get();
+    // Most calls find every vertex lit: loads only.
+    int k = 0;
+    while (k < count && state[v[k]].load(std::memory_order_acquire) == 2) ++k;
+    if (k == count) return;
+    // Claim the unlit ones and light them in packets; wait for the rest
+    // (lit by another thread, or repeats of a vertex claimed here) only
+    // after lighting every claimed vertex, so that no two threads wait on
+    // each other.
+    unsigned mine[packet_width];
+    int n = 0;
+    bool wait = false;
+    const auto flush = [&] {
+        light(mesh, mine, n, s);
+        for (int i = 0; i < n; ++i) state[mine[i]].store(2, std::memory_order_release);
+        n = 0;
+    };
+    for (; k < count; ++k) {
+        std::atomic<std::uint8_t>& st = state[v[k]];
+        if (st.load(std::memory_order_acquire) == 2) continue;
+        std::uint8_t expected = 0;
+        if (!st.compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
+            wait = true;
+            continue;
+        }
+        mine[n++] = v[k];
+        if (n == packet_width) flush();
+    }
+    if (n) flush();
+    if (!wait) return;
+    for (k = 0; k < count; ++k)
+        while (state[v[k]].load(std::memory_order_acquire) != 2) std::this_thread::yield();
 }
 
 const Color& VertexCache::share(int mesh, unsigned v, bool back, std::size_t j) const {
@@ -104,52 +141,60 @@ bool vertex_shadows(const Mesh& m, bool frame_shadows) {
     return m.shading.algorithm == ShadingAlgorithm::gouraud && m.shading.vertex_shadows && frame_shadows;
 }
 
-void VertexCache::light(int mesh, unsigned v, int s) {
+void VertexCache::light(int mesh, const unsigned* v, int count, int s) {
+    constexpr int W = packet_width;
     MeshEntry& e = meshes_[mesh];
-    ShadePoint pts[packet_width];
-    bool active[packet_width] = {};
-    active[0] = true;
-    pts[0] = vertex_point(scene_, camera_, mesh, v, s == 1);
-    Channels<3> col[packet_width], spec[packet_width];
-    std::vector<Channels<3>> shares(lights_ * packet_width);
+    ShadePoint pts[W];
+    bool active[W] = {};
+    for (int i = 0; i < count; ++i) {
+        active[i] = true;
+        pts[i] = vertex_point(scene_, camera_, mesh, v[i], s == 1);
+    }
+    Channels<3> col[W], spec[W];
+    std::vector<Channels<3>> shares(lights_ * W);
     LightingCounts counts;
     eval_lighting(ctx_, pts, active, e.shadows, col, lights_ ? shares.data() : nullptr, counts,
                   e.separate_specular ? spec : nullptr);
-    const Color c = to_color(col[0]);
     Side& side = e.side[s];
     const bool split = !side.secondary.empty();
-    // With the specular colour apart, each colour is clamped on its own and
-    // the two are added: interpolating the sum is interpolating each. Under
-    // a texture they stay apart, as the texel multiplies the primary only.
-    if (split) {
-        const Color h = to_color(spec[0]);
-        side.color[v] = e.clamp ? clamp01(c) : c;
-        side.secondary[v] = e.clamp ? clamp01(h) : h;
-    } else if (e.separate_specular) {
-        const Color h = to_color(spec[0]);
-        side.color[v] = saturate_finite(e.clamp ? clamp01(c) + clamp01(h) : c + h);
-    } else {
-        side.color[v] = e.clamp ? clamp01(c) : c;
+    for (int i = 0; i < count; ++i) {
+        const unsigned x = v[i];
+        const Color c = to_color(col[i]);
+        // With the specular colour apart, each colour is clamped on its own
+        // and the two are added: interpolating the sum is interpolating
+        // each. Under a texture they stay apart, as the texel multiplies the
+        // primary only.
+        if (split) {
+            const Color h = to_color(spec[i]);
+            side.color[x] = e.clamp ? clamp01(c) : c;
+            side.secondary[x] = e.clamp ? clamp01(h) : h;
+        } else if (e.separate_specular) {
+            const Color h = to_color(spec[i]);
+            side.color[x] = saturate_finite(e.clamp ? clamp01(c) + clamp01(h) : c + h);
+        } else {
+            side.color[x] = e.clamp ? clamp01(c) : c;
+        }
+        for (std::size_t j = 0; j < lights_; ++j) side.shares[x * lights_ + j] = to_color(shares[j * W + std::size_t(i)]);
     }
-    for (std::size_t j = 0; j < lights_; ++j) side.shares[v * lights_ + j] = to_color(shares[j * packet_width]);
     if (split && lights_) {
         // The shares' primary parts: the model once more without highlights,
         // whose terms are the same numbers (the stats count one evaluation).
         // An area light's highlight is in the primary colour, as all of its
         // share.
-        Channels<3> unlit[packet_width];
-        std::vector<Channels<3>> primary(lights_ * packet_width);
+        Channels<3> unlit[W];
+        std::vector<Channels<3>> primary(lights_ * W);
         LightingCounts again;
         eval_lighting(*unspecular_, pts, active, e.shadows, col, primary.data(), again, unlit);
-        for (std::size_t j = 0; j < lights_; ++j) {
-            if (std::holds_alternative<AreaLight>(ctx_.lights[j])) continue;
-            Color& share = side.shares[v * lights_ + j];
-            const Color p = to_color(primary[j * packet_width]);
-            side.secondary_shares[v * lights_ + j] = share - p;
-            share = p;
-        }
+        for (int i = 0; i < count; ++i)
+            for (std::size_t j = 0; j < lights_; ++j) {
+                if (std::holds_alternative<AreaLight>(ctx_.lights[j])) continue;
+                Color& share = side.shares[v[i] * lights_ + j];
+                const Color p = to_color(primary[j * W + std::size_t(i)]);
+                side.secondary_shares[v[i] * lights_ + j] = share - p;
+                share = p;
+            }
     }
-    ++evaluations_;
+    evaluations_ += std::uint64_t(count);
     if (counts.shadow_rays) shadow_rays_ += counts.shadow_rays;
     if (counts.highlights) highlights_ += counts.highlights;
 }

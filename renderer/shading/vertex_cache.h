@@ -50,6 +50,18 @@ public:
     Color secondary(int mesh, unsigned v, bool back) const;
     Color secondary_share(int mesh, unsigned v, bool back, std::size_t j) const;
 
+    // Vertices v[0 … count) of mesh `mesh` lit on the side color() would
+    // take (repeats allowed). Those not lit yet are lit together, a packet's
+    // width of vertices per evaluation of the model: each lane computes what
+    // a lone vertex would, so the values do not depend on the batch.
+    // Thread-safe; afterwards colors() holds them.
+    void light_vertices(int mesh, const unsigned* v, int count, bool back);
+    // The colours of that side, by vertex: entries are valid once lit.
+    const Color* colors(int mesh, bool back) const {
+        const MeshEntry& e = meshes_[mesh];
+        return e.side[back && e.side[1].state ? 1 : 0].color.data();
+    }
+
     std::uint64_t evaluations() const { return evaluations_; }
     std::uint64_t shadow_rays() const { return shadow_rays_; }
     std::uint64_t highlights() const { return highlights_; }
@@ -69,7 +81,8 @@ private:
         const Color& color;
     };
     Ref entry(int mesh, unsigned v, bool back);
-    void light(int mesh, unsigned v, int side);
+    // Lights vertices v[0 … count) (count ≤ packet_width) of one side, in one packet.
+    void light(int mesh, const unsigned* v, int count, int side);
 
     const Scene& scene_;
     const LightingContext& ctx_;
