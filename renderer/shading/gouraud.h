@@ -22,6 +22,13 @@ inline vec3 gouraud_weights(const ShadeFrame& frame, const Mesh& m, const uvec3&
     return screen_barycentrics(frame.camera, m.positions[tri.x], m.positions[tri.y], m.positions[tri.z], pix.x, pix.y, b);
 }
 
+// The colour at weights b of a triangle whose vertices have the colours c0,
+// c1, c2: one formula for the lane-by-lane and the packet paths, so that
+// they agree to the bit.
+[[gnu::always_inline]] inline Color gouraud_mix(const Color& c0, const Color& c1, const Color& c2, const vec3& b) {
+    return saturate_finite(c0 * b.x + c1 * b.y + c2 * b.z);
+}
+
 // The colour of a hit on triangle `prim` of mesh `mesh` (index mi), seen from
 // the back side when `back`, whose vertices are lit (VertexCache::
 // light_vertices): the vertex colours weighted at Embree's (u, v),
@@ -32,7 +39,7 @@ inline Channels<3> gouraud_color(const ShadeFrame& frame, const Mesh& m, int mi,
     const uvec3 tri = m.triangles[prim];
     const vec3 b = gouraud_weights(frame, m, tri, u, v, pix);
     const Color* c = frame.vertex_cache->colors(mi, back);
-    return to_channels(saturate_finite(c[tri.x] * b.x + c[tri.y] * b.y + c[tri.z] * b.z));
+    return to_channels(gouraud_mix(c[tri.x], c[tri.y], c[tri.z], b));
 }
 
 // Lane `lane` of a packet: a hit on triangle `prim` of mesh `mesh` (index
@@ -57,7 +64,7 @@ inline void shade_gouraud(const ShadeFrame& frame, const Mesh& m, int mi, unsign
                                                mix([&](unsigned k) { return vc.secondary_share(mi, k, back, j); }));
         return;
     }
-    out.color = to_channels(saturate_finite(mix([&](unsigned k) { return vc.color(mi, k, back); })));
+    out.color = to_channels(gouraud_mix(vc.color(mi, tri.x, back), vc.color(mi, tri.y, back), vc.color(mi, tri.z, back), b));
     for (std::size_t j = 0; j < frame.light_shares; ++j)
         shares[j * W + lane] = to_channels(mix([&](unsigned k) { return vc.share(mi, k, back, j); }));
 }

@@ -131,9 +131,14 @@ bool shade_vertex_packet(const ShadeFrame& f, const PacketHits& h, const MeshHit
     constexpr int W = packet_width;
     const Mesh* m = nullptr;
     int back = 0;
+    // The lanes without a hit show the background, or nothing (written
+    // here; the dispatch lane by lane writes every lane again).
+    const Channels<3> background = to_channels(f.scene->image.background);
     for (int i = 0; i < W; ++i) {
+        res[i].hit = hits[i].mesh != nullptr;
         if (!hits[i].mesh) {
             if (h.valid[i] && h.rh->hit.geomID[i] != invalid_id) return false;  // an exact sphere
+            res[i].color = h.valid[i] ? background : Channels<3>(0.f);
             continue;
         }
         if (!m) {
@@ -165,19 +170,52 @@ bool shade_vertex_packet(const ShadeFrame& f, const PacketHits& h, const MeshHit
         }
         const int mi = int(m - f.scene->meshes.data());
         f.vertex_cache->light_vertices(mi, v, nv, back != 0);
+        const Color* colors = f.vertex_cache->colors(mi, back != 0);
         const RayHitPacket& rh = *h.rh;
-        for (int i = 0; i < W; ++i) {
-            if (!hits[i].mesh) continue;
-            res[i].color = gouraud ? gouraud_color(f, *m, mi, hits[i].prim, rh.hit.u[i], rh.hit.v[i], h.pix[i], back)
-                                   : flat_vertex_color(f, *m, mi, hits[i].prim, back);
+        if (gouraud) {
+            // The vertex colours and weights gathered into arrays, then
+            // mixed in one loop over the lanes (SIMD); lanes without a hit
+            // mix zeros.
+            float c[3][3][W], b[3][W];
+            int hit[W];
+            for (int i = 0; i < W; ++i) {
+                hit[i] = hits[i].mesh != nullptr;
+                // A lane without a hit reads triangle 0: finite numbers, no branch.
+                const uvec3 tri = m->triangles[hit[i] ? hits[i].prim : 0u];
+                for (int k = 0; k < 3; ++k) {
+                    const Color& ck = colors[tri[k]];
+                    c[k][0][i] = ck.r;
+                    c[k][1][i] = ck.g;
+                    c[k][2][i] = ck.b;
+                }
+            }
+            if (m->shading.interpolation == Interpolation::screen) {
+                for (int i = 0; i < W; ++i) {
+                    const vec3 w = hit[i] ? gouraud_weights(f, *m, m->triangles[hits[i].prim], rh.hit.u[i],
+                                                            rh.hit.v[i], h.pix[i])
+                                          : vec3(0.f);
+                    for (int k = 0; k < 3; ++k) b[k][i] = w[k];
+                }
+            } else {
+                for (int i = 0; i < W; ++i) {
+                    const vec3 w = barycentrics(hit[i] ? rh.hit.u[i] : 0.f, hit[i] ? rh.hit.v[i] : 0.f);
+                    for (int k = 0; k < 3; ++k) b[k][i] = w[k];
+                }
+            }
+            float out[3][W];
+            for (int i = 0; i < W; ++i) {
+                const Color x = gouraud_mix({c[0][0][i], c[0][1][i], c[0][2][i]}, {c[1][0][i], c[1][1][i], c[1][2][i]},
+                                            {c[2][0][i], c[2][1][i], c[2][2][i]}, {b[0][i], b[1][i], b[2][i]});
+                out[0][i] = x.r;
+                out[1][i] = x.g;
+                out[2][i] = x.b;
+            }
+            for (int i = 0; i < W; ++i)
+                if (hits[i].mesh) res[i].color = to_channels(Color(out[0][i], out[1][i], out[2][i]));
+        } else {
+            for (int i = 0; i < W; ++i)
+                if (hits[i].mesh) res[i].color = to_channels(colors[provoking_vertex(*m, m->triangles[hits[i].prim])]);
         }
-    }
-    // The lanes without a hit: the background, or nothing.
-    const Channels<3> background = to_channels(f.scene->image.background);
-    for (int i = 0; i < W; ++i) {
-        res[i].hit = hits[i].mesh != nullptr;
-        if (res[i].hit) continue;
-        res[i].color = h.valid[i] && h.rh->hit.geomID[i] == invalid_id ? background : Channels<3>(0.f);
     }
     return true;
 }
