@@ -153,20 +153,23 @@ bool shade_vertex_packet(const ShadeFrame& f, const PacketHits& h, const MeshHit
         // The packet's vertices lit first, together; a lane on the
         // triangle of the lane before adds none.
         const bool gouraud = sh.algorithm == ShadingAlgorithm::gouraud;
-        unsigned v[3 * W];
+        unsigned v[3 * W], provoking[W];
         int nv = 0;
-        unsigned last = invalid_id;
+        unsigned last = invalid_id, last_provoking = 0;
         for (int i = 0; i < W; ++i) {
-            if (!hits[i].mesh || hits[i].prim == last) continue;
-            last = hits[i].prim;
-            const uvec3 tri = m->triangles[last];
-            if (gouraud) {
-                v[nv++] = tri.x;
-                v[nv++] = tri.y;
-                v[nv++] = tri.z;
-            } else {
-                v[nv++] = provoking_vertex(*m, tri);
+            if (!hits[i].mesh) continue;
+            if (hits[i].prim != last) {
+                last = hits[i].prim;
+                const uvec3 tri = m->triangles[last];
+                if (gouraud) {
+                    v[nv++] = tri.x;
+                    v[nv++] = tri.y;
+                    v[nv++] = tri.z;
+                } else {
+                    v[nv++] = last_provoking = provoking_vertex(*m, tri);
+                }
             }
+            provoking[i] = last_provoking;
         }
         const int mi = int(m - f.scene->meshes.data());
         f.vertex_cache->light_vertices(mi, v, nv, back != 0);
@@ -214,7 +217,7 @@ bool shade_vertex_packet(const ShadeFrame& f, const PacketHits& h, const MeshHit
                 if (hits[i].mesh) res[i].color = to_channels(Color(out[0][i], out[1][i], out[2][i]));
         } else {
             for (int i = 0; i < W; ++i)
-                if (hits[i].mesh) res[i].color = to_channels(colors[provoking_vertex(*m, m->triangles[hits[i].prim])]);
+                if (hits[i].mesh) res[i].color = to_channels(colors[provoking[i]]);
         }
     }
     return true;
