@@ -72,7 +72,8 @@ void texture_lane(const ShadeFrame& f, const Mesh& m, unsigned prim, const Mater
 // on one mesh and side together, then each lane reads them; a lane with
 // textured[i] is modulated by texel[i].
 void shade_vertex_lanes(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, const ShadeLanes& lanes,
-                        const int* lane, int n, const Color* texel, const bool* textured, ShadedSample* res,
+                        const int* lane, int n, const float (*texel)[packet_width], const bool* textured,
+                        ShadedSample* res,
                         Channels<3>* shares) {
     const Mesh* const meshes = f.scene->meshes.data();
     VertexCache& vc = *f.vertex_cache;
@@ -113,7 +114,8 @@ void shade_vertex_lanes(const ShadeFrame& f, const PacketHits& h, const MeshHit*
             res[i].color = gouraud ? gouraud_color(f, m, mi, prim, rh.hit.u[i], rh.hit.v[i], h.pix[i], back)
                                    : flat_vertex_color(f, m, mi, prim, back);
         } else {
-            const Color* t = textured[i] ? &texel[i] : nullptr;
+            const Color texel_i(texel[0][i], texel[1][i], texel[2][i]);
+            const Color* t = textured[i] ? &texel_i : nullptr;
             if (gouraud)
                 shade_gouraud(f, m, mi, prim, rh.hit.u[i], rh.hit.v[i], h.pix[i], back, res[i], shares, i, t);
             else
@@ -244,7 +246,7 @@ void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeL
     int vertex_lane[W];
     int vertex_lanes = 0;
     bool textured[W];
-    Color texel[W];
+    float texel[3][W];  // by channel (a Color array would be zeroed per packet)
 
     // Each lane to its algorithm; those that read the vertex cache or show
     // an emitter are done here, lane by lane.
@@ -275,20 +277,21 @@ void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeL
             const Mesh& m = *hits[i].mesh;
             const int mi = int(&m - scene.meshes.data());
             material = &scene.materials[side_material(m.material, m.back_material, m.two_sided, lanes.back[i] != 0)];
+            if (f.aovs) res[i].object = float(m.object);
+            const Shading& sh = m.shading;
             // What the lighting model reads of a lane lit per pixel (Phong,
-            // flat at the centroid); the other lanes do without.
-            const auto lit_per_pixel = [&] {
+            // flat at the centroid); the other lanes do without. One call
+            // site: it stays inlined.
+            if (m.emitter < 0 && (sh.algorithm == ShadingAlgorithm::phong ||
+                                  (sh.algorithm == ShadingAlgorithm::flat && sh.flat_at == FlatAt::centroid))) {
                 set_lane_material(lanes, i, *material, specular);
                 lanes.pixel[i] = h.pixel[i];
                 lanes.sample[i] = h.sample[i];
-            };
-            if (f.aovs) res[i].object = float(m.object);
-            const Shading& sh = m.shading;
+            }
             if (m.emitter >= 0) {
                 shade_emitter(f, m, lanes.back[i] != 0, lanes, res[i], shares, i);
                 material = nullptr;  // an emitter has no albedo
             } else if (sh.algorithm == ShadingAlgorithm::phong) {
-                lit_per_pixel();
                 lanes.active[i] = 1;
                 // Textures are RGB only (the loader refuses them in spectral mode).
                 if constexpr (N == 3)
@@ -303,7 +306,6 @@ void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeL
                     res[i].color = light_vertices(f, mi, v, w, 3, lanes.back[i] != 0, wavelengths, i, shares,
                                                   f.light_shares, counts);
                 } else if (sh.flat_at == FlatAt::centroid) {
-                    lit_per_pixel();
                     centroid[i] = any_centroid = true;
                 } else {
                     const unsigned v = provoking_vertex(m, tri);
@@ -315,14 +317,15 @@ void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeL
                 // Lit below, in a copy of the lanes, after the AOVs took the
                 // hit's own geometry; a texel scales rd as under Phong, at
                 // the hit's own point.
-                lit_per_pixel();
                 centroid[i] = any_centroid = true;
                 if (f.textures) texture_lane(f, m, hits[i].prim, *material, rh, i, lanes, albedo);
             } else {
                 // The vertex colours from the cache, below; a texel
                 // modulates them per pixel (GL_MODULATE).
                 textured[i] = f.textures && texel_lane(f, m, hits[i].prim, *material, rh, i, lanes, albedo);
-                texel[i] = albedo;
+                texel[0][i] = albedo.r;
+                texel[1][i] = albedo.g;
+                texel[2][i] = albedo.b;
                 vertex_lane[vertex_lanes++] = i;
             }
         }
