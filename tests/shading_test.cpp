@@ -3,7 +3,9 @@
 // colour, Phong with face normals is flat, unnormalised Phong is darker, Phong
 // converges to the exact sphere, and Gouraud lights each vertex once. Also the
 // crease angle of averaged normals.
+#include "render/plan.h"
 #include "scene/normals.h"
+#include "shading/vertex_cache.h"
 #include "test_util.h"
 
 #include <tbb/global_control.h>
@@ -501,6 +503,57 @@ TEST(Gouraud, LightsEachNeededVertexOncePerFrame) {
         "lights": [{"type": "point", "position": [1, 2, 3]}]})"),
                  &stats);
     EXPECT_EQ(stats.vertex_evaluations, 0u);
+}
+
+// The cache lights up to a packet's width of vertices in one evaluation of
+// the model; each lane must give what that vertex gives lit alone, or the
+// image would depend on which pixels asked for which vertices first.
+TEST(Gouraud, VerticesLitTogetherEqualVerticesLitAlone) {
+    const Scene scene = scene_from_json(R"({"image": {"width": 32, "height": 32}, "shading": "gouraud",
+        "camera": {"eye": [0, 0, 4], "target": [0, 0, 0]},
+        "materials": {"m": {"diffuse": [0.7, 0.5, 0.3], "specular": 0.6, "shininess": 30}},
+        "objects": [{"shape": "sphere", "segments": [12, 6], "material": "m"}],
+        "lights": [{"type": "ambient", "intensity": 0.1},
+                   {"type": "point", "position": [1, 2, 3], "intensity": 10},
+                   {"type": "directional", "direction": [-1, -0.5, -1], "intensity": 0.5}]})");
+    const Plan plan = make_plan(scene);
+    LightingContext ctx;
+    ctx.lights = scene.lights;
+    ctx.ambient = plan.ambient;
+    ctx.specular = plan.specular;
+    const CameraFrame camera = make_camera_frame(scene.camera, scene.image.width, scene.image.height);
+    const VertexCacheOptions options{true, false, true};
+    VertexCache alone(scene, ctx, camera, options), together(scene, ctx, camera, options);
+    const unsigned n = unsigned(scene.meshes[0].positions.size());
+    ASSERT_GT(n, 2u * packet_width);
+    // Together: every vertex in one call, in an order that puts each in
+    // another lane than its index would, with repeats.
+    std::vector<unsigned> order;
+    for (unsigned k = 0; k < n; ++k) order.push_back((k * 7 + 3) % n);
+    order.push_back(order[5]);
+    together.light_vertices(0, order.data(), int(order.size()), false);
+    EXPECT_EQ(together.evaluations(), n);
+    const Color* batch = together.colors(0, false);
+    for (int side = 0; side < 2; ++side)
+        for (unsigned v = 0; v < n; ++v) {
+            if (side == 1) together.light_vertices(0, &v, 1, true);
+            const Color& one = alone.color(0, v, side == 1);
+            const Color& many = side == 0 ? batch[v] : together.colors(0, true)[v];
+            EXPECT_EQ(one.r, many.r) << v;
+            EXPECT_EQ(one.g, many.g) << v;
+            EXPECT_EQ(one.b, many.b) << v;
+            for (std::size_t j = 0; j < scene.lights.size(); ++j) {
+                const Color a = alone.share(0, v, side == 1, j), b = together.share(0, v, side == 1, j);
+                EXPECT_EQ(a.r, b.r) << v << " light " << j;
+                EXPECT_EQ(a.g, b.g) << v << " light " << j;
+                EXPECT_EQ(a.b, b.b) << v << " light " << j;
+            }
+        }
+    // Some vertices face the point light with a highlight: real values.
+    float brightest = 0;
+    for (unsigned v = 0; v < n; ++v) brightest = std::max(brightest, batch[v].r);
+    EXPECT_GT(brightest, 0.5f);
+    EXPECT_EQ(together.evaluations(), 2u * n);
 }
 
 }  // namespace
