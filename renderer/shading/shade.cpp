@@ -70,11 +70,10 @@ void texture_lane(const ShadeFrame& f, const Mesh& m, unsigned prim, const Mater
 // The lanes lane[0 … n) take their colours from the vertex cache (flat at
 // a vertex, Gouraud): first their vertices are lit, those of a run of lanes
 // on one mesh and side together, then each lane reads them; a lane with
-// textured[i] is modulated by texel[i].
+// textured[i] is modulated by its texel (texel[0 … 3)[i], by channel).
 void shade_vertex_lanes(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, const ShadeLanes& lanes,
                         const int* lane, int n, const float (*texel)[packet_width], const bool* textured,
-                        ShadedSample* res,
-                        Channels<3>* shares) {
+                        ShadedSample* res, Channels<3>* shares) {
     const Mesh* const meshes = f.scene->meshes.data();
     VertexCache& vc = *f.vertex_cache;
     unsigned v[3 * packet_width];
@@ -127,7 +126,8 @@ void shade_vertex_lanes(const ShadeFrame& f, const PacketHits& h, const MeshHit*
 // A packet whose every hit takes a vertex colour, on one mesh and side,
 // without textures, AOVs or light shares (as a frame of flat or Gouraud
 // shading mostly has): its lanes in plain loops, without the dispatch lane
-// by lane. Returns false, having done nothing, for any other packet.
+// by lane. Returns false for any other packet, whose every lane the
+// dispatch then writes anew.
 bool shade_vertex_packet(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, const ShadeLanes& lanes,
                          ShadedSample* res) {
     constexpr int W = packet_width;

@@ -2,10 +2,11 @@
 // Per-vertex lighting for flat and Gouraud shading: the lighting model at a
 // vertex (vertex position, vertex normal, view vector from that vertex),
 // evaluated once per vertex and side per frame, and only for the vertices the
-// image needs: the first pixel that needs a vertex lights it, every other
-// pixel reads the cache. Render threads fill the cache in parallel; the value
-// depends on the vertex alone, so the image does not depend on which thread
-// computed it.
+// image needs: the first packet of pixels that needs a vertex lights it, with
+// the packet's other unlit vertices in one evaluation of the model; every
+// other pixel reads the cache. Render threads fill the cache in parallel; the
+// value depends on the vertex alone, not on its lane, packet or thread, so
+// the image does not depend on which computed it.
 #include "lighting/direct_lighting.h"
 #include "scene/camera.h"
 
