@@ -40,6 +40,7 @@ add_library(glanz_core STATIC
   scene/mesh_import.cpp
   scene/mesh_weld.cpp
   scene/normals.cpp
+  scene/obj_reader.cpp
   scene/overrides.cpp
   scene/ply_reader.cpp
   scene/prepare.cpp

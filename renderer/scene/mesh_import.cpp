@@ -4,6 +4,7 @@
 #include "scene/gltf_check.h"
 #include "scene/gltf_import.h"
 #include "scene/isolated_import.h"
+#include "scene/obj_reader.h"
 #include "scene/ply_reader.h"
 
 #include <assimp/Importer.hpp>
@@ -355,6 +356,10 @@ std::atomic<std::size_t> imports_started{0};
 
 std::size_t mesh_imports_started() { return imports_started.load(); }
 
+ImportedFile import_with_assimp(const std::filesystem::path& file, const std::string& where) {
+    return import_in_process(file, where);
+}
+
 // 10 s and 2 s per MiB: Assimp read OBJ, binary PLY and STL files of 13 to
 // 36 MB at 3.4 to 8 MiB/s on a loaded machine, so a file gets about seven
 // times what it needs; the peak sizes were 5.7 to 7 times the file, so the
@@ -376,6 +381,12 @@ ImportedFile import_mesh_file(const std::filesystem::path& file, const std::stri
     // runs here, without the helper (scene/ply_reader.h).
     if (reader == MeshReader::assimp)
         if (std::optional<ImportedFile> f = read_ply(file, where)) return std::move(*f);
+    // So is the OBJ reader, for the files it reads as Assimp does; Assimp
+    // picks its OBJ reader by the extension, in any case.
+    std::string ext = file.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
+    if (reader == MeshReader::assimp && ext == ".obj")
+        if (std::optional<ImportedFile> f = read_obj(file, where)) return std::move(*f);
     auto in_process = [&] { return reader == MeshReader::gltf ? import_gltf_in_process(file, where) : import_in_process(file, where); };
     if (!params.isolated) return in_process();
     const double timeout = params.timeout > 0 ? params.timeout : import_time_limit(std::filesystem::file_size(file, ec));

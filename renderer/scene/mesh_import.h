@@ -82,6 +82,10 @@ private:
 ImportedFile import_mesh_file(const std::filesystem::path& file, const std::string& where,
                               const MeshImportParams& params = {}, MeshReader reader = MeshReader::assimp);
 
+// The file through Assimp in this process, past glanz's own PLY and OBJ
+// readers: what those readers must give, for comparisons.
+ImportedFile import_with_assimp(const std::filesystem::path& file, const std::string& where);
+
 // Merges vertices with bit-identical position, normal and texture
 // coordinates and drops those no triangle uses, so that averaged normals see
 // the faces around a vertex.
