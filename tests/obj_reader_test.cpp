@@ -169,6 +169,12 @@ const Case hand_written[] = {
      "o first\nusemtl a\nf 1 2 3\no second\nusemtl b\nf 2 4 3\no first\nf 1 2 4\n"
      "g g1\nusemtl a\nf 1//1 2//1 3//1\ng g2\nf 3 2 1\ng g1\nusemtl b\nf 4 3 2\ns 1\nf 1 3 4\ns off\n",
      nullptr},
+    {"layouts of one material: Assimp's order (normals before uvs), not the file's",
+     "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvn 0 0 1\n"
+     "g uvs\nf 1/1 2/2 3/3\ng normals\nf 1//1 2//1 3//1\ng both\nf 3/3/1 2/2/1 1/1/1\ng none\nf 3 2 1\n",
+     nullptr},
+    {"a library after the object: its new materials go to the mesh being built",
+     "o a\nmtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "newmtl first\nKd 0.1 0.1 0.1\nnewmtl second\nKd 0.2 0.2 0.2\n"},
     {"usemtl before any object", "usemtl a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nusemtl b\nf 3 2 1\n", nullptr},
     {"spaces, tabs, CRLF and no final line end", "v\t0 0  0\r\nv 1 0 0\r\n\r\nv 0 1 0\r\n# c\r\nf 1  2\t3", nullptr},
 };
