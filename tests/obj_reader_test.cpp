@@ -175,6 +175,9 @@ const Case hand_written[] = {
      nullptr},
     {"a library after the object: its new materials go to the mesh being built",
      "o a\nmtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "newmtl first\nKd 0.1 0.1 0.1\nnewmtl second\nKd 0.2 0.2 0.2\n"},
+    {"a revisited object takes its new meshes before later objects",
+     "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\no A\nusemtl m\nf 1 2 3\no C\nf 2 4 3\nusemtl n\nf 1 2 4\no A\nusemtl m\nf 1 3 4\n",
+     nullptr},
     {"usemtl before any object", "usemtl a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nusemtl b\nf 3 2 1\n", nullptr},
     {"spaces, tabs, CRLF and no final line end", "v\t0 0  0\r\nv 1 0 0\r\n\r\nv 0 1 0\r\n# c\r\nf 1  2\t3", nullptr},
 };
