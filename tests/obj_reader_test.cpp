@@ -259,6 +259,9 @@ TEST(ObjReader, LeavesWhatItDoesNotReadToAssimp) {
         "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1/1 2/1 3/1\n",          // v/vt read as v//vn
         "v 0 0 0\nv 1 0 0\nv 0 1 0\n",                                   // no faces
         "\xef\xbb\xbfv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",              // a byte order mark
+        "v 0 0 0\nv nan 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 1 3 4\n",     // NaN: Assimp's path drops the triangle
+        "v 0 0 0\nv 1 -Inf 0\nv 0 1 0\nf 1 2 3\n",                     // Inf
+        "v 0 0 0\nv 1 0 1e39\nv 0 1 0\nf 1 2 3\n",                     // past the float range
         "v 0 0 0\nv 1 0 0\n v 0 1 0\nv 0 1 0\nf 1 2 3\n",              // Assimp skips an indented line
     };
     TempDir dir;
@@ -290,9 +293,8 @@ TEST(ObjReader, BadFilesExit2NamingFileAndLine) {
         {tri + "f 1 2 3x\n", "line 4", "\"3x\" is not a vertex index"},
         {tri + "f 1 2 3/\n", "line 4", "ends in a slash"},
         {tri + "f 1 2 3/1/1/1\n", "line 4", "more than three indices"},
-        {"v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "line 2", "\"nan\" is not a finite number"},
-        {"v 0 0 0\nv 1 inf 0\nv 0 1 0\nf 1 2 3\n", "line 2", "\"inf\" is not a finite number"},
-        {"v 0 0 0\nv 1 0 1e39\nv 0 1 0\nf 1 2 3\n", "line 2", "\"1e39\" is not a finite number"},
+        {"v 0 0 0\nv 1 x 0\nv 0 1 0\nf 1 2 3\n", "line 2", "\"x\" is not a finite number"},
+        {"v 0 0 0\nv 1 0 -.e5\nv 0 1 0\nf 1 2 3\n", "line 2", "\"-.e5\" is not a finite number"},
         {"v 0 0 0\nv 1 0 0\nv 0 1", "line 3", "3 coordinates"},  // truncated
         {tri + "vn 0 0\nf 1 2 3\n", "line 4", "3 coordinates"},
         {tri + "vt 0.5 0 0 1\nf 1 2 3\n", "line 4", "2 or 3 coordinates"},

@@ -64,8 +64,7 @@ std::optional<float> number_prefix(std::string_view w, std::size_t& used) {
     }
     if (negative) f = -f;
     used = i;
-    if (!std::isfinite(f)) return std::nullopt;
-    return f;
+    return f;  // Inf past the float range
 }
 
 }  // namespace
@@ -73,7 +72,7 @@ std::optional<float> number_prefix(std::string_view w, std::size_t& used) {
 std::optional<float> obj_number(std::string_view w) {
     std::size_t used = 0;
     const std::optional<float> f = number_prefix(w, used);
-    if (used != w.size()) return std::nullopt;
+    if (!f || used != w.size() || !std::isfinite(*f)) return std::nullopt;
     return f;
 }
 
@@ -204,13 +203,17 @@ struct Reader {
 
     float number(std::string_view w) const { return checked_number(w, [&](const std::string& what) { fail(what); }); }
 
-    // A number; a number followed by more characters ("3.1+e2") is read by
-    // Assimp as far as it goes: such files stay with it.
+    // A number. A number followed by more characters ("3.1+e2") is read by
+    // Assimp as far as it goes; NaN, Inf and numbers past the float range
+    // are read by Assimp as such, and glanz drops the triangles they touch
+    // (docs/robustness.md): such files stay with Assimp.
     template <class Fail>
     static float checked_number(std::string_view w, const Fail& fail) {
         std::size_t used = 0;
+        const std::string_view unsigned_word = w.substr(!w.empty() && (w[0] == '-' || w[0] == '+'));
+        if (!unsigned_word.empty() && std::strchr("nNiI", unsigned_word[0])) throw LeaveToAssimp{};
         const std::optional<float> f = number_prefix(w, used);
-        if (f && used != w.size()) throw LeaveToAssimp{};
+        if (f && (used != w.size() || !std::isfinite(*f))) throw LeaveToAssimp{};
         if (!f) fail("\"" + std::string(w.substr(0, 40)) + "\" is not a finite number");
         return *f;
     }
@@ -340,7 +343,8 @@ struct Reader {
         if (digits.size() > 1 && digits[0] == '0') throw LeaveToAssimp{};
         std::int64_t i = 0;
         for (char c : digits) i = i * 10 + (c - '0');
-        if (i == 0) fail(std::string(names[kind]) + " index 0 (OBJ counts from 1)");
+        // Assimp's words for it, which the messages of broken files have had.
+        if (i == 0) fail(std::string(names[kind]) + " index 0: OBJ: Invalid face index. (OBJ counts from 1)");
         const std::int64_t resolved = negative ? std::int64_t(count) - i : i - 1;
         if (resolved < 0)
             fail(std::string(names[kind]) + " index -" + std::to_string(i) + " reaches before the first of the " +
@@ -396,12 +400,12 @@ struct Reader {
         }
     }
 
-    void statement(std::string_view text, std::vector<std::string_view>& w) {
+    void statement(std::string_view text, bool hash, std::vector<std::string_view>& w) {
         if (split(text, w) == 0 || w[0][0] == '#') return;
         if (text[0] == ' ' || text[0] == '\t') throw LeaveToAssimp{};  // Assimp skips indented lines
         const std::string_view key = w[0];
         // A comment after a statement, a continued line: Assimp's reading of them decides.
-        if (text.find('#') != std::string_view::npos || text.back() == '\\') throw LeaveToAssimp{};
+        if (hash || text.back() == '\\') throw LeaveToAssimp{};
         if (key == "v" || key == "vn") {
             if (key == "v" && (w.size() == 5 || w.size() == 7)) throw LeaveToAssimp{};  // w, vertex colours
             if (w.size() != 4) fail("expected 3 coordinates after " + std::string(key));
@@ -445,11 +449,15 @@ struct Reader {
                 ((unsigned char)text[0] == 0xef || (unsigned char)text[0] == 0xfe || (unsigned char)text[0] == 0xff))
                 throw LeaveToAssimp{};
             if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
+            bool hash = false;
             for (const char c : text) {
-                if (c == '\r') throw LeaveToAssimp{};  // old Mac line ends
-                if ((unsigned char)c < 0x20 && c != '\t') fail("a control character (is it a text file?)");
+                hash = hash || c == '#';
+                if ((unsigned char)c < 0x20 && c != '\t') {
+                    if (c == '\r') throw LeaveToAssimp{};  // old Mac line ends
+                    fail("a control character (is it a text file?)");
+                }
             }
-            statement(text, w);
+            statement(text, hash, w);
         }
         static const char* const what[] = {"vertex", "texture coordinate", "normal"};
         const std::size_t counts[] = {positions.size(), uvs.size(), normals.size()};
@@ -505,6 +513,10 @@ struct Reader {
                 im.material_slot = int(slot);
                 Mesh& m = im.mesh;
                 m.triangles.reserve(count);
+                const std::size_t most = std::min(corners.size(), 3 * count);
+                m.positions.reserve(most);
+                if (with_n) m.normals.reserve(most);
+                if (with_uv) m.uvs.reserve(most);
                 for (ObjMesh* om : order) {
                     if (!belongs(om)) continue;
                     for (uvec3 t : om->triangles) {

@@ -25,10 +25,11 @@ namespace glanz {
 // Assimp: one with statements it does not read (points, lines, curves,
 // vertex colours, homogeneous coordinates, line continuations), faces that
 // mix corners with and without normals or texture coordinates in one mesh,
-// a missing or unusual MTL file, a UTF-16 or BOM-marked file.
+// a missing or unusual MTL file, a UTF-16 or BOM-marked file, NaN, Inf or
+// numbers past the float range (whose triangles the Assimp path drops).
 // Throws InputError (prefixed by `where`, naming the file and line) for an
-// index out of range, a number that is not one (or NaN, Inf, out of the
-// float range), a line longer than 64 KiB, control characters.
+// index out of range, a word that is not a number, a line longer than
+// 64 KiB, control characters.
 std::optional<ImportedFile> read_obj(const std::filesystem::path& file, const std::string& where);
 
 // A decimal number as Assimp's OBJ and MTL readers compute it (fast_atof:
