@@ -3,7 +3,7 @@
 // v/vt/vn, negative indices counting back), objects `o`, groups `g`,
 // smoothing groups `s` (ignored, as Assimp ignores them) and materials
 // (`mtllib`, `usemtl`; in the MTL file `newmtl`, Ka, Kd, Ks, Ns, map_Kd, and
-// d, Tr, Ni, illum, Ke, which glanz does not use). The result is the one
+// d, Tr, Tf, Ni, Km, illum, Ke, which glanz does not use). The result is the one
 // the Assimp path gives for the same file (import_mesh_file): the same
 // meshes in the same order (one per material and vertex layout, as
 // Assimp's PreTransformVertices joins them), the same numbers to the bit
