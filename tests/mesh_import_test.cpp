@@ -124,10 +124,11 @@ TEST(IsolatedImport, TheHelperIsFoundAndRunsAfterARender) {
     ASSERT_FALSE(import_helper_path().empty());
     EXPECT_EQ(fs::path(import_helper_path()).filename(), "glanz-import");
     TempDir dir;
-    write_text(dir / "tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    // OFF, which Assimp reads in the helper (OBJ and PLY are glanz's own).
+    write_text(dir / "tri.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
     const std::string scene = R"({"camera": {"eye": [0, 0, 3], "target": [0, 0, 0], "fovy": 40},
         "image": {"width": 64, "height": 64},
-        "objects": [{"shape": "mesh", "file": "tri.obj"}],
+        "objects": [{"shape": "mesh", "file": "tri.off"}],
         "lights": [{"type": "point", "position": [0, 0, 2], "intensity": 1}]})";
     for (int round = 0; round < 20; ++round) {
         const Scene s = scene_from_json(scene, {}, dir.path());
@@ -135,8 +136,8 @@ TEST(IsolatedImport, TheHelperIsFoundAndRunsAfterARender) {
         ASSERT_EQ(s.meshes[0].triangles.size(), 1u);
         render_scene(s);
     }
-    expect_identical(import_mesh_file(dir / "tri.obj", where, {.isolated = false}),
-                     import_mesh_file(dir / "tri.obj", where, {.isolated = true}));
+    expect_identical(import_mesh_file(dir / "tri.off", where, {.isolated = false}),
+                     import_mesh_file(dir / "tri.off", where, {.isolated = true}));
 }
 
 // Inputs on which Assimp itself overruns its heap. Each is a fuzz input:
@@ -261,7 +262,8 @@ TEST(GltfCheck, AnAccessorRunningPastItsBufferViewIsAnInputError) {
 // Files that are not glTF 2.0 are left to Assimp; valid glTF passes.
 TEST(GltfCheck, LeavesOtherFormatsAndValidFilesAlone) {
     TempDir dir;
-    write_text(dir / "tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    // OFF, which Assimp reads in the helper (OBJ and PLY are glanz's own).
+    write_text(dir / "tri.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
     check_gltf(dir / "tri.obj", where);
     write_text(dir / "v1.gltf", R"({"asset": {"version": "1.0"}, "accessors": {"a": {"count": 99}}})");
     check_gltf(dir / "v1.gltf", where);

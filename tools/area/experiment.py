@@ -53,9 +53,22 @@ from exr_io import to_srgb  # noqa: E402
 from glanz_py import glanz, load, timed  # noqa: E402
 
 AREA_TYPES = {"quad", "disk", "triangle", "mesh"}
-STRATEGIES = ["uniform", "stratified", "solid-angle", "sobol", "analytic"]
+STRATEGIES = ["uniform", "stratified", "solid-angle", "sobol", "analytic", "adaptive", "adaptive-unbiased"]
 COLORS = {"uniform": "tab:red", "stratified": "tab:orange", "solid-angle": "tab:blue", "sobol": "tab:green",
-          "analytic": "tab:purple"}
+          "analytic": "tab:purple", "adaptive": "tab:brown", "adaptive-unbiased": "tab:pink"}
+
+
+def strategy_sets(n, strategy):
+    """The --set overrides of light n for a strategy: `analytic` is the fixed
+    budget (adaptive off), `adaptive` the default analytic light, and
+    `adaptive-unbiased` its unbiased variant."""
+    if strategy == "analytic":
+        return [f"lights.{n}.sampling=analytic", f"lights.{n}.adaptive=false"]
+    if strategy == "adaptive":
+        return [f"lights.{n}.sampling=analytic", f"lights.{n}.adaptive=true"]
+    if strategy == "adaptive-unbiased":
+        return [f"lights.{n}.sampling=analytic", f'lights.{n}.adaptive="unbiased"']
+    return [f"lights.{n}.sampling={strategy}"]  # adaptive applies to analytic only
 REPEATS = 3
 
 
@@ -111,7 +124,7 @@ def sweep(args, base_sets, ref, ref_unshadowed):
     rows, images = [], {}
     for strategy in args.strategies:
         for samples in args.samples:
-            sets = base_sets + [f"lights.{n}.sampling={strategy}", f"lights.{n}.samples={samples}"]
+            sets = base_sets + strategy_sets(n, strategy) + [f"lights.{n}.samples={samples}"]
             for shadows in (True, False):
                 scene = load(args.scene, sets + ([] if shadows else [f"lights.{n}.shadows=false"]))
                 r, t_min, t = timed(scene, REPEATS, threads=args.threads or 0)

@@ -11,7 +11,7 @@ experiment's (tools/area/experiment.py): sobol, 2 × --ref-samples, in two
 halves of seeds 1 and 2, cached in build/area-cache; its own RMSE (from
 the halves) is subtracted from the measured MSE.
 
-    tools/error/calibrate.py --scene ../shared/bench/area_peer.json --light 0 --target 0.01 \\
+    tools/error/calibrate.py --scene scenes/area/area_peer.json --light 0 --target 0.01 \\
         --fixed 64,128,256 --cap 512
 
 times `--target-error` (lights.N.samples = --cap, the upper bound) against
