@@ -11,6 +11,7 @@
 // outcome is deterministic).
 #include "lighting/area_estimators.h"
 
+#include "lighting/emitter_shapes.h"
 #include "lighting/shade_lanes.h"
 #include "test_util.h"
 
@@ -204,4 +205,22 @@ TEST(AreaAdaptive, ScenesChooseItForAnalyticLightsOnly) {
     EXPECT_NE(bad_value.find("lights[0].adaptive"), std::string::npos) << bad_value;
     EXPECT_NE(bad_value.find("must be true, false or \"unbiased\""), std::string::npos) << bad_value;
     EXPECT_NE(error_of(R"(, "pilot": 0)").find("lights[0].pilot"), std::string::npos);
+}
+
+TEST(AreaAdaptive, AreaMapIsChosenByTheSpreadOfCosOverDistanceSquared) {
+    // Under the centre of a unit square at height h: d_near = h, d_far =
+    // sqrt(h² + 1/2), so the spread (d_far/d_near)³ is 3 at
+    // h² = 1 / (2 (3^(2/3) − 1)).
+    const QuadEmitter square{{-0.5, -0.5, 0.0}, {1, 0, 0}, {0, 1, 0}};
+    const double h = std::sqrt(1.0 / (2.0 * (std::cbrt(9.0) - 1.0)));
+    EXPECT_TRUE(nearly_uniform_by_area(square, {0, 0, -h * 1.001}, 3.0));
+    EXPECT_FALSE(nearly_uniform_by_area(square, {0, 0, -h * 0.999}, 3.0));
+    // Off to the side, the nearest point is on the edge: p = (2, 0, −1)
+    // has d_near = sqrt(1.5² + 1), d_far = sqrt(2.5² + 0.5² + 1).
+    const double spread = std::pow((2.5 * 2.5 + 0.25 + 1) / (1.5 * 1.5 + 1), 1.5);
+    EXPECT_TRUE(nearly_uniform_by_area(square, {2, 0, -1}, spread * 1.001));
+    EXPECT_FALSE(nearly_uniform_by_area(square, {2, 0, -1}, spread * 0.999));
+    // A sheared parallelogram keeps its map, and so does a point on the light.
+    EXPECT_FALSE(nearly_uniform_by_area(QuadEmitter{{0, 0, 0}, {1, 0, 0}, {0.5, 1, 0}}, {0, 0, -10}, 3.0));
+    EXPECT_FALSE(nearly_uniform_by_area(square, {0.1, 0.2, 0.0}, 3.0));
 }
