@@ -211,14 +211,17 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
     };
 
     // Adaptive (analytic with shadows): after the pilot's samples a lane
-    // whose samples agree has its ratio, 1 or 0, and the exact terms
-    // (every one but Blinn-Phong's sampled highlight) are final. A shadow
-    // that begins to cover the light, or begins to uncover it, does so at
-    // its outline, where the pilot's points, spread over the area, are
-    // sparse: as many probe rays to points evenly spaced along the outline
-    // (from a random start) must agree too. They decide only.
+    // whose samples agree has its ratio, 1 or 0, and the exact terms are
+    // final; a lane whose highlight is sampled (Blinn-Phong) is not, and
+    // takes all N. A shadow that begins to cover the light, or begins to
+    // uncover it, does so at its outline, where the pilot's points, spread
+    // over the area, are sparse: area_probes rays to points evenly spaced
+    // along the outline (from a random start) must agree too. They decide
+    // only.
     const bool adaptive = analytic && shadows && light.adaptive != AreaAdaptive::off && light.pilot < count;
     const int pilot = adaptive ? light.pilot : count;
+    bool decides[W];
+    for (int i = 0; i < W; ++i) decides[i] = adaptive && sampled[i] && !(f[i].specular && !phong_exact[i]);
     take_all(0, pilot, sampled);
     const Outline outline = adaptive ? make_outline(shape) : Outline{};
     auto probe = [&](int j, int i) {
@@ -239,14 +242,14 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
     if (outline.size > 0)
         for (int j = 0; j < area_probes; ++j)
             for (int i = 0; i < W; ++i)
-                if (sampled[i]) probe(j, i);
+                if (decides[i]) probe(j, i);
     bool going[W], reweighted[W] = {};
     Sums at_pilot[W];
     if (adaptive) {
         batch.flush();
         for (int i = 0; i < W; ++i) {
             going[i] = sampled[i];
-            if (!sampled[i] || !agree(sums[i]) || (f[i].specular && !phong_exact[i])) continue;
+            if (!decides[i] || !agree(sums[i])) continue;
             const bool on = light.adaptive == AreaAdaptive::unbiased &&
                             to_unit_float(hash_combine(seeds[i], 0x726f756cu)) < roulette;
             going[i] = on;
