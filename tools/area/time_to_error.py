@@ -1,0 +1,149 @@
+#!/usr/bin/python3
+"""Time to a relative RMSE: how long `glanz render … -o out.png` takes, start-up
+and output included, until an area light's image is within a target of the
+truth. For docs/experiments/area.md and docs/performance.md.
+
+    tools/area/time_to_error.py --build after=build --build before=OTHER/build \\
+        --scene scenes/area/area_peer.json:0:0.01 --scene scenes/area/occluder.json:1:0.01
+
+For each scene (FILE:LIGHT:TARGET), build and strategy it renders at spp 1
+(pixel centres) with N = 8, 16, 32, … light samples until the relative RMSE
+(RMSE over all pixels and channels, divided by the reference's mean) is below
+0.8 × TARGET, times each N as the median of 3 wall times of the CLI (PNG
+output, all cores unless --threads), and interpolates the time at TARGET on
+the log-log curve. The image for the error comes from the build's Python
+module (the same image: renders are deterministic). The reference is sobol
+with --ref-samples samples, cached in build/area-cache/ by the scene file's
+and the settings' hash.
+
+A build without the adaptive estimator (older binaries) is told by the
+`adaptive` key being refused: its `analytic` is then the plain one and it
+has no `adaptive`.
+"""
+import argparse
+import hashlib
+import json
+import math
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+STRATEGIES = ["stratified", "sobol", "analytic", "adaptive"]
+
+RENDER = """
+import sys, json, numpy as np
+sys.path.insert(0, sys.argv[1])
+import glanz
+s = glanz.Scene.load(sys.argv[2])
+for k, v in json.loads(sys.argv[3]):
+    s.set(k, v)
+np.save(sys.argv[4], np.asarray(glanz.render(s).image, dtype=np.float64)[..., :3])
+"""
+
+
+def image(build, scene, sets, out, quiet=False):
+    """The build's image of `scene` with `sets` [(key, value)], as float64 RGB."""
+    subprocess.run([sys.executable, "-c", RENDER, str(Path(build) / "python"), str(scene), json.dumps(sets), str(out)],
+                   check=True, stderr=subprocess.DEVNULL if quiet else None)
+    return np.load(out)
+
+
+def wall(build, scene, sets, out_png, threads):
+    cmd = [str(Path(build) / "glanz"), "render", str(scene), "-o", str(out_png), "--quiet"]
+    if threads:
+        cmd += ["--threads", str(threads)]
+    for k, v in sets:
+        cmd += ["--set", f"{k}={json.dumps(v)}"]
+    times = []
+    for _ in range(3):
+        t = time.perf_counter()
+        subprocess.run(cmd, check=True)
+        times.append(time.perf_counter() - t)
+    return statistics.median(times)
+
+
+def knows_adaptive(build, scene, light, tmp):
+    try:
+        image(build, scene, [("image.width", 4), ("image.height", 4), (f"lights.{light}.adaptive", False)], tmp, quiet=True)
+        return True
+    except subprocess.CalledProcessError:
+        return False
+
+
+def strategy_sets(strategy, light, adaptive_known):
+    if strategy == "adaptive":
+        return [(f"lights.{light}.sampling", "analytic")] + ([(f"lights.{light}.adaptive", True)] if adaptive_known else [])
+    sets = [(f"lights.{light}.sampling", strategy)]
+    if strategy == "analytic" and adaptive_known:
+        sets.append((f"lights.{light}.adaptive", False))
+    return sets
+
+
+def time_at(points, target):
+    """Log-log interpolation of the time at which the error reaches target."""
+    if points and points[0][2] <= target:
+        return points[0][1]
+    for (_, t0, e0), (_, t1, e1) in zip(points, points[1:]):
+        if e0 >= target >= e1 and e0 > e1:
+            f = math.log(e0 / target) / math.log(e0 / e1)
+            return math.exp(math.log(t0) + f * math.log(t1 / t0))
+    return None
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", action="append", required=True, help="NAME=DIR, a build directory (glanz, python/)")
+    ap.add_argument("--scene", action="append", required=True, help="FILE:LIGHT:TARGET")
+    ap.add_argument("--strategies", default=",".join(STRATEGIES))
+    ap.add_argument("--max-samples", type=int, default=512)
+    ap.add_argument("--ref-samples", type=int, default=4096)
+    ap.add_argument("--threads", type=int, default=0)
+    args = ap.parse_args()
+    builds = [b.split("=", 1) for b in args.build]
+    reference_build = builds[0][1]
+    cache = ROOT / "build" / "area-cache"
+    cache.mkdir(parents=True, exist_ok=True)
+    tmp = cache / "time_to_error.npy"
+    png = cache / "time_to_error.png"
+
+    for spec in args.scene:
+        file, light, target = spec.rsplit(":", 2)
+        light, target = int(light), float(target)
+        scene = Path(file).resolve()
+        base = [("image.spp", 1)]
+        ref_sets = base + [(f"lights.{light}.sampling", "sobol"), (f"lights.{light}.samples", args.ref_samples)]
+        key = hashlib.sha256((scene.read_text() + json.dumps(ref_sets)).encode()).hexdigest()[:16]
+        ref_file = cache / f"tte-{scene.stem}-{key}.npy"
+        if ref_file.exists():
+            ref = np.load(ref_file)
+        else:
+            ref = image(reference_build, scene, ref_sets, ref_file)
+        mean = float(np.mean(ref))
+        print(f"## {scene.name}, light {light}, relative RMSE {100 * target:g} %", flush=True)
+        print("| build | strategy | time to the target | N: wall time, relative RMSE |\n| --- | --- | --- | --- |")
+        for name, build in builds:
+            adaptive_known = knows_adaptive(build, scene, light, tmp)
+            for strategy in args.strategies.split(","):
+                if strategy == "adaptive" and not adaptive_known:
+                    continue
+                points, n = [], 8
+                while n <= args.max_samples:
+                    sets = base + strategy_sets(strategy, light, adaptive_known) + [(f"lights.{light}.samples", n)]
+                    e = math.sqrt(float(np.mean((image(build, scene, sets, tmp) - ref) ** 2))) / mean
+                    points.append((n, wall(build, scene, sets, png, args.threads), e))
+                    if e < 0.8 * target:
+                        break
+                    n *= 2
+                t = time_at(points, target)
+                curve = ", ".join(f"{n}: {t:.3f} s, {100 * e:.2f} %" for n, t, e in points)
+                print(f"| {name} | {strategy} | {'%.3f s' % t if t else 'not reached'} | {curve} |", flush=True)
+        print()
+
+
+if __name__ == "__main__":
+    main()
