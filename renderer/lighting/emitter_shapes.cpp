@@ -136,6 +136,11 @@ Outline closed_polygon(std::span<const dvec3> v, const dvec3& normal) {
     return o;
 }
 
+// A quad's corners in order around it (counter-clockwise seen from the front).
+std::array<dvec3, 4> corners(const QuadEmitter& q) {
+    return {q.corner, q.corner + q.edge1, q.corner + q.edge1 + q.edge2, q.corner + q.edge2};
+}
+
 }  // namespace
 
 dvec3 Outline::point(double t) const {
@@ -154,15 +159,13 @@ bool nearly_uniform_by_area(const QuadEmitter& q, const dvec3& p, double spread)
                           std::clamp(glm::dot(v, q.edge2) / l2, 0.0, 1.0) * q.edge2;
     const double d_near = glm::length(p - nearest);
     double d_far = 0.0;
-    for (const dvec3& c : {q.corner, q.corner + q.edge1, q.corner + q.edge2, q.corner + q.edge1 + q.edge2})
-        d_far = std::max(d_far, glm::length(p - c));
+    for (const dvec3& c : corners(q)) d_far = std::max(d_far, glm::length(p - c));
     const double r = d_far / d_near;
     return d_near > 0.0 && r * r * r <= spread;
 }
 
 Outline make_outline(const QuadEmitter& q) {
-    const std::array<dvec3, 4> v = {q.corner, q.corner + q.edge1, q.corner + q.edge1 + q.edge2, q.corner + q.edge2};
-    return closed_polygon(v, glm::normalize(glm::cross(q.edge1, q.edge2)));
+    return closed_polygon(corners(q), glm::normalize(glm::cross(q.edge1, q.edge2)));
 }
 
 Outline make_outline(const DiskEmitter& d) {
