@@ -323,6 +323,10 @@ TEST(GlReference, FixedFunctionStatesMatchOpenGL) {
     if (std::string(GL_REFERENCE_EXE).empty())
         SKIP_WITHOUT("OSMesa (libosmesa6-dev)", "gl_reference was not built");
     const char* ortho = R"(, "type": "orthographic", "height": 5)";
+    // GCC 12 warns of every field a designated initializer leaves to its
+    // default member initializer, which is what these rows mean to do.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
     const std::vector<GlState> states = {
         // GL_LIGHT_MODEL_LOCAL_VIEWER GL_FALSE with a perspective camera.
         // Measured: Gouraud 4.6e-6, Phong 5.5e-6.
@@ -381,6 +385,7 @@ TEST(GlReference, FixedFunctionStatesMatchOpenGL) {
         // (docs/conventions.md), glanz and the specification 1.
         {.name = "shininess 0", .shininess = 0, .falloff = "[1, 0, 0]"},
     };
+#pragma GCC diagnostic pop
     TempDir dir;
     write_text(dir / "ground.obj", ground_obj());
     write_text(dir / "backdrop.obj", backdrop_obj());
