@@ -22,6 +22,7 @@ add_library(glanz_core STATIC
   scene/conventions.cpp
   render/compare.cpp
   render/error.cpp
+  render/exr_plugin.cpp
   render/image_output.cpp
   render/merge.cpp
   render/plan.cpp
@@ -87,6 +88,21 @@ set_target_properties(glanz_oiio PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY $
                       LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/oiio/exports.map)
 target_link_options(glanz_oiio PRIVATE -Wl,--no-undefined -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/oiio/exports.map)
 
+# The EXR encoder on OpenEXR (render/exr_file.h), a plugin of its own:
+# linked into glanz, OpenEXR's libraries would cost every start-up. Like
+# glanz_oiio.so it needs no glanz_core (--no-undefined) and exports one
+# symbol. Programs of the build that are not beside it (tests, tools, the
+# Python module) load it from where it was built.
+add_library(glanz_exr MODULE render/exr_file.cpp)
+target_include_directories(glanz_exr PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(glanz_exr PRIVATE OpenEXR::OpenEXR)
+set_target_properties(glanz_exr PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+                      LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/exr_exports.map)
+target_link_options(glanz_exr PRIVATE -Wl,--no-undefined -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/render/exr_exports.map)
+add_dependencies(glanz_core glanz_exr)
+set_source_files_properties(render/exr_plugin.cpp PROPERTIES
+  COMPILE_DEFINITIONS "GLANZ_EXR_PLUGIN=\"$<TARGET_FILE:glanz_exr>\"")
+
 # libdraco (Debian's libdraco-dev) decodes KHR_draco_mesh_compression
 # (scene/gltf_draco.h), found by its header and library.
 find_path(DRACO_INCLUDE_DIR draco/compression/decode.h)
@@ -111,4 +127,4 @@ set_source_files_properties(scene/isolated_import.cpp PROPERTIES
 
 add_executable(glanz cli/main.cpp)
 target_link_libraries(glanz PRIVATE glanz_core)
-add_dependencies(glanz glanz-import glanz_oiio)
+add_dependencies(glanz glanz-import glanz_oiio glanz_exr)

@@ -3,6 +3,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/image_plugin.h"
+#include "render/exr_plugin.h"
 #include "render/png_file.h"
 
 #include <algorithm>
@@ -129,12 +130,14 @@ std::vector<T> quantised(const std::vector<float>& v, int bits) {
     return q;
 }
 
-// Encoded here (PNG: render/png_file.h) or by the image code
-// (core/image_plugin.h), and written here.
+// Encoded here (PNG: render/png_file.h; EXR: render/exr_plugin.h) or by the
+// image code (core/image_plugin.h), and written here.
 void write_encoded(const std::filesystem::path& path, const ImageOut& image) {
     const std::optional<std::uint64_t> budget = encoder_fault_after_bytes();
-    write_file_atomically(path, check_output_path(path) == ImageFormat::png ? encode_png(path, image, budget)
-                                                                            : image_plugin().encode(path, image, budget));
+    const ImageFormat format = check_output_path(path);
+    write_file_atomically(path, format == ImageFormat::png   ? encode_png(path, image, budget)
+                                : format == ImageFormat::exr ? encode_exr(path, image, budget)
+                                                             : image_plugin().encode(path, image, budget));
 }
 
 void write_integer_file(const std::filesystem::path& path, ImageOut image, const std::vector<float>& unit, int bits) {

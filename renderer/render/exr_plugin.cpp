@@ -1,0 +1,58 @@
+#include "render/exr_plugin.h"
+
+#include "core/error.h"
+#include "render/exr_file.h"
+
+#include <dlfcn.h>
+
+#include <mutex>
+
+namespace glanz {
+
+std::filesystem::path exr_plugin_path() {
+    // image_plugin_path() is beside the running executable.
+    const std::filesystem::path beside = image_plugin_path().parent_path() / "glanz_exr.so";
+#ifdef GLANZ_EXR_PLUGIN  // set by renderer/CMakeLists.txt; not in the fuzzers' copy of the library
+    std::error_code ec;
+    if (!std::filesystem::exists(beside, ec)) return GLANZ_EXR_PLUGIN;
+#endif
+    return beside;
+}
+
+namespace {
+
+ExrEncoder load() {
+    const std::string path = exr_plugin_path().string();
+    auto fail = [&](const std::string& why) {
+        return InputError("cannot load glanz's EXR plugin " + path + " (needed to write EXR): " + why);
+    };
+    // As core/image_plugin.cpp loads glanz_oiio.so: nothing of it joins the
+    // global scope, and it stays loaded until exit.
+    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle) {
+        const char* why = ::dlerror();
+        throw fail(why ? why : "unknown error");
+    }
+    using Entry = ExrEncoder (*)();
+    const auto entry = reinterpret_cast<Entry>(::dlsym(handle, "glanz_exr_encoder"));
+    if (!entry) throw fail("it has no glanz_exr_encoder");
+    const ExrEncoder encoder = entry();
+    if (!encoder) throw fail("it returned no encoder");
+    return encoder;
+}
+
+}  // namespace
+
+std::vector<unsigned char> encode_exr(const std::filesystem::path& path, const ImageOut& image,
+                                      std::optional<std::uint64_t> budget) {
+    // A failed load is tried again on the next call (and fails the same way).
+    static std::mutex mutex;
+    static ExrEncoder encoder = nullptr;
+    {
+        const std::lock_guard lock(mutex);
+        if (!encoder) encoder = load();
+    }
+    return encoder(path, image, budget);
+}
+
+}  // namespace glanz
