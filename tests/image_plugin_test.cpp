@@ -1,6 +1,6 @@
 // The image plugin (core/image_plugin.h) as the glanz executable uses it:
 // glanz links no OpenImageIO and does not load it to print its usage, read
-// a scene or write a PNG; a glanz without its plugin still starts, writes
+// a scene or write a PNG or an EXR (nor OpenEXR, but for an EXR); a glanz without its plugin still starts, writes
 // PNGs and fails a TIFF with exit 2 naming the plugin; and an InputError
 // thrown inside the plugin reaches the user as one.
 #include "test_util.h"
@@ -83,6 +83,7 @@ std::string joined(const std::vector<std::string>& v) {
 }
 
 const fs::path plugin_beside_glanz = fs::path(GLANZ_EXE).parent_path() / "glanz_oiio.so";
+const fs::path exr_plugin_beside_glanz = fs::path(GLANZ_EXE).parent_path() / "glanz_exr.so";
 
 }  // namespace
 
@@ -92,9 +93,16 @@ TEST(ImagePlugin, GlanzDoesNotLinkOpenImageIO) {
     EXPECT_TRUE(any_starts_with(glanz, "libc.so")) << joined(glanz);
     EXPECT_TRUE(any_starts_with(glanz, "libstdc++.so")) << joined(glanz);
     EXPECT_FALSE(any_starts_with(glanz, "libOpenImageIO")) << joined(glanz);
+    // Nor OpenEXR, whose libraries would cost every start-up too.
+    EXPECT_FALSE(any_starts_with(glanz, "libOpenEXR")) << joined(glanz);
+    EXPECT_FALSE(any_starts_with(glanz, "libIex")) << joined(glanz);
     // And the plugin is where OpenImageIO went.
     const std::vector<std::string> plugin = needed_libraries(plugin_beside_glanz);
     EXPECT_TRUE(any_starts_with(plugin, "libOpenImageIO.so")) << joined(plugin);
+    // The EXR encoder's plugin (render/exr_file.h) has OpenEXR and no OpenImageIO.
+    const std::vector<std::string> exr = needed_libraries(exr_plugin_beside_glanz);
+    EXPECT_TRUE(any_starts_with(exr, "libOpenEXR-")) << joined(exr);
+    EXPECT_FALSE(any_starts_with(exr, "libOpenImageIO")) << joined(exr);
 }
 
 TEST(ImagePlugin, HelpAndInfoDoNotLoadOpenImageIO) {
@@ -110,6 +118,21 @@ TEST(ImagePlugin, HelpAndInfoDoNotLoadOpenImageIO) {
         expect_contains(r.err, "libembree3");  // what the loader reports is seen
         EXPECT_EQ(r.err.find("OpenImageIO"), std::string::npos) << args;
         EXPECT_EQ(r.err.find("glanz_oiio"), std::string::npos) << args;
+        // Nor OpenEXR: only an EXR needs it.
+        EXPECT_EQ(r.err.find("glanz_exr"), std::string::npos) << args;
+        EXPECT_EQ(r.err.find("libOpenEXR"), std::string::npos) << args;
+    }
+    // EXR is written through OpenEXR in its own plugin (render/exr_file.h),
+    // without OpenImageIO, and the file is there.
+    {
+        const std::string args = "render " + quoted(dir / "scene.json") + " -o " + quoted(dir / "out.exr") + " --quiet";
+        const CliResult r = run_program(GLANZ_EXE, args, "LD_DEBUG=files");
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        expect_contains(r.err, exr_plugin_beside_glanz.string());
+        expect_contains(r.err, "libOpenEXR-");
+        EXPECT_EQ(r.err.find("OpenImageIO"), std::string::npos);
+        EXPECT_EQ(r.err.find("glanz_oiio"), std::string::npos);
+        EXPECT_GT(fs::file_size(dir / "out.exr"), 1000u);
     }
     // A TIFF loads the plugin, and the plugin OpenImageIO.
     const CliResult r =
@@ -190,4 +213,27 @@ TEST(ImagePlugin, InputErrorsFromInsideThePluginExitTwo) {
     EXPECT_EQ(r.exit_code, 2) << r.err;
     expect_contains(r.err, "material wood: cannot read its diffuse texture");
     expect_contains(r.err, "cut.png");
+}
+
+// The EXR plugin is looked for beside glanz (else where it was built): one
+// there that is broken is an InputError naming it, and no file is written.
+TEST(ImagePlugin, BrokenExrPluginBesideGlanzExitsTwo) {
+    const TempDir dir;
+    const fs::path exe = dir / "glanz", plugin = dir / "glanz_exr.so";
+    fs::copy_file(GLANZ_EXE, exe);
+    write_text(dir / "scene.json", scene_text);
+    const std::string render = "render " + quoted(dir / "scene.json") + " -o " + quoted(dir / "out.exr") + " --quiet";
+    write_text(plugin, "not a shared library");
+    CliResult r = run_program(exe, render);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    expect_contains(r.err, "cannot load glanz's EXR plugin " + plugin.string());
+    EXPECT_FALSE(fs::exists(dir / "out.exr"));
+
+    // A real one beside the copy is the one loaded.
+    fs::remove(plugin);
+    fs::copy_file(exr_plugin_beside_glanz, plugin);
+    r = run_program(exe, render, "LD_DEBUG=files");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    expect_contains(r.err, "file=" + plugin.string());
+    EXPECT_TRUE(fs::exists(dir / "out.exr"));
 }

@@ -147,6 +147,13 @@ TEST(AtomicWrite, ExrCutInTheOffsetTableKeepsTheEarlierImage) {
                              size + exr_table_rewrite);
 }
 
+// The same through the encoder's stream, at every byte of an EXR and its
+// offset table's rewrite (render/exr_file.h).
+TEST(AtomicWrite, ExrEncoderCutAtAnyByteKeepsTheEarlierImage) {
+    const std::uint64_t size = full_size(".exr");
+    expect_cuts_fail_cleanly(encoder_fault_after_bytes(), ".exr", 0, size + exr_table_rewrite, size + exr_table_rewrite);
+}
+
 // The same through the encoder's stream, at every byte of a PNG.
 TEST(AtomicWrite, PngEncoderCutAtAnyByteKeepsTheEarlierImage) {
     const std::uint64_t size = full_size(".png");

@@ -13,8 +13,10 @@ std::filesystem::path exr_plugin_path() {
     // image_plugin_path() is beside the running executable.
     const std::filesystem::path beside = image_plugin_path().parent_path() / "glanz_exr.so";
 #ifdef GLANZ_EXR_PLUGIN  // set by renderer/CMakeLists.txt; not in the fuzzers' copy of the library
+    // Where it was built, only when it is not beside and that one is there:
+    // else an error names the place an installed glanz has it.
     std::error_code ec;
-    if (!std::filesystem::exists(beside, ec)) return GLANZ_EXR_PLUGIN;
+    if (!std::filesystem::exists(beside, ec) && std::filesystem::exists(GLANZ_EXR_PLUGIN, ec)) return GLANZ_EXR_PLUGIN;
 #endif
     return beside;
 }
