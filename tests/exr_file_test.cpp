@@ -82,6 +82,7 @@ struct Case {
     const char* what;
     int width, height, x, y, full_width, full_height;
     std::vector<std::string> names;
+    const char* compression = "zip";
 };
 
 }  // namespace
@@ -98,6 +99,8 @@ TEST(ExrFile, OpenImageIOReadsWhatItWouldHaveWritten) {
           "display.B"}},
         // More scanlines than one ZIP chunk (16) holds.
         {"several chunks", 9, 40, 0, 2, 9, 50, {"R", "G", "B"}},
+        // Another compression than glanz's, as named to OpenImageIO.
+        {"piz", 6, 5, 0, 0, 0, 0, {"R", "G", "B", "A"}, "piz"},
     };
     std::uint32_t seed = 1;
     for (const Case& c : cases) {
@@ -117,7 +120,7 @@ TEST(ExrFile, OpenImageIOReadsWhatItWouldHaveWritten) {
         // As write_image gives them, and OpenImageIO's standard names that
         // EXR stores under names of its own; a DateTime, so that the two
         // files' times agree.
-        image.attributes = {{"compression", "zip"},
+        image.attributes = {{"compression", c.compression},
                             {"glanz:scene", "scenes/x.json"},
                             {"glanz:settings", R"({"image":{"width":8}})"},
                             {"glanz:stats", "{\"spp\": 4}\n"},
@@ -146,7 +149,7 @@ TEST(ExrFile, OpenImageIOReadsWhatItWouldHaveWritten) {
         EXPECT_EQ(mine.spec.full_width, theirs.spec.full_width);
         EXPECT_EQ(mine.spec.full_height, theirs.spec.full_height);
         EXPECT_EQ(mine.attributes, theirs.attributes);
-        EXPECT_EQ(mine.attributes.at("compression"), "string: zip");
+        EXPECT_EQ(mine.attributes.at("compression"), std::string("string: ") + c.compression);
         EXPECT_EQ(mine.attributes.at("Software"), "string: glanz");
         EXPECT_EQ(mine.attributes.at("glanz:stats"), "string: {\"spp\": 4}\n");
         EXPECT_EQ(mine.attributes.at("DateTime"), "string: 2026:01:02 03:04:05");
