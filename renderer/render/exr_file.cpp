@@ -131,7 +131,8 @@ std::vector<unsigned char> encode(const std::filesystem::path& path, const Image
             const char* first = static_cast<const char*>(image.pixels) + c * sizeof(float);
             frame.insert(name, Imf::Slice::Make(Imf::FLOAT, first, data, pixel, pixel * std::size_t(image.width)));
         }
-        // No threads of OpenEXR's: the image is small beside the render.
+        // No threads of OpenEXR's (no pool to start): even so a 1536² image
+        // of 28 channels is written faster than OpenImageIO wrote it.
         // Destroyed before the bytes are taken: it writes the offset table then.
         Imf::OutputFile file(stream, header, 0);
         file.setFrameBuffer(frame);
