@@ -43,12 +43,21 @@ TEST(MemoryEstimate, AgreesWithThePeakResidentSizeOfARender) {
         R"({"image": {"width": 1536, "height": 1536}, "output": {"aovs": ["depth", "normal", "position", "albedo", "object", "lights"]}, )" +
             camera + R"(, "objects": [{"shape": "sphere", "segments": [64, 32]}], )" + light + "}",
     };
+    // The renders first: a child's ru_maxrss includes the resident size of
+    // this process at the spawn (Linux keeps the high-water mark across
+    // exec), which a scene loaded here would raise.
     TempDir dir;
-    for (const std::string& text : scenes) {
+    double peaks[std::size(scenes)];
+    for (std::size_t k = 0; k < std::size(scenes); ++k) {
+        write_text(dir / "s.json", scenes[k]);
+        peaks[k] = double(peak_rss_of_render(dir / "s.json", dir / "out.exr"));
+    }
+    for (std::size_t k = 0; k < std::size(scenes); ++k) {
+        const std::string& text = scenes[k];
         write_text(dir / "s.json", text);
         const Scene scene = load_scene(dir / "s.json");
         const double estimate = double(make_plan(scene).memory_bytes);
-        const double peak = double(peak_rss_of_render(dir / "s.json", dir / "out.exr"));
+        const double peak = peaks[k];
         ASSERT_GT(peak, 0) << text;
         testing::Test::RecordProperty("estimate_over_peak", std::to_string(estimate / peak));
         EXPECT_LE(std::abs(estimate - peak), 0.25 * peak) << "estimate " << estimate / (1 << 20) << " MiB, peak "

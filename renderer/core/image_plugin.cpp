@@ -23,26 +23,33 @@ std::filesystem::path image_plugin_path() {
     return (ec ? std::filesystem::path() : self.parent_path()) / "glanz_oiio.so";
 }
 
-namespace {
-
-const ImagePlugin* load() {
-    if (glanz_image_plugin) return glanz_image_plugin();
-    const std::string path = image_plugin_path().string();
-    auto fail = [&](const std::string& why) {
-        return InputError("cannot load glanz's image plugin " + path + " (needed to read or write images): " + why);
+void* plugin_export(const std::filesystem::path& path, const char* symbol, const std::string& what,
+                    const std::string& needed_for) {
+    const auto fail = [&](const std::string& why) {
+        return InputError("cannot load glanz's " + what + " " + path.string() + " (" + needed_for + "): " + why);
     };
-    // RTLD_LOCAL: nothing of it joins the global scope the executable's
-    // symbols are looked up in. Never unloaded: its code runs until exit.
     void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle) {
         const char* why = ::dlerror();
         throw fail(why ? why : "unknown error");
     }
+    void* entry = ::dlsym(handle, symbol);
+    if (!entry) throw fail(std::string("it has no ") + symbol);
+    return entry;
+}
+
+namespace {
+
+const ImagePlugin* load() {
+    if (glanz_image_plugin) return glanz_image_plugin();
+    const std::filesystem::path path = image_plugin_path();
     using Entry = const ImagePlugin* (*)();
-    const auto entry = reinterpret_cast<Entry>(::dlsym(handle, "glanz_image_plugin"));
-    if (!entry) throw fail("it has no glanz_image_plugin");
+    const auto entry = reinterpret_cast<Entry>(
+        plugin_export(path, "glanz_image_plugin", "image plugin", "needed to read or write images"));
     const ImagePlugin* plugin = entry();
-    if (!plugin) throw fail("it returned no image code");
+    if (!plugin)
+        throw InputError("cannot load glanz's image plugin " + path.string() +
+                         " (needed to read or write images): it returned no image code");
     return plugin;
 }
 

@@ -123,6 +123,14 @@ const ImagePlugin& image_plugin();
 // Where the plugin is looked for: beside the running executable.
 std::filesystem::path image_plugin_path();
 
+// The export `symbol` of the shared library at `path`, loaded on first use:
+// RTLD_LOCAL, so that nothing of it joins the global scope the executable's
+// symbols are looked up in, and never unloaded (its code runs until exit).
+// A library that is missing or lacks the symbol is an InputError
+// "cannot load glanz's <what> <path> (<needed_for>): <why>".
+void* plugin_export(const std::filesystem::path& path, const char* symbol, const std::string& what,
+                    const std::string& needed_for);
+
 }  // namespace glanz
 
 // The plugin's one export (and, linked in, what image_plugin() finds).

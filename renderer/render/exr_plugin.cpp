@@ -3,8 +3,6 @@
 #include "core/error.h"
 #include "render/exr_file.h"
 
-#include <dlfcn.h>
-
 #include <mutex>
 
 namespace glanz {
@@ -24,22 +22,13 @@ std::filesystem::path exr_plugin_path() {
 namespace {
 
 ExrEncoder load() {
-    const std::string path = exr_plugin_path().string();
-    auto fail = [&](const std::string& why) {
-        return InputError("cannot load glanz's EXR plugin " + path + " (needed to write EXR): " + why);
-    };
-    // As core/image_plugin.cpp loads glanz_oiio.so: nothing of it joins the
-    // global scope, and it stays loaded until exit.
-    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (!handle) {
-        const char* why = ::dlerror();
-        throw fail(why ? why : "unknown error");
-    }
+    const std::filesystem::path path = exr_plugin_path();
     using Entry = ExrEncoder (*)();
-    const auto entry = reinterpret_cast<Entry>(::dlsym(handle, "glanz_exr_encoder"));
-    if (!entry) throw fail("it has no glanz_exr_encoder");
+    const auto entry =
+        reinterpret_cast<Entry>(plugin_export(path, "glanz_exr_encoder", "EXR plugin", "needed to write EXR"));
     const ExrEncoder encoder = entry();
-    if (!encoder) throw fail("it returned no encoder");
+    if (!encoder)
+        throw InputError("cannot load glanz's EXR plugin " + path.string() + " (needed to write EXR): it returned no encoder");
     return encoder;
 }
 

@@ -69,16 +69,17 @@ Plan make_plan(const Scene& s) {
     }
     // Memory, as the peak resident size of a render measured by
     // /usr/bin/time (docs/performance.md): the process itself (libraries,
-    // threads, a trivial scene: 14 MiB), the larger of the BVH and the image
-    // plugin (OpenImageIO's libraries, 125 MiB, loaded only to write an EXR,
-    // JPEG or TIFF, after the BVH is gone; counted always, as the scene
-    // does not know its output), the meshes in our arrays
-    // (positions and normals, indices; Embree reads them in place), the BVH
-    // at the peak of its build (94 bytes per triangle for Embree's
+    // threads, a trivial scene: 14 MiB, and 2 MiB for the EXR plugin, counted
+    // always, as the scene does not know its output), the meshes in our
+    // arrays (positions and normals, indices; Embree reads them in place),
+    // the BVH at the peak of its build (94 bytes per triangle for Embree's
     // triangles, 32 in a compact BVH from compact_bvh_triangles on, 136 for
-    // the watertight test's user geometry with its padded boxes), the film and every AOV layer with the image's copy and
+    // the watertight test's user geometry with its padded boxes), the image
+    // plugin (OpenImageIO's libraries, 125 MiB) beside the BVH when textures
+    // are read with it, the film and every AOV layer with the image's copy and
     // encoding in memory (2.25 times the layers, as measured for EXR with
-    // every AOV), the vertex cache.
+    // every AOV), the vertex cache. A JPEG or TIFF output loads the image
+    // plugin after the BVH is freed: info says so (image_plugin_bytes).
     const std::size_t pixels = std::size_t(s.image.width) * s.image.height;
     std::size_t layers = 3 + (p.aov_depth ? 1 : 0) + (p.aov_normal ? 3 : 0) + (p.aov_position ? 3 : 0) +
                          (p.aov_albedo ? 3 : 0) + (p.aov_object ? 1 : 0) + (p.aov_lights ? 3 * s.lights.size() : 0) +
@@ -86,8 +87,10 @@ Plan make_plan(const Scene& s) {
                          (p.aov_error || p.adaptive ? 14 : 0);  // the batches' moments: 56 bytes
     const bool watertight = s.triangles == TriangleTest::watertight;
     const std::size_t bvh = watertight ? 136 : p.triangles >= compact_bvh_triangles ? 32 : 94;
-    p.memory_bytes = (std::size_t(14) << 20) + p.vertices * 24 + p.triangles * 12 +
-                     std::max(p.triangles * bvh, std::size_t(125) << 20) + pixels * layers * 4 * 9 / 4;
+    const bool textures = std::any_of(s.materials.begin(), s.materials.end(),
+                                      [](const Material& m) { return !m.diffuse_texture.empty(); });
+    p.memory_bytes = (std::size_t(16) << 20) + p.vertices * 24 + p.triangles * 12 + p.triangles * bvh +
+                     (textures ? image_plugin_bytes : 0) + pixels * layers * 4 * 9 / 4;
     if (p.vertex_lighting) p.memory_bytes += p.vertices * 12 * 2 * (1 + (p.aov_lights ? s.lights.size() : 0));
     if (s.spectral) p.memory_bytes += spectral_colors_bytes(s);
     return p;
@@ -212,7 +215,8 @@ std::string describe(const Scene& s, const Plan& p) {
     std::string aovs;
     for (Aov a : s.output.aovs) aovs += (aovs.empty() ? "" : ", ") + std::string(aov_names[int(a)]);
     os << (aovs.empty() ? "none" : aovs) << "\n"
-       << "memory:     about " << (p.memory_bytes + (1 << 20) - 1) / (1 << 20) << " MiB\n";
+       << "memory:     about " << (p.memory_bytes + (1 << 20) - 1) / (1 << 20) << " MiB"
+       << " (a JPEG or TIFF output loads " << (image_plugin_bytes >> 20) << " MiB of OpenImageIO after the BVH is freed)\n";
     for (const std::string& w : s.warnings) os << "warning:    " << w << "\n";
     return os.str();
 }

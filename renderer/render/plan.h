@@ -26,6 +26,10 @@ struct Plan {
     std::size_t memory_bytes = 0;  // estimate: geometry, BVH, film, AOVs, vertex cache
 };
 
+// What loading the image plugin (OpenImageIO's libraries) adds to the
+// resident size: to read textures, to write JPEG or TIFF.
+constexpr std::size_t image_plugin_bytes = std::size_t(125) << 20;
+
 Plan make_plan(const Scene& scene);
 
 // The BVH's triangle test as the scene chooses it ("triangles"). Everything
