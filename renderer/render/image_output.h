@@ -2,7 +2,8 @@
 // Writing the film: EXR linear float with every AOV layer and the scene in
 // the header; PNG/JPEG/TIFF as 8-bit sRGB after the display mapping.
 // The file is made in memory and written to a temporary name beside the
-// target, renamed at the end (render/image_file.h, core/atomic_file.h), so a
+// target, renamed at the end (render/png_file.h, render/exr_file.h and the image plugin for the
+// other formats; core/atomic_file.h), so a
 // failed render or write never destroys an earlier image.
 #include "core/atomic_file.h"
 #include "core/srgb.h"
@@ -64,7 +65,7 @@ struct ImageMetadata {
 // Throws InputError "PATH: reason" when the file cannot be written (a full
 // disk, an unwritable place), std::runtime_error when the encoder fails.
 // The faults for testing are write_fault_after_bytes() (core/atomic_file.h)
-// and encoder_fault_after_bytes() (render/image_file.h).
+// and encoder_fault_after_bytes() (core/image_plugin.h).
 void write_image(const Film& film, const Scene& scene, const std::filesystem::path& path, const ImageMetadata& meta);
 
 }  // namespace glanz
