@@ -1,10 +1,10 @@
 #pragma once
 // Writing the film: EXR linear float with every AOV layer and the scene in
 // the header; PNG/JPEG/TIFF as 8-bit sRGB after the display mapping.
-// The file is made in memory and written to a temporary name beside the
-// target, renamed at the end (render/png_file.h, render/exr_file.h and the image plugin for the
-// other formats; core/atomic_file.h), so a
-// failed render or write never destroys an earlier image.
+// The file is made in memory (render/png_file.h, render/exr_file.h, the
+// image plugin for the other formats) and written to a temporary name
+// beside the target, renamed at the end (core/atomic_file.h), so a failed
+// render or write never destroys an earlier image.
 #include "core/atomic_file.h"
 #include "core/srgb.h"
 #include "render/film.h"
