@@ -106,9 +106,12 @@ void sphere_intersect(const RTCIntersectFunctionNArguments* args) {
     intersect_lanes(args, [&](const vec3& o, const vec3& d, float tn, float tf, UserHit& h) { return sphere_test(s, o, d, tn, tf, h); });
 }
 
+// Shadow rays need no normal: occludes_sphere decides as sphere_test does.
 void sphere_occluded(const RTCOccludedFunctionNArguments* args) {
     const Sphere& s = (*static_cast<const std::vector<Sphere>*>(args->geometryUserPtr))[args->primID];
-    occluded_lanes(args, [&](const vec3& o, const vec3& d, float tn, float tf, UserHit& h) { return sphere_test(s, o, d, tn, tf, h); });
+    occluded_lanes(args, [&](const vec3& o, const vec3& d, float tn, float tf, UserHit&) {
+        return occludes_sphere(s, o, d, tn, tf) ? 0.f : -1.f;
+    });
 }
 
 // ---- watertight triangles as Embree user geometry ----------------------------

@@ -4,18 +4,15 @@
 
 namespace glanz {
 
-// The nearest t in (tnear, tfar) where o + t·d meets the sphere, or −1. The
-// outward unit normal at that point goes to `normal`.
+// The nearest distance t along the unit direction u = d/|d| in (lo, hi),
+// lo = tnear·|d|, hi = tfar·|d|, where o + t·u meets the sphere, or −1;
+// f = o − centre. Shared by the hit and the occlusion test so that both
+// decide with the same bits.
 //
 // In double, and with the discriminant formed from the distance of the
 // centre to the ray's line (Haines et al., Ray Tracing Gems, ch. 7), which
 // does not cancel catastrophically for small spheres far from the origin.
-inline float intersect_sphere(const Sphere& s, const vec3& o, const vec3& d, float tnear, float tfar, vec3& normal) {
-    const dvec3 dd(d);
-    const double dlen = glm::length(dd);
-    if (!(dlen > 0)) return -1;
-    const dvec3 u = dd / dlen;
-    const dvec3 f = dvec3(o) - dvec3(s.center);
+inline double sphere_distance(const Sphere& s, const dvec3& f, const dvec3& u, double lo, double hi) {
     const double r = s.radius;
     const double b = -glm::dot(f, u);
     const dvec3 l = f + b * u;  // centre to the closest point on the line
@@ -25,14 +22,47 @@ inline float intersect_sphere(const Sphere& s, const vec3& o, const vec3& d, flo
     const double q = b + std::copysign(std::sqrt(disc), b);
     double t0 = q != 0 ? c / q : 0, t1 = q;
     if (t0 > t1) std::swap(t0, t1);
-    const double lo = double(tnear) * dlen, hi = double(tfar) * dlen;
-    double t = t0 > lo && t0 < hi ? t0 : (t1 > lo && t1 < hi ? t1 : -1);
+    return t0 > lo && t0 < hi ? t0 : (t1 > lo && t1 < hi ? t1 : -1);
+}
+
+// The nearest t in (tnear, tfar) where o + t·d meets the sphere, or −1. The
+// outward unit normal at that point goes to `normal`.
+inline float intersect_sphere(const Sphere& s, const vec3& o, const vec3& d, float tnear, float tfar, vec3& normal) {
+    const dvec3 dd(d);
+    const double dlen = glm::length(dd);
+    if (!(dlen > 0)) return -1;
+    const dvec3 u = dd / dlen;
+    const dvec3 f = dvec3(o) - dvec3(s.center);
+    const double t = sphere_distance(s, f, u, double(tnear) * dlen, double(tfar) * dlen);
     if (t < 0) return -1;
     normal = vec3(glm::normalize(f + t * u));
     const float tf = float(t / dlen);
     // Keep the float distance strictly inside the interval Embree gave us.
     if (!(tf > tnear) || !(tf < tfar)) return -1;
     return tf;
+}
+
+// Whether intersect_sphere would report a hit (the same test, without the
+// normal, which a shadow ray does not need).
+//
+// Most shadow rays that reach a sphere's box miss the sphere; they are told
+// first without a square root or a division: the squared distance of the
+// centre to the line, |f × d|² / |d|², more than r² by a margin of 1e-9 of
+// |f|² + r² (a million times the rounding of either way of computing it)
+// means the exact test's discriminant is negative too.
+inline bool occludes_sphere(const Sphere& s, const vec3& o, const vec3& d, float tnear, float tfar) {
+    const dvec3 dd(d);
+    const dvec3 f = dvec3(o) - dvec3(s.center);
+    const double r2 = double(s.radius) * double(s.radius);
+    const dvec3 side = glm::cross(f, dd);
+    if (glm::dot(side, side) > (r2 + 1e-9 * (glm::dot(f, f) + r2)) * glm::dot(dd, dd)) return false;
+    const double dlen = glm::length(dd);
+    if (!(dlen > 0)) return false;
+    const dvec3 u = dd / dlen;
+    const double t = sphere_distance(s, f, u, double(tnear) * dlen, double(tfar) * dlen);
+    if (t < 0) return false;
+    const float tf = float(t / dlen);
+    return tf > tnear && tf < tfar;
 }
 
 }  // namespace glanz
