@@ -94,9 +94,12 @@ void for_each_polygon(const MeshEmitter& m, bool two_sided, const dvec3& origin,
 
 QuadSampler make_sampler(const QuadEmitter& q, const dvec3& origin, bool by_solid_angle) {
     QuadSampler s{&q, origin, {}, false};
-    if (!by_solid_angle) return s;
-    s.rect = make_spherical_rectangle(origin, q.corner, q.edge1, q.edge2);
-    s.rect_ok = is_stable(s.rect);
+    if (by_solid_angle) {
+        s.rect = make_spherical_rectangle(origin, q.corner, q.edge1, q.edge2);
+        s.rect_ok = is_stable(s.rect);
+    }
+    if (s.rect_ok) s.front = glm::normalize(glm::cross(q.edge1, q.edge2));
+    else s.area = sample_parallelogram(q.corner, q.edge1, q.edge2, 0.0, 0.0);
     return s;
 }
 
@@ -117,10 +120,11 @@ MeshSampler make_sampler(const MeshEmitter& m, const dvec3& origin, bool by_soli
 
 Direction sample(const QuadSampler& s, double u1, double u2) {
     const QuadEmitter& q = *s.quad;
-    if (s.rect_ok)
-        return from_light_sample(sample_spherical_rectangle(s.rect, u1, u2), glm::normalize(glm::cross(q.edge1, q.edge2)),
-                                 1.0);
-    return from_area_sample(sample_parallelogram(q.corner, q.edge1, q.edge2, u1, u2), s.origin, 1.0);
+    if (s.rect_ok) return from_light_sample(sample_spherical_rectangle(s.rect, u1, u2), s.front, 1.0);
+    // sample_parallelogram's point, with its normal and pdf from make_sampler.
+    AreaSample a = s.area;
+    a.point = q.corner + u1 * q.edge1 + u2 * q.edge2;
+    return from_area_sample(a, s.origin, 1.0);
 }
 
 namespace {

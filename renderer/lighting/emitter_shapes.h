@@ -12,6 +12,7 @@
 #include "scene/area_light.h"
 
 #include <array>
+#include <type_traits>
 
 namespace glanz {
 
@@ -25,11 +26,15 @@ struct Direction {
 // and reused for every sample. By solid angle where the map is stable
 // (is_stable), else by area: a disk always by area, a sheared
 // parallelogram too.
+// What does not vary from sample to sample is worked out once per point
+// with the same operations as per sample, so that the samples keep their bits.
 struct QuadSampler {
     const QuadEmitter* quad = nullptr;
     glm::dvec3 origin{0.0};
     SphericalRectangle rect;
     bool rect_ok = false;
+    glm::dvec3 front{0.0};  // normalize(edge1 × edge2), for the rectangle's samples
+    AreaSample area;        // the area map's normal and pdf (its point per sample)
 };
 struct DiskSampler {
     const DiskEmitter* disk = nullptr;
@@ -87,6 +92,11 @@ Outline make_outline(const QuadEmitter& q);
 Outline make_outline(const DiskEmitter& d);
 Outline make_outline(const TriangleEmitter& t);
 Outline make_outline(const MeshEmitter& m);
+// Whether make_outline gives the shape an outline (size > 0).
+template <class Shape>
+constexpr bool has_outline(const Shape&) {
+    return !std::is_same_v<Shape, MeshEmitter>;
+}
 
 // The front of the planar emitter faces p (p strictly on its front side).
 // A mesh, which need not be planar, faces every point: its triangles are
