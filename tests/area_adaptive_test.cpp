@@ -224,3 +224,32 @@ TEST(AreaAdaptive, AreaMapIsChosenByTheSpreadOfCosOverDistanceSquared) {
     EXPECT_FALSE(nearly_uniform_by_area(QuadEmitter{{0, 0, 0}, {1, 0, 0}, {0.5, 1, 0}}, {0, 0, -10}, 3.0));
     EXPECT_FALSE(nearly_uniform_by_area(square, {0.1, 0.2, 0.0}, 3.0));
 }
+
+TEST(AreaAdaptive, BudgetNoLargerThanPilotAndProbesIsTheFixedPath) {
+    // At N ≤ pilot + probes stopping early cannot save a ray: the adaptive
+    // light is the fixed one, rays and bits, at every kind of point; one
+    // sample more and the lit point stops after the pilot and the probes.
+    const Scene scene = occluders(R"({"shape": "box", "min": [0.2, -0.4, 0.8], "max": [1.4, 0.9, 1.2]})");
+    const Accel accel(scene);
+    const Material m = both_material();
+    const int most = default_area_pilot + area_probes;
+    for (int n : {1, 4, 5, 8, most}) {
+        const AreaLight fixed = light_with(AreaAdaptive::off, n);
+        for (AreaAdaptive kind : {AreaAdaptive::pilot, AreaAdaptive::unbiased}) {
+            const AreaLight adaptive = light_with(kind, n);
+            for (vec3 p : {vec3(-1.5f, 0.f, 0.f), vec3(0.f), vec3(0.8f, 0.25f, 0.6f)}) {
+                const ShadePoint sp = point_at(m, p);
+                for (std::uint32_t seed = 0; seed < 20; ++seed) {
+                    const AreaResult f = eval_area_light(fixed, sp, make_area_seed(seed, 2, 0), &accel);
+                    const AreaResult a = eval_area_light(adaptive, sp, make_area_seed(seed, 2, 0), &accel);
+                    ASSERT_EQ(a.shadow_rays, std::uint64_t(n)) << "N " << n;
+                    ASSERT_EQ(f.shadow_rays, std::uint64_t(n)) << "N " << n;
+                    EXPECT_EQ(a.color, f.color) << "N " << n << " seed " << seed;
+                }
+            }
+        }
+    }
+    const AreaResult lit = eval_area_light(light_with(AreaAdaptive::pilot, most + 1), point_at(m, {-1.5f, 0.f, 0.f}),
+                                           make_area_seed(0, 2, 0), &accel);
+    EXPECT_EQ(lit.shadow_rays, std::uint64_t(most));
+}

@@ -218,7 +218,10 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
     // over the area, are sparse: area_probes rays to points evenly spaced
     // along the outline (from a random start) must agree too. They decide
     // only.
-    const bool adaptive = analytic && shadows && light.adaptive != AreaAdaptive::off && light.pilot < count;
+    // It can save rays only where N is more than the pilot and the probes
+    // together; at smaller N it takes the fixed path (the same bits).
+    const bool adaptive = analytic && shadows && light.adaptive != AreaAdaptive::off &&
+                          light.pilot + (has_outline(shape) ? area_probes : 0) < count;
     const int pilot = adaptive ? light.pilot : count;
     bool decides[W];
     for (int i = 0; i < W; ++i) decides[i] = adaptive && sampled[i] && !(f[i].specular && !phong_exact[i]);
