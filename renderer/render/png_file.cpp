@@ -82,7 +82,12 @@ bool encode(const Header& h, png_text* texts, int ntexts, png_bytepp rows, Sink&
     else if (h.linear) png_set_gAMA(png, info, 1.0);
     png_set_oFFs(png, info, 0, 0, PNG_OFFSET_PIXEL);
     if (ntexts > 0) png_set_text(png, info, texts, ntexts);
-    png_set_compression_level(png, 6);
+    // Level 3 with the Sub filter on every row encodes a 640×480 render in
+    // about a third of the time of level 6 with libpng's adaptive filter
+    // choice (which tries five filters on each row), for a file about a
+    // fifth larger (docs/performance.md); the pixels are the same.
+    png_set_compression_level(png, 3);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
     png_write_info(png, info);
     png_write_image(png, rows);
     png_write_end(png, info);
