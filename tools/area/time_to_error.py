@@ -6,12 +6,13 @@ truth. For docs/experiments/area.md and docs/performance.md.
     tools/area/time_to_error.py --build after=build --build before=OTHER/build \\
         --scene scenes/area/area_peer.json:0:0.01 --scene scenes/area/occluder.json:1:0.01
 
-For each scene (FILE:LIGHT:TARGET), build and strategy it renders at spp 1
-(pixel centres) with N = 8, 16, 32, … light samples until the relative RMSE
-(RMSE over all pixels and channels, divided by the reference's mean) is below
-0.8 × TARGET, times each N as the median of 3 wall times of the CLI (PNG
-output, all cores unless --threads), and interpolates the time at TARGET on
-the log-log curve. The image for the error comes from the build's Python
+For each scene (FILE:LIGHT:TARGET, or FILE:LIGHT:T1,T2,… for several
+targets from one curve), build and strategy it renders at spp 1 (pixel
+centres) with N = 8, 16, 32, … light samples until the relative RMSE (RMSE
+over all pixels and channels, divided by the reference's mean) is below
+0.8 × the smallest TARGET, times each N as the median of 3 wall times of the CLI (PNG
+output, all cores unless --threads), and interpolates the time at each TARGET
+on the log-log curve. The image for the error comes from the build's Python
 module (the same image: renders are deterministic). The reference is sobol
 with --ref-samples samples, cached in build/area-cache/ by the scene file's
 and the settings' hash.
@@ -98,7 +99,7 @@ def time_at(points, target):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", action="append", required=True, help="NAME=DIR, a build directory (glanz, python/)")
-    ap.add_argument("--scene", action="append", required=True, help="FILE:LIGHT:TARGET")
+    ap.add_argument("--scene", action="append", required=True, help="FILE:LIGHT:TARGET[,TARGET…]")
     ap.add_argument("--strategies", default=",".join(STRATEGIES))
     ap.add_argument("--max-samples", type=int, default=512)
     ap.add_argument("--ref-samples", type=int, default=4096)
@@ -112,8 +113,8 @@ def main():
     png = cache / "time_to_error.png"
 
     for spec in args.scene:
-        file, light, target = spec.rsplit(":", 2)
-        light, target = int(light), float(target)
+        file, light, targets = spec.rsplit(":", 2)
+        light, targets = int(light), [float(t) for t in targets.split(",")]
         scene = Path(file).resolve()
         base = [("image.spp", 1)]
         ref_sets = base + [(f"lights.{light}.sampling", "sobol"), (f"lights.{light}.samples", args.ref_samples)]
@@ -124,8 +125,10 @@ def main():
         else:
             ref = image(reference_build, scene, ref_sets, ref_file)
         mean = float(np.mean(ref))
-        print(f"## {scene.name}, light {light}, relative RMSE {100 * target:g} %", flush=True)
-        print("| build | strategy | time to the target | N: wall time, relative RMSE |\n| --- | --- | --- | --- |")
+        names = " / ".join(f"{100 * t:g} %" for t in targets)
+        print(f"## {scene.name}, light {light}, relative RMSE {names}", flush=True)
+        print("| build | strategy | " + " | ".join(f"time to {100 * t:g} %" for t in targets) +
+              " | N: wall time, relative RMSE |\n| --- | --- | " + "--- | " * len(targets) + "--- |")
         for name, build in builds:
             adaptive_known = knows_adaptive(build, scene, light, tmp)
             for strategy in args.strategies.split(","):
@@ -136,12 +139,13 @@ def main():
                     sets = base + strategy_sets(strategy, light, adaptive_known) + [(f"lights.{light}.samples", n)]
                     e = math.sqrt(float(np.mean((image(build, scene, sets, tmp) - ref) ** 2))) / mean
                     points.append((n, wall(build, scene, sets, png, args.threads), e))
-                    if e < 0.8 * target:
+                    if e < 0.8 * min(targets):
                         break
                     n *= 2
-                t = time_at(points, target)
+                times = [time_at(points, target) for target in targets]
+                cells = " | ".join('%.3f s' % t if t else 'not reached' for t in times)
                 curve = ", ".join(f"{n}: {t:.3f} s, {100 * e:.2f} %" for n, t, e in points)
-                print(f"| {name} | {strategy} | {'%.3f s' % t if t else 'not reached'} | {curve} |", flush=True)
+                print(f"| {name} | {strategy} | {cells} | {curve} |", flush=True)
         print()
 
 
