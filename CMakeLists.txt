@@ -71,6 +71,26 @@ if(GLANZ_NATIVE)
   if(NOT GLANZ_MARCH STREQUAL "x86-64")
     add_compile_options(-march=${GLANZ_MARCH})
   endif()
+  # A compiler may not know the CPU by name and pick an older one without
+  # AVX-512 (GCC 12 names Zen 4 znver3): the AVX-512 subsets the CPU has are
+  # then named too. With AVX-512 the 16 lanes of a packet fill one 512-bit
+  # register, so the loops over them prefer that width.
+  if(_gcc_rc EQUAL 0)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -march=${GLANZ_MARCH} -Q --help=target
+                    OUTPUT_VARIABLE _gcc_named ERROR_QUIET)
+    foreach(_isa avx512f avx512cd avx512vl avx512bw avx512dq)
+      if(_gcc_target MATCHES "-m${_isa}[ \t]+\\[enabled\\]")
+        set(GLANZ_AVX512 ON)
+        if(NOT _gcc_named MATCHES "-m${_isa}[ \t]+\\[enabled\\]")
+          add_compile_options(-m${_isa})
+          string(APPEND GLANZ_MARCH "+${_isa}")
+        endif()
+      endif()
+    endforeach()
+    if(GLANZ_AVX512)
+      add_compile_options(-mprefer-vector-width=512)
+    endif()
+  endif()
 endif()
 message(STATUS "glanz: compiling for CPU ${GLANZ_MARCH}")
 add_compile_definitions(GLANZ_MARCH="${GLANZ_MARCH}")
