@@ -173,15 +173,21 @@ TEST(ExrFile, OpenImageIOReadsWhatItWouldHaveWritten) {
     }
 }
 
-// Without a DateTime, both writers date the file with the local time.
-TEST(ExrFile, DatedWithTheTimeOfWriting) {
-    const std::vector<float> px(3, 0.5f);
+// A side × side float RGB image of the pixels px.
+ImageOut rgb_image(int side, const std::vector<float>& px) {
     ImageOut image;
-    image.width = image.height = 1;
+    image.width = image.height = side;
     image.channels = 3;
     image.type = PixelType::f32;
     image.pixels = px.data();
     image.channel_names = {"R", "G", "B"};
+    return image;
+}
+
+// Without a DateTime, both writers date the file with the local time.
+TEST(ExrFile, DatedWithTheTimeOfWriting) {
+    const std::vector<float> px(3, 0.5f);
+    ImageOut image = rgb_image(1, px);
     image.attributes = {{"compression", "zip"}, {"Software", "glanz"}};
     const Decoded mine = decode(encode_exr("x.exr", image, std::nullopt));
     const Decoded theirs = decode(glanz_image_plugin()->encode("x.exr", image, std::nullopt));
@@ -198,12 +204,7 @@ TEST(ExrFile, DatedWithTheTimeOfWriting) {
 // as OpenImageIO's encoder gave: OpenEXR's own exceptions (Iex) too.
 TEST(ExrFile, EncoderFailuresNameTheFile) {
     const std::vector<float> px(12, 0.5f);
-    ImageOut image;
-    image.width = image.height = 2;
-    image.channels = 3;
-    image.type = PixelType::f32;
-    image.pixels = px.data();
-    image.channel_names = {"R", "G", "B"};
+    const ImageOut image = rgb_image(2, px);
     auto failure = [&](const ImageOut& bad) -> std::string {
         try {
             encode_exr("dir/x.exr", bad, std::nullopt);
