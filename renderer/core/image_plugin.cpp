@@ -23,18 +23,20 @@ std::filesystem::path image_plugin_path() {
     return (ec ? std::filesystem::path() : self.parent_path()) / "glanz_oiio.so";
 }
 
+InputError plugin_error(const std::filesystem::path& path, const std::string& what, const std::string& needed_for,
+                        const std::string& why) {
+    return InputError("cannot load glanz's " + what + " " + path.string() + " (" + needed_for + "): " + why);
+}
+
 void* plugin_export(const std::filesystem::path& path, const char* symbol, const std::string& what,
                     const std::string& needed_for) {
-    const auto fail = [&](const std::string& why) {
-        return InputError("cannot load glanz's " + what + " " + path.string() + " (" + needed_for + "): " + why);
-    };
     void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle) {
         const char* why = ::dlerror();
-        throw fail(why ? why : "unknown error");
+        throw plugin_error(path, what, needed_for, why ? why : "unknown error");
     }
     void* entry = ::dlsym(handle, symbol);
-    if (!entry) throw fail(std::string("it has no ") + symbol);
+    if (!entry) throw plugin_error(path, what, needed_for, std::string("it has no ") + symbol);
     return entry;
 }
 
@@ -42,15 +44,8 @@ namespace {
 
 const ImagePlugin* load() {
     if (glanz_image_plugin) return glanz_image_plugin();
-    const std::filesystem::path path = image_plugin_path();
-    using Entry = const ImagePlugin* (*)();
-    const auto entry = reinterpret_cast<Entry>(
-        plugin_export(path, "glanz_image_plugin", "image plugin", "needed to read or write images"));
-    const ImagePlugin* plugin = entry();
-    if (!plugin)
-        throw InputError("cannot load glanz's image plugin " + path.string() +
-                         " (needed to read or write images): it returned no image code");
-    return plugin;
+    return plugin_value<const ImagePlugin*>(image_plugin_path(), "glanz_image_plugin", "image plugin",
+                                            "needed to read or write images");
 }
 
 }  // namespace

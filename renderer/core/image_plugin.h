@@ -14,6 +14,8 @@
 // Programs that start rarely (the tests, the Python module, the tools) link
 // the same code in directly (the CMake target glanz_oiio_objects); then
 // image_plugin() returns it without loading anything.
+#include "core/error.h"
+
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -123,13 +125,24 @@ const ImagePlugin& image_plugin();
 // Where the plugin is looked for: beside the running executable.
 std::filesystem::path image_plugin_path();
 
-// The export `symbol` of the shared library at `path`, loaded on first use:
-// RTLD_LOCAL, so that nothing of it joins the global scope the executable's
-// symbols are looked up in, and never unloaded (its code runs until exit).
-// A library that is missing or lacks the symbol is an InputError
+// What the export `symbol` of the shared library at `path`, a function
+// T symbol(), returns: the library loaded on first use, RTLD_LOCAL, so that
+// nothing of it joins the global scope the executable's symbols are looked
+// up in, and never unloaded (its code runs until exit). A library that is
+// missing, lacks the symbol or returns null is an InputError
 // "cannot load glanz's <what> <path> (<needed_for>): <why>".
+InputError plugin_error(const std::filesystem::path& path, const std::string& what, const std::string& needed_for,
+                        const std::string& why);
 void* plugin_export(const std::filesystem::path& path, const char* symbol, const std::string& what,
                     const std::string& needed_for);
+template <class T>
+T plugin_value(const std::filesystem::path& path, const char* symbol, const std::string& what,
+               const std::string& needed_for) {
+    const auto entry = reinterpret_cast<T (*)()>(plugin_export(path, symbol, what, needed_for));
+    const T value = entry();
+    if (!value) throw plugin_error(path, what, needed_for, std::string("its ") + symbol + " returned nothing");
+    return value;
+}
 
 }  // namespace glanz
 

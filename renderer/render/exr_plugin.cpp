@@ -1,6 +1,5 @@
 #include "render/exr_plugin.h"
 
-#include "core/error.h"
 #include "render/exr_file.h"
 
 #include <mutex>
@@ -19,21 +18,6 @@ std::filesystem::path exr_plugin_path() {
     return beside;
 }
 
-namespace {
-
-ExrEncoder load() {
-    const std::filesystem::path path = exr_plugin_path();
-    using Entry = ExrEncoder (*)();
-    const auto entry =
-        reinterpret_cast<Entry>(plugin_export(path, "glanz_exr_encoder", "EXR plugin", "needed to write EXR"));
-    const ExrEncoder encoder = entry();
-    if (!encoder)
-        throw InputError("cannot load glanz's EXR plugin " + path.string() + " (needed to write EXR): it returned no encoder");
-    return encoder;
-}
-
-}  // namespace
-
 std::vector<unsigned char> encode_exr(const std::filesystem::path& path, const ImageOut& image,
                                       std::optional<std::uint64_t> budget) {
     // A failed load is tried again on the next call (and fails the same way).
@@ -41,7 +25,8 @@ std::vector<unsigned char> encode_exr(const std::filesystem::path& path, const I
     static ExrEncoder encoder = nullptr;
     {
         const std::lock_guard lock(mutex);
-        if (!encoder) encoder = load();
+        if (!encoder)
+            encoder = plugin_value<ExrEncoder>(exr_plugin_path(), "glanz_exr_encoder", "EXR plugin", "needed to write EXR");
     }
     return encoder(path, image, budget);
 }
