@@ -87,10 +87,10 @@ Plan make_plan(const Scene& s) {
                          (p.aov_error || p.adaptive ? 14 : 0);  // the batches' moments: 56 bytes
     const bool watertight = s.triangles == TriangleTest::watertight;
     const std::size_t bvh = watertight ? 136 : p.triangles >= compact_bvh_triangles ? 32 : 94;
-    const bool textures = std::any_of(s.materials.begin(), s.materials.end(),
-                                      [](const Material& m) { return !m.diffuse_texture.empty(); });
+    p.textures = std::any_of(s.materials.begin(), s.materials.end(),
+                             [](const Material& m) { return !m.diffuse_texture.empty(); });
     p.memory_bytes = (std::size_t(16) << 20) + p.vertices * 24 + p.triangles * 12 + p.triangles * bvh +
-                     (textures ? image_plugin_bytes : 0) + pixels * layers * 4 * 9 / 4;
+                     (p.textures ? image_plugin_bytes : 0) + pixels * layers * 4 * 9 / 4;
     if (p.vertex_lighting) p.memory_bytes += p.vertices * 12 * 2 * (1 + (p.aov_lights ? s.lights.size() : 0));
     if (s.spectral) p.memory_bytes += spectral_colors_bytes(s);
     return p;
@@ -215,8 +215,11 @@ std::string describe(const Scene& s, const Plan& p) {
     std::string aovs;
     for (Aov a : s.output.aovs) aovs += (aovs.empty() ? "" : ", ") + std::string(aov_names[int(a)]);
     os << (aovs.empty() ? "none" : aovs) << "\n"
-       << "memory:     about " << (p.memory_bytes + (1 << 20) - 1) / (1 << 20) << " MiB"
-       << " (a JPEG or TIFF output loads " << (image_plugin_bytes >> 20) << " MiB of OpenImageIO after the BVH is freed)\n";
+       << "memory:     about " << (p.memory_bytes + (1 << 20) - 1) / (1 << 20) << " MiB";
+    // With textures OpenImageIO is loaded, and counted, already.
+    if (!p.textures)
+        os << " (a JPEG or TIFF output loads " << (image_plugin_bytes >> 20) << " MiB of OpenImageIO after the BVH is freed)";
+    os << "\n";
     for (const std::string& w : s.warnings) os << "warning:    " << w << "\n";
     return os.str();
 }

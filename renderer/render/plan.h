@@ -19,6 +19,7 @@ struct Plan {
     bool supersampling = false;   // spp > 1
     bool vertex_lighting = false; // some mesh is flat or Gouraud shaded
     bool per_pixel_lighting = false;  // some surface is Phong shaded or exact
+    bool textures = false;        // some material has a diffuse texture (read through the image plugin)
     bool aov_depth = false, aov_normal = false, aov_position = false, aov_albedo = false,
          aov_object = false, aov_lights = false, aov_window_depth = false, aov_eye_normal = false,
          aov_alpha = false, aov_error = false;
