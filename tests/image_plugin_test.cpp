@@ -1,8 +1,9 @@
 // The image plugin (core/image_plugin.h) as the glanz executable uses it:
 // glanz links no OpenImageIO and does not load it to print its usage, read
-// a scene or write a PNG or an EXR (nor OpenEXR, but for an EXR); a glanz without its plugin still starts, writes
-// PNGs and fails a TIFF with exit 2 naming the plugin; and an InputError
-// thrown inside the plugin reaches the user as one.
+// a scene or write a PNG or an EXR (nor OpenEXR, but for an EXR); a glanz
+// without its plugin still starts, writes PNGs and fails a TIFF with exit 2
+// naming the plugin; and an InputError thrown inside the plugin reaches the
+// user as one.
 #include "test_util.h"
 
 #include <gtest/gtest.h>
