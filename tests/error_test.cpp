@@ -197,6 +197,35 @@ TEST(TargetError, AnExactSceneStopsAfterOneRound) {
     EXPECT_EQ(r.error->estimate.relative_rmse, 0.0);
 }
 
+// The progress of a target error covers every round: one call per tile of
+// each round and one at the end, never going backwards, at each round's end
+// at least the share of the most batches done by then, and 1 only at the end.
+TEST(TargetError, ProgressCoversEveryRound) {
+    const Scene s = scene_from_json(shadow_scene(R"(, "target_error": 0.02)", R"(, "samples": 256, "sampling": "sobol")"));
+    std::vector<double> seen;  // one render thread: the calls come in order
+    RenderOptions o;
+    o.progress = [&seen](double f) { seen.push_back(f); };
+    const Rendered r = render_loaded(s, make_plan(s), 1, o);
+    ASSERT_TRUE(r.error);
+    const std::vector<ErrorRound>& rounds = r.error->rounds;
+    ASSERT_GE(rounds.size(), 2u);
+    const std::size_t tiles = 4;  // 24 × 18 pixels in tiles of 16
+    ASSERT_EQ(seen.size(), tiles * rounds.size() + 1);
+    EXPECT_EQ(seen.back(), 1.0);
+    for (std::size_t i = 0; i + 1 < seen.size(); ++i) {
+        EXPECT_LT(seen[i], 1.0) << i;
+        EXPECT_LE(seen[i], seen[i + 1]) << i;
+    }
+    // The first round is 2 of the most 32 batches of every pixel.
+    EXPECT_DOUBLE_EQ(seen[tiles - 1], 2.0 / r.error->max_batches);
+    const double most = double(r.error->max_batches) * double(r.film.color.size());
+    std::uint64_t done = 0;
+    for (std::size_t k = 0; k < rounds.size(); ++k) {
+        done += rounds[k].batches;
+        EXPECT_GE(seen[tiles * (k + 1) - 1], double(done) / most) << "round " << k;
+    }
+}
+
 TEST(TargetError, IsDeterministicAtAnyThreadCount) {
     Scene s = scene_from_json(shadow_scene(R"(, "target_error": 0.03, "spp": 4)", R"(, "samples": 64, "sampling": "sobol")"));
     s.image.width = 70;  // tiles of different sizes and more of them than threads

@@ -3,7 +3,9 @@
 #include "core/error.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 namespace glanz {
@@ -20,6 +22,42 @@ constexpr int adaptive_batches = 32;
 double pixel_variance(const PixelMoments& m, int c) {
     return m.n > 1 ? m.m2[c] / (double(m.n) * double(m.n - 1)) : 0.0;
 }
+
+// The progress of a render in rounds, as the share of the image's pixel
+// batches done (one batch of a pixel is spp samples, about equal work) of
+// the batches all the rounds are expected to take. That total is known only
+// as the rounds go: a fixed render has one round; before the first round of
+// a target error it is the bound, max_batches a pixel; after each round it
+// is the planner's own prediction of every pixel's final count. Within a
+// round the render's fraction of its tiles stands for the share of its
+// batches. The fraction never goes backwards (a total that grew holds it
+// until the work catches up) and stays under 1 until the rounds are done,
+// which only the estimate after the last one tells.
+class RoundProgress {
+public:
+    explicit RoundProgress(const std::function<void(double)>& out) : out_(out) {}
+    // A round of `batches` begins after `done`, the image now expected to take `total`.
+    void begin(double done, double batches, double total) {
+        done_ = done;
+        batches_ = batches;
+        total_ = std::max(total, done + batches);
+    }
+    // `tiles`: the render's fraction of this round's tiles; from any render thread.
+    void update(double tiles) {
+        const double f = std::min((done_ + tiles * batches_) / total_, before_the_end);
+        double shown = shown_.load();
+        while (f > shown && !shown_.compare_exchange_weak(shown, f)) {
+        }
+        out_(std::max(f, shown));
+    }
+    void finish() { out_(1.0); }
+
+private:
+    static constexpr double before_the_end = 0.99;  // shown as 99 %
+    const std::function<void(double)>& out_;
+    double done_ = 0, batches_ = 0, total_ = 1;
+    std::atomic<double> shown_{0};
+};
 
 }  // namespace
 
@@ -94,15 +132,18 @@ Film render_with_error(const Scene& scene, const Accel& accel, const Plan& plan,
     RenderOptions o = options;
     o.batches = &batches;
     const int spp = scene.image.spp;
+    RoundProgress progress(options.progress);
+    if (options.progress) o.progress = [&progress](double f) { progress.update(f); };
+    double expected = double(split) * double(n);  // the image's batches, as far as known (RoundProgress)
 
     Film film;  // the first round's: its AOVs are over every pixel
     std::vector<Color> display, lights_sum;
     for (int round = 0;; ++round) {
         std::uint64_t added = 0;
         for (std::uint16_t c : count) added += c;
+        progress.begin(double(report.batches), double(added), expected);
         Film f = render(scene, accel, plan, o, stats);
         if (options.cancel && options.cancel->load()) return f;
-        o.progress = nullptr;  // progress counts the first round's tiles
         if (round == 0) {
             film = std::move(f);
         } else {
@@ -145,12 +186,14 @@ Film render_with_error(const Scene& scene, const Accel& accel, const Plan& plan,
         double sigma_sum = 0;
         for (double v : smooth) sigma_sum += std::sqrt(v);
         std::uint64_t more = 0;
+        expected = 0;
         for (std::size_t k = 0; k < n; ++k) {
             const int have = int(moments[k].n);
             const double want = allowed > 0 ? std::sqrt(smooth[k]) * sigma_sum / allowed : double(split);
             const int add = std::clamp(int(std::ceil(want)) - have, 0, std::min(have, split - have));
             count[k] = std::uint16_t(add);
             more += std::uint64_t(add);
+            expected += std::clamp(std::ceil(want), double(have + add), double(split));
         }
         if (more == 0) {
             // The plan says enough, the estimate does not: double where it sees error.
@@ -160,9 +203,11 @@ Film render_with_error(const Scene& scene, const Accel& accel, const Plan& plan,
                 count[k] = std::uint16_t(noisy ? std::min(have, split - have) : 0);
                 more += count[k];
             }
+            expected = double(report.batches + more);
         }
         if (more == 0) break;  // every noisy pixel has its most batches
     }
+    if (options.progress) progress.finish();
     report.estimate = report.rounds.back().estimate;
     if (plan.aov_error) {
         film.error.resize(n);

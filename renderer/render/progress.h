@@ -42,7 +42,8 @@ class ProgressBar {
 public:
     explicit ProgressBar(bool enabled);
     ~ProgressBar();
-    // Thread-safe; draws at most ten times a second, and only after the first second.
+    // Thread-safe; draws at most ten times a second (but always a fraction
+    // of 1, the end), and only after the first second.
     void update(double fraction);
     // Ends the bar's line, if one was drawn.
     void finish();
