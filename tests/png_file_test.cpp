@@ -83,7 +83,9 @@ TEST(PngFile, OpenImageIOReadsWhatItWouldHaveWritten) {
                 const std::vector<unsigned char> sent(
                     static_cast<const unsigned char*>(image.pixels),
                     static_cast<const unsigned char*>(image.pixels) + narrow.size() * (bits == 16 ? 2 : 1));
-                if (nc != 2 && nc != 4) EXPECT_EQ(mine.pixels, sent) << what;
+                if (nc != 2 && nc != 4) {  // braced: EXPECT_EQ ends in an if-else of its own
+                    EXPECT_EQ(mine.pixels, sent) << what;
+                }
                 ++cases;
             }
     EXPECT_EQ(cases, 16);
