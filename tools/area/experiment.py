@@ -51,6 +51,8 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tools"))
 from exr_io import to_srgb  # noqa: E402
 from glanz_py import glanz, load, timed  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from strategies import strategy_sets  # noqa: E402
 
 AREA_TYPES = {"quad", "disk", "triangle", "mesh"}
 STRATEGIES = ["uniform", "stratified", "solid-angle", "sobol", "analytic", "adaptive", "adaptive-unbiased"]
@@ -58,17 +60,6 @@ COLORS = {"uniform": "tab:red", "stratified": "tab:orange", "solid-angle": "tab:
           "analytic": "tab:purple", "adaptive": "tab:brown", "adaptive-unbiased": "tab:pink"}
 
 
-def strategy_sets(n, strategy):
-    """The --set overrides of light n for a strategy: `analytic` is the fixed
-    budget (adaptive off), `adaptive` the default analytic light, and
-    `adaptive-unbiased` its unbiased variant."""
-    if strategy == "analytic":
-        return [f"lights.{n}.sampling=analytic", f"lights.{n}.adaptive=false"]
-    if strategy == "adaptive":
-        return [f"lights.{n}.sampling=analytic", f"lights.{n}.adaptive=true"]
-    if strategy == "adaptive-unbiased":
-        return [f"lights.{n}.sampling=analytic", f'lights.{n}.adaptive="unbiased"']
-    return [f"lights.{n}.sampling={strategy}"]  # adaptive applies to analytic only
 REPEATS = 3
 
 
@@ -124,7 +115,8 @@ def sweep(args, base_sets, ref, ref_unshadowed):
     rows, images = [], {}
     for strategy in args.strategies:
         for samples in args.samples:
-            sets = base_sets + strategy_sets(n, strategy) + [f"lights.{n}.samples={samples}"]
+            sets = base_sets + [f"{k}={json.dumps(v)}" for k, v in strategy_sets(n, strategy)] + [
+                f"lights.{n}.samples={samples}"]
             for shadows in (True, False):
                 scene = load(args.scene, sets + ([] if shadows else [f"lights.{n}.shadows=false"]))
                 r, t_min, t = timed(scene, REPEATS, threads=args.threads or 0)

@@ -33,6 +33,9 @@ from pathlib import Path
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from strategies import ADAPTIVE, strategy_sets  # noqa: E402
+
 ROOT = Path(__file__).resolve().parents[2]
 STRATEGIES = ["stratified", "sobol", "analytic", "adaptive"]
 
@@ -74,15 +77,6 @@ def knows_adaptive(build, scene, light, tmp):
         return True
     except subprocess.CalledProcessError:
         return False
-
-
-def strategy_sets(strategy, light, adaptive_known):
-    if strategy == "adaptive":
-        return [(f"lights.{light}.sampling", "analytic")] + ([(f"lights.{light}.adaptive", True)] if adaptive_known else [])
-    sets = [(f"lights.{light}.sampling", strategy)]
-    if strategy == "analytic" and adaptive_known:
-        sets.append((f"lights.{light}.adaptive", False))
-    return sets
 
 
 def time_at(points, target):
@@ -132,11 +126,11 @@ def main():
         for name, build in builds:
             adaptive_known = knows_adaptive(build, scene, light, tmp)
             for strategy in args.strategies.split(","):
-                if strategy == "adaptive" and not adaptive_known:
+                if strategy in ADAPTIVE and not adaptive_known:
                     continue
                 points, n = [], 8
                 while n <= args.max_samples:
-                    sets = base + strategy_sets(strategy, light, adaptive_known) + [(f"lights.{light}.samples", n)]
+                    sets = base + strategy_sets(light, strategy, adaptive_known) + [(f"lights.{light}.samples", n)]
                     e = math.sqrt(float(np.mean((image(build, scene, sets, tmp) - ref) ** 2))) / mean
                     points.append((n, wall(build, scene, sets, png, args.threads), e))
                     if e < 0.8 * min(targets):
