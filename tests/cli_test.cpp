@@ -657,6 +657,27 @@ TEST(Cli, SppOptionStatesAndEnforcesTheRangeOfTheScene) {
     }
 }
 
+// --seed takes what image.seed takes, by the scene's one rule (an integer in
+// [0, 2^53], as a JSON value), and refuses the rest with the option's own
+// message and exit code 2, whatever part of the rule the value breaks.
+TEST(Cli, SeedOptionTakesWhatTheSceneTakes) {
+    const Workspace w;
+    const std::string info = "info " + quoted(w.scene) + " ";
+    for (const char* seed : {"0", "7", "7.0", "9007199254740992"}) {
+        EXPECT_EQ(run_glanz(info + "--seed " + seed).exit_code, 0) << seed;
+        EXPECT_EQ(run_glanz(info + "--set image.seed=" + seed).exit_code, 0) << seed;
+    }
+    for (const std::string seed : {"-3", "1.5", "x", "007", "\"7\"", "", "9007199254740993", "99999999999999999999"}) {
+        const CliResult o = run_glanz(info + "--seed " + quoted(fs::path(seed))),
+                        s = run_glanz(info + "--set image.seed=" + quoted(fs::path(seed)));
+        EXPECT_EQ(o.exit_code, 2) << seed;
+        EXPECT_EQ(s.exit_code, 2) << seed;
+        EXPECT_EQ(o.err, "glanz: --seed: expected an integer in [0, 9007199254740992], got \"" + seed +
+                             "\"\nRun 'glanz info --help' for usage.\n");
+        expect_contains(s.err, "image.seed: must be an integer in [0, 9007199254740992]");
+    }
+}
+
 // --stats naming a file that the scene reads (a mesh, an IES table, a
 // spectrum; also by another path to it) is an input error naming both,
 // and the file keeps its bytes.

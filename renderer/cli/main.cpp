@@ -6,6 +6,7 @@
 #include "render/image_output.h"
 #include "render/merge.h"
 #include "render/run.h"
+#include "scene/overrides.h"
 
 #include <cctype>
 #include <cerrno>
@@ -306,11 +307,17 @@ bool parse_scene_option(ArgReader& a, glanz::LoadOptions& load) {
     } else if (a.is("--camera")) {
         load.camera = std::string(a.value());
     } else if (a.is("--seed")) {
-        const std::string_view v = a.value();
-        const bool digits = !v.empty() && v.size() <= 16 && v.find_first_not_of("0123456789") == std::string_view::npos;
-        if (!digits || std::stoull(std::string(v)) > (1ull << 53))
-            a.fail("--seed: expected an integer in [0, 9007199254740992], got \"" + std::string(v) + "\"");
-        load.overrides.push_back("image.seed=" + std::string(v));
+        // The value is image.seed's, so image.seed's own rule decides it (a
+        // second rule here would differ at its edges); only the message is
+        // the option's.
+        const std::string v(a.value());
+        try {
+            const std::string no_file;
+            (void)glanz::Field{glanz::override_value(v, "--seed"), "image.seed", no_file}.whole_number();
+        } catch (const glanz::InputError&) {
+            a.fail("--seed: expected an integer in [0, 9007199254740992], got \"" + v + "\"");
+        }
+        load.overrides.push_back("image.seed=" + v);
     } else {
         return false;
     }

@@ -33,6 +33,12 @@ std::vector<JsonPathPart> split_json_path(const std::string& key) {
     return parts;
 }
 
+Json override_value(const std::string& text, const std::string& label) {
+    // JSON, checked as the scene file is (depth, duplicate keys), or else a
+    // plain string.
+    return is_json_text(text) ? parse_json_text(text, label) : Json(text);
+}
+
 std::string apply_override(Json& scene, const std::string& assignment) {
     const auto eq = assignment.find('=');
     const std::string key = assignment.substr(0, eq);
@@ -46,9 +52,7 @@ std::string apply_override(Json& scene, const std::string& assignment) {
         fail(e.what());
     }
 
-    // JSON, checked as the scene file is (depth, duplicate keys), or else a
-    // plain string.
-    Json value = is_json_text(text) ? parse_json_text(text, "--set " + key) : Json(text);
+    Json value = override_value(text, "--set " + key);
 
     Json* node = &scene;
     std::string walked;

@@ -26,6 +26,11 @@ struct JsonPathPart {
 // message without a prefix) for an empty component or an unclosed bracket.
 std::vector<JsonPathPart> split_json_path(const std::string& key);
 
+// VALUE as an override reads it: JSON, or else a plain string. Throws
+// InputError, prefixed with `label`, for JSON nested too deep or with a key
+// given twice.
+Json override_value(const std::string& text, const std::string& label);
+
 // Applies one override to `scene` and returns the path of the value it set
 // as Field::path spells it ("lights[1].cutoff"). Errors name the override.
 std::string apply_override(Json& scene, const std::string& assignment);
