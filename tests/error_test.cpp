@@ -226,6 +226,31 @@ TEST(TargetError, ProgressCoversEveryRound) {
     }
 }
 
+// A target the batches cannot reach (the occluder's penumbra keeps the
+// error above it with every pixel at its most batches): the plan falls
+// short and rounds of doubling follow, which the progress counts as work
+// still to do rather than sitting near the end through them. Where half of
+// the batches are done, the bar shows less than three quarters.
+TEST(TargetError, ProgressOfATargetOutOfReach) {
+    LoadOptions load;
+    load.overrides = {"image.width=120", "image.height=80", "image.target_error=0.005"};
+    const Scene s = load_scene(fs::path(GLANZ_SOURCE_DIR) / "scenes/area/occluder.json", load);
+    std::vector<double> seen;
+    RenderOptions o;
+    o.progress = [&seen](double f) { seen.push_back(f); };
+    const Rendered r = render_loaded(s, make_plan(s), 1, o);
+    ASSERT_TRUE(r.error);
+    const std::vector<ErrorRound>& rounds = r.error->rounds;
+    const std::size_t tiles = ((120 + tile_size - 1) / tile_size) * ((80 + tile_size - 1) / tile_size);
+    ASSERT_EQ(seen.size(), tiles * rounds.size() + 1);
+    EXPECT_GT(rounds.back().estimate.relative_rmse, 0.005);
+    std::uint64_t done = 0;
+    std::size_t k = 0;
+    while (2 * (done + rounds[k].batches) <= r.error->batches) done += rounds[k++].batches;
+    ASSERT_GT(k, 0u);
+    EXPECT_LT(seen[tiles * k - 1], 0.75) << "round " << k - 1 << ": " << done << " of " << r.error->batches << " batches";
+}
+
 TEST(TargetError, IsDeterministicAtAnyThreadCount) {
     Scene s = scene_from_json(shadow_scene(R"(, "target_error": 0.03, "spp": 4)", R"(, "samples": 64, "sampling": "sobol")"));
     s.image.width = 70;  // tiles of different sizes and more of them than threads

@@ -28,7 +28,8 @@ double pixel_variance(const PixelMoments& m, int c) {
 // the batches all the rounds are expected to take. That total is known only
 // as the rounds go: a fixed render has one round; before the first round of
 // a target error it is the bound, max_batches a pixel; after each round it
-// is the planner's own prediction of every pixel's final count. Within a
+// is the planner's own prediction of every pixel's final count, or, once the
+// plan falls short of the target, a bound again (see `expected`). Within a
 // round the render's fraction of its tiles stands for the share of its
 // batches. The fraction never goes backwards (a total that grew holds it
 // until the work catches up) and stays under 1 until the rounds are done,
@@ -134,7 +135,12 @@ Film render_with_error(const Scene& scene, const Accel& accel, const Plan& plan,
     const int spp = scene.image.spp;
     RoundProgress progress(options.progress);
     if (options.progress) o.progress = [&progress](double f) { progress.update(f); };
-    double expected = double(split) * double(n);  // the image's batches, as far as known (RoundProgress)
+    // The image's batches as far as known (RoundProgress): the plan's own
+    // total while it expects to reach the target; once it does not (a pixel
+    // it would give more than its most batches, or a round of doubling),
+    // the most that the pixels with error around them can reach.
+    double expected = double(split) * double(n);
+    bool plan_falls_short = false;
 
     Film film;  // the first round's: its AOVs are over every pixel
     std::vector<Color> display, lights_sum;
@@ -186,14 +192,16 @@ Film render_with_error(const Scene& scene, const Accel& accel, const Plan& plan,
         double sigma_sum = 0;
         for (double v : smooth) sigma_sum += std::sqrt(v);
         std::uint64_t more = 0;
-        expected = 0;
+        double planned = 0, most = 0;  // the plan's total; the most the rounds can still reach
         for (std::size_t k = 0; k < n; ++k) {
             const int have = int(moments[k].n);
             const double want = allowed > 0 ? std::sqrt(smooth[k]) * sigma_sum / allowed : double(split);
             const int add = std::clamp(int(std::ceil(want)) - have, 0, std::min(have, split - have));
             count[k] = std::uint16_t(add);
             more += std::uint64_t(add);
-            expected += std::clamp(std::ceil(want), double(have + add), double(split));
+            planned += std::clamp(std::ceil(want), double(have + add), double(split));
+            most += smooth[k] > 0 || add > 0 ? split : have;
+            plan_falls_short = plan_falls_short || want > split;
         }
         if (more == 0) {
             // The plan says enough, the estimate does not: double where it sees error.
@@ -203,8 +211,9 @@ Film render_with_error(const Scene& scene, const Accel& accel, const Plan& plan,
                 count[k] = std::uint16_t(noisy ? std::min(have, split - have) : 0);
                 more += count[k];
             }
-            expected = double(report.batches + more);
+            plan_falls_short = true;
         }
+        expected = plan_falls_short ? most : planned;
         if (more == 0) break;  // every noisy pixel has its most batches
     }
     if (options.progress) progress.finish();
