@@ -38,13 +38,16 @@ dvec3 unit_or_zero(const dvec3& v) {
 bool degenerate_from_origin(std::span<const dvec3> v) {
     if (v.size() < 3) return true;
     dvec3 newell(0.0);
-    double size = 0.0;
+    double size2 = 0.0;
     for (std::size_t i = 0; i < v.size(); ++i) {
         newell += glm::cross(v[i], v[(i + 1) % v.size()] - v[i]);
-        size = std::max(size, glm::length(v[i]));
+        size2 = std::max(size2, glm::dot(v[i], v[i]));
     }
     double len = glm::length(newell);
     if (len == 0.0) return true;
+    // The largest |v_i| is the root of the largest |v_i|² (the square root
+    // is monotonic and correctly rounded): one root instead of one per vertex.
+    const double size = std::sqrt(size2);
     double height = std::abs(glm::dot(newell / len, v[0]));
     return height <= 1e-12 * size;
 }
@@ -82,10 +85,12 @@ ClippedPolygon clip_twice(std::span<const dvec3> vertices, const dvec3& p1, cons
 double signed_solid_angle(const dvec3* v, std::size_t count) {
     if (count < 3) return 0.0;
     dvec3 a = unit_or_zero(v[0]);
+    dvec3 c = unit_or_zero(v[1]);
     double sum = 0.0;
     for (std::size_t i = 1; i + 1 < count; ++i) {
-        dvec3 b = unit_or_zero(v[i]);
-        dvec3 c = unit_or_zero(v[i + 1]);
+        // Each vertex normalised once: this triangle's b is the last one's c.
+        const dvec3 b = c;
+        c = unit_or_zero(v[i + 1]);
         // Van Oosterom-Strackee; the differences keep the triple product
         // accurate for tiny triangles.
         double triple = glm::dot(a, glm::cross(b - a, c - a));
@@ -104,9 +109,11 @@ struct Edge {
 
 // Returns false for an edge with no arc (zero length, or endpoints antipodal,
 // which only happens when the polygon's plane contains the origin).
-bool make_edge(const dvec3& from, const dvec3& to, Edge& edge) {
-    edge.s = unit_or_zero(from);
-    edge.e = unit_or_zero(to);
+// s and e unit (or zero): unit_or_zero of the polygon's vertices, which
+// units() forms once per vertex rather than once per edge end.
+bool make_edge(const dvec3& s, const dvec3& e, Edge& edge) {
+    edge.s = s;
+    edge.e = e;
     dvec3 c = glm::cross(edge.s, edge.e - edge.s);
     double sin_theta = glm::length(c);
     if (!(sin_theta > 0.0)) return false;
@@ -115,13 +122,21 @@ bool make_edge(const dvec3& from, const dvec3& to, Edge& edge) {
     return true;
 }
 
+// unit_or_zero of each vertex of the polygon.
+std::array<dvec3, clip_capacity> units(const ClippedPolygon& poly) {
+    std::array<dvec3, clip_capacity> u;
+    for (std::size_t i = 0; i < poly.count; ++i) u[i] = unit_or_zero(poly.v[i]);
+    return u;
+}
+
 // Lambert's sum Σ Θ_i (a·Γ_i), signed by orientation. Θ and Γ come from
 // s × (e - s), which stays accurate as the edge shrinks.
 double lambert_sum(const ClippedPolygon& poly, const dvec3& axis) {
+    const std::array<dvec3, clip_capacity> u = units(poly);
     double sum = 0.0;
     for (std::size_t i = 0; i < poly.count; ++i) {
         Edge edge;
-        if (!make_edge(poly.v[i], poly.v[(i + 1) % poly.count], edge)) continue;
+        if (!make_edge(u[i], u[(i + 1) % poly.count], edge)) continue;
         sum += edge.theta * glm::dot(axis, edge.gamma);
     }
     return sum;
@@ -183,9 +198,10 @@ double eval_polygon_moment(std::span<const dvec3> vertices, const dvec3& axis, i
     };
     std::array<EdgeState, clip_capacity> edges;
     std::size_t edge_count = 0;
+    const std::array<dvec3, clip_capacity> u = units(poly);
     for (std::size_t i = 0; i < poly.count; ++i) {
         Edge edge;
-        if (!make_edge(poly.v[i], poly.v[(i + 1) % poly.count], edge)) continue;
+        if (!make_edge(u[i], u[(i + 1) % poly.count], edge)) continue;
         EdgeState& st = edges[edge_count++];
         dvec3 t = glm::cross(edge.gamma, edge.s);
         st.weight = glm::dot(axis, edge.gamma);
@@ -251,9 +267,10 @@ double eval_polygon_moment_fractional(std::span<const dvec3> vertices, const dve
     // The integrand's peak near f = 1 is about 1/sqrt(s) wide in θ.
     double panel_width = std::min(std::numbers::pi / 4.0, 1.5 / std::sqrt(s));
     double sum = 0.0;
+    const std::array<dvec3, clip_capacity> u = units(poly);
     for (std::size_t i = 0; i < poly.count; ++i) {
         Edge edge;
-        if (!make_edge(poly.v[i], poly.v[(i + 1) % poly.count], edge)) continue;
+        if (!make_edge(u[i], u[(i + 1) % poly.count], edge)) continue;
         dvec3 t = glm::cross(edge.gamma, edge.s);
         double alpha = glm::dot(axis, edge.s);
         double beta = glm::dot(axis, t);
