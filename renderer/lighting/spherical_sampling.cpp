@@ -71,17 +71,22 @@ SphericalRectangle make_spherical_rectangle(const dvec3& origin, const dvec3& co
     r.y1 = r.y0 + len2;
     if (r.z0 == 0.0) return r;
 
-    // Normals of the four edge planes and the spherical rectangle's angles.
-    dvec3 v00(r.x0, r.y0, r.z0), v01(r.x0, r.y1, r.z0), v10(r.x1, r.y0, r.z0),
-        v11(r.x1, r.y1, r.z0);
-    dvec3 n0 = glm::normalize(glm::cross(v00, v10));
-    dvec3 n1 = glm::normalize(glm::cross(v10, v11));
-    dvec3 n2 = glm::normalize(glm::cross(v11, v01));
-    dvec3 n3 = glm::normalize(glm::cross(v01, v00));
-    double g0 = angle_between(-n0, n1), g1 = angle_between(-n1, n2);
-    double g2 = angle_between(-n2, n3), g3 = angle_between(-n3, n0);
-    r.b0 = n0.z;
-    r.b1 = n2.z;
+    // The spherical rectangle's angles at its corners, between the planes
+    // through the origin and each pair of adjacent edges. In this frame the
+    // edge planes' normals are (0, z0, −y0), (−z0, 0, x1), (0, −z0, y1) and
+    // (z0, 0, −x0) up to length, so the angle at corner v is the atan2 of
+    // |z0|·|v| and a product of two of its coordinates: no normals need to
+    // be formed, and atan2 needs no unit vectors.
+    const double z = std::abs(r.z0), zz = r.z0 * r.z0;
+    auto norm = [&](double a, double b) { return std::sqrt(a * a + b * b + zz); };
+    double g0 = std::atan2(z * norm(r.x1, r.y0), r.x1 * r.y0);
+    double g1 = std::atan2(z * norm(r.x1, r.y1), -r.x1 * r.y1);
+    double g2 = std::atan2(z * norm(r.x0, r.y1), r.x0 * r.y1);
+    double g3 = std::atan2(z * norm(r.x0, r.y0), -r.x0 * r.y0);
+    // b0, b1: the z of the unit normals of the edges y = y0 and y = y1.
+    r.b0 = -r.y0 / std::sqrt(r.y0 * r.y0 + zz);
+    r.b1 = r.y1 / std::sqrt(r.y1 * r.y1 + zz);
+    r.c0_sq = zz / (r.y0 * r.y0 + zz);
     r.k = 2.0 * pi - g2 - g3;
     r.angle_sum = g0 + g1 + g2 + g3 - 2.0 * pi;
     return r;
@@ -96,22 +101,36 @@ bool is_stable(const SphericalRectangle& rect) {
 DirectionSample sample_spherical_rectangle(const SphericalRectangle& r, double u1, double u2) {
     if (!(r.solid_angle > 0.0) || r.z0 == 0.0) return DirectionSample{};
     // 1. u1 picks the x at which the sub-rectangle [x0, x] has area u1·Ω.
-    double au = u1 * r.angle_sum + r.k;
-    double fu = (std::cos(au) * r.b0 - r.b1) / std::sin(au);
-    double cu = std::copysign(1.0, fu) / std::sqrt(fu * fu + r.b0 * r.b0);
-    cu = std::clamp(cu, -1.0, 1.0);
-    double xu = -(cu * r.z0) / std::max(safe_sqrt(1.0 - cu * cu), 1e-300);
-    xu = std::clamp(xu, r.x0, r.x1);
-    // 2. u2 is uniform in the sine of the elevation along that line.
-    double dist = std::sqrt(xu * xu + r.z0 * r.z0);
-    double h0 = r.y0 / std::sqrt(dist * dist + r.y0 * r.y0);
-    double h1 = r.y1 / std::sqrt(dist * dist + r.y1 * r.y1);
-    double hv = h0 + u2 * (h1 - h0);
-    double hv2 = hv * hv;
-    double yv = hv2 < 1.0 - 1e-14 ? hv * dist / std::sqrt(1.0 - hv2) : r.y1;
-    yv = std::clamp(yv, r.y0, r.y1);
-    dvec3 point = r.origin + xu * r.x + yv * r.y + r.z0 * r.z;
-    return towards(r.origin, point, 1.0 / r.solid_angle);
+    // Ureña et al. form fu = g / sin(au), g = cos(au)·b0 − b1, then
+    // cu = sign(fu) / √(fu² + b0²) and xu = −cu·z0 / √(1 − cu²). Since
+    // 1 − b0² = c0², that is xu = −z0·sin(au)·sign(g) / √(g² − c0²·sin²(au)):
+    // the same value with one square root and one division instead of three
+    // of each. Where rounding makes the root's argument ≤ 0 (cu = ±1 above)
+    // xu is ±∞ and clamps to the end, as cu's clamp did.
+    const double au = u1 * r.angle_sum + r.k;
+    const double sin_au = std::sin(au), cos_au = std::cos(au);
+    const double g = cos_au * r.b0 - r.b1;
+    const double root = std::copysign(safe_sqrt(g * g - r.c0_sq * sin_au * sin_au), g);
+    const double xu = std::clamp(-r.z0 * sin_au / root, r.x0, r.x1);
+    // 2. u2 is uniform in the sine of the elevation along that line, whose
+    // squared distance from the origin is d2.
+    const double d2 = xu * xu + r.z0 * r.z0;
+    const double h0 = r.y0 / std::sqrt(d2 + r.y0 * r.y0);
+    const double h1 = r.y1 / std::sqrt(d2 + r.y1 * r.y1);
+    const double hv = h0 + u2 * (h1 - h0);
+    const double hv2 = hv * hv;
+    const double yv = std::clamp(hv2 < 1.0 - 1e-14 ? hv * std::sqrt(d2 / (1.0 - hv2)) : r.y1, r.y0, r.y1);
+    // The direction from the offset in the frame: no subtraction of the
+    // origin from the point, and one division for the three components.
+    DirectionSample s;
+    const dvec3 v = xu * r.x + yv * r.y + r.z0 * r.z;
+    const double len = glm::length(v);
+    if (!(len > 0.0)) return DirectionSample{};
+    s.point = r.origin + v;
+    s.distance = len;
+    s.direction = v * (1.0 / len);
+    s.pdf = 1.0 / r.solid_angle;
+    return s;
 }
 
 // ---------------------------------------------------------------------------

@@ -44,6 +44,7 @@ struct SphericalRectangle {
     glm::dvec3 x{0.0}, y{0.0}, z{0.0};  // frame: edge1, edge2, away from the light
     double x0 = 0, x1 = 0, y0 = 0, y1 = 0, z0 = 0;  // the light in that frame
     double b0 = 0, b1 = 0, k = 0, angle_sum = 0;    // the map's constants
+    double c0_sq = 0;  // 1 − b0², formed without cancellation: z0² / (y0² + z0²)
     double solid_angle = 0.0;  // Ω, accurate also when tiny
     bool rectangular = false;  // edge1 ⊥ edge2 to 1e-9 relative
 };
