@@ -28,6 +28,8 @@ struct Integrand {
 
     double cosine(const dvec3& w) const { return glm::dot(n, w); }
     double spec(const dvec3& w) const {
+        // eval_lobe's 0 without the highlight's cosine (a half vector's root).
+        if (!specular) return 0.0;
         const double ndotw = cosine(w);
         return eval_lobe(ndotw, highlight_cosine(highlight == Highlight::blinn, n, w, e), exponent, specular);
     }
@@ -184,12 +186,19 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
     auto take = [&](int k, int i) {
         const std::array<double, 2> u = point(k, i);
         const Direction d = sample(sampler[i], u[0], u[1]);
-        if (!(d.pdf > 0.0)) return;
+        if (!(d.weight > 0.0)) return;
         // Emission from the front side only, unless two-sided.
         if (!light.two_sided && !(glm::dot(d.light_normal, d.direction) < 0.0)) return;
+        // d.direction need not be unit: c is cos θ · |d.direction|, and
+        // d.weight carries 1 / |d.direction| (emitter_shapes.h).
         const double c = f[i].cosine(d.direction);
         if (!(c > 0.0)) return;
-        const double wd = c / d.pdf, ws = f[i].spec(d.direction) / d.pdf;
+        const double wd = c * d.weight;
+        double ws = 0.0;
+        if (f[i].specular) {
+            const double len = glm::length(d.direction);
+            ws = f[i].spec(d.direction / len) * (d.weight * len);
+        }
         counts.highlights += f[i].specular;
         sums[i].diffuse_all += wd;
         sums[i].spec_all += ws;

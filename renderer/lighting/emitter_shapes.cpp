@@ -22,12 +22,30 @@ Direction from_light_sample(const DirectionSample& s, const dvec3& light_normal,
     d.point = s.point;
     d.direction = s.direction;
     d.light_normal = light_normal;
-    d.pdf = s.pdf * pdf_factor;
+    d.weight = 1.0 / (s.pdf * pdf_factor);
+    return d;
+}
+
+// A point sampled by area, area = 1 / (its pdf by area, times the chance of
+// its shape): the direction v = point − origin, not normalised, and the
+// weight 1 / (pdf_ω · |v|) = area · |n_light · v| / |v|⁴ (see Direction).
+// Weight 0 where to_solid_angle's pdf is 0 (the point at the origin, the
+// light edge-on).
+Direction by_area(const dvec3& point, const dvec3& normal, double area, const dvec3& origin) {
+    Direction d;
+    const dvec3 v = point - origin;
+    const double dist2 = glm::dot(v, v);
+    if (!(dist2 > 0.0)) return d;
+    d.point = point;
+    d.direction = v;
+    d.light_normal = normal;
+    d.weight = area * std::abs(glm::dot(normal, v)) / (dist2 * dist2);
     return d;
 }
 
 Direction from_area_sample(const AreaSample& a, const dvec3& origin, double pdf_factor) {
-    return from_light_sample(to_solid_angle(a, origin), a.normal, pdf_factor);
+    if (!(a.pdf_area > 0.0)) return Direction{};
+    return by_area(a.point, a.normal, 1.0 / (a.pdf_area * pdf_factor), origin);
 }
 
 dvec3 triangle_normal(const AreaTriangle& t) { return glm::normalize(glm::cross(t.v1 - t.v0, t.v2 - t.v0)); }
@@ -93,13 +111,16 @@ void for_each_polygon(const MeshEmitter& m, bool two_sided, const dvec3& origin,
 }  // namespace
 
 QuadSampler make_sampler(const QuadEmitter& q, const dvec3& origin, bool by_solid_angle) {
-    QuadSampler s{&q, origin, {}, false};
+    QuadSampler s;
+    s.quad = &q;
+    s.origin = origin;
     if (by_solid_angle) {
         s.rect = make_spherical_rectangle(origin, q.corner, q.edge1, q.edge2);
         s.rect_ok = is_stable(s.rect);
     }
-    if (s.rect_ok) s.front = glm::normalize(glm::cross(q.edge1, q.edge2));
-    else s.area = sample_parallelogram(q.corner, q.edge1, q.edge2, 0.0, 0.0);
+    const dvec3 n = glm::cross(q.edge1, q.edge2);
+    s.area = glm::length(n);
+    if (s.area > 0.0) s.front = n / s.area;
     return s;
 }
 
@@ -120,11 +141,18 @@ MeshSampler make_sampler(const MeshEmitter& m, const dvec3& origin, bool by_soli
 
 Direction sample(const QuadSampler& s, double u1, double u2) {
     const QuadEmitter& q = *s.quad;
-    if (s.rect_ok) return from_light_sample(sample_spherical_rectangle(s.rect, u1, u2), s.front, 1.0);
-    // sample_parallelogram's point, with its normal and pdf from make_sampler.
-    AreaSample a = s.area;
-    a.point = q.corner + u1 * q.edge1 + u2 * q.edge2;
-    return from_area_sample(a, s.origin, 1.0);
+    Direction d;
+    if (s.rect_ok) {
+        const DirectionSample r = sample_spherical_rectangle(s.rect, u1, u2);
+        if (!(r.pdf > 0.0)) return d;
+        d.point = r.point;
+        d.direction = r.direction;
+        d.light_normal = s.front;
+        d.weight = s.rect.solid_angle;  // 1 / pdf
+        return d;
+    }
+    // sample_parallelogram's point, with its normal and area from make_sampler.
+    return by_area(q.corner + u1 * q.edge1 + u2 * q.edge2, s.front, s.area, s.origin);
 }
 
 namespace {

@@ -17,9 +17,18 @@
 namespace glanz {
 
 // One direction towards the light, with what the shadow ray needs.
+// `direction` points from the shading point to `point` but need not be unit,
+// and `weight` is 1 / (pdf · |direction|), pdf w.r.t. solid angle, so that
+// dot(n, direction) · weight is the cosine weight cos θ / pdf whatever the
+// length. The spherical maps give unit directions and weight 1 / pdf (Ω for
+// a rectangle); the area map gives v = point − origin, of length d, and
+// A · |cos θ_light| / d³ = A · |n_light · v| / d⁴, which takes no square
+// root and one division where a unit direction and its pdf take a root
+// and five divisions. The shadow ray needs only the direction's sign
+// against the surface (visibility.h) and the point.
 struct Direction {
     glm::dvec3 point{0.0}, direction{0.0}, light_normal{0.0};
-    double pdf = 0.0;  // solid angle; 0: no sample
+    double weight = 0.0;  // 1 / (pdf · |direction|); 0: no sample
 };
 
 // A shape's sampler at one shading point: the spherical maps are set up once
@@ -33,8 +42,8 @@ struct QuadSampler {
     glm::dvec3 origin{0.0};
     SphericalRectangle rect;
     bool rect_ok = false;
-    glm::dvec3 front{0.0};  // normalize(edge1 × edge2), for the rectangle's samples
-    AreaSample area;        // the area map's normal and pdf (its point per sample)
+    glm::dvec3 front{0.0};  // normalize(edge1 × edge2), the light normal of every sample
+    double area = 0.0;      // |edge1 × edge2|, for the area map's weight
 };
 struct DiskSampler {
     const DiskEmitter* disk = nullptr;
