@@ -12,8 +12,10 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <exception>
 #include <memory>
@@ -171,7 +173,9 @@ PyResult render(const PyScene& source, std::optional<int> spp, int threads, std:
     const bool call = !progress.is_none() && !py::isinstance<py::bool_>(progress);
     if (call && !PyCallable_Check(progress.ptr())) throw py::type_error("render: progress must be a bool or a callable");
     const glanz::Scene& scene = *s->scene;
-    // Each finished tile reports once; the tests check that the last count is the total.
+    // Progress as tiles of one image: a share f of the whole render (of every
+    // round, with a target error) is f · total tiles, never going backwards;
+    // the tests check that the last count is the total.
     constexpr int side = glanz::tile_size;
     const int total = ((scene.image.width + side - 1) / side) * ((scene.image.height + side - 1) / side);
 
@@ -183,7 +187,9 @@ PyResult render(const PyScene& source, std::optional<int> spp, int threads, std:
     ro.display = glanz::RenderOptions::Display{scene.output.tonemap, glanz::exposure_scale(scene.output)};
     ro.cancel = &cancel;
     ro.progress = [&](double f) {
-        ++tiles_done;
+        const int d = int(std::lround(std::clamp(f, 0.0, 1.0) * total));
+        for (int seen = tiles_done.load(); d > seen && !tiles_done.compare_exchange_weak(seen, d);) {
+        }
         bar.update(f);
     };
 

@@ -170,7 +170,15 @@ def test_target_error_renders_in_rounds_and_bad_values_raise():
     s = glanz.Scene.load(OCCLUDER)
     s.set("image.width", 64)
     s.set("image.height", 48)
-    r = glanz.render(s, target_error=0.05)
+    calls = []
+    r = glanz.render(s, target_error=0.05, progress=lambda done, total: calls.append((done, total)))
+    # Progress spans every round, in tiles of one image: rising, and the
+    # total only at the end.
+    tiles = ((64 + 15) // 16) * ((48 + 15) // 16)
+    assert calls and calls[-1] == (tiles, tiles)
+    assert all(t == tiles for _, t in calls)
+    assert all(a[0] < b[0] for a, b in zip(calls, calls[1:]))
+    assert all(d < tiles for d, _ in calls[:-1])
     est = r.stats["error"]["relative_rmse"]
     rounds = r.stats["batches"]["rounds"]
     assert len(rounds) >= 1
