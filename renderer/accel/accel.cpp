@@ -198,6 +198,7 @@ struct Accel::Impl {
     RTCDevice device = nullptr;
     RTCScene scene = nullptr;
     std::vector<GeometryRef> geometries;
+    bool robust_compact = false;  // RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_COMPACT: see Accel::occluded
 
     void check(const char* what) {
         std::lock_guard<std::mutex> lock(log.mutex);
@@ -242,6 +243,7 @@ Accel::Accel(const Scene& s, Options options) : impl_(std::make_unique<Impl>()) 
     std::size_t triangles = 0;
     for (const Mesh& mesh : s.meshes) triangles += mesh.triangles.size();
     const bool compact = triangles >= compact_bvh_triangles;
+    m.robust_compact = compact && options.robust;
     rtcSetSceneFlags(m.scene, RTCSceneFlags((options.robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE) |
                                             (compact ? RTC_SCENE_FLAG_COMPACT : RTC_SCENE_FLAG_NONE)));
     rtcSetSceneBuildQuality(m.scene, RTC_BUILD_QUALITY_HIGH);
@@ -310,10 +312,49 @@ void Accel::intersect(const int* valid, RayHitPacket& p, bool coherent) const {
     else rtcIntersect16(valid, impl_->scene, &ctx, reinterpret_cast<RTCRayHit16*>(e));
 }
 
+namespace {
+
+// Embree 3.13's 16-wide occlusion test on a robust compact BVH can loop
+// forever on rays it answers at once elsewhere: on a 512 × 512-segment
+// sphere its answer to the same packet depended on how deep the caller's
+// stack was (docs/performance.md, Point lights, 2026-12-24); its 8-wide
+// test answered at every depth tried. Such scenes trace their packets as
+// two halves of 8.
+void occluded_in_halves(const int* valid, RTCScene scene, RTCIntersectContext& ctx, RayPacket& p) {
+    static_assert(packet_width == 16);
+    constexpr int H = 8;
+    for (int h = 0; h < packet_width; h += H) {
+        alignas(32) RTCRay8 r;
+        alignas(32) int v[H];
+        for (int i = 0; i < H; ++i) {
+            const int j = h + i;
+            v[i] = valid[j];
+            r.org_x[i] = p.org_x[j];
+            r.org_y[i] = p.org_y[j];
+            r.org_z[i] = p.org_z[j];
+            r.tnear[i] = p.tnear[j];
+            r.dir_x[i] = p.dir_x[j];
+            r.dir_y[i] = p.dir_y[j];
+            r.dir_z[i] = p.dir_z[j];
+            r.time[i] = p.time[j];
+            r.tfar[i] = p.tfar[j];
+            r.mask[i] = p.mask[j];
+            r.id[i] = p.id[j];
+            r.flags[i] = p.flags[j];
+        }
+        rtcOccluded8(v, scene, &ctx, &r);
+        for (int i = 0; i < H; ++i) p.tfar[h + i] = r.tfar[i];
+    }
+}
+
+}  // namespace
+
 void Accel::occluded(const int* valid, RayPacket& p, bool coherent) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     ctx.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    if constexpr (packet_width == 16)
+        if (impl_->robust_compact) return occluded_in_halves(valid, impl_->scene, ctx, p);
     if constexpr (packet_width == 4) rtcOccluded4(valid, impl_->scene, &ctx, reinterpret_cast<RTCRay4*>(&p));
     else if constexpr (packet_width == 8) rtcOccluded8(valid, impl_->scene, &ctx, reinterpret_cast<RTCRay8*>(&p));
     else rtcOccluded16(valid, impl_->scene, &ctx, reinterpret_cast<RTCRay16*>(&p));
