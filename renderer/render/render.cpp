@@ -14,6 +14,7 @@
 #include <sys/mman.h>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 
 namespace glanz {
@@ -64,7 +65,9 @@ struct SampleQueue {
 };
 
 // One tile's sums over each pixel's samples, in RGB or (spectral) XYZ (the
-// AOV sums only when the plan has AOVs), indexed by the pixel's place in the tile.
+// AOV sums only when the plan has AOVs), indexed by the pixel's place in the
+// tile. One per worker, reused tile after tile (start_tile): constructing its
+// arrays for every tile cost a few per cent of a frame.
 struct TileSums {
     static constexpr int pixels = tile_size * tile_size;
     int x0 = 0, y0 = 0;  // the tile's first pixel
@@ -74,6 +77,19 @@ struct TileSums {
     ShadedSample aov[pixels];
     std::vector<Channels<3>> lights;  // [j · pixels + k], for the `lights` AOV
 };
+
+// The sums ready for the tile whose first pixel is (x0, y0): no samples, and
+// zero light shares and AOV sums. The colour and display sums are written
+// by each pixel's first sample.
+void start_tile(TileSums& sums, int x0, int y0, std::size_t light_shares, bool aovs) {
+    sums.x0 = x0;
+    sums.y0 = y0;
+    std::fill(std::begin(sums.samples), std::end(sums.samples), 0);
+    std::fill(std::begin(sums.hits), std::end(sums.hits), 0);
+    sums.lights.assign(light_shares * TileSums::pixels, Channels<3>(0.f));
+    if (aovs)
+        for (ShadedSample& a : sums.aov) clear_aovs(a);
+}
 
 struct RayCounts {
     std::uint64_t primary = 0, packets = 0;
@@ -295,17 +311,13 @@ void resolve_batch(const Frame& f, TileSums& sums, int x1, int y1, Film& film, i
 
 // Tile (tx, ty) of the image, only its pixels in `window`.
 template <int N>
-void render_tile(const Frame& f, const PixelWindow& window, Film& film, int tx, int ty, RayCounts& counts) {
-    TileSums sums;
-    sums.x0 = std::max(tx * tile_size, window.x0);
-    sums.y0 = std::max(ty * tile_size, window.y0);
-    const int x1 = std::min((tx + 1) * tile_size, window.x1), y1 = std::min((ty + 1) * tile_size, window.y1);
+void render_tile(const Frame& f, const PixelWindow& window, Film& film, int tx, int ty, TileSums& sums,
+                 RayCounts& counts) {
     const std::size_t nl = f.shade.light_shares;
+    start_tile(sums, std::max(tx * tile_size, window.x0), std::max(ty * tile_size, window.y0), nl, f.shade.aovs);
+    const int x1 = std::min((tx + 1) * tile_size, window.x1), y1 = std::min((ty + 1) * tile_size, window.y1);
     std::vector<Channels<N>> shares(nl * packet_width);
     std::vector<Channels<3>> film_shares(N == 3 ? 0 : nl * packet_width);
-    sums.lights.assign(nl * TileSums::pixels, Channels<3>(0.f));
-    if (f.shade.aovs)
-        for (ShadedSample& a : sums.aov) clear_aovs(a);
     if (f.batches) {
         int most = 0;
         for (int y = sums.y0; y < y1; ++y)
@@ -421,14 +433,15 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& r) {
         const RenderFpMode fp_mode;
         RayCounts counts;
+        const std::unique_ptr<TileSums> sums = std::make_unique<TileSums>();  // 30 KB and more: not on the stack
         for (int t = r.begin(); t != r.end(); ++t) {
             if (options.cancel && options.cancel->load(std::memory_order_relaxed)) break;
             const int tx = tx0 + t % tiles_x, ty = ty0 + t / tiles_x;
             switch (channels) {
-            case 4: render_tile<4>(f, window, film, tx, ty, counts); break;
-            case 8: render_tile<8>(f, window, film, tx, ty, counts); break;
-            case 16: render_tile<16>(f, window, film, tx, ty, counts); break;
-            default: render_tile<3>(f, window, film, tx, ty, counts); break;
+            case 4: render_tile<4>(f, window, film, tx, ty, *sums, counts); break;
+            case 8: render_tile<8>(f, window, film, tx, ty, *sums, counts); break;
+            case 16: render_tile<16>(f, window, film, tx, ty, *sums, counts); break;
+            default: render_tile<3>(f, window, film, tx, ty, *sums, counts); break;
             }
             const int d = ++done;
             if (options.progress) options.progress(double(d) / tiles);
