@@ -321,29 +321,19 @@ namespace {
 // test answered at every depth tried. Such scenes trace their packets as
 // two halves of 8.
 void occluded_in_halves(const int* valid, RTCScene scene, RTCIntersectContext& ctx, RayPacket& p) {
-    static_assert(packet_width == 16);
-    constexpr int H = 8;
+    // Both are 12 arrays of 4-byte fields in the same order, 16 lanes and 8.
+    constexpr int H = 8, fields = 12;
+    static_assert(packet_width == 2 * H && sizeof(RayPacket) == fields * packet_width * 4 &&
+                  sizeof(RTCRay8) == fields * H * 4);
+    auto* const whole = reinterpret_cast<unsigned char*>(&p);
     for (int h = 0; h < packet_width; h += H) {
         alignas(32) RTCRay8 r;
         alignas(32) int v[H];
-        for (int i = 0; i < H; ++i) {
-            const int j = h + i;
-            v[i] = valid[j];
-            r.org_x[i] = p.org_x[j];
-            r.org_y[i] = p.org_y[j];
-            r.org_z[i] = p.org_z[j];
-            r.tnear[i] = p.tnear[j];
-            r.dir_x[i] = p.dir_x[j];
-            r.dir_y[i] = p.dir_y[j];
-            r.dir_z[i] = p.dir_z[j];
-            r.time[i] = p.time[j];
-            r.tfar[i] = p.tfar[j];
-            r.mask[i] = p.mask[j];
-            r.id[i] = p.id[j];
-            r.flags[i] = p.flags[j];
-        }
+        auto* const half = reinterpret_cast<unsigned char*>(&r);
+        std::memcpy(v, valid + h, sizeof v);
+        for (int f = 0; f < fields; ++f) std::memcpy(half + f * H * 4, whole + (f * packet_width + h) * 4, H * 4);
         rtcOccluded8(v, scene, &ctx, &r);
-        for (int i = 0; i < H; ++i) p.tfar[h + i] = r.tfar[i];
+        std::memcpy(p.tfar + h, r.tfar, sizeof r.tfar);
     }
 }
 
