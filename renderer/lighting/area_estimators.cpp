@@ -27,9 +27,9 @@ struct Integrand {
     bool specular;
 
     double cosine(const dvec3& w) const { return glm::dot(n, w); }
+    // The highlight's lobe towards unit w; called only where `specular`
+    // (the caller skips the half vector's root otherwise).
     double spec(const dvec3& w) const {
-        // eval_lobe's 0 without the highlight's cosine (a half vector's root).
-        if (!specular) return 0.0;
         const double ndotw = cosine(w);
         return eval_lobe(ndotw, highlight_cosine(highlight == Highlight::blinn, n, w, e), exponent, specular);
     }
