@@ -121,12 +121,18 @@ std::filesystem::path sidecar_path(const std::filesystem::path& path, const std:
     return path.parent_path() / (path.stem().string() + "." + aov + ".png");
 }
 
-// n values in [0, 1], rounded to the integers of `bits` bits.
-template <class T>
-std::vector<T> quantised(const std::vector<float>& v, int bits) {
+// `pixels` pixels of `nc` values in [0, 1], pixel(k, v) writing pixel k's
+// into v[0 .. nc), rounded to the integers of `bits` bits: straight from the
+// film, without a float copy of the image (megabytes of fresh pages).
+template <class T, class Pixel>
+std::vector<T> quantised(std::size_t pixels, int nc, int bits, Pixel&& pixel) {
     const float top = float((1u << bits) - 1);
-    std::vector<T> q(v.size());
-    for (std::size_t k = 0; k < v.size(); ++k) q[k] = T(std::lround(top * v[k]));
+    std::vector<T> q(pixels * std::size_t(nc));
+    float v[4];
+    for (std::size_t k = 0; k < pixels; ++k) {
+        pixel(k, v);
+        for (int c = 0; c < nc; ++c) q[k * nc + c] = T(std::lround(top * v[c]));
+    }
     return q;
 }
 
@@ -140,16 +146,18 @@ void write_encoded(const std::filesystem::path& path, const ImageOut& image) {
                                                              : image_plugin().encode(path, image, budget));
 }
 
-void write_integer_file(const std::filesystem::path& path, ImageOut image, const std::vector<float>& unit, int bits) {
+template <class Pixel>
+void write_integer_file(const std::filesystem::path& path, ImageOut image, int bits, Pixel&& pixel) {
     image.attributes.emplace_back("Software", "glanz");
+    const std::size_t n = std::size_t(image.width) * std::size_t(image.height);
     std::vector<std::uint16_t> wide;
     std::vector<std::uint8_t> narrow;
     if (bits == 16) {
-        wide = quantised<std::uint16_t>(unit, 16);
+        wide = quantised<std::uint16_t>(n, image.channels, 16, pixel);
         image.type = PixelType::u16;
         image.pixels = wide.data();
     } else {
-        narrow = quantised<std::uint8_t>(unit, 8);
+        narrow = quantised<std::uint8_t>(n, image.channels, 8, pixel);
         image.type = PixelType::u8;
         image.pixels = narrow.data();
     }
@@ -216,35 +224,32 @@ void write_image(const Film& film, const Scene& scene, const std::filesystem::pa
     });
 
     const bool alpha = !film.coverage.empty();
-    const int nc = alpha ? 4 : 3;
-    std::vector<float> unit(film.color.size() * std::size_t(nc));
     const bool resolved = film.display.size() == film.color.size();
     const float scale = exposure_scale(out);
-    for (std::size_t k = 0; k < film.color.size(); ++k) {
-        const Color c = resolved ? film.display[k] : display_map(film.color[k], out.tonemap, scale);
-        for (int ch = 0; ch < 3; ++ch) {
-            const float v = (&c.r)[ch];
-            unit[nc * k + ch] = out.encoding == Encoding::srgb ? srgb_encode(v) : v;
-        }
-        if (alpha) unit[nc * k + 3] = film.coverage[k];  // coverage is linear whatever the colour's encoding
-    }
     ImageOut image;
     image.width = film.width;
     image.height = film.height;
-    image.channels = nc;
+    image.channels = alpha ? 4 : 3;
     image.attributes.emplace_back("oiio:ColorSpace", out.encoding == Encoding::srgb ? "sRGB" : "Linear");
     // The colour as a GL framebuffer cleared to the background with alpha 0
     // holds it, not divided by the alpha: OIIO must not un-premultiply it.
     image.unassociated_alpha = alpha;
     if (format == ImageFormat::jpeg) image.attributes.emplace_back("Compression", "jpeg:95");
-    write_integer_file(path, image, unit, out.bits);
-    for (const auto& [aov, v] : sidecars) {
+    write_integer_file(path, image, out.bits, [&](std::size_t k, float* v) {
+        const Color c = resolved ? film.display[k] : display_map(film.color[k], out.tonemap, scale);
+        for (int ch = 0; ch < 3; ++ch) v[ch] = out.encoding == Encoding::srgb ? srgb_encode((&c.r)[ch]) : (&c.r)[ch];
+        if (alpha) v[3] = film.coverage[k];  // coverage is linear whatever the colour's encoding
+    });
+    for (const auto& [aov, values] : sidecars) {
         ImageOut side;
         side.width = film.width;
         side.height = film.height;
-        side.channels = int(v.size() / film.color.size());
+        side.channels = int(values.size() / film.color.size());
         side.attributes.emplace_back("oiio:ColorSpace", "Linear");
-        write_integer_file(sidecar_path(path, aov), side, v, 16);
+        const std::size_t nc = std::size_t(side.channels);
+        write_integer_file(sidecar_path(path, aov), side, 16, [&](std::size_t k, float* v) {
+            for (std::size_t c = 0; c < nc; ++c) v[c] = values[k * nc + c];
+        });
     }
 }
 

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <csetjmp>
 #include <cstdio>
-#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -122,20 +121,22 @@ std::vector<unsigned char> encode_png(const std::filesystem::path& path, const I
         t.text_length = value.size();
         texts.push_back(t);
     }
-    // Rows as PNG stores them: 16-bit samples big-endian.
+    // Rows as PNG stores them: 16-bit samples big-endian, copied; 8-bit ones
+    // as they are (libpng copies each row before it filters it).
     const std::size_t row = std::size_t(image.width) * std::size_t(image.channels) * (wide ? 2 : 1);
-    std::vector<unsigned char> pixels(row * std::size_t(image.height));
+    std::vector<unsigned char> swapped;
+    auto* pixels = static_cast<unsigned char*>(const_cast<void*>(image.pixels));
     if (wide) {
+        swapped.resize(row * std::size_t(image.height));
         const auto* in = static_cast<const std::uint16_t*>(image.pixels);
-        for (std::size_t k = 0; k < pixels.size() / 2; ++k) {
-            pixels[2 * k] = (unsigned char)(in[k] >> 8);
-            pixels[2 * k + 1] = (unsigned char)(in[k] & 0xff);
+        for (std::size_t k = 0; k < swapped.size() / 2; ++k) {
+            swapped[2 * k] = (unsigned char)(in[k] >> 8);
+            swapped[2 * k + 1] = (unsigned char)(in[k] & 0xff);
         }
-    } else {
-        std::memcpy(pixels.data(), image.pixels, pixels.size());
+        pixels = swapped.data();
     }
     std::vector<png_bytep> rows(std::size_t(image.height));
-    for (std::size_t y = 0; y < rows.size(); ++y) rows[y] = pixels.data() + y * row;
+    for (std::size_t y = 0; y < rows.size(); ++y) rows[y] = pixels + y * row;
     Sink sink;
     sink.budget = budget;
     ErrorText error;
