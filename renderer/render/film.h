@@ -2,6 +2,7 @@
 // The rendered image and its AOV layers, linear float, row 0 at the top.
 // Layers that the plan does not ask for stay empty (no memory).
 #include "core/color.h"
+#include "core/huge_pages.h"
 #include "core/math.h"
 
 #include <initializer_list>
@@ -13,14 +14,16 @@
 
 namespace glanz {
 
-// An allocator whose default construction does nothing, for layers that the
-// render writes in full before anything reads them: the colour layer is not
-// filled first (a serial pass over megabytes that the parallel render would
-// overwrite). Valid for implicit-lifetime types such as Color (trivial copy
-// constructor and destructor): allocated storage holds such objects without
-// a constructor call.
+// An allocator for the two colour layers, which the render writes in full
+// before anything reads them: its default construction does nothing (the
+// colour layer is not filled first, a serial pass over megabytes that the
+// parallel render would overwrite), and large layers go on huge pages.
+// Valid for implicit-lifetime types such as Color (trivial copy constructor
+// and destructor): allocated storage holds such objects without a
+// constructor call.
 template <class T>
 struct UninitializedAllocator : std::allocator<T> {
+    using value_type = T;
     template <class U>
     struct rebind {
         using other = UninitializedAllocator<U>;
@@ -28,6 +31,15 @@ struct UninitializedAllocator : std::allocator<T> {
     UninitializedAllocator() = default;
     template <class U>
     UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
+    T* allocate(std::size_t n) {
+        if (n <= std::size_t(-1) / sizeof(T) && huge_page_bytes(n * sizeof(T)) > 0)
+            return static_cast<T*>(allocate_huge(n * sizeof(T)));
+        return std::allocator<T>::allocate(n);
+    }
+    void deallocate(T* p, std::size_t n) noexcept {
+        if (huge_page_bytes(n * sizeof(T)) > 0) free_huge(p);
+        else std::allocator<T>::deallocate(p, n);
+    }
     template <class U>
     void construct(U*) noexcept {}
     template <class U, class... A>
@@ -35,6 +47,10 @@ struct UninitializedAllocator : std::allocator<T> {
         ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
     }
 };
+template <class T, class U>
+bool operator==(const UninitializedAllocator<T>&, const UninitializedAllocator<U>&) noexcept {
+    return true;
+}
 
 // The colour layer: every pixel is written by the render (or by the spectral
 // conversion) before it is read.
@@ -82,8 +98,6 @@ struct Film {
     int display_height() const { return full_height > 0 ? full_height : height; }
 };
 
-void advise_huge_pages(void* data, std::size_t bytes);
-
 // Every layer of a film, in the order files hold them: `visit(aov, prefix,
 // channels, layer)` with the layer's name in the scene format ("" for the
 // image and its displayed copy), the prefix and names of its channels, and
@@ -119,8 +133,8 @@ inline std::size_t film_bytes(const Film& f) {
 }
 
 // Sizes a film layer to n values. A layer is megabytes that are written
-// once, so the kernel is asked for huge pages (where it gives them on
-// request): thousands of page faults become a handful.
+// once, so the kernel is asked for huge pages over the whole ones it holds
+// (core/huge_pages.h).
 template <class T, class A>
 void allocate_layer(std::vector<T, A>& layer, std::size_t n, const T& value) {
     layer.clear();
@@ -129,11 +143,10 @@ void allocate_layer(std::vector<T, A>& layer, std::size_t n, const T& value) {
     layer.assign(n, value);
 }
 
-// The same without a value: the render writes every pixel itself.
+// The same without a value: the render writes every pixel itself (the
+// layer's allocator asks for the huge pages).
 inline void allocate_layer(ColorLayer& layer, std::size_t n) {
     layer.clear();
-    layer.reserve(n);
-    advise_huge_pages(layer.data(), n * sizeof(Color));
     layer.resize(n);
 }
 

@@ -11,7 +11,6 @@
 #include <tbb/parallel_for.h>
 
 #include <atomic>
-#include <sys/mman.h>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -333,13 +332,6 @@ void render_tile(const Frame& f, const PixelWindow& window, Film& film, int tx, 
 }
 
 }  // namespace
-
-void advise_huge_pages(void* data, std::size_t bytes) {
-    constexpr std::uintptr_t huge = 2u << 20;
-    const auto begin = (reinterpret_cast<std::uintptr_t>(data) + huge - 1) & ~(huge - 1);
-    const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(huge - 1);
-    if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
-}
 
 Film render(const Scene& scene, const Accel& accel, const Plan& plan, const RenderOptions& options, RenderStats& stats) {
     const RenderFpMode fp_mode;

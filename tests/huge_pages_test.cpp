@@ -1,0 +1,49 @@
+// The film's colour layers on huge pages: which sizes qualify, and that such
+// a layer is on a 2 MB boundary and holds what is written to it.
+#include "render/film.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+
+namespace glanz {
+namespace {
+
+constexpr std::size_t MB2 = std::size_t(2) << 20;
+
+TEST(HugePages, SizesThatQualify) {
+    EXPECT_EQ(huge_page_bytes(0), 0u);
+    EXPECT_EQ(huge_page_bytes(MB2 / 2 - 1), 0u);  // under a megabyte
+    EXPECT_EQ(huge_page_bytes(MB2), MB2);
+    EXPECT_EQ(huge_page_bytes(MB2 - 1), MB2);
+    // 480 × 320 colours: 1 843 200 bytes, 13.8 % short of 2 MB.
+    EXPECT_EQ(huge_page_bytes(480 * 320 * sizeof(Color)), MB2);
+    // 1.5 MB would take a third more: ordinary.
+    EXPECT_EQ(huge_page_bytes(3 * MB2 / 4), 0u);
+    // A quarter more qualifies (bytes / 4 rounded down); a byte less of the
+    // layer is more than a quarter short.
+    EXPECT_EQ(huge_page_bytes(std::size_t(1677722)), MB2);
+    EXPECT_EQ(huge_page_bytes(std::size_t(1677721)), 0u);
+    // 1920 × 1080 colours: twelve huge pages.
+    EXPECT_EQ(huge_page_bytes(1920 * 1080 * sizeof(Color)), 12 * MB2);
+    // Just past 4 MB would need 6: ordinary.
+    EXPECT_EQ(huge_page_bytes(2 * MB2 + 1), 0u);
+    EXPECT_EQ(huge_page_bytes(std::size_t(-1)), 0u);
+}
+
+TEST(HugePages, AColourLayerSitsOnAHugePageAndHoldsItsPixels) {
+    for (std::size_t n : {std::size_t(480 * 320), std::size_t(1920 * 1080), std::size_t(1000), std::size_t(100000)}) {
+        ColorLayer layer;
+        allocate_layer(layer, n);
+        ASSERT_EQ(layer.size(), n);
+        const bool huge = huge_page_bytes(n * sizeof(Color)) > 0;
+        EXPECT_EQ(reinterpret_cast<std::uintptr_t>(layer.data()) % MB2 == 0, huge) << n;
+        for (std::size_t k = 0; k < n; ++k) layer[k] = Color(float(k), 0.5f, -float(k));
+        ColorLayer copy = layer;  // copies allocate the same way
+        for (std::size_t k = 0; k < n; k += 997) EXPECT_EQ(copy[k].r, float(k));
+        EXPECT_EQ(copy.back().b, -float(n - 1));
+    }
+}
+
+}  // namespace
+}  // namespace glanz
