@@ -16,10 +16,10 @@ set(GLANZ_PYTHON "${Python3_EXECUTABLE}" CACHE INTERNAL "The interpreter of the 
 
 # A shared module needs position-independent code; the CLI's render_tile runs
 # as many instructions either way (docs/python.md), so there is one library.
-set_target_properties(glanz_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(glanz_core glanz_importers PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 pybind11_add_module(glanz_python MODULE NO_EXTRAS glanz_module.cpp)
-target_link_libraries(glanz_python PRIVATE glanz_core glanz_oiio_objects)
+target_link_libraries(glanz_python PRIVATE glanz_core glanz_importers glanz_oiio_objects)
 set_target_properties(glanz_python PROPERTIES OUTPUT_NAME glanz LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 add_dependencies(glanz_python glanz-import)
 

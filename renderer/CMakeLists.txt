@@ -33,7 +33,6 @@ add_library(glanz_core STATIC
   render/run.cpp
   render/spectral.cpp
   scene/gltf_check.cpp
-  scene/gltf_draco.cpp
   scene/gltf_import.cpp
   scene/isolated_import.cpp
   scene/json_fields.cpp
@@ -62,7 +61,7 @@ add_library(glanz_core STATIC
 target_include_directories(glanz_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(glanz_core
   PUBLIC glm::glm nlohmann_json::nlohmann_json TBB::tbb
-  PRIVATE embree assimp::assimp PNG::PNG ${CMAKE_DL_LIBS})
+  PRIVATE embree PNG::PNG ${CMAKE_DL_LIBS})
 
 # The code on OpenImageIO (core/image_plugin.h). Linked into the programs
 # that start rarely (tests, tools, the Python module); for glanz it is the
@@ -114,13 +113,21 @@ endif()
 add_library(glanz_draco INTERFACE)
 target_include_directories(glanz_draco SYSTEM INTERFACE ${DRACO_INCLUDE_DIR})
 target_link_libraries(glanz_draco INTERFACE ${DRACO_LIBRARY})
-target_link_libraries(glanz_core PRIVATE glanz_draco)
+
+# The third-party importers, Assimp and libdraco, which glanz_core reaches by
+# weak references (scene/mesh_import.h, scene/gltf_draco.h). Objects, so that
+# a program linked with them has them though nothing names them strongly:
+# the helper, the tests, the tools and the Python module. The glanz
+# executable goes without, and imports such files only in the helper:
+# loading Assimp and libdraco would cost each of its start-ups about 6 ms.
+add_library(glanz_importers OBJECT scene/assimp_import.cpp scene/gltf_draco.cpp)
+target_link_libraries(glanz_importers PUBLIC glanz_core assimp::assimp glanz_draco)
 
 # The helper that imports one mesh file in a process of its own
 # (scene/isolated_import.h). --as-needed: it links only what the import uses
 # (Assimp), not the image libraries, so that it starts in milliseconds.
 add_executable(glanz-import cli/import_main.cpp)
-target_link_libraries(glanz-import PRIVATE glanz_core)
+target_link_libraries(glanz-import PRIVATE glanz_core glanz_importers)
 target_link_options(glanz-import PRIVATE -Wl,--as-needed)
 # Where glanz_core looks for it when it is not beside the running program.
 set_source_files_properties(scene/isolated_import.cpp PROPERTIES

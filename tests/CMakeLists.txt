@@ -1,7 +1,7 @@
 # One test binary: every tests/*_test.cpp, linked to the library.
 file(GLOB GLANZ_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(glanz_tests ${GLANZ_TEST_SOURCES})
-target_link_libraries(glanz_tests PRIVATE glanz_core glanz_oiio_objects GTest::gtest_main glanz_draco)
+target_link_libraries(glanz_tests PRIVATE glanz_core glanz_importers glanz_oiio_objects GTest::gtest_main glanz_draco)
 # Tests that run the command line need the executable and the shipped files.
 target_compile_definitions(glanz_tests PRIVATE
   GLANZ_EXE="$<TARGET_FILE:glanz>"
@@ -12,7 +12,7 @@ target_compile_definitions(glanz_tests PRIVATE BENCH_EXE="$<TARGET_FILE:bench>" 
 add_dependencies(glanz_tests bench tcs_chart)
 # A stand-in for glanz-import that crashes, hangs or lies on request.
 add_executable(fake_importer fake_importer.cpp)
-target_link_libraries(fake_importer PRIVATE glanz_core)
+target_link_libraries(fake_importer PRIVATE glanz_core glanz_importers)
 target_link_options(fake_importer PRIVATE -Wl,--as-needed)
 target_compile_definitions(glanz_tests PRIVATE FAKE_IMPORTER_EXE="$<TARGET_FILE:fake_importer>")
 add_dependencies(glanz_tests fake_importer)

@@ -996,3 +996,52 @@ TEST(Cli, SilentNoOpsAreWarnedOnce) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(count(r.out, "texture maps are not applied"), 0) << r.out;
 }
+
+// glanz links neither Assimp nor libdraco (their loading would cost each
+// start-up): a file only they read is imported in the helper glanz-import,
+// and without it (GLANZ_IMPORT_HELPER empty or not a program) it is an input
+// error naming the file, exit 2. glanz's own readers (PLY, OBJ) and glTF's
+// go ahead in-process, glTF with the warning that the safety net is gone.
+TEST(Cli, ThirdPartyImportersRunOnlyInTheHelper) {
+    const Workspace w;
+    w.write("tri.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+    w.write("tri.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                       "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+    const fs::path off = w.write("off.json", R"({"objects": [{"shape": "mesh", "file": "tri.off"}]})");
+    const fs::path ply = w.write("ply.json", R"({"objects": [{"shape": "mesh", "file": "tri.ply"}]})");
+    for (const std::string env : {"GLANZ_IMPORT_HELPER=", "GLANZ_IMPORT_HELPER=/nonexistent/glanz-import"}) {
+        CliResult r = run_program(GLANZ_EXE, "info " + quoted(off), env);
+        EXPECT_EQ(r.exit_code, 2) << env;
+        EXPECT_EQ(r.err, "glanz: error: " + off.string() +
+                             ": objects[0].file: cannot import mesh " + (w.dir / "tri.off").string() +
+                             ": glanz reads this format only in its import helper "
+                             "glanz-import, which is not beside the program (nor in its build tree)\n")
+            << env;
+        r = run_program(GLANZ_EXE, "info " + quoted(ply), env);
+        EXPECT_EQ(r.exit_code, 0) << env << ": " << r.err;
+        EXPECT_EQ(r.err, "") << env;
+        expect_contains(r.out, "1 triangle");
+    }
+    // The helper named, or found in the build tree.
+    for (const std::string env : {std::string(), "GLANZ_IMPORT_HELPER=" + quoted(fs::path(GLANZ_EXE).parent_path() / "glanz-import")}) {
+        const CliResult r = run_program(GLANZ_EXE, "info " + quoted(off), env);
+        EXPECT_EQ(r.exit_code, 0) << env << ": " << r.err;
+        expect_contains(r.out, "1 triangle");
+    }
+    const fs::path draco = "/usr/share/assimp/models/glTF2/draco/2CylinderEngine.gltf";
+    const fs::path box = "/usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf";
+    if (!fs::exists(draco) || !fs::exists(box)) GTEST_SKIP() << "assimp-testmodels is not installed";
+    const fs::path d = w.write("draco.json", R"({"objects": [{"shape": "gltf", "file": ")" + draco.string() + R"("}]})");
+    const fs::path b = w.write("box.json", R"({"objects": [{"shape": "gltf", "file": ")" + box.string() + R"("}]})");
+    const std::string warning = "glanz: warning: glanz-import not found; meshes are imported in-process\n";
+    CliResult r = run_program(GLANZ_EXE, "info " + quoted(d), "GLANZ_IMPORT_HELPER=");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err, warning + "glanz: error: " + d.string() + ": objects[0].file: glTF " + draco.string() +
+                         ": meshes[23].primitives[0].extensions.KHR_draco_mesh_compression: Draco-compressed geometry is "
+                         "decoded only in glanz's import helper glanz-import, which did not run\n");
+    r = run_glanz("info " + quoted(d));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    r = run_program(GLANZ_EXE, "info " + quoted(b), "GLANZ_IMPORT_HELPER=");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.err, warning);
+}

@@ -28,7 +28,9 @@ struct DracoPrimitive {
 // ids; `texcoord`: the TEXCOORD_n set to read (or empty). Throws
 // InputError(where + [".attributes.NAME"] + ": " + what), `where` naming the
 // extension ("<scene>: glTF <file>: meshes[0].primitives[0].extensions.KHR_draco_mesh_compression").
-DracoPrimitive decode_draco(const unsigned char* bytes, std::size_t size, const std::map<std::string, std::uint32_t>& attributes,
+// Weak, like import_with_assimp (scene/mesh_import.h): null in the glanz
+// executable, which links no libdraco.
+[[gnu::weak]] DracoPrimitive decode_draco(const unsigned char* bytes, std::size_t size, const std::map<std::string, std::uint32_t>& attributes,
                             const std::string& texcoord, std::size_t max_points, std::size_t max_triangles,
                             const std::string& where);
 

@@ -235,6 +235,9 @@ struct Import {
             const tinygltf::Value& view = ext.Get("bufferView");
             const tinygltf::Value& attrs = ext.Get("attributes");
             if (!view.IsNumber() || !attrs.IsObject()) r.fail(dpath, "needs a bufferView and attributes");
+            if (!decode_draco)
+                r.fail(dpath, "Draco-compressed geometry is decoded only in glanz's import helper glanz-import, "
+                              "which did not run");
             const int v = int(view.GetNumberAsDouble());
             const tinygltf::BufferView& bv = r.at(r.model.bufferViews, v, "bufferViews", dpath + ".bufferView");
             const unsigned char* bytes = r.span(v, 0, bv.byteLength, 1, 1, dpath + ".bufferView");

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
@@ -248,6 +249,8 @@ void serve_import(const std::function<ImportedFile()>& import, int fd) {
 std::string import_helper_path() {
     static const std::string path = [] {
         auto usable = [](const std::filesystem::path& p) { return ::access(p.c_str(), X_OK) == 0; };
+        if (const char* named = std::getenv("GLANZ_IMPORT_HELPER"))
+            return std::string(*named && usable(named) ? named : "");
         std::error_code ec;
         const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
         if (!ec && usable(self.parent_path() / "glanz-import")) return (self.parent_path() / "glanz-import").string();

@@ -32,7 +32,8 @@ std::optional<ImportedFile> run_isolated(const std::vector<std::string>& command
                                          const std::string& file, double timeout_seconds);
 
 // glanz-import beside the running program, else the one in the build tree;
-// empty when neither is there.
+// empty when neither is there. The environment's GLANZ_IMPORT_HELPER, when
+// set, names it instead (read once; empty or not executable: none).
 std::string import_helper_path();
 
 }  // namespace glanz

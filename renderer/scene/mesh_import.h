@@ -83,8 +83,12 @@ ImportedFile import_mesh_file(const std::filesystem::path& file, const std::stri
                               const MeshImportParams& params = {}, MeshReader reader = MeshReader::assimp);
 
 // The file through Assimp in this process, past glanz's own PLY and OBJ
-// readers: what those readers must give, for comparisons.
-ImportedFile import_with_assimp(const std::filesystem::path& file, const std::string& where);
+// readers: what the helper runs, and what those readers must give, for
+// comparisons (scene/assimp_import.cpp). Weak: it is in the programs linked
+// with glanz_importers (the helper, the tests, the tools, the Python module)
+// and null in the glanz executable, which imports such files only in the
+// helper, so that its start-up does not load Assimp.
+[[gnu::weak]] ImportedFile import_with_assimp(const std::filesystem::path& file, const std::string& where);
 
 // Merges vertices with bit-identical position, normal and texture
 // coordinates and drops those no triangle uses, so that averaged normals see
