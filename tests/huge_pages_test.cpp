@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <vector>
 
 namespace glanz {
 namespace {
@@ -43,6 +44,38 @@ TEST(HugePages, AColourLayerSitsOnAHugePageAndHoldsItsPixels) {
         for (std::size_t k = 0; k < n; k += 997) EXPECT_EQ(copy[k].r, float(k));
         EXPECT_EQ(copy.back().b, -float(n - 1));
     }
+}
+
+// A freed block is the next one of its size: a second render's layers are
+// the first one's pages, already faulted in.
+TEST(HugePages, AFreedBlockIsReusedForItsSize) {
+    const std::size_t bytes = 480 * 320 * sizeof(Color);
+    void* a = allocate_huge(bytes);
+    void* b = allocate_huge(bytes);
+    EXPECT_NE(a, b);
+    free_huge(a, bytes);
+    EXPECT_EQ(allocate_huge(bytes), a);
+    // Another size does not take it.
+    free_huge(a, bytes);
+    void* c = allocate_huge(3 * MB2);
+    EXPECT_NE(c, a);
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(c) % MB2, 0u);
+    EXPECT_EQ(allocate_huge(bytes), a);
+    free_huge(c, 3 * MB2);
+    free_huge(a, bytes);
+    free_huge(b, bytes);
+    // At most four are kept, and none over 64 MiB.
+    std::vector<void*> blocks;
+    for (int k = 0; k < 6; ++k) blocks.push_back(allocate_huge(bytes));
+    for (void* p : blocks) free_huge(p, bytes);
+    EXPECT_EQ(huge_blocks_kept(), 4u);
+    const std::size_t big = 33 * MB2;
+    free_huge(allocate_huge(big), big);
+    EXPECT_EQ(huge_blocks_kept(), 4u);
+    void* g = allocate_huge(bytes);
+    EXPECT_EQ(g, blocks.back());
+    EXPECT_EQ(huge_blocks_kept(), 3u);
+    free_huge(g, bytes);
 }
 
 }  // namespace

@@ -17,8 +17,13 @@ void advise_huge_pages(void* data, std::size_t bytes);
 std::size_t huge_page_bytes(std::size_t bytes);
 
 // huge_page_bytes(bytes) bytes on a 2 MB boundary, advised; bytes must have
-// huge_page_bytes(bytes) > 0. Throws std::bad_alloc. Freed by free_huge.
+// huge_page_bytes(bytes) > 0. Throws std::bad_alloc. Freed by free_huge
+// with the same `bytes`, which keeps the last four blocks freed (of 64 MiB
+// at most) for the next allocations of their sizes: a second render finds its pages in place, as
+// it would on the C library's heap, instead of faulting in and zeroing new
+// ones.
 void* allocate_huge(std::size_t bytes);
-void free_huge(void* p) noexcept;
+void free_huge(void* p, std::size_t bytes) noexcept;
+std::size_t huge_blocks_kept();  // for tests
 
 }  // namespace glanz

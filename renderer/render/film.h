@@ -37,7 +37,7 @@ struct UninitializedAllocator : std::allocator<T> {
         return std::allocator<T>::allocate(n);
     }
     void deallocate(T* p, std::size_t n) noexcept {
-        if (huge_page_bytes(n * sizeof(T)) > 0) free_huge(p);
+        if (huge_page_bytes(n * sizeof(T)) > 0) free_huge(p, n * sizeof(T));
         else std::allocator<T>::deallocate(p, n);
     }
     template <class U>
