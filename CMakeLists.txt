@@ -95,8 +95,11 @@ endif()
 message(STATUS "glanz: compiling for CPU ${GLANZ_MARCH}")
 add_compile_definitions(GLANZ_MARCH="${GLANZ_MARCH}")
 if(GLANZ_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # GCC's "undefined" leaves out float-to-integer conversions out of range,
+  # which clang's includes: named here.
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined,float-cast-overflow)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 add_subdirectory(renderer)

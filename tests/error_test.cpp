@@ -302,5 +302,24 @@ TEST(TargetError, BadValuesAreInputErrors) {
     EXPECT_NE(r.out.find("adaptive:"), std::string::npos) << r.out;
 }
 
+// A target no budget reaches (1e-300: each pixel "wants" more batches than
+// an int holds, or infinitely many) gives every pixel the most batches a
+// pixel takes, doubling them each round: here all 120 × 80 pixels see noise
+// around them, 2, 4, 8, 16 and then 32 batches in 5 rounds.
+TEST(TargetError, ATargetBeyondAnyCountTakesEveryBatch) {
+    LoadOptions load;
+    load.overrides = {"image.width=120", "image.height=80", "image.target_error=1e-300"};
+    const Scene s = load_scene(fs::path(GLANZ_SOURCE_DIR) / "scenes/area/occluder.json", load);
+    const Rendered r = render_loaded(s, make_plan(s), 1, RenderOptions{});
+    ASSERT_TRUE(r.error);
+    EXPECT_EQ(r.error->max_batches, 32);
+    EXPECT_EQ(r.error->batches, std::uint64_t(120 * 80 * 32));
+    ASSERT_EQ(r.error->rounds.size(), 5u);
+    for (std::size_t k = 0; k < 5; ++k) EXPECT_EQ(r.error->rounds[k].batches, std::uint64_t(120 * 80) << std::max<std::size_t>(k, 1)) << k;
+    EXPECT_GT(r.error->rounds.back().estimate.relative_rmse, 0.0);
+    for (const Color& c : r.film.color) ASSERT_TRUE(std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b));
+}
+
 }  // namespace
 }  // namespace glanz
+

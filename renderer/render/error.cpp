@@ -196,10 +196,13 @@ Film render_with_error(const Scene& scene, const Accel& accel, const Plan& plan,
         for (std::size_t k = 0; k < n; ++k) {
             const int have = int(moments[k].n);
             const double want = allowed > 0 ? std::sqrt(smooth[k]) * sigma_sum / allowed : double(split);
-            const int add = std::clamp(int(std::ceil(want)) - have, 0, std::min(have, split - have));
+            // No pixel takes more than `split` batches; a tiny target wants
+            // more than an int holds (or infinitely many).
+            const double need = std::fmin(std::ceil(want), double(split));
+            const int add = std::clamp(int(need) - have, 0, std::min(have, split - have));
             count[k] = std::uint16_t(add);
             more += std::uint64_t(add);
-            planned += std::clamp(std::ceil(want), double(have + add), double(split));
+            planned += std::clamp(need, double(have + add), double(split));
             most += smooth[k] > 0 || add > 0 ? split : have;
             plan_falls_short = plan_falls_short || want > split;
         }

@@ -240,7 +240,8 @@ void write_image(const Film& film, const Scene& scene, const std::filesystem::pa
         for (int ch = 0; ch < 3; ++ch) v[ch] = out.encoding == Encoding::srgb ? srgb_encode((&c.r)[ch]) : (&c.r)[ch];
         if (alpha) v[3] = film.coverage[k];  // coverage is linear whatever the colour's encoding
     });
-    for (const auto& [aov, values] : sidecars) {
+    for (const auto& [aov, layer] : sidecars) {
+        const std::vector<float>& values = layer;  // a binding a lambda can capture
         ImageOut side;
         side.width = film.width;
         side.height = film.height;
