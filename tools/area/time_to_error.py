@@ -8,7 +8,7 @@ truth. For docs/experiments/area.md and docs/performance.md.
 
 For each scene (FILE:LIGHT:TARGET, or FILE:LIGHT:T1,T2,… for several
 targets from one curve), build and strategy it renders at spp 1 (pixel
-centres) with N = 8, 16, 32, … light samples until the relative RMSE (RMSE
+centres) with N = 8, 16, 32, … light samples (from --min-samples) until the relative RMSE (RMSE
 over all pixels and channels, divided by the reference's mean) is below
 0.8 × the smallest TARGET, times each N as the median of 3 wall times of the CLI (PNG
 output, all cores unless --threads), and interpolates the time at each TARGET
@@ -95,10 +95,14 @@ def main():
     ap.add_argument("--build", action="append", required=True, help="NAME=DIR, a build directory (glanz, python/)")
     ap.add_argument("--scene", action="append", required=True, help="FILE:LIGHT:TARGET[,TARGET…]")
     ap.add_argument("--strategies", default=",".join(STRATEGIES))
+    ap.add_argument("--min-samples", type=int, default=8,
+                    help="the first N (a power of two); a target met at it is timed there, an upper bound")
     ap.add_argument("--max-samples", type=int, default=512)
     ap.add_argument("--ref-samples", type=int, default=4096)
     ap.add_argument("--threads", type=int, default=0)
     args = ap.parse_args()
+    if args.min_samples < 1:
+        ap.error("--min-samples must be at least 1")
     builds = [b.split("=", 1) for b in args.build]
     reference_build = builds[0][1]
     cache = ROOT / "build" / "area-cache"
@@ -128,7 +132,7 @@ def main():
             for strategy in args.strategies.split(","):
                 if strategy in ADAPTIVE and not adaptive_known:
                     continue
-                points, n = [], 8
+                points, n = [], args.min_samples
                 while n <= args.max_samples:
                     sets = base + strategy_sets(light, strategy, adaptive_known) + [(f"lights.{light}.samples", n)]
                     e = math.sqrt(float(np.mean((image(build, scene, sets, tmp) - ref) ** 2))) / mean
