@@ -1,11 +1,17 @@
 // The progress bar's line and its estimate of the time left, as pure
-// functions: the width for a terminal, the bar's share, the ETA's rate.
+// functions: the width for a terminal, the bar's share, the ETA's rate; and
+// the bar itself on a pseudo-terminal.
 #include "render/progress.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <pty.h>
+#include <thread>
+#include <unistd.h>
 
 using namespace glanz;
 
@@ -95,4 +101,43 @@ TEST(Progress, EtaFollowsAChangeOfRateWithItsTimeConstant) {
     eta.add(t, f);
     eta.add(t + 1, f);
     EXPECT_EQ(*eta.remaining(), before);
+}
+
+// The end is drawn every time it is asked for, even while another thread is
+// drawing (which once made it skip the call: a bar could stop at 99 %).
+// stderr is a pseudo-terminal here, read by a thread of its own.
+TEST(Progress, TheEndIsDrawnWhileAnotherThreadUpdates) {
+    int master = -1, slave = -1;
+    ASSERT_EQ(::openpty(&master, &slave, nullptr, nullptr, nullptr), 0);
+    std::string out;
+    std::thread reader([&] {
+        char buf[4096];
+        for (;;) {
+            const ssize_t r = ::read(master, buf, sizeof buf);
+            if (r <= 0) break;
+            out.append(buf, std::size_t(r));
+        }
+    });
+    const int saved = ::dup(2);
+    ::dup2(slave, 2);
+    constexpr int ends = 2000;
+    {
+        ProgressBar bar(true);
+        std::this_thread::sleep_for(std::chrono::milliseconds(1050));  // it draws after the first second
+        std::atomic<bool> stop{false};
+        std::thread other([&] {
+            while (!stop) bar.update(0.5);
+        });
+        for (int k = 0; k < ends; ++k) bar.update(1.0);
+        stop = true;
+        other.join();
+    }
+    ::dup2(saved, 2);
+    ::close(saved);
+    ::close(slave);
+    reader.join();
+    ::close(master);
+    int drawn = 0;
+    for (std::size_t at = out.find("100%"); at != std::string::npos; at = out.find("100%", at + 1)) ++drawn;
+    EXPECT_EQ(drawn, ends);
 }

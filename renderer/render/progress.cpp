@@ -80,9 +80,11 @@ void ProgressBar::update(double fraction) {
     if (!enabled_) return;
     const double t = std::chrono::duration<double>(Clock::now() - start_).count();
     if (t < 1.0) return;
-    std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
-    // The end is drawn whatever the rate: the bar's last line says 100 %.
-    if (!lock.owns_lock() || (t - last_draw_ < 0.1 && fraction < 1)) return;
+    // The end is drawn whatever the rate, and waits for a thread that is
+    // drawing: the bar's last line says 100 %. Other updates skip a busy bar.
+    std::unique_lock<std::mutex> lock(mutex_, std::defer_lock);
+    if (fraction >= 1) lock.lock();
+    else if (!lock.try_lock() || t - last_draw_ < 0.1) return;
     last_draw_ = t;
     eta_.add(t, fraction);
     std::fprintf(stderr, "\r%s", format_progress(fraction, t, eta_.remaining(), terminal_columns()).c_str());
