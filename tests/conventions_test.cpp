@@ -107,7 +107,9 @@ TEST(Conventions, GltfPresetGivesGltfsDefaults) {
     EXPECT_EQ(s.materials[1].diffuse, Color(float(1 / pi)));
     EXPECT_EQ(s.materials[1].specular, Color(0.f));
     for (const Mesh& m : s.meshes) {
-        if (m.emitter < 0) EXPECT_FALSE(m.two_sided);
+        if (m.emitter < 0) {
+            EXPECT_FALSE(m.two_sided);
+        }
     }
     // The scene's five lights and no ambient light added.
     ASSERT_EQ(s.lights.size(), 5u);
@@ -136,7 +138,9 @@ TEST(Conventions, ExplicitValuesWinOverTheGltfPreset) {
              {"type": "ambient", "intensity": 0.05})"));
     expect_material(s.materials[0], 0.1f, 0.3f, 0.4f, 0.f, 32.f, Highlight::phong, "materials.m");
     for (const Mesh& m : s.meshes) {
-        if (m.emitter < 0) EXPECT_TRUE(m.two_sided);
+        if (m.emitter < 0) {
+            EXPECT_TRUE(m.two_sided);
+        }
     }
     EXPECT_EQ(std::get<PointLight>(s.lights[0]).falloff.kind, Falloff::Kind::none);
     EXPECT_FALSE(casts_shadows(s.lights[0]));

@@ -174,12 +174,6 @@ bool same(const Film& a, const Film& b) {
     return a.color.size() == b.color.size() && std::memcmp(a.color.data(), b.color.data(), a.color.size() * sizeof(Color)) == 0;
 }
 
-LoadOptions in_process() {
-    LoadOptions o;
-    o.mesh_import.isolated = false;
-    return o;
-}
-
 }  // namespace
 
 // Unquantized, sequentially encoded: Draco hands back the very floats, so

@@ -208,8 +208,9 @@ TEST(GltfScene, SampleModelsLoadWithTheirCountsAndCameras) {
         if (cam["type"] == "perspective") {
             EXPECT_EQ(c.type, CameraType::perspective);
             EXPECT_NEAR(c.fovy, cam["perspective"]["yfov"].get<double>() * 180 / kPi, 1e-5);
-            if (cam["perspective"].contains("aspectRatio"))
+            if (cam["perspective"].contains("aspectRatio")) {
                 EXPECT_EQ(s.image.height, std::lround(640 / cam["perspective"]["aspectRatio"].get<double>()));
+            }
         }
     }
     EXPECT_EQ(with_cameras, 2);

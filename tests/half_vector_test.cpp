@@ -28,7 +28,9 @@ TEST(ConstantHalfVector, OnlyDirectionalLightsGetOne) {
     EXPECT_NEAR(h[0].z, expected.z, 1e-7f);
     EXPECT_EQ(h[1], vec3(0.f));  // a point light's h varies from point to point
     // l = −e: no half vector exists, none is precomputed.
-    const std::vector<Light> opposite = {DirectionalLight{vec3(0, 0, 1), Color(1.f), true}};
+    DirectionalLight against;
+    against.direction = vec3(0, 0, 1);
+    const std::vector<Light> opposite = {against};
     EXPECT_EQ(make_constant_half_vectors(opposite, e)[0], vec3(0.f));
 }
 

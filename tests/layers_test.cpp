@@ -77,8 +77,11 @@ TEST(Layers, IncludesGoDownwardsOnly) {
     }
     // Each layer is used by some file: a typo in the list above would
     // otherwise make the test pass vacuously for that layer.
-    for (const std::string& l : layers)
-        if (l != "cli") EXPECT_GT(seen[l], 0) << l;
+    for (const std::string& l : layers) {
+        if (l != "cli") {
+            EXPECT_GT(seen[l], 0) << l;
+        }
+    }
 }
 
 }  // namespace

@@ -171,7 +171,9 @@ std::int64_t ulps(float a, float b) {
 // numbers that Assimp reads an ulp off), the rest must be the same bits.
 void expect_same_mesh(const Mesh& a, const Mesh& b, std::int64_t position_ulps = 0) {
     ASSERT_EQ(a.positions.size(), b.positions.size());
-    if (position_ulps == 0) EXPECT_TRUE(same_bits(a.positions, b.positions));
+    if (position_ulps == 0) {
+        EXPECT_TRUE(same_bits(a.positions, b.positions));
+    }
     std::int64_t worst = 0;
     for (std::size_t i = 0; i < a.positions.size(); ++i)
         for (int k = 0; k < 3; ++k) worst = std::max(worst, ulps(a.positions[i][k], b.positions[i][k]));

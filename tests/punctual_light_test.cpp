@@ -83,7 +83,9 @@ TEST(PunctualLight, RangeWindowMatchesTheClosedFormAndEndsAtTheRange) {
             const bool lit = k == 0 ? sample_light(pl, p, ls) : sample_light(sl, p, ls);
             if (p.x >= range) {
                 EXPECT_EQ(ls.intensity.r, 0.f) << d;
-                if (k == 1) EXPECT_FALSE(lit);
+                if (k == 1) {
+                    EXPECT_FALSE(lit);
+                }
                 continue;
             }
             // (d/r)⁴ in float: 4 roundings of a value ≤ 1 and the product d·(1/r),

@@ -42,6 +42,14 @@ constexpr int W = packet_width;
 const float inf = std::numeric_limits<float>::infinity();
 const float qnan = std::numeric_limits<float>::quiet_NaN();
 
+// A shadowing point light of intensity 9 at `p`.
+PointLight point_light(const vec3& p) {
+    PointLight l;
+    l.position = p;
+    l.intensity = Color(9.f);
+    return l;
+}
+
 // Spacing of floats at magnitude x (the ulp of the float nearest x).
 double float_spacing(double x) {
     const float f = float(std::abs(x));
@@ -763,7 +771,7 @@ TEST(BadMeshes, NonFiniteVerticesAndDegenerateTrianglesAreSkippedOrHandled) {
     s.camera.eye = {0.3f, 0.3f, 3};
     s.camera.target = {0.3f, 0.3f, 0};
     s.image.width = s.image.height = 16;
-    s.lights = {PointLight{vec3(0, 0, 3), Color(9.f), {}, true}};
+    s.lights = {point_light(vec3(0, 0, 3))};
     const Film f = render_scene(s);
     EXPECT_EQ(bad_pixels(f), 0);
     EXPECT_GT(max_channel(f.color[f.index(8, 8)]), 0.f);
@@ -834,7 +842,7 @@ TEST(BadMeshes, AssimpsBrokenTestModels) {
             Scene s = scene_from_json(R"({"objects": [{"shape": "mesh", "file": ")" + f.string() + "\"}]}", {}, "/");
             expect_usable_mesh(s);
             s.image.width = s.image.height = 16;
-            s.lights = {PointLight{s.camera.eye, Color(9.f), {}, true}};
+            s.lights = {point_light(s.camera.eye)};
             EXPECT_EQ(bad_pixels(render_scene(s)), 0);
         } catch (const InputError& e) {
             got = e.what();

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <utility>
 #include <vector>
 
 namespace glanz {
@@ -151,7 +152,16 @@ std::size_t split(std::string_view line, std::vector<std::string_view>& out) {
     return out.size();
 }
 
+// The first 40 characters of a word, in quotes, for a message.
+std::string excerpt(std::string_view word) {
+    std::string q(1, '"');
+    q.append(word.substr(0, 40));
+    q += '"';
+    return q;
+}
+
 struct MtlMaterial {
+    explicit MtlMaterial(std::string n) : name(std::move(n)) {}
     std::string name;
     // Assimp's defaults for a material that states nothing.
     std::array<float, 3> kd{0.6f, 0.6f, 0.6f}, ka{0, 0, 0}, ks{0, 0, 0};
@@ -171,6 +181,7 @@ struct ObjMesh {
 };
 
 struct Reader {
+    Reader(const std::filesystem::path& f, const std::string& w) : file(f), where(w) {}
     const std::filesystem::path& file;
     const std::string& where;
     std::size_t line = 0;
@@ -338,7 +349,7 @@ struct Reader {
         const std::string_view digits = negative ? s.substr(1) : s;
         if (digits.empty() || digits.size() > 10 ||
             !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
-            fail("\"" + std::string(s.substr(0, 40)) + "\" is not a " + names[kind] + " index");
+            fail(excerpt(s) + " is not a " + names[kind] + " index");
         // Assimp reads "07" as two indices; such files stay with it.
         if (digits.size() > 1 && digits[0] == '0') throw LeaveToAssimp{};
         std::int64_t i = 0;
@@ -366,7 +377,7 @@ struct Reader {
             const std::size_t s1 = c.find('/');
             const std::size_t s2 = s1 == std::string_view::npos ? s1 : c.find('/', s1 + 1);
             if (s2 != std::string_view::npos && c.find('/', s2 + 1) != std::string_view::npos)
-                fail("\"" + std::string(c.substr(0, 40)) + "\" has more than three indices");
+                fail(excerpt(c) + " has more than three indices");
             const unsigned v = index(c.substr(0, s1), 0, positions.size());
             unsigned vt = none, vn = none;
             if (s1 != std::string_view::npos) {
@@ -378,7 +389,7 @@ struct Reader {
                     if (uvs.empty()) throw LeaveToAssimp{};
                     vt = index(t, 1, uvs.size());
                 } else if (s2 == std::string_view::npos) {
-                    fail("\"" + std::string(c.substr(0, 40)) + "\" ends in a slash");
+                    fail(excerpt(c) + " ends in a slash");
                 }
                 if (s2 != std::string_view::npos) {
                     if (normals.empty()) throw LeaveToAssimp{};
