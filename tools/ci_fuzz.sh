@@ -14,13 +14,13 @@ seconds=${1:-60}
 
 CXX=${CXX:-clang++} cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DGLANZ_FUZZ=ON -DGLANZ_TESTS=OFF
-ninja -C "$build" -j"$(nproc)" fuzz_scene fuzz_mesh fuzz_ply
+ninja -C "$build" -j"$(nproc)" fuzz_scene fuzz_mesh fuzz_ply fuzz_obj
 
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 mkdir -p "$build/artifacts"
 status=0
-for target in scene mesh ply; do
+for target in scene mesh ply obj; do
     seeds="$root/tests/fuzz/corpus_$target"
     work="$build/corpus_$target"  # grows while fuzzing; the seeds stay untouched
     rm -rf "$work"                # from the seeds alone: the same run each time

@@ -1,6 +1,6 @@
 # Fuzz targets (libFuzzer), built with -DGLANZ_FUZZ=ON and clang:
 #   CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DGLANZ_FUZZ=ON -DGLANZ_TESTS=OFF
-#   ninja -C build-fuzz fuzz_scene fuzz_mesh fuzz_ply && tools/ci_fuzz.sh
+#   ninja -C build-fuzz fuzz_scene fuzz_mesh fuzz_ply fuzz_obj && tools/ci_fuzz.sh
 # The library is compiled a second time here, instrumented for coverage
 # (-fsanitize=fuzzer-no-link) and with ASan and UBSan, so that the fuzzer
 # sees inside the loader and the importer; glanz_core itself stays as it is.
@@ -28,7 +28,7 @@ target_link_libraries(glanz_core_fuzz
   PUBLIC glm::glm nlohmann_json::nlohmann_json TBB::tbb
   PRIVATE embree OpenImageIO::OpenImageIO assimp::assimp PNG::PNG ${CMAKE_DL_LIBS} glanz_draco)
 
-foreach(_target fuzz_scene fuzz_mesh fuzz_ply)
+foreach(_target fuzz_scene fuzz_mesh fuzz_ply fuzz_obj)
   add_executable(${_target} ${_target}.cpp)
   target_link_libraries(${_target} PRIVATE glanz_core_fuzz embree OpenImageIO::OpenImageIO assimp::assimp glanz_draco)
   target_compile_options(${_target} PRIVATE -fsanitize=fuzzer ${GLANZ_FUZZ_FLAGS})
