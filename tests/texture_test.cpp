@@ -2,12 +2,15 @@
 // files, sRGB decoding, filtering under minification, the albedo AOV,
 // textures under flat and Gouraud shading (GL_MODULATE), and the load-time
 // checks (missing files, meshes without texture coordinates).
+#include "render/run.h"
 #include "scene/prepare.h"
 #include "test_util.h"
 
 #include <OpenImageIO/imageio.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 
@@ -499,6 +502,61 @@ TEST(Texture, PrepareChecksTextureCoordinates) {
     bad.meshes.push_back(m);
     const std::string e = input_error_of([&] { prepare(bad); });
     EXPECT_NE(e.find("1 texture coordinates for 3 positions"), std::string::npos) << e;
+}
+
+
+// Area lights see the texture as the point-like lights do: a textured
+// surface under a quad light, with and without a sphere's shadow on it
+// (the exact unshadowed integral, and its shadowed ratio from samples),
+// is the untextured one with rd·texel for rd. A constant float texel,
+// which bilinear filtering returns as it is: the two differ only by the
+// rounding of rd·texel (before, the area light ignored the texture: the
+// image was grey under a red texture).
+TEST(Texture, AreaLightsSeeTheTexture) {
+    const TempDir dir;
+    const float texel[3] = {0.5f, 0.25f, 1.0f};
+    float constant[tex_h][tex_w][3];
+    for (auto& row : constant)
+        for (auto& t : row) std::copy(texel, texel + 3, t);
+    write_image(dir / "tex.exr", tex_w, tex_h, 3, OIIO::TypeDesc::FLOAT, constant);
+    float row[60] = {};  // the unshadowed image's row 15
+    for (const bool shadowed : {false, true}) {
+        const std::string rest = R"(
+            "objects": [{"shape": "quad", "corner": [-2, -1, 0], "edge1": [4, 0, 0], "edge2": [0, 2, 0], "material": "m"})" +
+                                 std::string(shadowed ? R"(, {"shape": "sphere", "center": [0.6, 0, 1.2], "radius": 0.2, "exact": true, "material": "m2"})" : "") + R"(],
+            "camera": {"type": "orthographic", "eye": [0, 0, 5], "target": [0, 0, 0], "up": [0, 1, 0], "height": 2},
+            "image": {"width": 60, "height": 30},
+            "lights": [{"type": "quad", "corner": [-1, -1, 2], "edge1": [0, 2, 0], "edge2": [2, 0, 0], "intensity": 4, "samples": 16}]})";
+        const Scene textured = load_scene_json(
+            Json::parse(R"({"materials": {"m": {"diffuse": 0.8, "diffuse_texture": "tex.exr"}, "m2": {"diffuse": 0.5}},)" + rest),
+            "test.json", dir.path());
+        const Scene plain = load_scene_json(
+            Json::parse(R"({"materials": {"m": {"diffuse": [0.4, 0.2, 0.8]}, "m2": {"diffuse": 0.5}},)" + rest), "test.json",
+            dir.path());
+        const Film a = render_scene(textured), b = render_scene(plain);
+        ASSERT_EQ(a.color.size(), b.color.size());
+        for (std::size_t k = 0; k < a.color.size(); ++k)
+            for (int c = 0; c < 3; ++c) {
+                const float x = (&a.color[k].r)[c], y = (&b.color[k].r)[c];
+                ASSERT_NEAR(x, y, 1e-6f * std::max(1.f, y)) << "pixel " << k << " channel " << c << (shadowed ? " shadowed" : "");
+            }
+        // The channels keep the texel's proportions; the sphere's shadow
+        // falls at x = 1.5 (pixel 52), beside the sphere itself.
+        const Color centre = a.color[a.index(5, 15)];
+        EXPECT_GT(centre.r, 0.f);
+        EXPECT_NEAR(centre.g / centre.r, 0.5f, 1e-5f);
+        EXPECT_NEAR(centre.b / centre.r, 2.0f, 1e-5f);
+        // Right of the sphere (x > 0.85, columns 43 on) its shadow darkens the row.
+        float least = 1;
+        for (int x = 43; x < 60; ++x) {
+            const float v = a.color[a.index(x, 15)].r;
+            if (!shadowed) row[x] = v;
+            else least = std::min(least, v / row[x]);
+        }
+        if (shadowed) {
+            EXPECT_LT(least, 0.9f);  // 0.80 here
+        }
+    }
 }
 
 }  // namespace

@@ -168,9 +168,8 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
                 exact_s[i] = exact_moment(shape, light.two_sided, p, f[i].r, f[i].exponent, f[i].n);
             // Unshadowed Phong needs no samples at all.
             if (!shadows && (phong_exact[i] || !f[i].specular)) {
-                out.set(i, eval_term(material_channels(m, m.diffuse, MaterialTerm::diffuse, s, i),
-                                     material_channels(m, m.specular, MaterialTerm::specular, s, i),
-                                     float(exact_d[i]), float(exact_s[i]), light_channels(light.radiance, options.source, 1.f, s, i)));
+                out.set(i, eval_term(s.diffuse[i], s.specular[i], float(exact_d[i]), float(exact_s[i]),
+                                     light_channels(light.radiance, options.source, 1.f, s, i)));
                 continue;
             }
         }
@@ -274,7 +273,6 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
 
     for (int i = 0; i < W; ++i) {
         if (!sampled[i]) continue;
-        const Material& m = *s.material[i];
         const Sums& sum = sums[i];
         double diffuse = 0.0, spec = 0.0;
         if (!analytic) {
@@ -291,9 +289,10 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
             diffuse = shadows ? exact_d[i] * r.diffuse : exact_d[i];
             spec = phong_exact[i] ? (shadows ? exact_s[i] * r.spec : exact_s[i]) : sum.spec_lit / count;
         }
-        out.set(i, eval_term(material_channels(m, m.diffuse, MaterialTerm::diffuse, s, i),
-                                     material_channels(m, m.specular, MaterialTerm::specular, s, i),
-                             float(diffuse), float(spec), light_channels(light.radiance, options.source, 1.f, s, i)));
+        // The lane's rd and rs: its material's, rd times its texel where it
+        // has a texture (shading/texture.h), as for the point-like lights.
+        out.set(i, eval_term(s.diffuse[i], s.specular[i], float(diffuse), float(spec),
+                             light_channels(light.radiance, options.source, 1.f, s, i)));
     }
 }
 
