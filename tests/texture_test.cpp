@@ -505,6 +505,47 @@ TEST(Texture, PrepareChecksTextureCoordinates) {
 }
 
 
+// The rounds of a target error read the textures once: a texture file
+// replaced by a black one while the first round renders changes nothing,
+// and the image is that of the render left alone (before, each round read
+// the file again, and decoded it again).
+TEST(Texture, TargetErrorRoundsReadTheTexturesOnce) {
+    const TempDir dir;
+    write_texture_png(dir / "tex.png");
+    const std::string scene = R"({"materials": {"m": {"diffuse": 0.8, "diffuse_texture": "tex.png"}},
+        "objects": [{"shape": "quad", "corner": [-2, -1, 0], "edge1": [4, 0, 0], "edge2": [0, 2, 0], "material": "m"}],
+        "camera": {"type": "orthographic", "eye": [0, 0, 5], "target": [0, 0, 0], "up": [0, 1, 0], "height": 2},
+        "image": {"width": 60, "height": 30, "target_error": 0.002},
+        "lights": [{"type": "quad", "corner": [-1, -1, 2], "edge1": [0, 2, 0], "edge2": [2, 0, 0], "intensity": 4,
+                    "samples": 4, "sampling": "uniform"}]})";
+    auto render_with = [&](bool replace) {
+        const Scene s = load_scene_json(Json::parse(scene), "test.json", dir.path());
+        const Plan plan = make_plan(s);
+        RenderOptions o;
+        std::atomic<bool> replaced{false};
+        if (replace)
+            o.progress = [&](double) {
+                if (replaced.exchange(true)) return;
+                const unsigned char black[tex_h][tex_w][3] = {};
+                write_image(dir / "tex.png", tex_w, tex_h, 3, OIIO::TypeDesc::UINT8, black);
+            };
+        Rendered r = render_loaded(s, plan, 1, o);
+        if (replace) {
+            EXPECT_TRUE(replaced.load());
+        }
+        write_texture_png(dir / "tex.png");
+        return r;
+    };
+    const Rendered left = render_with(false), replaced = render_with(true);
+    ASSERT_TRUE(left.error && replaced.error);
+    ASSERT_GE(left.error->rounds.size(), 2u);
+    { double a = 0, b = 0; for (std::size_t k = 0; k < left.film.color.size(); ++k) { a += left.film.color[k].r; b += replaced.film.color[k].r; } std::fprintf(stderr, "DEBUG rounds %zu means %g %g\n", left.error->rounds.size(), a, b); }
+    EXPECT_EQ(replaced.error->rounds.size(), left.error->rounds.size());
+    ASSERT_EQ(replaced.film.color.size(), left.film.color.size());
+    EXPECT_EQ(std::memcmp(replaced.film.color.data(), left.film.color.data(), left.film.color.size() * sizeof(Color)), 0);
+}
+
+
 // Area lights see the texture as the point-like lights do: a textured
 // surface under a quad light, with and without a sphere's shadow on it
 // (the exact unshadowed integral, and its shadowed ratio from samples),

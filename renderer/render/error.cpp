@@ -1,6 +1,8 @@
 #include "render/error.h"
 
 #include "core/error.h"
+#include "scene/camera.h"
+#include "shading/texture.h"
 
 #include <algorithm>
 #include <atomic>
@@ -132,6 +134,9 @@ Film render_with_error(const Scene& scene, const Accel& accel, const Plan& plan,
     RenderOptions::Batches batches{count.data(), moments.data(), report.light_samples};
     RenderOptions o = options;
     o.batches = &batches;
+    const std::unique_ptr<DiffuseTextures> textures =
+        options.textures ? nullptr : DiffuseTextures::make(scene, make_camera_frame(scene.camera, scene.image.width, scene.image.height));
+    if (textures) o.textures = textures.get();
     const int spp = scene.image.spp;
     RoundProgress progress(options.progress);
     if (options.progress) o.progress = [&progress](double f) { progress.update(f); };

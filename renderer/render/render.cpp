@@ -383,8 +383,8 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
               plan.aov_window_depth || plan.aov_eye_normal || plan.aov_alpha;
     if (plan.aov_window_depth) f.depth_map = make_depth_map(scene.camera);
     sf.light_shares = plan.aov_lights ? scene.lights.size() : 0;
-    const std::unique_ptr<DiffuseTextures> textures = DiffuseTextures::make(scene, f.camera);
-    sf.textures = textures.get();
+    const std::unique_ptr<DiffuseTextures> textures = options.textures ? nullptr : DiffuseTextures::make(scene, f.camera);
+    sf.textures = options.textures ? options.textures : textures.get();
 
     const PixelWindow window = options.window.value_or(PixelWindow{0, 0, scene.image.width, scene.image.height});
     if (window.x0 < 0 || window.y0 < 0 || window.x1 > scene.image.width || window.y1 > scene.image.height ||

@@ -16,6 +16,8 @@
 
 namespace glanz {
 
+class DiffuseTextures;  // shading/texture.h
+
 // The side of the square tiles a frame is rendered in; progress reports one
 // step per tile.
 constexpr int tile_size = 16;
@@ -53,6 +55,10 @@ struct RenderOptions {
         glm::dmat3 to_rgb{1.0};
     };
     std::optional<Display> display;
+    // The diffuse textures, made once for several calls (the rounds of a
+    // target error, render/error.h), so that each round reads the same
+    // images and none decodes them again. Null: the call makes its own.
+    const DiffuseTextures* textures = nullptr;
     // Set (from any thread) to stop: the tiles not yet begun are skipped and
     // the film is incomplete, which the caller must check. Null for none.
     const std::atomic<bool>* cancel = nullptr;
