@@ -19,6 +19,7 @@ fixed sample counts, --repeats times each, in one run.
 """
 import argparse
 import hashlib
+import json
 import math
 import statistics
 import sys
@@ -32,8 +33,9 @@ sys.path.insert(0, str(ROOT / "tools"))
 sys.path.insert(0, str(ROOT / "tools" / "area"))
 from glanz_py import glanz, load  # noqa: E402
 import experiment  # noqa: E402
+from strategies import strategy_sets  # noqa: E402
 
-STRATEGIES = ["uniform", "stratified", "solid-angle", "sobol", "analytic"]
+STRATEGIES = ["uniform", "stratified", "solid-angle", "sobol", "analytic", "adaptive", "adaptive-unbiased"]
 
 
 def true_relative(img, ref, ref_mse):
@@ -73,8 +75,8 @@ def main():
     if args.target is None:
         for s in args.strategies.split(","):
             for N in [int(x) for x in args.samples.split(",")]:
-                sc = load(args.scene, base + [f"lights.{n}.sampling={s}", f"lights.{n}.samples={N}",
-                                              'output.aovs=["error"]'])
+                sets = [f"{k}={json.dumps(v)}" for k, v in strategy_sets(n, s)]
+                sc = load(args.scene, base + sets + [f"lights.{n}.samples={N}", 'output.aovs=["error"]'])
                 est2, true2 = [], []
                 for seed in [int(x) for x in args.seeds.split(",")]:
                     r = glanz.render(sc, threads=args.threads, seed=seed)
