@@ -1,7 +1,10 @@
 #pragma once
 // What the file-reading fuzz targets share: a broken property aborts (the
-// fuzzer's crash), and each input is written to a file in a directory of
-// the process's own, for the reader under test to open.
+// fuzzer's crash), each input is written to a file in a directory of the
+// process's own, for the reader under test to open, and a mesh that glanz's
+// own readers return is checked.
+#include "scene/scene.h"
+
 #include <unistd.h>
 
 #include <cstdint>
@@ -9,7 +12,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
+#include <vector>
 
 namespace glanz_fuzz {
 
@@ -28,6 +33,32 @@ inline std::filesystem::path own_dir(const std::string& target) {
 inline void write_input(const std::filesystem::path& file, const std::uint8_t* data, std::size_t size) {
     std::ofstream out(file, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(data), std::streamsize(size));
+}
+
+// A mesh from glanz's PLY or OBJ reader: triangles, each indexing existing
+// vertices with finite positions; normals and texture coordinates none or
+// one per position; every vertex used, and no two with the same bits
+// (welded).
+inline void check_read_mesh(const glanz::Mesh& m) {
+    if (m.triangles.empty()) fail("a mesh without triangles");
+    if (!m.normals.empty() && m.normals.size() != m.positions.size()) fail("normals and positions differ in count");
+    if (!m.uvs.empty() && m.uvs.size() != m.positions.size()) fail("texture coordinates and positions differ in count");
+    std::vector<bool> used(m.positions.size(), false);
+    for (const glanz::uvec3& t : m.triangles)
+        for (int k = 0; k < 3; ++k) {
+            if (t[k] >= m.positions.size()) fail("index out of range");
+            if (!glanz::is_finite(m.positions[t[k]])) fail("non-finite position");
+            used[t[k]] = true;
+        }
+    for (bool u : used)
+        if (!u) fail("an unused vertex");
+    std::set<std::string> distinct;
+    for (std::size_t i = 0; i < m.positions.size(); ++i) {
+        std::string key(reinterpret_cast<const char*>(&m.positions[i]), sizeof(glanz::vec3));
+        if (!m.normals.empty()) key.append(reinterpret_cast<const char*>(&m.normals[i]), sizeof(glanz::vec3));
+        if (!m.uvs.empty()) key.append(reinterpret_cast<const char*>(&m.uvs[i]), sizeof(glanz::vec2));
+        if (!distinct.insert(key).second) fail("two vertices with the same bits: not welded");
+    }
 }
 
 }  // namespace glanz_fuzz

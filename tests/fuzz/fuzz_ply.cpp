@@ -9,8 +9,6 @@
 #include "fuzz_files.h"
 #include "scene/ply_reader.h"
 
-#include <cstring>
-#include <set>
 
 using glanz_fuzz::fail;
 
@@ -25,25 +23,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     if (!f) return 0;
     if (f->meshes.size() != 1 || f->materials.size() != 1 || f->textures.size() != 1) fail("one mesh and one material");
-    const glanz::Mesh& m = f->meshes[0].mesh;
-    if (m.triangles.empty()) fail("a mesh without triangles");
-    if (!m.normals.empty() && m.normals.size() != m.positions.size()) fail("normals and positions differ in count");
-    if (!m.uvs.empty() && m.uvs.size() != m.positions.size()) fail("texture coordinates and positions differ in count");
-    std::vector<bool> used(m.positions.size(), false);
-    for (const glanz::uvec3& t : m.triangles)
-        for (int k = 0; k < 3; ++k) {
-            if (t[k] >= m.positions.size()) fail("index out of range");
-            if (!glanz::is_finite(m.positions[t[k]])) fail("non-finite position");
-            used[t[k]] = true;
-        }
-    for (bool u : used)
-        if (!u) fail("an unused vertex");
-    std::set<std::string> distinct;
-    for (std::size_t i = 0; i < m.positions.size(); ++i) {
-        std::string key(reinterpret_cast<const char*>(&m.positions[i]), sizeof(glanz::vec3));
-        if (!m.normals.empty()) key.append(reinterpret_cast<const char*>(&m.normals[i]), sizeof(glanz::vec3));
-        if (!m.uvs.empty()) key.append(reinterpret_cast<const char*>(&m.uvs[i]), sizeof(glanz::vec2));
-        if (!distinct.insert(key).second) fail("two vertices with the same bits: not welded");
-    }
+    glanz_fuzz::check_read_mesh(f->meshes[0].mesh);
     return 0;
 }
