@@ -1009,7 +1009,7 @@ TEST(Cli, ThirdPartyImportersRunOnlyInTheHelper) {
                        "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
     const fs::path off = w.write("off.json", R"({"objects": [{"shape": "mesh", "file": "tri.off"}]})");
     const fs::path ply = w.write("ply.json", R"({"objects": [{"shape": "mesh", "file": "tri.ply"}]})");
-    for (const std::string env : {"GLANZ_IMPORT_HELPER=", "GLANZ_IMPORT_HELPER=/nonexistent/glanz-import"}) {
+    for (const char* env : {"GLANZ_IMPORT_HELPER=", "GLANZ_IMPORT_HELPER=/nonexistent/glanz-import"}) {
         CliResult r = run_program(GLANZ_EXE, "info " + quoted(off), env);
         EXPECT_EQ(r.exit_code, 2) << env;
         EXPECT_EQ(r.err, "glanz: error: " + off.string() +
@@ -1023,7 +1023,7 @@ TEST(Cli, ThirdPartyImportersRunOnlyInTheHelper) {
         expect_contains(r.out, "1 triangle");
     }
     // The helper named, or found in the build tree.
-    for (const std::string env : {std::string(), "GLANZ_IMPORT_HELPER=" + quoted(fs::path(GLANZ_EXE).parent_path() / "glanz-import")}) {
+    for (const std::string& env : {std::string(), "GLANZ_IMPORT_HELPER=" + quoted(fs::path(GLANZ_EXE).parent_path() / "glanz-import")}) {
         const CliResult r = run_program(GLANZ_EXE, "info " + quoted(off), env);
         EXPECT_EQ(r.exit_code, 0) << env << ": " << r.err;
         expect_contains(r.out, "1 triangle");

@@ -537,7 +537,7 @@ TEST(GlReference, WindowDepthMatchesTheDepthBuffer) {
         j["output"]["aovs"] = Json::array({"object", "window_depth"});
         const Scene s = scene_from_json(j.dump(), {}, dir.path());
         Json gl = Json::parse(gl_input(s, "phong"));
-        const Json camera = Json::parse("{" + c.camera.substr(1) + "}");
+        const Json camera = Json::parse(std::string("{") + c.camera.substr(1) + "}");
         for (auto& [k, v] : camera.items()) gl["camera"][k] = v;
         write_text(dir / "gl.json", gl.dump());
         const std::string cmd = std::string("'") + GL_REFERENCE_EXE + "' " + quoted(dir / "gl.json") + " " +

@@ -228,7 +228,10 @@ struct Farm {
     }
     std::string merge(const std::vector<std::string>& parts, const std::string& out, const std::string& extra = "") const {
         std::string cmd = "merge";
-        for (const std::string& p : parts) cmd += " " + quoted(dir / p);
+        for (const std::string& p : parts) {
+            cmd += ' ';
+            cmd += quoted(dir / p);
+        }
         return cmd + " -o " + quoted(dir / out) + " " + extra;
     }
 };
@@ -238,8 +241,8 @@ const std::vector<PixelWindow> quarters = {{0, 0, 27, 19}, {27, 0, 64, 19}, {0, 
 
 void render_quarters(const Farm& f, const std::string& extra = "") {
     for (std::size_t i = 0; i < quarters.size(); ++i) {
-        const CliResult r = run_glanz(f.region("q" + std::to_string(i) + ".exr", quarters[i],
-                                               "--stats " + quoted(f.dir / ("q" + std::to_string(i) + ".json")) + " " + extra));
+        const CliResult r = run_glanz(f.region(std::string("q") + std::to_string(i) + ".exr", quarters[i],
+                                               "--stats " + quoted(f.dir / (std::string("q") + std::to_string(i) + ".json")) + " " + extra));
         ASSERT_EQ(r.exit_code, 0) << r.err;
     }
 }
@@ -335,7 +338,7 @@ TEST(Region, MergeOfFourPartsIsTheFullImageAndSumsTheStats) {
     std::uint64_t primary = 0, shadow = 0, vertices = 0, highlights = 0, film = 0;
     double render_s = 0;
     for (std::size_t i = 0; i < quarters.size(); ++i) {
-        const nlohmann::json p = nlohmann::json::parse(read_bytes(f.dir / ("q" + std::to_string(i) + ".json")));
+        const nlohmann::json p = nlohmann::json::parse(read_bytes(f.dir / (std::string("q") + std::to_string(i) + ".json")));
         EXPECT_EQ(p["rays"]["primary"], quarters[i].width() * quarters[i].height() * 4);
         primary += p["rays"]["primary"].get<std::uint64_t>();
         shadow += p["rays"]["shadow"].get<std::uint64_t>();
