@@ -75,11 +75,12 @@ void* allocate_huge(std::size_t bytes) {
 }
 
 void free_huge(void* p, std::size_t bytes) noexcept {
+    const std::size_t n = huge_page_bytes(bytes);
     void* out = p;
-    if (huge_page_bytes(bytes) <= Kept::largest) {
+    if (n <= Kept::largest) {
         Kept& k = kept();
         const std::lock_guard lock(k.mutex);
-        k.blocks.emplace_back(huge_page_bytes(bytes), p);
+        k.blocks.emplace_back(n, p);
         out = nullptr;
         if (k.blocks.size() > Kept::most) {  // the oldest goes
             out = k.blocks.front().second;

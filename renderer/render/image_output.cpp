@@ -128,7 +128,7 @@ template <class T, class Pixel>
 std::vector<T> quantised(std::size_t pixels, int nc, int bits, Pixel&& pixel) {
     const float top = float((1u << bits) - 1);
     std::vector<T> q(pixels * std::size_t(nc));
-    float v[4];
+    float v[4];  // nc ≤ 4: RGBA, or a sidecar's 1–3 channels
     for (std::size_t k = 0; k < pixels; ++k) {
         pixel(k, v);
         for (int c = 0; c < nc; ++c) q[k * nc + c] = T(std::lround(top * v[c]));

@@ -3,6 +3,8 @@
 // fuzzer's crash), each input is written to a file in a directory of the
 // process's own, for the reader under test to open, and a mesh that glanz's
 // own readers return is checked.
+#include "core/error.h"
+#include "scene/mesh_import.h"
 #include "scene/scene.h"
 
 #include <unistd.h>
@@ -12,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -33,6 +36,20 @@ inline std::filesystem::path own_dir(const std::string& target) {
 inline void write_input(const std::filesystem::path& file, const std::uint8_t* data, std::size_t size) {
     std::ofstream out(file, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(data), std::streamsize(size));
+}
+
+// The input written to `file` and read by one of glanz's own readers,
+// read(file, where): its meshes, or nullopt where the reader leaves the file
+// to Assimp or rejects it with an InputError (the expected outcomes).
+template <class Read>
+std::optional<glanz::ImportedFile> read_own(const std::filesystem::path& file, const std::uint8_t* data, std::size_t size,
+                                            Read&& read) {
+    write_input(file, data, size);
+    try {
+        return read(file, "fuzz.json: objects[0].file");
+    } catch (const glanz::InputError&) {
+        return std::nullopt;
+    }
 }
 
 // A mesh from glanz's PLY or OBJ reader: triangles, each indexing existing

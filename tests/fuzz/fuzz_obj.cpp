@@ -6,7 +6,6 @@
 // indexes existing vertices with finite positions, whose normals and
 // texture coordinates are none or one per position, whose vertices are all
 // used and distinct (welded), and whose material slots name materials.
-#include "core/error.h"
 #include "fuzz_files.h"
 #include "scene/obj_reader.h"
 
@@ -14,13 +13,7 @@ using glanz_fuzz::fail;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     static const std::filesystem::path file = glanz_fuzz::own_dir("fuzz_obj") / "input.obj";
-    glanz_fuzz::write_input(file, data, size);
-    std::optional<glanz::ImportedFile> f;
-    try {
-        f = glanz::read_obj(file, "fuzz.json: objects[0].file");
-    } catch (const glanz::InputError&) {
-        return 0;
-    }
+    const std::optional<glanz::ImportedFile> f = glanz_fuzz::read_own(file, data, size, glanz::read_obj);
     if (!f) return 0;
     if (f->meshes.empty()) fail("no meshes, and no error");
     if (f->textures.size() != f->materials.size()) fail("texture notes and materials differ in count");
