@@ -1,7 +1,6 @@
 #include "scene/mesh_import.h"
 
 #include "core/error.h"
-#include "scene/gltf_check.h"
 #include "scene/gltf_import.h"
 #include "scene/isolated_import.h"
 #include "scene/obj_reader.h"
@@ -9,16 +8,14 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cmath>
+#include <cctype>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <mutex>
 #include <optional>
-#include <functional>
+#include <tuple>
 #include <unordered_map>
-#include <fstream>
-#include <set>
-#include <sstream>
 
 namespace glanz {
 
