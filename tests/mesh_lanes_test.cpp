@@ -1,5 +1,6 @@
-// The packet path of mesh hits (make_mesh_lanes, with its one-mesh and
-// mixed-mesh gathers) against the point-by-point path
+// The packet path of mesh hits (make_mesh_lanes, with its tables of a
+// packet's few distinct triangles and its lane-by-lane gather) against the
+// point-by-point path
 // (make_shade_point_on_mesh): the same function on the same inputs, so
 // every lane must agree bit for bit.
 #include "shading/surface.h"
@@ -61,15 +62,19 @@ void expect_lanes_match_points(const MeshHit* hits, const RayHitPacket& rh) {
     }
 }
 
-// Random hits on the packet: lane i on meshes[pick(i)] (null for a miss).
+// Random hits on the packet: lane i on meshes[pick(i)] (null for a miss),
+// on a random triangle of the first `triangles` of its mesh.
 template <class Pick>
-void random_packet(std::mt19937& rng, const Mesh* const* meshes, Pick pick, MeshHit* hits, RayHitPacket& rh) {
+void random_packet(std::mt19937& rng, const Mesh* const* meshes, Pick pick, MeshHit* hits, RayHitPacket& rh,
+                   unsigned triangles = ~0u) {
     std::uniform_real_distribution<float> x(-1.f, 1.f), b(0.f, 1.f);
     std::memset(&rh, 0, sizeof rh);
     for (int i = 0; i < W; ++i) {
         const Mesh* m = meshes[pick(i)];
-        const unsigned prim = m ? unsigned(rng() % m->triangles.size()) : 0u;
+        const unsigned prim = m ? unsigned(rng() % std::min<std::size_t>(triangles, m->triangles.size())) : 0u;
         hits[i] = {m, prim, (rng() & 1) != 0};
+        rh.hit.geomID[i] = m ? 0u : invalid_id;
+        rh.hit.primID[i] = prim;
         float u = b(rng), v = b(rng);
         if (u + v > 1) u = 1 - u, v = 1 - v;
         rh.hit.u[i] = m ? u : std::nanf("");  // Embree leaves a miss's u, v alone
@@ -105,6 +110,34 @@ TEST(MeshLanes, MixedPacketsWithMissesEqualPointByPoint) {
         random_packet(rng, meshes, [&](int) { return one_mesh ? (rng() % 2 ? 1 : 3) : int(rng() % 4); }, hits, rh);
         expect_lanes_match_points(hits, rh);
     }
+}
+
+// Packets on one to five distinct triangles: the tables of up to four
+// (one triangle, with misses; two meshes; one mesh and side flags that
+// differ), and five, which takes the lane-by-lane gather.
+TEST(MeshLanes, PacketsOnFewTrianglesEqualPointByPoint) {
+    std::mt19937 rng(13);
+    const Mesh a = random_mesh(rng, true, false);
+    const Mesh b = random_mesh(rng, false, true);
+    const Mesh* meshes[] = {&a, &b, nullptr};
+    int seen[6] = {};
+    for (int trial = 0; trial < 400; ++trial) {
+        MeshHit hits[W];
+        RayHitPacket rh;
+        // Triangles 0 … k−1 of a (and of b in every other packet); a few misses.
+        const unsigned k = 1 + unsigned(trial % 3);
+        const bool two = trial % 2 == 1;
+        random_packet(rng, meshes, [&](int) { return rng() % 8 == 0 ? 2 : two && rng() % 2 ? 1 : 0; }, hits, rh, k);
+        int distinct = 0;
+        for (int i = 0; i < W; ++i) {
+            bool first = hits[i].mesh != nullptr;
+            for (int j = 0; j < i && first; ++j) first = !(hits[j].mesh == hits[i].mesh && hits[j].prim == hits[i].prim);
+            distinct += first;
+        }
+        ++seen[std::min(distinct, 5)];
+        expect_lanes_match_points(hits, rh);
+    }
+    for (int d = 1; d <= 5; ++d) EXPECT_GT(seen[d], 0) << d << " distinct triangles never drawn";
 }
 
 }  // namespace
