@@ -124,15 +124,21 @@ void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Channels<
     alignas(64) int valid[W];
     vec2 pix[W];
     std::uint32_t pixel[W], sample[W];
+    // Lanes past the queue repeat its first sample, inactive. Loops over
+    // all lanes without branches: SIMD code.
+    int x[W], y[W];
     for (int i = 0; i < W; ++i) {
-        // Lanes past the queue repeat its first sample, inactive.
         const bool on = i < q.n;
-        const int x = on ? q.x[i] : q.x[0], y = on ? q.y[i] : q.y[0], s = on ? q.s[i] : q.s[0];
-        const std::uint32_t g = on ? q.g[i] : q.g[0];
+        x[i] = on ? q.x[i] : q.x[0];
+        y[i] = on ? q.y[i] : q.y[0];
         valid[i] = on ? -1 : 0;
-        pixel[i] = std::uint32_t(y) * std::uint32_t(f.camera.width) + std::uint32_t(x);
-        sample[i] = g;
-        pix[i] = sample_position(f, x, y, s, g);
+        pixel[i] = std::uint32_t(y[i]) * std::uint32_t(f.camera.width) + std::uint32_t(x[i]);
+        sample[i] = on ? q.g[i] : q.g[0];
+    }
+    if (f.strata == 1) {
+        for (int i = 0; i < W; ++i) pix[i] = vec2(float(x[i]) + 0.5f, float(y[i]) + 0.5f);
+    } else {
+        for (int i = 0; i < W; ++i) pix[i] = sample_position(f, x[i], y[i], i < q.n ? q.s[i] : q.s[0], sample[i]);
     }
     counts.primary += std::uint64_t(q.n);
     ++counts.packets;
@@ -213,6 +219,22 @@ void queue_samples(const Frame& f, int x1, int y1, TileSums& sums, std::vector<C
     SampleQueue q;
     for (int by = sums.y0; by < y1; by += block_h) {
         for (int bx = sums.x0; bx < x1; bx += block_w) {
+            // A whole block into an empty queue: its lanes in order, as
+            // the loop below would queue them, but with vector stores,
+            // which trace's vector loads need not wait for.
+            if (!f.batches && q.n == 0 && bx + block_w <= x1 && by + block_h <= y1) {
+                for (int s = 0; s < spp; ++s) {
+                    for (int i = 0; i < W; ++i) {
+                        q.x[i] = bx + i % block_w;
+                        q.y[i] = by + i / block_w;
+                        q.s[i] = s;
+                        q.g[i] = std::uint32_t(s);
+                    }
+                    q.n = W;
+                    trace(f, q, sums, shares, film_shares, counts);
+                }
+                continue;
+            }
             for (int s = 0; s < spp; ++s) {
                 for (int i = 0; i < W; ++i) {
                     const int x = bx + i % block_w, y = by + i / block_w;
