@@ -112,10 +112,21 @@ void add_light(const LightingContext& ctx, const L& light, int source, const vec
     float ndotl[W], cosine[W];
     if (half) lane_cosines<true>(s, ll, *half, ndotl, cosine);
     else lane_cosines<false>(s, ll, vec3(0.f), ndotl, cosine);
-    // The power, one lane at a time: only where a highlight can show.
+    // The lobe as eval_lobe gives it: first every lane but those that need
+    // the power, in one loop over all lanes, then the power one lane at a
+    // time where a highlight shows (a packet on a matte surface has none).
     float spec[W];
+    int power[W];
+    for (int i = 0; i < W; ++i) {
+        const float x = cosine[i];
+        const bool lobe = (s.has_specular[i] != 0) & (ndotl[i] > 0.f);
+        const bool peak = (s.raw_normal[i] == 0) & (x >= 1.f);
+        const bool one = lobe & ((s.shininess[i] == 0.f) | ((x > 0.f) & peak));
+        power[i] = lobe & (s.shininess[i] != 0.f) & (x > 0.f) & !peak;
+        spec[i] = one ? 1.f : 0.f;
+    }
     for (int i = 0; i < W; ++i)
-        spec[i] = eval_lobe(ndotl[i], cosine[i], s.shininess[i], s.has_specular[i] != 0, s.raw_normal[i] == 0);
+        if (power[i]) spec[i] = lobe_power(cosine[i], s.shininess[i], s.raw_normal[i] == 0);
     for (int i = 0; i < W; ++i) counts.highlights += std::uint64_t((s.has_specular[i] != 0) & (ndotl[i] > 0.f));
 
     // The term per channel (without a highlight rs is 0 and adds an exact 0).
