@@ -149,6 +149,29 @@ void set_lane_material(ShadeLanesN<N>& s, int i, const Material& m, bool specula
                                         : Channels<N>(0.f));
 }
 
+// Every lane takes material m, as set_lane_material would lane by lane:
+// for a packet on one material, in loops over the whole packet (vector
+// stores). RGB. Whether a lane is lit stays the caller's (active).
+inline void set_lanes_material(ShadeLanesN<3>& s, const Material& m, bool specular) {
+    constexpr int W = packet_width;
+    const int has_specular = specular && !is_black(m.specular);
+    const int blinn = m.highlight == Highlight::blinn;
+    for (int i = 0; i < W; ++i) {
+        s.material[i] = &m;
+        s.has_specular[i] = has_specular;
+        s.shininess[i] = m.shininess;
+        s.blinn[i] = blinn;
+    }
+    const Color none(0.f);
+    const Color* colors[4] = {&m.emission, &m.ambient, &m.diffuse, has_specular ? &m.specular : &none};
+    ChannelLanes<3>* lanes[4] = {&s.emission, &s.ambient, &s.diffuse, &s.specular};
+    for (int t = 0; t < 4; ++t) {
+        const float c[3] = {colors[t]->r, colors[t]->g, colors[t]->b};
+        for (int k = 0; k < 3; ++k)
+            for (int i = 0; i < W; ++i) lanes[t]->c[k][i] = c[k];
+    }
+}
+
 // Lane i's fields become those of sp (not its activity or material numbers).
 template <int N>
 [[gnu::always_inline]] inline void set_lane_point(ShadeLanesN<N>& s, int i, const ShadePoint& sp) {

@@ -225,6 +225,47 @@ bool shade_vertex_packet(const ShadeFrame& f, const PacketHits& h, const MeshHit
     return true;
 }
 
+// A packet whose every hit is lit per pixel on one mesh and side (Phong
+// shading), in a frame without textures, AOVs or light shares (as a frame
+// of Phong shading mostly has): every lane takes the one material in loops
+// over the whole packet (vector stores, which the lighting model's vector
+// loads need not wait for), and the hits are lit. Returns false for any
+// other packet, which the dispatch then shades.
+bool phong_packet(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeLanes& lanes,
+                  ShadedSample* res) {
+    constexpr int W = packet_width;
+    const Mesh* m = nullptr;
+    int back = 0;
+    for (int i = 0; i < W; ++i) {
+        if (!hits[i].mesh) {
+            if (h.valid[i] && h.rh->hit.geomID[i] != invalid_id) return false;  // an exact sphere
+            continue;
+        }
+        if (!m) {
+            m = hits[i].mesh;
+            back = lanes.back[i];
+        }
+        if (hits[i].mesh != m || lanes.back[i] != back) return false;
+    }
+    if (!m || m->emitter >= 0 || m->shading.algorithm != ShadingAlgorithm::phong) return false;
+    set_lanes_material(lanes, f.scene->materials[side_material(m->material, m->back_material, m->two_sided, back != 0)],
+                       f.lighting.specular);
+    int hit[W];
+    for (int i = 0; i < W; ++i) hit[i] = hits[i].mesh != nullptr;
+    for (int i = 0; i < W; ++i) {
+        lanes.pixel[i] = h.pixel[i];
+        lanes.sample[i] = h.sample[i];
+        lanes.active[i] = hit[i];
+    }
+    // The misses show the background; shade_phong writes the hits' colours.
+    const Channels<3> background = to_channels(f.scene->image.background);
+    for (int i = 0; i < W; ++i) {
+        res[i].hit = hit[i] != 0;
+        if (!hit[i]) res[i].color = h.valid[i] ? background : Channels<3>(0.f);
+    }
+    return true;
+}
+
 }  // namespace
 
 template <int N>
@@ -236,11 +277,14 @@ void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeL
     const bool specular = f.lighting.specular;
     // lanes[i] active: lit per pixel (Phong shading, spheres).
     if constexpr (N != 3) static_cast<LaneWavelengths<N>&>(lanes) = wavelengths;
-    // The frames of flat and Gouraud shading alone: most packets at once.
+    // Most packets of a frame without textures, AOVs or light shares at
+    // once: of Phong shading alone, or of flat and Gouraud shading alone.
     if constexpr (N == 3)
-        if (!f.per_pixel_lighting && !f.aovs && !f.textures && !f.light_shares &&
-            shade_vertex_packet(f, h, hits, lanes, res))
-            return;
+        if (!f.aovs && !f.textures && !f.light_shares) {
+            if (f.per_pixel_lighting && phong_packet(f, h, hits, lanes, res))
+                return shade_phong(f, lanes, f.shadows, res, shares, counts);
+            if (!f.per_pixel_lighting && shade_vertex_packet(f, h, hits, lanes, res)) return;
+        }
     bool centroid[W] = {}, any_centroid = false;
     // The lanes that read the vertex cache (RGB), shaded after this loop.
     int vertex_lane[W];

@@ -1,0 +1,59 @@
+// A packet of Phong-shaded hits on one mesh and side is shaded at once
+// (shade.cpp, phong_packet); any AOV sends every packet through the dispatch
+// lane by lane instead. Both must give the same colours to the bit, and
+// trace the same shadow rays and highlights.
+#include "test_util.h"
+
+#include <cstring>
+
+using namespace glanz;
+using namespace glanz::test;
+
+namespace {
+
+// A tessellated sphere with Blinn highlights, a one-sided floor, a
+// two-sided quad seen from behind (its back material), an exact sphere, a
+// mesh whose normals are not renormalised and the background between them;
+// point, spot and area lights.
+std::string packet_scene(const std::string& output) {
+    return R"({"camera": {"eye": [0.3, 1.5, 5], "target": [0, 0.6, 0], "fovy": 50},
+        "image": {"width": 67, "height": 45, "background": [0.1, 0.2, 0.3]}, )" + output + R"(
+        "shading": "phong",
+        "materials": {
+            "shiny": {"diffuse": [0.8, 0.6, 0.4], "specular": 0.6, "shininess": 30, "highlight": "blinn"},
+            "phong": {"diffuse": 0.5, "specular": [0.3, 0.4, 0.5], "shininess": 12, "ambient": [0.2, 0.1, 0.0]},
+            "back": {"diffuse": [0.1, 0.7, 0.2], "emission": [0.05, 0.0, 0.02]},
+            "matte": {"diffuse": 0.6}},
+        "objects": [
+            {"shape": "sphere", "center": [-1.4, 0.8, 0], "radius": 0.8, "segments": [24, 12], "material": "shiny"},
+            {"shape": "sphere", "center": [1.3, 0.7, 0.3], "radius": 0.6, "material": "phong"},
+            {"shape": "quad", "corner": [-4, 0, 4], "edge1": [8, 0, 0], "edge2": [0, 0, -8], "material": "matte",
+             "two_sided": false},
+            {"shape": "quad", "corner": [-0.5, 0.2, -0.5], "edge1": [0, 0.3, -1], "edge2": [1, 0.9, 0],
+             "material": "phong", "back_material": "back"},
+            {"shape": "sphere", "center": [0.2, 1.9, -1], "radius": 0.4, "segments": [16, 8], "material": "phong",
+             "normalize": false}],
+        "lights": [{"type": "ambient", "intensity": 0.05},
+                   {"type": "point", "position": [2, 4, 3], "intensity": 25},
+                   {"type": "spot", "position": [-2, 3, 2], "direction": [0.5, -1, -0.4], "cutoff": 35,
+                    "exponent": 8, "intensity": 20},
+                   {"type": "quad", "corner": [-0.5, 3, -0.5], "edge1": [1, 0, 0], "edge2": [0, 0, 1],
+                    "intensity": 4, "samples": 4, "visible": true}]})";
+}
+
+}  // namespace
+
+TEST(PhongPacket, AtOnceEqualsLaneByLane) {
+    RenderStats at_once, by_lane;
+    const Film a = render_scene(scene_from_json(packet_scene("")), &at_once);
+    const Film b = render_scene(scene_from_json(packet_scene(R"("output": {"aovs": ["depth"]},)")), &by_lane);
+    ASSERT_EQ(a.color.size(), b.color.size());
+    int different = 0;
+    for (std::size_t k = 0; k < a.color.size(); ++k) different += std::memcmp(&a.color[k], &b.color[k], sizeof(Color)) != 0;
+    EXPECT_EQ(different, 0);
+    EXPECT_EQ(at_once.shadow_rays, by_lane.shadow_rays);
+    EXPECT_EQ(at_once.highlights, by_lane.highlights);
+    // The control: the scene is lit, shadowed and has highlights.
+    EXPECT_GT(at_once.shadow_rays, 67u * 45u);
+    EXPECT_GT(at_once.highlights, 100u);
+}
