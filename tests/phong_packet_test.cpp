@@ -1,7 +1,9 @@
 // A packet of Phong-shaded hits on one mesh and side is shaded at once
-// (shade.cpp, phong_packet); any AOV sends every packet through the dispatch
-// lane by lane instead. Both must give the same colours to the bit, and
-// trace the same shadow rays and highlights.
+// (shade.cpp, phong_packet), and a tile of colours alone is copied to the
+// film row by row (render.cpp, resolve); any AOV sends every packet through
+// the dispatch lane by lane and every tile through the general resolve
+// instead. Both must give the same colours to the bit, and trace the same
+// shadow rays and highlights.
 #include "test_util.h"
 
 #include <cstring>

@@ -182,13 +182,17 @@ void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Channels<
             }
         }
     }
+    // With one sample per pixel (in a frame, or a batch), each is its
+    // pixel's first: no count to keep.
+    const bool single = f.strata == 1;
     for (int i = 0; i < q.n; ++i) {
         const int k = (q.y[i] - sums.y0) * tile_size + (q.x[i] - sums.x0);
         // Every sample's colour is finite (shade saturates its sums); only
         // the sum over samples can overflow.
-        const bool first = sums.samples[k]++ == 0;
+        const bool first = single || sums.samples[k]++ == 0;
         const Channels<3>& c = film_color(i);
-        sums.color[k] = first ? c : saturate_finite(sums.color[k] + c);
+        if (first) sums.color[k] = c;
+        else sums.color[k] = saturate_finite(sums.color[k] + c);
         if (f.display) add_display_sample<N>(*f.display, c, first, sums.display[k]);
         for (std::size_t j = 0; j < nl; ++j) {
             if constexpr (N == 3) sums.lights[j * TileSums::pixels + k] += shares[j * W + i];
@@ -265,6 +269,15 @@ void resolve(const Frame& f, const TileSums& sums, int x1, int y1, Film& film) {
     const std::size_t nl = f.shade.light_shares;
     const int spp = f.strata * f.strata;
     const float inv_spp = 1.f / float(spp);
+    if (spp == 1 && !f.batches && !f.display && !nl && !f.shade.aovs) {
+        // Only colours, one sample each: the tile's rows as they are.
+        for (int y = sums.y0; y < y1; ++y) {
+            const Channels<3>* from = sums.color + (y - sums.y0) * tile_size;
+            Color* to = film.color.data() + f.window.index(sums.x0, y);
+            for (int x = 0; x < x1 - sums.x0; ++x) to[x] = to_color(from[x]);
+        }
+        return;
+    }
     for (int y = sums.y0; y < y1; ++y) {
         for (int x = sums.x0; x < x1; ++x) {
             const int i = (y - sums.y0) * tile_size + (x - sums.x0);
