@@ -51,6 +51,7 @@ add_library(glanz_core STATIC
   scene/transform.cpp
   shading/flat.cpp
   shading/gouraud.cpp
+  shading/packet_triangles.cpp
   shading/phong.cpp
   shading/shade.cpp
   shading/surface.cpp

@@ -1,6 +1,6 @@
-// The packet path of mesh hits (make_mesh_lanes, with its tables of a
-// packet's few distinct triangles and its lane-by-lane gather) against the
-// point-by-point path
+// The packet path of mesh hits (make_mesh_lanes and make_mesh_sides, with
+// their tables of a packet's few distinct triangles and their lane-by-lane
+// gather) against the point-by-point path
 // (make_shade_point_on_mesh): the same function on the same inputs, so
 // every lane must agree bit for bit.
 #include "shading/surface.h"
@@ -35,8 +35,9 @@ bool same_bits(const vec3& a, const vec3& b) { return std::memcmp(&a, &b, sizeof
 
 // Lane i of `hits` on packet `rh` through both paths.
 void expect_lanes_match_points(const MeshHit* hits, const RayHitPacket& rh) {
-    ShadeLanes lanes;
+    ShadeLanes lanes, sides;
     make_mesh_lanes(hits, rh, lanes);
+    make_mesh_sides(hits, rh, sides);  // only the sides, for vertex colours
     const Material mat;
     for (int i = 0; i < W; ++i) {
         if (!hits[i].mesh) {
@@ -58,6 +59,7 @@ void expect_lanes_match_points(const MeshHit* hits, const RayHitPacket& rh) {
         EXPECT_TRUE(same_bits(lanes.p_shadow[i], sp.p_shadow)) << "lane " << i;
         EXPECT_EQ(lanes.lifted[i], sp.lifted) << "lane " << i;
         EXPECT_EQ(lanes.back[i] != 0, bk) << "lane " << i;
+        EXPECT_EQ(sides.back[i], lanes.back[i]) << "lane " << i;
         EXPECT_EQ(sp.back != 0, bk) << "lane " << i;
     }
 }

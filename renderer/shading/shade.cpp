@@ -4,6 +4,7 @@
 #include "shading/emitter.h"
 #include "shading/flat.h"
 #include "shading/gouraud.h"
+#include "shading/packet_triangles.h"
 #include "shading/phong.h"
 #include "shading/surface.h"
 #include "shading/vertex_lighting.h"
@@ -183,15 +184,32 @@ bool shade_vertex_packet(const ShadeFrame& f, const PacketHits& h, const MeshHit
             // mix zeros.
             float c[3][3][W], b[3][W];
             int hit[W];
-            for (int i = 0; i < W; ++i) {
-                hit[i] = hits[i].mesh != nullptr;
-                // A lane without a hit reads triangle 0: finite numbers, no branch.
-                const uvec3 tri = m->triangles[hit[i] ? hits[i].prim : 0u];
-                for (int k = 0; k < 3; ++k) {
-                    const Color& ck = colors[tri[k]];
-                    c[k][0][i] = ck.r;
-                    c[k][1][i] = ck.g;
-                    c[k][2][i] = ck.b;
+            for (int i = 0; i < W; ++i) hit[i] = hits[i].mesh != nullptr;
+            PacketTriangles tris;
+            if (find_triangles(hits, tris)) {
+                // Each distinct triangle's colours once, spread to its lanes.
+                float table[3][3][PacketTriangles::most];
+                for (int j = 0; j < tris.count; ++j) {
+                    const uvec3 tri = m->triangles[tris.prim[j]];
+                    for (int k = 0; k < 3; ++k) {
+                        const Color& ck = colors[tri[k]];
+                        table[k][0][j] = ck.r;
+                        table[k][1][j] = ck.g;
+                        table[k][2][j] = ck.b;
+                    }
+                }
+                for (int k = 0; k < 3; ++k)
+                    for (int ch = 0; ch < 3; ++ch) spread(table[k][ch], tris.slot, tris.count, c[k][ch]);
+            } else {
+                for (int i = 0; i < W; ++i) {
+                    // A lane without a hit reads triangle 0: finite numbers, no branch.
+                    const uvec3 tri = m->triangles[hit[i] ? hits[i].prim : 0u];
+                    for (int k = 0; k < 3; ++k) {
+                        const Color& ck = colors[tri[k]];
+                        c[k][0][i] = ck.r;
+                        c[k][1][i] = ck.g;
+                        c[k][2][i] = ck.b;
+                    }
                 }
             }
             if (m->shading.interpolation == Interpolation::screen) {

@@ -1,5 +1,7 @@
 #include "shading/surface.h"
 
+#include "shading/packet_triangles.h"
+
 
 namespace glanz {
 
@@ -52,67 +54,62 @@ void make_shade_point_on_mesh(const Mesh& m, const uvec3& t, float u, float v, c
 
 namespace {
 
-// The distinct triangles of a packet's mesh hits, in lane order, and each
-// lane's index among them (a lane without a hit takes the first).
-struct PacketTriangles {
-    static constexpr int most = 4;  // more are rare in a coherent packet: lane by lane
-    const Mesh* mesh[most];
-    unsigned prim[most];
-    int slot[packet_width];
-    int count = 0;
-};
-
-// Whether the packet's hits lie on at most PacketTriangles::most triangles,
-// as a coherent packet's mostly do; if so `out` lists them.
-bool find_triangles(const MeshHit* hits, PacketTriangles& out) {
-    // One triangle, the common case, tested without branches.
-    int i0 = 0;
-    while (!hits[i0].mesh) ++i0;
-    const Mesh* m0 = hits[i0].mesh;
-    const unsigned p0 = hits[i0].prim;
-    int one = 1;
-    for (int i = 0; i < packet_width; ++i) one &= int(!hits[i].mesh) | (int(hits[i].mesh == m0) & int(hits[i].prim == p0));
-    if (one) {
-        out.mesh[0] = m0;
-        out.prim[0] = p0;
-        out.count = 1;
-        for (int i = 0; i < packet_width; ++i) out.slot[i] = 0;
-        return true;
+// Each lane's triangle: its vertices v[0 … 3) and, with `n`, its vertex
+// normals n[0 … 3), and its mesh's two_sided and terminator_offset flags.
+// A lane without a mesh hit takes some triangle of the packet (hits has at
+// least one). A packet on a few distinct triangles, as a coherent one
+// mostly is, reads each once and spreads it to its lanes.
+void gather_triangles(const MeshHit* hits, Vec3Lanes* v, Vec3Lanes* n, int* two_sided, int* lift) {
+    constexpr int W = packet_width;
+    PacketTriangles tris;
+    if (find_triangles(hits, tris)) {
+        constexpr int K = PacketTriangles::most;
+        float c[18][K];
+        int sided[K], lifted[K];
+        const int fields = n ? 6 : 3;
+        for (int j = 0; j < tris.count; ++j) {
+            const Mesh& m = *tris.mesh[j];
+            const uvec3 t = m.triangles[tris.prim[j]];
+            for (int k = 0; k < 3; ++k) {
+                const vec3 p = m.positions[t[k]];
+                for (int x = 0; x < 3; ++x) c[3 * k + x][j] = p[x];
+            }
+            if (n)
+                for (int k = 0; k < 3; ++k) {
+                    const vec3 q = m.normals[t[k]];
+                    for (int x = 0; x < 3; ++x) c[9 + 3 * k + x][j] = q[x];
+                }
+            sided[j] = m.two_sided;
+            lifted[j] = m.terminator_offset;
+        }
+        for (int k = 0; k < fields; ++k) {
+            Vec3Lanes& out = k < 3 ? v[k] : n[k - 3];
+            spread(c[3 * k], tris.slot, tris.count, out.x);
+            spread(c[3 * k + 1], tris.slot, tris.count, out.y);
+            spread(c[3 * k + 2], tris.slot, tris.count, out.z);
+        }
+        spread(sided, tris.slot, tris.count, two_sided);
+        spread(lifted, tris.slot, tris.count, lift);
+        return;
     }
-    int last = -1;
-    for (int i = 0; i < packet_width; ++i) {
-        const Mesh* m = hits[i].mesh;
-        if (!m) {
-            out.slot[i] = 0;
-            continue;
-        }
-        const unsigned prim = hits[i].prim;
-        if (last >= 0 && out.mesh[last] == m && out.prim[last] == prim) {
-            out.slot[i] = last;
-            continue;
-        }
-        last = -1;
-        for (int j = 0; j < out.count; ++j)
-            if (out.mesh[j] == m && out.prim[j] == prim) last = j;
-        if (last < 0) {
-            if (out.count == PacketTriangles::most) return false;
-            last = out.count++;
-            out.mesh[last] = m;
-            out.prim[last] = prim;
-        }
-        out.slot[i] = last;
+    const Mesh* first = nullptr;
+    for (int i = W - 1; i >= 0; --i) first = hits[i].mesh ? hits[i].mesh : first;
+    for (int i = 0; i < W; ++i) {
+        const Mesh& m = hits[i].mesh ? *hits[i].mesh : *first;
+        const uvec3 t = m.triangles[hits[i].mesh ? hits[i].prim : 0u];
+        for (int k = 0; k < 3; ++k) v[k].set(i, m.positions[t[k]]);
+        if (n)
+            for (int k = 0; k < 3; ++k) n[k].set(i, m.normals[t[k]]);
+        two_sided[i] = m.two_sided;
+        lift[i] = m.terminator_offset;
     }
-    return true;
 }
 
-// out[i] = table[slot[i]] for every lane, as one select over the packet per
-// table entry: vector stores. Scalar stores lane by lane make the vector
-// loads of the loop that reads them wait.
-template <class T>
-[[gnu::always_inline]] inline void spread(const T* table, const int* slot, int count, T* out) {
-    for (int i = 0; i < packet_width; ++i) out[i] = table[0];
-    for (int j = 1; j < count; ++j)
-        for (int i = 0; i < packet_width; ++i) out[i] = slot[i] == j ? table[j] : out[i];
+// Whether some lane of the packet has a mesh hit.
+bool any_mesh_hit(const MeshHit* hits) {
+    bool any = false;
+    for (int i = 0; i < packet_width; ++i) any |= hits[i].mesh != nullptr;
+    return any;
 }
 
 }  // namespace
@@ -120,55 +117,17 @@ template <class T>
 template <int N>
 void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanesN<N>& lanes) {
     constexpr int W = packet_width;
-    const Mesh* first = nullptr;
-    for (int i = W - 1; i >= 0; --i) first = hits[i].mesh ? hits[i].mesh : first;
-    if (!first) return clear_lanes(lanes);
+    if (!any_mesh_hit(hits)) return clear_lanes(lanes);
 
     // The vertices and normals of each lane's triangle, then one loop that
     // computes every lane's frame with SIMD instructions. A lane without a
     // mesh hit takes some triangle of the packet at u = v = 1/4: a finite
     // frame, and no branch in the loop.
-    Vec3Lanes v0, v1, v2, n0, n1, n2, d;
+    Vec3Lanes vs[3], ns[3], d;
     float u[W], v[W];
     int normalize[W], two_sided[W], lift[W];
-    PacketTriangles tris;
-    if (find_triangles(hits, tris)) {
-        // Each distinct triangle's numbers once, spread to its lanes.
-        constexpr int K = PacketTriangles::most;
-        float c[18][K];
-        int sided[K], lifted[K];
-        for (int j = 0; j < tris.count; ++j) {
-            const Mesh& m = *tris.mesh[j];
-            const uvec3 t = m.triangles[tris.prim[j]];
-            const vec3 a[6] = {m.positions[t.x], m.positions[t.y], m.positions[t.z],
-                               m.normals[t.x],   m.normals[t.y],   m.normals[t.z]};
-            for (int k = 0; k < 6; ++k)
-                for (int x = 0; x < 3; ++x) c[3 * k + x][j] = a[k][x];
-            sided[j] = m.two_sided;
-            lifted[j] = m.terminator_offset;
-        }
-        Vec3Lanes* const fields[6] = {&v0, &v1, &v2, &n0, &n1, &n2};
-        for (int k = 0; k < 6; ++k) {
-            spread(c[3 * k], tris.slot, tris.count, fields[k]->x);
-            spread(c[3 * k + 1], tris.slot, tris.count, fields[k]->y);
-            spread(c[3 * k + 2], tris.slot, tris.count, fields[k]->z);
-        }
-        spread(sided, tris.slot, tris.count, two_sided);
-        spread(lifted, tris.slot, tris.count, lift);
-    } else {
-        for (int i = 0; i < W; ++i) {
-            const Mesh& m = hits[i].mesh ? *hits[i].mesh : *first;
-            const uvec3 t = m.triangles[hits[i].mesh ? hits[i].prim : 0u];
-            v0.set(i, m.positions[t.x]);
-            v1.set(i, m.positions[t.y]);
-            v2.set(i, m.positions[t.z]);
-            n0.set(i, m.normals[t.x]);
-            n1.set(i, m.normals[t.y]);
-            n2.set(i, m.normals[t.z]);
-            two_sided[i] = m.two_sided;
-            lift[i] = m.terminator_offset;
-        }
-    }
+    gather_triangles(hits, vs, ns, two_sided, lift);
+    const Vec3Lanes &v0 = vs[0], &v1 = vs[1], &v2 = vs[2], &n0 = ns[0], &n1 = ns[1], &n2 = ns[2];
     for (int i = 0; i < W; ++i) {
         const bool hit = hits[i].mesh != nullptr;
         d.set(i, rh.ray.direction(i));
@@ -188,9 +147,9 @@ void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanesN<N>
     if (!any_lift) return;
     // From the gathered vertices, every lane, kept where the mesh lifts.
     for (int i = 0; i < W; ++i) {
-        const vec3 vs[3] = {v0[i], v1[i], v2[i]}, ns[3] = {n0[i], n1[i], n2[i]};
+        const vec3 vi[3] = {v0[i], v1[i], v2[i]}, ni[3] = {n0[i], n1[i], n2[i]};
         const vec3 p = lanes.p[i];
-        const vec3 lifted = lift_shadow_origin(vs, ns, u[i], v[i], p, (lanes.back[i] != 0) & (two_sided[i] != 0));
+        const vec3 lifted = lift_shadow_origin(vi, ni, u[i], v[i], p, (lanes.back[i] != 0) & (two_sided[i] != 0));
         lanes.p_shadow.set(i, select(lift[i] != 0, lifted, p));
         lanes.lifted[i] = lift[i];
     }
@@ -198,26 +157,13 @@ void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanesN<N>
 
 void make_mesh_sides(const MeshHit* hits, const RayHitPacket& rh, ShadeLanes& lanes) {
     constexpr int W = packet_width;
-    const Mesh* first = nullptr;
-    for (int i = W - 1; i >= 0; --i) first = hits[i].mesh ? hits[i].mesh : first;
-    if (!first) return;
-    bool uniform = true;
-    for (int i = 0; i < W; ++i) uniform &= !hits[i].mesh | (hits[i].mesh == first);
-    // As make_mesh_lanes: gathered lane by lane, then one loop over the lanes.
-    Vec3Lanes v0, v1, v2, d;
-    auto gather = [&](auto mesh_of) {
-        for (int i = 0; i < W; ++i) {
-            const Mesh& m = mesh_of(i);
-            const uvec3 t = m.triangles[hits[i].mesh ? hits[i].prim : 0u];
-            v0.set(i, m.positions[t.x]);
-            v1.set(i, m.positions[t.y]);
-            v2.set(i, m.positions[t.z]);
-            d.set(i, rh.ray.direction(i));
-        }
-    };
-    if (uniform) gather([&](int) -> const Mesh& { return *first; });
-    else gather([&](int i) -> const Mesh& { return hits[i].mesh ? *hits[i].mesh : *first; });
-    for (int i = 0; i < W; ++i) lanes.back[i] = mesh_facing(v0[i], v1[i], v2[i], d[i]).back;
+    if (!any_mesh_hit(hits)) return;
+    // As make_mesh_lanes: the triangles gathered, then one loop over the lanes.
+    Vec3Lanes v[3], d;
+    int two_sided[W], lift[W];
+    gather_triangles(hits, v, nullptr, two_sided, lift);
+    for (int i = 0; i < W; ++i) d.set(i, rh.ray.direction(i));
+    for (int i = 0; i < W; ++i) lanes.back[i] = mesh_facing(v[0][i], v[1][i], v[2][i], d[i]).back;
 }
 
 #define GLANZ_INSTANTIATE(N) template void make_mesh_lanes<N>(const MeshHit*, const RayHitPacket&, ShadeLanesN<N>&);
