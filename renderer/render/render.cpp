@@ -191,8 +191,13 @@ void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Channels<
         // the sum over samples can overflow.
         const bool first = single || sums.samples[k]++ == 0;
         const Channels<3>& c = film_color(i);
-        if (first) sums.color[k] = c;
-        else sums.color[k] = saturate_finite(sums.color[k] + c);
+        if (first) {
+            // Channel by channel: shade writes each lane's channels apart,
+            // and a load across two of those stores waits for both.
+            for (int ch = 0; ch < 3; ++ch) sums.color[k].c[ch] = c.c[ch];
+        } else {
+            sums.color[k] = saturate_finite(sums.color[k] + c);
+        }
         if (f.display) add_display_sample<N>(*f.display, c, first, sums.display[k]);
         for (std::size_t j = 0; j < nl; ++j) {
             if constexpr (N == 3) sums.lights[j * TileSums::pixels + k] += shares[j * W + i];

@@ -153,26 +153,38 @@ bool shade_vertex_packet(const ShadeFrame& f, const PacketHits& h, const MeshHit
     if (m) {
         const Shading& sh = m->shading;
         if (m->emitter >= 0 || (sh.algorithm == ShadingAlgorithm::flat && sh.flat_at == FlatAt::centroid)) return false;
-        // The packet's vertices lit first, together; a lane on the
-        // triangle of the lane before adds none.
+        // The packet's vertices lit first, together: under Gouraud shading
+        // those of its few distinct triangles, else lane by lane, where a
+        // lane on the triangle of the lane before adds none.
         const bool gouraud = sh.algorithm == ShadingAlgorithm::gouraud;
         unsigned v[3 * W], provoking[W];
         int nv = 0;
-        unsigned last = invalid_id, last_provoking = 0;
-        for (int i = 0; i < W; ++i) {
-            if (!hits[i].mesh) continue;
-            if (hits[i].prim != last) {
-                last = hits[i].prim;
-                const uvec3 tri = m->triangles[last];
-                if (gouraud) {
-                    v[nv++] = tri.x;
-                    v[nv++] = tri.y;
-                    v[nv++] = tri.z;
-                } else {
-                    v[nv++] = last_provoking = provoking_vertex(*m, tri);
-                }
+        PacketTriangles tris;
+        const bool few = gouraud && find_triangles(hits, tris);
+        if (few) {
+            for (int j = 0; j < tris.count; ++j) {
+                const uvec3 tri = m->triangles[tris.prim[j]];
+                v[nv++] = tri.x;
+                v[nv++] = tri.y;
+                v[nv++] = tri.z;
             }
-            provoking[i] = last_provoking;
+        } else {
+            unsigned last = invalid_id, last_provoking = 0;
+            for (int i = 0; i < W; ++i) {
+                if (!hits[i].mesh) continue;
+                if (hits[i].prim != last) {
+                    last = hits[i].prim;
+                    const uvec3 tri = m->triangles[last];
+                    if (gouraud) {
+                        v[nv++] = tri.x;
+                        v[nv++] = tri.y;
+                        v[nv++] = tri.z;
+                    } else {
+                        v[nv++] = last_provoking = provoking_vertex(*m, tri);
+                    }
+                }
+                provoking[i] = last_provoking;
+            }
         }
         const int mi = int(m - f.scene->meshes.data());
         f.vertex_cache->light_vertices(mi, v, nv, back != 0);
@@ -185,8 +197,7 @@ bool shade_vertex_packet(const ShadeFrame& f, const PacketHits& h, const MeshHit
             float c[3][3][W], b[3][W];
             int hit[W];
             for (int i = 0; i < W; ++i) hit[i] = hits[i].mesh != nullptr;
-            PacketTriangles tris;
-            if (find_triangles(hits, tris)) {
+            if (few) {
                 // Each distinct triangle's colours once, spread to its lanes.
                 float table[3][3][PacketTriangles::most];
                 for (int j = 0; j < tris.count; ++j) {
