@@ -124,6 +124,33 @@ void shade_vertex_lanes(const ShadeFrame& f, const PacketHits& h, const MeshHit*
     }
 }
 
+// Whether every mesh hit of the packet lies on one mesh, seen from one
+// side, and no lane hit an exact sphere; if so `mesh` is that mesh (null:
+// no hit at all) and `back` its side. On the way it writes each lane's hit
+// flag and the colour of the lanes without a hit: the background, or
+// nothing where the lane is not valid (where it fails, the dispatch lane by
+// lane writes every lane again).
+bool one_mesh_and_side(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, const ShadeLanes& lanes,
+                       ShadedSample* res, const Mesh*& mesh, int& back) {
+    const Channels<3> background = to_channels(f.scene->image.background);
+    mesh = nullptr;
+    back = 0;
+    for (int i = 0; i < packet_width; ++i) {
+        res[i].hit = hits[i].mesh != nullptr;
+        if (!hits[i].mesh) {
+            if (h.valid[i] && h.rh->hit.geomID[i] != invalid_id) return false;  // an exact sphere
+            res[i].color = h.valid[i] ? background : Channels<3>(0.f);
+            continue;
+        }
+        if (!mesh) {
+            mesh = hits[i].mesh;
+            back = lanes.back[i];
+        }
+        if (hits[i].mesh != mesh || lanes.back[i] != back) return false;
+    }
+    return true;
+}
+
 // A packet whose every hit takes a vertex colour, on one mesh and side,
 // without textures, AOVs or light shares (as a frame of flat or Gouraud
 // shading mostly has): its lanes in plain loops, without the dispatch lane
@@ -132,24 +159,9 @@ void shade_vertex_lanes(const ShadeFrame& f, const PacketHits& h, const MeshHit*
 bool shade_vertex_packet(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, const ShadeLanes& lanes,
                          ShadedSample* res) {
     constexpr int W = packet_width;
-    const Mesh* m = nullptr;
-    int back = 0;
-    // The lanes without a hit show the background, or nothing (written
-    // here; the dispatch lane by lane writes every lane again).
-    const Channels<3> background = to_channels(f.scene->image.background);
-    for (int i = 0; i < W; ++i) {
-        res[i].hit = hits[i].mesh != nullptr;
-        if (!hits[i].mesh) {
-            if (h.valid[i] && h.rh->hit.geomID[i] != invalid_id) return false;  // an exact sphere
-            res[i].color = h.valid[i] ? background : Channels<3>(0.f);
-            continue;
-        }
-        if (!m) {
-            m = hits[i].mesh;
-            back = lanes.back[i];
-        }
-        if (hits[i].mesh != m || lanes.back[i] != back) return false;
-    }
+    const Mesh* m;
+    int back;
+    if (!one_mesh_and_side(f, h, hits, lanes, res, m, back)) return false;
     if (m) {
         const Shading& sh = m->shading;
         if (m->emitter >= 0 || (sh.algorithm == ShadingAlgorithm::flat && sh.flat_at == FlatAt::centroid)) return false;
@@ -263,20 +275,11 @@ bool shade_vertex_packet(const ShadeFrame& f, const PacketHits& h, const MeshHit
 bool phong_packet(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeLanes& lanes,
                   ShadedSample* res) {
     constexpr int W = packet_width;
-    const Mesh* m = nullptr;
-    int back = 0;
-    for (int i = 0; i < W; ++i) {
-        if (!hits[i].mesh) {
-            if (h.valid[i] && h.rh->hit.geomID[i] != invalid_id) return false;  // an exact sphere
-            continue;
-        }
-        if (!m) {
-            m = hits[i].mesh;
-            back = lanes.back[i];
-        }
-        if (hits[i].mesh != m || lanes.back[i] != back) return false;
-    }
-    if (!m || m->emitter >= 0 || m->shading.algorithm != ShadingAlgorithm::phong) return false;
+    const Mesh* m;
+    int back;
+    if (!one_mesh_and_side(f, h, hits, lanes, res, m, back) || !m || m->emitter >= 0 ||
+        m->shading.algorithm != ShadingAlgorithm::phong)
+        return false;
     set_lanes_material(lanes, f.scene->materials[side_material(m->material, m->back_material, m->two_sided, back != 0)],
                        f.lighting.specular);
     int hit[W];
@@ -286,13 +289,7 @@ bool phong_packet(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits,
         lanes.sample[i] = h.sample[i];
         lanes.active[i] = hit[i];
     }
-    // The misses show the background; shade_phong writes the hits' colours.
-    const Channels<3> background = to_channels(f.scene->image.background);
-    for (int i = 0; i < W; ++i) {
-        res[i].hit = hit[i] != 0;
-        if (!hit[i]) res[i].color = h.valid[i] ? background : Channels<3>(0.f);
-    }
-    return true;
+    return true;  // shade_phong writes the hits' colours
 }
 
 }  // namespace
