@@ -253,3 +253,48 @@ TEST(AreaAdaptive, BudgetNoLargerThanPilotAndProbesIsTheFixedPath) {
                                            make_area_seed(0, 2, 0), &accel);
     EXPECT_EQ(lit.shadow_rays, std::uint64_t(most));
 }
+
+TEST(AreaAdaptive, RatioByAreaConvergesWhereItsWeightsSpreadWidely) {
+    // Under the centre of the 2 × 2 light, at heights where the weights of
+    // samples by area spread by 10 and by 100 over it: the first point takes
+    // its ratio's samples by area, the second by solid angle. A slab just
+    // under the light hides from each the part of the light beyond
+    // x = 0.3, so the truth is the unshadowed integral of the rest, itself
+    // a quad light of the same radiance.
+    const QuadEmitter square{{-1, -1, 2}, {0, 2, 0}, {2, 0, 0}};
+    Material m;
+    m.diffuse = Color(0.6f, 0.5f, 0.4f);
+    for (double spread : {10.0, 100.0}) {
+        // (d_far / d_near)³ with d_near = h, d_far = sqrt(h² + 2).
+        const double h = std::sqrt(2.0 / (std::cbrt(spread * spread) - 1.0));
+        const float z = float(2.0 - h);
+        ASSERT_TRUE(nearly_uniform_by_area(square, {0, 0, z}, spread * 1.01)) << spread;
+        ASSERT_FALSE(nearly_uniform_by_area(square, {0, 0, z}, spread * 0.99)) << spread;
+        // A ray to the light's x = 0.3 leaves the slab's top at x_top.
+        const double top = 1.95, x_top = 0.3 * (top - z) / (2.0 - z);
+        const Scene scene = occluders(R"({"shape": "box", "min": [)" + std::to_string(x_top) + R"(, -3, 1.94], "max": [3, 3, )" +
+                                      std::to_string(top) + "]}");
+        const Accel accel(scene);
+        AreaLightParams p;
+        p.emission = Color(2.f, 1.5f, 1.f);
+        p.by_intensity = false;
+        const double truth = sum(eval_area_light(make_quad_light({-1, -1, 2}, {0, 2, 0}, {1.3, 0, 0}, p),
+                                                 point_at(m, vec3(0.f, 0.f, z)), 1, nullptr).color);
+        const AreaLight light = light_with(AreaAdaptive::off, 256);
+        const double lit = sum(eval_area_light(light, point_at(m, vec3(0.f, 0.f, z)), 1, nullptr).color);
+        ASSERT_GT(truth, 0.5 * lit);
+        ASSERT_LT(truth, 0.9 * lit);
+        double mean = 0, worst = 0;
+        const int seeds = 64;
+        for (int s = 0; s < seeds; ++s) {
+            const double e = sum(eval_area_light(light, point_at(m, vec3(0.f, 0.f, z)),
+                                                 make_area_seed(std::uint32_t(s), 3, 0), &accel).color);
+            mean += e / seeds;
+            worst = std::max(worst, std::abs(e / truth - 1.0));
+        }
+        // Measured: the mean within 0.12 % of the truth (the ratio's
+        // O(1/N) bias and the seeds' noise), every seed within 1.8 %.
+        EXPECT_NEAR(mean / truth, 1.0, 0.005) << spread;
+        EXPECT_LT(worst, 0.04) << spread;
+    }
+}

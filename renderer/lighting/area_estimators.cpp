@@ -55,10 +55,15 @@ Ratios ratios(const Sums& s) {
     return {d, s.spec_all > 0.0 ? s.spec_lit / s.spec_all : d};
 }
 
-// Where the ratio's samples may be taken by area (nearly_uniform_by_area):
-// a weight spread of 3 raises a ratio's variance by a few per cent at
-// most, against a spherical rectangle that costs several times an area sample.
-constexpr double ratio_map_spread = 3.0;
+// Where the ratio's samples may be taken by area (nearly_uniform_by_area).
+// The ratio is a weighted share of visible samples, bounded by 0 and 1
+// whatever the weights, so their spread costs it only variance, and only
+// where the samples disagree: in a penumbra. A penumbra next to the light
+// (scenes/area/near_shadow.json) had 3–6 % more error at equal N with a
+// spread of 30 than of 3, 15–20 % with 100, twice as much with no bound;
+// a spherical rectangle costs several times an area sample, so 30 was the
+// faster to every error measured (docs/experiments/area.md).
+constexpr double ratio_map_spread = 30.0;
 
 // The chance that an agreeing pilot goes on anyway (AreaAdaptive::unbiased).
 constexpr double roulette = 1.0 / 8.0;

@@ -51,11 +51,14 @@
 //                `unbiased` an agreeing point goes on with probability 1/8
 //                and adds 8 × what the other samples change, so that its
 //                expectation is that of all N samples. A point whose
-//                highlight is sampled (Blinn-Phong) takes all N. Where the
-//                light is nearly uniform by area seen from the point
-//                (nearly_uniform_by_area, spread ≤ 3) the samples of the
-//                ratio are the same Sobol points mapped by area, which
-//                is several times cheaper than by solid angle.
+//                highlight is sampled (Blinn-Phong) takes all N. Where
+//                sampling by area is within a factor 30 of sampling by
+//                solid angle over the whole light, seen from the point
+//                (nearly_uniform_by_area with spread 30), the samples of
+//                the ratio are the same Sobol points mapped by area,
+//                which is several times cheaper; the ratio, a weighted
+//                share of visible samples, pays for the weights' spread
+//                only in variance, and only in a penumbra.
 // Every strategy shares the 24-bit quantisation of its random numbers, a
 // bias of order 2^-24 that is ignored above.
 //
