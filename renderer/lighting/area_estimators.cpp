@@ -60,9 +60,9 @@ Ratios ratios(const Sums& s) {
 // whatever the weights, so their spread costs it only variance, and only
 // where the samples disagree: in a penumbra. A penumbra next to the light
 // (scenes/area/near_shadow.json) had 3–6 % more error at equal N with a
-// spread of 30 than of 3, 15–20 % with 100, twice as much with no bound;
-// a spherical rectangle costs several times an area sample, so 30 was the
-// faster to every error measured (docs/experiments/area.md).
+// spread of 30 than of 3, 9–26 % more with 100, and 1.5–2 times as much
+// with no bound; a spherical rectangle costs several times an area sample,
+// so 30 was the faster to every error measured (docs/experiments/area.md).
 constexpr double ratio_map_spread = 30.0;
 
 // The chance that an agreeing pilot goes on anyway (AreaAdaptive::unbiased).
