@@ -21,7 +21,7 @@ shading_images=(tessellation_sheet tessellation_error_vs_time missed_highlight m
                 mach_bands mach_squares mach_sphere_gouraud mach_sphere_phong)
 spectral_images=(tcs_chart cornell_rgb_vs_spectral cornell_blackbody_wb_A_vs_none
                  tcs_chart_f11_rgb_spectral_balanced)
-area_scenes=(occluder grazing cornell_area far_light)
+area_scenes=(occluder grazing cornell_area far_light near_shadow)
 
 images() {
     local group=$1 s
@@ -96,6 +96,7 @@ for g in "${groups[@]}"; do
         /usr/bin/python3 $x --glanz "$glanz" --scene scenes/area/cornell_area.json --light 1 --out docs/area/cornell_area
         /usr/bin/python3 $x --glanz "$glanz" --scene scenes/area/far_light.json --light 1 \
             --compare scenes/area/far_light_point.json --out docs/area/far_light
+        /usr/bin/python3 $x --glanz "$glanz" --scene scenes/area/near_shadow.json --light 1 --out docs/area/near_shadow
         ;;
     *) echo "$0: unknown group $g" >&2; exit 2 ;;
     esac
