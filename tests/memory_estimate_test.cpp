@@ -5,6 +5,7 @@
 #include "test_util.h"
 
 #include <gtest/gtest.h>
+#include <fstream>
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -64,6 +65,70 @@ TEST(MemoryEstimate, AgreesWithThePeakResidentSizeOfARender) {
                                                            << peak / (1 << 20) << " MiB: " << text;
         std::printf("estimate %.0f MiB, peak %.0f MiB (%.3f)\n", estimate / (1 << 20), peak / (1 << 20), estimate / peak);
     }
+}
+
+// The vertex cache's share: a two-sided, textured Gouraud grid lit by 8
+// lights with the `lights` AOV, once with the highlights summed apart
+// (separate_specular: every side keeps a secondary colour and shares) and
+// once without. The scenes differ only in those arrays, so the difference
+// of the peaks is theirs, which the estimate's difference must match to the
+// same 25 %.
+TEST(MemoryEstimate, VertexCacheAgreesWithThePeakResidentSize) {
+#if defined(__SANITIZE_ADDRESS__)
+    GTEST_SKIP() << "AddressSanitizer's shadow memory and quarantine change the resident size";
+#endif
+    TempDir dir;
+    write_text(dir / "tex.ppm", "P3\n2 2\n255\n255 0 0 0 255 0 0 0 255 255 255 255\n");
+    // A textured grid of n × n vertices in [-1, 1]², as a binary PLY.
+    const int n = 725;
+    {
+        std::ofstream ply(dir / "grid.ply", std::ios::binary);
+        ply << "ply\nformat binary_little_endian 1.0\nelement vertex " << n * n
+            << "\nproperty float x\nproperty float y\nproperty float z\nproperty float u\nproperty float v\n"
+            << "element face " << 2 * (n - 1) * (n - 1) << "\nproperty list uchar int vertex_indices\nend_header\n";
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {
+                const float u = float(i) / (n - 1), v = float(j) / (n - 1), p[5] = {2 * u - 1, 2 * v - 1, 0, u, v};
+                ply.write(reinterpret_cast<const char*>(p), sizeof p);
+            }
+        for (int j = 0; j + 1 < n; ++j)
+            for (int i = 0; i + 1 < n; ++i) {
+                const int a = j * n + i, tris[2][3] = {{a, a + 1, a + n + 1}, {a, a + n + 1, a + n}};
+                for (const auto& t : tris) {
+                    ply.put(3);
+                    ply.write(reinterpret_cast<const char*>(t), sizeof t);
+                }
+            }
+    }
+    std::string lights = R"({"type": "ambient", "intensity": 0.1})";
+    for (int i = 0; i < 7; ++i)
+        lights += R"(, {"type": "point", "position": [)" + std::to_string(i - 3) + R"(, 3, 4], "intensity": 0.2})";
+    auto scene = [&](bool separate) {
+        return R"({"image": {"width": 64, "height": 64}, "output": {"aovs": ["lights"]},
+                   "camera": {"eye": [0, 0, 4], "target": [0, 0, 0]},
+                   "materials": {"m": {"diffuse": 0.8, "specular": 0.5, "shininess": 20, "diffuse_texture": "tex.ppm"}},
+                   "objects": [{"shape": "mesh", "file": "grid.ply", "material": "m", "two_sided": true,
+                                "shading": {"algorithm": "gouraud", "separate_specular": )" +
+               std::string(separate ? "true" : "false") + R"(}}], "lights": [)" + lights + "]}";
+    };
+    double peak[2], estimate[2];
+    for (int k = 0; k < 2; ++k) {
+        write_text(dir / "s.json", scene(k == 1));
+        peak[k] = double(peak_rss_of_render(dir / "s.json", dir / "out.exr"));
+        ASSERT_GT(peak[k], 0) << scene(k == 1);
+    }
+    for (int k = 0; k < 2; ++k) {
+        write_text(dir / "s.json", scene(k == 1));
+        estimate[k] = double(make_plan(load_scene(dir / "s.json")).memory_bytes);
+    }
+    const double peak_apart = peak[1] - peak[0], estimate_apart = estimate[1] - estimate[0];
+    // 2 sides × 9 colours (the lit colour and 8 shares) × 12 bytes a vertex.
+    ASSERT_GT(estimate_apart, 100e6);
+    EXPECT_LE(std::abs(estimate_apart - peak_apart), 0.25 * estimate_apart)
+        << "estimate " << estimate_apart / (1 << 20) << " MiB apart, peaks " << peak_apart / (1 << 20) << " MiB apart";
+    std::printf("apart: estimate %.0f MiB, peaks %.0f MiB; totals: estimate %.0f / %.0f MiB, peak %.0f / %.0f MiB\n",
+                estimate_apart / (1 << 20), peak_apart / (1 << 20), estimate[0] / (1 << 20), estimate[1] / (1 << 20),
+                peak[0] / (1 << 20), peak[1] / (1 << 20));
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include "lighting/spectral_colors.h"
 #include "scene/spectral_scene.h"
+#include "shading/vertex_cache.h"
 
 #include <algorithm>
 #include <cmath>
@@ -91,7 +92,8 @@ Plan make_plan(const Scene& s) {
                              [](const Material& m) { return !m.diffuse_texture.empty(); });
     p.memory_bytes = (std::size_t(16) << 20) + p.vertices * 24 + p.triangles * 12 + p.triangles * bvh +
                      (p.textures ? image_plugin_bytes : 0) + pixels * layers * 4 * 9 / 4;
-    if (p.vertex_lighting) p.memory_bytes += p.vertices * 12 * 2 * (1 + (p.aov_lights ? s.lights.size() : 0));
+    // A spectral frame lights its vertices per sample, without the cache (render.cpp).
+    if (p.vertex_lighting && !s.spectral) p.memory_bytes += vertex_cache_bytes(s, p.aov_lights);
     if (s.spectral) p.memory_bytes += spectral_colors_bytes(s);
     return p;
 }

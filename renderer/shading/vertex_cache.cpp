@@ -13,7 +13,27 @@ bool needs_vertex_colors(const Mesh& m) {
            (m.shading.algorithm == ShadingAlgorithm::flat && m.shading.flat_at != FlatAt::centroid);
 }
 
+int side_count(const Mesh& m) { return m.two_sided ? 2 : 1; }
+
+// Side s of mesh m keeps its secondary colour apart (see secondary()).
+bool keeps_secondary(const Scene& scene, const Mesh& m, int s) {
+    const Material& mat = scene.materials[side_material(m.material, m.back_material, m.two_sided, s == 1)];
+    return m.shading.separate_specular && !mat.diffuse_texture.empty();
+}
+
 }  // namespace
+
+std::size_t vertex_cache_bytes(const Scene& scene, bool light_shares) {
+    const std::size_t colors = 1 + (light_shares ? scene.lights.size() : 0);
+    std::size_t bytes = 0;
+    for (const Mesh& m : scene.meshes) {
+        if (!needs_vertex_colors(m)) continue;
+        for (int s = 0; s < side_count(m); ++s)
+            bytes += m.positions.size() * (colors * sizeof(Color) * (keeps_secondary(scene, m, s) ? 2 : 1) +
+                                           sizeof(std::atomic<std::uint8_t>));
+    }
+    return bytes;
+}
 
 VertexCache::VertexCache(const Scene& scene, const LightingContext& ctx, const CameraFrame& camera,
                          VertexCacheOptions options)
@@ -28,12 +48,11 @@ VertexCache::VertexCache(const Scene& scene, const LightingContext& ctx, const C
         e.clamp = m.shading.clamp_vertex_colors;
         e.separate_specular = m.shading.separate_specular;
         const std::size_t nv = m.positions.size();
-        for (int s = 0; s < (m.two_sided ? 2 : 1); ++s) {
+        for (int s = 0; s < side_count(m); ++s) {
             Side& side = e.side[s];
             side.color.resize(nv);
             side.shares.resize(nv * lights_);
-            const Material& mat = scene.materials[side_material(m.material, m.back_material, m.two_sided, s == 1)];
-            if (e.separate_specular && !mat.diffuse_texture.empty()) {
+            if (keeps_secondary(scene, m, s)) {
                 side.secondary.resize(nv);
                 side.secondary_shares.resize(nv * lights_);
                 if (lights_ && !unspecular_) {

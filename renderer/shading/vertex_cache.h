@@ -25,6 +25,13 @@ struct VertexCacheOptions {
     bool light_shares = false; // keep each light's share (the `lights` AOV)
 };
 
+// The bytes a VertexCache of the frame allocates (enabled; light_shares as
+// in VertexCacheOptions): per vertex and side of every mesh that needs
+// vertex colours, its colour, its state byte and its lights' shares, twice
+// on a side that keeps its secondary colour apart. For the plan's memory
+// estimate.
+std::size_t vertex_cache_bytes(const Scene& scene, bool light_shares);
+
 // Vertex v of mesh `mesh` as a shade point: its position and normal
 // (negated for the back side), viewed from the vertex.
 ShadePoint vertex_point(const Scene& scene, const CameraFrame& camera, int mesh, unsigned v, bool back);
