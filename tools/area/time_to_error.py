@@ -10,9 +10,10 @@ For each scene (FILE:LIGHT:TARGET, or FILE:LIGHT:T1,T2,… for several
 targets from one curve), build and strategy it renders at spp 1 (pixel
 centres) with N = 8, 16, 32, … light samples (from --min-samples) until the relative RMSE (RMSE
 over all pixels and channels, divided by the reference's mean) is below
-0.8 × the smallest TARGET, times each N as the median of 3 wall times of the CLI (PNG
+0.8 × the smallest TARGET, times each N as the median of --repeats (3) wall times of the CLI (PNG
 output, all cores unless --threads), and interpolates the time at each TARGET
-on the log-log curve. The image for the error comes from the build's Python
+on the log-log curve. At each N every build and strategy runs before any
+runs the next N. The image for the error comes from the build's Python
 module (the same image: renders are deterministic). The reference is sobol
 with --ref-samples samples, cached in build/area-cache/ by the scene file's
 and the settings' hash.
@@ -57,14 +58,14 @@ def image(build, scene, sets, out, quiet=False):
     return np.load(out)
 
 
-def wall(build, scene, sets, out_png, threads):
+def wall(build, scene, sets, out_png, threads, repeats):
     cmd = [str(Path(build) / "glanz"), "render", str(scene), "-o", str(out_png), "--quiet"]
     if threads:
         cmd += ["--threads", str(threads)]
     for k, v in sets:
         cmd += ["--set", f"{k}={json.dumps(v)}"]
     times = []
-    for _ in range(3):
+    for _ in range(repeats):
         t = time.perf_counter()
         subprocess.run(cmd, check=True)
         times.append(time.perf_counter() - t)
@@ -100,9 +101,12 @@ def main():
     ap.add_argument("--max-samples", type=int, default=512)
     ap.add_argument("--ref-samples", type=int, default=4096)
     ap.add_argument("--threads", type=int, default=0)
+    ap.add_argument("--repeats", type=int, default=3, help="wall times per N, of which the median counts")
     args = ap.parse_args()
     if args.min_samples < 1:
         ap.error("--min-samples must be at least 1")
+    if args.repeats < 1:
+        ap.error("--repeats must be at least 1")
     builds = [b.split("=", 1) for b in args.build]
     reference_build = builds[0][1]
     cache = ROOT / "build" / "area-cache"
@@ -127,23 +131,31 @@ def main():
         print(f"## {scene.name}, light {light}, relative RMSE {names}", flush=True)
         print("| build | strategy | " + " | ".join(f"time to {100 * t:g} %" for t in targets) +
               " | N: wall time, relative RMSE |\n| --- | --- | " + "--- | " * len(targets) + "--- |")
+        # Every build and strategy at one N before any at the next, so that a
+        # drift of the machine's speed falls on all of them alike.
+        runs = []
         for name, build in builds:
             adaptive_known = knows_adaptive(build, scene, light, tmp)
             for strategy in args.strategies.split(","):
                 if strategy in ADAPTIVE and not adaptive_known:
                     continue
-                points, n = [], args.min_samples
-                while n <= args.max_samples:
-                    sets = base + strategy_sets(light, strategy, adaptive_known) + [(f"lights.{light}.samples", n)]
-                    e = math.sqrt(float(np.mean((image(build, scene, sets, tmp) - ref) ** 2))) / mean
-                    points.append((n, wall(build, scene, sets, png, args.threads), e))
-                    if e < 0.8 * min(targets):
-                        break
-                    n *= 2
-                times = [time_at(points, target) for target in targets]
-                cells = " | ".join('%.3f s' % t if t else 'not reached' for t in times)
-                curve = ", ".join(f"{n}: {t:.3f} s, {100 * e:.2f} %" for n, t, e in points)
-                print(f"| {name} | {strategy} | {cells} | {curve} |", flush=True)
+                runs.append({"name": name, "build": build, "strategy": strategy, "known": adaptive_known,
+                             "points": [], "done": False})
+        n = args.min_samples
+        while n <= args.max_samples and not all(r["done"] for r in runs):
+            for r in runs:
+                if r["done"]:
+                    continue
+                sets = base + strategy_sets(light, r["strategy"], r["known"]) + [(f"lights.{light}.samples", n)]
+                e = math.sqrt(float(np.mean((image(r["build"], scene, sets, tmp) - ref) ** 2))) / mean
+                r["points"].append((n, wall(r["build"], scene, sets, png, args.threads, args.repeats), e))
+                r["done"] = e < 0.8 * min(targets)
+            n *= 2
+        for r in runs:
+            times = [time_at(r["points"], target) for target in targets]
+            cells = " | ".join('%.3f s' % t if t else 'not reached' for t in times)
+            curve = ", ".join(f"{n}: {t:.3f} s, {100 * e:.2f} %" for n, t, e in r["points"])
+            print(f"| {r['name']} | {r['strategy']} | {cells} | {curve} |", flush=True)
         print()
 
 
