@@ -43,9 +43,10 @@ struct Frame {
 
 // Position of sample s of pixel (x, y) on the image plane, in pixels: in
 // stratum s, jittered with the numbers of the pixel's sample g (s, or the
-// sample of a batch: RenderOptions::batches).
+// sample of a batch: RenderOptions::batches). For strata > 1: with one
+// sample per pixel trace takes the pixel centre itself, jitter or not, in a
+// loop without this function's work.
 [[gnu::always_inline]] inline vec2 sample_position(const Frame& f, int x, int y, int s, std::uint32_t g) {
-    if (f.strata == 1) return {x + 0.5f, y + 0.5f};
     const int sx = s % f.strata, sy = s / f.strata;
     float jx = 0.5f, jy = 0.5f;
     if (f.jitter) {
@@ -136,6 +137,7 @@ void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Channels<
         sample[i] = on ? q.g[i] : q.g[0];
     }
     if (f.strata == 1) {
+        // The pixel centres (sample_position is for strata > 1).
         for (int i = 0; i < W; ++i) pix[i] = vec2(float(x[i]) + 0.5f, float(y[i]) + 0.5f);
     } else {
         for (int i = 0; i < W; ++i) pix[i] = sample_position(f, x[i], y[i], i < q.n ? q.s[i] : q.s[0], sample[i]);
