@@ -17,6 +17,7 @@ add_library(glanz_core STATIC
   render/ies_plot.cpp
   lighting/light_sample.cpp
   lighting/polygon_integral.cpp
+  lighting/quad_cosine_lanes.cpp
   lighting/spectral_colors.cpp
   lighting/spherical_sampling.cpp
   scene/camera.cpp

@@ -3,12 +3,14 @@
 #include "core/sequence.h"
 #include "lighting/emitter_shapes.h"
 #include "lighting/lighting_model.h"
+#include "lighting/quad_cosine_lanes.h"
 #include "lighting/shade_lanes.h"
 #include "lighting/visibility.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <type_traits>
 
 namespace glanz {
 namespace {
@@ -118,6 +120,17 @@ private:
     int count_ = 0;
 };
 
+// exact_cosine at the lanes with `want` (0 elsewhere): a quad's as lane loops.
+template <class Shape>
+void exact_cosines(const Shape& shape, bool two_sided, const dvec3 (&p)[W], const dvec3 (&n)[W], const bool (&want)[W],
+                   double (&out)[W]) {
+    if constexpr (std::is_same_v<Shape, QuadEmitter>) {
+        exact_cosine_lanes(shape, two_sided, p, n, want, out);
+    } else {
+        for (int i = 0; i < W; ++i) out[i] = want[i] ? exact_cosine(shape, two_sided, p[i], n[i]) : 0.0;
+    }
+}
+
 // The estimate at every active lane for one shape (see eval_area_light):
 // per lane the same steps as for a single point, with sample k of all lanes
 // taken before sample k + 1, so that their shadow rays share packets.
@@ -146,16 +159,18 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
     using Sampler = decltype(make_sampler(shape, dvec3(0.0), false));
     Integrand f[W];
     Sampler sampler[W];
+    dvec3 p_d[W], n_d[W];
     double exact_d[W], exact_s[W];
-    bool phong_exact[W], sampled[W];
+    bool phong_exact[W], sampled[W], exact[W], unshadowed[W];
     Sums sums[W];
     for (int i = 0; i < W; ++i) {
         out.set(i, Channels<N>(0.f));
-        sampled[i] = false;
+        sampled[i] = exact[i] = unshadowed[i] = false;
         if (!s.active[i]) continue;
         const Material& m = *s.material[i];
         const dvec3 p(s.p[i]);
-        f[i].n = glm::normalize(dvec3(s.n[i]));
+        p_d[i] = p;
+        f[i].n = n_d[i] = glm::normalize(dvec3(s.n[i]));
         f[i].e = glm::normalize(dvec3(s.e[i]));
         f[i].r = reflect_about(f[i].e, f[i].n);
         f[i].exponent = m.shininess;
@@ -168,15 +183,12 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
         phong_exact[i] = analytic && f[i].highlight == Highlight::phong;
         exact_d[i] = exact_s[i] = 0.0;
         if (analytic) {
-            exact_d[i] = exact_cosine(shape, light.two_sided, p, f[i].n);
+            exact[i] = true;  // exact_d below, for all lanes at once
             if (f[i].specular && phong_exact[i])
                 exact_s[i] = exact_moment(shape, light.two_sided, p, f[i].r, f[i].exponent, f[i].n);
             // Unshadowed Phong needs no samples at all.
-            if (!shadows && (phong_exact[i] || !f[i].specular)) {
-                out.set(i, eval_term(s.diffuse[i], s.specular[i], float(exact_d[i]), float(exact_s[i]),
-                                     light_channels(light.radiance, options.source, 1.f, s, i)));
-                continue;
-            }
+            unshadowed[i] = !shadows && (phong_exact[i] || !f[i].specular);
+            if (unshadowed[i]) continue;
         }
         // The ratio needs no solid-angle map where area sampling is nearly
         // one: the same Sobol points on the area are several times cheaper.
@@ -185,6 +197,11 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
         if (kind == AreaSampling::sobol) scramble[i] = make_sobol_scramble(seeds[i]);
         sampled[i] = true;
     }
+    if (analytic) exact_cosines(shape, light.two_sided, p_d, n_d, exact, exact_d);
+    for (int i = 0; i < W; ++i)
+        if (unshadowed[i])
+            out.set(i, eval_term(s.diffuse[i], s.specular[i], float(exact_d[i]), float(exact_s[i]),
+                                 light_channels(light.radiance, options.source, 1.f, s, i)));
 
     ShadowBatch batch(accel, options, sums, counts.shadow_rays);
     auto take = [&](int k, int i) {
