@@ -93,6 +93,9 @@ if(GLANZ_NATIVE)
   endif()
 endif()
 message(STATUS "glanz: compiling for CPU ${GLANZ_MARCH}")
+# core/atan2_lanes.h takes glibc's vector atan2 (libmvec) where the code is
+# compiled with AVX2: linked as needed, so that other builds do not load it.
+set(GLANZ_MVEC -Wl,--push-state,--as-needed mvec -Wl,--pop-state)
 add_compile_definitions(GLANZ_MARCH="${GLANZ_MARCH}")
 if(GLANZ_SANITIZE)
   # GCC's "undefined" leaves out float-to-integer conversions out of range,

@@ -63,7 +63,7 @@ add_library(glanz_core STATIC
 target_include_directories(glanz_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(glanz_core
   PUBLIC glm::glm nlohmann_json::nlohmann_json TBB::tbb
-  PRIVATE embree PNG::PNG ${CMAKE_DL_LIBS})
+  PRIVATE embree PNG::PNG ${GLANZ_MVEC} ${CMAKE_DL_LIBS})
 
 # The code on OpenImageIO (core/image_plugin.h). Linked into the programs
 # that start rarely (tests, tools, the Python module); for glanz it is the

@@ -1,9 +1,12 @@
 // The exact diffuse integral of a quad light at a packet's lanes against
 // exact_cosine at each lane alone, which polygon_integral_test.cpp holds to
-// the closed forms: the same bits, over random lights, points and normals
-// that take both of its paths (the lane loops, and exact_cosine itself for
-// a polygon clipped by the tangent plane or degenerate), and the hard cases
-// one by one.
+// the closed forms, over random lights, points and normals that take both
+// of its paths, and the hard cases one by one. A polygon clipped by the
+// tangent plane, or degenerate, is exact_cosine's own: the same bits. The
+// others differ only by the arc lengths' arctangent (core/atan2_lanes.h),
+// each within 4 ulp of the angle, ≤ π: Lambert's half sum of Θ (n·Γ), with
+// |n·Γ| ≤ 1 and ΣΘ ≤ 2π for a convex quad, moves by at most 4·2π·2⁻⁵² / 2,
+// doubled here for the scalar atan2's own rounding.
 #include "lighting/emitter_shapes.h"
 #include "lighting/quad_cosine_lanes.h"
 
@@ -12,6 +15,7 @@
 #include <bit>
 #include <cstdint>
 #include <random>
+#include <string>
 
 namespace glanz {
 namespace {
@@ -24,16 +28,31 @@ struct Lanes {
     bool want[W];
 };
 
-// The lanes' results against exact_cosine's, bit for bit; a lane not
-// wanted must be 0.
-void expect_same_bits(const QuadEmitter& q, bool two_sided, const Lanes& l) {
+constexpr double tolerance = 8.0 * 3.141592653589793 * 0x1p-52;
+
+// Whether some corner of q is below the tangent plane at p: clip's case.
+bool clipped(const QuadEmitter& q, const dvec3& p, const dvec3& n) {
+    const dvec3 v[4] = {q.corner, q.corner + q.edge1, q.corner + q.edge1 + q.edge2, q.corner + q.edge2};
+    bool below = false;
+    for (const dvec3& c : v) below = below || glm::dot(n, c - p) < 0.0;
+    return below;
+}
+
+// The lanes' results against exact_cosine's; a lane not wanted must be 0.
+void expect_same(const QuadEmitter& q, bool two_sided, const Lanes& l) {
     double out[W];
     exact_cosine_lanes(q, two_sided, l.p, l.n, l.want, out);
     for (int i = 0; i < W; ++i) {
         const double expected = l.want[i] ? exact_cosine(q, two_sided, l.p[i], l.n[i]) : 0.0;
-        EXPECT_EQ(std::bit_cast<std::uint64_t>(out[i]), std::bit_cast<std::uint64_t>(expected))
-            << "lane " << i << ": " << out[i] << " against " << expected << ", p (" << l.p[i].x << ", " << l.p[i].y
-            << ", " << l.p[i].z << "), n (" << l.n[i].x << ", " << l.n[i].y << ", " << l.n[i].z << ")";
+        const auto where = [&] {
+            return "lane " + std::to_string(i) + ", p (" + std::to_string(l.p[i].x) + ", " + std::to_string(l.p[i].y) +
+                   ", " + std::to_string(l.p[i].z) + ")";
+        };
+        if (!l.want[i] || clipped(q, l.p[i], l.n[i]))
+            EXPECT_EQ(std::bit_cast<std::uint64_t>(out[i]), std::bit_cast<std::uint64_t>(expected))
+                << where() << ": " << out[i] << " against " << expected;
+        else
+            EXPECT_NEAR(out[i], expected, tolerance) << where();
     }
 }
 
@@ -45,10 +64,10 @@ dvec3 unit(std::mt19937_64& rng) {
     }
 }
 
-TEST(QuadCosineLanes, SameBitsAsOnePointAtATime) {
+TEST(QuadCosineLanes, AgreesWithOnePointAtATime) {
     std::mt19937_64 rng(20261224);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
-    int clipped = 0, facing_away = 0, whole = 0;
+    int clipped_lanes = 0, facing_away = 0, whole = 0;
     for (int round = 0; round < 400; ++round) {
         // Near lights of size 0.1–3, and far ones: 0.2 at about 30.
         const bool far = round % 4 == 0;
@@ -69,20 +88,17 @@ TEST(QuadCosineLanes, SameBitsAsOnePointAtATime) {
                 ++facing_away;
                 continue;
             }
-            const dvec3 v[4] = {q.corner, q.corner + q.edge1, q.corner + q.edge1 + q.edge2, q.corner + q.edge2};
-            bool below = false;
-            for (const dvec3& c : v) below = below || glm::dot(l.n[i], c - l.p[i]) < 0.0;
-            ++(below ? clipped : whole);
+            ++(clipped(q, l.p[i], l.n[i]) ? clipped_lanes : whole);
         }
-        expect_same_bits(q, two_sided, l);
+        expect_same(q, two_sided, l);
     }
     // Both paths, and the one-sided light seen from behind, are taken often.
-    EXPECT_GT(clipped, 1000);
+    EXPECT_GT(clipped_lanes, 1000);
     EXPECT_GT(whole, 1000);
     EXPECT_GT(facing_away, 300);
 }
 
-TEST(QuadCosineLanes, SameBitsInTheHardCases) {
+TEST(QuadCosineLanes, AgreesInTheHardCases) {
     QuadEmitter q;
     q.corner = dvec3(-0.5, 1.0, -0.5);
     q.edge1 = dvec3(1.0, 0.0, 0.0);
@@ -115,7 +131,7 @@ TEST(QuadCosineLanes, SameBitsInTheHardCases) {
     l.n[13] = glm::normalize(dvec3(0.0, 1.0, 1e-300));
     l.n[14] = dvec3(1.0, 0.0, 0.0);  // tangent plane through the light's centre line
     l.want[15] = false;
-    for (bool two_sided : {false, true}) expect_same_bits(q, two_sided, l);
+    for (bool two_sided : {false, true}) expect_same(q, two_sided, l);
 }
 
 }  // namespace

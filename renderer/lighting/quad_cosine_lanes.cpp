@@ -1,5 +1,6 @@
 #include "lighting/quad_cosine_lanes.h"
 
+#include "core/atan2_lanes.h"
 #include "lighting/emitter_shapes.h"
 
 #include <cmath>
@@ -96,15 +97,13 @@ void exact_cosine_lanes(const QuadEmitter& q, bool two_sided, const glm::dvec3 (
     }
     Edges e;
     edges(q, px, py, pz, nx, ny, nz, e);
-    double theta[4][W] = {};
-    for (int k = 0; k < 4; ++k)
-        for (int i = 0; i < W; ++i)
-            if (use[i] && e.fast[i] != 0.0) theta[k][i] = std::atan2(e.sin_t[k][i], e.cos_t[k][i]);
+    double theta[4][W];
+    atan2_lanes(&e.sin_t[0][0], &e.cos_t[0][0], &theta[0][0], 4 * W);
     for (int i = 0; i < W; ++i) {
         // lambert_sum: Σ Θ (n·Γ) over the edges in their order; an edge
         // without an arc adds a zero, which can change only the sign of a
         // zero sum, and the sum's sign goes. A lane not used sums zeros
-        // (its Θ are 0, its n·Γ finite).
+        // (its n is 0, its n·Γ 0).
         double sum = 0.0;
         for (int k = 0; k < 4; ++k) sum += theta[k][i] * e.weight[k][i];
         out[i] = 0.5 * std::abs(sum);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/atan2_lanes.h"
 #include "lighting/polygon_integral.h"
 
 namespace glanz {
@@ -79,10 +80,12 @@ SphericalRectangle make_spherical_rectangle(const dvec3& origin, const dvec3& co
     // be formed, and atan2 needs no unit vectors.
     const double z = std::abs(r.z0), zz = r.z0 * r.z0;
     auto norm = [&](double a, double b) { return std::sqrt(a * a + b * b + zz); };
-    double g0 = std::atan2(z * norm(r.x1, r.y0), r.x1 * r.y0);
-    double g1 = std::atan2(z * norm(r.x1, r.y1), -r.x1 * r.y1);
-    double g2 = std::atan2(z * norm(r.x0, r.y1), r.x0 * r.y1);
-    double g3 = std::atan2(z * norm(r.x0, r.y0), -r.x0 * r.y0);
+    // The four at once (core/atan2_lanes.h).
+    const double sines[4] = {z * norm(r.x1, r.y0), z * norm(r.x1, r.y1), z * norm(r.x0, r.y1), z * norm(r.x0, r.y0)};
+    const double cosines[4] = {r.x1 * r.y0, -r.x1 * r.y1, r.x0 * r.y1, -r.x0 * r.y0};
+    double g[4];
+    atan2_lanes(sines, cosines, g, 4);
+    const double g0 = g[0], g1 = g[1], g2 = g[2], g3 = g[3];
     // b0, b1: the z of the unit normals of the edges y = y0 and y = y1.
     r.b0 = -r.y0 / std::sqrt(r.y0 * r.y0 + zz);
     r.b1 = r.y1 / std::sqrt(r.y1 * r.y1 + zz);
