@@ -14,6 +14,9 @@
 #include <memory>
 #include <stdexcept>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 namespace glanz {
 
 ImageFormat check_output_path(const std::filesystem::path& path) {
@@ -128,11 +131,16 @@ template <class T, class Pixel>
 std::vector<T> quantised(std::size_t pixels, int nc, int bits, Pixel&& pixel) {
     const float top = float((1u << bits) - 1);
     std::vector<T> q(pixels * std::size_t(nc));
-    float v[4];  // nc ≤ 4: RGBA, or a sidecar's 1–3 channels
-    for (std::size_t k = 0; k < pixels; ++k) {
-        pixel(k, v);
-        for (int c = 0; c < nc; ++c) q[k * nc + c] = T(std::lround(top * v[c]));
-    }
+    // On the render's threads, which are idle by now: the sRGB curve's pow
+    // per channel is a third of a small 8-bit image's write. A value does
+    // not depend on which thread computes it.
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pixels, 16384), [&](const tbb::blocked_range<std::size_t>& r) {
+        float v[4];  // nc ≤ 4: RGBA, or a sidecar's 1–3 channels
+        for (std::size_t k = r.begin(); k < r.end(); ++k) {
+            pixel(k, v);
+            for (int c = 0; c < nc; ++c) q[k * nc + c] = T(std::lround(top * v[c]));
+        }
+    });
     return q;
 }
 
