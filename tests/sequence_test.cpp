@@ -82,6 +82,36 @@ TEST(Sequence, OwenScrambleIsNested) {
     EXPECT_GT(moved, 200);
 }
 
+TEST(Sequence, SobolLanesAreTheScrambledSobolPointsToTheBit) {
+    // Point `index` of many seeds at once, for counts that fill whole
+    // vectors and counts that leave a remainder, at indices whose shuffle
+    // reaches every byte of the dimension-1 table, against the point made
+    // from its parts: the index shuffled by an Owen scramble, each
+    // dimension's bits scrambled by their own seed (Burley 2020). The one-
+    // point sample_sobol is the same lanes' code, with n = 1.
+    for (int n : {16, 5, 1}) {
+        std::vector<SobolScramble> s(static_cast<std::size_t>(n));
+        std::vector<float> x(static_cast<std::size_t>(n)), y(static_cast<std::size_t>(n));
+        for (std::uint32_t seed = 0; seed < 200; ++seed) {
+            for (int i = 0; i < n; ++i) s[std::size_t(i)] = make_sobol_scramble(hash_combine(seed, std::uint32_t(i)));
+            for (std::uint32_t index : {0u, 1u, 2u, 3u, 7u, 64u, 255u, 256u, 65537u, 0xfffffffeu, seed * 2654435761u}) {
+                sample_sobol_lanes(index, s.data(), n, x.data(), y.data());
+                for (int i = 0; i < n; ++i) {
+                    const SobolScramble& si = s[std::size_t(i)];
+                    const std::uint32_t shuffled = owen_scramble(index, si.shuffle);
+                    const float px = to_unit_float(owen_scramble(sobol_bits(shuffled, 0), si.x));
+                    const float py = to_unit_float(owen_scramble(sobol_bits(shuffled, 1), si.y));
+                    ASSERT_EQ(x[std::size_t(i)], px) << "seed " << seed << ", index " << index << ", lane " << i;
+                    ASSERT_EQ(y[std::size_t(i)], py) << "seed " << seed << ", index " << index << ", lane " << i;
+                    const glm::vec2 one = sample_sobol(index, si);
+                    ASSERT_EQ(one.x, px);
+                    ASSERT_EQ(one.y, py);
+                }
+            }
+        }
+    }
+}
+
 TEST(Sequence, ValuesInUnitIntervalNeverOne) {
     EXPECT_LT(to_unit_float(0xffffffffu), 1.0f);
     EXPECT_EQ(to_unit_float(0u), 0.0f);

@@ -61,7 +61,10 @@ std::uint32_t sobol_bits(std::uint32_t index, int dimension) {
     return t[0][index & 0xffu] ^ t[1][index >> 8 & 0xffu] ^ t[2][index >> 16 & 0xffu] ^ t[3][index >> 24];
 }
 
-std::uint32_t owen_scramble(std::uint32_t bits, std::uint32_t seed) {
+namespace {
+
+// owen_scramble, inlined into the lane loop of sample_sobol_lanes.
+[[gnu::always_inline]] inline std::uint32_t scramble(std::uint32_t bits, std::uint32_t seed) {
     // In bit-reversed order, multiplication and addition carry only from low
     // to high bits, so each reversed-back bit depends only on more
     // significant ones: a nested uniform scramble, randomised by the seed.
@@ -74,17 +77,33 @@ std::uint32_t owen_scramble(std::uint32_t bits, std::uint32_t seed) {
     return reverse_bits(x);
 }
 
+}  // namespace
+
+std::uint32_t owen_scramble(std::uint32_t bits, std::uint32_t seed) { return scramble(bits, seed); }
+
 SobolScramble make_sobol_scramble(std::uint32_t seed) {
     return {hash_combine(seed, 0u), hash_combine(seed, 1u), hash_combine(seed, 2u)};
 }
 
 glm::vec2 sample_sobol(std::uint32_t index, const SobolScramble& s) {
-    // Shuffling the index with the same scramble keeps the first 2^k indices
-    // inside one aligned block of 2^k Sobol points, which is still a net.
-    std::uint32_t shuffled = owen_scramble(index, s.shuffle);
-    std::uint32_t x = owen_scramble(sobol_bits(shuffled, 0), s.x);
-    std::uint32_t y = owen_scramble(sobol_bits(shuffled, 1), s.y);
-    return {to_unit_float(x), to_unit_float(y)};
+    float x, y;
+    sample_sobol_lanes(index, &s, 1, &x, &y);
+    return {x, y};
+}
+
+void sample_sobol_lanes(std::uint32_t index, const SobolScramble* __restrict s, int n, float* __restrict x,
+                        float* __restrict y) {
+    const auto& t = dimension1.bytes;
+    for (int i = 0; i < n; ++i) {
+        // Shuffling the index with the same scramble keeps the first 2^k
+        // indices inside one aligned block of 2^k Sobol points, which is
+        // still a net. sobol_bits written out, for the loop's vector code.
+        const std::uint32_t shuffled = scramble(index, s[i].shuffle);
+        const std::uint32_t d1 = t[0][shuffled & 0xffu] ^ t[1][shuffled >> 8 & 0xffu] ^ t[2][shuffled >> 16 & 0xffu] ^
+                                 t[3][shuffled >> 24];
+        x[i] = to_unit_float(scramble(reverse_bits(shuffled), s[i].x));
+        y[i] = to_unit_float(scramble(d1, s[i].y));
+    }
 }
 
 glm::vec2 sample_sobol(std::uint32_t index, std::uint32_t seed) {

@@ -64,6 +64,9 @@ struct SobolScramble {
 SobolScramble make_sobol_scramble(std::uint32_t seed);
 // sample_sobol(index, seed) for s = make_sobol_scramble(seed), to the bit.
 glm::vec2 sample_sobol(std::uint32_t index, const SobolScramble& s);
+// sample_sobol(index, s[i]) as (x[i], y[i]) for i < n, to the bit: point
+// `index` of n seeds at once, as a loop the compiler turns into vector code.
+void sample_sobol_lanes(std::uint32_t index, const SobolScramble* s, int n, float* x, float* y);
 
 // Roberts' R2 (additive recurrence on the plastic number) with a
 // Cranley-Patterson shift from `seed`. Exact 32-bit fixed-point arithmetic, so

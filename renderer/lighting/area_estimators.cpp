@@ -144,12 +144,12 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
     const bool by_solid_angle = kind == AreaSampling::solid_angle || kind == AreaSampling::sobol;
     const int grid = int(std::ceil(std::sqrt(double(light.samples))));
     const int count = kind == AreaSampling::stratified ? grid * grid : light.samples;
-    SobolScramble scramble[W];
+    // Sobol point i of every lane's scramble, made for all lanes at once by
+    // take_all before it takes sample i.
+    SobolScramble scramble[W] = {};
+    float sobol_x[W], sobol_y[W];
     auto point = [&](int i, int lane) -> std::array<double, 2> {
-        if (kind == AreaSampling::sobol) {
-            const glm::vec2 u = sample_sobol(std::uint32_t(i), scramble[lane]);
-            return {u.x, u.y};
-        }
+        if (kind == AreaSampling::sobol) return {sobol_x[lane], sobol_y[lane]};
         const std::uint32_t seed = seeds[lane];
         const double j1 = rng_uniform(seed, std::uint32_t(i), 0u), j2 = rng_uniform(seed, std::uint32_t(i), 1u);
         if (kind != AreaSampling::stratified) return {j1, j2};
@@ -235,9 +235,11 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
         batch.add(i, wd, ws, o, segment_to_area_point(d.point, d.light_normal, o));
     };
     auto take_all = [&](int from, int to, const bool* lanes) {
-        for (int k = from; k < to; ++k)
+        for (int k = from; k < to; ++k) {
+            if (kind == AreaSampling::sobol) sample_sobol_lanes(std::uint32_t(k), scramble, W, sobol_x, sobol_y);
             for (int i = 0; i < W; ++i)
                 if (lanes[i]) take(k, i);
+        }
     };
 
     // Adaptive (analytic with shadows): after the pilot's samples a lane
