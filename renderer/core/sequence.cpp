@@ -17,25 +17,36 @@ constexpr double plastic = 1.32471795724474602596;
 constexpr std::uint32_t r2_step_x = static_cast<std::uint32_t>(4294967296.0 / plastic);
 constexpr std::uint32_t r2_step_y = static_cast<std::uint32_t>(4294967296.0 / (plastic * plastic));
 
-// Sobol dimension 1 is linear over GF(2) in the index bits: the XOR of the
-// direction numbers of the set bits. Tabulated a byte at a time, so that a
-// full 32-bit (shuffled) index costs four lookups, not 32 steps.
-struct Dimension1Table {
-    std::uint32_t bytes[4][256];
-    constexpr Dimension1Table() : bytes{} {
-        std::uint32_t v[32] = {};
-        v[0] = 0x80000000u;
-        for (int j = 1; j < 32; ++j) v[j] = v[j - 1] ^ (v[j - 1] >> 1);
-        for (int b = 0; b < 4; ++b)
-            for (int x = 0; x < 256; ++x) {
-                std::uint32_t r = 0;
-                for (int j = 0; j < 8; ++j)
-                    if (x >> j & 1) r ^= v[8 * b + j];
-                bytes[b][x] = r;
-            }
-    }
-};
-constexpr Dimension1Table dimension1;
+// Sobol dimension 1 (primitive polynomial x + 1, all initial m = 1) is
+// linear over GF(2) in the index bits: the XOR of the direction numbers of
+// the set bits, each the previous one XOR itself shifted by one. Direction
+// number j so has bit 31 − k set where the binomial C(j, k) is odd, which by
+// Lucas's theorem is where k's binary digits are a subset of j's. Bit 31 − k
+// of the point is then the XOR of the index bits j ⊇ k: a superset sum over
+// the five binary digits of a bit's position, five shift-and-XOR steps,
+// read in reverse bit order.
+std::uint32_t dimension1_reversed(std::uint32_t index) {
+    std::uint32_t b = index;
+    b ^= (b >> 1) & 0x55555555u;
+    b ^= (b >> 2) & 0x33333333u;
+    b ^= (b >> 4) & 0x0f0f0f0fu;
+    b ^= (b >> 8) & 0x00ff00ffu;
+    b ^= (b >> 16) & 0x0000ffffu;
+    return b;
+}
+
+// owen_scramble in bit-reversed order: in that order multiplication and
+// addition carry only from low to high bits, so each reversed-back bit
+// depends only on more significant ones, a nested uniform scramble,
+// randomised by the seed.
+[[gnu::always_inline]] inline std::uint32_t reversed_scramble(std::uint32_t x, std::uint32_t seed) {
+    x ^= x * 0x3d20adeau;
+    x += seed;
+    x *= (seed >> 16) | 1u;
+    x ^= x * 0x05526c56u;
+    x ^= x * 0x53a22864u;
+    return x;
+}
 
 }  // namespace
 
@@ -54,32 +65,12 @@ std::uint32_t make_sequence_seed(std::uint32_t pixel, std::uint32_t light) {
 }
 
 std::uint32_t sobol_bits(std::uint32_t index, int dimension) {
-    if (dimension == 0) return reverse_bits(index);
-    // Dimension 1: primitive polynomial x + 1, all initial m = 1, so each
-    // direction number is the previous one XOR itself shifted by one.
-    const auto& t = dimension1.bytes;
-    return t[0][index & 0xffu] ^ t[1][index >> 8 & 0xffu] ^ t[2][index >> 16 & 0xffu] ^ t[3][index >> 24];
+    return reverse_bits(dimension == 0 ? index : dimension1_reversed(index));
 }
 
-namespace {
-
-// owen_scramble, inlined into the lane loop of sample_sobol_lanes.
-[[gnu::always_inline]] inline std::uint32_t scramble(std::uint32_t bits, std::uint32_t seed) {
-    // In bit-reversed order, multiplication and addition carry only from low
-    // to high bits, so each reversed-back bit depends only on more
-    // significant ones: a nested uniform scramble, randomised by the seed.
-    std::uint32_t x = reverse_bits(bits);
-    x ^= x * 0x3d20adeau;
-    x += seed;
-    x *= (seed >> 16) | 1u;
-    x ^= x * 0x05526c56u;
-    x ^= x * 0x53a22864u;
-    return reverse_bits(x);
+std::uint32_t owen_scramble(std::uint32_t bits, std::uint32_t seed) {
+    return reverse_bits(reversed_scramble(reverse_bits(bits), seed));
 }
-
-}  // namespace
-
-std::uint32_t owen_scramble(std::uint32_t bits, std::uint32_t seed) { return scramble(bits, seed); }
 
 SobolScramble make_sobol_scramble(std::uint32_t seed) {
     return {hash_combine(seed, 0u), hash_combine(seed, 1u), hash_combine(seed, 2u)};
@@ -93,16 +84,16 @@ glm::vec2 sample_sobol(std::uint32_t index, const SobolScramble& s) {
 
 void sample_sobol_lanes(std::uint32_t index, const SobolScramble* __restrict s, int n, float* __restrict x,
                         float* __restrict y) {
-    const auto& t = dimension1.bytes;
+    // Shuffling the index with the same scramble keeps the first 2^k indices
+    // inside one aligned block of 2^k Sobol points, which is still a net.
+    // Each dimension's bits are then scrambled by their own seed. Written
+    // out, owen_scramble's reversals meet those of sobol_bits and cancel:
+    // what is left is shifts, masks and multiplications, vector code.
+    const std::uint32_t reversed_index = reverse_bits(index);
     for (int i = 0; i < n; ++i) {
-        // Shuffling the index with the same scramble keeps the first 2^k
-        // indices inside one aligned block of 2^k Sobol points, which is
-        // still a net. sobol_bits written out, for the loop's vector code.
-        const std::uint32_t shuffled = scramble(index, s[i].shuffle);
-        const std::uint32_t d1 = t[0][shuffled & 0xffu] ^ t[1][shuffled >> 8 & 0xffu] ^ t[2][shuffled >> 16 & 0xffu] ^
-                                 t[3][shuffled >> 24];
-        x[i] = to_unit_float(scramble(reverse_bits(shuffled), s[i].x));
-        y[i] = to_unit_float(scramble(d1, s[i].y));
+        const std::uint32_t shuffled = reverse_bits(reversed_scramble(reversed_index, s[i].shuffle));
+        x[i] = to_unit_float(reverse_bits(reversed_scramble(shuffled, s[i].x)));
+        y[i] = to_unit_float(reverse_bits(reversed_scramble(dimension1_reversed(shuffled), s[i].y)));
     }
 }
 
