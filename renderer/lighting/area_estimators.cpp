@@ -235,6 +235,7 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
         batch.add(i, wd, ws, o, segment_to_area_point(d.point, d.light_normal, o));
     };
     auto take_all = [&](int from, int to, const bool* lanes) {
+        if (std::none_of(lanes, lanes + W, [](bool on) { return on; })) return;  // every pilot agreed
         for (int k = from; k < to; ++k) {
             if (kind == AreaSampling::sobol) sample_sobol_lanes(std::uint32_t(k), scramble, W, sobol_x, sobol_y);
             for (int i = 0; i < W; ++i)
