@@ -80,21 +80,29 @@ public:
         : accel_(accel), lanes_(std::clamp(o.lanes, 1, packet_width)), coherent_(o.coherent), sums_(sums),
           rays_(rays) {}
 
-    // A sample whose visibility is known without a ray (tfar ≤ 0) takes a
-    // lane without a ray, so that its place in the order is kept.
-    // A probe (probe true) counts towards the lane's visible samples only.
-    void add(int lane, double wd, double ws, const vec3& o, const ShadowSegment& segment, bool probe = false) {
+    // The ray from o to `point` on the light (AreaSegments, visibility.h), its
+    // segments made for the whole packet at once. A sample whose visibility
+    // is known without a ray (tfar ≤ 0) takes a lane without a ray, so that
+    // its place in the order is kept. A probe (probe true) counts towards
+    // the lane's visible samples only.
+    void add(int lane, double wd, double ws, const vec3& o, const dvec3& point, const dvec3& light_normal,
+             bool probe = false) {
         const int i = count_++;
         lane_[i] = lane;
         wd_[i] = wd;
         ws_[i] = ws;
         probe_[i] = probe;
-        packet_.set(i, segment.tfar > 0.f, o, segment);
+        segments_.set(i, point, light_normal, o);
         if (count_ == lanes_) flush();
     }
 
     void flush() {
         if (count_ == 0) return;
+        segments_.make(count_);
+        for (int i = 0; i < count_; ++i) {
+            const ShadowSegment segment = segments_.segment(i);
+            packet_.set(i, segment.tfar > 0.f, segments_.origin(i), segment);
+        }
         packet_.clear(count_);
         packet_.trace(*accel_, coherent_, rays_);
         for (int i = 0; i < count_; ++i) {
@@ -113,6 +121,7 @@ private:
     bool coherent_;
     Sums* sums_;
     std::uint64_t& rays_;
+    AreaSegments segments_;
     ShadowPacket packet_;
     int lane_[packet_width];
     double wd_[packet_width], ws_[packet_width];
@@ -232,7 +241,7 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
         const vec3 w(d.direction), ng = s.ng[i];
         if (blocked_by_surface(ng, w, s.lifted[i] != 0)) return;
         const vec3 o = shadow_origin(s.p_shadow[i], s.p_error[i], ng, w);
-        batch.add(i, wd, ws, o, segment_to_area_point(d.point, d.light_normal, o));
+        batch.add(i, wd, ws, o, d.point, d.light_normal);
     };
     auto take_all = [&](int from, int to, const bool* lanes) {
         if (std::none_of(lanes, lanes + W, [](bool on) { return on; })) return;  // every pilot agreed
@@ -273,7 +282,7 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
         const vec3 ng = s.ng[i];
         if (blocked_by_surface(ng, vec3(w), s.lifted[i] != 0)) return;
         const vec3 o = shadow_origin(s.p_shadow[i], s.p_error[i], ng, vec3(w));
-        batch.add(i, 0.0, 0.0, o, segment_to_area_point(point, outline.normal, o), true);
+        batch.add(i, 0.0, 0.0, o, point, outline.normal, true);
     };
     if (outline.size > 0)
         for (int j = 0; j < area_probes; ++j)

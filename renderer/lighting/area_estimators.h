@@ -68,7 +68,7 @@
 // sample behind the geometric normal ng is blocked by the surface itself
 // (V = 0, no ray) unless the shadow origin is lifted (ShadePoint::lifted):
 // then the ray decides. Shadow rays start at shadow_origin and end short of
-// the sampled point by segment_to_area_point's gap.
+// the sampled point by the gap of its segment (AreaSegments, visibility.h).
 #include "accel/accel.h"
 #include "scene/area_light.h"
 #include "lighting/direct_lighting.h"
@@ -107,7 +107,7 @@ struct AreaResult {
 
 // The light's contribution at `sp` (every field set). `accel` null (or
 // light.shadows false) means unshadowed. A planar emitter that is in the
-// Accel (to be seen) never shadows itself (see segment_to_area_point).
+// Accel (to be seen) never shadows itself (see AreaSegments).
 AreaResult eval_area_light(const AreaLight& light, const ShadePoint& sp, std::uint32_t seed, const Accel* accel,
                            const AreaEvalOptions& options = {});
 

@@ -55,22 +55,33 @@ inline ShadowSegment segment_to_light(const vec3& p, const vec3& l, float distan
     return s;
 }
 
-// Towards a sampled point of an area light with normal light_normal. The ray
-// stops short of it by 1e-4 of its distance plus 2^-18 of its largest
+// Segments towards sampled points of an area light, up to packet_width at
+// once. Each ray, from o towards a point with the light's normal there, stops
+// short of it by 1e-4 of its distance plus 2^-18 of the point's largest
 // coordinate divided by |cos θ_light|, a bound on where the emitter's own
 // float triangles can lie along the ray: so a planar emitter that is in the
 // Accel (to be seen) never shadows itself, and occluders closer to the
 // emitter than that gap are ignored. Seen edge-on, or from the point
-// itself, there is nothing to trace (tfar ≤ 0).
-inline ShadowSegment segment_to_area_point(const glm::dvec3& point, const glm::dvec3& light_normal, const vec3& o) {
-    const glm::dvec3 v = point - glm::dvec3(o);
-    const double dist = glm::length(v);
-    if (!(dist > 0.0)) return {vec3(0.f), 0.f};
-    const double cos_light = std::abs(glm::dot(light_normal, v / dist));
-    const double extent = std::max({std::abs(point.x), std::abs(point.y), std::abs(point.z)});
-    const double gap = 1e-4 * dist + (cos_light > 0.0 ? 0x1p-18 * extent / cos_light : dist);
-    return {vec3(v / dist), float(dist - gap)};
-}
+// itself, there is nothing to trace (tfar ≤ 0). The roots and divisions in
+// double are most of a segment's time: make() is a loop the compiler turns
+// into vector code.
+struct AreaSegments {
+    double px[packet_width], py[packet_width], pz[packet_width];  // the points on the light
+    double nx[packet_width], ny[packet_width], nz[packet_width];  // the light's normal at them
+    float ox[packet_width], oy[packet_width], oz[packet_width];   // the rays' origins
+    // The segments, from make().
+    float dx[packet_width], dy[packet_width], dz[packet_width], tfar[packet_width];
+
+    void set(int i, const glm::dvec3& point, const glm::dvec3& light_normal, const vec3& o) {
+        px[i] = point.x, py[i] = point.y, pz[i] = point.z;
+        nx[i] = light_normal.x, ny[i] = light_normal.y, nz[i] = light_normal.z;
+        ox[i] = o.x, oy[i] = o.y, oz[i] = o.z;
+    }
+    // The segments of entries 0 … n - 1.
+    void make(int n);
+    ShadowSegment segment(int i) const { return {vec3(dx[i], dy[i], dz[i]), tfar[i]}; }
+    vec3 origin(int i) const { return vec3(ox[i], oy[i], oz[i]); }
+};
 
 // Up to packet_width shadow rays, traced as one packet.
 struct ShadowPacket {
