@@ -171,6 +171,7 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
     dvec3 p_d[W], n_d[W];
     double exact_d[W], exact_s[W];
     bool phong_exact[W], sampled[W], exact[W], unshadowed[W];
+    vec3 origin_front[W], origin_back[W];
     Sums sums[W];
     for (int i = 0; i < W; ++i) {
         out.set(i, Channels<N>(0.f));
@@ -205,7 +206,13 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
         sampler[i] = make_sampler(shape, p, by_solid_angle && !flat);
         if (kind == AreaSampling::sobol) scramble[i] = make_sobol_scramble(seeds[i]);
         sampled[i] = true;
+        // shadow_origin depends on the direction only by its side of ng:
+        // the lane's two origins, made once for all its samples.
+        const vec3 ng = s.ng[i];
+        origin_front[i] = shadow_origin(s.p_shadow[i], s.p_error[i], ng, ng);
+        origin_back[i] = shadow_origin(s.p_shadow[i], s.p_error[i], ng, -ng);
     }
+    auto origin = [&](int i, const vec3& w) { return glm::dot(w, s.ng[i]) < 0 ? origin_back[i] : origin_front[i]; };
     if (analytic) exact_cosines(shape, light.two_sided, p_d, n_d, exact, exact_d);
     for (int i = 0; i < W; ++i)
         if (unshadowed[i])
@@ -240,7 +247,7 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
         }
         const vec3 w(d.direction), ng = s.ng[i];
         if (blocked_by_surface(ng, w, s.lifted[i] != 0)) return;
-        const vec3 o = shadow_origin(s.p_shadow[i], s.p_error[i], ng, w);
+        const vec3 o = origin(i, w);
         batch.add(i, wd, ws, o, d.point, d.light_normal);
     };
     auto take_all = [&](int from, int to, const bool* lanes) {
@@ -281,7 +288,7 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
         ++sums[i].weighted;
         const vec3 ng = s.ng[i];
         if (blocked_by_surface(ng, vec3(w), s.lifted[i] != 0)) return;
-        const vec3 o = shadow_origin(s.p_shadow[i], s.p_error[i], ng, vec3(w));
+        const vec3 o = origin(i, vec3(w));
         batch.add(i, 0.0, 0.0, o, point, outline.normal, true);
     };
     if (outline.size > 0)
