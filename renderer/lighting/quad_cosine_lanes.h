@@ -15,7 +15,8 @@ namespace glanz {
 // clipped by its tangent plane, or is degenerate seen from its point,
 // takes exact_cosine itself. The others follow its steps in the same
 // order, so that a result differs from it only by the arc lengths'
-// arctangent (quad_cosine_lanes.cpp).
+// arctangent, taken for all lanes at once (core/atan2_lanes.h): by at most
+// 4·π·2⁻⁵², far below a float's resolution of the value.
 void exact_cosine_lanes(const QuadEmitter& q, bool two_sided, const glm::dvec3 (&p)[packet_width],
                         const glm::dvec3 (&n)[packet_width], const bool (&want)[packet_width],
                         double (&out)[packet_width]);
