@@ -7,6 +7,7 @@ add_library(glanz_core STATIC
   core/image_plugin.cpp
   core/rgb_to_spectrum.cpp
   core/sequence.cpp
+  core/srgb.cpp
   core/spectrum.cpp
   lighting/area_estimators.cpp
   lighting/emitter_shapes.cpp
@@ -63,7 +64,7 @@ add_library(glanz_core STATIC
 target_include_directories(glanz_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(glanz_core
   PUBLIC glm::glm nlohmann_json::nlohmann_json TBB::tbb
-  PRIVATE embree PNG::PNG ${GLANZ_MVEC} ${CMAKE_DL_LIBS})
+  PRIVATE embree PkgConfig::LIBDEFLATE ${GLANZ_MVEC} ${CMAKE_DL_LIBS})
 
 # The code on OpenImageIO (core/image_plugin.h). Linked into the programs
 # that start rarely (tests, tools, the Python module); for glanz it is the

@@ -32,6 +32,23 @@ TEST(HugePages, SizesThatQualify) {
     EXPECT_EQ(huge_page_bytes(std::size_t(-1)), 0u);
 }
 
+// A transient block (an 8-bit image on its way to a file) is on huge pages
+// from 256 KiB on, however much of the last one it leaves unused.
+TEST(HugePages, TransientSizesThatQualify) {
+    constexpr std::size_t KiB = 1024;
+    EXPECT_EQ(huge_page_bytes(256 * KiB - 1, HugeUse::transient), 0u);
+    EXPECT_EQ(huge_page_bytes(256 * KiB, HugeUse::transient), MB2);
+    EXPECT_EQ(huge_page_bytes(3 * MB2 / 4, HugeUse::transient), MB2);  // lasting: ordinary
+    EXPECT_EQ(huge_page_bytes(2 * MB2 + 1, HugeUse::transient), 3 * MB2);
+    EXPECT_EQ(huge_page_bytes(std::size_t(-1), HugeUse::transient), 0u);
+    // A 400 × 400 RGB image of 8 bits: 480 000 bytes on one huge page, its
+    // values as written.
+    TransientBuffer<std::uint8_t> image(400 * 400 * 3);
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(image.data()) % MB2, 0u);
+    for (std::size_t k = 0; k < image.size(); ++k) image[k] = std::uint8_t(k * 7);
+    for (std::size_t k = 0; k < image.size(); k += 4099) EXPECT_EQ(image[k], std::uint8_t(k * 7));
+}
+
 TEST(HugePages, AColourLayerSitsOnAHugePageAndHoldsItsPixels) {
     for (std::size_t n : {std::size_t(480 * 320), std::size_t(1920 * 1080), std::size_t(1000), std::size_t(100000)}) {
         ColorLayer layer;

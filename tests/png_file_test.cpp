@@ -1,4 +1,4 @@
-// PNG files encoded through libpng (render/png_file.h) against the same
+// PNG files encoded by glanz (render/png_file.h) against the same
 // image encoded by OpenImageIO (the image plugin's encoder): OpenImageIO's
 // reader sees the same pixels, bit for bit, and the same attributes.
 #include "test_util.h"

@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 
 packages=(
   cmake ninja-build g++ ccache pkg-config
-  libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libpng-dev libglm-dev
+  libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libdeflate-dev libglm-dev
   libtbb-dev nlohmann-json3-dev libassimp-dev libtinygltf-dev libdraco-dev libgtest-dev
   assimp-testmodels colord-data python3-matplotlib libosmesa6-dev
   pybind11-dev python3-pybind11 python3-numpy python3-pytest slurm-wlm munge

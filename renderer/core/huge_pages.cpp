@@ -50,14 +50,15 @@ void advise_huge_pages(void* data, std::size_t bytes) {
     if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
 }
 
-std::size_t huge_page_bytes(std::size_t bytes) {
-    if (bytes < huge / 2 || bytes > std::size_t(-1) - huge) return 0;
+std::size_t huge_page_bytes(std::size_t bytes, HugeUse use) {
+    const std::size_t least = use == HugeUse::transient ? std::size_t(256) << 10 : huge / 2;
+    if (bytes < least || bytes > std::size_t(-1) - huge) return 0;
     const std::size_t rounded = (bytes + huge - 1) / huge * huge;
-    return rounded - bytes <= bytes / 4 ? rounded : 0;
+    return use == HugeUse::transient || rounded - bytes <= bytes / 4 ? rounded : 0;
 }
 
-void* allocate_huge(std::size_t bytes) {
-    const std::size_t n = huge_page_bytes(bytes);
+void* allocate_huge(std::size_t bytes, HugeUse use) {
+    const std::size_t n = huge_page_bytes(bytes, use);
     if (n == 0) throw std::bad_alloc();
     {
         Kept& k = kept();
@@ -74,8 +75,8 @@ void* allocate_huge(std::size_t bytes) {
     return p;
 }
 
-void free_huge(void* p, std::size_t bytes) noexcept {
-    const std::size_t n = huge_page_bytes(bytes);
+void free_huge(void* p, std::size_t bytes, HugeUse use) noexcept {
+    const std::size_t n = huge_page_bytes(bytes, use);
     void* out = p;
     if (n <= Kept::largest) {
         Kept& k = kept();

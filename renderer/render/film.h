@@ -14,46 +14,8 @@
 
 namespace glanz {
 
-// An allocator for the two colour layers, which the render writes in full
-// before anything reads them: its default construction does nothing (the
-// colour layer is not filled first, a serial pass over megabytes that the
-// parallel render would overwrite), and large layers go on huge pages.
-// Valid for implicit-lifetime types such as Color (trivial copy constructor
-// and destructor): allocated storage holds such objects without a
-// constructor call.
-template <class T>
-struct UninitializedAllocator : std::allocator<T> {
-    using value_type = T;
-    template <class U>
-    struct rebind {
-        using other = UninitializedAllocator<U>;
-    };
-    UninitializedAllocator() = default;
-    template <class U>
-    UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
-    T* allocate(std::size_t n) {
-        if (n <= std::size_t(-1) / sizeof(T) && huge_page_bytes(n * sizeof(T)) > 0)
-            return static_cast<T*>(allocate_huge(n * sizeof(T)));
-        return std::allocator<T>::allocate(n);
-    }
-    void deallocate(T* p, std::size_t n) noexcept {
-        if (huge_page_bytes(n * sizeof(T)) > 0) free_huge(p, n * sizeof(T));
-        else std::allocator<T>::deallocate(p, n);
-    }
-    template <class U>
-    void construct(U*) noexcept {}
-    template <class U, class... A>
-    void construct(U* p, A&&... a) {
-        ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
-    }
-};
-template <class T, class U>
-bool operator==(const UninitializedAllocator<T>&, const UninitializedAllocator<U>&) noexcept {
-    return true;
-}
-
 // The colour layer: every pixel is written by the render (or by the spectral
-// conversion) before it is read.
+// conversion) before it is read; large layers go on huge pages.
 static_assert(std::is_trivially_copyable_v<Color> && std::is_trivially_destructible_v<Color>,
               "ColorLayer needs an implicit-lifetime Color");
 using ColorLayer = std::vector<Color, UninitializedAllocator<Color>>;

@@ -3,6 +3,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/image_plugin.h"
+#include "core/srgb.h"
 #include "render/exr_plugin.h"
 #include "render/png_file.h"
 
@@ -76,7 +77,7 @@ float component(const Layer& layer, std::size_t k, std::size_t c) {
 }
 
 // Builds the interleaved channels and their names for an EXR.
-void exr_channels(const Film& film, bool display_layer, std::vector<std::string>& names, std::vector<float>& data) {
+void exr_channels(const Film& film, bool display_layer, std::vector<std::string>& names, TransientBuffer<float>& data) {
     const std::size_t n = std::size_t(film.width) * film.height;
     std::vector<std::function<float(std::size_t)>> values;
     for_each_layer(film, [&](const std::string&, const std::string& prefix, auto channels, const auto& layer) {
@@ -124,21 +125,25 @@ std::filesystem::path sidecar_path(const std::filesystem::path& path, const std:
     return path.parent_path() / (path.stem().string() + "." + aov + ".png");
 }
 
-// `pixels` pixels of `nc` values in [0, 1], pixel(k, v) writing pixel k's
-// into v[0 .. nc), rounded to the integers of `bits` bits: straight from the
-// film, without a float copy of the image (megabytes of fresh pages).
+// `pixels` pixels of `nc` linear values in [0, 1], pixel(k, v) writing
+// pixel k's into v[0 .. nc), rounded to the integers of `bits` bits, the
+// first `encoded` channels through the sRGB curve: straight from the film,
+// without a float copy of the image (megabytes of fresh pages).
 template <class T, class Pixel>
-std::vector<T> quantised(std::size_t pixels, int nc, int bits, Pixel&& pixel) {
+TransientBuffer<T> quantised(std::size_t pixels, int nc, int encoded, int bits, Pixel&& pixel) {
     const float top = float((1u << bits) - 1);
-    std::vector<T> q(pixels * std::size_t(nc));
-    // On the render's threads, which are idle by now: the sRGB curve's pow
-    // per channel is a third of a small 8-bit image's write. A value does
-    // not depend on which thread computes it.
+    TransientBuffer<T> q(pixels * std::size_t(nc));
+    // On the render's threads, which are idle by now. A value does not
+    // depend on which thread computes it.
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pixels, 16384), [&](const tbb::blocked_range<std::size_t>& r) {
         float v[4];  // nc ≤ 4: RGBA, or a sidecar's 1–3 channels
         for (std::size_t k = r.begin(); k < r.end(); ++k) {
             pixel(k, v);
-            for (int c = 0; c < nc; ++c) q[k * nc + c] = T(std::lround(top * v[c]));
+            for (int c = 0; c < nc; ++c) {
+                if (c >= encoded) q[k * nc + c] = T(std::lround(top * v[c]));
+                else if constexpr (sizeof(T) == 1) q[k * nc + c] = srgb8(v[c]);
+                else q[k * nc + c] = T(std::lround(top * srgb_encode(v[c])));
+            }
         }
     });
     return q;
@@ -155,17 +160,17 @@ void write_encoded(const std::filesystem::path& path, const ImageOut& image) {
 }
 
 template <class Pixel>
-void write_integer_file(const std::filesystem::path& path, ImageOut image, int bits, Pixel&& pixel) {
+void write_integer_file(const std::filesystem::path& path, ImageOut image, int encoded, int bits, Pixel&& pixel) {
     image.attributes.emplace_back("Software", "glanz");
     const std::size_t n = std::size_t(image.width) * std::size_t(image.height);
-    std::vector<std::uint16_t> wide;
-    std::vector<std::uint8_t> narrow;
+    TransientBuffer<std::uint16_t> wide;
+    TransientBuffer<std::uint8_t> narrow;
     if (bits == 16) {
-        wide = quantised<std::uint16_t>(n, image.channels, 16, pixel);
+        wide = quantised<std::uint16_t>(n, image.channels, encoded, 16, pixel);
         image.type = PixelType::u16;
         image.pixels = wide.data();
     } else {
-        narrow = quantised<std::uint8_t>(n, image.channels, 8, pixel);
+        narrow = quantised<std::uint8_t>(n, image.channels, encoded, 8, pixel);
         image.type = PixelType::u8;
         image.pixels = narrow.data();
     }
@@ -195,7 +200,7 @@ void write_image(const Film& film, const Scene& scene, const std::filesystem::pa
     const ImageFormat format = check_output_path(path);
     if (format == ImageFormat::exr) {
         std::vector<std::string> names;
-        std::vector<float> data;
+        TransientBuffer<float> data;
         exr_channels(film, meta.display_layer, names, data);
         ImageOut image;
         image.width = film.width;
@@ -243,9 +248,9 @@ void write_image(const Film& film, const Scene& scene, const std::filesystem::pa
     // holds it, not divided by the alpha: OIIO must not un-premultiply it.
     image.unassociated_alpha = alpha;
     if (format == ImageFormat::jpeg) image.attributes.emplace_back("Compression", "jpeg:95");
-    write_integer_file(path, image, out.bits, [&](std::size_t k, float* v) {
+    write_integer_file(path, image, out.encoding == Encoding::srgb ? 3 : 0, out.bits, [&](std::size_t k, float* v) {
         const Color c = resolved ? film.display[k] : display_map(film.color[k], out.tonemap, scale);
-        for (int ch = 0; ch < 3; ++ch) v[ch] = out.encoding == Encoding::srgb ? srgb_encode((&c.r)[ch]) : (&c.r)[ch];
+        for (int ch = 0; ch < 3; ++ch) v[ch] = (&c.r)[ch];
         if (alpha) v[3] = film.coverage[k];  // coverage is linear whatever the colour's encoding
     });
     for (const auto& [aov, layer] : sidecars) {
@@ -256,7 +261,7 @@ void write_image(const Film& film, const Scene& scene, const std::filesystem::pa
         side.channels = int(values.size() / film.color.size());
         side.attributes.emplace_back("oiio:ColorSpace", "Linear");
         const std::size_t nc = std::size_t(side.channels);
-        write_integer_file(sidecar_path(path, aov), side, 16, [&](std::size_t k, float* v) {
+        write_integer_file(sidecar_path(path, aov), side, 0, 16, [&](std::size_t k, float* v) {
             for (std::size_t c = 0; c < nc; ++c) v[c] = values[k * nc + c];
         });
     }

@@ -1,12 +1,13 @@
 #include "render/png_file.h"
 
 #include "core/error.h"
+#include "core/huge_pages.h"
 
-#include <png.h>
+#include <libdeflate.h>
 
 #include <algorithm>
-#include <csetjmp>
-#include <cstdio>
+#include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
 
@@ -14,84 +15,80 @@ namespace glanz {
 
 namespace {
 
-struct Sink {
+// libdeflate's level 2 makes files 5–15 % smaller than zlib's level 3 did
+// for the shipped scenes' renders, in about half the time
+// (docs/performance.md); higher levels cost more time than they save bytes.
+constexpr int deflate_level = 2;
+
+void put_u32(std::vector<unsigned char>& out, std::uint32_t v) {
+    const unsigned char b[4] = {(unsigned char)(v >> 24), (unsigned char)(v >> 16), (unsigned char)(v >> 8),
+                                (unsigned char)v};
+    out.insert(out.end(), b, b + 4);
+}
+
+// A chunk (PNG specification, 5.3): the data's length, the type, the data,
+// and the CRC-32 of type and data.
+void put_chunk(std::vector<unsigned char>& out, const char (&type)[5], std::span<const unsigned char> data) {
+    put_u32(out, std::uint32_t(data.size()));
+    const std::size_t from = out.size();
+    out.insert(out.end(), type, type + 4);
+    out.insert(out.end(), data.begin(), data.end());
+    put_u32(out, libdeflate_crc32(0, out.data() + from, out.size() - from));
+}
+
+struct Words {
     std::vector<unsigned char> bytes;
-    std::optional<std::uint64_t> budget;
-    bool refused = false;
-    bool out_of_memory = false;
+    Words& u32(std::uint32_t v) {
+        put_u32(bytes, v);
+        return *this;
+    }
+    Words& u8(unsigned v) {
+        bytes.push_back((unsigned char)v);
+        return *this;
+    }
 };
 
-void write_bytes(png_structp png, png_bytep data, png_size_t size) {
-    Sink& s = *static_cast<Sink*>(png_get_io_ptr(png));
-    std::size_t n = size;
-    if (s.budget) {
-        n = std::size_t(std::min<std::uint64_t>(size, *s.budget));
-        *s.budget -= n;
+// The scanlines as PNG stores them: each row is its filter type, 1 (Sub),
+// then each byte less the byte of the pixel to its left; 16-bit samples are
+// big-endian. Sub on every row costs a pass and compresses renders about as
+// well as choosing a filter per row.
+TransientBuffer<unsigned char> filtered_rows(const ImageOut& image, bool wide) {
+    const std::size_t bpp = std::size_t(image.channels) * (wide ? 2 : 1);
+    const std::size_t row = std::size_t(image.width) * bpp;
+    TransientBuffer<unsigned char> out((row + 1) * std::size_t(image.height));
+    std::vector<unsigned char> bytes(row);
+    for (std::size_t y = 0; y < std::size_t(image.height); ++y) {
+        const unsigned char* in;
+        if (wide) {
+            const auto* samples = static_cast<const std::uint16_t*>(image.pixels) + y * (row / 2);
+            for (std::size_t k = 0; k < row / 2; ++k) {
+                bytes[2 * k] = (unsigned char)(samples[k] >> 8);
+                bytes[2 * k + 1] = (unsigned char)(samples[k] & 0xff);
+            }
+            in = bytes.data();
+        } else {
+            in = static_cast<const unsigned char*>(image.pixels) + y * row;
+        }
+        unsigned char* o = out.data() + y * (row + 1);
+        o[0] = 1;
+        for (std::size_t k = 0; k < bpp; ++k) o[1 + k] = in[k];
+        for (std::size_t k = bpp; k < row; ++k) o[1 + k] = (unsigned char)(in[k] - in[k - bpp]);
     }
-    try {
-        s.bytes.insert(s.bytes.end(), data, data + n);
-    } catch (const std::bad_alloc&) {
-        s.out_of_memory = true;
-        png_error(png, "out of memory");
-    }
-    if (n < size) {
-        s.refused = true;
-        png_error(png, "no space left");
-    }
+    return out;
 }
 
-void flush_bytes(png_structp) {}
-
-// libpng reports an error by longjmp to the setjmp in encode(), whose frame
-// holds no C++ object with a destructor; the message is kept for it.
-struct ErrorText {
-    char text[256] = "";
+struct FreeCompressor {
+    void operator()(libdeflate_compressor* c) const { libdeflate_free_compressor(c); }
 };
 
-void on_error(png_structp png, png_const_charp message) {
-    ErrorText& e = *static_cast<ErrorText*>(png_get_error_ptr(png));
-    std::snprintf(e.text, sizeof e.text, "%s", message ? message : "unknown error");
-    png_longjmp(png, 1);
-}
-
-void on_warning(png_structp, png_const_charp) {}
-
-struct Header {
-    int width, height, bit_depth, color_type;
-    bool srgb, linear;
-};
-
-// Everything libpng does, between its setjmp and its longjmp: no C++
-// object lives in this frame.
-bool encode(const Header& h, png_text* texts, int ntexts, png_bytepp rows, Sink& sink, ErrorText& error) {
-    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, on_error, on_warning);
-    if (!png) {
-        std::snprintf(error.text, sizeof error.text, "cannot start libpng");
-        return false;
-    }
-    png_infop info = png_create_info_struct(png);
-    if (!info || setjmp(png_jmpbuf(png))) {
-        png_destroy_write_struct(&png, info ? &info : nullptr);
-        return false;
-    }
-    png_set_write_fn(png, &sink, write_bytes, flush_bytes);
-    png_set_IHDR(png, info, png_uint_32(h.width), png_uint_32(h.height), h.bit_depth, h.color_type, PNG_INTERLACE_NONE,
-                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-    if (h.srgb) png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_ABSOLUTE);
-    else if (h.linear) png_set_gAMA(png, info, 1.0);
-    png_set_oFFs(png, info, 0, 0, PNG_OFFSET_PIXEL);
-    if (ntexts > 0) png_set_text(png, info, texts, ntexts);
-    // Level 3 with the Sub filter on every row encodes a 640×480 render in
-    // about a third of the time of level 6 with libpng's adaptive filter
-    // choice (which tries five filters on each row), for a file about a
-    // fifth larger (docs/performance.md); the pixels are the same.
-    png_set_compression_level(png, 3);
-    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
-    png_write_info(png, info);
-    png_write_image(png, rows);
-    png_write_end(png, info);
-    png_destroy_write_struct(&png, &info);
-    return true;
+// The zlib stream of the IDAT data.
+TransientBuffer<unsigned char> compressed(const TransientBuffer<unsigned char>& raw) {
+    const std::unique_ptr<libdeflate_compressor, FreeCompressor> c(libdeflate_alloc_compressor(deflate_level));
+    if (!c) throw std::bad_alloc();
+    TransientBuffer<unsigned char> out(libdeflate_zlib_compress_bound(c.get(), raw.size()));
+    // Within the bound the stream always fits.
+    out.resize(libdeflate_zlib_compress(c.get(), raw.data(), raw.size(), out.data(), out.size()));
+    return out;
 }
 
 }  // namespace
@@ -101,50 +98,55 @@ std::vector<unsigned char> encode_png(const std::filesystem::path& path, const I
     auto fail = [&](const std::string& why) -> std::runtime_error {
         return std::runtime_error(path.string() + ": cannot encode the image: " + why);
     };
-    static constexpr int color_types[] = {PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB,
-                                          PNG_COLOR_TYPE_RGB_ALPHA};
+    static constexpr unsigned color_types[] = {0, 4, 2, 6};  // grey, grey + alpha, RGB, RGBA
     if (image.channels < 1 || image.channels > 4) throw fail(std::to_string(image.channels) + " channels");
     if (image.type == PixelType::f32) throw fail("PNG holds integers");
     if (image.width < 1 || image.height < 1) throw fail("no pixels");
     const bool wide = image.type == PixelType::u16;
-    Header h{image.width, image.height, wide ? 16 : 8, color_types[image.channels - 1], false, false};
-    std::vector<png_text> texts;
+
+    std::vector<unsigned char> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    put_chunk(out, "IHDR",
+              Words()
+                  .u32(std::uint32_t(image.width))
+                  .u32(std::uint32_t(image.height))
+                  .u8(wide ? 16 : 8)
+                  .u8(color_types[image.channels - 1])
+                  .u8(0)  // deflate
+                  .u8(0)  // the one filter method
+                  .u8(0)  // not interlaced
+                  .bytes);
+    std::string space;
+    for (const auto& [key, value] : image.attributes)
+        if (key == "oiio:ColorSpace") space = value;
+    if (space == "sRGB") {
+        // gAMA and cHRM as the sRGB chunk implies them (PNG specification,
+        // 11.3.3.5), for readers that know only those; absolute colorimetric.
+        put_chunk(out, "gAMA", Words().u32(45455).bytes);
+        put_chunk(out, "sRGB", Words().u8(3).bytes);
+        put_chunk(out, "cHRM",
+                  Words().u32(31270).u32(32900).u32(64000).u32(33000).u32(30000).u32(60000).u32(15000).u32(6000).bytes);
+    } else if (space == "Linear") {
+        put_chunk(out, "gAMA", Words().u32(100000).bytes);
+    }
+    put_chunk(out, "oFFs", Words().u32(0).u32(0).u8(0).bytes);  // at 0, 0, in pixels
     for (const auto& [key, value] : image.attributes) {
-        if (key == "oiio:ColorSpace") {
-            h.srgb = value == "sRGB";
-            h.linear = value == "Linear";
-        }
-        png_text t{};
-        t.compression = PNG_TEXT_COMPRESSION_NONE;
-        t.key = const_cast<char*>(key.c_str());
-        t.text = const_cast<char*>(value.c_str());
-        t.text_length = value.size();
-        texts.push_back(t);
+        // A tEXt keyword is 1–79 Latin-1 characters; glanz's are its own.
+        if (key.empty() || key.size() > 79 || key.find('\0') != std::string::npos)
+            throw fail("the attribute name '" + key + "' cannot be a PNG keyword");
+        std::vector<unsigned char> text(key.begin(), key.end());
+        text.push_back(0);
+        text.insert(text.end(), value.begin(), value.end());
+        put_chunk(out, "tEXt", text);
     }
-    // Rows as PNG stores them: 16-bit samples big-endian, copied; 8-bit ones
-    // as they are (libpng copies each row before it filters it).
-    const std::size_t row = std::size_t(image.width) * std::size_t(image.channels) * (wide ? 2 : 1);
-    std::vector<unsigned char> swapped;
-    auto* pixels = static_cast<unsigned char*>(const_cast<void*>(image.pixels));
-    if (wide) {
-        swapped.resize(row * std::size_t(image.height));
-        const auto* in = static_cast<const std::uint16_t*>(image.pixels);
-        for (std::size_t k = 0; k < swapped.size() / 2; ++k) {
-            swapped[2 * k] = (unsigned char)(in[k] >> 8);
-            swapped[2 * k + 1] = (unsigned char)(in[k] & 0xff);
-        }
-        pixels = swapped.data();
-    }
-    std::vector<png_bytep> rows(std::size_t(image.height));
-    for (std::size_t y = 0; y < rows.size(); ++y) rows[y] = pixels + y * row;
-    Sink sink;
-    sink.budget = budget;
-    ErrorText error;
-    const bool ok = encode(h, texts.data(), int(texts.size()), rows.data(), sink, error);
-    if (sink.refused) throw InputError(path.string() + ": no space left on device");
-    if (sink.out_of_memory) throw std::bad_alloc();
-    if (!ok) throw fail(error.text);
-    return std::move(sink.bytes);
+    // IDAT chunks of at most 1 MiB: a chunk's length must stay below 2^31,
+    // and some readers limit it further.
+    const TransientBuffer<unsigned char> z = compressed(filtered_rows(image, wide));
+    constexpr std::size_t idat_max = std::size_t(1) << 20;
+    for (std::size_t from = 0; from < z.size(); from += idat_max)
+        put_chunk(out, "IDAT", std::span(z).subspan(from, std::min(idat_max, z.size() - from)));
+    put_chunk(out, "IEND", {});
+    if (budget && out.size() > *budget) throw InputError(path.string() + ": no space left on device");
+    return out;
 }
 
 }  // namespace glanz

@@ -26,7 +26,7 @@ target_include_directories(glanz_core_fuzz PUBLIC ${_core_dir})
 target_compile_options(glanz_core_fuzz PRIVATE -fsanitize=fuzzer-no-link ${GLANZ_FUZZ_FLAGS})
 target_link_libraries(glanz_core_fuzz
   PUBLIC glm::glm nlohmann_json::nlohmann_json TBB::tbb
-  PRIVATE embree OpenImageIO::OpenImageIO assimp::assimp PNG::PNG ${CMAKE_DL_LIBS} glanz_draco)
+  PRIVATE embree OpenImageIO::OpenImageIO assimp::assimp PkgConfig::LIBDEFLATE ${CMAKE_DL_LIBS} glanz_draco)
 
 foreach(_target fuzz_scene fuzz_mesh fuzz_ply fuzz_obj)
   add_executable(${_target} ${_target}.cpp)
