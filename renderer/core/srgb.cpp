@@ -23,7 +23,7 @@ constexpr std::uint32_t one = 0x3f800000u;  // 1.0f
 constexpr int bucket_steps = 2;
 
 struct Table {
-    float threshold[257];  // [k]: the least value whose code is k or more; [256] = +∞
+    float threshold[258];  // [k]: the least value whose code is k or more; +∞ from [256] on
     std::uint8_t first[(one >> bucket_shift) + 1];
 
     Table() {
@@ -36,7 +36,7 @@ struct Table {
             }
             threshold[k] = std::bit_cast<float>(hi);
         }
-        threshold[256] = std::numeric_limits<float>::infinity();
+        threshold[256] = threshold[257] = std::numeric_limits<float>::infinity();
         int k = 0;
         for (std::uint32_t b = 0; b <= (one >> bucket_shift); ++b) {
             const float from = std::bit_cast<float>(b << bucket_shift);
@@ -62,9 +62,9 @@ std::uint8_t srgb8(float linear) {
     if (!(linear > 0.f)) return 0;  // and NaN
     if (linear >= 1.f) return 255;
     int k = t.first[std::bit_cast<std::uint32_t>(linear) >> bucket_shift];
-    k += linear >= t.threshold[k + 1];
-    k += linear >= t.threshold[k + 1];
-    return std::uint8_t(k);
+    // Thresholds rise, so a value past the second is past the first: both
+    // compared at once, not one after the other.
+    return std::uint8_t(k + (linear >= t.threshold[k + 1]) + (linear >= t.threshold[k + 2]));
 }
 
 }  // namespace glanz

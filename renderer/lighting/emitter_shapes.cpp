@@ -190,8 +190,11 @@ bool nearly_uniform_by_area(const QuadEmitter& q, const dvec3& p, double spread)
     const dvec3 nearest = q.corner + std::clamp(glm::dot(v, q.edge1) / l1, 0.0, 1.0) * q.edge1 +
                           std::clamp(glm::dot(v, q.edge2) / l2, 0.0, 1.0) * q.edge2;
     const double d_near = glm::length(p - nearest);
-    double d_far = 0.0;
-    for (const dvec3& c : corners(q)) d_far = std::max(d_far, glm::length(p - c));
+    // The root of the largest square, which is the largest root (a rounded
+    // root is monotone): one root instead of four.
+    double far2 = 0.0;
+    for (const dvec3& c : corners(q)) far2 = std::max(far2, glm::dot(p - c, p - c));
+    const double d_far = std::sqrt(far2);
     const double r = d_far / d_near;
     return d_near > 0.0 && r * r * r <= spread;
 }
