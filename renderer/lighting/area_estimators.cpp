@@ -168,7 +168,7 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
     using Sampler = decltype(make_sampler(shape, dvec3(0.0), false));
     Integrand f[W];
     Sampler sampler[W];
-    dvec3 p_d[W], n_d[W];
+    dvec3 p_d[W], n_d[W] = {};  // n_d of every lane: the probes' loops read them all
     double exact_d[W], exact_s[W];
     bool phong_exact[W], sampled[W], exact[W], unshadowed[W];
     vec3 origin_front[W], origin_back[W];
@@ -276,25 +276,33 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
     for (int i = 0; i < W; ++i) decides[i] = adaptive && sampled[i] && !(f[i].specular && !phong_exact[i]);
     take_all(0, pilot, sampled);
     const Outline outline = adaptive ? make_outline(shape) : Outline{};
-    auto probe = [&](int j, int i) {
-        const double start = to_unit_float(hash_combine(seeds[i], 0x6f75746cu));
-        const dvec3 point = outline.point((j + start) / area_probes);
-        const dvec3 v = point - dvec3(s.p[i]);
-        const double dist = glm::length(v);
-        if (!(dist > 0.0)) return;
-        const dvec3 w = v / dist;
-        if (!light.two_sided && !(glm::dot(outline.normal, w) < 0.0)) return;
-        if (!(f[i].cosine(w) > 0.0)) return;
-        ++sums[i].weighted;
-        const vec3 ng = s.ng[i];
-        if (blocked_by_surface(ng, vec3(w), s.lifted[i] != 0)) return;
-        const vec3 o = origin(i, vec3(w));
-        batch.add(i, 0.0, 0.0, o, point, outline.normal, true);
-    };
-    if (outline.size > 0)
-        for (int j = 0; j < area_probes; ++j)
-            for (int i = 0; i < W; ++i)
-                if (decides[i]) probe(j, i);
+    // Probe j of every deciding lane before probe j + 1, as the samples: the
+    // points, their directions and whether they can carry light as loops
+    // over all lanes (a division and a root each), then their rays.
+    if (outline.size > 0) {
+        double start[W];
+        for (int i = 0; i < W; ++i) start[i] = to_unit_float(hash_combine(seeds[i], 0x6f75746cu));
+        for (int j = 0; j < area_probes; ++j) {
+            dvec3 point[W];
+            for (int i = 0; i < W; ++i) point[i] = decides[i] ? outline.point((j + start[i]) / area_probes) : outline.v[0];
+            vec3 w[W];
+            bool facing[W];
+            for (int i = 0; i < W; ++i) {
+                const dvec3 v = point[i] - dvec3(s.p[i]);
+                const double dist = glm::length(v);
+                const dvec3 u = v / dist;
+                facing[i] = decides[i] & (dist > 0.0) & (light.two_sided | (glm::dot(outline.normal, u) < 0.0)) &
+                            (glm::dot(n_d[i], u) > 0.0);
+                w[i] = vec3(u);
+            }
+            for (int i = 0; i < W; ++i) {
+                if (!facing[i]) continue;
+                ++sums[i].weighted;
+                if (blocked_by_surface(s.ng[i], w[i], s.lifted[i] != 0)) continue;
+                batch.add(i, 0.0, 0.0, origin(i, w[i]), point[i], outline.normal, true);
+            }
+        }
+    }
     bool going[W], reweighted[W] = {};
     Sums at_pilot[W];
     if (adaptive) {
