@@ -277,8 +277,10 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
     take_all(0, pilot, sampled);
     const Outline outline = adaptive ? make_outline(shape) : Outline{};
     // Probe j of every deciding lane before probe j + 1, as the samples: the
-    // points, their directions and whether they can carry light as loops
-    // over all lanes (a division and a root each), then their rays.
+    // points and whether they can carry light as loops over all lanes, then
+    // their rays. A probe only decides, so its tests are the signs of dot
+    // products with the direction as it is, without the root and the three
+    // divisions of a unit vector.
     if (outline.size > 0) {
         double start[W];
         for (int i = 0; i < W; ++i) start[i] = to_unit_float(hash_combine(seeds[i], 0x6f75746cu));
@@ -289,11 +291,9 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
             bool facing[W];
             for (int i = 0; i < W; ++i) {
                 const dvec3 v = point[i] - dvec3(s.p[i]);
-                const double dist = glm::length(v);
-                const dvec3 u = v / dist;
-                facing[i] = decides[i] & (dist > 0.0) & (light.two_sided | (glm::dot(outline.normal, u) < 0.0)) &
-                            (glm::dot(n_d[i], u) > 0.0);
-                w[i] = vec3(u);
+                facing[i] = decides[i] & (glm::dot(v, v) > 0.0) & (light.two_sided | (glm::dot(outline.normal, v) < 0.0)) &
+                            (glm::dot(n_d[i], v) > 0.0);
+                w[i] = vec3(v);
             }
             for (int i = 0; i < W; ++i) {
                 if (!facing[i]) continue;

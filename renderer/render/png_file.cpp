@@ -15,9 +15,9 @@ namespace glanz {
 
 namespace {
 
-// libdeflate's level 2 makes files 5–15 % smaller than zlib's level 3 did
-// for the shipped scenes' renders, in about half the time
-// (docs/performance.md); higher levels cost more time than they save bytes.
+// libdeflate's level 2 makes the shipped scenes' renders 5–24 % smaller
+// than zlib's level 3 did, in about half the time (docs/performance.md);
+// higher levels cost more time than they save bytes.
 constexpr int deflate_level = 2;
 
 void put_u32(std::vector<unsigned char>& out, std::uint32_t v) {
