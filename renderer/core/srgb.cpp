@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <bit>
-#include <cstdlib>
 #include <limits>
 
 namespace glanz {
@@ -16,8 +15,10 @@ int code_of(float v) { return int(std::lround(255.f * srgb_encode(v))); }
 // bits, so the code, which grows with the value, changes at 255 thresholds
 // found by bisection over the patterns in [0, 1]. A bucket of 2^16
 // patterns (the top bits of the pattern) holds its first code; within one,
-// the code rises at most twice (bucket_steps; the table's construction
-// checks it), so a value needs the bucket and two comparisons.
+// the code rises at most twice (bucket_steps), so a value needs the bucket
+// and two comparisons. The construction checks that; a table without it
+// (a C library whose pow were far off) would leave every value to the
+// definition.
 constexpr int bucket_shift = 16;
 constexpr std::uint32_t one = 0x3f800000u;  // 1.0f
 constexpr int bucket_steps = 2;
@@ -25,6 +26,7 @@ constexpr int bucket_steps = 2;
 struct Table {
     float threshold[258];  // [k]: the least value whose code is k or more; +∞ from [256] on
     std::uint8_t first[(one >> bucket_shift) + 1];
+    bool usable = true;
 
     Table() {
         threshold[0] = 0.f;
@@ -45,7 +47,7 @@ struct Table {
             const float last = std::bit_cast<float>(std::min(one, (b << bucket_shift) | ((1u << bucket_shift) - 1)));
             int rises = 0;
             for (int j = k; threshold[j + 1] <= last; ++j) ++rises;
-            if (rises > bucket_steps) std::abort();  // a table that cannot be right
+            usable = usable && rises <= bucket_steps;
         }
     }
 };
@@ -61,6 +63,7 @@ std::uint8_t srgb8(float linear) {
     const Table& t = table();
     if (!(linear > 0.f)) return 0;  // and NaN
     if (linear >= 1.f) return 255;
+    if (!t.usable) return std::uint8_t(code_of(linear));
     int k = t.first[std::bit_cast<std::uint32_t>(linear) >> bucket_shift];
     // Thresholds rise, so a value past the second is past the first: both
     // compared at once, not one after the other.
