@@ -56,7 +56,7 @@ TransientBuffer<unsigned char> filtered_rows(const ImageOut& image, bool wide) {
     const std::size_t bpp = std::size_t(image.channels) * (wide ? 2 : 1);
     const std::size_t row = std::size_t(image.width) * bpp;
     TransientBuffer<unsigned char> out((row + 1) * std::size_t(image.height));
-    std::vector<unsigned char> bytes(row);
+    std::vector<unsigned char> bytes(wide ? row : 0);  // a 16-bit row, big-endian
     for (std::size_t y = 0; y < std::size_t(image.height); ++y) {
         const unsigned char* in;
         if (wide) {
