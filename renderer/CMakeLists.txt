@@ -19,6 +19,7 @@ add_library(glanz_core STATIC
   lighting/light_sample.cpp
   lighting/polygon_integral.cpp
   lighting/quad_cosine_lanes.cpp
+  lighting/quad_sample_lanes.cpp
   lighting/spectral_colors.cpp
   lighting/spherical_sampling.cpp
   scene/camera.cpp

@@ -4,6 +4,7 @@
 #include "lighting/emitter_shapes.h"
 #include "lighting/lighting_model.h"
 #include "lighting/quad_cosine_lanes.h"
+#include "lighting/quad_sample_lanes.h"
 #include "lighting/shade_lanes.h"
 #include "lighting/visibility.h"
 
@@ -212,6 +213,9 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
         origin_front[i] = shadow_origin(s.p_shadow[i], s.p_error[i], ng, ng);
         origin_back[i] = shadow_origin(s.p_shadow[i], s.p_error[i], ng, -ng);
     }
+    // A quad's samples for all lanes at once (quad_sample_lanes.h).
+    QuadSamplerLanes quad_lanes;
+    if constexpr (std::is_same_v<Shape, QuadEmitter>) quad_lanes = make_sampler_lanes(shape, sampler, sampled);
     auto origin = [&](int i, const vec3& w) { return glm::dot(w, s.ng[i]) < 0 ? origin_back[i] : origin_front[i]; };
     if (analytic) exact_cosines(shape, light.two_sided, p_d, n_d, exact, exact_d);
     for (int i = 0; i < W; ++i)
@@ -220,9 +224,7 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
                                  light_channels(light.radiance, options.source, 1.f, s, i)));
 
     ShadowBatch batch(accel, options, sums, counts.shadow_rays);
-    auto take = [&](int k, int i) {
-        const std::array<double, 2> u = point(k, i);
-        const Direction d = sample(sampler[i], u[0], u[1]);
+    auto take = [&](int i, const Direction& d) {
         if (!(d.weight > 0.0)) return;
         // Emission from the front side only, unless two-sided.
         if (!light.two_sided && !(glm::dot(d.light_normal, d.direction) < 0.0)) return;
@@ -254,8 +256,23 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
         if (std::none_of(lanes, lanes + W, [](bool on) { return on; })) return;  // every pilot agreed
         for (int k = from; k < to; ++k) {
             if (kind == AreaSampling::sobol) sample_sobol_lanes(std::uint32_t(k), scramble, W, sobol_x, sobol_y);
-            for (int i = 0; i < W; ++i)
-                if (lanes[i]) take(k, i);
+            if constexpr (std::is_same_v<Shape, QuadEmitter>) {
+                double u1[W], u2[W];
+                for (int i = 0; i < W; ++i) {
+                    const std::array<double, 2> u = lanes[i] ? point(k, i) : std::array<double, 2>{};
+                    u1[i] = u[0], u2[i] = u[1];
+                }
+                Direction d[W];
+                sample_lanes(quad_lanes, u1, u2, lanes, d);
+                for (int i = 0; i < W; ++i)
+                    if (lanes[i]) take(i, d[i]);
+            } else {
+                for (int i = 0; i < W; ++i) {
+                    if (!lanes[i]) continue;
+                    const std::array<double, 2> u = point(k, i);
+                    take(i, sample(sampler[i], u[0], u[1]));
+                }
+            }
         }
     };
 
