@@ -302,8 +302,10 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
         double start[W];
         for (int i = 0; i < W; ++i) start[i] = to_unit_float(hash_combine(seeds[i], 0x6f75746cu));
         for (int j = 0; j < area_probes; ++j) {
+            double t[W];
+            for (int i = 0; i < W; ++i) t[i] = (j + start[i]) / area_probes;
             dvec3 point[W];
-            for (int i = 0; i < W; ++i) point[i] = decides[i] ? outline.point((j + start[i]) / area_probes) : outline.v[0];
+            outline.points(t, point);
             vec3 w[W];
             bool facing[W];
             for (int i = 0; i < W; ++i) {

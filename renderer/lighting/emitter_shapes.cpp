@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <span>
 
 namespace glanz {
@@ -175,12 +176,22 @@ std::array<dvec3, 4> corners(const QuadEmitter& q) {
 
 }  // namespace
 
-dvec3 Outline::point(double t) const {
-    const double s = t * at[size];
-    const int i = int(std::upper_bound(at.begin() + 1, at.begin() + size, s) - (at.begin() + 1));
-    const double len = at[i + 1] - at[i];
-    const dvec3 next = v[(i + 1) % size];
-    return v[i] + (next - v[i]) * std::clamp(len > 0.0 ? (s - at[i]) / len : 0.0, 0.0, 1.0);
+void Outline::points(const double (&t)[packet_width], dvec3 (&out)[packet_width]) const {
+    constexpr int W = packet_width;
+    double s[W];
+    for (int k = 0; k < W; ++k) s[k] = t[k] * at[size];
+    // Each lane's edge: the number of vertices after the first whose
+    // length is not beyond s, which is std::upper_bound's place for s in
+    // at[1 .. size) (the lengths ascend), NaN included.
+    std::int64_t edge[W] = {};
+    for (int j = 1; j < size; ++j)
+        for (int k = 0; k < W; ++k) edge[k] += !(s[k] < at[j]);
+    for (int k = 0; k < W; ++k) {
+        const std::int64_t i = edge[k], n = i + 1 == size ? 0 : i + 1;
+        const double len = at[i + 1] - at[i];
+        const double f = std::clamp(len > 0.0 ? (s[k] - at[i]) / len : 0.0, 0.0, 1.0);
+        out[k] = v[i] + (v[n] - v[i]) * f;
+    }
 }
 
 bool nearly_uniform_by_area(const QuadEmitter& q, const dvec3& p, double spread) {

@@ -8,6 +8,7 @@
 //   exact_cosine,          the exact unshadowed integrals over the polygons
 //   exact_moment           whose emitting side faces the point.
 // All in double precision (see area_light.h).
+#include "core/packet.h"
 #include "lighting/spherical_sampling.h"
 #include "scene/area_light.h"
 
@@ -87,15 +88,16 @@ bool nearly_uniform_by_area(const Shape&, const glm::dvec3&, double) {
 }
 
 // The emitter's outline (a disk's: its polygon), for the adaptive
-// estimator's probes (area_estimators.h): made once per call, then a point
-// at t in [0, 1), by length along it, with the emitter's front normal.
-// A mesh has none (size 0).
+// estimator's probes (area_estimators.h): made once per call, then the
+// points at t[k] in [0, 1), by length along it, for a packet's lanes at
+// once (a lane loop per step), with the emitter's front normal. A mesh has
+// none (size 0).
 struct Outline {
     std::array<glm::dvec3, disk_polygon_segments> v{};
     std::array<double, disk_polygon_segments + 1> at{};  // length up to v[i]
     int size = 0;
     glm::dvec3 normal{0.0};
-    glm::dvec3 point(double t) const;
+    void points(const double (&t)[packet_width], glm::dvec3 (&out)[packet_width]) const;
 };
 Outline make_outline(const QuadEmitter& q);
 Outline make_outline(const DiskEmitter& d);
