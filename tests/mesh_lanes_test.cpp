@@ -3,6 +3,7 @@
 // gather) against the point-by-point path
 // (make_shade_point_on_mesh): the same function on the same inputs, so
 // every lane must agree bit for bit.
+#include "shading/packet_triangles.h"
 #include "shading/surface.h"
 
 #include <gtest/gtest.h>
@@ -36,8 +37,22 @@ bool same_bits(const vec3& a, const vec3& b) { return std::memcmp(&a, &b, sizeof
 // Lane i of `hits` on packet `rh` through both paths.
 void expect_lanes_match_points(const MeshHit* hits, const RayHitPacket& rh) {
     ShadeLanes lanes, sides;
-    make_mesh_lanes(hits, rh, lanes);
-    make_mesh_sides(hits, rh, sides);  // only the sides, for vertex colours
+    // With the distinct triangles where there are few, as prepare_packet
+    // passes them, and without them (lane by lane): the same bits.
+    PacketTriangles tris;
+    const PacketTriangles* few = find_triangles(hits, tris) ? &tris : nullptr;
+    make_mesh_lanes(hits, few, rh, lanes);
+    make_mesh_sides(hits, few, rh, sides);  // only the sides, for vertex colours
+    ShadeLanes lane_by_lane, sides_by_lane;
+    make_mesh_lanes(hits, nullptr, rh, lane_by_lane);
+    make_mesh_sides(hits, nullptr, rh, sides_by_lane);
+    for (int i = 0; i < W; ++i) {
+        if (!hits[i].mesh) continue;
+        EXPECT_TRUE(same_bits(lanes.p[i], lane_by_lane.p[i]) && same_bits(lanes.n[i], lane_by_lane.n[i]) &&
+                    same_bits(lanes.ng[i], lane_by_lane.ng[i]) && same_bits(lanes.p_shadow[i], lane_by_lane.p_shadow[i]))
+            << "lane " << i;
+        EXPECT_EQ(sides.back[i], sides_by_lane.back[i]) << "lane " << i;
+    }
     const Material mat;
     for (int i = 0; i < W; ++i) {
         if (!hits[i].mesh) {

@@ -160,7 +160,7 @@ void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Channels<
     prepare_packet(f.shade, hits, geometry);
     if constexpr (N == 3) {
         std::fill(shares.begin(), shares.end(), Channels<N>(0.f));
-        shade(f.shade, hits, geometry.hits, geometry.lanes, LaneWavelengths<3>{}, res, shares.data(), counts.lighting);
+        shade(f.shade, hits, geometry.hits, geometry.few_triangles(), geometry.lanes, LaneWavelengths<3>{}, res, shares.data(), counts.lighting);
     } else {
         std::fill(film_shares.begin(), film_shares.end(), Channels<3>(0.f));
         for (int i = 0; i < W; ++i) color[i] = Channels<3>(0.f);
@@ -172,10 +172,10 @@ void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Channels<
             // The geometry once per packet: each group of wavelengths but
             // the last shades a copy of it.
             if (p + 1 == passes.size()) {
-                shade(f.shade, hits, geometry.hits, geometry.lanes, wavelengths, res, shares.data(), counts.lighting);
+                shade(f.shade, hits, geometry.hits, geometry.few_triangles(), geometry.lanes, wavelengths, res, shares.data(), counts.lighting);
             } else {
                 ShadeLanesN<N> lanes = geometry.lanes;
-                shade(f.shade, hits, geometry.hits, lanes, wavelengths, res, shares.data(), counts.lighting);
+                shade(f.shade, hits, geometry.hits, geometry.few_triangles(), lanes, wavelengths, res, shares.data(), counts.lighting);
             }
             for (int i = 0; i < q.n; ++i) {
                 color[i] = saturate_finite(color[i] + to_xyz(wavelengths, i, res[i].color));

@@ -28,15 +28,17 @@ void prepare_packet(const ShadeFrame& f, const PacketHits& h, PacketGeometry<N>&
         any_mesh |= m != nullptr;
         geometry |= m && m->shading.algorithm == ShadingAlgorithm::flat && m->shading.flat_at == FlatAt::centroid;
     }
+    // The hits' distinct triangles once, for the geometry and the shading.
+    out.few = any_mesh && find_triangles(out.hits, out.triangles);
     if constexpr (N == 3) {
         if (!geometry) {
             // The lanes' materials and flags are zero from construction.
-            if (any_mesh) make_mesh_sides(out.hits, rh, out.lanes);
+            if (any_mesh) make_mesh_sides(out.hits, out.few_triangles(), rh, out.lanes);
             return;
         }
     }
     // The mesh frames fill every lane's geometry, else it is cleared.
-    if (any_mesh) make_mesh_lanes(out.hits, rh, out.lanes);
+    if (any_mesh) make_mesh_lanes(out.hits, out.few_triangles(), rh, out.lanes);
     else clear_lanes(out.lanes);
 }
 
@@ -156,8 +158,8 @@ bool one_mesh_and_side(const ShadeFrame& f, const PacketHits& h, const MeshHit* 
 // shading mostly has): its lanes in plain loops, without the dispatch lane
 // by lane. Returns false for any other packet, whose every lane the
 // dispatch then writes anew.
-bool shade_vertex_packet(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, const ShadeLanes& lanes,
-                         ShadedSample* res) {
+bool shade_vertex_packet(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, const PacketTriangles* few_tris,
+                         const ShadeLanes& lanes, ShadedSample* res) {
     constexpr int W = packet_width;
     const Mesh* m;
     int back;
@@ -171,11 +173,10 @@ bool shade_vertex_packet(const ShadeFrame& f, const PacketHits& h, const MeshHit
         const bool gouraud = sh.algorithm == ShadingAlgorithm::gouraud;
         unsigned v[3 * W], provoking[W];
         int nv = 0;
-        PacketTriangles tris;
-        const bool few = gouraud && find_triangles(hits, tris);
+        const bool few = gouraud && few_tris;
         if (few) {
-            for (int j = 0; j < tris.count; ++j) {
-                const uvec3 tri = m->triangles[tris.prim[j]];
+            for (int j = 0; j < few_tris->count; ++j) {
+                const uvec3 tri = m->triangles[few_tris->prim[j]];
                 v[nv++] = tri.x;
                 v[nv++] = tri.y;
                 v[nv++] = tri.z;
@@ -212,8 +213,8 @@ bool shade_vertex_packet(const ShadeFrame& f, const PacketHits& h, const MeshHit
             if (few) {
                 // Each distinct triangle's colours once, spread to its lanes.
                 float table[3][3][PacketTriangles::most];
-                for (int j = 0; j < tris.count; ++j) {
-                    const uvec3 tri = m->triangles[tris.prim[j]];
+                for (int j = 0; j < few_tris->count; ++j) {
+                    const uvec3 tri = m->triangles[few_tris->prim[j]];
                     for (int k = 0; k < 3; ++k) {
                         const Color& ck = colors[tri[k]];
                         table[k][0][j] = ck.r;
@@ -222,7 +223,7 @@ bool shade_vertex_packet(const ShadeFrame& f, const PacketHits& h, const MeshHit
                     }
                 }
                 for (int k = 0; k < 3; ++k)
-                    for (int ch = 0; ch < 3; ++ch) spread(table[k][ch], tris.slot, tris.count, c[k][ch]);
+                    for (int ch = 0; ch < 3; ++ch) spread(table[k][ch], few_tris->slot, few_tris->count, c[k][ch]);
             } else {
                 for (int i = 0; i < W; ++i) {
                     // A lane without a hit reads triangle 0: finite numbers, no branch.
@@ -295,7 +296,7 @@ bool phong_packet(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits,
 }  // namespace
 
 template <int N>
-void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeLanesN<N>& lanes,
+void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, const PacketTriangles* few, ShadeLanesN<N>& lanes,
            const LaneWavelengths<N>& wavelengths, ShadedSampleN<N>* res, Channels<N>* shares, LightingCounts& counts) {
     constexpr int W = packet_width;
     const Scene& scene = *f.scene;
@@ -309,7 +310,7 @@ void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeL
         if (!f.aovs && !f.textures && !f.light_shares) {
             if (f.per_pixel_lighting && phong_packet(f, h, hits, lanes, res))
                 return shade_phong(f, lanes, f.shadows, res, shares, counts);
-            if (!f.per_pixel_lighting && shade_vertex_packet(f, h, hits, lanes, res)) return;
+            if (!f.per_pixel_lighting && shade_vertex_packet(f, h, hits, few, lanes, res)) return;
         }
     bool centroid[W] = {}, any_centroid = false;
     // The lanes that read the vertex cache (RGB), shaded after this loop.
@@ -418,8 +419,9 @@ void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, ShadeL
 
 #define GLANZ_INSTANTIATE(N)                                                                               \
     template void prepare_packet<N>(const ShadeFrame&, const PacketHits&, PacketGeometry<N>&);               \
-    template void shade<N>(const ShadeFrame&, const PacketHits&, const MeshHit*, ShadeLanesN<N>&,            \
-                           const LaneWavelengths<N>&, ShadedSampleN<N>*, Channels<N>*, LightingCounts&);
+    template void shade<N>(const ShadeFrame&, const PacketHits&, const MeshHit*, const PacketTriangles*,     \
+                           ShadeLanesN<N>&, const LaneWavelengths<N>&, ShadedSampleN<N>*, Channels<N>*,          \
+                           LightingCounts&);
 GLANZ_FOR_CHANNEL_COUNTS(GLANZ_INSTANTIATE)
 #undef GLANZ_INSTANTIATE
 

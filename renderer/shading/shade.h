@@ -14,6 +14,7 @@
 #include "lighting/spectral_colors.h"
 #include "scene/camera.h"
 #include "scene/scene.h"
+#include "shading/packet_triangles.h"
 #include "shading/surface.h"
 #include "shading/texture.h"
 #include "shading/vertex_cache.h"
@@ -73,12 +74,16 @@ void clear_aovs(ShadedSampleN<N>& s) {
 template <int N>
 struct PacketGeometry {
     MeshHit hits[packet_width];
+    PacketTriangles triangles;  // where `few`: the hits' distinct triangles (find_triangles)
+    bool few = false;
     ShadeLanesN<N> lanes;
+    const PacketTriangles* few_triangles() const { return few ? &triangles : nullptr; }
 };
 template <int N>
 void prepare_packet(const ShadeFrame& frame, const PacketHits& hits, PacketGeometry<N>& out);
 
-// Shades the valid lanes of `hits` into out[i], and light j's share into
+// Shades the valid lanes of `hits` into out[i] (mesh_hits and few as
+// prepare_packet left them), and light j's share into
 // shares[j·packet_width + i] (for frame.light_shares lights; the caller
 // zeroes them). `lanes` holds the packet's geometry (PacketGeometry::lanes,
 // or a copy of it) and is used up: the lanes' materials and flags are
@@ -87,7 +92,8 @@ void prepare_packet(const ShadeFrame& frame, const PacketHits& hits, PacketGeome
 // `wavelengths` gives for every lane (empty for RGB). Instantiated for
 // every GLANZ_FOR_CHANNEL_COUNTS.
 template <int N>
-void shade(const ShadeFrame& frame, const PacketHits& hits, const MeshHit* mesh_hits, ShadeLanesN<N>& lanes,
-           const LaneWavelengths<N>& wavelengths, ShadedSampleN<N>* out, Channels<N>* shares, LightingCounts& counts);
+void shade(const ShadeFrame& frame, const PacketHits& hits, const MeshHit* mesh_hits, const PacketTriangles* few,
+           ShadeLanesN<N>& lanes, const LaneWavelengths<N>& wavelengths, ShadedSampleN<N>* out, Channels<N>* shares,
+           LightingCounts& counts);
 
 }  // namespace glanz

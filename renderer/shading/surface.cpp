@@ -57,12 +57,13 @@ namespace {
 // Each lane's triangle: its vertices v[0 … 3) and, with `n`, its vertex
 // normals n[0 … 3), and its mesh's two_sided and terminator_offset flags.
 // A lane without a mesh hit takes some triangle of the packet (hits has at
-// least one). A packet on a few distinct triangles, as a coherent one
-// mostly is, reads each once and spreads it to its lanes.
-void gather_triangles(const MeshHit* hits, Vec3Lanes* v, Vec3Lanes* n, int* two_sided, int* lift) {
+// least one). A packet on a few distinct triangles (`few`), as a coherent
+// one mostly is, reads each once and spreads it to its lanes.
+void gather_triangles(const MeshHit* hits, const PacketTriangles* few, Vec3Lanes* v, Vec3Lanes* n, int* two_sided,
+                      int* lift) {
     constexpr int W = packet_width;
-    PacketTriangles tris;
-    if (find_triangles(hits, tris)) {
+    if (few) {
+        const PacketTriangles& tris = *few;
         constexpr int K = PacketTriangles::most;
         float c[18][K];
         int sided[K], lifted[K];
@@ -115,7 +116,7 @@ bool any_mesh_hit(const MeshHit* hits) {
 }  // namespace
 
 template <int N>
-void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanesN<N>& lanes) {
+void make_mesh_lanes(const MeshHit* hits, const PacketTriangles* few, const RayHitPacket& rh, ShadeLanesN<N>& lanes) {
     constexpr int W = packet_width;
     if (!any_mesh_hit(hits)) return clear_lanes(lanes);
 
@@ -126,7 +127,7 @@ void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanesN<N>
     Vec3Lanes vs[3], ns[3], d;
     float u[W], v[W];
     int normalize[W], two_sided[W], lift[W];
-    gather_triangles(hits, vs, ns, two_sided, lift);
+    gather_triangles(hits, few, vs, ns, two_sided, lift);
     const Vec3Lanes &v0 = vs[0], &v1 = vs[1], &v2 = vs[2], &n0 = ns[0], &n1 = ns[1], &n2 = ns[2];
     for (int i = 0; i < W; ++i) {
         const bool hit = hits[i].mesh != nullptr;
@@ -155,18 +156,51 @@ void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanesN<N>
     }
 }
 
-void make_mesh_sides(const MeshHit* hits, const RayHitPacket& rh, ShadeLanes& lanes) {
+void make_mesh_sides(const MeshHit* hits, const PacketTriangles* few, const RayHitPacket& rh, ShadeLanes& lanes) {
     constexpr int W = packet_width;
     if (!any_mesh_hit(hits)) return;
-    // As make_mesh_lanes: the triangles gathered, then one loop over the lanes.
-    Vec3Lanes v[3], d;
-    int two_sided[W], lift[W];
-    gather_triangles(hits, v, nullptr, two_sided, lift);
+    Vec3Lanes d;
     for (int i = 0; i < W; ++i) d.set(i, rh.ray.direction(i));
+    if (few) {
+        const PacketTriangles& tris = *few;
+        // mesh_facing's steps, its unit normal made once per distinct
+        // triangle and spread to the lanes: the same bits, from 3 values a
+        // lane instead of 9.
+        constexpr int K = PacketTriangles::most;
+        float nx[K], ny[K], nz[K];
+        int has[K];
+        for (int j = 0; j < tris.count; ++j) {
+            const Mesh& m = *tris.mesh[j];
+            const uvec3 t = m.triangles[tris.prim[j]];
+            const vec3 v0 = m.positions[t.x], v1 = m.positions[t.y], v2 = m.positions[t.z];
+            const vec3 c = glm::cross(v1 - v0, v2 - v0);
+            const float c2 = glm::dot(c, c);
+            has[j] = c2 > std::numeric_limits<float>::min() && c2 <= std::numeric_limits<float>::max();
+            const vec3 ng = has[j] ? c * (1.f / std::sqrt(c2)) : vec3(0.f);
+            nx[j] = ng.x, ny[j] = ng.y, nz[j] = ng.z;
+        }
+        Vec3Lanes ng;
+        int has_normal[W];
+        spread(nx, tris.slot, tris.count, ng.x);
+        spread(ny, tris.slot, tris.count, ng.y);
+        spread(nz, tris.slot, tris.count, ng.z);
+        spread(has, tris.slot, tris.count, has_normal);
+        for (int i = 0; i < W; ++i) {
+            const vec3 di = d[i];
+            const vec3 e = -di * (1.f / std::sqrt(glm::dot(di, di)));
+            lanes.back[i] = glm::dot(select(has_normal[i] != 0, ng[i], e), e) < 0;
+        }
+        return;
+    }
+    // As make_mesh_lanes: the triangles gathered, then one loop over the lanes.
+    Vec3Lanes v[3];
+    int two_sided[W], lift[W];
+    gather_triangles(hits, nullptr, v, nullptr, two_sided, lift);
     for (int i = 0; i < W; ++i) lanes.back[i] = mesh_facing(v[0][i], v[1][i], v[2][i], d[i]).back;
 }
 
-#define GLANZ_INSTANTIATE(N) template void make_mesh_lanes<N>(const MeshHit*, const RayHitPacket&, ShadeLanesN<N>&);
+#define GLANZ_INSTANTIATE(N) \
+    template void make_mesh_lanes<N>(const MeshHit*, const PacketTriangles*, const RayHitPacket&, ShadeLanesN<N>&);
 GLANZ_FOR_CHANNEL_COUNTS(GLANZ_INSTANTIATE)
 #undef GLANZ_INSTANTIATE
 

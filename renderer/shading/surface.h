@@ -82,19 +82,23 @@ struct MeshHit {
     bool normalize_normal;
 };
 
+struct PacketTriangles;  // packet_triangles.h
+
 // The mesh hits of packet rh into `lanes` (the fields eval_mesh_hit sets;
 // with Hanika's terminator offset where the mesh asks for it). Every lane is
 // written, those without a mesh hit with a harmless finite frame that the
 // caller overwrites or leaves inactive; materials, pixels and the active
-// flags are the caller's. Instantiated for every GLANZ_FOR_CHANNEL_COUNTS.
+// flags are the caller's. `few`: the packet's distinct triangles where it
+// has few (find_triangles, packet_triangles.h), else null. Instantiated for
+// every GLANZ_FOR_CHANNEL_COUNTS.
 template <int N>
-void make_mesh_lanes(const MeshHit* hits, const RayHitPacket& rh, ShadeLanesN<N>& lanes);
+void make_mesh_lanes(const MeshHit* hits, const PacketTriangles* few, const RayHitPacket& rh, ShadeLanesN<N>& lanes);
 
 // Only lanes.back of the mesh hits (as make_mesh_lanes computes it), for a
 // packet whose hits read nothing else of their geometry: vertex colours
 // (flat at a vertex, Gouraud) without AOVs or textures. The other fields are
 // left unwritten. RGB frames (the vertex cache is RGB only).
-void make_mesh_sides(const MeshHit* hits, const RayHitPacket& rh, ShadeLanes& lanes);
+void make_mesh_sides(const MeshHit* hits, const PacketTriangles* few, const RayHitPacket& rh, ShadeLanes& lanes);
 
 // A hit on triangle t of mesh m at Embree's (u, v), seen along ray direction d,
 // written into `sp` (in place: this is the hot path of every pixel).
