@@ -114,7 +114,8 @@ void sample_lanes(const QuadSamplerLanes& s, const double (&u1)[W], const double
     if (rects >= min_loop_lanes) sample_rectangles(s, u1, u2, rect, out);
     if (areas >= min_loop_lanes) sample_areas(s, u1, u2, area, out);
     for (int i = 0; i < W; ++i)
-        if ((rect[i] && rects < min_loop_lanes) || (area[i] && areas < min_loop_lanes)) out[i] = sample(s.samplers[i], u1[i], u2[i]);
+        if ((rect[i] && rects < min_loop_lanes) || (area[i] && areas < min_loop_lanes))
+            out[i] = sample(s.samplers[i], u1[i], u2[i]);
 }
 
 }  // namespace glanz
