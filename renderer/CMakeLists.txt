@@ -99,7 +99,7 @@ target_link_options(glanz_oiio PRIVATE -Wl,--no-undefined -Wl,--version-script=$
 # Python module) load it from where it was built.
 add_library(glanz_exr MODULE render/exr_file.cpp)
 target_include_directories(glanz_exr PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(glanz_exr PRIVATE OpenEXR::OpenEXR)
+target_link_libraries(glanz_exr PRIVATE OpenEXR::OpenEXR OpenEXR::OpenEXRCore PkgConfig::LIBDEFLATE TBB::tbb)
 set_target_properties(glanz_exr PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
                       LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/exr_exports.map)
 target_link_options(glanz_exr PRIVATE -Wl,--no-undefined -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/render/exr_exports.map)

@@ -83,6 +83,7 @@ struct Case {
     int width, height, x, y, full_width, full_height;
     std::vector<std::string> names;
     const char* compression = "zip";
+    bool smooth = false;  // a gradient, which ZIP compresses; else every bit pattern, which it cannot
 };
 
 }  // namespace
@@ -101,11 +102,15 @@ TEST(ExrFile, OpenImageIOReadsWhatItWouldHaveWritten) {
         {"several chunks", 9, 40, 0, 2, 9, 50, {"R", "G", "B"}},
         // Another compression than glanz's, as named to OpenImageIO.
         {"piz", 6, 5, 0, 0, 0, 0, {"R", "G", "B", "A"}, "piz"},
+        // Chunks that compress, the last of 3 lines, at an odd data window.
+        {"smooth", 33, 35, 1, 3, 40, 40, {"R", "G", "B"}, "zip", true},
     };
     std::uint32_t seed = 1;
     for (const Case& c : cases) {
         const int nc = int(c.names.size());
-        const std::vector<float> px = test_samples(std::size_t(c.width) * c.height * nc, seed++);
+        std::vector<float> px = test_samples(std::size_t(c.width) * c.height * nc, seed++);
+        if (c.smooth)
+            for (std::size_t k = 0; k < px.size(); ++k) px[k] = 0.25f + float(k % 97) / 256.f;
         ImageOut image;
         image.width = c.width;
         image.height = c.height;
@@ -128,9 +133,15 @@ TEST(ExrFile, OpenImageIOReadsWhatItWouldHaveWritten) {
                             {"ImageDescription", "a test"},
                             {"Copyright", "nobody"},
                             {"Software", "glanz"}};
-        const Decoded mine = decode(encode_exr("x.exr", image, std::nullopt));
+        const std::vector<unsigned char> bytes = encode_exr("x.exr", image, std::nullopt);
+        const Decoded mine = decode(bytes);
         const Decoded theirs = decode(oiio.encode("x.exr", image, std::nullopt));
         SCOPED_TRACE(c.what);
+        // Compressed chunks where they are smaller, stored ones elsewhere:
+        // both kinds are read back below.
+        const std::size_t raw = px.size() * sizeof(float);
+        if (c.smooth) EXPECT_LT(bytes.size(), raw / 4);
+        else if (std::string(c.compression) == "zip") EXPECT_GT(bytes.size(), raw);
         EXPECT_EQ(mine.spec.format, OIIO::TypeDesc::FLOAT);
         EXPECT_EQ(mine.spec.channelformats, theirs.spec.channelformats);
         EXPECT_EQ(mine.spec.channelnames, theirs.spec.channelnames);
@@ -217,7 +228,7 @@ TEST(ExrFile, EncoderFailuresNameTheFile) {
     };
     const std::string prefix = "dir/x.exr: cannot encode the image: ";
     ImageOut bad = image;
-    bad.attributes = {{"", "a name OpenEXR refuses"}};  // Iex::ArgExc from OpenEXR's header
+    bad.attributes = {{"", "a name OpenEXR refuses"}};  // refused by OpenEXR's core library
     EXPECT_EQ(failure(bad).rfind(prefix, 0), 0u) << failure(bad);
     EXPECT_GT(failure(bad).size(), prefix.size());
     bad = image;

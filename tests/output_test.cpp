@@ -105,11 +105,11 @@ void expect_cuts_fail_cleanly(std::optional<std::uint64_t>& seam, const std::str
     EXPECT_EQ(listing(dir.path()), files);
 }
 
-// OpenEXR writes a table of chunk offsets (8 bytes per chunk) after the
-// header and writes it again with the real offsets when the file is closed:
-// a 16×8 ZIP image (16 scanlines per chunk) is one chunk, so the encoder
-// writes the file's size plus 8 bytes.
-constexpr std::uint64_t exr_table_rewrite = 8;
+// An EXR holds a table of chunk offsets (8 bytes per chunk) after the
+// header, which OpenEXR's core library writes last, when the file is
+// closed: a 16×8 ZIP image (16 scanlines per chunk) is one chunk, so the
+// last 8 bytes the encoder writes are its table.
+constexpr std::uint64_t exr_table = 8;
 
 }  // namespace
 
@@ -136,22 +136,19 @@ TEST(AtomicWrite, TiffCutAtAnyByteKeepsTheEarlierImage) {
     expect_cuts_fail_cleanly(write_fault_after_bytes(), ".tif", 0, size, size);
 }
 
-// A cut in the encoder's rewrite of the offset table at close is an error
-// too: OpenEXR rewrites it as its file object is destroyed, where the error
-// was dropped (and the file renamed into place with a table of zeros), so
-// the bytes are taken only after the writer is gone and a refused write is
-// checked then.
+// A cut in the offset table, which the encoder writes when it closes the
+// file, is an error too: a file with a table of zeros would be renamed
+// into place otherwise.
 TEST(AtomicWrite, ExrCutInTheOffsetTableKeepsTheEarlierImage) {
     const std::uint64_t size = full_size(".exr");
-    expect_cuts_fail_cleanly(encoder_fault_after_bytes(), ".exr", size, size + exr_table_rewrite,
-                             size + exr_table_rewrite);
+    expect_cuts_fail_cleanly(encoder_fault_after_bytes(), ".exr", size - exr_table, size, size);
 }
 
-// The same through the encoder's stream, at every byte of an EXR and its
-// offset table's rewrite (render/exr_file.h).
+// The same through the encoder's stream, at every byte of an EXR
+// (render/exr_file.h).
 TEST(AtomicWrite, ExrEncoderCutAtAnyByteKeepsTheEarlierImage) {
     const std::uint64_t size = full_size(".exr");
-    expect_cuts_fail_cleanly(encoder_fault_after_bytes(), ".exr", 0, size + exr_table_rewrite, size + exr_table_rewrite);
+    expect_cuts_fail_cleanly(encoder_fault_after_bytes(), ".exr", 0, size, size);
 }
 
 // The same through the encoder's stream, at every byte of a PNG.

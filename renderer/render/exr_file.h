@@ -9,6 +9,10 @@
 // (OpenImageIO's names for the EXR standard ones: DateTime as capDate and so
 // on), and capDate the local time when the attributes have no DateTime.
 //
+// ZIP, the default, is written through OpenEXR's core library with the
+// chunks compressed here by libdeflate on all threads; every other
+// compression through its C++ library.
+//
 // Linking OpenEXR's five libraries into glanz costs every start-up (--help
 // too) over a millisecond and a megabyte, so this code is a plugin of its
 // own, glanz_exr.so, as small as the encoder (render/exr_plugin.h loads it).
