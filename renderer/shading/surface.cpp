@@ -163,21 +163,17 @@ void make_mesh_sides(const MeshHit* hits, const PacketTriangles* few, const RayH
     for (int i = 0; i < W; ++i) d.set(i, rh.ray.direction(i));
     if (few) {
         const PacketTriangles& tris = *few;
-        // mesh_facing's steps, its unit normal made once per distinct
-        // triangle and spread to the lanes: the same bits, from 3 values a
-        // lane instead of 9.
+        // Each distinct triangle's normal once (mesh_facing's part of it),
+        // spread to the lanes: 3 values a lane instead of 9.
         constexpr int K = PacketTriangles::most;
-        float nx[K], ny[K], nz[K];
-        int has[K];
+        float nx[K] = {}, ny[K] = {}, nz[K] = {};  // count ≥ 1, which the compiler cannot see
+        int has[K] = {};
         for (int j = 0; j < tris.count; ++j) {
             const Mesh& m = *tris.mesh[j];
             const uvec3 t = m.triangles[tris.prim[j]];
-            const vec3 v0 = m.positions[t.x], v1 = m.positions[t.y], v2 = m.positions[t.z];
-            const vec3 c = glm::cross(v1 - v0, v2 - v0);
-            const float c2 = glm::dot(c, c);
-            has[j] = c2 > std::numeric_limits<float>::min() && c2 <= std::numeric_limits<float>::max();
-            const vec3 ng = has[j] ? c * (1.f / std::sqrt(c2)) : vec3(0.f);
-            nx[j] = ng.x, ny[j] = ng.y, nz[j] = ng.z;
+            const TriangleNormal tn = triangle_normal(m.positions[t.x], m.positions[t.y], m.positions[t.z]);
+            nx[j] = tn.n.x, ny[j] = tn.n.y, nz[j] = tn.n.z;
+            has[j] = tn.has;
         }
         Vec3Lanes ng;
         int has_normal[W];
@@ -185,11 +181,7 @@ void make_mesh_sides(const MeshHit* hits, const PacketTriangles* few, const RayH
         spread(ny, tris.slot, tris.count, ng.y);
         spread(nz, tris.slot, tris.count, ng.z);
         spread(has, tris.slot, tris.count, has_normal);
-        for (int i = 0; i < W; ++i) {
-            const vec3 di = d[i];
-            const vec3 e = -di * (1.f / std::sqrt(glm::dot(di, di)));
-            lanes.back[i] = glm::dot(select(has_normal[i] != 0, ng[i], e), e) < 0;
-        }
+        for (int i = 0; i < W; ++i) lanes.back[i] = mesh_facing(TriangleNormal{ng[i], has_normal[i] != 0}, d[i]).back;
         return;
     }
     // As make_mesh_lanes: the triangles gathered, then one loop over the lanes.

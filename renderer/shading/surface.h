@@ -33,16 +33,28 @@ struct MeshFacing {
     vec3 e, ng;
     bool back;
 };
-[[gnu::always_inline]] inline MeshFacing mesh_facing(const vec3& v0, const vec3& v1, const vec3& v2, const vec3& d) {
+// The triangle's part, which a packet on few triangles makes once per
+// triangle (make_mesh_sides): its unit normal where it has one (`n` is
+// then meaningless otherwise).
+struct TriangleNormal {
+    vec3 n;
+    bool has;
+};
+[[gnu::always_inline]] inline TriangleNormal triangle_normal(const vec3& v0, const vec3& v1, const vec3& v2) {
+    const vec3 c = glm::cross(v1 - v0, v2 - v0);
+    const float c2 = glm::dot(c, c);
+    return {c * (1.f / std::sqrt(c2)), c2 > std::numeric_limits<float>::min() && c2 <= std::numeric_limits<float>::max()};
+}
+[[gnu::always_inline]] inline MeshFacing mesh_facing(const TriangleNormal& t, const vec3& d) {
     MeshFacing f;
     // The viewer direction: camera rays always have a usable direction.
     f.e = -d * (1.f / std::sqrt(glm::dot(d, d)));
-    const vec3 c = glm::cross(v1 - v0, v2 - v0);
-    const float c2 = glm::dot(c, c);
-    const bool has_normal = c2 > std::numeric_limits<float>::min() && c2 <= std::numeric_limits<float>::max();
-    f.ng = select(has_normal, c * (1.f / std::sqrt(c2)), f.e);
+    f.ng = select(t.has, t.n, f.e);
     f.back = glm::dot(f.ng, f.e) < 0;
     return f;
+}
+[[gnu::always_inline]] inline MeshFacing mesh_facing(const vec3& v0, const vec3& v1, const vec3& v2, const vec3& d) {
+    return mesh_facing(triangle_normal(v0, v1, v2), d);
 }
 
 [[gnu::always_inline]] inline ShadePoint eval_mesh_hit(const vec3& v0, const vec3& v1, const vec3& v2, const vec3& n0,
