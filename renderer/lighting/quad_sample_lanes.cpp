@@ -12,8 +12,8 @@ QuadSamplerLanes make_sampler_lanes(const QuadEmitter& q, const QuadSampler (&s)
     QuadSamplerLanes l;
     l.quad = &q;
     l.samplers = s;
+    const QuadSampler none;
     for (int i = 0; i < W; ++i) {
-        const QuadSampler none;
         const QuadSampler& si = use[i] ? s[i] : none;
         if (use[i]) l.front = si.front, l.area = si.area;  // from the quad alone: every lane's are the same
         const SphericalRectangle& r = si.rect;

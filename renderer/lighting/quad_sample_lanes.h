@@ -35,8 +35,8 @@ QuadSamplerLanes make_sampler_lanes(const QuadEmitter& q, const QuadSampler (&s)
 
 // out[i] = sample(s[i], u1[i], u2[i]) for every lane with want[i], the same
 // bits; the other lanes' out is left as it was. The spherical rectangles
-// as lane loops where enough lanes take them to fill the vectors, the
-// rest, and the lanes by area, one at a time.
+// and the points by area each as a lane loop where enough lanes take that
+// map, else one lane at a time.
 void sample_lanes(const QuadSamplerLanes& s, const double (&u1)[packet_width], const double (&u2)[packet_width],
                   const bool* want, Direction (&out)[packet_width]);
 
