@@ -16,7 +16,6 @@
 
 #include <algorithm>
 #include <cstring>
-#include <memory>
 #include <numeric>
 #include <ctime>
 #include <exception>
@@ -288,8 +287,10 @@ std::vector<unsigned char> encode_zip(const std::filesystem::path& path, const I
         const std::vector<unsigned char>& c = packed[std::size_t(k)];
         check(exr_write_scanline_chunk(ctxt, part, data.min.y + k * zip_lines, c.data(), c.size()));
     }
-    // Writes the offset table.
-    check(exr_finish(&ctxt));
+    // Writes the offset table, and ends the context whatever it returns.
+    const exr_result_t finished = exr_finish(&ctxt);
+    ctxt = nullptr;
+    check(finished);
     return std::move(sink.bytes);
 }
 
