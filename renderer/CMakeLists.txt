@@ -2,7 +2,7 @@ add_library(glanz_core STATIC
   accel/accel.cpp
   core/atomic_file.cpp
   core/cie_data.cpp
-  core/huge_pages.cpp
+  core/reused_blocks.cpp
   core/color_space.cpp
   core/image_plugin.cpp
   core/rgb_to_spectrum.cpp

@@ -140,8 +140,11 @@ TEST(ExrFile, OpenImageIOReadsWhatItWouldHaveWritten) {
         // Compressed chunks where they are smaller, stored ones elsewhere:
         // both kinds are read back below.
         const std::size_t raw = px.size() * sizeof(float);
-        if (c.smooth) EXPECT_LT(bytes.size(), raw / 4);
-        else if (std::string(c.compression) == "zip") EXPECT_GT(bytes.size(), raw);
+        if (c.smooth) {
+            EXPECT_LT(bytes.size(), raw / 4);
+        } else if (std::string(c.compression) == "zip") {
+            EXPECT_GT(bytes.size(), raw);
+        }
         EXPECT_EQ(mine.spec.format, OIIO::TypeDesc::FLOAT);
         EXPECT_EQ(mine.spec.channelformats, theirs.spec.channelformats);
         EXPECT_EQ(mine.spec.channelnames, theirs.spec.channelnames);

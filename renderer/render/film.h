@@ -2,7 +2,7 @@
 // The rendered image and its AOV layers, linear float, row 0 at the top.
 // Layers that the plan does not ask for stay empty (no memory).
 #include "core/color.h"
-#include "core/huge_pages.h"
+#include "core/reused_blocks.h"
 #include "core/math.h"
 
 #include <initializer_list>
@@ -15,7 +15,7 @@
 namespace glanz {
 
 // The colour layer: every pixel is written by the render (or by the spectral
-// conversion) before it is read; large layers go on huge pages.
+// conversion) before it is read; large layers are reused blocks.
 static_assert(std::is_trivially_copyable_v<Color> && std::is_trivially_destructible_v<Color>,
               "ColorLayer needs an implicit-lifetime Color");
 using ColorLayer = std::vector<Color, UninitializedAllocator<Color>>;
@@ -94,19 +94,13 @@ inline std::size_t film_bytes(const Film& f) {
     return n;
 }
 
-// Sizes a film layer to n values. A layer is megabytes that are written
-// once, so the kernel is asked for huge pages over the whole ones it holds
-// (core/huge_pages.h).
+// Sizes a film layer to n values.
 template <class T, class A>
 void allocate_layer(std::vector<T, A>& layer, std::size_t n, const T& value) {
-    layer.clear();
-    layer.reserve(n);
-    advise_huge_pages(layer.data(), n * sizeof(T));
     layer.assign(n, value);
 }
 
-// The same without a value: the render writes every pixel itself (the
-// layer's allocator asks for the huge pages).
+// The same without a value: the render writes every pixel itself.
 inline void allocate_layer(ColorLayer& layer, std::size_t n) {
     layer.clear();
     layer.resize(n);

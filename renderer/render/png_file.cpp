@@ -1,7 +1,7 @@
 #include "render/png_file.h"
 
 #include "core/error.h"
-#include "core/huge_pages.h"
+#include "core/reused_blocks.h"
 
 #include <libdeflate.h>
 
