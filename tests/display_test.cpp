@@ -107,6 +107,47 @@ TEST(Display, ExrIsTheLinearAverageBitForBit) {
     }
 }
 
+// With one RGB sample a pixel the render makes no display layer: the
+// writer maps the colour layer itself, and each 8-bit pixel is its one
+// sample's display_map, sRGB-encoded, as the layer would have held it.
+TEST(Display, OneSampleAPixelIsMappedByTheWriter) {
+    const TempDir dir;
+    write_text(dir / "s.json", emitter_scene);
+    const std::vector<std::string> sets = {"image.spp=1", "output.exposure=-2", "output.tonemap=filmic"};
+    render_to(dir / "s.json", dir / "s.png", sets);
+    int ch = 0;
+    const std::vector<std::uint8_t> px = read_pixels<std::uint8_t>(dir / "s.png", OIIO::TypeDesc::UINT8, ch);
+    ASSERT_EQ(ch, 3);
+
+    Scene scene = scene_from_json(emitter_scene);
+    scene.image.spp = 1;
+    const Accel accel(scene, accel_options(scene));
+    RenderOptions ro;
+    ro.display = RenderOptions::Display{Tonemap::filmic, std::exp2(-2.f)};
+    RenderStats rs;
+    const unsigned int mxcsr = _mm_getcsr();
+    const Film film = render(scene, accel, make_plan(scene), ro, rs);
+    _mm_setcsr(mxcsr);
+    EXPECT_TRUE(film.display.empty());
+    ASSERT_EQ(px.size(), film.color.size() * 3);
+    int levels[256] = {};
+    for (std::size_t k = 0; k < film.color.size(); ++k) {
+        const Color shown = display_map(film.color[k], Tonemap::filmic, std::exp2(-2.f));
+        for (int c = 0; c < 3; ++c) ASSERT_EQ(int(px[k * 3 + std::size_t(c)]), srgb8((&shown.r)[c])) << "pixel " << k;
+        ++levels[px[k * 3]];
+    }
+    // The emitter's pixels are mapped, not clipped: neither black nor white.
+    EXPECT_GT(levels[srgb8(display_map(Color(6.f), Tonemap::filmic, std::exp2(-2.f)).r)], 300);
+    EXPECT_EQ(levels[255], 0);
+
+    // --stats: the film is the colour layer alone.
+    ASSERT_EQ(run_glanz("render " + quoted(dir / "s.json") + " --quiet --set image.spp=1 --stats " + quoted(dir / "st.json") +
+                        " -o " + quoted(dir / "o.png"))
+                  .exit_code,
+              0);
+    EXPECT_EQ(Json::parse(read_bytes(dir / "st.json"))["film_bytes"].get<std::uint64_t>(), 40u * 40 * sizeof(Color));
+}
+
 // In a spectral frame each sample is taken to sRGB before its tone map: at
 // 1 spp that is the clamp of the converted film, exactly.
 TEST(Display, SpectralSamplesAreMappedInSrgb) {

@@ -41,7 +41,8 @@ struct Film {
     ColorLayer color;
     // For 8-bit outputs only (RenderOptions::display), else empty: each
     // pixel the average of its samples' display_map (render/image_output.h),
-    // in [0, 1], before the sRGB encoding.
+    // in [0, 1], before the sRGB encoding. Empty too with one RGB sample a
+    // pixel, where it would be display_map of the colour layer.
     ColorLayer display;
     std::vector<float> depth;      // eye-space distance along the view axis, 0 for background
     std::vector<vec3> normal;      // shading normal, world space

@@ -405,7 +405,11 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
     f.strata = int(std::lround(std::sqrt(double(scene.image.spp))));
     f.jitter = scene.image.jitter && f.strata > 1;
     f.spectral = options.spectral;
-    if (options.display) f.display = &*options.display;
+    // With one RGB sample a pixel, a pixel's display value is display_map of
+    // its colour, which the writer makes from the colour layer itself
+    // (render/image_output.cpp): the layer would be a copy of that work.
+    const bool displayed_colour = f.strata == 1 && !f.batches && !f.spectral;
+    if (options.display && !displayed_colour) f.display = &*options.display;
 
     for (unsigned g = 0; g < accel.geometry_count(); ++g) {
         const GeometryRef& ref = accel.geometry(g);

@@ -48,7 +48,9 @@ struct RenderOptions {
     // colour, taken to linear sRGB by `to_rgb` (the identity in RGB; in a
     // spectral frame XYZ to sRGB with the white balance, which
     // render/spectral.h sets), times 2^exposure and tone mapped, so that the
-    // pixel filter averages what the display shows. Unset (EXR): no layer.
+    // pixel filter averages what the display shows. Unset (EXR), or one RGB
+    // sample a pixel without batches (the writer maps the colour layer
+    // itself, to the same values): no layer.
     struct Display {
         Tonemap tonemap = Tonemap::clamp;
         float scale = 1;  // exposure_scale
