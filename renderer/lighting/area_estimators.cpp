@@ -186,7 +186,7 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
         f[i].r = reflect_about(f[i].e, f[i].n);
         f[i].exponent = m.shininess;
         f[i].highlight = m.highlight;
-        f[i].specular = options.specular && !is_black(m.specular);
+        f[i].specular = has_highlight(m, options.specular);
 
         // A one-sided planar emitter seen from behind delivers nothing.
         if (!light.two_sided && !faces(shape, p)) continue;

@@ -127,7 +127,7 @@ Channels<N> light_channels(const Color& rgb, int source, float factor, const Sha
 template <int N>
 void set_lane_material(ShadeLanesN<N>& s, int i, const Material& m, bool specular) {
     s.material[i] = &m;
-    s.has_specular[i] = specular && !is_black(m.specular);
+    s.has_specular[i] = has_highlight(m, specular);
     s.shininess[i] = m.shininess;
     s.blinn[i] = m.highlight == Highlight::blinn;
     if constexpr (N != 3) {
@@ -154,7 +154,7 @@ void set_lane_material(ShadeLanesN<N>& s, int i, const Material& m, bool specula
 // stores). RGB. Whether a lane is lit stays the caller's (active).
 inline void set_lanes_material(ShadeLanesN<3>& s, const Material& m, bool specular) {
     constexpr int W = packet_width;
-    const int has_specular = specular && !is_black(m.specular);
+    const int has_specular = has_highlight(m, specular);
     const int blinn = m.highlight == Highlight::blinn;
     for (int i = 0; i < W; ++i) {
         s.material[i] = &m;

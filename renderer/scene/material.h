@@ -27,4 +27,10 @@ struct Material {
     Highlight highlight = Highlight::phong;
 };
 
+// Whether a point of material m is given a highlight: the frame has
+// highlights at all (`specular`, the plan's: a direct light and a material
+// with rs > 0, render/plan.h) and m's rs is not black. Without one, rs
+// counts as 0.
+inline bool has_highlight(const Material& m, bool specular) { return specular && !is_black(m.specular); }
+
 }  // namespace glanz
