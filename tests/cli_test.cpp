@@ -936,6 +936,8 @@ TEST(Cli, InfoShowsCostAndFraming) {
     r = run_glanz("info " + quoted(w.scene) + " --set objects.0.translate=[1000,0,0] --set output.tonemap=preserve-hue");
     expect_contains(r.out, "bounds:     [-0.3, 0, -0.5] to [999.5, 1, 0.5], size [999.8, 1, 1]\n");
     expect_contains(r.out, "tonemap:    preserve-hue");
+    r = run_glanz("info " + quoted(w.scene) + " --set output.tonemap=filmic");
+    expect_contains(r.out, "tonemap:    filmic (PNG, JPEG, TIFF; EXR is linear)\n");
     // (830 − 360)/5 + 1 = 95 wavelengths in groups of 16: 6 passes; 48 in 3 at 10 nm.
     r = run_glanz("info " + quoted(w.scene) + " --set color=spectral");
     expect_contains(r.out, "color:      spectral, 95 wavelengths per sample (5 nm bins), 6 passes per camera ray");

@@ -195,7 +195,7 @@ std::string describe(const Scene& s, const Plan& p) {
        << "bounds:     " << bounds_text(s) << "\n"
        << "color:      " << color_text(s) << "\n"
        << "tonemap:    "
-       << (s.output.tonemap == Tonemap::clamp ? "clamp" : "preserve-hue") << " (PNG, JPEG, TIFF; EXR is linear)\n"
+       << tonemap_names[int(s.output.tonemap)] << " (PNG, JPEG, TIFF; EXR is linear)\n"
        << "geometry:   " << p.triangles << " triangles, " << p.vertices << " vertices in " << p.meshes << " meshes, "
        << p.exact_spheres << " exact spheres\n"
        << "lights:     " << p.ambient_lights << " ambient, " << p.point_lights << " point, " << p.directional_lights
