@@ -1,6 +1,7 @@
 #pragma once
 // The sRGB transfer function (IEC 61966-2-1) and its inverse, for values in
 // [0, 1]: how 8- and 16-bit images encode linear colour.
+#include <bit>
 #include <cmath>
 #include <cstdint>
 
@@ -15,8 +16,37 @@ inline float srgb_decode(float encoded) {
 }
 
 // The 8-bit code of a linear value in [0, 1], lround(255 · srgb_encode(v))
-// to the bit, by table instead of the pow: a few nanoseconds, where the pow
-// is most of an 8-bit image's rounding. 0 below 0 and for NaN, 255 above 1.
-std::uint8_t srgb8(float linear);
+// to the bit, by table instead of the pow, where the pow is most of an
+// 8-bit image's rounding. 0 below 0 and for NaN, 255 above 1.
+//
+// Codes by the value's bit pattern: a non-negative float orders as its
+// bits, so the code, which grows with the value, changes at 255 thresholds.
+// A bucket of 2^16 patterns (the top bits of the pattern) holds its first
+// code; within one, the code rises at most twice, so a value needs the
+// bucket and two comparisons. The table is made once, on first use
+// (srgb.cpp); where it cannot have that property (a C library whose pow
+// were far off) it is not `usable` and every value takes the definition.
+struct Srgb8Table {
+    static constexpr int bucket_shift = 16;
+    static constexpr std::uint32_t one = 0x3f800000u;  // 1.0f
+    float threshold[258];  // [k]: the least value whose code is k or more; +∞ from [256] on
+    std::uint8_t first[(one >> bucket_shift) + 1];
+    bool usable = true;
+};
+const Srgb8Table& srgb8_table();
+
+// srgb8 with the table at hand: a loop over an image fetches it once and
+// has the lookup inlined.
+inline std::uint8_t srgb8(const Srgb8Table& t, float linear) {
+    if (!(linear > 0.f)) return 0;  // and NaN
+    if (linear >= 1.f) return 255;
+    if (!t.usable) return std::uint8_t(std::lround(255.f * srgb_encode(linear)));
+    const int k = t.first[std::bit_cast<std::uint32_t>(linear) >> Srgb8Table::bucket_shift];
+    // Thresholds rise, so a value past the second is past the first: both
+    // compared at once, not one after the other.
+    return std::uint8_t(k + (linear >= t.threshold[k + 1]) + (linear >= t.threshold[k + 2]));
+}
+
+inline std::uint8_t srgb8(float linear) { return srgb8(srgb8_table(), linear); }
 
 }  // namespace glanz

@@ -133,6 +133,7 @@ template <class T, class Pixel>
 TransientBuffer<T> quantised(std::size_t pixels, int nc, int encoded, int bits, Pixel&& pixel) {
     const float top = float((1u << bits) - 1);
     TransientBuffer<T> q(pixels * std::size_t(nc));
+    const Srgb8Table& table = srgb8_table();
     // On the render's threads, which are idle by now. A value does not
     // depend on which thread computes it.
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pixels, 16384), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -141,7 +142,7 @@ TransientBuffer<T> quantised(std::size_t pixels, int nc, int encoded, int bits, 
             pixel(k, v);
             for (int c = 0; c < nc; ++c) {
                 if (c >= encoded) q[k * nc + c] = T(std::lround(top * v[c]));
-                else if constexpr (sizeof(T) == 1) q[k * nc + c] = srgb8(v[c]);
+                else if constexpr (sizeof(T) == 1) q[k * nc + c] = srgb8(table, v[c]);
                 else q[k * nc + c] = T(std::lround(top * srgb_encode(v[c])));
             }
         }
