@@ -27,38 +27,58 @@ namespace glanz {
 
 namespace {
 
-// The bytes OpenEXR writes, in memory, with the byte budget of
-// encoder_fault_after_bytes(). OpenEXR seeks back to rewrite its offset
-// table as the file object is destroyed, where it drops any error: a
-// refused write is therefore also remembered, for the caller to check after.
-class MemoryStream final : public Imf::OStream {
+// The file in memory, written at any offset, with the byte budget of
+// encoder_fault_after_bytes(): a write beyond it is refused, and the refusal
+// remembered for the caller to check after.
+class MemoryFile {
 public:
-    explicit MemoryStream(std::optional<std::uint64_t> budget) : Imf::OStream("memory"), budget_(budget) {}
+    explicit MemoryFile(std::optional<std::uint64_t> budget) : budget_(budget) {}
 
-    void write(const char c[], int n) override {
-        std::size_t size = std::size_t(std::max(n, 0));
+    // Writes what the budget allows of the bytes; false if that is not all.
+    bool write(std::size_t offset, const void* data, std::size_t size) {
         if (budget_) {
             const std::size_t allowed = std::size_t(std::min<std::uint64_t>(size, *budget_));
             *budget_ -= allowed;
             if (allowed < size) refused_ = true;
             size = allowed;
         }
-        if (bytes_.size() < pos_ + size) bytes_.resize(pos_ + size);
-        if (size) std::memcpy(bytes_.data() + pos_, c, size);
-        pos_ += size;
-        if (refused_) throw std::runtime_error("no space left");
+        if (bytes_.size() < offset + size) bytes_.resize(offset + size);
+        if (size) std::memcpy(bytes_.data() + offset, data, size);
+        return !refused_;
     }
-    std::uint64_t tellp() override { return pos_; }
-    void seekp(std::uint64_t pos) override { pos_ = std::size_t(pos); }
-
+    void reserve(std::size_t n) { bytes_.reserve(n); }
     bool refused() const { return refused_; }
     std::vector<unsigned char> take() { return std::move(bytes_); }
 
 private:
     std::vector<unsigned char> bytes_;
-    std::size_t pos_ = 0;
     std::optional<std::uint64_t> budget_;
     bool refused_ = false;
+};
+
+InputError no_space(const std::filesystem::path& path) {
+    return InputError(path.string() + ": no space left on device");
+}
+
+// A MemoryFile as OpenEXR's C++ library writes it. The library seeks back
+// to rewrite its offset table as the file object is destroyed, where it
+// drops any error: hence the refusal the caller checks after.
+class MemoryStream final : public Imf::OStream {
+public:
+    explicit MemoryStream(MemoryFile& file) : Imf::OStream("memory"), file_(file) {}
+
+    void write(const char c[], int n) override {
+        const std::size_t size = std::size_t(std::max(n, 0));
+        const bool written = file_.write(pos_, c, size);
+        pos_ += size;
+        if (!written) throw std::runtime_error("no space left");
+    }
+    std::uint64_t tellp() override { return pos_; }
+    void seekp(std::uint64_t pos) override { pos_ = std::size_t(pos); }
+
+private:
+    MemoryFile& file_;
+    std::size_t pos_ = 0;
 };
 
 bool compression_of(const std::string& name, Imf::Compression& c) {
@@ -117,7 +137,8 @@ std::vector<std::pair<std::string, std::string>> file_attributes(const ImageOut&
 std::vector<unsigned char> encode_imf(const std::filesystem::path& path, const ImageOut& image,
                                       std::optional<std::uint64_t> budget, Imf::Compression compression,
                                       const Imath::Box2i& data, const Imath::Box2i& display) {
-    MemoryStream stream(budget);
+    MemoryFile file(budget);
+    MemoryStream stream(file);
     try {
         Imf::Header header(display, data);
         header.compression() = compression;
@@ -139,11 +160,11 @@ std::vector<unsigned char> encode_imf(const std::filesystem::path& path, const I
         throw;
     } catch (const std::exception& e) {
         // Iex's exceptions (OpenEXR's failures), and the stream's refusal.
-        if (stream.refused()) throw InputError(path.string() + ": no space left on device");
+        if (file.refused()) throw no_space(path);
         throw failure(path, e.what());
     }
-    if (stream.refused()) throw InputError(path.string() + ": no space left on device");
-    return stream.take();
+    if (file.refused()) throw no_space(path);
+    return file.take();
 }
 
 // --- ZIP, the default: the file's structure by OpenEXR's core library, and
@@ -195,28 +216,16 @@ std::vector<unsigned char> zip_chunk(const ImageOut& image, const std::vector<in
     return {z.out.begin(), z.out.begin() + std::ptrdiff_t(size)};
 }
 
-// The file in memory, written by OpenEXR at the offsets it chooses, with
-// the byte budget of encoder_fault_after_bytes().
+// The file as OpenEXR's core library writes it, at the offsets it chooses.
 struct Sink {
-    std::vector<unsigned char> bytes;
-    std::optional<std::uint64_t> budget;
-    bool refused = false;
+    MemoryFile file;
     std::string error;  // OpenEXR's last message
 };
 
 std::int64_t sink_write(exr_const_context_t, void* user, const void* buffer, std::uint64_t size, std::uint64_t offset,
                         exr_stream_error_func_ptr_t) {
     Sink& s = *static_cast<Sink*>(user);
-    if (s.budget) {
-        if (*s.budget < size) {
-            s.refused = true;
-            return -1;
-        }
-        *s.budget -= size;
-    }
-    if (s.bytes.size() < offset + size) s.bytes.resize(offset + size);
-    std::memcpy(s.bytes.data() + offset, buffer, size);
-    return std::int64_t(size);
+    return s.file.write(std::size_t(offset), buffer, std::size_t(size)) ? std::int64_t(size) : -1;
 }
 
 // OpenEXR calls its error handler with the context locked, where asking it
@@ -240,13 +249,12 @@ std::vector<unsigned char> encode_zip(const std::filesystem::path& path, const I
     tbb::enumerable_thread_specific<Compressor> compressors;
     tbb::parallel_for(0, chunks, [&](int k) { packed[std::size_t(k)] = zip_chunk(image, order, k, compressors.local()); });
 
-    Sink sink;
-    sink.budget = budget;
+    Sink sink{MemoryFile(budget), {}};
     // The chunks, each after its y and size, the offset table and room for
     // the header: no growth on the way.
     std::size_t total = 64 * 1024;
     for (const std::vector<unsigned char>& c : packed) total += c.size() + 16;
-    sink.bytes.reserve(total);
+    sink.file.reserve(total);
     current_sink = &sink;
     struct Reset {
         ~Reset() { current_sink = nullptr; }
@@ -260,7 +268,7 @@ std::vector<unsigned char> encode_zip(const std::filesystem::path& path, const I
     auto check = [&](exr_result_t r) {
         if (r == EXR_ERR_SUCCESS) return;
         if (ctxt) exr_finish(&ctxt);
-        if (sink.refused) throw InputError(name + ": no space left on device");
+        if (sink.file.refused()) throw no_space(path);
         if (r == EXR_ERR_OUT_OF_MEMORY) throw std::bad_alloc();
         throw failure(path, sink.error.empty() ? exr_get_default_error_message(r) : sink.error);
     };
@@ -291,7 +299,7 @@ std::vector<unsigned char> encode_zip(const std::filesystem::path& path, const I
     const exr_result_t finished = exr_finish(&ctxt);
     ctxt = nullptr;
     check(finished);
-    return std::move(sink.bytes);
+    return sink.file.take();
 }
 
 std::vector<unsigned char> encode(const std::filesystem::path& path, const ImageOut& image,
