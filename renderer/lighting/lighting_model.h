@@ -129,7 +129,8 @@ inline Color eval_light_term(const Material& m, const vec3& n, const vec3& l, co
     const bool blinn = m.highlight == Highlight::blinn;
     const float ndotl = glm::dot(n, l);
     const float cosine = blinn && h ? glm::dot(n, *h) : highlight_cosine(blinn, n, l, e);
-    return eval_term(m.diffuse, m.specular, ndotl, eval_lobe(ndotl, cosine, m.shininess, has_highlight(m, specular)), intensity);
+    const float lobe = eval_lobe(ndotl, cosine, m.shininess, has_highlight(m, specular));
+    return eval_term(m.diffuse, m.specular, ndotl, lobe, intensity);
 }
 
 }  // namespace glanz
