@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 namespace glanz {
 namespace {
@@ -56,6 +57,25 @@ TEST(Srgb8, OutsideTheUnitIntervalItSaturates) {
     EXPECT_EQ(srgb8(std::nextafter(1.f, 2.f)), 255);
     EXPECT_EQ(srgb8(1e30f), 255);
     EXPECT_EQ(srgb8(std::numeric_limits<float>::infinity()), 255);
+}
+
+// The run's codes against the one-value code, for bit patterns spread over
+// all 2^32 (every sign, NaN payloads, denormals, past 1) and for the
+// patterns at the clamp's edges. The run fills its values in chunks of odd
+// lengths, so that no chunk boundary is always at the same place.
+TEST(Srgb8, ARunHasTheOneValueCodes) {
+    std::vector<float> v;
+    for (std::uint64_t b = 0; b < (std::uint64_t(1) << 32); b += 251) v.push_back(std::bit_cast<float>(std::uint32_t(b)));
+    for (const std::uint32_t b : {0u, 1u, one - 1, one, one + 1, 0x7f7fffffu, 0x7f800000u, 0x7f800001u, 0x7fc00000u,
+                                  0x7fffffffu, 0x80000000u, 0x80000001u, 0xbf800000u, 0xff800000u, 0xffc00000u,
+                                  0xffffffffu})
+        v.push_back(std::bit_cast<float>(b));
+    std::vector<std::uint8_t> run(v.size());
+    const Srgb8Table& t = srgb8_table();
+    for (std::size_t i = 0, n = 1; i < v.size(); i += n, n = n % 997 + 2)
+        srgb8(t, v.data() + i, std::min(n, v.size() - i), run.data() + i);
+    for (std::size_t i = 0; i < v.size(); ++i)
+        ASSERT_EQ(int(run[i]), int(srgb8(v[i]))) << "bits " << std::hex << std::bit_cast<std::uint32_t>(v[i]);
 }
 
 }  // namespace

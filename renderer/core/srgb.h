@@ -1,7 +1,9 @@
 #pragma once
 // The sRGB transfer function (IEC 61966-2-1) and its inverse, for values in
 // [0, 1]: how 8- and 16-bit images encode linear colour.
+#include <algorithm>
 #include <bit>
+#include <cstddef>
 #include <cmath>
 #include <cstdint>
 
@@ -48,5 +50,26 @@ inline std::uint8_t srgb8(const Srgb8Table& t, float linear) {
 }
 
 inline std::uint8_t srgb8(float linear) { return srgb8(srgb8_table(), linear); }
+
+// srgb8 of in[0 … n) into out[0 … n): the same codes, with the table's
+// checks made once and no branch per value. A value's bit pattern is first
+// clamped to [0, 1]'s: a negative value, −0 and NaN (the sign bit, or past
+// +∞'s pattern) to 0, a value past 1 to 1, where the table's buckets give
+// 0 and 255.
+inline void srgb8(const Srgb8Table& t, const float* in, std::size_t n, std::uint8_t* out) {
+    if (!t.usable) {
+        for (std::size_t i = 0; i < n; ++i) out[i] = srgb8(t, in[i]);
+        return;
+    }
+    const std::uint8_t* first = t.first;
+    const float* threshold = t.threshold;
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t b = std::bit_cast<std::uint32_t>(in[i]);
+        const std::uint32_t u = std::min(b, Srgb8Table::one) & (0u - std::uint32_t(b <= 0x7f800000u));
+        const float v = std::bit_cast<float>(u);
+        const int k = first[u >> Srgb8Table::bucket_shift];
+        out[i] = std::uint8_t(k + (v >= threshold[k + 1]) + (v >= threshold[k + 2]));
+    }
+}
 
 }  // namespace glanz

@@ -49,21 +49,53 @@ float filmic_curve(float x) {
     return std::min(1.f, x * (2.51f * x + 0.03f) / (x * (2.43f * x + 0.59f) + 0.14f));
 }
 
-Color tonemap(const Color& c, Tonemap mode) {
+namespace {
+
+template <Tonemap M>
+[[gnu::always_inline]] inline Color tonemap_as(const Color& c) {
     Color x{std::max(c.r, 0.f), std::max(c.g, 0.f), std::max(c.b, 0.f)};
-    if (mode == Tonemap::filmic) return {filmic_curve(x.r), filmic_curve(x.g), filmic_curve(x.b)};
-    if (mode == Tonemap::preserve_hue) {
+    if constexpr (M == Tonemap::filmic) return {filmic_curve(x.r), filmic_curve(x.g), filmic_curve(x.b)};
+    if constexpr (M == Tonemap::preserve_hue) {
         const float m = max_channel(x);
         if (m > 1.f) x = x / m;
     }
     return clamp01(x);
 }
 
+template <Tonemap M>
+[[gnu::always_inline]] inline Color display_map_as(const Color& c, float scale) {
+    // A colour near the float range times 2^64 overflows: saturated, it keeps its hue.
+    return tonemap_as<M>(scale == 1.f ? c : saturate_finite(c * scale));
+}
+
+// f.template operator()<M>() for the mode's constant: the mode is chosen
+// once for a loop, which then has its tone map inlined.
+template <class F>
+decltype(auto) with_tonemap(Tonemap mode, F&& f) {
+    switch (mode) {
+        case Tonemap::filmic: return f.template operator()<Tonemap::filmic>();
+        case Tonemap::preserve_hue: return f.template operator()<Tonemap::preserve_hue>();
+        case Tonemap::clamp: break;
+    }
+    return f.template operator()<Tonemap::clamp>();
+}
+
+}  // namespace
+
+Color tonemap(const Color& c, Tonemap mode) {
+    return with_tonemap(mode, [&]<Tonemap M>() { return tonemap_as<M>(c); });
+}
+
 float exposure_scale(const OutputSettings& out) { return std::exp2(out.exposure); }
 
 Color display_map(const Color& c, Tonemap mode, float scale) {
-    // A colour near the float range times 2^64 overflows: saturated, it keeps its hue.
-    return tonemap(scale == 1.f ? c : saturate_finite(c * scale), mode);
+    return with_tonemap(mode, [&]<Tonemap M>() { return display_map_as<M>(c, scale); });
+}
+
+void display_map(const Color* in, std::size_t n, Tonemap mode, float scale, Color* out) {
+    with_tonemap(mode, [&]<Tonemap M>() {
+        for (std::size_t k = 0; k < n; ++k) out[k] = display_map_as<M>(in[k], scale);
+    });
 }
 
 namespace {
@@ -125,26 +157,42 @@ std::filesystem::path sidecar_path(const std::filesystem::path& path, const std:
     return path.parent_path() / (path.stem().string() + "." + aov + ".png");
 }
 
-// `pixels` pixels of `nc` linear values in [0, 1], pixel(k, v) writing
-// pixel k's into v[0 .. nc), rounded to the integers of `bits` bits, the
-// first `encoded` channels through the sRGB curve: straight from the film,
-// without a float copy of the image (megabytes of fresh pages).
-template <class T, class Pixel>
-TransientBuffer<T> quantised(std::size_t pixels, int nc, int encoded, int bits, Pixel&& pixel) {
+// `pixels` pixels of `nc` linear values in [0, 1], rounded to the integers
+// of `bits` bits, the first `encoded` channels through the sRGB curve:
+// straight from the film, without a float copy of the image (megabytes of
+// fresh pages). values(k, n, scratch) gives pixels k … k + n's values,
+// pixel by pixel, in `scratch` (room for n · nc) or where they already lie;
+// n ≤ quantise_run, a run whose loops stay in L1.
+constexpr std::size_t quantise_run = 256;
+
+template <class T, class Values>
+TransientBuffer<T> quantised(std::size_t pixels, int nc, int encoded, int bits, Values&& values) {
     const float top = float((1u << bits) - 1);
     TransientBuffer<T> q(pixels * std::size_t(nc));
     const Srgb8Table& table = srgb8_table();
     // On the render's threads, which are idle by now. A value does not
     // depend on which thread computes it.
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pixels, 16384), [&](const tbb::blocked_range<std::size_t>& r) {
-        float v[4];  // nc ≤ 4: RGBA, or a sidecar's 1–3 channels
-        for (std::size_t k = r.begin(); k < r.end(); ++k) {
-            pixel(k, v);
-            for (int c = 0; c < nc; ++c) {
-                if (c >= encoded) q[k * nc + c] = T(std::lround(top * v[c]));
-                else if constexpr (sizeof(T) == 1) q[k * nc + c] = srgb8(table, v[c]);
-                else q[k * nc + c] = T(std::lround(top * srgb_encode(v[c])));
-            }
+        float scratch[quantise_run * 4];  // nc ≤ 4: RGBA, or a sidecar's 1–3 channels
+        for (std::size_t k = r.begin(); k < r.end(); k += quantise_run) {
+            const std::size_t n = std::min(quantise_run, r.end() - k);
+            const float* v = values(k, n, scratch);
+            T* out = q.data() + k * std::size_t(nc);
+            const std::size_t m = n * std::size_t(nc);
+            if constexpr (sizeof(T) == 1)
+                if (encoded == nc) {  // 8-bit sRGB without alpha, the usual case
+                    srgb8(table, v, m, out);
+                    continue;
+                }
+            // Copies: a store through T* (unsigned char) could change nc or
+            // encoded, which the compiler would then read again and again.
+            const int channels = nc, curve = encoded;
+            for (std::size_t i = 0; i < m; i += std::size_t(channels))
+                for (int c = 0; c < channels; ++c) {
+                    if (c >= curve) out[i + c] = T(std::lround(top * v[i + c]));
+                    else if constexpr (sizeof(T) == 1) out[i + c] = srgb8(table, v[i + c]);
+                    else out[i + c] = T(std::lround(top * srgb_encode(v[i + c])));
+                }
         }
     });
     return q;
@@ -160,18 +208,18 @@ void write_encoded(const std::filesystem::path& path, const ImageOut& image) {
                                                              : image_plugin().encode(path, image, budget));
 }
 
-template <class Pixel>
-void write_integer_file(const std::filesystem::path& path, ImageOut image, int encoded, int bits, Pixel&& pixel) {
+template <class Values>
+void write_integer_file(const std::filesystem::path& path, ImageOut image, int encoded, int bits, Values&& values) {
     image.attributes.emplace_back("Software", "glanz");
     const std::size_t n = std::size_t(image.width) * std::size_t(image.height);
     TransientBuffer<std::uint16_t> wide;
     TransientBuffer<std::uint8_t> narrow;
     if (bits == 16) {
-        wide = quantised<std::uint16_t>(n, image.channels, encoded, 16, pixel);
+        wide = quantised<std::uint16_t>(n, image.channels, encoded, 16, values);
         image.type = PixelType::u16;
         image.pixels = wide.data();
     } else {
-        narrow = quantised<std::uint8_t>(n, image.channels, encoded, 8, pixel);
+        narrow = quantised<std::uint8_t>(n, image.channels, encoded, 8, values);
         image.type = PixelType::u8;
         image.pixels = narrow.data();
     }
@@ -249,10 +297,26 @@ void write_image(const Film& film, const Scene& scene, const std::filesystem::pa
     // holds it, not divided by the alpha: OIIO must not un-premultiply it.
     image.unassociated_alpha = alpha;
     if (format == ImageFormat::jpeg) image.attributes.emplace_back("Compression", "jpeg:95");
-    write_integer_file(path, image, out.encoding == Encoding::srgb ? 3 : 0, out.bits, [&](std::size_t k, float* v) {
-        const Color c = resolved ? film.display[k] : display_map(film.color[k], out.tonemap, scale);
-        for (int ch = 0; ch < 3; ++ch) v[ch] = (&c.r)[ch];
-        if (alpha) v[3] = film.coverage[k];  // coverage is linear whatever the colour's encoding
+    static_assert(sizeof(Color) == 3 * sizeof(float));
+    const auto floats = [](const Color* c) { return reinterpret_cast<const float*>(c); };
+    write_integer_file(path, image, out.encoding == Encoding::srgb ? 3 : 0, out.bits,
+                       [&](std::size_t k, std::size_t n, float* scratch) -> const float* {
+        Color shown[quantise_run];
+        const Color* c = film.display.data() + k;
+        if (!resolved) {
+            display_map(film.color.data() + k, n, out.tonemap, scale, shown);
+            c = shown;
+        }
+        if (!alpha) {
+            if (resolved) return floats(c);
+            std::copy_n(floats(c), 3 * n, scratch);
+            return scratch;
+        }
+        for (std::size_t i = 0; i < n; ++i) {
+            std::copy_n(floats(c + i), 3, scratch + 4 * i);
+            scratch[4 * i + 3] = film.coverage[k + i];  // coverage is linear whatever the colour's encoding
+        }
+        return scratch;
     });
     for (const auto& [aov, layer] : sidecars) {
         const std::vector<float>& values = layer;  // a binding a lambda can capture
@@ -262,9 +326,8 @@ void write_image(const Film& film, const Scene& scene, const std::filesystem::pa
         side.channels = int(values.size() / film.color.size());
         side.attributes.emplace_back("oiio:ColorSpace", "Linear");
         const std::size_t nc = std::size_t(side.channels);
-        write_integer_file(sidecar_path(path, aov), side, 0, 16, [&](std::size_t k, float* v) {
-            for (std::size_t c = 0; c < nc; ++c) v[c] = values[k * nc + c];
-        });
+        write_integer_file(sidecar_path(path, aov), side, 0, 16,
+                           [&](std::size_t k, std::size_t, float*) { return values.data() + k * nc; });
     }
 }
 

@@ -41,6 +41,10 @@ float exposure_scale(const OutputSettings& out);
 // the colour times `scale` (exposure_scale), then the tone map.
 Color display_map(const Color& c, Tonemap mode, float scale);
 
+// display_map of in[0 … n) into out[0 … n), the mode chosen once for the
+// loop: the same values, without a call per pixel.
+void display_map(const Color* in, std::size_t n, Tonemap mode, float scale, Color* out);
+
 // check_output_path, and that an 8- or 16-bit output can hold what the scene
 // asks for: a JPEG neither 16 bits nor alpha; AOVs only where they have a PNG
 // form beside the image (write_image). InputError "PATH: reason" otherwise.
