@@ -11,7 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
-#include <functional>
+#include <type_traits>
 #include <memory>
 #include <stdexcept>
 
@@ -100,9 +100,9 @@ void display_map(const Color* in, std::size_t n, Tonemap mode, float scale, Colo
 
 namespace {
 
-// The float components of a layer's pixel k, c of n.
+// Layer channel c's value at pixel k: layer[k]'s float component c.
 template <class Layer>
-float component(const Layer& layer, std::size_t k, std::size_t c) {
+const float& component(const Layer& layer, std::size_t k, std::size_t c) {
     using T = typename Layer::value_type;
     static_assert(sizeof(T) % sizeof(float) == 0);
     return reinterpret_cast<const float*>(layer.data())[k * (sizeof(T) / sizeof(float)) + c];
@@ -111,23 +111,34 @@ float component(const Layer& layer, std::size_t k, std::size_t c) {
 // Builds the interleaved channels and their names for an EXR.
 void exr_channels(const Film& film, bool display_layer, std::vector<std::string>& names, TransientBuffer<float>& data) {
     const std::size_t n = std::size_t(film.width) * film.height;
-    std::vector<std::function<float(std::size_t)>> values;
+    struct Source {
+        const float* first;  // pixel 0's value
+        std::size_t stride;  // floats from a pixel's value to the next's
+    };
+    std::vector<Source> sources;
     for_each_layer(film, [&](const std::string&, const std::string& prefix, auto channels, const auto& layer) {
         // A region's part keeps what an 8-bit merge of it shows (render/merge.h).
         if (layer.empty() || (prefix == "display." && !display_layer)) return;
+        using T = typename std::decay_t<decltype(layer)>::value_type;
+        static_assert(sizeof(T) % sizeof(float) == 0);
         std::size_t c = 0;
         for (const char* ch : channels) {
             names.push_back(prefix + ch);
-            values.push_back([&layer, c](std::size_t k) { return component(layer, k, c); });
-            ++c;
+            sources.push_back({&component(layer, 0, c++), sizeof(T) / sizeof(float)});
         }
     });
-    data.resize(n * names.size());
+    const std::size_t nc = names.size();
+    data.resize(n * nc);
     // The colour is saturated where it is summed; the layers are not (a
     // light's share summed over samples, the depth of a hit whose distance
     // overflowed), so every channel is saturated here, where all are written.
-    for (std::size_t ch = 0; ch < values.size(); ++ch)
-        for (std::size_t k = 0; k < n; ++k) data[k * names.size() + ch] = saturate_finite(values[ch](k));
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 16384), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t ch = 0; ch < nc; ++ch) {
+            const Source s = sources[ch];
+            float* out = data.data() + ch;
+            for (std::size_t k = r.begin(); k < r.end(); ++k) out[k * nc] = saturate_finite(s.first[k * s.stride]);
+        }
+    });
 }
 
 }  // namespace
