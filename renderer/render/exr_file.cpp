@@ -204,12 +204,17 @@ std::vector<unsigned char> zip_chunk(const ImageOut& image, const std::vector<in
         }
     const std::size_t n = z.raw.size();
     z.tmp.resize(n);
+    // The split and the differences in one pass: split byte i's difference
+    // from split byte i − 1, both read from the raw bytes, so that every
+    // output byte is independent of the others (vector code).
     const std::size_t half = n / 2;  // n is a multiple of 4: floats
-    for (std::size_t j = 0; j < half; ++j) {
-        z.tmp[j] = z.raw[2 * j];
-        z.tmp[half + j] = z.raw[2 * j + 1];
-    }
-    for (std::size_t i = n; i-- > 1;) z.tmp[i] = static_cast<unsigned char>(int(z.tmp[i]) - int(z.tmp[i - 1]) + 128);
+    const unsigned char* __restrict r = z.raw.data();
+    unsigned char* __restrict t = z.tmp.data();
+    const auto delta = [](unsigned char b, unsigned char before) { return static_cast<unsigned char>(b - before + 128); };
+    t[0] = r[0];
+    for (std::size_t j = 1; j < half; ++j) t[j] = delta(r[2 * j], r[2 * j - 2]);
+    t[half] = delta(r[1], r[n - 2]);  // the first odd byte after the last even one
+    for (std::size_t j = 1; j < half; ++j) t[half + j] = delta(r[2 * j + 1], r[2 * j - 1]);
     z.out.resize(libdeflate_zlib_compress_bound(z.c, n));
     const std::size_t size = libdeflate_zlib_compress(z.c, z.tmp.data(), n, z.out.data(), z.out.size());
     if (size == 0 || size >= n) return z.raw;
