@@ -55,7 +55,7 @@ void make_shade_point_on_mesh(const Mesh& m, const uvec3& t, float u, float v, c
 namespace {
 
 // Each lane's triangle: its vertices v[0 … 3) and, with `n`, its vertex
-// normals n[0 … 3), and its mesh's two_sided and terminator_offset flags.
+// normals n[0 … 3) and its mesh's two_sided and terminator_offset flags.
 // A lane without a mesh hit takes some triangle of the packet (hits has at
 // least one). A packet on a few distinct triangles (`few`), as a coherent
 // one mostly is, reads each once and spreads it to its lanes.
@@ -89,8 +89,10 @@ void gather_triangles(const MeshHit* hits, const PacketTriangles* few, Vec3Lanes
             spread(c[3 * k + 1], tris.slot, tris.count, out.y);
             spread(c[3 * k + 2], tris.slot, tris.count, out.z);
         }
-        spread(sided, tris.slot, tris.count, two_sided);
-        spread(lifted, tris.slot, tris.count, lift);
+        if (n) {
+            spread(sided, tris.slot, tris.count, two_sided);
+            spread(lifted, tris.slot, tris.count, lift);
+        }
         return;
     }
     const Mesh* first = nullptr;
@@ -99,8 +101,8 @@ void gather_triangles(const MeshHit* hits, const PacketTriangles* few, Vec3Lanes
         const Mesh& m = hits[i].mesh ? *hits[i].mesh : *first;
         const uvec3 t = m.triangles[hits[i].mesh ? hits[i].prim : 0u];
         for (int k = 0; k < 3; ++k) v[k].set(i, m.positions[t[k]]);
-        if (n)
-            for (int k = 0; k < 3; ++k) n[k].set(i, m.normals[t[k]]);
+        if (!n) continue;
+        for (int k = 0; k < 3; ++k) n[k].set(i, m.normals[t[k]]);
         two_sided[i] = m.two_sided;
         lift[i] = m.terminator_offset;
     }
@@ -186,8 +188,7 @@ void make_mesh_sides(const MeshHit* hits, const PacketTriangles* few, const RayH
     }
     // As make_mesh_lanes: the triangles gathered, then one loop over the lanes.
     Vec3Lanes v[3];
-    int two_sided[W], lift[W];
-    gather_triangles(hits, nullptr, v, nullptr, two_sided, lift);
+    gather_triangles(hits, nullptr, v, nullptr, nullptr, nullptr);
     for (int i = 0; i < W; ++i) lanes.back[i] = mesh_facing(v[0][i], v[1][i], v[2][i], d[i]).back;
 }
 
