@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "render/image_output.h"
 #include "render/progress.h"
+#include "render/plan_info.h"
 #include "render/run.h"
 #include "scene/json_text.h"
 #include "scene/overrides.h"

@@ -30,6 +30,7 @@ add_library(glanz_core STATIC
   render/image_output.cpp
   render/merge.cpp
   render/plan.cpp
+  render/plan_info.cpp
   render/png_file.cpp
   render/progress.cpp
   render/render.cpp

@@ -1,5 +1,6 @@
 // The glanz executable: exit codes and messages for bad input and for a
 // failed write, atomic output, 8-bit output, --stats, info and --help.
+#include "render/plan_info.h"
 #include "test_util.h"
 
 #include <OpenImageIO/imageio.h>
@@ -738,7 +739,7 @@ TEST(Cli, EachCommandHasItsOwnHelp) {
     };
     const std::vector<Case> cases = {
         {"render", {"-o, --output", "--spp", "--shading", "--set", "--threads", "--stats", "--quiet", "{stem}", "--help"}, {"glanz ies"}},
-        {"info", {"--spp", "--shading", "--set", "--help", "bounding box"}, {"--threads", "--stats", "--quiet"}},
+        {"info", {"--spp", "--shading", "--set", "--json", "--help", "bounding box"}, {"--threads", "--stats", "--quiet"}},
         {"ies", {"-o, --output", "polar", "--help"}, {"--spp", "--set"}},
     };
     for (const Case& c : cases)
@@ -955,6 +956,45 @@ TEST(Cli, InfoShowsCostAndFraming) {
     // ⌈√10⌉ = 4: a 4×4 grid.
     expect_contains(r.out, "  lights[3]: quad, stratified, 10 samples (taken as 4x4 = 16)\n");
     expect_contains(r.out, "  lights[4]: disk, solid-angle, 8 samples, no shadows\n");
+}
+
+// `glanz info --json` holds what the text says, as numbers: the text is
+// made from it (render/plan_info.h), line for line, for the same scene and
+// options, here with an area light, spectral colour, a tone map, adaptive
+// sampling and a warning.
+TEST(Cli, InfoJsonIsWhatTheTextSays) {
+    const Workspace w;
+    const std::string options =
+        " --shading flat --set output.tonemap=filmic --set image.target_error=0.02 --set image.spp=4 "
+        "--set 'color={\"mode\": \"spectral\", \"wavelengths\": {\"stratified\": 8, \"seed\": 3}}' "
+        "--set 'lights[3]={\"type\": \"quad\", \"corner\": [0, 3, 0], \"edge1\": [1, 0, 0], \"edge2\": [0, 0, 1], "
+        "\"intensity\": 1, \"samples\": 10, \"sampling\": \"stratified\"}'";
+    const CliResult text = run_glanz("info " + quoted(w.scene) + options);
+    const CliResult json = run_glanz("info " + quoted(w.scene) + options + " --json");
+    ASSERT_EQ(text.exit_code, 0) << text.err;
+    ASSERT_EQ(json.exit_code, 0) << json.err;
+    const nlohmann::ordered_json j = nlohmann::ordered_json::parse(json.out);
+    EXPECT_EQ(glanz::info_text(j), text.out);
+    EXPECT_EQ(j["image"]["width"], 40);
+    EXPECT_EQ(j["image"]["samples_at"], "jittered strata");
+    EXPECT_EQ(j["adaptive"]["target_error"], 0.02);
+    EXPECT_EQ(j["tonemap"], "filmic");
+    EXPECT_EQ(j["color"]["mode"], "spectral");
+    EXPECT_EQ(j["color"]["wavelengths"], 8);
+    EXPECT_EQ(j["color"]["stratified_seed"], 3);
+    EXPECT_EQ(j["camera"]["type"], "perspective");
+    // 2·atan(tan(20°)·4/3) = 51.774°, as in InfoShowsCostAndFraming.
+    EXPECT_NEAR(j["camera"]["horizontal_fovy"].get<double>(), 51.774, 5e-4);
+    EXPECT_EQ(j["bounds"]["min"], nlohmann::ordered_json::parse("[-1.5, 0.0, -0.5]"));
+    EXPECT_EQ(j["bounds"]["max"], nlohmann::ordered_json::parse("[1.5, 3.0, 1.0]"));  // the quad light's corner
+    ASSERT_EQ(j["area_lights"].size(), 1u);
+    EXPECT_EQ(j["area_lights"][0]["light"], 3);
+    EXPECT_EQ(j["area_lights"][0]["grid"], 4);  // ⌈√10⌉
+    EXPECT_EQ(j["conventions"], "glanz");
+    ASSERT_FALSE(j["warnings"].empty());
+    expect_contains(j["warnings"][0].get<std::string>(), "changes nothing on exact spheres");
+    expect_contains(text.out, "warning:    " + j["warnings"][0].get<std::string>());
+    EXPECT_EQ(run_glanz("info " + quoted(w.scene) + " --json=1").exit_code, 2);
 }
 
 // A silent no-op gets one warning: flat or Gouraud shading on exact

@@ -102,6 +102,7 @@ geometry and light counts, the colour mode and its passes, each area light's
 sampling, the tonemap, the camera and its framing, the scene's bounding box,
 shadows, specular, supersampling, AOVs, memory. With -o OUT it first checks
 that a render could write OUT (its format, bits and AOVs), exiting 2 if not.
+--json prints the same as one JSON object (as Python's glanz.info).
 )";
 
 constexpr const char* merge_description = R"(merge assembles the EXR parts of one render (from --region, any split, with
@@ -126,7 +127,7 @@ std::string overview_usage() {
 Usage:
   glanz render SCENE.json... -o OUT.(exr|png|jpg|tif) [options]
                 (a scene may also be a glTF 2.0 file, .gltf or .glb)
-  glanz info SCENE.json [-o OUT] [--set KEY=VALUE]... [--shading ALG] [--spp N]
+  glanz info SCENE.json [-o OUT] [--json] [--set KEY=VALUE]... [--shading ALG] [--spp N]
   glanz merge PART.exr... -o OUT.(exr|png|jpg|tif) [--stats FILE.json]
   glanz compare A B [--tolerance T] [--edges K [--edges-from FILE]]
                 [--fail PERCENT] [--diff OUT]
@@ -153,7 +154,8 @@ std::string info_usage() {
     return std::string(R"(Usage: glanz info SCENE.json [options]
 
 )") + info_description + "\nOptions:\n" +
-           "  -o, --output FILE     check that a render could write FILE\n" + scene_options +
+           "  -o, --output FILE     check that a render could write FILE\n" +
+           "      --json            the same as JSON\n" + scene_options +
            "  -h, --help            this text\n\n" +
            value_forms("--spp=4, --set=KEY=VALUE", false) + "\n" + "Exit status: 0 success, 2 bad input, 1 internal failure.\n";
 }
@@ -550,11 +552,16 @@ int run_render_command(int argc, char** argv) {
 int run_info_command(int argc, char** argv) {
     glanz::LoadOptions load;
     std::optional<std::filesystem::path> scene, output;
+    bool json = false;
     ArgReader a(argc, argv, "info");
     while (a.next()) {
         if (a.flag("--help") || a.flag("-h")) {
             std::fputs(info_usage().c_str(), stdout);
             return 0;
+        }
+        if (a.flag("--json")) {
+            json = true;
+            continue;
         }
         if (a.is("-o") || a.is("--output")) {
             if (output) a.fail(std::string(a.name()) + " given twice");
@@ -567,7 +574,7 @@ int run_info_command(int argc, char** argv) {
         scene = std::string(a.arg());
     }
     if (!scene) a.fail("missing SCENE.json");
-    std::fputs(glanz::run_info(*scene, load, output).c_str(), stdout);
+    std::fputs(glanz::run_info(*scene, load, output, json).c_str(), stdout);
     return 0;
 }
 

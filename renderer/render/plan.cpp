@@ -6,8 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
-#include <sstream>
 
 namespace glanz {
 
@@ -107,123 +105,6 @@ Accel::Options accel_options(const Scene& s) {
         case TriangleTest::fast: return {false, false};
     }
     return {};
-}
-
-namespace {
-
-std::string vector_text(const dvec3& v) {
-    std::ostringstream os;
-    os << "[" << v.x << ", " << v.y << ", " << v.z << "]";
-    return os.str();
-}
-
-// The camera in world coordinates (the scene's are relative to its eye).
-std::string camera_text(const Scene& s) {
-    const Camera& c = s.camera;
-    std::ostringstream os;
-    os << (c.type == CameraType::perspective ? "perspective" : "orthographic") << ", eye "
-       << vector_text(s.origin + dvec3(c.eye)) << ", target " << vector_text(s.origin + dvec3(c.target)) << ", up "
-       << vector_text(dvec3(c.up));
-    const double aspect = double(s.image.width) / s.image.height;
-    if (c.type == CameraType::perspective) {
-        constexpr double pi_d = std::numbers::pi;
-        const double h = 2 * std::atan(std::tan(double(c.fovy) * pi_d / 360) * aspect) * 180 / pi_d;
-        os << ", fovy " << c.fovy << " deg (horizontal " << h << ")";
-    } else {
-        os << ", view " << double(c.height) * aspect << " x " << c.height;
-    }
-    os << ", " << s.image.width << "x" << s.image.height << " pixels";
-    return os.str();
-}
-
-std::string bounds_text(const Scene& s) {
-    const std::optional<Bounds> b = world_bounds(s);
-    if (!b) return "empty (no geometry)";
-    return vector_text(b->min) + " to " + vector_text(b->max) + ", size " + vector_text(b->max - b->min);
-}
-
-std::string color_text(const Scene& s) {
-    if (!s.spectral) return "RGB";
-    const WavelengthSampling& w = s.spectral->wavelengths;
-    const int passes = spectral_pass_count(w);
-    std::ostringstream os;
-    if (w.kind == WavelengthSampling::Kind::bins)
-        os << "spectral, " << make_spectral_bins(w.step).wavelengths.size() << " wavelengths per sample (" << w.step
-           << " nm bins)";
-    else
-        os << "spectral, " << w.count << " stratified wavelengths per sample (seed " << w.seed << ")";
-    os << ", " << passes << (passes == 1 ? " pass" : " passes") << " per camera ray, white balance "
-       << s.spectral->white_balance_name;
-    return os.str();
-}
-
-// One line per area light: what its cost per shading point is.
-std::string area_lights_text(const Scene& s) {
-    static const char* shapes[] = {"quad", "disk", "triangle", "mesh"};
-    static const char* names[] = {"uniform", "stratified", "solid-angle", "sobol", "analytic"};
-    std::ostringstream os;
-    for (std::size_t i = 0; i < s.lights.size(); ++i) {
-        const auto* a = std::get_if<AreaLight>(&s.lights[i]);
-        if (!a) continue;
-        os << "  lights[" << i << "]: " << shapes[a->shape.index()] << ", " << names[int(a->sampling)] << ", ";
-        if (a->sampling == AreaSampling::stratified) {
-            const int m = int(std::ceil(std::sqrt(double(a->samples)) - 1e-9));
-            os << a->samples << " samples (taken as " << m << "x" << m << " = " << m * m << ")";
-        } else if (a->sampling == AreaSampling::analytic) {
-            os << "the exact unshadowed integral; " << a->samples << " Sobol samples for "
-               << (a->shadows ? "the shadow ratio and " : "") << "Blinn-Phong highlights";
-        } else {
-            os << a->samples << " samples";
-        }
-        os << (a->shadows ? "" : ", no shadows") << "\n";
-    }
-    return os.str();
-}
-
-}  // namespace
-
-std::string describe(const Scene& s, const Plan& p) {
-    std::ostringstream os;
-    auto yes = [](bool b) { return b ? "yes" : "no"; };
-    os << "scene:      " << s.path << "\n"
-       << "image:      " << s.image.width << "x" << s.image.height << ", " << s.image.spp << " spp"
-       << (p.supersampling ? (s.image.jitter ? " (jittered strata)" : " (strata centres)") : " (pixel centres)") << "\n"
-       << (p.adaptive ? "adaptive:   rounds of batches until the estimated relative RMSE is below " +
-                            std::to_string(s.image.target_error) + " (spp and area samples are upper bounds)\n"
-                      : std::string())
-       << "camera:     " << camera_text(s) << "\n"
-       << "bounds:     " << bounds_text(s) << "\n"
-       << "color:      " << color_text(s) << "\n"
-       << "tonemap:    "
-       << tonemap_names[int(s.output.tonemap)] << " (PNG, JPEG, TIFF; EXR is linear)\n"
-       << "geometry:   " << p.triangles << " triangles, " << p.vertices << " vertices in " << p.meshes << " meshes, "
-       << p.exact_spheres << " exact spheres\n"
-       << "lights:     " << p.ambient_lights << " ambient, " << p.point_lights << " point, " << p.directional_lights
-       << " directional, " << p.spot_lights << " spot, " << p.goniometric_lights << " goniometric, " << p.area_lights << " area"
-       << (p.area_lights ? " (" + std::to_string(p.area_samples) + " samples per shading point)" : std::string()) << "\n"
-       << area_lights_text(s)
-       << "triangles:  "
-       << (s.triangles == TriangleTest::robust       ? "robust (Embree's robust test: watertight along edges)"
-           : s.triangles == TriangleTest::watertight ? "watertight (glanz's test: watertight at edges and vertices)"
-                                                     : "fast (Embree's fast test: not watertight)")
-       << "\n"
-       << "conventions: " << s.conventions << "\n"
-       << "shadows:    " << yes(p.shadows) << "\n"
-       << "specular:   " << yes(p.specular) << "\n"
-       << "lighting:   " << (p.per_pixel_lighting ? "per pixel (Phong, exact)" : "")
-       << (p.per_pixel_lighting && p.vertex_lighting ? " and " : "") << (p.vertex_lighting ? "per vertex (flat, Gouraud)" : "")
-       << (!p.per_pixel_lighting && !p.vertex_lighting ? "nothing to light" : "") << "\n"
-       << "AOVs:       ";
-    std::string aovs;
-    for (Aov a : s.output.aovs) aovs += (aovs.empty() ? "" : ", ") + std::string(aov_names[int(a)]);
-    os << (aovs.empty() ? "none" : aovs) << "\n"
-       << "memory:     about " << (p.memory_bytes + (1 << 20) - 1) / (1 << 20) << " MiB";
-    // With textures OpenImageIO is loaded, and counted, already.
-    if (!p.textures)
-        os << " (a JPEG or TIFF output loads " << (image_plugin_bytes >> 20) << " MiB of OpenImageIO after the BVH is freed)";
-    os << "\n";
-    for (const std::string& w : s.warnings) os << "warning:    " << w << "\n";
-    return os.str();
 }
 
 std::optional<Bounds> world_bounds(const Scene& s) {

@@ -1,6 +1,7 @@
 #pragma once
 // What a scene needs, decided once before rendering. The render loop runs and
-// allocates only what the plan switches on, and `glanz info` prints it.
+// allocates only what the plan switches on, and `glanz info` states it
+// (render/plan_info.h).
 #include "accel/accel.h"
 #include "scene/scene.h"
 
@@ -44,8 +45,5 @@ struct Bounds {
 // The box around every mesh vertex and exact sphere, in world coordinates;
 // none for a scene without geometry.
 std::optional<Bounds> world_bounds(const Scene& scene);
-
-// A human-readable account of the plan, for `glanz info`.
-std::string describe(const Scene& scene, const Plan& plan);
 
 }  // namespace glanz

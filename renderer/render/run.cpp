@@ -4,6 +4,7 @@
 #include "core/atomic_file.h"
 #include "render/image_output.h"
 #include "render/merge.h"
+#include "render/plan_info.h"
 #include "render/progress.h"
 #include "render/spectral.h"
 
@@ -186,35 +187,12 @@ void run_render(const RunConfig& c) {
     if (c.stats) write_stats_file(*c.stats, stats_json(t, r.stats, scene, r.threads, error).dump(2) + "\n");
 }
 
-nlohmann::ordered_json info_json(const Scene& s, const Plan& p) {
-    nlohmann::ordered_json j;
-    j["scene"] = s.path;
-    j["image"] = {{"width", s.image.width}, {"height", s.image.height}, {"spp", s.image.spp},
-                  {"jitter", p.supersampling && s.image.jitter}};
-    j["camera"] = s.camera.type == CameraType::perspective ? "perspective" : "orthographic";
-    j["geometry"] = {{"triangles", p.triangles}, {"vertices", p.vertices}, {"meshes", p.meshes},
-                     {"exact_spheres", p.exact_spheres}};
-    j["lights"] = {{"ambient", p.ambient_lights}, {"point", p.point_lights}, {"directional", p.directional_lights},
-                   {"spot", p.spot_lights}, {"goniometric", p.goniometric_lights}, {"area", p.area_lights},
-                   {"area_samples", p.area_samples}};
-    j["triangles"] = s.triangles == TriangleTest::robust ? "robust" : s.triangles == TriangleTest::watertight ? "watertight" : "fast";
-    j["shadows"] = p.shadows;
-    j["specular"] = p.specular;
-    j["lighting"] = {{"per_pixel", p.per_pixel_lighting}, {"per_vertex", p.vertex_lighting}};
-    nlohmann::ordered_json aovs = nlohmann::ordered_json::array();
-    for (Aov a : s.output.aovs) aovs.push_back(aov_names[int(a)]);
-    j["aovs"] = aovs;
-    j["adaptive"] = p.adaptive ? nlohmann::ordered_json{{"target_error", s.image.target_error}} : nlohmann::ordered_json(false);
-    j["memory_bytes"] = p.memory_bytes;
-    j["warnings"] = s.warnings;
-    return j;
-}
-
 std::string run_info(const std::filesystem::path& path, const LoadOptions& options,
-                     const std::optional<std::filesystem::path>& output) {
+                     const std::optional<std::filesystem::path>& output, bool json) {
     const Scene scene = load_scene(path, options);
     if (output) check_output(*output, scene.output);
-    return describe(scene, make_plan(scene));
+    const nlohmann::ordered_json info = info_json(scene, make_plan(scene));
+    return json ? info.dump(2) + "\n" : info_text(info);
 }
 
 }  // namespace glanz

@@ -65,9 +65,6 @@ void write_rendered(const Film& film, const Scene& scene, const std::filesystem:
                     const std::string& options = "{}",
                     const nlohmann::ordered_json& stats = nlohmann::ordered_json::object(), bool part = false);
 
-// The plan as `glanz info` states it, as JSON.
-nlohmann::ordered_json info_json(const Scene& scene, const Plan& plan);
-
 // Throws InputError for bad input, a full disk or an unwritable place;
 // other exceptions are internal failures.
 void run_render(const RunConfig& config);
@@ -80,10 +77,11 @@ bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
 // is written atomically.
 void write_stats_file(const std::filesystem::path& path, const std::string& text);
 
-// `glanz info`: the plan of a scene as text. With `output`, first checks
-// that a render of the scene could be written there (as render checks
-// before it starts), so that a farm can refuse a job before it submits it.
+// `glanz info`: the plan of a scene as text, or with `json` as info_json
+// (render/plan_info.h). With `output`, first checks that a render of the
+// scene could be written there (as render checks before it starts), so that
+// a farm can refuse a job before it submits it.
 std::string run_info(const std::filesystem::path& scene, const LoadOptions& options,
-                     const std::optional<std::filesystem::path>& output = std::nullopt);
+                     const std::optional<std::filesystem::path>& output = std::nullopt, bool json = false);
 
 }  // namespace glanz

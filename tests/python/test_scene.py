@@ -139,3 +139,10 @@ def test_info_is_the_plan_glanz_info_prints():
         assert lines["shadows"].strip() == ("yes" if i["shadows"] else "no")
         assert lines["AOVs"].strip() == (", ".join(i["aovs"]) or "none")
         assert f"about {(i['memory_bytes'] + (1 << 20) - 1) >> 20} MiB" in lines["memory"]
+        assert lines["tonemap"].strip().startswith(i["tonemap"] + " ")
+        assert lines["camera"].strip().startswith(i["camera"]["type"] + ", eye ")
+        assert lines["conventions"].strip() == i["conventions"]
+        # The CLI's JSON is the module's dict, value for value.
+        cli = json.loads(subprocess.run([GLANZ_EXE, "info", path, "--json"], check=True, capture_output=True,
+                                        text=True).stdout)
+        assert cli == i
