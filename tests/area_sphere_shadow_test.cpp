@@ -1,10 +1,11 @@
-// The exact sphere's shadow-ray test (accel/sphere_intersect.h): its quick
-// rejection of rays whose line passes outside the sphere must never change
-// the answer of the full test, which the hit query shares.
+// The exact sphere's tests (accel/sphere_intersect.h): the quick rejection
+// of rays whose line passes outside the sphere, in the hit and in the
+// shadow-ray test, must never change the answer of the full test.
 #include "accel/sphere_intersect.h"
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <cstdint>
 
@@ -23,7 +24,7 @@ struct Lcg {
 
 }  // namespace
 
-TEST(AreaSphereShadow, OcclusionTestAgreesWithTheHitTestAtTheRim) {
+TEST(AreaSphereShadow, QuickRejectionKeepsTheFullTestsAnswersAtTheRim) {
     // Rays whose line passes the centre at r·(1 + δ), δ from −1e-3 to 1e-3
     // on a log scale down to 1e-13 (far inside the quick test's margin, and
     // outside it), from origins near and far, towards and away from the sphere.
@@ -43,8 +44,12 @@ TEST(AreaSphereShadow, OcclusionTestAgreesWithTheHitTestAtTheRim) {
             const dvec3 o = dvec3(s.center) + side * (double(s.radius) * (1 + delta)) - u * along;
             const vec3 d = vec3(u) * float(0.5 + rng.next());  // not always unit
             const float tnear = rng.next() < 0.5 ? 0.f : 1e-4f, tfar = float(40 * s.radius * rng.next());
-            vec3 normal;
-            const bool hit = intersect_sphere(s, vec3(o), d, tnear, tfar, normal) >= 0;
+            vec3 normal, full_normal;
+            const float t = intersect_sphere(s, vec3(o), d, tnear, tfar, normal);
+            const float full = sphere_hit(s, vec3(o), d, tnear, tfar, full_normal);
+            const bool hit = full >= 0;
+            EXPECT_EQ(std::bit_cast<std::uint32_t>(t), std::bit_cast<std::uint32_t>(full)) << "delta " << delta << " ray " << k;
+            if (hit) EXPECT_EQ(normal, full_normal) << "delta " << delta << " ray " << k;
             EXPECT_EQ(occludes_sphere(s, vec3(o), d, tnear, tfar), hit) << "delta " << delta << " ray " << k;
             (hit ? hits : misses) += 1;
         }

@@ -25,14 +25,29 @@ inline double sphere_distance(const Sphere& s, const dvec3& f, const dvec3& u, d
     return t0 > lo && t0 < hi ? t0 : (t1 > lo && t1 < hi ? t1 : -1);
 }
 
+// Whether the line of o + t·d, f = o − centre, clearly misses the sphere,
+// told without a square root or a division: the squared distance of the
+// centre to the line, |f × d|² / |d|², more than r² by a margin of 1e-9 of
+// |f|² + r² (a million times the rounding of either way of computing it)
+// means sphere_distance's discriminant is negative too. False for NaN.
+//
+// Most rays that reach a sphere miss it: Embree hands a scene's few spheres
+// every ray of a packet (their BVH is one leaf, without a box to test), and
+// a shadow ray's box test is loose.
+inline bool clearly_misses(const dvec3& f, const dvec3& d, double r2) {
+    const dvec3 side = glm::cross(f, d);
+    return glm::dot(side, side) > (r2 + 1e-9 * (glm::dot(f, f) + r2)) * glm::dot(d, d);
+}
+
 // The nearest t in (tnear, tfar) where o + t·d meets the sphere, or −1. The
-// outward unit normal at that point goes to `normal`.
-inline float intersect_sphere(const Sphere& s, const vec3& o, const vec3& d, float tnear, float tfar, vec3& normal) {
+// outward unit normal at that point goes to `normal`. Without the quick
+// rejection: what intersect_sphere must agree with.
+inline float sphere_hit(const Sphere& s, const vec3& o, const vec3& d, float tnear, float tfar, vec3& normal) {
     const dvec3 dd(d);
+    const dvec3 f = dvec3(o) - dvec3(s.center);
     const double dlen = glm::length(dd);
     if (!(dlen > 0)) return -1;
     const dvec3 u = dd / dlen;
-    const dvec3 f = dvec3(o) - dvec3(s.center);
     const double t = sphere_distance(s, f, u, double(tnear) * dlen, double(tfar) * dlen);
     if (t < 0) return -1;
     normal = vec3(glm::normalize(f + t * u));
@@ -42,20 +57,18 @@ inline float intersect_sphere(const Sphere& s, const vec3& o, const vec3& d, flo
     return tf;
 }
 
-// Whether intersect_sphere would report a hit (the same test, without the
-// normal, which a shadow ray does not need).
-//
-// Most shadow rays that reach a sphere's box miss the sphere; they are told
-// first without a square root or a division: the squared distance of the
-// centre to the line, |f × d|² / |d|², more than r² by a margin of 1e-9 of
-// |f|² + r² (a million times the rounding of either way of computing it)
-// means the exact test's discriminant is negative too.
+// sphere_hit, after the quick rejection of a ray that clearly misses.
+inline float intersect_sphere(const Sphere& s, const vec3& o, const vec3& d, float tnear, float tfar, vec3& normal) {
+    if (clearly_misses(dvec3(o) - dvec3(s.center), dvec3(d), double(s.radius) * double(s.radius))) return -1;
+    return sphere_hit(s, o, d, tnear, tfar, normal);
+}
+
+// Whether sphere_hit would report a hit (the same test after the quick
+// rejection, without the normal, which a shadow ray does not need).
 inline bool occludes_sphere(const Sphere& s, const vec3& o, const vec3& d, float tnear, float tfar) {
     const dvec3 dd(d);
     const dvec3 f = dvec3(o) - dvec3(s.center);
-    const double r2 = double(s.radius) * double(s.radius);
-    const dvec3 side = glm::cross(f, dd);
-    if (glm::dot(side, side) > (r2 + 1e-9 * (glm::dot(f, f) + r2)) * glm::dot(dd, dd)) return false;
+    if (clearly_misses(f, dd, double(s.radius) * double(s.radius))) return false;
     const double dlen = glm::length(dd);
     if (!(dlen > 0)) return false;
     const dvec3 u = dd / dlen;
