@@ -995,6 +995,11 @@ TEST(Cli, InfoJsonIsWhatTheTextSays) {
     expect_contains(j["warnings"][0].get<std::string>(), "changes nothing on exact spheres");
     expect_contains(text.out, "warning:    " + j["warnings"][0].get<std::string>());
     EXPECT_EQ(run_glanz("info " + quoted(w.scene) + " --json=1").exit_code, 2);
+    // A path that is not UTF-8 still gives JSON text, the byte as U+FFFD.
+    const fs::path latin1 = w.write("sc\xe9ne.json", good_scene);
+    const CliResult odd = run_glanz("info " + quoted(latin1) + " --json");
+    ASSERT_EQ(odd.exit_code, 0) << odd.err;
+    expect_contains(nlohmann::ordered_json::parse(odd.out)["scene"].get<std::string>(), "sc\xef\xbf\xbdne.json");
 }
 
 // A silent no-op gets one warning: flat or Gouraud shading on exact

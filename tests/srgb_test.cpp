@@ -61,8 +61,8 @@ TEST(Srgb8, OutsideTheUnitIntervalItSaturates) {
 
 // The run's codes against the one-value code, for bit patterns spread over
 // all 2^32 (every sign, NaN payloads, denormals, past 1) and for the
-// patterns at the clamp's edges. The run fills its values in chunks of odd
-// lengths, so that no chunk boundary is always at the same place.
+// patterns at the clamp's edges. The runs have lengths from 1 to 998 in
+// turn, so that no run boundary is always at the same place.
 TEST(Srgb8, ARunHasTheOneValueCodes) {
     std::vector<float> v;
     for (std::uint64_t b = 0; b < (std::uint64_t(1) << 32); b += 251) v.push_back(std::bit_cast<float>(std::uint32_t(b)));

@@ -171,7 +171,7 @@ std::filesystem::path sidecar_path(const std::filesystem::path& path, const std:
 // `pixels` pixels of `nc` linear values in [0, 1], rounded to the integers
 // of `bits` bits, the first `encoded` channels through the sRGB curve:
 // straight from the film, without a float copy of the image (megabytes of
-// fresh pages). values(k, n, scratch) gives pixels k … k + n's values,
+// fresh pages). values(k, n, scratch) gives the values of pixels [k, k + n),
 // pixel by pixel, in `scratch` (room for n · nc) or where they already lie;
 // n ≤ quantise_run, a run whose loops stay in L1.
 constexpr std::size_t quantise_run = 256;
@@ -313,11 +313,8 @@ void write_image(const Film& film, const Scene& scene, const std::filesystem::pa
     write_integer_file(path, image, out.encoding == Encoding::srgb ? 3 : 0, out.bits,
                        [&](std::size_t k, std::size_t n, float* scratch) -> const float* {
         Color shown[quantise_run];
-        const Color* c = film.display.data() + k;
-        if (!resolved) {
-            display_map(film.color.data() + k, n, out.tonemap, scale, shown);
-            c = shown;
-        }
+        if (!resolved) display_map(film.color.data() + k, n, out.tonemap, scale, shown);
+        const Color* c = resolved ? film.display.data() + k : shown;
         if (!alpha) {
             if (resolved) return floats(c);
             std::copy_n(floats(c), 3 * n, scratch);

@@ -192,7 +192,9 @@ std::string run_info(const std::filesystem::path& path, const LoadOptions& optio
     const Scene scene = load_scene(path, options);
     if (output) check_output(*output, scene.output);
     const nlohmann::ordered_json info = info_json(scene, make_plan(scene));
-    return json ? info.dump(2) + "\n" : info_text(info);
+    // A path (in the scene, or in a warning) need not be UTF-8, which JSON
+    // text must be: such bytes are written as U+FFFD.
+    return json ? info.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n" : info_text(info);
 }
 
 }  // namespace glanz
