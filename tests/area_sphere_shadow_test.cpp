@@ -46,10 +46,12 @@ TEST(AreaSphereShadow, QuickRejectionKeepsTheFullTestsAnswersAtTheRim) {
             const float tnear = rng.next() < 0.5 ? 0.f : 1e-4f, tfar = float(40 * s.radius * rng.next());
             vec3 normal, full_normal;
             const float t = intersect_sphere(s, vec3(o), d, tnear, tfar, normal);
-            const float full = sphere_hit(s, vec3(o), d, tnear, tfar, full_normal);
+            const float full = sphere_hit(s, vec3(o), d, tnear, tfar, &full_normal);
             const bool hit = full >= 0;
             EXPECT_EQ(std::bit_cast<std::uint32_t>(t), std::bit_cast<std::uint32_t>(full)) << "delta " << delta << " ray " << k;
-            if (hit) EXPECT_EQ(normal, full_normal) << "delta " << delta << " ray " << k;
+            if (hit) {
+                EXPECT_EQ(normal, full_normal) << "delta " << delta << " ray " << k;
+            }
             EXPECT_EQ(occludes_sphere(s, vec3(o), d, tnear, tfar), hit) << "delta " << delta << " ray " << k;
             (hit ? hits : misses) += 1;
         }

@@ -40,9 +40,10 @@ inline bool clearly_misses(const dvec3& f, const dvec3& d, double r2) {
 }
 
 // The nearest t in (tnear, tfar) where o + t·d meets the sphere, or −1. The
-// outward unit normal at that point goes to `normal`. Without the quick
-// rejection: what intersect_sphere must agree with.
-inline float sphere_hit(const Sphere& s, const vec3& o, const vec3& d, float tnear, float tfar, vec3& normal) {
+// outward unit normal at that point goes to `normal` unless it is null (a
+// shadow ray needs none). Without the quick rejection: what the hit and the
+// shadow-ray test must agree with.
+inline float sphere_hit(const Sphere& s, const vec3& o, const vec3& d, float tnear, float tfar, vec3* normal) {
     const dvec3 dd(d);
     const dvec3 f = dvec3(o) - dvec3(s.center);
     const double dlen = glm::length(dd);
@@ -50,7 +51,7 @@ inline float sphere_hit(const Sphere& s, const vec3& o, const vec3& d, float tne
     const dvec3 u = dd / dlen;
     const double t = sphere_distance(s, f, u, double(tnear) * dlen, double(tfar) * dlen);
     if (t < 0) return -1;
-    normal = vec3(glm::normalize(f + t * u));
+    if (normal) *normal = vec3(glm::normalize(f + t * u));
     const float tf = float(t / dlen);
     // Keep the float distance strictly inside the interval Embree gave us.
     if (!(tf > tnear) || !(tf < tfar)) return -1;
@@ -60,22 +61,13 @@ inline float sphere_hit(const Sphere& s, const vec3& o, const vec3& d, float tne
 // sphere_hit, after the quick rejection of a ray that clearly misses.
 inline float intersect_sphere(const Sphere& s, const vec3& o, const vec3& d, float tnear, float tfar, vec3& normal) {
     if (clearly_misses(dvec3(o) - dvec3(s.center), dvec3(d), double(s.radius) * double(s.radius))) return -1;
-    return sphere_hit(s, o, d, tnear, tfar, normal);
+    return sphere_hit(s, o, d, tnear, tfar, &normal);
 }
 
-// Whether sphere_hit would report a hit (the same test after the quick
-// rejection, without the normal, which a shadow ray does not need).
+// Whether intersect_sphere would report a hit, without the normal.
 inline bool occludes_sphere(const Sphere& s, const vec3& o, const vec3& d, float tnear, float tfar) {
-    const dvec3 dd(d);
-    const dvec3 f = dvec3(o) - dvec3(s.center);
-    if (clearly_misses(f, dd, double(s.radius) * double(s.radius))) return false;
-    const double dlen = glm::length(dd);
-    if (!(dlen > 0)) return false;
-    const dvec3 u = dd / dlen;
-    const double t = sphere_distance(s, f, u, double(tnear) * dlen, double(tfar) * dlen);
-    if (t < 0) return false;
-    const float tf = float(t / dlen);
-    return tf > tnear && tf < tfar;
+    if (clearly_misses(dvec3(o) - dvec3(s.center), dvec3(d), double(s.radius) * double(s.radius))) return false;
+    return sphere_hit(s, o, d, tnear, tfar, nullptr) >= 0;
 }
 
 }  // namespace glanz
