@@ -57,7 +57,6 @@ ordered_json color_json(const Scene& s) {
 }
 
 constexpr const char* shape_names[] = {"quad", "disk", "triangle", "mesh"};
-constexpr const char* sampling_names[] = {"uniform", "stratified", "solid-angle", "sobol", "analytic"};
 
 // Each area light and what its cost per shading point is.
 ordered_json area_lights_json(const Scene& s) {
@@ -65,7 +64,7 @@ ordered_json area_lights_json(const Scene& s) {
     for (std::size_t i = 0; i < s.lights.size(); ++i) {
         const auto* a = std::get_if<AreaLight>(&s.lights[i]);
         if (!a) continue;
-        ordered_json j = {{"light", i}, {"shape", shape_names[a->shape.index()]}, {"sampling", sampling_names[int(a->sampling)]},
+        ordered_json j = {{"light", i}, {"shape", shape_names[a->shape.index()]}, {"sampling", area_sampling_names[int(a->sampling)]},
                   {"samples", a->samples}};
         if (a->sampling == AreaSampling::stratified) {
             const int m = int(std::ceil(std::sqrt(double(a->samples)) - 1e-9));
@@ -75,10 +74,6 @@ ordered_json area_lights_json(const Scene& s) {
         list.push_back(j);
     }
     return list;
-}
-
-const char* triangle_test_name(TriangleTest t) {
-    return t == TriangleTest::robust ? "robust" : t == TriangleTest::watertight ? "watertight" : "fast";
 }
 
 std::string vector_text(const ordered_json& v) {
@@ -168,7 +163,7 @@ ordered_json info_json(const Scene& s, const Plan& p) {
                    {"spot", p.spot_lights}, {"goniometric", p.goniometric_lights}, {"area", p.area_lights},
                    {"area_samples", p.area_samples}};
     j["area_lights"] = area_lights_json(s);
-    j["triangles"] = triangle_test_name(s.triangles);
+    j["triangles"] = triangle_test_names[int(s.triangles)];
     j["conventions"] = s.conventions;
     j["shadows"] = p.shadows;
     j["specular"] = p.specular;

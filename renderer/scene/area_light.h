@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <span>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -25,6 +26,7 @@ namespace glanz {
 
 // How the integral over the emitter is estimated (see area_estimators.h).
 enum class AreaSampling { uniform, stratified, solid_angle, sobol, analytic };
+inline constexpr std::string_view area_sampling_names[] = {"uniform", "stratified", "solid-angle", "sobol", "analytic"};
 
 // Whether an analytic light's samples are a budget (area_estimators.h): a
 // shading point whose first `pilot` samples all agree (all visible or all

@@ -271,7 +271,7 @@ AreaLight read_area_light(Object& o, const std::string& type, const std::filesys
     if (o.has("two_sided")) p.two_sided = o["two_sided"].boolean();
     if (o.has("samples")) p.samples = o["samples"].integer(1, max_area_samples);
     if (o.has("sampling"))
-        p.sampling = AreaSampling(o["sampling"].choice({"uniform", "stratified", "solid-angle", "sobol", "analytic"}));
+        p.sampling = AreaSampling(o["sampling"].choice(area_sampling_names));
     if (o.has("adaptive")) {
         Field f = o["adaptive"];
         if (f.value.is_boolean())
@@ -1039,7 +1039,7 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
     scene.camera.eye = vec3(0.f);
     if (top.has("output")) scene.output = read_output(top["output"]);
     check_window_depth(scene, top);
-    if (top.has("triangles")) scene.triangles = TriangleTest(top["triangles"].choice({"robust", "watertight", "fast"}));
+    if (top.has("triangles")) scene.triangles = TriangleTest(top["triangles"].choice(triangle_test_names));
     if (top.has("shading")) ld.default_shading = read_shading(top["shading"]);
     if (top.has("materials")) {
         Object mats(top["materials"]);

@@ -118,6 +118,7 @@ struct Sphere {
 // test is watertight along shared edges; glanz's own test also at shared
 // vertices, at about 1.45× the render time; the fast test is neither.
 enum class TriangleTest { robust, watertight, fast };
+inline constexpr std::string_view triangle_test_names[] = {"robust", "watertight", "fast"};
 
 struct Scene {
     std::string path;           // the scene file, for messages and metadata
