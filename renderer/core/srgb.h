@@ -37,39 +37,36 @@ struct Srgb8Table {
 };
 const Srgb8Table& srgb8_table();
 
-// srgb8 with the table at hand: a loop over an image fetches it once and
-// has the lookup inlined.
-inline std::uint8_t srgb8(const Srgb8Table& t, float linear) {
-    if (!(linear > 0.f)) return 0;  // and NaN
-    if (linear >= 1.f) return 255;
-    if (!t.usable) return std::uint8_t(std::lround(255.f * srgb_encode(linear)));
-    const int k = t.first[std::bit_cast<std::uint32_t>(linear) >> Srgb8Table::bucket_shift];
-    // Thresholds rise, so a value past the second is past the first: both
-    // compared at once, not one after the other.
-    return std::uint8_t(k + (linear >= t.threshold[k + 1]) + (linear >= t.threshold[k + 2]));
-}
-
-inline std::uint8_t srgb8(float linear) { return srgb8(srgb8_table(), linear); }
-
-// srgb8 of in[0 … n) into out[0 … n): the same codes, with the table's
-// checks made once and no branch per value. A value's bit pattern is first
-// clamped to [0, 1]'s: a negative value, −0 and NaN (the sign bit, or past
-// +∞'s pattern) to 0, a value past 1 to 1, where the table's buckets give
-// 0 and 255.
+// srgb8 of in[0 … n) into out[0 … n), with the table at hand: a loop over
+// an image fetches it once and has the lookup inlined, without a branch per
+// value. A value's bit pattern is first clamped to [0, 1]'s: a negative
+// value, −0 and NaN (the sign bit, or past +∞'s pattern) to 0, a value past
+// 1 to 1, where the table's buckets give 0 and 255.
 inline void srgb8(const Srgb8Table& t, const float* in, std::size_t n, std::uint8_t* out) {
-    if (!t.usable) {
-        for (std::size_t i = 0; i < n; ++i) out[i] = srgb8(t, in[i]);
-        return;
-    }
+    const bool usable = t.usable;  // a copy: the byte stores could alias it
     const std::uint8_t* first = t.first;
     const float* threshold = t.threshold;
     for (std::size_t i = 0; i < n; ++i) {
         const std::uint32_t b = std::bit_cast<std::uint32_t>(in[i]);
         const std::uint32_t u = std::min(b, Srgb8Table::one) & (0u - std::uint32_t(b <= 0x7f800000u));
         const float v = std::bit_cast<float>(u);
+        if (!usable) {
+            out[i] = std::uint8_t(std::lround(255.f * srgb_encode(v)));
+            continue;
+        }
         const int k = first[u >> Srgb8Table::bucket_shift];
+        // Thresholds rise, so a value past the second is past the first: both
+        // compared at once, not one after the other.
         out[i] = std::uint8_t(k + (v >= threshold[k + 1]) + (v >= threshold[k + 2]));
     }
 }
+
+inline std::uint8_t srgb8(const Srgb8Table& t, float linear) {
+    std::uint8_t code;
+    srgb8(t, &linear, 1, &code);
+    return code;
+}
+
+inline std::uint8_t srgb8(float linear) { return srgb8(srgb8_table(), linear); }
 
 }  // namespace glanz
