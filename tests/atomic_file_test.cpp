@@ -82,6 +82,19 @@ private:
     std::string why_;
 };
 
+// Every write of one scope under a temporary name, or none (the default
+// where the filesystem has O_TMPFILE, as the test directories' do).
+class NamedTemporaries {
+public:
+    explicit NamedTemporaries(bool named) : before_(named_temporary_files()) { named_temporary_files() = named; }
+    ~NamedTemporaries() { named_temporary_files() = before_; }
+    NamedTemporaries(const NamedTemporaries&) = delete;
+    NamedTemporaries& operator=(const NamedTemporaries&) = delete;
+
+private:
+    bool before_;
+};
+
 Film noise_film(int width, int height, unsigned seed) {
     Film f;
     f.width = width;
@@ -96,14 +109,7 @@ Film noise_film(int width, int height, unsigned seed) {
     return f;
 }
 
-}  // namespace
-
-// A real full disk, for every format and for a plain file: the write fails
-// with the system's ENOSPC message, the earlier file stays and no temporary
-// file is left. Noise hardly compresses, so a 160×160 image (75 KiB of 8-bit
-// data; as JPEG at quality 95 still over 24 KiB) does not fit beside a
-// 40 KiB filler.
-TEST(AtomicFile, RealFullDiskKeepsTheEarlierFile) {
+void expect_full_disk_keeps_the_earlier_file() {
     const SmallDisk disk;
     if (!disk.mounted()) GTEST_SKIP() << disk.why();
     const Scene scene;
@@ -133,29 +139,49 @@ TEST(AtomicFile, RealFullDiskKeepsTheEarlierFile) {
     EXPECT_EQ(listing(disk.path()), (std::set<std::string>{"stats.json"}));
 }
 
+}  // namespace
+
+// A real full disk, for every format and for a plain file: the write fails
+// with the system's ENOSPC message, the earlier file stays and no temporary
+// file is left. Noise hardly compresses, so a 160×160 image (75 KiB of 8-bit
+// data; as JPEG at quality 95 still over 24 KiB) does not fit beside a
+// 40 KiB filler. Both ways of writing: without a name, and under a
+// temporary one.
+TEST(AtomicFile, RealFullDiskKeepsTheEarlierFile) {
+    for (const bool named : {false, true}) {
+        SCOPED_TRACE(named ? "named" : "unnamed");
+        const NamedTemporaries way(named);
+        expect_full_disk_keeps_the_earlier_file();
+    }
+}
+
 // Through a symbolic link (and a link to a link) the target is replaced and
 // the links stay; the temporary file is made beside the target, in its
-// directory, and none is left in either.
+// directory, and none is left in either, written either way.
 TEST(AtomicFile, WritesThroughSymbolicLinks) {
-    const TempDir links, real;
-    write_text(real / "target.json", "old");
-    fs::create_symlink(real / "target.json", links / "link.json");
-    fs::create_symlink("link.json", links / "link2.json");  // relative, resolved from its directory
-    write_file_atomically(links / "link2.json", bytes_of("new"));
-    EXPECT_TRUE(fs::is_symlink(links / "link.json"));
-    EXPECT_TRUE(fs::is_symlink(links / "link2.json"));
-    EXPECT_EQ(read_bytes(real / "target.json"), "new");
-    EXPECT_EQ(listing(links.path()), (std::set<std::string>{"link.json", "link2.json"}));
-    EXPECT_EQ(listing(real.path()), (std::set<std::string>{"target.json"}));
-    // A dangling link makes its target, as a shell's > does.
-    fs::create_symlink(real / "fresh.json", links / "dangling.json");
-    write_file_atomically(links / "dangling.json", bytes_of("made"));
-    EXPECT_TRUE(fs::is_symlink(links / "dangling.json"));
-    EXPECT_EQ(read_bytes(real / "fresh.json"), "made");
-    // A loop is an error, not a hang.
-    fs::create_symlink("loop_b", links / "loop_a");
-    fs::create_symlink("loop_a", links / "loop_b");
-    expect_contains(write_error(links / "loop_a", "x"), "too many levels of symbolic links");
+    for (const bool named : {false, true}) {
+        SCOPED_TRACE(named ? "named" : "unnamed");
+        const NamedTemporaries way(named);
+        const TempDir links, real;
+        write_text(real / "target.json", "old");
+        fs::create_symlink(real / "target.json", links / "link.json");
+        fs::create_symlink("link.json", links / "link2.json");  // relative, resolved from its directory
+        write_file_atomically(links / "link2.json", bytes_of("new"));
+        EXPECT_TRUE(fs::is_symlink(links / "link.json"));
+        EXPECT_TRUE(fs::is_symlink(links / "link2.json"));
+        EXPECT_EQ(read_bytes(real / "target.json"), "new");
+        EXPECT_EQ(listing(links.path()), (std::set<std::string>{"link.json", "link2.json"}));
+        EXPECT_EQ(listing(real.path()), (std::set<std::string>{"target.json"}));
+        // A dangling link makes its target, as a shell's > does.
+        fs::create_symlink(real / "fresh.json", links / "dangling.json");
+        write_file_atomically(links / "dangling.json", bytes_of("made"));
+        EXPECT_TRUE(fs::is_symlink(links / "dangling.json"));
+        EXPECT_EQ(read_bytes(real / "fresh.json"), "made");
+        // A loop is an error, not a hang.
+        fs::create_symlink("loop_b", links / "loop_a");
+        fs::create_symlink("loop_a", links / "loop_b");
+        expect_contains(write_error(links / "loop_a", "x"), "too many levels of symbolic links");
+    }
 }
 
 // FIFOs, devices, sockets and directories are refused before anything is
@@ -220,10 +246,13 @@ TEST(AtomicFile, LongestNamesWork) {
     EXPECT_EQ(listing(dir.path()), std::set<std::string>{});
 }
 
-// Temporary files of this naming beside the target are removed when their
-// PID is not running or they are older than a day; fresh ones of running
-// processes (PID 1, the parent), another target's and other files stay.
+// Where files are written under a temporary name (a filesystem without
+// O_TMPFILE), temporary files of this naming beside the target are removed
+// when their PID is not running or they are older than a day; fresh ones of
+// running processes (PID 1, the parent), another target's and other files
+// stay.
 TEST(AtomicFile, RemovesStaleTemporaryFiles) {
+    const NamedTemporaries way(true);
     const TempDir dir;
     const std::string dead = std::to_string(dead_pid());
     const std::string long_name = std::string(246, 'l') + ".png";
@@ -248,11 +277,23 @@ TEST(AtomicFile, RemovesStaleTemporaryFiles) {
                                      ".out.tmp" + parent + ".png", ".young.tmp1.png"}));
 }
 
-// A replaced file keeps its permission bits.
+// A replaced file keeps its permission bits, and a new one has those of
+// the process's umask, written either way.
 TEST(AtomicFile, KeepsThePermissionsOfTheFileItReplaces) {
-    const TempDir dir;
-    write_text(dir / "x.json", "old");
-    fs::permissions(dir / "x.json", fs::perms(0640));
-    write_file_atomically(dir / "x.json", bytes_of("new"));
-    EXPECT_EQ(fs::status(dir / "x.json").permissions() & fs::perms::all, fs::perms(0640));
+    for (const bool named : {false, true}) {
+        SCOPED_TRACE(named ? "named" : "unnamed");
+        const NamedTemporaries way(named);
+        const TempDir dir;
+        write_text(dir / "x.json", "old");
+        fs::permissions(dir / "x.json", fs::perms(0640));
+        write_file_atomically(dir / "x.json", bytes_of("new"));
+        EXPECT_EQ(read_bytes(dir / "x.json"), "new");
+        EXPECT_EQ(fs::status(dir / "x.json").permissions() & fs::perms::all, fs::perms(0640));
+        const mode_t mask = ::umask(027);
+        write_file_atomically(dir / "new.json", bytes_of("made"));
+        ::umask(mask);
+        EXPECT_EQ(read_bytes(dir / "new.json"), "made");
+        EXPECT_EQ(fs::status(dir / "new.json").permissions() & fs::perms::all, fs::perms(0640));
+        EXPECT_EQ(listing(dir.path()), (std::set<std::string>{"x.json", "new.json"}));
+    }
 }

@@ -283,55 +283,101 @@ TEST(Cli, PngWriteFaultExitsTwoAndKeepsTheEarlierImage) { expect_write_faults_fa
 TEST(Cli, JpegWriteFaultExitsTwoAndKeepsTheEarlierImage) { expect_write_faults_fail_cleanly(".jpg"); }
 TEST(Cli, TiffWriteFaultExitsTwoAndKeepsTheEarlierImage) { expect_write_faults_fail_cleanly(".tif"); }
 
+// The file of glanz process `pid` that holds `bytes` bytes, waited for up
+// to 5 s (a hang guard: the render and the first bytes take milliseconds):
+// with `named`, `name` in `dir`; else a file of `dir` without a name, found
+// among the process's open files ("DIR/#INODE (deleted)"). Empty if none.
+fs::path wait_for_paused_file(pid_t pid, const fs::path& dir, const fs::path& name, bool named, std::uintmax_t bytes) {
+    const fs::path fds = "/proc/" + std::to_string(pid) + "/fd";
+    for (int k = 0; k < 1000; ++k, ::usleep(5000)) {
+        std::error_code ec;
+        if (named) {
+            if (fs::exists(dir / name, ec) && fs::file_size(dir / name, ec) == bytes) return dir / name;
+            continue;
+        }
+        for (fs::directory_iterator it(fds, ec), end; !ec && it != end; it.increment(ec)) {
+            const std::string link = fs::read_symlink(it->path(), ec).string();
+            if (!ec && link.starts_with(dir.string() + "/#") && link.ends_with(" (deleted)") &&
+                fs::file_size(it->path(), ec) == bytes)
+                return it->path();
+        }
+    }
+    return {};
+}
+
+// GLANZ_NAMED_TEMPORARY_FILES=1 for one scope, or not set.
+struct NamedTemporariesEnv {
+    explicit NamedTemporariesEnv(bool named) {
+        if (named) ::setenv("GLANZ_NAMED_TEMPORARY_FILES", "1", 1);
+    }
+    ~NamedTemporariesEnv() { ::unsetenv("GLANZ_NAMED_TEMPORARY_FILES"); }
+    NamedTemporariesEnv(const NamedTemporariesEnv&) = delete;
+    NamedTemporariesEnv& operator=(const NamedTemporariesEnv&) = delete;
+};
+
 // SIGINT, SIGTERM or SIGHUP while the image is being written (the write
-// stopped after 64 bytes by GLANZ_WRITE_PAUSE_AFTER_BYTES) removes the
-// temporary file and ends glanz by that signal; the earlier image stays.
-TEST(Cli, SignalDuringTheWriteRemovesTheTemporaryFile) {
+// stopped after 64 bytes by GLANZ_WRITE_PAUSE_AFTER_BYTES) ends glanz by
+// that signal and leaves no file: the temporary file had no name, or its
+// name is removed. The earlier image stays.
+TEST(Cli, SignalDuringTheWriteLeavesNoTemporaryFile) {
     const Workspace w;
     const fs::path out = w.dir / "out.png";
     ASSERT_EQ(run_glanz("render " + quoted(w.scene) + " -o " + quoted(out) + " --quiet").exit_code, 0);
     const std::string before = read_bytes(out);
     const std::set<std::string> files = listing(w.dir.path());
     const ScopedEnv pause("GLANZ_WRITE_PAUSE_AFTER_BYTES", 64);
-    for (const int sig : {SIGINT, SIGTERM, SIGHUP}) {
-        const pid_t pid = spawn_glanz({"render", w.scene.string(), "-o", out.string(), "--quiet",
-                                       "--set", "image.background=0.5"});
-        ASSERT_GT(pid, 0);
-        const fs::path tmp = w.dir / (".out.tmp" + std::to_string(pid) + ".png");
-        // Up to 5 s for the render and the first 64 bytes (a hang guard; it takes milliseconds).
-        std::error_code ec;
-        for (int k = 0; k < 1000 && !(fs::exists(tmp, ec) && fs::file_size(tmp, ec) == 64); ++k) ::usleep(5000);
-        EXPECT_EQ(fs::file_size(tmp, ec), 64u) << "no paused temporary file " << tmp;
-        ::kill(pid, sig);
-        int status = 0;
-        ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-        EXPECT_TRUE(WIFSIGNALED(status)) << "signal " << sig << ": status " << status;
-        if (WIFSIGNALED(status)) {
-            EXPECT_EQ(WTERMSIG(status), sig);
+    for (const bool named : {false, true}) {
+        const NamedTemporariesEnv way(named);
+        for (const int sig : {SIGINT, SIGTERM, SIGHUP}) {
+            SCOPED_TRACE(std::string(named ? "named" : "unnamed") + ", signal " + std::to_string(sig));
+            const pid_t pid = spawn_glanz({"render", w.scene.string(), "-o", out.string(), "--quiet",
+                                           "--set", "image.background=0.5"});
+            ASSERT_GT(pid, 0);
+            const std::string tmp = ".out.tmp" + std::to_string(pid) + ".png";
+            EXPECT_FALSE(wait_for_paused_file(pid, w.dir.path(), tmp, named, 64).empty()) << "no paused write";
+            // Without a name, nothing of the write shows in the directory.
+            if (!named) {
+                EXPECT_EQ(listing(w.dir.path()), files);
+            }
+            ::kill(pid, sig);
+            int status = 0;
+            ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+            EXPECT_TRUE(WIFSIGNALED(status)) << "status " << status;
+            if (WIFSIGNALED(status)) {
+                EXPECT_EQ(WTERMSIG(status), sig);
+            }
+            EXPECT_EQ(listing(w.dir.path()), files);
+            EXPECT_TRUE(read_bytes(out) == before);
         }
-        EXPECT_EQ(listing(w.dir.path()), files) << "signal " << sig;
-        EXPECT_TRUE(read_bytes(out) == before) << "signal " << sig;
     }
 }
 
-// A temporary file that a killed glanz left (SIGKILL cannot be caught) is
-// removed by the next write beside it.
-TEST(Cli, StaleTemporaryFileOfAKilledRunIsRemoved) {
-    const Workspace w;
-    const fs::path out = w.dir / "out.png";
-    const ScopedEnv pause("GLANZ_WRITE_PAUSE_AFTER_BYTES", 64);
-    const pid_t pid = spawn_glanz({"render", w.scene.string(), "-o", out.string(), "--quiet"});
-    ASSERT_GT(pid, 0);
-    const fs::path tmp = w.dir / (".out.tmp" + std::to_string(pid) + ".png");
-    std::error_code ec;
-    for (int k = 0; k < 1000 && !(fs::exists(tmp, ec) && fs::file_size(tmp, ec) == 64); ++k) ::usleep(5000);
-    ::kill(pid, SIGKILL);
-    int status = 0;
-    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-    ASSERT_TRUE(fs::exists(tmp)) << "SIGKILL leaves the temporary file";
-    ::unsetenv("GLANZ_WRITE_PAUSE_AFTER_BYTES");
-    ASSERT_EQ(run_glanz("render " + quoted(w.scene) + " -o " + quoted(out) + " --quiet").exit_code, 0);
-    EXPECT_EQ(listing(w.dir.path()), (std::set<std::string>{"scene.json", "out.png"}));
+// SIGKILL cannot be caught. A glanz killed during the write leaves no file
+// where the temporary file has no name; where it has one, the next write
+// beside it removes it.
+TEST(Cli, KilledRunLeavesNoTemporaryFile) {
+    for (const bool named : {false, true}) {
+        SCOPED_TRACE(named ? "named" : "unnamed");
+        const NamedTemporariesEnv way(named);
+        const Workspace w;
+        const fs::path out = w.dir / "out.png";
+        const ScopedEnv pause("GLANZ_WRITE_PAUSE_AFTER_BYTES", 64);
+        const pid_t pid = spawn_glanz({"render", w.scene.string(), "-o", out.string(), "--quiet"});
+        ASSERT_GT(pid, 0);
+        const std::string tmp = ".out.tmp" + std::to_string(pid) + ".png";
+        EXPECT_FALSE(wait_for_paused_file(pid, w.dir.path(), tmp, named, 64).empty()) << "no paused write";
+        ::kill(pid, SIGKILL);
+        int status = 0;
+        ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+        if (named) {
+            ASSERT_TRUE(fs::exists(w.dir / tmp)) << "SIGKILL leaves the named temporary file";
+        } else {
+            EXPECT_EQ(listing(w.dir.path()), (std::set<std::string>{"scene.json"}));
+        }
+        ::unsetenv("GLANZ_WRITE_PAUSE_AFTER_BYTES");
+        ASSERT_EQ(run_glanz("render " + quoted(w.scene) + " -o " + quoted(out) + " --quiet").exit_code, 0);
+        EXPECT_EQ(listing(w.dir.path()), (std::set<std::string>{"scene.json", "out.png"}));
+    }
 }
 
 // The scene's tonemap reaches the 8-bit writers: a background of (4, 2, 1),

@@ -138,6 +138,9 @@ TempNaming naming_for(const fs::path& target) {
     return n;
 }
 
+// The directory a file is in.
+fs::path directory_of(const fs::path& file) { return file.parent_path().empty() ? fs::path(".") : file.parent_path(); }
+
 bool process_running(long pid) {
     if (pid <= 0 || pid > INT_MAX) return false;
     return ::kill(pid_t(pid), 0) == 0 || errno == EPERM;
@@ -194,7 +197,7 @@ fs::path resolve_output_target(const fs::path& path) {
         struct stat st {};
         if (::lstat(p.c_str(), &st) != 0) {
             if (errno != ENOENT) fail(path, reason(errno));
-            const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+            const fs::path dir = directory_of(p);
             std::error_code ec;
             if (!fs::is_directory(dir, ec)) fail(path, "directory " + dir.string() + " does not exist");
             return p;
@@ -217,9 +220,8 @@ fs::path temporary_path_for(const fs::path& target) {
 
 void remove_stale_temporaries(const fs::path& target) {
     const TempNaming n = naming_for(target);
-    const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
     std::error_code ec;
-    fs::directory_iterator it(dir, ec), end;
+    fs::directory_iterator it(directory_of(target), ec), end;
     const std::time_t day_ago = std::time(nullptr) - 24 * 3600;
     for (; !ec && it != end; it.increment(ec)) {
         const std::string name = it->path().filename().string();
@@ -238,23 +240,106 @@ void remove_stale_temporaries(const fs::path& target) {
     }
 }
 
+namespace {
+
+// The bytes in the open file `fd`, each write(2) and the fsync checked; a
+// replaced file's permissions first.
+void write_and_sync(int fd, const fs::path& target, std::span<const unsigned char> bytes, const fs::path& shown) {
+    struct stat st {};
+    if (::stat(target.c_str(), &st) == 0) (void)::fchmod(fd, st.st_mode & 07777);
+    write_all(fd, bytes, shown);
+    if (::fsync(fd) != 0 && errno != EINVAL) fail(shown, reason(errno));
+}
+
+// The finished temporary file `tmp` renamed onto `target`, or removed.
+void rename_into_place(const fs::path& tmp, const fs::path& target, const fs::path& shown) {
+    if (::rename(tmp.c_str(), target.c_str()) != 0) {
+        const int err = errno;
+        ::unlink(tmp.c_str());
+        fail(shown, "cannot rename the finished file into place: " + reason(err));
+    }
+}
+
+// A new name reaches the disk with its directory (best effort: the file is
+// in place whatever this says).
+void sync_directory(const fs::path& target) {
+    const int dfd = ::open(directory_of(target).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd >= 0) {
+        (void)::fsync(dfd);
+        ::close(dfd);
+    }
+}
+
+// The write as a file without a name (O_TMPFILE) until it is whole: a
+// process that dies in it, even by SIGKILL, leaves nothing, and no earlier
+// process's leftovers need to be looked for, which would cost a pass over
+// the directory at every write. The file is then linked to the target's
+// name where there is none yet, else to the temporary name and renamed
+// over it. False where the filesystem or a missing /proc cannot do this,
+// or its first step fails (the named way then reports that failure in its
+// own words).
+bool write_unnamed(const fs::path& target, std::span<const unsigned char> bytes, const fs::path& shown) {
+    if (named_temporary_files()) return false;
+    const int fd = ::open(directory_of(target).c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0666);
+    if (fd < 0) return false;
+    try {
+        write_and_sync(fd, target, bytes, shown);
+    } catch (...) {
+        ::close(fd);
+        throw;
+    }
+    char self[32];
+    std::snprintf(self, sizeof self, "/proc/self/fd/%d", fd);
+    if (::linkat(AT_FDCWD, self, AT_FDCWD, target.c_str(), AT_SYMLINK_FOLLOW) == 0) {
+        if (::close(fd) != 0) {
+            const int err = errno;
+            ::unlink(target.c_str());  // the name is this write's: there was no file
+            fail(shown, reason(err));
+        }
+        sync_directory(target);
+        return true;
+    }
+    if (errno != EEXIST) {
+        ::close(fd);
+        return false;
+    }
+    const fs::path tmp = temporary_path_for(target);
+    const RegisteredTemp registered(tmp, shown);
+    ::unlink(tmp.c_str());  // a leftover of an earlier process with this PID
+    if (::linkat(AT_FDCWD, self, AT_FDCWD, tmp.c_str(), AT_SYMLINK_FOLLOW) != 0) {
+        ::close(fd);
+        return false;
+    }
+    if (::close(fd) != 0) {
+        const int err = errno;
+        ::unlink(tmp.c_str());
+        fail(shown, reason(err));
+    }
+    rename_into_place(tmp, target, shown);
+    sync_directory(target);
+    return true;
+}
+
+}  // namespace
+
+bool& named_temporary_files() {
+    static bool named = from_env("GLANZ_NAMED_TEMPORARY_FILES").value_or(0) != 0;
+    return named;
+}
+
 void write_file_atomically(const fs::path& path, std::span<const unsigned char> bytes) {
     const fs::path target = resolve_output_target(path);
+    if (write_unnamed(target, bytes, path)) return;
     remove_stale_temporaries(target);
     const fs::path tmp = temporary_path_for(target);
     const RegisteredTemp registered(tmp, path);
     ::unlink(tmp.c_str());  // a leftover of an earlier process with this PID
     const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW, 0666);
     if (fd < 0) {
-        const fs::path dir = tmp.parent_path().empty() ? fs::path(".") : tmp.parent_path();
-        fail(path, "cannot create a file in " + dir.string() + ": " + reason(errno));
+        fail(path, "cannot create a file in " + directory_of(tmp).string() + ": " + reason(errno));
     }
     try {
-        // A replaced file keeps its permissions.
-        struct stat st {};
-        if (::stat(target.c_str(), &st) == 0) (void)::fchmod(fd, st.st_mode & 07777);
-        write_all(fd, bytes, path);
-        if (::fsync(fd) != 0 && errno != EINVAL) fail(path, reason(errno));
+        write_and_sync(fd, target, bytes, path);
     } catch (...) {
         ::close(fd);
         ::unlink(tmp.c_str());
@@ -265,19 +350,8 @@ void write_file_atomically(const fs::path& path, std::span<const unsigned char> 
         ::unlink(tmp.c_str());
         fail(path, reason(err));
     }
-    if (::rename(tmp.c_str(), target.c_str()) != 0) {
-        const int err = errno;
-        ::unlink(tmp.c_str());
-        fail(path, "cannot rename the finished file into place: " + reason(err));
-    }
-    // The rename itself reaches the disk with the directory (best effort:
-    // the file is in place whatever this says).
-    const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-    const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (dfd >= 0) {
-        (void)::fsync(dfd);
-        ::close(dfd);
-    }
+    rename_into_place(tmp, target, path);
+    sync_directory(target);
 }
 
 void write_standard_output(std::span<const unsigned char> bytes) {

@@ -1,7 +1,7 @@
 #pragma once
-// Files are written under a temporary name beside their target and renamed
-// into place when complete, so a failure never leaves a half-written file or
-// destroys an earlier one. glanz writes the bytes itself (write(2), fsync,
+// Files are written beside their target, without a name (O_TMPFILE) or
+// under a temporary one, and put in place when complete, so a failure never
+// leaves a half-written file or destroys an earlier one. glanz writes the bytes itself (write(2), fsync,
 // close, each checked), because the image libraries drop some write errors.
 #include <cstddef>
 #include <cstdint>
@@ -30,10 +30,15 @@ void remove_stale_temporaries(const std::filesystem::path& target);
 
 // Writes `bytes` to `path` (through symbolic links) by way of a temporary
 // file: every write(2), the fsync and the close are checked, then the file
-// is renamed into place. Any failure removes the temporary file and throws
-// InputError "PATH: reason" (a full disk or an unwritable place is the
-// environment's, like a bad path); the earlier file stays as it was. The
-// temporary file is removed on SIGINT, SIGTERM and SIGHUP too.
+// is put in place. The file has no name while it is written where the
+// filesystem can do that (O_TMPFILE: ext4, XFS, Btrfs, tmpfs); it is then
+// linked to the target's name, or, where a file is to be replaced, to the
+// temporary name and renamed over it. Elsewhere it is written under the
+// temporary name, after remove_stale_temporaries. Any failure removes the
+// temporary file and throws InputError "PATH: reason" (a full disk or an
+// unwritable place is the environment's, like a bad path); the earlier file
+// stays as it was. A temporary name is removed on SIGINT, SIGTERM and SIGHUP
+// too.
 void write_file_atomically(const std::filesystem::path& path, std::span<const unsigned char> bytes);
 
 // Writes `bytes` to standard output with write(2), checked; the name in an
@@ -49,5 +54,8 @@ std::optional<std::uint64_t>& write_fault_after_bytes();
 // file, so that a test can send a signal at a known moment
 // (GLANZ_WRITE_PAUSE_AFTER_BYTES).
 std::optional<std::uint64_t>& write_pause_after_bytes();
+// Every write under a temporary name, as on a filesystem without O_TMPFILE
+// (GLANZ_NAMED_TEMPORARY_FILES=1).
+bool& named_temporary_files();
 
 }  // namespace glanz
