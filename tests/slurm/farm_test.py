@@ -209,6 +209,23 @@ def test_usage(glanz, work):
           "--set", 'output.aovs=["depth"]'],
          'u.png: the "depth" AOV (output.aovs) has no form in an 8- or 16-bit image'),
     ]
+    # Where glanz cannot run (here a stand-in that fails), the farm reads the
+    # size from the scene itself, and says so when it cannot.
+    broken = work / "broken-glanz"
+    broken.write_text("#!/bin/sh\nexit 1\n")
+    broken.chmod(0o755)
+    (work / "scene.glb").write_bytes(b"glTF\x02\x00\x00\x00\xff\xfe")
+    (work / "scene.json").write_text('{"image": {"width": 16, "height": 8}}')
+    cases += [
+        (["render", work / "scene.glb", "-o", work / "u.exr", "--tiles", 2, "--glanz", broken],
+         "scene.glb: cannot find the image size: glanz info did not run here (exit status 1)"),
+        (["render", work / "scene.json", "-o", work / "u.exr", "--tiles", 2, "--glanz", broken,
+          "--", "--set", "image.width=wide"],
+         "cannot read the scene and its --set values itself (invalid literal for int()"),
+        # The size it read: 16 x 8 has no 17 tiles.
+        (["render", work / "scene.json", "-o", work / "u.exr", "--tiles", 17, "--glanz", broken],
+         "does not fit a 16x8 image"),
+    ]
     for args, message in cases:
         out = subprocess.run([sys.executable, str(FARM), *map(str, args)], capture_output=True,
                              text=True, cwd=work)
