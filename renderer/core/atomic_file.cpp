@@ -251,15 +251,6 @@ void write_and_sync(int fd, const fs::path& target, std::span<const unsigned cha
     if (::fsync(fd) != 0 && errno != EINVAL) fail(shown, reason(errno));
 }
 
-// The finished temporary file `tmp` renamed onto `target`, or removed.
-void rename_into_place(const fs::path& tmp, const fs::path& target, const fs::path& shown) {
-    if (::rename(tmp.c_str(), target.c_str()) != 0) {
-        const int err = errno;
-        ::unlink(tmp.c_str());
-        fail(shown, "cannot rename the finished file into place: " + reason(err));
-    }
-}
-
 // A new name reaches the disk with its directory (best effort: the file is
 // in place whatever this says).
 void sync_directory(const fs::path& target) {
@@ -268,6 +259,22 @@ void sync_directory(const fs::path& target) {
         (void)::fsync(dfd);
         ::close(dfd);
     }
+}
+
+// The finished temporary file `tmp`, open as `fd`, closed and renamed onto
+// `target`, or removed.
+void close_and_rename(int fd, const fs::path& tmp, const fs::path& target, const fs::path& shown) {
+    if (::close(fd) != 0) {
+        const int err = errno;
+        ::unlink(tmp.c_str());
+        fail(shown, reason(err));
+    }
+    if (::rename(tmp.c_str(), target.c_str()) != 0) {
+        const int err = errno;
+        ::unlink(tmp.c_str());
+        fail(shown, "cannot rename the finished file into place: " + reason(err));
+    }
+    sync_directory(target);
 }
 
 // The write as a file without a name (O_TMPFILE) until it is whole: a
@@ -310,13 +317,7 @@ bool write_unnamed(const fs::path& target, std::span<const unsigned char> bytes,
         ::close(fd);
         return false;
     }
-    if (::close(fd) != 0) {
-        const int err = errno;
-        ::unlink(tmp.c_str());
-        fail(shown, reason(err));
-    }
-    rename_into_place(tmp, target, shown);
-    sync_directory(target);
+    close_and_rename(fd, tmp, target, shown);
     return true;
 }
 
@@ -345,13 +346,7 @@ void write_file_atomically(const fs::path& path, std::span<const unsigned char> 
         ::unlink(tmp.c_str());
         throw;
     }
-    if (::close(fd) != 0) {
-        const int err = errno;
-        ::unlink(tmp.c_str());
-        fail(path, reason(err));
-    }
-    rename_into_place(tmp, target, path);
-    sync_directory(target);
+    close_and_rename(fd, tmp, target, path);
 }
 
 void write_standard_output(std::span<const unsigned char> bytes) {
