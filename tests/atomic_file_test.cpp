@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <climits>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -244,37 +245,94 @@ TEST(AtomicFile, LongestNamesWork) {
     // Short names keep the readable form.
     EXPECT_EQ(temporary_path_for(dir / "out.png").filename().string(), ".out.tmp" + std::to_string(::getpid()) + ".png");
     EXPECT_EQ(listing(dir.path()), std::set<std::string>{});
+    // A file of the longest names replaced, by way of its cut temporary
+    // name, either way.
+    for (const bool named : {false, true}) {
+        SCOPED_TRACE(named ? "named" : "unnamed");
+        const NamedTemporaries way(named);
+        write_file_atomically(dir / a, bytes_of("first"));
+        write_file_atomically(dir / a, bytes_of("second"));
+        EXPECT_EQ(read_bytes(dir / a), "second");
+        EXPECT_EQ(listing(dir.path()), std::set<std::string>{a});
+        fs::remove(dir / a);
+    }
 }
 
-// Where files are written under a temporary name (a filesystem without
-// O_TMPFILE), temporary files of this naming beside the target are removed
-// when their PID is not running or they are older than a day; fresh ones of
-// running processes (PID 1, the parent), another target's and other files
-// stay.
-TEST(AtomicFile, RemovesStaleTemporaryFiles) {
-    const NamedTemporaries way(true);
+// The number of files this process has open.
+int open_files() {
+    int n = 0;
+    for (const auto& e : fs::directory_iterator("/proc/self/fd")) n += !e.path().empty();
+    return n;
+}
+
+// A target whose path fits PATH_MAX but whose temporary name does not: a
+// new file is written (the unnamed way links it to its name directly); a
+// replacement is an error naming the path, either way, the earlier file
+// stays, and no file is left open (the unnamed file is written by then).
+TEST(AtomicFile, ATemporaryNamePastPathMaxIsAnErrorAndLeavesNoOpenFile) {
     const TempDir dir;
-    const std::string dead = std::to_string(dead_pid());
-    const std::string long_name = std::string(246, 'l') + ".png";
-    const std::string long_tmp = temporary_path_for(dir / long_name).filename().string();
-    const std::string mine = std::to_string(::getpid()), parent = std::to_string(::getppid());
-    const std::string long_dead = long_tmp.substr(0, long_tmp.size() - mine.size() - 4) + dead + ".png";
-    for (const std::string& name : std::vector<std::string>{".out.tmp" + dead + ".png", ".out.tmp1.png", ".out.tmp1x.png",
-                                    ".out.tmp" + dead + ".exr", ".other.tmp" + dead + ".png", "out.tmp" + dead + ".png",
-                                    ".out.tmp" + parent + ".png", long_dead})
-        write_text(dir / name, "stale");
-    write_text(dir / ".old.tmp1.png", "stale");  // PID 1 runs, but the file is two days old
-    set_age(dir / ".old.tmp1.png", 2 * 24 * 3600);
-    write_text(dir / ".young.tmp1.png", "kept");  // an hour old and PID 1 runs
-    set_age(dir / ".young.tmp1.png", 3600);
-    write_file_atomically(dir / "out.png", bytes_of("a"));
-    write_file_atomically(dir / "old.png", bytes_of("b"));
-    write_file_atomically(dir / "young.png", bytes_of("c"));
-    write_file_atomically(dir / long_name, bytes_of("d"));
-    EXPECT_EQ(listing(dir.path()),
-              (std::set<std::string>{"out.png", "old.png", "young.png", long_name, ".out.tmp1.png", ".out.tmp1x.png",
-                                     ".out.tmp" + dead + ".exr", ".other.tmp" + dead + ".png", "out.tmp" + dead + ".png",
-                                     ".out.tmp" + parent + ".png", ".young.tmp1.png"}));
+    fs::path deep = dir.path();
+    while (deep.native().size() < PATH_MAX - 300) {
+        deep /= std::string(200, 'd');
+        fs::create_directory(deep);
+    }
+    const fs::path target = deep / (std::string(PATH_MAX - 12 - deep.native().size(), 'n') + ".png");
+    ASSERT_LT(target.native().size(), std::size_t(PATH_MAX));
+    ASSERT_GE(temporary_path_for(target).native().size(), std::size_t(PATH_MAX));
+    for (const bool named : {false, true}) {
+        SCOPED_TRACE(named ? "named" : "unnamed");
+        const NamedTemporaries way(named);
+        fs::remove(target);
+        if (!named) {
+            write_file_atomically(target, bytes_of("new"));
+            EXPECT_EQ(read_bytes(target), "new");
+        } else {
+            write_text(target, "new");
+        }
+        const int before = open_files();
+        for (int k = 0; k < 3; ++k)
+            EXPECT_EQ(write_error(target, std::string(1 << 16, 'x')), target.string() + ": the path is too long");
+        EXPECT_EQ(open_files(), before);
+        EXPECT_EQ(read_bytes(target), "new");
+        EXPECT_EQ(listing(deep), std::set<std::string>{target.filename().string()});
+    }
+}
+
+// Temporary files of this naming beside a target are removed by a write
+// that replaces it (and by every named write: a filesystem without
+// O_TMPFILE) when their PID is not running or they are older than a day;
+// fresh ones of running processes (PID 1, the parent), another target's and
+// other files stay.
+TEST(AtomicFile, RemovesStaleTemporaryFiles) {
+    for (const bool named : {false, true}) {
+        SCOPED_TRACE(named ? "named" : "unnamed");
+        const NamedTemporaries way(named);
+        const TempDir dir;
+        const std::string dead = std::to_string(dead_pid());
+        const std::string long_name = std::string(246, 'l') + ".png";
+        const std::string long_tmp = temporary_path_for(dir / long_name).filename().string();
+        const std::string mine = std::to_string(::getpid()), parent = std::to_string(::getppid());
+        const std::string long_dead = long_tmp.substr(0, long_tmp.size() - mine.size() - 4) + dead + ".png";
+        for (const std::string& target : std::vector<std::string>{"out.png", "old.png", "young.png", long_name})
+            write_text(dir / target, "earlier");
+        for (const std::string& name : std::vector<std::string>{".out.tmp" + dead + ".png", ".out.tmp1.png", ".out.tmp1x.png",
+                                        ".out.tmp" + dead + ".exr", ".other.tmp" + dead + ".png", "out.tmp" + dead + ".png",
+                                        ".out.tmp" + parent + ".png", long_dead})
+            write_text(dir / name, "stale");
+        write_text(dir / ".old.tmp1.png", "stale");  // PID 1 runs, but the file is two days old
+        set_age(dir / ".old.tmp1.png", 2 * 24 * 3600);
+        write_text(dir / ".young.tmp1.png", "kept");  // an hour old and PID 1 runs
+        set_age(dir / ".young.tmp1.png", 3600);
+        write_file_atomically(dir / "out.png", bytes_of("a"));
+        write_file_atomically(dir / "old.png", bytes_of("b"));
+        write_file_atomically(dir / "young.png", bytes_of("c"));
+        write_file_atomically(dir / long_name, bytes_of("d"));
+        EXPECT_EQ(read_bytes(dir / "out.png"), "a");
+        EXPECT_EQ(listing(dir.path()),
+                  (std::set<std::string>{"out.png", "old.png", "young.png", long_name, ".out.tmp1.png", ".out.tmp1x.png",
+                                         ".out.tmp" + dead + ".exr", ".other.tmp" + dead + ".png", "out.tmp" + dead + ".png",
+                                         ".out.tmp" + parent + ".png", ".young.tmp1.png"}));
+    }
 }
 
 // A replaced file keeps its permission bits, and a new one has those of

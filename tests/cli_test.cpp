@@ -92,12 +92,24 @@ struct WriteFaultEnv : ScopedEnv {
     explicit WriteFaultEnv(std::size_t bytes) : ScopedEnv("GLANZ_WRITE_FAULT_AFTER_BYTES", bytes) {}
 };
 
+// GLANZ_NAMED_TEMPORARY_FILES=1 for one scope, or not set.
+struct NamedTemporariesEnv {
+    explicit NamedTemporariesEnv(bool named) {
+        if (named) ::setenv("GLANZ_NAMED_TEMPORARY_FILES", "1", 1);
+    }
+    ~NamedTemporariesEnv() { ::unsetenv("GLANZ_NAMED_TEMPORARY_FILES"); }
+    NamedTemporariesEnv(const NamedTemporariesEnv&) = delete;
+    NamedTemporariesEnv& operator=(const NamedTemporariesEnv&) = delete;
+};
+
 // A file that cannot be written whole (a full disk) is the environment's
 // fault, like an unwritable place: exit 2 with "glanz: error: OUT: no space
 // left on device", whatever byte the write stops at (here the first and
 // three quarters in; output_test.cpp cuts at every byte in-process). The earlier image keeps its bytes and no
-// temporary file is left.
-void expect_write_faults_fail_cleanly(const std::string& ext) {
+// temporary file is left. Either way of writing: without a name, or under a
+// temporary one.
+void expect_write_faults_fail_cleanly(const std::string& ext, bool named) {
+    const NamedTemporariesEnv way(named);
     const Workspace w;
     const fs::path out = w.dir / ("out" + ext);
     const std::string render = "render " + quoted(w.scene) + " -o " + quoted(out) + " --quiet";
@@ -117,6 +129,13 @@ void expect_write_faults_fail_cleanly(const std::string& ext) {
     ASSERT_EQ(run_glanz(changed).exit_code, 0);
     EXPECT_NE(read_bytes(out), before);
     EXPECT_EQ(listing(w.dir.path()), files);
+}
+
+void expect_write_faults_fail_cleanly(const std::string& ext) {
+    for (const bool named : {false, true}) {
+        SCOPED_TRACE(named ? "named" : "unnamed");
+        expect_write_faults_fail_cleanly(ext, named);
+    }
 }
 
 // Runs build/glanz with `args` and standard output on /dev/full (a full
@@ -304,16 +323,6 @@ fs::path wait_for_paused_file(pid_t pid, const fs::path& dir, const fs::path& na
     }
     return {};
 }
-
-// GLANZ_NAMED_TEMPORARY_FILES=1 for one scope, or not set.
-struct NamedTemporariesEnv {
-    explicit NamedTemporariesEnv(bool named) {
-        if (named) ::setenv("GLANZ_NAMED_TEMPORARY_FILES", "1", 1);
-    }
-    ~NamedTemporariesEnv() { ::unsetenv("GLANZ_NAMED_TEMPORARY_FILES"); }
-    NamedTemporariesEnv(const NamedTemporariesEnv&) = delete;
-    NamedTemporariesEnv& operator=(const NamedTemporariesEnv&) = delete;
-};
 
 // SIGINT, SIGTERM or SIGHUP while the image is being written (the write
 // stopped after 64 bytes by GLANZ_WRITE_PAUSE_AFTER_BYTES) ends glanz by

@@ -242,12 +242,34 @@ void remove_stale_temporaries(const fs::path& target) {
 
 namespace {
 
-// The bytes in the open file `fd`, each write(2) and the fsync checked; a
-// replaced file's permissions first.
+// An open file, closed when it goes out of scope unless close() closed it.
+class OpenFile {
+public:
+    explicit OpenFile(int fd) : fd_(fd) {}
+    ~OpenFile() {
+        if (fd_ >= 0) ::close(fd_);
+    }
+    OpenFile(const OpenFile&) = delete;
+    OpenFile& operator=(const OpenFile&) = delete;
+    int fd() const { return fd_; }
+    // close(2): 0, or its errno.
+    int close() {
+        const int r = ::close(fd_);
+        fd_ = -1;
+        return r == 0 ? 0 : errno;
+    }
+
+private:
+    int fd_;
+};
+
+// The bytes in the open file `fd`, each write(2) and the fsync checked. A
+// replaced file's permissions are set after the bytes: a write by another
+// user than root clears the set-user-ID and set-group-ID bits.
 void write_and_sync(int fd, const fs::path& target, std::span<const unsigned char> bytes, const fs::path& shown) {
+    write_all(fd, bytes, shown);
     struct stat st {};
     if (::stat(target.c_str(), &st) == 0) (void)::fchmod(fd, st.st_mode & 07777);
-    write_all(fd, bytes, shown);
     if (::fsync(fd) != 0 && errno != EINVAL) fail(shown, reason(errno));
 }
 
@@ -261,11 +283,10 @@ void sync_directory(const fs::path& target) {
     }
 }
 
-// The finished temporary file `tmp`, open as `fd`, closed and renamed onto
-// `target`, or removed.
-void close_and_rename(int fd, const fs::path& tmp, const fs::path& target, const fs::path& shown) {
-    if (::close(fd) != 0) {
-        const int err = errno;
+// The finished temporary file `tmp` closed and renamed onto `target`, or
+// removed.
+void close_and_rename(OpenFile& file, const fs::path& tmp, const fs::path& target, const fs::path& shown) {
+    if (const int err = file.close()) {
         ::unlink(tmp.c_str());
         fail(shown, reason(err));
     }
@@ -277,47 +298,56 @@ void close_and_rename(int fd, const fs::path& tmp, const fs::path& target, const
     sync_directory(target);
 }
 
+// Whether linkat's error says that this system cannot give a file without
+// a name a name (no /proc, a restriction on links), where the named way
+// may still work, rather than that this link failed (a full disk, a quota).
+bool cannot_link_here(int err) {
+    return err == ENOENT || err == EPERM || err == EACCES || err == EXDEV || err == EOPNOTSUPP || err == ENOSYS ||
+           err == EINVAL;
+}
+
 // The write as a file without a name (O_TMPFILE) until it is whole: a
-// process that dies in it, even by SIGKILL, leaves nothing, and no earlier
-// process's leftovers need to be looked for, which would cost a pass over
-// the directory at every write. The file is then linked to the target's
-// name where there is none yet, else to the temporary name and renamed
-// over it. False where the filesystem or a missing /proc cannot do this,
-// or its first step fails (the named way then reports that failure in its
-// own words).
+// process that dies in it, even by SIGKILL, leaves nothing. The file is
+// then linked to the target's name where there is none yet, else to the
+// temporary name and renamed over it. Only a replacement looks for the
+// leftovers of earlier writes (remove_stale_temporaries reads the whole
+// directory): a new file's write has nothing to look for. False where the
+// filesystem or the system cannot do this (the named way then writes the
+// file, and reports a failure to create it in its own words).
 bool write_unnamed(const fs::path& target, std::span<const unsigned char> bytes, const fs::path& shown) {
     if (named_temporary_files()) return false;
-    const int fd = ::open(directory_of(target).c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0666);
-    if (fd < 0) return false;
-    try {
-        write_and_sync(fd, target, bytes, shown);
-    } catch (...) {
-        ::close(fd);
-        throw;
-    }
+    OpenFile file(::open(directory_of(target).c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0666));
+    if (file.fd() < 0) return false;
+    write_and_sync(file.fd(), target, bytes, shown);
     char self[32];
-    std::snprintf(self, sizeof self, "/proc/self/fd/%d", fd);
+    std::snprintf(self, sizeof self, "/proc/self/fd/%d", file.fd());
     if (::linkat(AT_FDCWD, self, AT_FDCWD, target.c_str(), AT_SYMLINK_FOLLOW) == 0) {
-        if (::close(fd) != 0) {
-            const int err = errno;
-            ::unlink(target.c_str());  // the name is this write's: there was no file
+        struct stat mine {};
+        (void)::fstat(file.fd(), &mine);
+        if (const int err = file.close()) {
+            // The name is this write's, unless another writer has renamed its file onto it since.
+            struct stat now {};
+            if (::lstat(target.c_str(), &now) == 0 && now.st_dev == mine.st_dev && now.st_ino == mine.st_ino)
+                ::unlink(target.c_str());
             fail(shown, reason(err));
         }
         sync_directory(target);
         return true;
     }
-    if (errno != EEXIST) {
-        ::close(fd);
-        return false;
+    if (const int err = errno; err != EEXIST) {
+        if (cannot_link_here(err)) return false;
+        fail(shown, reason(err));
     }
+    remove_stale_temporaries(target);
     const fs::path tmp = temporary_path_for(target);
     const RegisteredTemp registered(tmp, shown);
     ::unlink(tmp.c_str());  // a leftover of an earlier process with this PID
     if (::linkat(AT_FDCWD, self, AT_FDCWD, tmp.c_str(), AT_SYMLINK_FOLLOW) != 0) {
-        ::close(fd);
-        return false;
+        const int err = errno;
+        if (cannot_link_here(err)) return false;
+        fail(shown, reason(err));
     }
-    close_and_rename(fd, tmp, target, shown);
+    close_and_rename(file, tmp, target, shown);
     return true;
 }
 
@@ -335,18 +365,15 @@ void write_file_atomically(const fs::path& path, std::span<const unsigned char> 
     const fs::path tmp = temporary_path_for(target);
     const RegisteredTemp registered(tmp, path);
     ::unlink(tmp.c_str());  // a leftover of an earlier process with this PID
-    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW, 0666);
-    if (fd < 0) {
-        fail(path, "cannot create a file in " + directory_of(tmp).string() + ": " + reason(errno));
-    }
+    OpenFile file(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW, 0666));
+    if (file.fd() < 0) fail(path, "cannot create a file in " + directory_of(tmp).string() + ": " + reason(errno));
     try {
-        write_and_sync(fd, target, bytes, path);
+        write_and_sync(file.fd(), target, bytes, path);
     } catch (...) {
-        ::close(fd);
         ::unlink(tmp.c_str());
         throw;
     }
-    close_and_rename(fd, tmp, target, path);
+    close_and_rename(file, tmp, target, path);
 }
 
 void write_standard_output(std::span<const unsigned char> bytes) {

@@ -33,8 +33,10 @@ void remove_stale_temporaries(const std::filesystem::path& target);
 // is put in place. The file has no name while it is written where the
 // filesystem can do that (O_TMPFILE: ext4, XFS, Btrfs, tmpfs); it is then
 // linked to the target's name, or, where a file is to be replaced, to the
-// temporary name and renamed over it. Elsewhere it is written under the
-// temporary name, after remove_stale_temporaries. Any failure removes the
+// temporary name and renamed over it. Elsewhere (or where the system cannot
+// link such a file: no /proc) it is written under the temporary name.
+// remove_stale_temporaries runs before every named write and before a
+// replacement on the unnamed way. Any failure removes the
 // temporary file and throws InputError "PATH: reason" (a full disk or an
 // unwritable place is the environment's, like a bad path); the earlier file
 // stays as it was. A temporary name is removed on SIGINT, SIGTERM and SIGHUP
