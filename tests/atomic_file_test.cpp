@@ -355,3 +355,41 @@ TEST(AtomicFile, KeepsThePermissionsOfTheFileItReplaces) {
         EXPECT_EQ(listing(dir.path()), (std::set<std::string>{"x.json", "new.json"}));
     }
 }
+
+// A file with the set-user-ID and set-group-ID bits keeps them when a user
+// other than root replaces it, either way: such a user's write(2) clears
+// them, so the permissions are set after the bytes. Run as root, the test
+// writes as the user `nobody` (65534) in a child process.
+TEST(AtomicFile, KeepsTheSetIdBitsOfAFileAnotherUserReplaces) {
+    if (::geteuid() != 0) GTEST_SKIP() << "needs root, to write as another user";
+    for (const bool named : {false, true}) {
+        SCOPED_TRACE(named ? "named" : "unnamed");
+        const TempDir dir;
+        const uid_t nobody = 65534;
+        ASSERT_EQ(::chown(dir.path().c_str(), nobody, nobody), 0);
+        const fs::path file = dir / "tool.bin";
+        write_text(file, "old");
+        ASSERT_EQ(::chown(file.c_str(), nobody, nobody), 0);
+        ASSERT_EQ(::chmod(file.c_str(), 06755), 0);
+        const pid_t child = ::fork();
+        ASSERT_GE(child, 0);
+        if (child == 0) {
+            named_temporary_files() = named;
+            if (::setgid(nobody) != 0 || ::setuid(nobody) != 0) ::_exit(3);
+            try {
+                write_file_atomically(file, bytes_of(std::string(1 << 12, 'n')));
+            } catch (...) {
+                ::_exit(4);
+            }
+            ::_exit(0);
+        }
+        int status = 0;
+        ASSERT_EQ(::waitpid(child, &status, 0), child);
+        ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the child's status " << status;
+        struct stat st {};
+        ASSERT_EQ(::stat(file.c_str(), &st), 0);
+        EXPECT_EQ(st.st_mode & 07777, 06755u);
+        EXPECT_EQ(st.st_uid, nobody);
+        EXPECT_EQ(read_bytes(file), std::string(1 << 12, 'n'));
+    }
+}
