@@ -376,6 +376,7 @@ TEST(AtomicFile, KeepsTheSetIdBitsOfAFileAnotherUserReplaces) {
         if (child == 0) {
             named_temporary_files() = named;
             if (::setgid(nobody) != 0 || ::setuid(nobody) != 0) ::_exit(3);
+            if (::access(dir.path().c_str(), W_OK | X_OK) != 0) ::_exit(5);  // a parent closed to other users
             try {
                 write_file_atomically(file, bytes_of(std::string(1 << 12, 'n')));
             } catch (...) {
@@ -385,6 +386,8 @@ TEST(AtomicFile, KeepsTheSetIdBitsOfAFileAnotherUserReplaces) {
         }
         int status = 0;
         ASSERT_EQ(::waitpid(child, &status, 0), child);
+        if (WIFEXITED(status) && WEXITSTATUS(status) == 5)
+            GTEST_SKIP() << dir.path() << ": a parent directory is closed to other users";
         ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the child's status " << status;
         struct stat st {};
         ASSERT_EQ(::stat(file.c_str(), &st), 0);
