@@ -50,10 +50,6 @@ std::uint32_t dimension1_reversed(std::uint32_t index) {
 
 }  // namespace
 
-float rng_uniform(std::uint32_t pixel, std::uint32_t sample, std::uint32_t dimension) {
-    return to_unit_float(hash_combine(hash_combine(hash_u32(pixel), sample), dimension));
-}
-
 std::uint32_t seed_key(std::uint64_t seed) {
     if (seed == 0) return 0;
     const std::uint32_t k = hash_combine(hash_u32(std::uint32_t(seed)), std::uint32_t(seed >> 32));

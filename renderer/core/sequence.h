@@ -37,7 +37,10 @@ inline std::uint32_t keyed(std::uint32_t value, std::uint32_t key) {
 }
 
 // Counter-based RNG: independent uniform numbers in [0, 1) for jitter.
-float rng_uniform(std::uint32_t pixel, std::uint32_t sample, std::uint32_t dimension);
+// Inline, as the hash: the area lights' jitter is drawn in loops over lanes.
+inline float rng_uniform(std::uint32_t pixel, std::uint32_t sample, std::uint32_t dimension) {
+    return to_unit_float(hash_combine(hash_combine(hash_u32(pixel), sample), dimension));
+}
 
 // The seed a pixel's sequence for one light is drawn with.
 std::uint32_t make_sequence_seed(std::uint32_t pixel, std::uint32_t light);

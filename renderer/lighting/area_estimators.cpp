@@ -9,7 +9,6 @@
 #include "lighting/visibility.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <type_traits>
 
@@ -154,16 +153,25 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
     const bool by_solid_angle = kind == AreaSampling::solid_angle || kind == AreaSampling::sobol;
     const int grid = int(std::ceil(std::sqrt(double(light.samples))));
     const int count = kind == AreaSampling::stratified ? grid * grid : light.samples;
-    // Sobol point i of every lane's scramble, made for all lanes at once by
-    // take_all before it takes sample i.
+    // Sample i of every lane at once, as loops over the lanes that the
+    // compiler vectorises (the hashes, the divisions by the grid): Sobol
+    // point i of each lane's scramble, or a uniform point, jittered within
+    // cell i of the grid when stratified.
     SobolScramble scramble[W] = {};
-    float sobol_x[W], sobol_y[W];
-    auto point = [&](int i, int lane) -> std::array<double, 2> {
-        if (kind == AreaSampling::sobol) return {sobol_x[lane], sobol_y[lane]};
-        const std::uint32_t seed = seeds[lane];
-        const double j1 = rng_uniform(seed, std::uint32_t(i), 0u), j2 = rng_uniform(seed, std::uint32_t(i), 1u);
-        if (kind != AreaSampling::stratified) return {j1, j2};
-        return {((i % grid) + j1) / grid, ((i / grid) + j2) / grid};
+    auto points = [&](int i, double (&u1)[W], double (&u2)[W]) {
+        if (kind == AreaSampling::sobol) {
+            float x[W], y[W];
+            sample_sobol_lanes(std::uint32_t(i), scramble, W, x, y);
+            for (int l = 0; l < W; ++l) u1[l] = x[l], u2[l] = y[l];
+            return;
+        }
+        for (int l = 0; l < W; ++l) {
+            u1[l] = rng_uniform(seeds[l], std::uint32_t(i), 0u);
+            u2[l] = rng_uniform(seeds[l], std::uint32_t(i), 1u);
+        }
+        if (kind != AreaSampling::stratified) return;
+        const double cx = i % grid, cy = i / grid;
+        for (int l = 0; l < W; ++l) u1[l] = (cx + u1[l]) / grid, u2[l] = (cy + u2[l]) / grid;
     };
 
     using Sampler = decltype(make_sampler(shape, dvec3(0.0), false));
@@ -255,23 +263,16 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
     auto take_all = [&](int from, int to, const bool* lanes) {
         if (std::none_of(lanes, lanes + W, [](bool on) { return on; })) return;  // every pilot agreed
         for (int k = from; k < to; ++k) {
-            if (kind == AreaSampling::sobol) sample_sobol_lanes(std::uint32_t(k), scramble, W, sobol_x, sobol_y);
+            double u1[W], u2[W];
+            points(k, u1, u2);
             if constexpr (std::is_same_v<Shape, QuadEmitter>) {
-                double u1[W], u2[W];
-                for (int i = 0; i < W; ++i) {
-                    const std::array<double, 2> u = lanes[i] ? point(k, i) : std::array<double, 2>{};
-                    u1[i] = u[0], u2[i] = u[1];
-                }
                 Direction d[W];
                 sample_lanes(quad_lanes, u1, u2, lanes, d);
                 for (int i = 0; i < W; ++i)
                     if (lanes[i]) take(i, d[i]);
             } else {
-                for (int i = 0; i < W; ++i) {
-                    if (!lanes[i]) continue;
-                    const std::array<double, 2> u = point(k, i);
-                    take(i, sample(sampler[i], u[0], u[1]));
-                }
+                for (int i = 0; i < W; ++i)
+                    if (lanes[i]) take(i, sample(sampler[i], u1[i], u2[i]));
             }
         }
     };
