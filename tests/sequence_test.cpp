@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <utility>
@@ -107,6 +108,44 @@ TEST(Sequence, SobolLanesAreTheScrambledSobolPointsToTheBit) {
                     ASSERT_EQ(one.x, px);
                     ASSERT_EQ(one.y, py);
                 }
+            }
+        }
+    }
+}
+
+TEST(Sequence, JitterLanesFillEachCellOfTheGridOnce) {
+    // Sample `index` of a grid × grid stratification lies in cell
+    // (index mod grid, (index div grid) mod grid), jittered there by the two
+    // uniform numbers of (seed, index); the first grid² indices cover every
+    // cell once. With grid 1 the point is the jitter itself, to the bit, at
+    // every index (the uniform strategy's points).
+    for (int n : {16, 5, 1}) {
+        std::vector<std::uint32_t> seeds(static_cast<std::size_t>(n));
+        std::vector<double> u1(static_cast<std::size_t>(n)), u2(static_cast<std::size_t>(n));
+        for (std::uint32_t seed = 0; seed < 20; ++seed) {
+            for (int i = 0; i < n; ++i) seeds[std::size_t(i)] = hash_combine(seed, std::uint32_t(i));
+            for (int grid : {1, 2, 3, 7, 64}) {
+                std::vector<int> hits(std::size_t(grid * grid), 0);
+                for (std::uint32_t index = 0; index < std::uint32_t(grid * grid + 5); ++index) {
+                    sample_jitter_lanes(index, grid, seeds.data(), n, u1.data(), u2.data());
+                    const int cx = int(index) % grid, cy = int(index) / grid % grid;
+                    for (int i = 0; i < n; ++i) {
+                        const double x = u1[std::size_t(i)], y = u2[std::size_t(i)];
+                        const float j1 = rng_uniform(seeds[std::size_t(i)], index, 0u);
+                        const float j2 = rng_uniform(seeds[std::size_t(i)], index, 1u);
+                        ASSERT_TRUE(x >= double(cx) / grid && x < double(cx + 1) / grid && y >= double(cy) / grid &&
+                                    y < double(cy + 1) / grid)
+                            << "grid " << grid << ", index " << index << ": (" << x << ", " << y << ")";
+                        EXPECT_NEAR(x * grid - cx, j1, 1e-12);
+                        EXPECT_NEAR(y * grid - cy, j2, 1e-12);
+                        if (grid == 1) {
+                            ASSERT_EQ(x, double(j1));
+                            ASSERT_EQ(y, double(j2));
+                        }
+                        if (i == 0 && index < std::uint32_t(grid * grid)) ++hits[std::size_t(std::min(int(y * grid), grid - 1) * grid + std::min(int(x * grid), grid - 1))];
+                    }
+                }
+                EXPECT_EQ(std::count(hits.begin(), hits.end(), 1), grid * grid) << "grid " << grid;
             }
         }
     }

@@ -93,6 +93,16 @@ void sample_sobol_lanes(std::uint32_t index, const SobolScramble* __restrict s, 
     }
 }
 
+void sample_jitter_lanes(std::uint32_t index, int grid, const std::uint32_t* __restrict seeds, int n,
+                         double* __restrict u1, double* __restrict u2) {
+    const std::uint32_t g = std::uint32_t(grid);
+    const double cx = double(index % g), cy = double(index / g % g), m = grid;
+    for (int i = 0; i < n; ++i) {
+        u1[i] = (cx + double(rng_uniform(seeds[i], index, 0u))) / m;
+        u2[i] = (cy + double(rng_uniform(seeds[i], index, 1u))) / m;
+    }
+}
+
 glm::vec2 sample_sobol(std::uint32_t index, std::uint32_t seed) {
     return sample_sobol(index, make_sobol_scramble(seed));
 }

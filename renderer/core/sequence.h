@@ -71,6 +71,15 @@ glm::vec2 sample_sobol(std::uint32_t index, const SobolScramble& s);
 // `index` of n seeds at once, as a loop the compiler turns into vector code.
 void sample_sobol_lanes(std::uint32_t index, const SobolScramble* s, int n, float* x, float* y);
 
+// Point `index` of n seeds at once, as (u1[i], u2[i]) for seeds[i]: the
+// jitter (rng_uniform(seed, index, 0), rng_uniform(seed, index, 1)) within
+// cell (index mod grid, (index div grid) mod grid) of a grid × grid
+// stratification of [0, 1)², each coordinate (cell + jitter) / grid: the
+// first grid² indices take every cell once. With grid 1 the jitter itself,
+// a uniform point, at every index. A loop the compiler turns into vector
+// code.
+void sample_jitter_lanes(std::uint32_t index, int grid, const std::uint32_t* seeds, int n, double* u1, double* u2);
+
 // Roberts' R2 (additive recurrence on the plastic number) with a
 // Cranley-Patterson shift from `seed`. Exact 32-bit fixed-point arithmetic, so
 // no drift for large indices.

@@ -153,25 +153,18 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
     const bool by_solid_angle = kind == AreaSampling::solid_angle || kind == AreaSampling::sobol;
     const int grid = int(std::ceil(std::sqrt(double(light.samples))));
     const int count = kind == AreaSampling::stratified ? grid * grid : light.samples;
-    // Sample i of every lane at once, as loops over the lanes that the
-    // compiler vectorises (the hashes, the divisions by the grid): Sobol
-    // point i of each lane's scramble, or a uniform point, jittered within
-    // cell i of the grid when stratified.
+    // Sample i of every lane at once (lane loops, vector code): Sobol point
+    // i of each lane's scramble, or a uniform point, jittered within cell i
+    // of the grid when stratified.
     SobolScramble scramble[W] = {};
     auto points = [&](int i, double (&u1)[W], double (&u2)[W]) {
         if (kind == AreaSampling::sobol) {
             float x[W], y[W];
             sample_sobol_lanes(std::uint32_t(i), scramble, W, x, y);
             for (int l = 0; l < W; ++l) u1[l] = x[l], u2[l] = y[l];
-            return;
+        } else {
+            sample_jitter_lanes(std::uint32_t(i), kind == AreaSampling::stratified ? grid : 1, seeds, W, u1, u2);
         }
-        for (int l = 0; l < W; ++l) {
-            u1[l] = rng_uniform(seeds[l], std::uint32_t(i), 0u);
-            u2[l] = rng_uniform(seeds[l], std::uint32_t(i), 1u);
-        }
-        if (kind != AreaSampling::stratified) return;
-        const double cx = i % grid, cy = i / grid;
-        for (int l = 0; l < W; ++l) u1[l] = (cx + u1[l]) / grid, u2[l] = (cy + u2[l]) / grid;
     };
 
     using Sampler = decltype(make_sampler(shape, dvec3(0.0), false));
