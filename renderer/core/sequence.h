@@ -37,7 +37,8 @@ inline std::uint32_t keyed(std::uint32_t value, std::uint32_t key) {
 }
 
 // Counter-based RNG: independent uniform numbers in [0, 1) for jitter.
-// Inline, as the hash: the area lights' jitter is drawn in loops over lanes.
+// Inline, as the hash: it is drawn in loops over lanes (sample_jitter_lanes)
+// and per pixel sample (the camera's jitter).
 inline float rng_uniform(std::uint32_t pixel, std::uint32_t sample, std::uint32_t dimension) {
     return to_unit_float(hash_combine(hash_combine(hash_u32(pixel), sample), dimension));
 }
