@@ -298,6 +298,19 @@ void close_and_rename(OpenFile& file, const fs::path& tmp, const fs::path& targe
     sync_directory(target);
 }
 
+// The temporary name of a replacement of `target`, free and registered for
+// the signal handler while this lives: the leftovers of earlier writes
+// removed, and a file of this process's name (an earlier process with this
+// PID) unlinked.
+struct TemporaryName {
+    TemporaryName(const fs::path& target, const fs::path& shown)
+        : path((remove_stale_temporaries(target), temporary_path_for(target))), registered(path, shown) {
+        ::unlink(path.c_str());
+    }
+    const fs::path path;
+    const RegisteredTemp registered;
+};
+
 // Whether linkat's error says that this system cannot give a file without
 // a name a name (no /proc, a restriction on links), where the named way
 // may still work, rather than that this link failed (a full disk, a quota).
@@ -338,16 +351,13 @@ bool write_unnamed(const fs::path& target, std::span<const unsigned char> bytes,
         if (cannot_link_here(err)) return false;
         fail(shown, reason(err));
     }
-    remove_stale_temporaries(target);
-    const fs::path tmp = temporary_path_for(target);
-    const RegisteredTemp registered(tmp, shown);
-    ::unlink(tmp.c_str());  // a leftover of an earlier process with this PID
-    if (::linkat(AT_FDCWD, self, AT_FDCWD, tmp.c_str(), AT_SYMLINK_FOLLOW) != 0) {
+    const TemporaryName tmp(target, shown);
+    if (::linkat(AT_FDCWD, self, AT_FDCWD, tmp.path.c_str(), AT_SYMLINK_FOLLOW) != 0) {
         const int err = errno;
         if (cannot_link_here(err)) return false;
         fail(shown, reason(err));
     }
-    close_and_rename(file, tmp, target, shown);
+    close_and_rename(file, tmp.path, target, shown);
     return true;
 }
 
@@ -361,19 +371,16 @@ bool& named_temporary_files() {
 void write_file_atomically(const fs::path& path, std::span<const unsigned char> bytes) {
     const fs::path target = resolve_output_target(path);
     if (write_unnamed(target, bytes, path)) return;
-    remove_stale_temporaries(target);
-    const fs::path tmp = temporary_path_for(target);
-    const RegisteredTemp registered(tmp, path);
-    ::unlink(tmp.c_str());  // a leftover of an earlier process with this PID
-    OpenFile file(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW, 0666));
-    if (file.fd() < 0) fail(path, "cannot create a file in " + directory_of(tmp).string() + ": " + reason(errno));
+    const TemporaryName tmp(target, path);
+    OpenFile file(::open(tmp.path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW, 0666));
+    if (file.fd() < 0) fail(path, "cannot create a file in " + directory_of(tmp.path).string() + ": " + reason(errno));
     try {
         write_and_sync(file.fd(), target, bytes, path);
     } catch (...) {
-        ::unlink(tmp.c_str());
+        ::unlink(tmp.path.c_str());
         throw;
     }
-    close_and_rename(file, tmp, target, path);
+    close_and_rename(file, tmp.path, target, path);
 }
 
 void write_standard_output(std::span<const unsigned char> bytes) {
