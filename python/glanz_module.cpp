@@ -161,19 +161,24 @@ struct PendingError {
 PyResult render(const PyScene& source, std::optional<int> spp, int threads, std::optional<std::uint64_t> seed,
                 const py::object& progress, std::optional<double> target_error) {
     if (threads < 0 || threads > 4096) throw py::value_error("render: threads must be in [0, 4096]");
-    const PyScene* s = &source;
-    PyScene changed;
+    // The render's own scene and plan: the GIL is released while it runs,
+    // and another thread, or the progress callable, may set `source`.
+    std::shared_ptr<const glanz::Scene> held = source.scene;
+    std::shared_ptr<const glanz::Plan> plan = source.plan;
+    double load_seconds = source.load_seconds;
     if (spp || seed || target_error) {
-        changed = source;
+        PyScene changed = source;
         if (spp) changed.set("image.spp", py::int_(*spp));
         if (seed) changed.set("image.seed", py::int_(*seed));
         if (target_error) changed.set("image.target_error", py::float_(*target_error));
-        s = &changed;
+        held = changed.scene;
+        plan = changed.plan;
+        load_seconds = changed.load_seconds;
     }
     const bool bar_on = py::isinstance<py::bool_>(progress) && progress.cast<bool>();
     const bool call = !progress.is_none() && !py::isinstance<py::bool_>(progress);
     if (call && !PyCallable_Check(progress.ptr())) throw py::type_error("render: progress must be a bool or a callable");
-    const glanz::Scene& scene = *s->scene;
+    const glanz::Scene& scene = *held;
     // Progress as tiles of one image: a share f of the whole render (of every
     // round, with a target error) is f · total tiles, never going backwards;
     // the tests check that the last count is the total.
@@ -207,7 +212,7 @@ PyResult render(const PyScene& source, std::optional<int> spp, int threads, std:
         // (Ctrl-C) and the progress callable.
         std::thread worker([&] {
             try {
-                out.emplace(glanz::render_loaded(scene, *s->plan, threads, ro));
+                out.emplace(glanz::render_loaded(scene, *plan, threads, ro));
             } catch (...) {
                 failure = std::current_exception();
             }
@@ -243,12 +248,12 @@ PyResult render(const PyScene& source, std::optional<int> spp, int threads, std:
     if (failure) std::rethrow_exception(failure);
 
     glanz::Timings t = out->time;
-    t.load = s->load_seconds;
+    t.load = load_seconds;
     t.total = t.load + t.bvh + t.render;
     PyResult r;
     r.stats = to_python(glanz::stats_json(t, out->stats, scene, out->threads, out->error ? &*out->error : nullptr));
     r.film = std::make_shared<const glanz::Film>(std::move(out->film));
-    r.scene = s->scene;
+    r.scene = held;
     return r;
 }
 

@@ -1,4 +1,5 @@
 """The render call: threads, the GIL, Ctrl-C, progress, results, writers."""
+import gc
 import signal
 import threading
 import time
@@ -125,6 +126,37 @@ def test_progress_callable():
     with pytest.raises(Stop):
         glanz.render(long_scene(), progress=fail)
     glanz.render(s, progress=True)
+
+
+def test_a_scene_set_while_it_renders_does_not_change_that_render(tmp_path):
+    """The render holds its scene: a set from the progress callable (or another
+    thread) while the GIL is released changes the next render, not this one."""
+    s = glanz.Scene.load(OCCLUDER)
+    s.set("image.width", 200)
+    s.set("image.height", 150)
+    before = glanz.render(s.copy(), threads=1)
+    calls = [0]
+
+    def change(done, total):
+        calls[0] += 1
+        if calls[0] == 1:
+            s.set("objects", [])
+            s.set("image.width", 8)
+            s.set("image.height", 8)
+            gc.collect()
+            [bytearray(1 << 16) for _ in range(200)]  # reuse what was freed
+
+    for kw in ({}, {"seed": 0}):
+        calls[0] = 0
+        s = glanz.Scene.load(OCCLUDER)
+        s.set("image.width", 200)
+        s.set("image.height", 150)
+        r = glanz.render(s, threads=1, progress=change, **kw)
+        assert calls[0] >= 1 and r.stats["width"] == 200 and r.stats["height"] == 150
+        if not kw:
+            np.testing.assert_array_equal(r.image, before.image)
+        r.save(tmp_path / "during.png")  # with the scene it was rendered from
+        assert glanz.render(s).image.shape == (8, 8, 3)
 
 
 def test_stats_are_the_cli_stats(tmp_path):
