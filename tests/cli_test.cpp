@@ -785,6 +785,79 @@ TEST(Cli, StatsMayNotReplaceAFileTheSceneReads) {
     EXPECT_TRUE(fs::exists(w.dir / "stats.json"));
 }
 
+// No output of a command may replace a file it reads or another of its
+// outputs: -o and the AOV files beside an 8-bit image against the scene's
+// texture (also by another path to it), --stats against those AOV files, one
+// scene's --stats against another scene of the command, merge's -o against a
+// part, compare's --diff against a compared image. Each is an input error
+// naming both before anything is written, and every file keeps its bytes.
+TEST(Cli, OutputsMayNotReplaceAFileTheCommandReadsOrWrites) {
+    const Workspace w;
+    const fs::path tex = w.dir / "tex.png";
+    ASSERT_EQ(run_glanz("render " + quoted(w.scene) + " -o " + quoted(tex) + " --quiet --set image.width=8 --set image.height=8").exit_code, 0);
+    fs::create_symlink("tex.png", w.dir / "alias.png");
+    const fs::path textured = w.write("textured.json", R"({
+      "camera": {"eye": [0, 0, 3], "target": [0, 0, 0]}, "image": {"width": 16, "height": 12},
+      "materials": {"t": {"diffuse_texture": "tex.png"}},
+      "objects": [{"shape": "quad", "corner": [-1, -1, 0], "edge1": [2, 0, 0], "edge2": [0, 2, 0], "material": "t"}],
+      "lights": [{"type": "ambient", "intensity": 1}]
+    })");
+    const std::string texture = read_bytes(tex), scene = read_bytes(w.scene);
+    const std::string reads_tex = ": is the texture file " + tex.string() + " that the scene reads (" + textured.string() + ": material t)";
+    const std::string render = "render " + quoted(textured) + " --quiet ";
+    struct Case {
+        std::string args, message;
+    };
+    const fs::path out = w.dir / "out.png", normal = w.dir / "out.normal.png", albedo = w.dir / "out.albedo.png";
+    fs::copy_file(tex, normal);
+    const std::string side = read_bytes(normal);
+    for (const Case& c : {
+             Case{render + "-o " + quoted(tex), "-o " + tex.string() + reads_tex},
+             Case{render + "-o " + quoted(w.dir / "alias.png"), "-o " + (w.dir / "alias.png").string() + reads_tex},
+             Case{render + "-o " + quoted(out) + " --set 'materials.t.diffuse_texture=\"out.normal.png\"' --set 'output.aovs=[\"normal\"]'",
+                  "-o " + out.string() + ": the AOV file " + normal.string() + ": is the texture file " + normal.string()},
+             Case{render + "-o " + quoted(out) + " --set 'output.aovs=[\"albedo\"]' --stats " + quoted(albedo),
+                  "--stats " + albedo.string() + ": is the AOV file " + albedo.string() + " of -o " + out.string()},
+         }) {
+        const CliResult r = run_glanz(c.args);
+        EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.err;
+        expect_contains(r.err, c.message);
+    }
+    EXPECT_EQ(read_bytes(tex), texture);
+    EXPECT_EQ(read_bytes(normal), side);
+    EXPECT_FALSE(fs::exists(out) || fs::exists(albedo));
+
+    // Two scenes, a.json and aa.json: a's stats, a{stem}.json, would be aa.json.
+    fs::create_directory(w.dir / "two");
+    const fs::path a = w.dir / "two" / "a.json", aa = w.dir / "two" / "aa.json";
+    fs::copy_file(w.scene, a);
+    fs::copy_file(w.scene, aa);
+    const CliResult two = run_glanz("render " + quoted(a) + " " + quoted(aa) + " --quiet -o " +
+                                    quoted(w.dir / "two" / "{stem}.png") + " --stats " + quoted(w.dir / "two" / "a{stem}.json"));
+    EXPECT_EQ(two.exit_code, 2) << two.err;
+    expect_contains(two.err, "--stats " + aa.string() + ": is the scene file " + aa.string() + ", which this command renders too");
+    EXPECT_EQ(read_bytes(aa), scene);
+
+    // merge -o a part, compare --diff an image it reads.
+    const fs::path p1 = w.dir / "p1.exr", p2 = w.dir / "p2.exr";
+    ASSERT_EQ(run_glanz("render " + quoted(w.scene) + " --quiet -o " + quoted(p1) + " --region 0,0,20,30").exit_code, 0);
+    ASSERT_EQ(run_glanz("render " + quoted(w.scene) + " --quiet -o " + quoted(p2) + " --region 20,0,40,30").exit_code, 0);
+    const std::string part = read_bytes(p2);
+    const CliResult merge = run_glanz("merge " + quoted(p1) + " " + quoted(p2) + " -o " + quoted(p2));
+    EXPECT_EQ(merge.exit_code, 2) << merge.err;
+    expect_contains(merge.err, "-o " + p2.string() + ": is the part " + p2.string());
+    EXPECT_EQ(read_bytes(p2), part);
+    for (const fs::path& diff : {tex, w.dir / "alias.png"}) {
+        const CliResult compare = run_glanz("compare " + quoted(w.dir / "alias.png") + " " + quoted(tex) + " --diff " + quoted(diff));
+        EXPECT_EQ(compare.exit_code, 2) << compare.err;
+        expect_contains(compare.err, "--diff " + diff.string() + ": is ");
+    }
+    EXPECT_EQ(read_bytes(tex), texture);
+    // Other names are written.
+    EXPECT_EQ(run_glanz(render + "-o " + quoted(out) + " --set 'output.aovs=[\"albedo\"]' --stats " + quoted(w.dir / "s.json")).exit_code, 0);
+    EXPECT_TRUE(fs::exists(out) && fs::exists(albedo) && fs::exists(w.dir / "s.json"));
+}
+
 // Each command prints its own usage for --help and -h, to standard output
 // with status 0; the overview stays with `glanz --help`.
 TEST(Cli, EachCommandHasItsOwnHelp) {

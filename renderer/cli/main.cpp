@@ -530,11 +530,23 @@ int run_render_command(int argc, char** argv) {
         c.scene = scene;
         c.output = with_stem(r.config.output, scene);
         if (c.stats) c.stats = with_stem(*c.stats, scene);
+        // The outputs of the scenes against each other's; each run checks its
+        // own against the files it reads (glanz::run_render).
+        auto written = [](const glanz::RunConfig& run) {
+            std::vector<std::filesystem::path> w{run.output};
+            if (run.stats && *run.stats != "-") w.push_back(*run.stats);
+            return w;
+        };
         for (const glanz::RunConfig& earlier : runs)
-            if (earlier.output == c.output)
-                throw UsageError{"-o " + r.config.output.string() + ": " + earlier.scene.string() + " and " +
-                                     scene.string() + " would both write " + c.output.string(),
-                                 "render"};
+            for (const std::filesystem::path& mine : written(c))
+                for (const std::filesystem::path& theirs : written(earlier))
+                    if (glanz::same_file(mine, theirs))
+                        throw UsageError{earlier.scene.string() + " and " + scene.string() + " would both write " +
+                                             mine.string() + " (-o " + r.config.output.string() +
+                                             (r.config.stats ? ", --stats " + r.config.stats->string() : "") + ")",
+                                         "render"};
+        for (const std::filesystem::path& other : r.scenes)
+            if (!glanz::same_file(other, scene)) c.other_scenes.push_back(other);
         runs.push_back(std::move(c));
     }
     // Each scene renders even when an earlier one failed; the first failure is the status.

@@ -213,6 +213,14 @@ fs::path resolve_output_target(const fs::path& path) {
     fail(path, reason(ELOOP));
 }
 
+bool same_file(const fs::path& a, const fs::path& b) {
+    std::error_code ec;
+    if (fs::equivalent(a, b, ec)) return true;
+    std::error_code ea, eb;
+    const auto ca = fs::weakly_canonical(a, ea), cb = fs::weakly_canonical(b, eb);
+    return !ea && !eb && ca == cb;
+}
+
 fs::path temporary_path_for(const fs::path& target) {
     const TempNaming n = naming_for(target);
     return target.parent_path() / (n.prefix + std::to_string(::getpid()) + n.suffix);

@@ -18,6 +18,11 @@ namespace glanz {
 // missing directory.
 std::filesystem::path resolve_output_target(const std::filesystem::path& path);
 
+// Whether two paths name one file: the same inode when both exist, else the
+// same place once links are followed. An output is checked against the
+// files a command reads with it, so that no write replaces one of them.
+bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
+
 // ".NAME.tmpPID.EXT" in the target's directory; the extension stays last so
 // that the name says what the file is. When that name would exceed NAME_MAX
 // the stem is cut and a hash of the whole name added, so that every valid

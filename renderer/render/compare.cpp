@@ -1,6 +1,7 @@
 #include "render/compare.h"
 
 #include "core/atomic_file.h"
+#include "core/error.h"
 #include "core/image_plugin.h"
 
 #include <cstdio>
@@ -10,6 +11,10 @@ namespace glanz {
 // The comparison is OpenImageIO's (oiio/compare.cpp); the difference image
 // is written here, as every output is (core/atomic_file.h).
 CompareReport compare_images(const CompareOptions& o) {
+    if (!o.difference.empty())
+        for (const std::filesystem::path& in : {o.a, o.b, o.edges_from})
+            if (!in.empty() && same_file(o.difference, in))
+                throw InputError("--diff " + o.difference.string() + ": is " + in.string() + ", which the comparison reads");
     std::vector<unsigned char> difference;
     const CompareReport r = image_plugin().compare(o, &difference);
     if (!o.difference.empty()) write_file_atomically(o.difference, difference);

@@ -168,6 +168,20 @@ std::filesystem::path sidecar_path(const std::filesystem::path& path, const std:
     return path.parent_path() / (path.stem().string() + "." + aov + ".png");
 }
 
+}  // namespace
+
+std::vector<std::filesystem::path> image_files(const std::filesystem::path& path, const OutputSettings& out) {
+    std::vector<std::filesystem::path> files{path};
+    if (check_output_path(path) == ImageFormat::exr) return files;
+    for (const Aov a : out.aovs) {
+        const std::string name(aov_names[int(a)]);
+        if (sidecar_map(name)) files.push_back(sidecar_path(path, name));
+    }
+    return files;
+}
+
+namespace {
+
 // `pixels` pixels of `nc` linear values in [0, 1], rounded to the integers
 // of `bits` bits, the first `encoded` channels through the sRGB curve:
 // straight from the film, without a float copy of the image (megabytes of

@@ -50,6 +50,10 @@ void display_map(const Color* in, std::size_t n, Tonemap mode, float scale, Colo
 // form beside the image (write_image). InputError "PATH: reason" otherwise.
 void check_output(const std::filesystem::path& path, const OutputSettings& out);
 
+// The files write_image writes at `path` for a scene with these settings:
+// the image, then an 8- or 16-bit image's AOV files beside it (NAME.<aov>.png).
+std::vector<std::filesystem::path> image_files(const std::filesystem::path& path, const OutputSettings& out);
+
 struct ImageMetadata {
     std::vector<std::pair<std::string, std::string>> attributes;  // name, value
     // EXR: also film.display, as the layer `display.` (a region's part,

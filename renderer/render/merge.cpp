@@ -221,6 +221,8 @@ nlohmann::ordered_json summed_stats(const std::vector<Part>& parts) {
 void run_merge(const MergeConfig& c) {
     check_output_path(c.output);  // fail before reading, not after
     if (c.parts.empty()) throw InputError("merge: no parts given");
+    for (const std::filesystem::path& p : c.parts)
+        if (same_file(c.output, p)) throw InputError("-o " + c.output.string() + ": is the part " + p.string());
     if (c.stats && *c.stats != "-") {
         (void)resolve_output_target(*c.stats);
         if (same_file(*c.stats, c.output))

@@ -37,29 +37,39 @@ std::string options_json(const RunConfig& c, const Scene& scene) {
     return j.dump();
 }
 
-// The stats file may not replace the image, the scene or a file the scene
-// reads; "-" is standard output.
-void check_stats_path(const RunConfig& c, const Scene& scene) {
-    const std::filesystem::path& s = *c.stats;
-    if (s == "-") return;
-    (void)resolve_output_target(s);  // a missing directory, a FIFO or a device
-    if (same_file(s, c.output)) throw InputError("--stats " + s.string() + ": is the -o image " + c.output.string());
-    if (same_file(s, c.scene)) throw InputError("--stats " + s.string() + ": is the scene file " + c.scene.string());
+// No file a run writes (the image, its AOV files, the stats file) may be a
+// file it reads (its scene, the files the scene reads, the command's other
+// scenes) or another that it writes. Checked once the scene is loaded, before
+// anything is rendered or written; "-" as the stats file is standard output.
+void check_written_files(const RunConfig& c, const Scene& scene) {
+    struct Named {
+        std::filesystem::path path;
+        std::string option, noun;  // "-o out.png", "the -o image out.png"
+    };
+    std::vector<Named> writes;
+    const std::vector<std::filesystem::path> images = image_files(c.output, scene.output);
+    writes.push_back({images[0], "-o " + images[0].string(), "the -o image " + images[0].string()});
+    for (std::size_t i = 1; i < images.size(); ++i)
+        writes.push_back({images[i], "-o " + c.output.string() + ": the AOV file " + images[i].string(),
+                          "the AOV file " + images[i].string() + " of -o " + c.output.string()});
+    if (c.stats && *c.stats != "-") {
+        (void)resolve_output_target(*c.stats);  // a missing directory, a FIFO or a device
+        writes.push_back({*c.stats, "--stats " + c.stats->string(), "the --stats file " + c.stats->string()});
+    }
+    std::vector<Named> reads{{c.scene, "", "the scene file " + c.scene.string()}};
     for (const Scene::InputFile& in : scene.inputs)
-        if (same_file(s, in.path))
-            throw InputError("--stats " + s.string() + ": is the " + in.kind + " " + in.path + " that the scene reads (" +
-                             in.where + ")");
+        reads.push_back({in.path, "", "the " + in.kind + " " + in.path + " that the scene reads (" + in.where + ")"});
+    for (const std::filesystem::path& other : c.other_scenes)
+        reads.push_back({other, "", "the scene file " + other.string() + ", which this command renders too"});
+    for (std::size_t i = 0; i < writes.size(); ++i) {
+        for (const Named& r : reads)
+            if (same_file(writes[i].path, r.path)) throw InputError(writes[i].option + ": is " + r.noun);
+        for (std::size_t j = 0; j < i; ++j)
+            if (same_file(writes[i].path, writes[j].path)) throw InputError(writes[i].option + ": is " + writes[j].noun);
+    }
 }
 
 }  // namespace
-
-bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
-    std::error_code ec;
-    if (std::filesystem::equivalent(a, b, ec)) return true;
-    std::error_code ea, eb;
-    const auto ca = std::filesystem::weakly_canonical(a, ea), cb = std::filesystem::weakly_canonical(b, eb);
-    return !ea && !eb && ca == cb;
-}
 
 void write_stats_file(const std::filesystem::path& path, const std::string& text) {
     const std::span<const unsigned char> bytes(reinterpret_cast<const unsigned char*>(text.data()), text.size());
@@ -155,7 +165,7 @@ void run_render(const RunConfig& c) {
     if (c.region && scene.image.target_error > 0)
         throw InputError("--region: not supported with a target error (" + c.scene.string() +
                          ": image.target_error): the rounds stop on the whole image's error");
-    if (c.stats) check_stats_path(c, scene);  // once the files the scene reads are known
+    check_written_files(c, scene);  // once the files the scene reads are known
     const Plan plan = make_plan(scene);
     if (renders_batches(plan)) check_error_supported(scene, plan);
     const double load = seconds_since(t0);

@@ -13,6 +13,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace glanz {
 
@@ -26,6 +27,8 @@ struct RunConfig {
     // --region: render only this window of the image, into an EXR that keeps
     // the full image as its display window (glanz merge assembles them).
     std::optional<PixelWindow> region;
+    // The command's other scene files, which no output of this run may replace.
+    std::vector<std::filesystem::path> other_scenes;
 };
 
 struct Timings {
@@ -68,10 +71,6 @@ void write_rendered(const Film& film, const Scene& scene, const std::filesystem:
 // Throws InputError for bad input, a full disk or an unwritable place;
 // other exceptions are internal failures.
 void run_render(const RunConfig& config);
-
-// Whether two paths name one file: the same inode when both exist, else the
-// same place once links are followed.
-bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
 
 // Writes the text of a --stats file: "-" is standard output, anything else
 // is written atomically.

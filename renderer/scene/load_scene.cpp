@@ -146,10 +146,10 @@ void check_window_depth(const Scene& scene, Object& top) {
     const auto& aovs = scene.output.aovs;
     if (std::find(aovs.begin(), aovs.end(), Aov::window_depth) == aovs.end()) return;
     const Camera& c = scene.camera;
-    const std::string where = top.has("camera") ? top["camera"].where() : top.self().where();
-    if (!(c.near > 0)) throw InputError(where + ": the window_depth AOV needs camera.near (and camera.far)");
+    const Field at = top.has("camera") ? top["camera"] : top.self();
+    if (!(c.near > 0)) at.fail("the window_depth AOV needs camera.near (and camera.far)");
     if (c.type == CameraType::orthographic && std::isinf(c.far))
-        throw InputError(where + ": the window_depth AOV of an orthographic camera needs camera.far");
+        at.fail("the window_depth AOV of an orthographic camera needs camera.far");
 }
 
 // ---- shading ---------------------------------------------------------------
