@@ -99,3 +99,15 @@ TEST(Overrides, OriginsHoldTheirPathAndWhatIsBelowIt) {
     }
     EXPECT_EQ(message("lights[1].cutoff"), "scene.json: lights[1].cutoff: bad");  // the scope ended
 }
+
+// Only the Python module can pass a NUL byte: the message shows it as \0
+// rather than ending there.
+TEST(Overrides, ANulByteIsRefusedAndShown) {
+    Json j = two_lights();
+    EXPECT_EQ(error_of(j, std::string("image.width\0x=1", 15)),
+              "--set image.width\\0x=1: holds the character U+0000, which no key or value of a scene may contain");
+    EXPECT_EQ(error_of(j, std::string("lights.1.type=a\0b", 17)),
+              "--set lights.1.type=a\\0b: holds the character U+0000, which no key or value of a scene may contain");
+    EXPECT_NE(error_of(j, "lights.1.type=\"a\\u0000b\"").find("a string holds the character U+0000"), std::string::npos);
+    EXPECT_EQ(j, two_lights());
+}

@@ -581,6 +581,19 @@ TEST(SceneLoaderErrors, NulByteInTheSceneFileIsRejected) {
     expect_error(std::string("{\"image\": {\"width\": 8\0}}", 24), {"invalid JSON", "line 1", "NUL byte"});
 }
 
+// A \u0000 in a string or a key would cut a file's path short at the
+// operating system (tri.obj\u0000junk would read tri.obj) and a message at
+// the C string: it is refused where it stands.
+TEST(SceneLoaderErrors, TheCharacterU0000IsRefusedWhereItStands) {
+    expect_error(R"({"objects": [{"shape": "mesh", "file": "tri.obj\u0000junk"}]})",
+                 {"objects[0].file: a string holds the character U+0000"});
+    expect_error(R"({"materials": {"m": {"diffuse_texture": "t.png\u0000"}}})",
+                 {"materials.m.diffuse_texture: a string holds the character U+0000"});
+    expect_error(R"({"camera": {"ey\u0000e": [0, 0, 1]}})", {"camera: a key holds the character U+0000"});
+    expect_error(R"({"\u0000": 1})", {"(top level): a key holds the character U+0000"});
+    expect_error(R"({"a": ["x", {"b": "\u0000"}]})", {"a[1].b: a string holds"});
+}
+
 // A colour beyond the float range is refused with the bound it passed.
 TEST(SceneLoaderErrors, ColourAboveTheLimitStatesTheBound) {
     expect_error(R"({"lights": [{"type": "point", "position": [0, 1, 0], "intensity": 4e38}]})",

@@ -18,13 +18,24 @@ public:
     bool number_integer(number_integer_t) override { return value(); }
     bool number_unsigned(number_unsigned_t) override { return value(); }
     bool number_float(number_float_t, const string_t&) override { return value(); }
-    bool string(string_t&) override { return value(); }
+    // A U+0000 (\u0000) would end a path at the operating system, or a
+    // message at the C string, where the text says more.
+    bool string(string_t& s) override {
+        place();
+        if (s.find('\0') == std::string::npos) return true;
+        problem = path_here() + ": a string holds the character U+0000, which no value of a scene may contain";
+        return false;
+    }
     bool binary(binary_t&) override { return value(); }
     bool start_object(std::size_t) override { return open(true); }
     bool start_array(std::size_t) override { return open(false); }
     bool end_object() override { return close(); }
     bool end_array() override { return close(); }
     bool key(string_t& k) override {
+        if (k.find('\0') != std::string::npos) {
+            problem = path_here(frames_.size() - 1) + ": a key holds the character U+0000, which no key of a scene may contain";
+            return false;
+        }
         Frame& f = frames_.back();
         f.key = k;
         if (!f.keys.insert(k).second) {
@@ -67,10 +78,12 @@ private:
         return true;
     }
     // The JSON path of the current place, as the loader's messages write it
-    // (lights[2].cutoff).
-    std::string path_here() const {
+    // (lights[2].cutoff), or with `depth` that of the value its first `depth`
+    // levels lead to.
+    std::string path_here(std::size_t depth = std::size_t(-1)) const {
         std::string p;
-        for (const Frame& f : frames_) p = f.object ? join_path(p, f.key) : index_path(p, f.index);
+        for (std::size_t i = 0; i < std::min(depth, frames_.size()); ++i)
+            p = frames_[i].object ? join_path(p, frames_[i].key) : index_path(p, frames_[i].index);
         if (p.empty()) return "(top level)";
         // A path hundreds of levels deep says nothing more than its start.
         return p.size() > 80 ? p.substr(0, 77) + "..." : p;

@@ -40,6 +40,13 @@ Json override_value(const std::string& text, const std::string& label) {
 }
 
 std::string apply_override(Json& scene, const std::string& assignment) {
+    if (assignment.find('\0') != std::string::npos) {
+        // Only from the Python module: a command line holds no NUL byte.
+        std::string shown;
+        for (const char c : assignment) shown += c == '\0' ? std::string("\\0") : std::string(1, c);
+        throw InputError("--set " + shown + ": holds the character U+0000, which no key or value of a scene may contain",
+                         "", shown.substr(0, shown.find('=')));
+    }
     const auto eq = assignment.find('=');
     const std::string key = assignment.substr(0, eq);
     auto fail = [&](const std::string& what) { throw InputError("--set " + assignment + ": " + what, "", key); };
