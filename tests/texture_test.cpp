@@ -13,6 +13,8 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
+#include <vector>
 
 namespace glanz::test {
 namespace {
@@ -116,6 +118,62 @@ TEST(Texture, FloatTexturesAreLinear) {
                                                 camera_and_light + "}"),
                                     "test.json", dir.path());
     expect_texel_centres(render_scene(s), 0.8f, 1.25f, false, "exr");
+}
+
+// A float texture's NaN and negative texels are 0 and its values above 3e38
+// that bound, read so before the MIP levels mix them: at texel centres the
+// image holds rd·texel·I of the read texel, and minified, a NaN and a −100
+// texel among 0.5s darken their neighbourhood by their own share only.
+TEST(Texture, FloatTexelsOutsideTheColoursAreReadAsTheirBounds) {
+    const TempDir dir;
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    const float raw[tex_h][tex_w][3] = {{{-1, -0.5f, -2}, {nan, nan, nan}, {0.25f, -1, 0.5f}, {0.5f, 0.5f, 0.5f}},
+                                        {{-inf, 1, 1}, {0.75f, 0, 0}, {0, nan, 1}, {-0.f, 1, 0}}};
+    const float read[tex_h][tex_w][3] = {{{0, 0, 0}, {0, 0, 0}, {0.25f, 0, 0.5f}, {0.5f, 0.5f, 0.5f}},
+                                         {{0, 1, 1}, {0.75f, 0, 0}, {0, 0, 1}, {0, 1, 0}}};
+    write_image(dir / "tex.exr", tex_w, tex_h, 3, OIIO::TypeDesc::FLOAT, raw);
+    const Json scene = Json::parse(R"({"materials": {"m": {"diffuse": 0.5, "diffuse_texture": "tex.exr"}},
+        "objects": [{"shape": "quad", "corner": [-2, -1, 0], "edge1": [4, 0, 0], "edge2": [0, 2, 0], "material": "m"}],
+        "output": {"aovs": ["albedo"]},)" + camera_and_light + "}");
+    const Film film = render_scene(load_scene_json(scene, "test.json", dir.path()));
+    for (int r = 0; r < tex_h; ++r)
+        for (int c = 0; c < tex_w; ++c) {
+            const std::size_t k = film.index(c * px_per_texel + 7, r * px_per_texel + 7);
+            const float got[3] = {film.color[k].r, film.color[k].g, film.color[k].b};
+            const float albedo[3] = {film.albedo[k].r, film.albedo[k].g, film.albedo[k].b};
+            for (int ch = 0; ch < 3; ++ch) {
+                EXPECT_NEAR(got[ch], 0.5 * read[r][c][ch] * 1.25, 1e-6) << "texel (" << c << ", " << r << ") " << ch;
+                EXPECT_NEAR(albedo[ch], 0.5 * read[r][c][ch], 1e-6) << "texel (" << c << ", " << r << ") " << ch;
+            }
+        }
+    // One texel, so that no neighbour leaks in: +Inf and 3.4e38 are 3e38.
+    const float huge[3] = {inf, 3.4e38f, -inf};
+    write_image(dir / "tex.exr", 1, 1, 3, OIIO::TypeDesc::FLOAT, huge);
+    const Film bound = render_scene(load_scene_json(scene, "test.json", dir.path()));
+    for (const Color& c : bound.albedo) {
+        EXPECT_FLOAT_EQ(c.r, 0.5f * 3e38f);
+        EXPECT_FLOAT_EQ(c.g, 0.5f * 3e38f);
+        EXPECT_EQ(c.b, 0.f);
+    }
+
+    std::vector<float> flat(64 * 64 * 3, 0.5f);
+    flat[(10 * 64 + 20) * 3 + 1] = nan;
+    flat[(40 * 64 + 50) * 3] = -100.f;
+    write_image(dir / "flat.exr", 64, 64, 3, OIIO::TypeDesc::FLOAT, flat.data());
+    const Scene m = load_scene_json(Json::parse(R"({"materials": {"m": {"diffuse": 1, "diffuse_texture": "flat.exr"}},
+        "objects": [{"shape": "quad", "corner": [-1, -1, 0], "edge1": [2, 0, 0], "edge2": [0, 2, 0], "material": "m"}],
+        "camera": {"type": "orthographic", "eye": [0, 0, 5], "target": [0, 0, 0], "height": 2},
+        "image": {"width": 8, "height": 8},
+        "lights": [{"type": "directional", "direction": [0, 0, -1], "intensity": 1}]})"),
+                                    "test.json", dir.path());
+    const Film small = render_scene(m);
+    for (const Color& c : small.color)
+        for (const float v : {c.r, c.g, c.b}) {
+            // An 8 × 8-texel footprint per pixel: one texel of 0 takes at
+            // most its share of the filter's weight, well under half.
+            EXPECT_GT(v, 0.25f);
+            EXPECT_LE(v, 0.5f + 1e-6f);
+        }
 }
 
 // OBJ's vt has (0, 0) at the image's bottom left, as OpenGL's texture

@@ -1,5 +1,6 @@
 #include "oiio/oiio.h"
 
+#include "core/color.h"
 #include "core/error.h"
 #include "core/srgb.h"
 #include "scene/material.h"
@@ -9,6 +10,7 @@
 #include <OpenImageIO/imageio.h>
 #include <OpenImageIO/texture.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstring>
 #include <map>
@@ -104,10 +106,15 @@ std::shared_ptr<Pixels> read_linear(const Material& m) {
     const std::string space = spec.get_string_attribute("oiio:ColorSpace");
     const bool encoded = !floating && !OIIO::Strutil::iequals(space, "linear");
     out->rgb.resize(std::size_t(spec.width) * std::size_t(spec.height) * 3);
+    // A texel scales a reflectance: a float image's NaN and negative values
+    // become 0 and its values above the colours' bound that bound, before
+    // the MIP levels mix them with their neighbours.
+    constexpr float most = float(max_color_channel);
     for (std::size_t i = 0, n = std::size_t(spec.width) * std::size_t(spec.height); i < n; ++i)
         for (int c = 0; c < 3; ++c) {
             const float x = raw[i * std::size_t(nc) + std::size_t(nc >= 3 ? c : 0)];
-            out->rgb[i * 3 + std::size_t(c)] = encoded ? srgb_decode(x) : x;
+            const float linear = encoded ? srgb_decode(x) : x;
+            out->rgb[i * 3 + std::size_t(c)] = linear > 0.f ? std::min(linear, most) : 0.f;
         }
     return out;
 }
