@@ -35,20 +35,41 @@ py::object json_module() { return py::module_::import("json"); }
 
 py::object to_python(const nlohmann::ordered_json& j) { return json_module().attr("loads")(j.dump()); }
 
-// A Python value as --set's VALUE: a str is that text (JSON, or else a
-// plain string); anything else becomes JSON (NumPy scalars and arrays too).
-std::string value_text(const std::string& key, const py::handle& value) {
-    if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+// A Python value as JSON text (NumPy scalars and arrays too), or a str as
+// its UTF-8; an InputError "WHAT is not JSON (why)" where it is neither (NaN, a set, a
+// lone surrogate).
+std::string json_text(const py::handle& value, const std::string& what, const std::string& path = "") {
     const py::cpp_function plain([](py::object o) -> py::object {
         if (py::hasattr(o, "tolist")) return o.attr("tolist")();
-        throw py::type_error("not JSON-able");
+        throw py::type_error("a " + std::string(py::str(o.get_type().attr("__name__"))) + " has no JSON form");
     });
     try {
+        if (py::isinstance<py::str>(value)) {
+            const py::bytes utf8 = value.attr("encode")("utf-8");
+            return std::string(utf8);
+        }
         return json_module().attr("dumps")(value, "allow_nan"_a = false, "default"_a = plain).cast<std::string>();
     } catch (py::error_already_set& e) {
-        if (!e.matches(PyExc_TypeError) && !e.matches(PyExc_ValueError)) throw;
-        throw glanz::InputError("--set " + key + ": the value is not JSON (" + std::string(py::str(e.value())) + ")", "",
-                                key);
+        if (!e.matches(PyExc_TypeError) && !e.matches(PyExc_ValueError)) throw;  // UnicodeError is a ValueError
+        throw glanz::InputError(what + " is not JSON (" + std::string(py::str(e.value())) + ")", "", path);
+    }
+}
+
+// A Python value as --set's VALUE: a str is that text (JSON, or else a
+// plain string); anything else becomes JSON.
+std::string value_text(const std::string& key, const py::handle& value) {
+    return json_text(value, "--set " + key + ": the value", key);
+}
+
+// An InputError raised while `label`'s scene is read, loaded or set names
+// it as its file, where the error has none of its own.
+template <class F>
+auto naming(const std::string& label, F&& f) {
+    try {
+        return f();
+    } catch (glanz::InputError& e) {
+        if (e.file.empty()) e.file = label;
+        throw;
     }
 }
 
@@ -63,14 +84,17 @@ struct PyScene {
     // Loads `json` as the CLI loads its file after the overrides.
     void load() {
         const auto t0 = Clock::now();
-        auto s = std::make_shared<const glanz::Scene>(glanz::load_scene_json(json, label, base));
-        plan = std::make_shared<const glanz::Plan>(glanz::make_plan(*s));
-        scene = std::move(s);
+        naming(label, [&] {
+            auto s = std::make_shared<const glanz::Scene>(glanz::load_scene_json(json, label, base));
+            plan = std::make_shared<const glanz::Plan>(glanz::make_plan(*s));
+            scene = std::move(s);
+        });
         load_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     }
 
     static PyScene from_file(const std::filesystem::path& file) {
-        PyScene s{glanz::read_scene_file(file), file.string(), std::filesystem::absolute(file).parent_path(), {}, {}, 0};
+        PyScene s{naming(file.string(), [&] { return glanz::read_scene_file(file); }), file.string(),
+                  std::filesystem::absolute(file).parent_path(), {}, {}, 0};
         s.load();
         return s;
     }
@@ -78,9 +102,9 @@ struct PyScene {
     static PyScene from_python(const py::object& src, std::optional<std::filesystem::path> base) {
         const bool text = py::isinstance<py::str>(src);
         if (!text && !py::isinstance<py::dict>(src)) throw py::type_error("Scene: expected a dict or a JSON string");
+        if (base && base->empty()) throw py::value_error("Scene: base is empty; give a folder, or leave it out for the current one");
         const std::string label = text ? "<string>" : "<dict>";
-        const std::string s = text ? src.cast<std::string>() : json_module().attr("dumps")(src).cast<std::string>();
-        PyScene scene{glanz::parse_json_text(s, label), label,
+        PyScene scene{naming(label, [&] { return glanz::parse_json_text(json_text(src, label), label); }), label,
                       std::filesystem::absolute(base.value_or(std::filesystem::current_path())), {}, {}, 0};
         scene.load();
         return scene;
@@ -89,15 +113,11 @@ struct PyScene {
     // --set KEY=VALUE, checked by loading the changed scene; on an error the
     // scene stays as it was.
     void set(const std::string& key, const py::handle& value) {
-        if (key.find('=') != std::string::npos)
-            throw glanz::InputError("--set " + key + ": a key has no '='", label, key);
         PyScene changed = *this;
-        try {
+        naming(label, [&] {
+            if (key.find('=') != std::string::npos) throw glanz::InputError("--set " + key + ": a key has no '='", "", key);
             glanz::apply_override(changed.json, key + "=" + value_text(key, value));
-        } catch (glanz::InputError& e) {
-            e.file = label;
-            throw;
-        }
+        });
         changed.load();
         *this = std::move(changed);
     }

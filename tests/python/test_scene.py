@@ -97,6 +97,9 @@ def test_copy_is_independent():
     ("image.colour", 1, "image.colour", "unknown key"),
     ("image.width", float("nan"), "image.width", "not JSON"),
     ("image.width", object(), "image.width", "not JSON"),
+    ("lights.1.sampling", "\udc80", "lights.1.sampling", "not JSON"),    # a lone surrogate: no UTF-8
+    ("image.width\0x", 1, "image.width\\0x", "U+0000"),                 # shown, not cut at the NUL
+    ("output.aovs", ["window_depth"], "camera", "needs camera.near"),     # a check of the whole scene
 ])
 def test_bad_set_raises_input_error(path, value, where, words):
     s = glanz.Scene.load(OCCLUDER)
@@ -124,6 +127,17 @@ def test_bad_scene_file_and_dict():
     assert e.value.file == "<string>" and e.value.path == "image.width"
     with pytest.raises(TypeError):
         glanz.Scene(3)
+    # Errors of the whole text or file name it as .file too.
+    for src, label, words in (("{", "<string>", "invalid JSON"), ("\udc80", "<string>", "not JSON"),
+                              ({"a": float("nan")}, "<dict>", "not JSON"), ({"a": {1}}, "<dict>", "a set has no JSON form")):
+        with pytest.raises(glanz.InputError) as e:
+            glanz.Scene(src)
+        assert e.value.file == label and words in str(e.value), (src, e.value.file, str(e.value))
+    with pytest.raises(glanz.InputError) as e:
+        glanz.Scene.load("scenes/no_such.json")
+    assert e.value.file == "scenes/no_such.json"
+    with pytest.raises(ValueError, match="base is empty"):
+        glanz.Scene({}, base="")
 
 
 def test_info_is_the_plan_glanz_info_prints():
