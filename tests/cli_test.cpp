@@ -522,7 +522,9 @@ TEST(Cli, StatsMayNotReplaceTheImageOrTheScene) {
     EXPECT_EQ(read_bytes(w.scene), good_scene);
 }
 
-// A second -o (or --stats) and -o for info are input errors naming the option.
+// An option that takes a value, given twice (but --set, which adds up), or
+// with an empty value (an empty -o or --camera would mean its default), is
+// an error naming the option, for every command.
 TEST(Cli, RepeatedOrMisplacedOutputOptionsExitTwo) {
     const Workspace w;
     const std::string a = quoted(w.dir / "a.png"), b = quoted(w.dir / "b.png");
@@ -535,6 +537,21 @@ TEST(Cli, RepeatedOrMisplacedOutputOptionsExitTwo) {
         {"render " + quoted(w.scene) + " -o " + a + " --stats " + quoted(w.dir / "x.json") + " --stats " + quoted(w.dir / "y.json"), "--stats given twice"},
         {"info " + quoted(w.scene) + " -o " + a + " -o " + b, "-o given twice"},
         {"ies x.ies -o " + a + " -o " + b, "-o given twice"},
+        {"render " + quoted(w.scene) + " -o " + a + " --spp 4 --spp=9", "--spp given twice"},
+        {"render " + quoted(w.scene) + " -o " + a + " --threads 1 --threads 2", "--threads given twice"},
+        {"render " + quoted(w.scene) + " -o " + a + " --seed 1 --seed 1", "--seed given twice"},
+        {"render " + quoted(w.scene) + " -o " + a + " --shading flat --shading phong", "--shading given twice"},
+        {"render " + quoted(w.scene) + " -o " + a + " --camera 0 --camera 1", "--camera given twice"},
+        {"render " + quoted(w.scene) + " -o " + a + " --region 0,0,1,1 --region 0,0,2,2", "--region given twice"},
+        {"info " + quoted(w.scene) + " --target-error 0.1 --target-error 0.2", "--target-error given twice"},
+        {"compare " + a + " " + b + " --tolerance 1 --tolerance 2", "--tolerance given twice"},
+        {"compare " + a + " " + b + " --diff " + quoted(w.dir / "d.png") + " --diff " + quoted(w.dir / "e.png"), "--diff given twice"},
+        {"merge " + quoted(w.dir / "p.exr") + " -o " + a + " --stats " + quoted(w.dir / "x.json") + " --stats=" + quoted(w.dir / "y.json"), "--stats given twice"},
+        {"render " + quoted(w.scene) + " -o ''", "-o: the value is empty"},
+        {"render " + quoted(w.scene) + " -o " + a + " --camera ''", "--camera: the value is empty"},
+        {"render " + quoted(w.scene) + " -o " + a + " --stats=", "--stats: the value is empty"},
+        {"ies x.ies -o ''", "-o: the value is empty"},
+        {"compare " + a + " " + b + " --diff ''", "--diff: the value is empty"},
     };
     for (const Case& c : cases) {
         const CliResult r = run_glanz(c.args);
@@ -542,6 +559,8 @@ TEST(Cli, RepeatedOrMisplacedOutputOptionsExitTwo) {
         expect_contains(r.err, c.part);
     }
     EXPECT_EQ(listing(w.dir.path()), (std::set<std::string>{"scene.json"}));
+    // --set adds up.
+    EXPECT_EQ(run_glanz("render " + quoted(w.scene) + " -o " + a + " --quiet --set image.width=8 --set image.height=6").exit_code, 0);
 }
 
 // info -o checks what render -o would refuse before any work (a farm asks
@@ -723,7 +742,7 @@ TEST(Cli, SeedOptionTakesWhatTheSceneTakes) {
         EXPECT_EQ(run_glanz(info + "--seed " + seed).exit_code, 0) << seed;
         EXPECT_EQ(run_glanz(info + "--set image.seed=" + seed).exit_code, 0) << seed;
     }
-    for (const std::string seed : {"-3", "1.5", "x", "007", "\"7\"", "", "9007199254740993", "99999999999999999999"}) {
+    for (const std::string seed : {"-3", "1.5", "x", "007", "\"7\"", "9007199254740993", "99999999999999999999"}) {
         const CliResult o = run_glanz(info + "--seed " + quoted(fs::path(seed))),
                         s = run_glanz(info + "--set image.seed=" + quoted(fs::path(seed)));
         EXPECT_EQ(o.exit_code, 2) << seed;
@@ -732,6 +751,7 @@ TEST(Cli, SeedOptionTakesWhatTheSceneTakes) {
                              "\"\nRun 'glanz info --help' for usage.\n");
         expect_contains(s.err, "image.seed: must be an integer in [0, 9007199254740992]");
     }
+    EXPECT_EQ(run_glanz(info + "--seed ''").err, "glanz: --seed: the value is empty\nRun 'glanz info --help' for usage.\n");
 }
 
 // --stats naming a file that the scene reads (a mesh, an IES table, a
@@ -935,7 +955,7 @@ TEST(Cli, OptionValuesAfterAnEqualsSign) {
     struct Case {
         std::string args, part;
     };
-    for (const Case& k : {Case{"--quiet=1", "--quiet takes no value"}, Case{"--spp=", "--spp: expected a square number"},
+    for (const Case& k : {Case{"--quiet=1", "--quiet takes no value"}, Case{"--spp=", "--spp: the value is empty"},
                           Case{"--threads=0", "--threads: expected an integer in [1, 4096]"},
                           Case{"--shading=toon", "--shading: expected flat, gouraud or phong, got \"toon\""},
                           Case{"--output=" + quoted(b), "--output given twice"}, Case{"--sett=x=1", "unknown option \"--sett=x=1\""}}) {

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <exception>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -75,6 +76,7 @@ constexpr const char* render_options = R"(  -o, --output FILE     the image to w
 std::string value_forms(const char* example, bool short_o = true) {
     return std::string("An option's value is the next argument or follows '=': ") + example + ".\n" +
            (short_o ? "-o also takes it attached: -oFILE.\n" : "") +
+           "An option with a value is given once (but --set, which adds up), not empty.\n" +
            "'--' ends the options: every later argument is a file.\n";
 }
 
@@ -231,11 +233,19 @@ public:
         if (attached_) fail(std::string(name) + " takes no value");
         return true;
     }
-    // The value of the option just matched.
+    // The value of the option just matched. Each option that takes a value
+    // is given once (--output and -o are one), but --set, which adds up;
+    // no value is empty (an empty -o or --camera would mean its default).
     std::string_view value() {
-        if (attached_) return *attached_;
-        if (i_ + 1 >= argc_) fail(std::string(arg_) + " needs a value");
-        return argv_[++i_];
+        const std::string_view shown = name();
+        const std::string key(shown == "--output" ? "-o" : shown);
+        if (key != "--set" && !seen_.insert(key).second) fail(std::string(shown) + " given twice");
+        std::string_view v;
+        if (attached_) v = *attached_;
+        else if (i_ + 1 >= argc_) fail(std::string(arg_) + " needs a value");
+        else v = argv_[++i_];
+        if (v.empty()) fail(std::string(shown) + ": the value is empty");
+        return v;
     }
     // The option's name as given, without an attached value.
     std::string_view name() const {
@@ -254,6 +264,7 @@ private:
     std::string_view arg_;
     std::optional<std::string_view> attached_;
     bool positional_ = false;
+    std::set<std::string> seen_;  // the options that took a value
 };
 
 int parse_int(const ArgReader& a, std::string_view flag, std::string_view v, int lo, int hi) {
@@ -335,7 +346,6 @@ int run_ies(int argc, char** argv) {
             return 0;
         }
         if (a.is("-o") || a.is("--output")) {
-            if (!plot.empty()) a.fail(std::string(a.name()) + " given twice");
             plot = std::string(a.value());
         }
         else if (!a.positional()) a.unknown();
@@ -415,11 +425,9 @@ int run_merge_command(int argc, char** argv) {
             return 0;
         }
         if (a.is("-o") || a.is("--output")) {
-            if (have_output) a.fail(std::string(a.name()) + " given twice");
             c.output = std::string(a.value());
             have_output = true;
         } else if (a.is("--stats")) {
-            if (c.stats) a.fail("--stats given twice");
             c.stats = std::string(a.value());
         } else if (!a.positional()) {
             a.unknown();
@@ -478,19 +486,16 @@ RenderArgs parse_render_args(int argc, char** argv) {
             return r;
         }
         if (a.is("-o") || a.is("--output")) {
-            if (have_output) a.fail(std::string(a.name()) + " given twice");
             c.output = std::string(a.value());
             have_output = true;
         } else if (parse_scene_option(a, c.load)) {
         } else if (a.is("--threads")) {
             c.threads = parse_int(a, "--threads", a.value(), 1, 4096);
         } else if (a.is("--stats")) {
-            if (c.stats) a.fail("--stats given twice");
             c.stats = std::string(a.value());
         } else if (a.flag("--quiet")) {
             c.quiet = true;
         } else if (a.is("--region")) {
-            if (c.region) a.fail("--region given twice");
             c.region = parse_region(a, a.value());
         } else if (!a.positional()) {
             a.unknown();
@@ -576,7 +581,6 @@ int run_info_command(int argc, char** argv) {
             continue;
         }
         if (a.is("-o") || a.is("--output")) {
-            if (output) a.fail(std::string(a.name()) + " given twice");
             output = std::string(a.value());
             continue;
         }
