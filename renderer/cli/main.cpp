@@ -76,7 +76,7 @@ constexpr const char* render_options = R"(  -o, --output FILE     the image to w
 std::string value_forms(const char* example, bool short_o = true) {
     return std::string("An option's value is the next argument or follows '=': ") + example + ".\n" +
            (short_o ? "-o also takes it attached: -oFILE.\n" : "") +
-           "An option with a value is given once (but --set, which adds up), not empty.\n" +
+           "An option with a value is given once (but one that says it may be repeated),\nand its value is not empty.\n" +
            "'--' ends the options: every later argument is a file.\n";
 }
 
