@@ -594,6 +594,28 @@ TEST(SceneLoaderErrors, TheCharacterU0000IsRefusedWhereItStands) {
     expect_error(R"({"a": ["x", {"b": "\u0000"}]})", {"a[1].b: a string holds"});
 }
 
+// A value in range as a double but not as the float the scene holds says
+// so, rather than contradicting its own bound; a direction whose float
+// squared length underflows is still a direction.
+TEST(SceneLoaderErrors, ValuesThatSinglePrecisionCannotHoldSaySo) {
+    expect_error(R"({"camera": {"fovy": 1e-300}})",
+                 {"camera.fovy: must be in (0, 180) degrees, got 1e-300, which is 0 in single precision"});
+    expect_error(R"({"camera": {"near": 1, "far": 1.0000000000000002}})",
+                 {"camera.far: must be greater than camera.near (1), got 1.0000000000000002, which is 1 in single precision"});
+    expect_error(R"({"camera": {"near": 1e-300}})", {"camera.near: must be in (0, 1e+15], got 1e-300, which is 0 in single precision"});
+    expect_error(R"({"objects": [{"shape": "sphere", "radius": 1e-50}]})", {"radius: must be in (0, 1e+15], got 1e-50, which is 0"});
+    expect_error(R"({"lights": [{"type": "point", "position": [0, 1, 0], "falloff": [1e-320, 0, 0]}]})",
+                 {"lights[0].falloff: at least one of kc, kl, kq must be positive (in single precision"});
+    const Scene s = scene_from_json(R"({"lights": [{"type": "directional", "direction": [1e-30, -1e-30, 0]},
+                                                   {"type": "directional", "direction": [0, 3, 4]}]})");
+    const vec3 d = std::get<DirectionalLight>(s.lights[0]).direction;
+    EXPECT_NEAR(d.x, std::sqrt(0.5), 1e-7);
+    EXPECT_NEAR(d.y, -std::sqrt(0.5), 1e-7);
+    EXPECT_EQ(d.z, 0.f);
+    EXPECT_EQ(std::get<DirectionalLight>(s.lights[1]).direction, vec3(0.f, 0.6f, 0.8f));
+    expect_error(R"({"lights": [{"type": "directional", "direction": [0, 0, 0]}]})", {"must be a non-zero direction"});
+}
+
 // A colour beyond the float range is refused with the bound it passed.
 TEST(SceneLoaderErrors, ColourAboveTheLimitStatesTheBound) {
     expect_error(R"({"lights": [{"type": "point", "position": [0, 1, 0], "intensity": 4e38}]})",

@@ -1,6 +1,8 @@
 #include "scene/json_fields.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 namespace glanz {
@@ -68,6 +70,23 @@ double Field::number(double lo, double hi, bool lo_open) const {
     return x;
 }
 
+float Field::single(double lo, double hi, bool lo_open) const {
+    const float f = float(number(lo, hi, lo_open));
+    if (lo_open && !(double(f) > lo)) {
+        std::ostringstream os;
+        os << "must be in (" << lo << ", " << hi << "], got " << shown_as(f);
+        fail(os.str());
+    }
+    return f;
+}
+
+std::string Field::shown_as(float held) const {
+    if (!value.is_number() || double(held) == value.get<double>()) return shown();
+    std::ostringstream os;
+    os << shown() << ", which is " << std::setprecision(9) << held << " in single precision, as the scene holds it";
+    return os.str();
+}
+
 int Field::integer(long lo, long hi) const {
     if (!value.is_number_integer() && !(value.is_number_float() && std::isfinite(value.get<double>()) &&
                                         std::floor(value.get<double>()) == value.get<double>()))
@@ -110,10 +129,15 @@ vec3 Field::vector() const {
 }
 
 vec3 Field::direction() const {
-    const vec3 v = vector();
-    const vec3 n = normalize_or(v, vec3(0.f));
-    if (n == vec3(0.f)) fail("must be a non-zero direction, got " + shown());
-    return n;
+    const vec3 n = normalize_or(vector(), vec3(0.f));
+    if (n != vec3(0.f)) return n;
+    // Where the float's squared length underflows ([1e-30, -1e-30, 0]): the
+    // JSON's doubles scaled by their largest component, then normalised.
+    glm::dvec3 v(value[0].get<double>(), value[1].get<double>(), value[2].get<double>());
+    const double most = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+    if (!(most > 0.0)) fail("must be a non-zero direction, got " + shown());
+    v /= most;
+    return vec3(v / glm::length(v));
 }
 
 Color Field::color() const {

@@ -71,6 +71,11 @@ struct Field {
 
     double number() const;  // finite
     double number(double lo, double hi, bool lo_open = false) const;
+    // number(lo, hi, lo_open) as the float the scene holds, the range
+    // checked on the float too: 1e-300 in (0, hi] is 0 there.
+    float single(double lo, double hi, bool lo_open = false) const;
+    // shown() and, where the float `held` is not that value, what it is.
+    std::string shown_as(float held) const;
     int integer(long lo, long hi) const;
     // Any integer in [0, 2^53]: every one a JSON number holds exactly (seeds).
     std::uint64_t whole_number() const;

@@ -15,6 +15,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
+#include <iomanip>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -70,17 +71,21 @@ Camera read_camera(Object o) {
         Field f = o["fovy"];
         // Checked as the float the camera uses (179.999999999 is 180 there).
         c.fovy = float(f.number());
-        if (!(c.fovy > 0.f && c.fovy < 180.f)) f.fail("must be in (0, 180) degrees, got " + f.shown());
+        if (!(c.fovy > 0.f && c.fovy < 180.f)) f.fail("must be in (0, 180) degrees, got " + f.shown_as(c.fovy));
     }
-    if (o.has("height")) c.height = float(o["height"].number(0, max_coordinate, true));
+    if (o.has("height")) c.height = o["height"].single(0, max_coordinate, true);
     // GL_LIGHT_MODEL_LOCAL_VIEWER: "local" is GL_TRUE, "infinite" GL_FALSE.
     if (o.has("viewer")) c.viewer = Viewer(1 + o["viewer"].choice({"local", "infinite"}));
     // The clip planes of the window_depth AOV, as glFrustum or glOrtho take them.
-    if (o.has("near")) c.near = float(o["near"].number(0, max_coordinate, true));
+    if (o.has("near")) c.near = o["near"].single(0, max_coordinate, true);
     if (o.has("far")) {
         Field f = o["far"];
-        c.far = float(f.number(0, max_coordinate, true));
-        if (c.near > 0 && !(c.far > c.near)) f.fail("must be greater than camera.near (" + std::to_string(c.near) + "), got " + f.shown());
+        c.far = f.single(0, max_coordinate, true);
+        if (c.near > 0 && !(c.far > c.near)) {
+            std::ostringstream near;
+            near << std::setprecision(9) << c.near;
+            f.fail("must be greater than camera.near (" + near.str() + "), got " + f.shown_as(c.far));
+        }
     }
     const vec3 f = c.target - c.eye;
     if (normalize_or(f, vec3(0.f)) == vec3(0.f)) o.self().fail("eye and target must differ");
@@ -252,7 +257,8 @@ Falloff read_falloff(const Field& f) {
     fo.kind = Falloff::Kind::polynomial;
     float* k[3] = {&fo.kc, &fo.kl, &fo.kq};
     for (int i = 0; i < 3; ++i) *k[i] = float(Field{f.value[i], index_path(f.path, i), f.file}.number(0, 1e30));
-    if (fo.kc + fo.kl + fo.kq <= 0) f.fail("at least one of kc, kl, kq must be positive");
+    if (fo.kc + fo.kl + fo.kq <= 0)
+        f.fail("at least one of kc, kl, kq must be positive (in single precision, as the light uses them), got " + f.shown());
     return fo;
 }
 
@@ -345,7 +351,7 @@ Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible,
     auto falloff = [&] { return o.has("falloff") ? read_falloff(o["falloff"]) : Falloff{}; };
     auto intensity = [&](Color def) { return cr.light_color(o, "intensity", def, spectrum); };
     auto position = [&] { return vec3(dvec3(o["position"].vector()) - origin); };
-    auto range = [&] { return o.has("range") ? float(o["range"].number(0, max_coordinate, true)) : 0.f; };
+    auto range = [&] { return o.has("range") ? o["range"].single(0, max_coordinate, true) : 0.f; };
     // GL_AMBIENT of a light (OpenGL's default for lights other than GL_LIGHT0's
     // is black, and so is glanz's). RGB only: a spectral frame has one table
     // per light, its intensity.
@@ -470,7 +476,7 @@ ObjectCommon read_common(Object& o, const std::map<std::string, int>& materials)
     if (o.has("weighting")) c.weighting = NormalWeighting(o["weighting"].choice({"uniform", "area", "angle"}));
     if (o.has("crease")) {
         Field f = o["crease"];
-        c.crease = float(f.number(0, 180, true));
+        c.crease = f.single(0, 180, true);
         if (c.normals && *c.normals != NormalSource::average) f.fail("applies to averaged normals only (\"normals\": \"average\")");
     }
     if (o.has("two_sided")) c.two_sided = o["two_sided"].boolean();
@@ -871,7 +877,7 @@ struct Loader {
                                      "off lights the back with the front material)");
         if (shape == "sphere") {
             const vec3 center = o.has("center") ? o["center"].vector() : vec3(0.f);
-            const float radius = o.has("radius") ? float(o["radius"].number(0, max_coordinate, true)) : 1.f;
+            const float radius = o.has("radius") ? o["radius"].single(0, max_coordinate, true) : 1.f;
             const auto [u, v] = read_segments(o, file);
             // `segments` was read above even for an exact sphere: it may stay
             // when a sweep switches a sphere to exact with --set.
