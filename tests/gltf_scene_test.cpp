@@ -557,6 +557,101 @@ TEST(GltfScene, BadInputIsAnInputErrorNamingIt) {
     }
 }
 
+// A texture, image or sampler reference past its array is an input error
+// naming the file and the JSON path, as a material's is, whether glanz
+// applies the map or not; the same file with the references in range loads.
+TEST(GltfScene, TextureReferencesPastTheirArraysAreInputErrors) {
+    TempDir dir;
+    auto expect_error = [&](GltfWriter w, const std::string& name, const std::string& part) {
+        SCOPED_TRACE(name);
+        const fs::path f = w.write(dir.path(), name);
+        const CliResult r = run_glanz("render " + quoted(f) + " -o " + quoted(dir / "out.exr") + " --quiet --set image.width=8");
+        EXPECT_EQ(r.exit_code, 2) << r.err;
+        EXPECT_NE(r.err.find("glTF " + f.string() + ": " + part), std::string::npos) << r.err;
+    };
+    GltfWriter w;
+    w.node({{"mesh", add_floor_mesh(w, 0)}});
+    w.j["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 4}}}}}}};
+    expect_error(w, "base", "materials[0].pbrMetallicRoughness.baseColorTexture.index: refers to textures[4], which does not exist");
+    w.j["images"] = {{{"uri", "t.png"}}};
+    w.j["samplers"] = {{{"wrapS", 10497}}};
+    w.j["textures"] = {{{"source", 0}, {"sampler", 0}}};
+    w.j["materials"] = {{{"normalTexture", {{"index", 1}}}}};
+    expect_error(w, "normal", "materials[0].normalTexture.index: refers to textures[1], which does not exist");
+    w.j["materials"] = {{{"pbrMetallicRoughness", {{"metallicRoughnessTexture", {{"index", 0}}}}}}};
+    GltfWriter v = w;
+    v.j["textures"][0]["source"] = 3;
+    expect_error(v, "source", "textures[0].source: refers to images[3], which does not exist");
+    v = w;
+    v.j["textures"][0]["sampler"] = 2;
+    expect_error(v, "sampler", "textures[0].sampler: refers to samplers[2], which does not exist");
+    // An image in a buffer view that does not exist: the message names the file too.
+    v = w;
+    v.j["images"] = {{{"bufferView", 7}, {"mimeType", "image/png"}}};
+    expect_error(v, "view", "images[0].bufferView: refers to bufferViews[7], which does not exist");
+
+    const Scene s = load_scene(w.write(dir.path(), "good"), in_process());
+    EXPECT_EQ(triangle_count(s), 2u);
+    EXPECT_TRUE(has_warning(s, "texture maps are not applied (glanz applies diffuse colour maps only): material "
+                               "good.gltf:materials[0] (metallicRoughnessTexture textures[0] (t.png))"))
+        << all_warnings(s);
+}
+
+// A camera's numbers outside the spec's bounds are input errors naming the
+// camera, given or not as tinygltf reads them (a 0 for an absent
+// aspectRatio or zfar); an aspect far from 1 is refused with its real
+// numbers, not an overflowed height; the aspects in range set the height.
+TEST(GltfScene, CameraNumbersOutsideTheSpecAreInputErrors) {
+    TempDir dir;
+    auto file = [&](const std::string& name, const Json& camera) {
+        GltfWriter w;
+        w.node({{"mesh", add_floor_mesh(w, -1)}});
+        w.j["cameras"] = {camera};
+        w.node({{"camera", 0}, {"translation", {0, 1, 4}}});
+        return w.write(dir.path(), name);
+    };
+    auto persp = [](Json more) {
+        Json p = {{"yfov", 0.8}, {"znear", 0.01}};
+        p.update(more);
+        return Json{{"type", "perspective"}, {"perspective", p}};
+    };
+    auto ortho = [](double xmag, double ymag, double znear, double zfar) {
+        return Json{{"type", "orthographic"}, {"orthographic", {{"xmag", xmag}, {"ymag", ymag}, {"znear", znear}, {"zfar", zfar}}}};
+    };
+    const struct {
+        const char* name;
+        Json camera;
+        std::string part;
+    } cases[] = {
+        {"aspect0", persp({{"aspectRatio", 0}}), "cameras[0].perspective.aspectRatio: must be a positive number, got 0"},
+        {"aspectneg", persp({{"aspectRatio", -1.5}}), "cameras[0].perspective.aspectRatio: must be a positive number, got -1.5"},
+        {"aspecttext", persp({{"aspectRatio", "wide"}}), "cameras[0].perspective.aspectRatio: must be a positive number, got \"wide\""},
+        {"znear0", persp({{"znear", 0}}), "cameras[0].perspective.znear: must be positive"},
+        {"zfar0", persp({{"zfar", 0}}), "cameras[0].perspective.zfar: must be greater than znear (0.01), got 0"},
+        {"zfarnear", persp({{"zfar", 0.001}}), "cameras[0].perspective.zfar: must be greater than znear (0.01), got 0.001"},
+        {"orthozfar", ortho(1, 1, 2, 2), "cameras[0].orthographic.zfar: must be greater than znear"},
+        {"orthoznear", ortho(1, 1, -1, 2), "cameras[0].orthographic.znear: must not be negative"},
+        {"aspecttiny", persp({{"aspectRatio", 1e-30}}), "camera: the glTF camera's aspect 1e-30 makes an image of 32 by 3.2e+31 pixels: set image.height"},
+        {"aspecthuge", ortho(1e15, 1e-15, 0, 1), "camera: the glTF camera's aspect 1e+30 makes an image of 32 by 3.2e-29 pixels: set image.height"},
+        {"aspecttall", persp({{"aspectRatio", 1e-4}}), "camera: the glTF camera's aspect 0.0001 makes an image of 32 by 320000 pixels: set image.height"},
+    };
+    for (const auto& c : cases) {
+        SCOPED_TRACE(c.name);
+        const fs::path f = file(c.name, c.camera);
+        const CliResult r = run_glanz("info " + quoted(f) + " --set image.width=32");
+        EXPECT_EQ(r.exit_code, 2) << r.err;
+        EXPECT_NE(r.err.find(c.part), std::string::npos) << r.err;
+    }
+    // In range: the height is width / aspect, rounded; 1e-3 at 32 wide is 32000 high.
+    for (const auto& [aspect, height] : {std::pair{0.5, 64}, {1.5, 21}, {1e-3, 32000}}) {
+        LoadOptions o = in_process();
+        o.overrides = {"image.width=32"};
+        const Scene s = load_scene(file("fine", persp({{"aspectRatio", aspect}, {"zfar", 50}})), o);
+        EXPECT_EQ(s.image.height, height) << aspect;
+        EXPECT_FLOAT_EQ(world_camera(s).far, 50.f);
+    }
+}
+
 // A glTF inside a scene file: the object, the camera and the lights forms.
 TEST(GltfScene, SceneFileFormsBringMeshesCameraAndLights) {
     TempDir dir;

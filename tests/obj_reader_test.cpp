@@ -180,6 +180,8 @@ const Case hand_written[] = {
      nullptr},
     {"usemtl before any object", "usemtl a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nusemtl b\nf 3 2 1\n", nullptr},
     {"spaces, tabs, CRLF and no final line end", "v\t0 0  0\r\nv 1 0 0\r\n\r\nv 0 1 0\r\n# c\r\nf 1  2\t3", nullptr},
+    {"texture coordinates and normals defined after their faces",
+     "v 0 0 0\nv 1 0 0\nv 0 1 0\ng uvs\nf 1/1 2/2 3/3\ng normals\nf 1//1 3//1 2//1\nvt 0 0\nvt 1 0\nvt 0 1\nvn 0 0 1\n", nullptr},
 };
 
 TEST(ObjReader, HandWrittenFilesGiveWhatAssimpGives) {
@@ -256,7 +258,7 @@ TEST(ObjReader, LeavesWhatItDoesNotReadToAssimp) {
         "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 # a comment\n",              // a comment after a statement
         "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 \\\n3\n",                      // a continued line
         "v 0 0 0\nv 1 0 0\nv 0 1 0\nmtllib missing.mtl\nf 1 2 3\n",      // no MTL file
-        "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1/1 2/1 3/1\n",          // v/vt read as v//vn
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1/1 2/1 3/1\nvt 0 0\n",  // v/vt read as v//vn
         "v 0 0 0\nv 1 0 0\nv 0 1 0\n",                                   // no faces
         "\xef\xbb\xbfv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",              // a byte order mark
         "v 0 0 0\nv nan 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 1 3 4\n",     // NaN: Assimp's path drops the triangle
@@ -270,6 +272,38 @@ TEST(ObjReader, LeavesWhatItDoesNotReadToAssimp) {
         write_text(dir / "a.obj", text);
         EXPECT_FALSE(read_obj(dir / "a.obj", where).has_value());
     }
+}
+
+// Faces of one or two corners are points and lines: ignored and counted,
+// the triangles read as without them; a file of nothing else has no triangles.
+TEST(ObjReader, FacesOfFewerThanThreeCornersAreIgnoredAndCounted) {
+    TempDir dir;
+    const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    write_text(dir / "plain.obj", tri);
+    write_text(dir / "lines.obj", tri + "f 1 2\nf 3\nf 2/1 3/1\nvt 0 0\n");
+    const std::optional<ImportedFile> plain = read_obj(dir / "plain.obj", where);
+    const std::optional<ImportedFile> lines = read_obj(dir / "lines.obj", where);
+    ASSERT_TRUE(plain.has_value());
+    ASSERT_TRUE(lines.has_value()) << "left to Assimp";
+    EXPECT_EQ(lines->skipped_non_triangles, 3u);
+    EXPECT_EQ(plain->skipped_non_triangles, 0u);
+    ASSERT_EQ(lines->meshes.size(), 1u);
+    const Mesh& m = lines->meshes[0].mesh;
+    EXPECT_TRUE(same_bits(m.positions, plain->meshes[0].mesh.positions));
+    EXPECT_TRUE(same_bits(m.triangles, plain->meshes[0].mesh.triangles));
+    EXPECT_TRUE(m.uvs.empty());  // the line's texture coordinates make no layout
+    EXPECT_TRUE(m.normals.empty());
+
+    const fs::path scene = dir / "s.json";
+    write_text(scene, R"({"objects": [{"shape": "mesh", "file": "lines.obj"}]})");
+    CliResult r = run_glanz("info " + quoted(scene));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("warning:    " + scene.string() + ": objects[0]: ignored 3 points and lines"), std::string::npos) << r.out;
+    write_text(dir / "lines.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n");
+    r = run_glanz("info " + quoted(scene));
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("objects[0].file: mesh " + (dir / "lines.obj").string() + " contains no usable triangles"), std::string::npos)
+        << r.err;
 }
 
 // Bad files: exit 2 through the command line, naming the file and the line.
@@ -289,6 +323,11 @@ TEST(ObjReader, BadFilesExit2NamingFileAndLine) {
         {tri + "f 1 2 0\n", "line 4", "vertex index 0"},
         {tri + "vn 0 0 1\nf 1//1 2//1 3//2\n", "line 5", "normal index 2 is beyond the 1"},
         {tri + "vt 0 0\nf 1/1 2/1 3/-2\n", "line 5", "texture coordinate index -2"},
+        // Indices of what the file has none of (Assimp skips them silently).
+        {tri + "f 1/5 2/5 3/5\n", "line 4", "texture coordinate index 5 is beyond the 0 the file defines"},
+        {tri + "f 1//9 2//9 3//9\n", "line 4", "normal index 9 is beyond the 0 the file defines"},
+        {tri + "vn 0 0 1\nf 1/1 2/1 3/1\n", "line 5", "texture coordinate index 1 is beyond the 0 the file defines"},
+        {tri + "f 1 2 3\nf 1 9\n", "line 5", "vertex index 9 is beyond the 3"},  // in a line
         {tri + "f 1 2 99999999999\n", "line 4", "\"99999999999\" is not a vertex index"},
         {tri + "f 1 2 3x\n", "line 4", "\"3x\" is not a vertex index"},
         {tri + "f 1 2 3/\n", "line 4", "ends in a slash"},

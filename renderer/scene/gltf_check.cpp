@@ -104,9 +104,9 @@ struct Gltf {
     Json json;
     std::vector<BufferData> buffers;
     std::string name;  // the file, for messages
-    Fail fail;
+    Fail fail;  // its messages name the file
 
-    [[noreturn]] void fail_at(const std::string& path, const std::string& what) const { fail("glTF " + name + ": " + path + ": " + what); }
+    [[noreturn]] void fail_at(const std::string& path, const std::string& what) const { fail(path + ": " + what); }
 
     // `length` bytes of buffer `b` from `offset`; the range was checked.
     std::string read(std::uint64_t b, std::uint64_t offset, std::uint64_t length) const {
@@ -335,7 +335,7 @@ void check_gltf(const std::filesystem::path& file, const std::string& where) {
     in.clear();
     Gltf g;
     g.name = file.string();
-    g.fail = fail;
+    g.fail = Fail{where + ": glTF " + g.name};
     std::uint64_t bin_offset = 0, bin_size = 0;
     const bool glb = got >= 4 && std::memcmp(head, "glTF", 4) == 0;
     std::string text;
@@ -397,6 +397,22 @@ void check_gltf(const std::filesystem::path& file, const std::string& where) {
                 for (std::size_t k = 0; k < o[sub].size(); ++k) check(o[sub][k], path + "." + sub + "[" + std::to_string(k) + "]");
         }
     };
+    // A perspective camera's aspectRatio and zfar, where given: tinygltf
+    // reads an absent one as 0, so only here can a 0 in the file be told
+    // from none. The spec asks aspectRatio > 0 and zfar > znear.
+    if (const auto cameras = g.json.find("cameras"); cameras != g.json.end() && cameras->is_array())
+        for (std::size_t c = 0; c < cameras->size(); ++c) {
+            const Json& cam = (*cameras)[c];
+            if (!cam.is_object() || !cam.contains("perspective") || !cam["perspective"].is_object()) continue;
+            const Json& p = cam["perspective"];
+            const std::string path = "cameras[" + std::to_string(c) + "].perspective";
+            if (const auto a = p.find("aspectRatio"); a != p.end() && !(a->is_number() && a->get<double>() > 0))
+                g.fail_at(path + ".aspectRatio", "must be a positive number, got " + a->dump());
+            const auto zfar = p.find("zfar"), znear = p.find("znear");
+            if (zfar != p.end() && znear != p.end() && znear->is_number() &&
+                !(zfar->is_number() && zfar->get<double>() > znear->get<double>()))
+                g.fail_at(path + ".zfar", "must be greater than znear (" + znear->dump() + "), got " + zfar->dump());
+        }
     // Images in buffer views are read (embedded textures): their views must
     // lie within their buffers.
     if (const auto images = g.json.find("images"); images != g.json.end() && images->is_array())

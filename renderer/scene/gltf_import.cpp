@@ -405,8 +405,9 @@ struct Import {
                 gc.aspect = c.perspective.aspectRatio;
                 gc.znear = c.perspective.znear;
                 gc.zfar = c.perspective.zfar;
+                // aspectRatio and zfar are 0 where the file has none (check_gltf checked those it has).
                 if (!(gc.yfov > 0 && gc.yfov < pi)) r.fail(cp + ".perspective.yfov", "must be in (0, π) radians");
-                if (!(gc.aspect >= 0 && std::isfinite(gc.aspect))) r.fail(cp + ".perspective.aspectRatio", "must be positive");
+                if (!(gc.znear > 0)) r.fail(cp + ".perspective.znear", "must be positive");
             } else if (c.type == "orthographic") {
                 gc.orthographic = true;
                 gc.xmag = c.orthographic.xmag;
@@ -417,6 +418,8 @@ struct Import {
                     r.fail(cp + ".orthographic.xmag", "must be finite and not zero");
                 if (!(gc.ymag != 0 && std::isfinite(gc.ymag) && std::abs(gc.ymag) <= max_coordinate))
                     r.fail(cp + ".orthographic.ymag", "must be finite and not zero");
+                if (!(gc.znear >= 0)) r.fail(cp + ".orthographic.znear", "must not be negative");
+                if (!(gc.zfar > gc.znear)) r.fail(cp + ".orthographic.zfar", "must be greater than znear");
             } else {
                 r.fail(cp + ".type", "must be perspective or orthographic, got \"" + c.type + "\"");
             }
@@ -507,9 +510,8 @@ void base_color_texture(const Reader& r, const tinygltf::TextureInfo& ti, Materi
     const std::string& material = out.name;
     if (ti.index < 0) return;
     const std::string not_applied = "material " + material + ": its baseColorTexture (textures[" + std::to_string(ti.index) + "]) ";
-    if (std::size_t(ti.index) >= r.model.textures.size()) return;
     const tinygltf::Texture& tex = r.model.textures[std::size_t(ti.index)];
-    if (tex.source < 0 || std::size_t(tex.source) >= r.model.images.size()) return;
+    if (tex.source < 0) return;
     const tinygltf::Image& image = r.model.images[std::size_t(tex.source)];
     const bool embedded = image.uri.empty() || image.uri.rfind("data:", 0) == 0;
     if (embedded && image.image.empty()) {
@@ -522,7 +524,7 @@ void base_color_texture(const Reader& r, const tinygltf::TextureInfo& ti, Materi
     }
     if (ti.extensions.count("KHR_texture_transform"))
         warnings.push_back(not_applied + "has a KHR_texture_transform, which is ignored: the texture coordinates are used as they are");
-    if (tex.sampler >= 0 && std::size_t(tex.sampler) < r.model.samplers.size()) {
+    if (tex.sampler >= 0) {
         const tinygltf::Sampler& sm = r.model.samplers[std::size_t(tex.sampler)];
         if (sm.wrapS != TINYGLTF_TEXTURE_WRAP_REPEAT || sm.wrapT != TINYGLTF_TEXTURE_WRAP_REPEAT)
             warnings.push_back(not_applied + "asks for a wrap mode other than REPEAT: REPEAT is used");
@@ -567,16 +569,23 @@ Material convert_material(const Reader& r, const tinygltf::Material& m, int i, c
         }
     }
     out.emission = saturate_finite(Color(float(emission.x), float(emission.y), float(emission.z)));
+    // glTF 2.0 makes a reference past its array an invalid file: an error,
+    // as a material past its array is, whether glanz applies the map or not.
+    const std::pair<const char*, int> refs[] = {
+        {"pbrMetallicRoughness.baseColorTexture", m.pbrMetallicRoughness.baseColorTexture.index},
+        {"pbrMetallicRoughness.metallicRoughnessTexture", m.pbrMetallicRoughness.metallicRoughnessTexture.index},
+        {"normalTexture", m.normalTexture.index},
+        {"occlusionTexture", m.occlusionTexture.index},
+        {"emissiveTexture", m.emissiveTexture.index}};
+    for (const auto& [key, index] : refs)
+        if (index >= 0) (void)r.at(r.model.textures, index, "textures", epath + "." + key + ".index");
     std::vector<std::string> maps;
     auto tex = [&](const char* kind, int index) {
         if (index < 0) return;
         std::string s = std::string(kind) + " textures[" + std::to_string(index) + "]";
-        if (std::size_t(index) < r.model.textures.size()) {
-            const int src = r.model.textures[std::size_t(index)].source;
-            if (src >= 0 && std::size_t(src) < r.model.images.size() && !r.model.images[std::size_t(src)].uri.empty() &&
-                r.model.images[std::size_t(src)].uri.rfind("data:", 0) != 0)
-                s += " (" + r.model.images[std::size_t(src)].uri + ")";
-        }
+        const int src = r.model.textures[std::size_t(index)].source;
+        if (src >= 0 && !r.model.images[std::size_t(src)].uri.empty() && r.model.images[std::size_t(src)].uri.rfind("data:", 0) != 0)
+            s += " (" + r.model.images[std::size_t(src)].uri + ")";
         maps.push_back(s);
     };
     base_color_texture(r, m.pbrMetallicRoughness.baseColorTexture, out, warnings);
@@ -741,6 +750,14 @@ ImportedFile import_gltf_in_process(const std::filesystem::path& file, const std
     while (!w.empty() && (w.back() == '\n' || w.back() == ' ')) w.pop_back();
     if (!w.empty()) im.warn("tinygltf: " + w);
 
+    // Each texture's image and sampler must exist (the materials' textures
+    // are checked with the materials).
+    for (std::size_t t = 0; t < model.textures.size(); ++t) {
+        const tinygltf::Texture& tex = model.textures[t];
+        const std::string tp = "textures[" + std::to_string(t) + "]";
+        if (tex.source >= 0) (void)r.at(model.images, tex.source, "images", tp + ".source");
+        if (tex.sampler >= 0) (void)r.at(model.samplers, tex.sampler, "samplers", tp + ".sampler");
+    }
     const std::string prefix = file.filename().string() + ":";
     for (std::size_t i = 0; i < model.materials.size(); ++i) {
         std::string textures;

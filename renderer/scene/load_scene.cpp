@@ -1025,14 +1025,20 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
         if (aspect) {
             // The file's aspect decides the image's height unless the scene sets one.
             const bool height_set = j.contains("image") && j["image"].is_object() && j["image"].contains("height");
-            const long fit = std::lround(double(scene.image.width) / *aspect);
+            // In double and bounded before it becomes an int: an aspect
+            // (aspectRatio, xmag/ymag) may be as far from 1 as 1e-30 or 1e30.
+            const double fit = double(scene.image.width) / *aspect;
+            std::ostringstream shown;
+            shown << "the glTF camera's aspect " << *aspect;
             if (!height_set) {
-                if (fit < 1 || fit > max_image_side || long(scene.image.width) * fit > max_image_pixels)
-                    f.fail("the glTF camera's aspect " + std::to_string(*aspect) + " makes an image of " +
-                           std::to_string(scene.image.width) + " by " + std::to_string(fit) + " pixels: set image.height");
-                scene.image.height = int(fit);
-            } else if (fit != scene.image.height) {
-                scene.warnings.push_back(f.where() + ": the glTF camera's aspect " + std::to_string(*aspect) + " differs from the image's " +
+                const double height = std::round(fit);
+                if (!(height >= 1 && height <= max_image_side && scene.image.width * height <= double(max_image_pixels))) {
+                    shown << " makes an image of " << scene.image.width << " by " << fit << " pixels: set image.height";
+                    f.fail(shown.str());
+                }
+                scene.image.height = int(height);
+            } else if (std::round(fit) != scene.image.height) {
+                scene.warnings.push_back(f.where() + ": " + shown.str() + " differs from the image's " +
                                          std::to_string(scene.image.width) + "x" + std::to_string(scene.image.height) +
                                          ": glanz keeps the vertical field of view (orthographic: the height) and the image's aspect");
             }

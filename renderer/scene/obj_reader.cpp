@@ -195,6 +195,8 @@ struct Reader {
     // defined after it, so the ranges are checked at the end.
     std::array<std::int64_t, 3> max_index{-1, -1, -1};
     std::array<std::size_t, 3> max_line_of{0, 0, 0};
+    bool vt_read_as_normal = false;  // a v/vt before any vt, after a vn
+    std::size_t points_and_lines = 0;
 
     std::vector<MtlMaterial> materials{MtlMaterial{"DefaultMaterial"}};
     std::map<std::string, unsigned> material_by_name{{"DefaultMaterial", 0}};
@@ -366,7 +368,12 @@ struct Reader {
     }
 
     void face(const std::vector<std::string_view>& w) {
-        if (w.size() < 4) throw LeaveToAssimp{};  // points and lines: Assimp's checks decide
+        if (w.size() < 2) throw LeaveToAssimp{};  // Assimp ignores an empty face
+        // A face of one or two corners is a point or a line: its indices are
+        // checked, and it is ignored and counted as those of other files are
+        // (Assimp's validation refuses it, having typed it a triangle).
+        const bool polygon = w.size() >= 4;
+        if (!polygon) ++points_and_lines;
         if (current_object == none) create_object("defaultobject");
         if (current_mesh == none) create_mesh();
         ObjMesh& mesh = meshes[current_mesh];
@@ -383,24 +390,23 @@ struct Reader {
             if (s1 != std::string_view::npos) {
                 const std::string_view t = c.substr(s1 + 1, s2 == std::string_view::npos ? s2 : s2 - s1 - 1);
                 // Assimp reads v/vt as v//vn in a file that has normals but
-                // no texture coordinates yet, and skips indices of what the
-                // file has none of: such files stay with it.
+                // no texture coordinates yet: a file that defines them later
+                // stays with it. One that defines none has its indices out of
+                // range (Assimp would skip them without a word).
                 if (!t.empty()) {
-                    if (uvs.empty()) throw LeaveToAssimp{};
+                    if (uvs.empty() && !normals.empty()) vt_read_as_normal = true;
                     vt = index(t, 1, uvs.size());
                 } else if (s2 == std::string_view::npos) {
                     fail(excerpt(c) + " ends in a slash");
                 }
-                if (s2 != std::string_view::npos) {
-                    if (normals.empty()) throw LeaveToAssimp{};
-                    vn = index(c.substr(s2 + 1), 2, normals.size());
-                }
+                if (s2 != std::string_view::npos) vn = index(c.substr(s2 + 1), 2, normals.size());
             }
             // Assimp gives the normals of a face that has fewer than its
             // corners to its first corners: such files stay with it.
             const bool has_n = vn != none, has_uv = vt != none;
             if (k == 1) face_n = has_n, face_uv = has_uv;
             if (face_n != has_n || face_uv != has_uv) throw LeaveToAssimp{};
+            if (!polygon) continue;
             mesh.normals = mesh.normals || has_n;
             mesh.uvs = mesh.uvs || has_uv;
             const unsigned id = corner(v, vt, vn);
@@ -478,11 +484,13 @@ struct Reader {
                 fail(std::string(what[k]) + " index " + std::to_string(max_index[k] + 1) + " is beyond the " +
                      std::to_string(counts[k]) + " the file defines");
             }
+        if (vt_read_as_normal) throw LeaveToAssimp{};
     }
 
     ImportedFile result() {
         table = {};
         ImportedFile out;
+        out.skipped_non_triangles = points_and_lines;
         const std::string prefix = file.filename().string() + ":";
         for (const MtlMaterial& mm : materials) {
             // As convert_material (mesh_import.cpp) converts Assimp's material.
@@ -569,6 +577,8 @@ std::optional<ImportedFile> read_obj(const std::filesystem::path& file, const st
         r.read();
         if (r.objects.empty()) return std::nullopt;  // no faces: Assimp's point clouds and messages
         ImportedFile out = r.result();
+        if (out.meshes.empty() && out.skipped_non_triangles)
+            throw InputError(where + ": mesh " + file.string() + " contains no usable triangles");  // as on the Assimp path
         if (out.meshes.empty()) return std::nullopt;
         return out;
     } catch (const LeaveToAssimp&) {

@@ -22,11 +22,13 @@
 namespace glanz {
 
 // The file's meshes, or nullopt for a file that this reader leaves to
-// Assimp: one with statements it does not read (points, lines, curves,
+// Assimp: one with statements it does not read (points `p`, lines `l`, curves,
 // vertex colours, homogeneous coordinates, line continuations), faces that
 // mix corners with and without normals or texture coordinates in one mesh,
 // a missing or unusual MTL file, a UTF-16 or BOM-marked file, NaN, Inf or
 // numbers past the float range (whose triangles the Assimp path drops).
+// A face of one or two corners is ignored and counted in
+// skipped_non_triangles; a file of only such faces is an InputError.
 // Throws InputError (prefixed by `where`, naming the file and line) for an
 // index out of range, a word that is not a number, a line longer than
 // 64 KiB, control characters.
