@@ -1013,6 +1013,9 @@ TEST(Cli, ErrorsInOptionValuesNameTheOption) {
         {"--set 'shading={\"algorithm\": \"gouraud\", \"interpolation\": \"screen\"}' --shading phong",
          "glanz: error: --shading phong on " + s + ": shading.interpolation: is an option of Gouraud shading\n"},
         {"--set objects.1.file=missing.obj --set 'objects[1].shape=mesh'", "glanz: error: --set objects.1.file=missing.obj on " + s + ": objects[1].file: "},
+        // The entries and members an option creates are its own.
+        {"--set 'lights[3].intensity=1'", "glanz: error: --set lights[3].intensity=1 on " + s + ": lights[3]: missing required key \"type\"\n"},
+        {"--set a.b.c=1", "glanz: error: --set a.b.c=1 on " + s + ": a: unknown key (expected one of: "},
     };
     for (const Case& c : cases) {
         const CliResult r = run_glanz("info " + quoted(w.scene) + " " + c.args);

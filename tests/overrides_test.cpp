@@ -52,10 +52,15 @@ TEST(Overrides, IndexEqualToTheLengthAppends) {
         EXPECT_EQ(j["lights"][2]["type"], "directional");
         EXPECT_EQ(j["lights"][1]["type"], "point");
     }
-    // Through the new entry to its key.
+    // Through the new entry to its key: the whole entry is the option's, so
+    // an error in it ("missing required key") names the option.
     Json j = two_lights();
-    EXPECT_EQ(apply_override(j, "lights[2].type=point"), "lights[2].type");
+    EXPECT_EQ(apply_override(j, "lights[2].type=point"), "lights[2]");
     EXPECT_EQ(j["lights"][2], Json::parse(R"({"type": "point"})"));
+    // So is a new member and what it holds; an existing one is not.
+    EXPECT_EQ(apply_override(j, "image.width=8"), "image");
+    EXPECT_EQ(apply_override(j, "image.height=6"), "image.height");
+    EXPECT_EQ(apply_override(j, "lights[0].intensity=0.5"), "lights[0].intensity");
 }
 
 TEST(Overrides, ErrorsNameThePathAndTheLength) {

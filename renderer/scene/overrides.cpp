@@ -61,8 +61,11 @@ std::string apply_override(Json& scene, const std::string& assignment) {
 
     Json value = override_value(text, "--set " + key);
 
+    // The path returned is where the option's value begins: the first node
+    // it creates (an appended entry, a new member), else the value it sets.
+    // An error at that node or below is the option's.
     Json* node = &scene;
-    std::string walked;
+    std::string walked, created;
     for (std::size_t k = 0; k < parts.size(); ++k) {
         const JsonPathPart& part = parts[k];
         const bool last = k + 1 == parts.size();
@@ -79,17 +82,20 @@ std::string apply_override(Json& scene, const std::string& assignment) {
             if (index == n) node->push_back(last ? Json() : Json::object());
             node = &(*node)[index];
             walked = index_path(walked, index);
+            if (index == n && created.empty()) created = walked;
         } else if (node->is_object()) {
             if (part.bracketed) fail(here + " is an object; [" + part.text + "] indexes arrays only");
-            if (!node->contains(part.text) && !last) (*node)[part.text] = Json::object();
+            const bool added = !node->contains(part.text);
+            if (added && !last) (*node)[part.text] = Json::object();
             node = &(*node)[part.text];
             walked = join_path(walked, part.text);
+            if (added && created.empty()) created = walked;
         } else {
             fail(here + " is a " + std::string(node->type_name()) + ", it has no member \"" + part.text + "\"");
         }
     }
     *node = std::move(value);
-    return walked;
+    return created.empty() ? walked : created;
 }
 
 }  // namespace glanz

@@ -31,8 +31,10 @@ std::vector<JsonPathPart> split_json_path(const std::string& key);
 // given twice.
 Json override_value(const std::string& text, const std::string& label);
 
-// Applies one override to `scene` and returns the path of the value it set
-// as Field::path spells it ("lights[1].cutoff"). Errors name the override.
+// Applies one override to `scene` and returns where its value begins, as
+// Field::path spells it: the value it set ("lights[1].cutoff"), or the first
+// node it created ("lights[3]" for lights[3].intensity appended to three
+// lights). Errors name the override.
 std::string apply_override(Json& scene, const std::string& assignment);
 
 }  // namespace glanz
