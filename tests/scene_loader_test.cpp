@@ -616,6 +616,15 @@ TEST(SceneLoaderErrors, ValuesThatSinglePrecisionCannotHoldSaySo) {
     expect_error(R"({"lights": [{"type": "directional", "direction": [0, 0, 0]}]})", {"must be a non-zero direction"});
 }
 
+// A triangle light without area names its edges, which are the same in the
+// file and in the scene (whose coordinates are relative to its origin).
+TEST(SceneLoaderErrors, ACollinearTriangleLightNamesItsEdges) {
+    expect_error(R"({"camera": {"eye": [100, 50, 5], "target": [0, 0, 0]},
+                    "lights": [{"type": "triangle", "vertices": [[0, 2, 0], [1, 2, 0], [2, 2, 0]], "intensity": 1}]})",
+                 {"lights[0]: the vertices are collinear (edges vertices[1] - vertices[0] = [1, 0, 0] and "
+                  "vertices[2] - vertices[0] = [2, 0, 0]): the light has no area"});
+}
+
 // A colour beyond the float range is refused with the bound it passed.
 TEST(SceneLoaderErrors, ColourAboveTheLimitStatesTheBound) {
     expect_error(R"({"lights": [{"type": "point", "position": [0, 1, 0], "intensity": 4e38}]})",

@@ -127,9 +127,11 @@ AreaLight make_triangle_light(const dvec3& v0, const dvec3& v1, const dvec3& v2,
     check_point(v2, "vertices[2]");
     AreaLight light;
     light.area = 0.5 * parallelogram_area(v1 - v0, v2 - v0);
+    // The edges, not the vertices: the vertices are relative to the scene's
+    // origin here, the edges the same as in the file.
     if (light.area == 0.0)
-        throw InputError("the vertices " + show(v0) + ", " + show(v1) + ", " + show(v2) +
-                         " are collinear: the light has no area");
+        throw InputError("the vertices are collinear (edges vertices[1] - vertices[0] = " + show(v1 - v0) +
+                         " and vertices[2] - vertices[0] = " + show(v2 - v0) + "): the light has no area");
     light.shape = TriangleEmitter{{v0, v1, v2}};
     apply_params(light, params);
     return light;
