@@ -528,6 +528,17 @@ TEST(IesErrors, NonNumericToken) {
     expect_error_at(replace_line(text, 6, "1 abc 50"), 6, "ballast-lamp");
 }
 
+// The file's text in a message has its control characters and bytes past
+// ASCII as \xNN, and at most 60 bytes of it: a binary file does not write
+// its bytes to the terminal.
+TEST(IesErrors, QuotedTextIsPrintable) {
+    std::string text = make_ies(good_spec());
+    expect_error_at(replace_line(text, 9, std::string("100 1\x01\xff 300")), 9, "got '1\\x01\\xff'");
+    const std::string long_word = "1" + std::string(100, 'x');
+    expect_error_at(replace_line(text, 9, "100 " + long_word + " 300"), 9, "got '" + long_word.substr(0, 60) + "...'");
+    expect_error_at("IESNA:LM-63-2002\n[MANUF\x1b[31m\nTILT=NONE\n", 2, "without a closing ']': '[MANUF\\x1b[31m'");
+}
+
 TEST(IesErrors, NegativeCandela) {
     expect_error_at(replace_line(make_ies(good_spec()), 10, "5 -3 7"), 10, "negative");
 }

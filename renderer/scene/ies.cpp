@@ -18,6 +18,26 @@ namespace {
 
 // ---------------------------------------------------------------- reading
 
+// Text of the file in quotes for a message: at most 60 bytes, control
+// characters and bytes past ASCII as \xNN, so that a binary file's bytes do
+// not reach the terminal.
+std::string shown_text(std::string_view s) {
+    std::string q(1, '\'');
+    for (const char c : s.substr(0, 60)) {
+        const auto b = static_cast<unsigned char>(c);
+        if (b >= 0x20 && b < 0x7f) {
+            q += c;
+        } else {
+            char hex[5];
+            std::snprintf(hex, sizeof hex, "\\x%02x", b);
+            q += hex;
+        }
+    }
+    if (s.size() > 60) q += "...";
+    q += '\'';
+    return q;
+}
+
 std::string trim(std::string_view s) {
     size_t b = 0, e = s.size();
     while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
@@ -107,7 +127,7 @@ public:
         line = t.line;
         double v;
         if (!parse_double(t.text, v))
-            fail(t.line, "expected a number for " + what + ", got '" + std::string(t.text) + "'");
+            fail(t.line, "expected a number for " + what + ", got " + shown_text(t.text));
         return v;
     }
     double number(const std::string& what) {
@@ -132,8 +152,8 @@ public:
     }
     void expect_end(const std::string& counts) const {
         if (pos_ < tokens_.size())
-            fail(tokens_[pos_].line, "unexpected value '" + std::string(tokens_[pos_].text) +
-                                         "' after the last candela value (the counts say " + counts + ")");
+            fail(tokens_[pos_].line, "unexpected value " + shown_text(tokens_[pos_].text) +
+                                         " after the last candela value (the counts say " + counts + ")");
     }
 
 private:
@@ -211,7 +231,7 @@ IesProfile parse_ies(std::string_view text, const std::string& name) {
         }
         if (!line.empty() && line[0] == '[') {
             const size_t close = line.find(']');
-            if (close == std::string::npos) fail(line_no, "keyword line without a closing ']': '" + line + "'");
+            if (close == std::string::npos) fail(line_no, "keyword line without a closing ']': " + shown_text(line));
             p.keywords.emplace_back(line.substr(1, close - 1), trim(line.substr(close + 1)));
         } else if (all_numeric(line)) {
             // A line of numbers is the numeric block: the TILT line was left out.
@@ -222,7 +242,7 @@ IesProfile parse_ies(std::string_view text, const std::string& name) {
         fail(int(lines.size()), "missing TILT= line (TILT=NONE or TILT=INCLUDE): the file ends without one");
     const std::string tilt_upper = upper_without_spaces(tilt);
     if (tilt_upper != "NONE" && tilt_upper != "INCLUDE")
-        fail(tilt_line, "TILT=" + tilt + " names an external tilt file, which is not supported; use TILT=NONE, "
+        fail(tilt_line, "TILT=" + shown_text(tilt) + " names an external tilt file, which is not supported; use TILT=NONE, "
                         "or TILT=INCLUDE with the tilt data in this file");
 
     std::vector<Token> tokens;
