@@ -579,6 +579,11 @@ TEST(Cli, InfoChecksTheOutputItIsGiven) {
     EXPECT_EQ(exr.exit_code, 0) << exr.err;
     expect_contains(exr.out, "image:");
     EXPECT_EQ(listing(w.dir.path()), (std::set<std::string>{"scene.json"}));
+    // A target error that the render would refuse of the scene, info refuses.
+    const CliResult spectral = run_glanz("info " + quoted(w.scene) + " --target-error 0.1 --set 'color={\"mode\": \"spectral\"}'");
+    EXPECT_EQ(spectral.exit_code, 2) << spectral.err;
+    expect_contains(spectral.err, "image.target_error: not supported in spectral mode");
+    EXPECT_EQ(run_glanz("info " + quoted(w.scene) + " --target-error 0.1").exit_code, 0);
 }
 
 // A FIFO as -o is refused before the render (writing it would block, and

@@ -201,7 +201,11 @@ std::string run_info(const std::filesystem::path& path, const LoadOptions& optio
                      const std::optional<std::filesystem::path>& output, bool json) {
     const Scene scene = load_scene(path, options);
     if (output) check_output(*output, scene.output);
-    const nlohmann::ordered_json info = info_json(scene, make_plan(scene));
+    const Plan plan = make_plan(scene);
+    // What a render would refuse of this scene, info refuses too (a farm
+    // asks it before it submits).
+    if (renders_batches(plan)) check_error_supported(scene, plan);
+    const nlohmann::ordered_json info = info_json(scene, plan);
     // A path (in the scene, or in a warning) need not be UTF-8, which JSON
     // text must be: such bytes are written as U+FFFD.
     return json ? info.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n" : info_text(info);
