@@ -70,6 +70,18 @@ void expect_texel_centres(const Film& film, float rd, float intensity, bool srgb
         }
 }
 
+// A 2 × 2 quad with `texture`, its corner at (corner, corner), filling an
+// orthographic 8 × 8-pixel view under a unit directional light along −z:
+// each pixel is rd·texel averaged over its footprint.
+Scene minified_quad(const std::string& texture, const std::string& corner, const fs::path& dir) {
+    return load_scene_json(Json::parse(R"({"materials": {"m": {"diffuse": 1, "diffuse_texture": ")" + texture + R"("}},
+        "objects": [{"shape": "quad", "corner": [)" + corner + ", " + corner + R"(, 0], "edge1": [2, 0, 0], "edge2": [0, 2, 0], "material": "m"}],
+        "camera": {"type": "orthographic", "eye": [0, 0, 5], "target": [0, 0, 0], "height": 2},
+        "image": {"width": 8, "height": 8},
+        "lights": [{"type": "directional", "direction": [0, 0, -1], "intensity": 1}]})"),
+                           "test.json", dir);
+}
+
 TEST(Texture, QuadShowsTheImageUpright) {
     const TempDir dir;
     write_texture_png(dir / "tex.png");
@@ -160,13 +172,7 @@ TEST(Texture, FloatTexelsOutsideTheColoursAreReadAsTheirBounds) {
     flat[(10 * 64 + 20) * 3 + 1] = nan;
     flat[(40 * 64 + 50) * 3] = -100.f;
     write_image(dir / "flat.exr", 64, 64, 3, OIIO::TypeDesc::FLOAT, flat.data());
-    const Scene m = load_scene_json(Json::parse(R"({"materials": {"m": {"diffuse": 1, "diffuse_texture": "flat.exr"}},
-        "objects": [{"shape": "quad", "corner": [-1, -1, 0], "edge1": [2, 0, 0], "edge2": [0, 2, 0], "material": "m"}],
-        "camera": {"type": "orthographic", "eye": [0, 0, 5], "target": [0, 0, 0], "height": 2},
-        "image": {"width": 8, "height": 8},
-        "lights": [{"type": "directional", "direction": [0, 0, -1], "intensity": 1}]})"),
-                                    "test.json", dir.path());
-    const Film small = render_scene(m);
+    const Film small = render_scene(minified_quad("flat.exr", "-1", dir.path()));
     for (const Color& c : small.color)
         for (const float v : {c.r, c.g, c.b}) {
             // An 8 × 8-texel footprint per pixel: one texel of 0 takes at
@@ -319,13 +325,7 @@ TEST(Texture, MinifiedCheckerboardAveragesToTheMean) {
     for (int y = 0; y < n; ++y)
         for (int x = 0; x < n; ++x) board[std::size_t(y) * n + std::size_t(x)] = (x + y) % 2 ? 255 : 0;
     write_image(dir / "board.png", n, n, 1, OIIO::TypeDesc::UINT8, board.data());
-    const Scene s = load_scene_json(Json::parse(R"({"materials": {"m": {"diffuse": 1, "diffuse_texture": "board.png"}},
-        "objects": [{"shape": "quad", "corner": [-1.00390625, -1.00390625, 0], "edge1": [2, 0, 0], "edge2": [0, 2, 0], "material": "m"}],
-        "camera": {"type": "orthographic", "eye": [0, 0, 5], "target": [0, 0, 0], "height": 2},
-        "image": {"width": 8, "height": 8},
-        "lights": [{"type": "directional", "direction": [0, 0, -1], "intensity": 1}]})"),
-                                    "test.json", dir.path());
-    const Film film = render_scene(s);
+    const Film film = render_scene(minified_quad("board.png", "-1.00390625", dir.path()));
     double worst = 0;
     for (const Color& c : film.color) worst = std::max({worst, std::abs(c.r - 0.5), std::abs(c.g - 0.5), std::abs(c.b - 0.5)});
     EXPECT_LT(worst, 1e-3) << "the largest deviation from the mean 0.5";
