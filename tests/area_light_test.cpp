@@ -362,6 +362,23 @@ TEST(AreaLight, AnalyticRectangleIsLambertsFormula) {
     EXPECT_NEAR(eval_area_light(two, mirrored, 0, nullptr).color.r, got.r, 1e-6 * got.r);
 }
 
+// Shininess 0 is the lighting model's 1 wherever n·ω > 0 (eval_lobe), also
+// where the reflection r faces away from the light: the highlight of a
+// rectangle above its corner is rs·L times its solid angle,
+// atan(ab / (h √(a² + b² + h²))), seen from a grazing eye whose r points
+// away from it.
+TEST(AreaLight, AnalyticShininessZeroIsTheSolidAngle) {
+    const double a = 1.3, b = 0.7, h = 0.9;
+    const AreaLight q = make_quad_light({0, 0, h}, {0, b, 0}, {a, 0, 0}, params(AreaSampling::analytic, 1));
+    const Material m = phong_material(0.f);
+    const double omega = std::atan(a * b / (h * std::sqrt(a * a + b * b + h * h)));
+    for (const vec3 e : {glm::normalize(vec3(1.f, 1.f, 0.05f)), glm::normalize(vec3(0.3f, -0.2f, 1.f))}) {
+        const Color got = eval_area_light(q, shade_point(m, {0, 0, 1}, e), 0, nullptr).color;
+        EXPECT_NEAR(got.r, 0.4 * 2.0 * omega, 1e-6 * omega) << e.x;
+        EXPECT_NEAR(got.b, 0.8 * 1.0 * omega, 1e-6 * omega) << e.x;
+    }
+}
+
 TEST(AreaLight, MonteCarloMeansMatchTheExactIntegral) {
     const Material diffuse = diffuse_material(), phong = phong_material(20.f), both = both_material(7.5f);
     for (const Config& c : configs())

@@ -271,9 +271,12 @@ double exact_cosine(const Shape& shape, bool two_sided, const dvec3& p, const dv
 template <class Shape>
 double exact_moment(const Shape& shape, bool two_sided, const dvec3& p, const dvec3& axis, double m, const dvec3& n) {
     const bool closed = m == std::floor(m) && m <= max_closed_form_exponent;
+    // The lobe of exponent 0 is 1 wherever n·ω > 0 (eval_lobe), also where
+    // axis·ω ≤ 0: the solid angle clipped by n alone, as the moment about n.
+    const dvec3& a = m == 0.0 ? n : axis;
     double sum = 0.0;
     for_each_polygon(shape, two_sided, p, [&](std::span<const dvec3> v) {
-        sum += closed ? eval_polygon_moment(v, axis, int(m), n) : eval_polygon_moment_fractional(v, axis, m, n);
+        sum += closed ? eval_polygon_moment(v, a, int(m), n) : eval_polygon_moment_fractional(v, a, m, n);
     });
     return sum;
 }

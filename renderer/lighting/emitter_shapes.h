@@ -126,7 +126,8 @@ double exact_cosine(const Shape& shape, bool two_sided, const glm::dvec3& p, con
 
 // Arvo's moment ∫ max(0, axis·ω)^exponent dω over the same directions with
 // n·ω > 0: the closed form for integer exponents up to 1024, else the edge
-// quadrature (polygon_integral.h). axis, n unit.
+// quadrature (polygon_integral.h). Exponent 0 is the lighting model's lobe
+// of 1 on all of n·ω > 0, whatever axis·ω. axis, n unit.
 template <class Shape>
 double exact_moment(const Shape& shape, bool two_sided, const glm::dvec3& p, const glm::dvec3& axis, double exponent,
                     const glm::dvec3& n);
