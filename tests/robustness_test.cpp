@@ -60,10 +60,19 @@ Json vec_json(const dvec3& v) { return Json::array({v.x, v.y, v.z}); }
 
 bool finite_nonnegative(const Color& c) { return is_finite(c) && min_channel(c) >= 0.f; }
 
-// Counts pixels of `film` whose colour is NaN, Inf or negative.
+// Counts the values of `film` that are NaN or Inf in any layer, or negative
+// in a colour layer (the image, its display, the light shares, the albedo,
+// the error): every layer is floats (render/film.h).
 int bad_pixels(const Film& film) {
     int n = 0;
-    for (const Color& c : film.color) n += finite_nonnegative(c) ? 0 : 1;
+    for_each_layer(film, [&](const std::string& aov, const std::string&, auto, const auto& layer) {
+        const bool colour = aov.empty() || aov == "albedo" || aov == "error" || aov.rfind("light", 0) == 0;
+        for (const auto& pixel : layer) {
+            const float* v = reinterpret_cast<const float*>(&pixel);
+            for (std::size_t c = 0; c < sizeof(pixel) / sizeof(float); ++c)
+                n += !std::isfinite(v[c]) || (colour && v[c] < 0.f);
+        }
+    });
     return n;
 }
 
@@ -1118,14 +1127,17 @@ TEST(Invariants, HardCaseScenesHaveNoNaNInfOrNegativePixels) {
 }
 
 // The largest colours and intensities the format accepts (3e38) must not
-// overflow to Inf or NaN in the image: sums of lights, ambient times ra, and
-// Gouraud's interpolation of unclamped vertex colours (Inf·0 = NaN).
+// overflow to Inf or NaN in the image or an AOV: sums of lights, ambient
+// times ra, Gouraud's interpolation of unclamped vertex colours (Inf·0 =
+// NaN), and the sums of a pixel's samples of the colour, the light shares
+// and the albedo.
 TEST(Invariants, LargestAcceptedIntensitiesStayFinite) {
     for (const char* shading : {R"("phong")", R"({"algorithm": "gouraud", "clamp_vertex_colors": false})",
                                 R"({"algorithm": "flat", "flat_at": "centroid"})"}) {
         const std::string text = std::string(R"({
           "camera": {"eye": [0, 2, 4], "target": [0, 0, 0]},
-          "image": {"width": 16, "height": 16, "background": 3e38},
+          "image": {"width": 16, "height": 16, "background": 3e38, "spp": 4},
+          "output": {"aovs": ["albedo", "lights", "depth", "normal", "position"]},
           "shading": )") + shading + R"(,
           "materials": {"m": {"diffuse": 3e38, "ambient": 3e38, "specular": 3e38, "shininess": 1}},
           "objects": [{"shape": "sphere", "radius": 1, "segments": [12, 6], "material": "m"}],

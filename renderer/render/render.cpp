@@ -189,8 +189,8 @@ void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Channels<
     const bool single = f.strata == 1;
     for (int i = 0; i < q.n; ++i) {
         const int k = (q.y[i] - sums.y0) * tile_size + (q.x[i] - sums.x0);
-        // Every sample's colour is finite (shade saturates its sums); only
-        // the sum over samples can overflow.
+        // Every sample's colour, share and albedo is finite (shade saturates
+        // its sums); only the sums over samples can overflow, and saturate.
         const bool first = single || sums.samples[k]++ == 0;
         const Channels<3>& c = film_color(i);
         if (first) {
@@ -202,8 +202,9 @@ void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Channels<
         }
         if (f.display) add_display_sample<N>(*f.display, c, first, sums.display[k]);
         for (std::size_t j = 0; j < nl; ++j) {
-            if constexpr (N == 3) sums.lights[j * TileSums::pixels + k] += shares[j * W + i];
-            else sums.lights[j * TileSums::pixels + k] += film_shares[j * W + i];
+            Channels<3>& sum = sums.lights[j * TileSums::pixels + k];
+            if constexpr (N == 3) sum = saturate_finite(sum + shares[j * W + i]);
+            else sum = saturate_finite(sum + film_shares[j * W + i]);
         }
         if (!f.shade.aovs) continue;
         ShadedSample& a = sums.aov[k];
@@ -212,7 +213,7 @@ void trace(const Frame& f, SampleQueue& q, TileSums& sums, std::vector<Channels<
             a.depth += res[i].depth;
             a.normal += res[i].normal;
             a.position += res[i].position;
-            a.albedo += res[i].albedo;
+            a.albedo = saturate_finite(a.albedo + res[i].albedo);
         }
         if (first) a.object = res[i].object;
     }
