@@ -661,8 +661,8 @@ TEST(Cli, HelpMentionsEveryFlag) {
 }
 
 // Every channel of the EXR, AOV layers included, is finite: each light's
-// share of a sample is saturated, but its sum over 4 samples can still
-// overflow (4 · 0.8 · 3e38 > FLT_MAX), and a hit on a facet of 1e13 can have
+// share of a sample is saturated, and so is its sum over 4 samples as the
+// image's is (4 · 0.8 · 3e38 > FLT_MAX), and a hit on a facet of 1e13 can have
 // an overflowed distance in Embree's float arithmetic (an 8×4 sphere: its
 // plane offset |Ng|·|v0| ≈ 1e26 · 1e13 is beyond the float range).
 TEST(Cli, AovLayersSaturateLikeTheImage) {
@@ -695,13 +695,15 @@ TEST(Cli, AovLayersSaturateLikeTheImage) {
             for (int ch = 0; ch < channels; ++ch) ASSERT_TRUE(std::isfinite(px[k * channels + ch])) << c.scene << " pixel " << k << " channel " << ch;
             if (px[k * channels] == 0.f) continue;  // background
             ++lit;
-            // The quad: 0.8 · 3e38 per sample that hits it, a sum that is
-            // saturated from two samples on (on the quad's edge one sample
-            // may hit alone: a quarter of it); the sphere: every pixel hits
-            // it, in front of the eye.
+            // The quad: 0.8 · 3e38 per sample that hits it, a sum that
+            // saturates at FLT_MAX from two samples on, then divided by the
+            // 4 samples, as the image's colour (on the quad's edge one
+            // sample may hit alone: a quarter of it); the sphere: every
+            // pixel hits it, in front of the eye.
             const float v = px[k * channels + c.layer_channel];
             const double one_of_four = 0.8 * 3e38 / 4;
-            const bool quad_value = v == std::numeric_limits<float>::max() || std::abs(v / one_of_four - 1) < 1e-6;
+            const bool quad_value = v == std::numeric_limits<float>::max() / 4 || std::abs(v / one_of_four - 1) < 1e-6;
+            if (channels != 7) EXPECT_EQ(v, px[k * channels]) << "pixel " << k << ": the share of the one light is the image";
             EXPECT_TRUE(channels == 7 ? v > 0.f : quad_value) << "pixel " << k << ": " << v;
         }
         EXPECT_GT(lit, 16);
@@ -1120,8 +1122,10 @@ TEST(Cli, InfoShowsCostAndFraming) {
 // sampling and a warning.
 TEST(Cli, InfoJsonIsWhatTheTextSays) {
     const Workspace w;
+    // (A render refuses a target error in spectral mode, and so does info:
+    // the adaptive line is checked below without the spectral colour.)
     const std::string options =
-        " --shading flat --set output.tonemap=filmic --set image.target_error=0.02 --set image.spp=4 "
+        " --shading flat --set output.tonemap=filmic --set image.spp=4 "
         "--set 'color={\"mode\": \"spectral\", \"wavelengths\": {\"stratified\": 8, \"seed\": 3}}' "
         "--set 'lights[3]={\"type\": \"quad\", \"corner\": [0, 3, 0], \"edge1\": [1, 0, 0], \"edge2\": [0, 0, 1], "
         "\"intensity\": 1, \"samples\": 10, \"sampling\": \"stratified\"}'";
@@ -1133,7 +1137,7 @@ TEST(Cli, InfoJsonIsWhatTheTextSays) {
     EXPECT_EQ(glanz::info_text(j), text.out);
     EXPECT_EQ(j["image"]["width"], 40);
     EXPECT_EQ(j["image"]["samples_at"], "jittered strata");
-    EXPECT_EQ(j["adaptive"]["target_error"], 0.02);
+    EXPECT_EQ(j["adaptive"], false);
     EXPECT_EQ(j["tonemap"], "filmic");
     EXPECT_EQ(j["color"]["mode"], "spectral");
     EXPECT_EQ(j["color"]["wavelengths"], 8);
@@ -1151,6 +1155,15 @@ TEST(Cli, InfoJsonIsWhatTheTextSays) {
     expect_contains(j["warnings"][0].get<std::string>(), "changes nothing on exact spheres");
     expect_contains(text.out, "warning:    " + j["warnings"][0].get<std::string>());
     EXPECT_EQ(run_glanz("info " + quoted(w.scene) + " --json=1").exit_code, 2);
+    // Adaptive sampling, in RGB.
+    const std::string adaptive = " --set image.target_error=0.02 --set image.spp=4";
+    const CliResult atext = run_glanz("info " + quoted(w.scene) + adaptive);
+    const CliResult ajson = run_glanz("info " + quoted(w.scene) + adaptive + " --json");
+    ASSERT_EQ(atext.exit_code, 0) << atext.err;
+    ASSERT_EQ(ajson.exit_code, 0) << ajson.err;
+    const nlohmann::ordered_json aj = nlohmann::ordered_json::parse(ajson.out);
+    EXPECT_EQ(glanz::info_text(aj), atext.out);
+    EXPECT_EQ(aj["adaptive"]["target_error"], 0.02);
     // A path that is not UTF-8 still gives JSON text, the byte as U+FFFD.
     const fs::path latin1 = w.write("sc\xe9ne.json", good_scene);
     const CliResult odd = run_glanz("info " + quoted(latin1) + " --json");
