@@ -703,7 +703,9 @@ TEST(Cli, AovLayersSaturateLikeTheImage) {
             const float v = px[k * channels + c.layer_channel];
             const double one_of_four = 0.8 * 3e38 / 4;
             const bool quad_value = v == std::numeric_limits<float>::max() / 4 || std::abs(v / one_of_four - 1) < 1e-6;
-            if (channels != 7) EXPECT_EQ(v, px[k * channels]) << "pixel " << k << ": the share of the one light is the image";
+            if (channels != 7) {
+                EXPECT_EQ(v, px[k * channels]) << "pixel " << k << ": the share of the one light is the image";
+            }
             EXPECT_TRUE(channels == 7 ? v > 0.f : quad_value) << "pixel " << k << ": " << v;
         }
         EXPECT_GT(lit, 16);
