@@ -1131,12 +1131,21 @@ TEST(Cli, InfoJsonIsWhatTheTextSays) {
         "--set 'color={\"mode\": \"spectral\", \"wavelengths\": {\"stratified\": 8, \"seed\": 3}}' "
         "--set 'lights[3]={\"type\": \"quad\", \"corner\": [0, 3, 0], \"edge1\": [1, 0, 0], \"edge2\": [0, 0, 1], "
         "\"intensity\": 1, \"samples\": 10, \"sampling\": \"stratified\"}'";
-    const CliResult text = run_glanz("info " + quoted(w.scene) + options);
-    const CliResult json = run_glanz("info " + quoted(w.scene) + options + " --json");
-    ASSERT_EQ(text.exit_code, 0) << text.err;
-    ASSERT_EQ(json.exit_code, 0) << json.err;
-    const nlohmann::ordered_json j = nlohmann::ordered_json::parse(json.out);
-    EXPECT_EQ(glanz::info_text(j), text.out);
+    // The text and the JSON of `info` for the same options: the text is
+    // info_text of the JSON.
+    auto info_of = [&](const std::string& with, std::string& text) {
+        const CliResult t = run_glanz("info " + quoted(w.scene) + with);
+        const CliResult json = run_glanz("info " + quoted(w.scene) + with + " --json");
+        EXPECT_EQ(t.exit_code, 0) << t.err;
+        EXPECT_EQ(json.exit_code, 0) << json.err;
+        const nlohmann::ordered_json j = nlohmann::ordered_json::parse(json.out);
+        EXPECT_EQ(glanz::info_text(j), t.out);
+        text = t.out;
+        return j;
+    };
+    std::string text;
+    const nlohmann::ordered_json j = info_of(options, text);
+    ASSERT_FALSE(HasFailure());
     EXPECT_EQ(j["image"]["width"], 40);
     EXPECT_EQ(j["image"]["samples_at"], "jittered strata");
     EXPECT_EQ(j["adaptive"], false);
@@ -1155,17 +1164,11 @@ TEST(Cli, InfoJsonIsWhatTheTextSays) {
     EXPECT_EQ(j["conventions"], "glanz");
     ASSERT_FALSE(j["warnings"].empty());
     expect_contains(j["warnings"][0].get<std::string>(), "changes nothing on exact spheres");
-    expect_contains(text.out, "warning:    " + j["warnings"][0].get<std::string>());
+    expect_contains(text, "warning:    " + j["warnings"][0].get<std::string>());
     EXPECT_EQ(run_glanz("info " + quoted(w.scene) + " --json=1").exit_code, 2);
     // Adaptive sampling, in RGB.
-    const std::string adaptive = " --set image.target_error=0.02 --set image.spp=4";
-    const CliResult atext = run_glanz("info " + quoted(w.scene) + adaptive);
-    const CliResult ajson = run_glanz("info " + quoted(w.scene) + adaptive + " --json");
-    ASSERT_EQ(atext.exit_code, 0) << atext.err;
-    ASSERT_EQ(ajson.exit_code, 0) << ajson.err;
-    const nlohmann::ordered_json aj = nlohmann::ordered_json::parse(ajson.out);
-    EXPECT_EQ(glanz::info_text(aj), atext.out);
-    EXPECT_EQ(aj["adaptive"]["target_error"], 0.02);
+    std::string adaptive_text;
+    EXPECT_EQ(info_of(" --set image.target_error=0.02 --set image.spp=4", adaptive_text)["adaptive"]["target_error"], 0.02);
     // A path that is not UTF-8 still gives JSON text, the byte as U+FFFD.
     const fs::path latin1 = w.write("sc\xe9ne.json", good_scene);
     const CliResult odd = run_glanz("info " + quoted(latin1) + " --json");
