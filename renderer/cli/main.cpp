@@ -529,19 +529,19 @@ int run_render_command(int argc, char** argv) {
         std::fputs(render_usage().c_str(), stdout);
         return 0;
     }
+    // The outputs of the scenes against each other's; each run checks its
+    // own against the files it reads (glanz::run_render).
+    auto written = [](const glanz::RunConfig& run) {
+        std::vector<std::filesystem::path> w{run.output};
+        if (run.stats && *run.stats != "-") w.push_back(*run.stats);
+        return w;
+    };
     std::vector<glanz::RunConfig> runs;
     for (const std::filesystem::path& scene : r.scenes) {
         glanz::RunConfig c = r.config;
         c.scene = scene;
         c.output = with_stem(r.config.output, scene);
         if (c.stats) c.stats = with_stem(*c.stats, scene);
-        // The outputs of the scenes against each other's; each run checks its
-        // own against the files it reads (glanz::run_render).
-        auto written = [](const glanz::RunConfig& run) {
-            std::vector<std::filesystem::path> w{run.output};
-            if (run.stats && *run.stats != "-") w.push_back(*run.stats);
-            return w;
-        };
         for (const glanz::RunConfig& earlier : runs)
             for (const std::filesystem::path& mine : written(c))
                 for (const std::filesystem::path& theirs : written(earlier))

@@ -221,6 +221,15 @@ bool same_file(const fs::path& a, const fs::path& b) {
     return !ea && !eb && ca == cb;
 }
 
+void check_writes(const std::vector<CommandFile>& writes, const std::vector<CommandFile>& reads) {
+    for (std::size_t i = 0; i < writes.size(); ++i) {
+        for (const CommandFile& r : reads)
+            if (same_file(writes[i].path, r.path)) throw InputError(writes[i].option + ": is " + r.noun);
+        for (std::size_t j = 0; j < i; ++j)
+            if (same_file(writes[i].path, writes[j].path)) throw InputError(writes[i].option + ": is " + writes[j].noun);
+    }
+}
+
 fs::path temporary_path_for(const fs::path& target) {
     const TempNaming n = naming_for(target);
     return target.parent_path() / (n.prefix + std::to_string(::getpid()) + n.suffix);

@@ -9,6 +9,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace glanz {
 
@@ -22,6 +23,19 @@ std::filesystem::path resolve_output_target(const std::filesystem::path& path);
 // same place once links are followed. An output is checked against the
 // files a command reads with it, so that no write replaces one of them.
 bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
+
+// A file a command writes or reads, as its messages name it: what it is
+// ("the -o image out.png") and, for a file it writes, the option that gave
+// it ("-o out.png").
+struct CommandFile {
+    std::filesystem::path path;
+    std::string noun, option;
+};
+
+// InputError "OPTION: is NOUN" for the first of `writes` that is one of
+// `reads` or an earlier write (same_file): no output of a command replaces
+// a file it reads, or another of its outputs.
+void check_writes(const std::vector<CommandFile>& writes, const std::vector<CommandFile>& reads);
 
 // ".NAME.tmpPID.EXT" in the target's directory; the extension stays last so
 // that the name says what the file is. When that name would exceed NAME_MAX

@@ -1,7 +1,6 @@
 #include "render/compare.h"
 
 #include "core/atomic_file.h"
-#include "core/error.h"
 #include "core/image_plugin.h"
 
 #include <cstdio>
@@ -11,10 +10,12 @@ namespace glanz {
 // The comparison is OpenImageIO's (oiio/compare.cpp); the difference image
 // is written here, as every output is (core/atomic_file.h).
 CompareReport compare_images(const CompareOptions& o) {
-    if (!o.difference.empty())
+    if (!o.difference.empty()) {
+        std::vector<CommandFile> reads;
         for (const std::filesystem::path& in : {o.a, o.b, o.edges_from})
-            if (!in.empty() && same_file(o.difference, in))
-                throw InputError("--diff " + o.difference.string() + ": is " + in.string() + ", which the comparison reads");
+            if (!in.empty()) reads.push_back({in, in.string() + ", which the comparison reads", ""});
+        check_writes({{o.difference, "", "--diff " + o.difference.string()}}, reads);
+    }
     std::vector<unsigned char> difference;
     const CompareReport r = image_plugin().compare(o, &difference);
     if (!o.difference.empty()) write_file_atomically(o.difference, difference);

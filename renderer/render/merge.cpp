@@ -221,15 +221,14 @@ nlohmann::ordered_json summed_stats(const std::vector<Part>& parts) {
 void run_merge(const MergeConfig& c) {
     check_output_path(c.output);  // fail before reading, not after
     if (c.parts.empty()) throw InputError("merge: no parts given");
-    for (const std::filesystem::path& p : c.parts)
-        if (same_file(c.output, p)) throw InputError("-o " + c.output.string() + ": is the part " + p.string());
+    std::vector<CommandFile> writes{{c.output, "the -o image " + c.output.string(), "-o " + c.output.string()}};
     if (c.stats && *c.stats != "-") {
         (void)resolve_output_target(*c.stats);
-        if (same_file(*c.stats, c.output))
-            throw InputError("--stats " + c.stats->string() + ": is the -o image " + c.output.string());
-        for (const std::filesystem::path& p : c.parts)
-            if (same_file(*c.stats, p)) throw InputError("--stats " + c.stats->string() + ": is the part " + p.string());
+        writes.push_back({*c.stats, "the --stats file " + c.stats->string(), "--stats " + c.stats->string()});
     }
+    std::vector<CommandFile> reads;
+    for (const std::filesystem::path& p : c.parts) reads.push_back({p, "the part " + p.string(), ""});
+    check_writes(writes, reads);
     std::vector<Part> parts;
     for (const std::filesystem::path& path : c.parts) {
         parts.push_back(read_header(path));

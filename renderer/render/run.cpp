@@ -42,31 +42,22 @@ std::string options_json(const RunConfig& c, const Scene& scene) {
 // scenes) or another that it writes. Checked once the scene is loaded, before
 // anything is rendered or written; "-" as the stats file is standard output.
 void check_written_files(const RunConfig& c, const Scene& scene) {
-    struct Named {
-        std::filesystem::path path;
-        std::string option, noun;  // "-o out.png", "the -o image out.png"
-    };
-    std::vector<Named> writes;
+    std::vector<CommandFile> writes;
     const std::vector<std::filesystem::path> images = image_files(c.output, scene.output);
-    writes.push_back({images[0], "-o " + images[0].string(), "the -o image " + images[0].string()});
+    writes.push_back({images[0], "the -o image " + images[0].string(), "-o " + images[0].string()});
     for (std::size_t i = 1; i < images.size(); ++i)
-        writes.push_back({images[i], "-o " + c.output.string() + ": the AOV file " + images[i].string(),
-                          "the AOV file " + images[i].string() + " of -o " + c.output.string()});
+        writes.push_back({images[i], "the AOV file " + images[i].string() + " of -o " + c.output.string(),
+                          "-o " + c.output.string() + ": the AOV file " + images[i].string()});
     if (c.stats && *c.stats != "-") {
         (void)resolve_output_target(*c.stats);  // a missing directory, a FIFO or a device
-        writes.push_back({*c.stats, "--stats " + c.stats->string(), "the --stats file " + c.stats->string()});
+        writes.push_back({*c.stats, "the --stats file " + c.stats->string(), "--stats " + c.stats->string()});
     }
-    std::vector<Named> reads{{c.scene, "", "the scene file " + c.scene.string()}};
+    std::vector<CommandFile> reads{{c.scene, "the scene file " + c.scene.string(), ""}};
     for (const Scene::InputFile& in : scene.inputs)
-        reads.push_back({in.path, "", "the " + in.kind + " " + in.path + " that the scene reads (" + in.where + ")"});
+        reads.push_back({in.path, "the " + in.kind + " " + in.path + " that the scene reads (" + in.where + ")", ""});
     for (const std::filesystem::path& other : c.other_scenes)
-        reads.push_back({other, "", "the scene file " + other.string() + ", which this command renders too"});
-    for (std::size_t i = 0; i < writes.size(); ++i) {
-        for (const Named& r : reads)
-            if (same_file(writes[i].path, r.path)) throw InputError(writes[i].option + ": is " + r.noun);
-        for (std::size_t j = 0; j < i; ++j)
-            if (same_file(writes[i].path, writes[j].path)) throw InputError(writes[i].option + ": is " + writes[j].noun);
-    }
+        reads.push_back({other, "the scene file " + other.string() + ", which this command renders too", ""});
+    check_writes(writes, reads);
 }
 
 }  // namespace
