@@ -60,23 +60,26 @@ double Field::number() const {
     return x;
 }
 
+namespace {
+
+// "must be in [lo, hi], got X" (or "(lo, hi]").
+std::string range_message(double lo, double hi, bool lo_open, const std::string& got) {
+    std::ostringstream os;
+    os << "must be in " << (lo_open ? "(" : "[") << lo << ", " << hi << "], got " << got;
+    return os.str();
+}
+
+}  // namespace
+
 double Field::number(double lo, double hi, bool lo_open) const {
     const double x = number();
-    if (x < lo || x > hi || (lo_open && x == lo)) {
-        std::ostringstream os;
-        os << "must be in " << (lo_open ? "(" : "[") << lo << ", " << hi << "], got " << shown();
-        fail(os.str());
-    }
+    if (x < lo || x > hi || (lo_open && x == lo)) fail(range_message(lo, hi, lo_open, shown()));
     return x;
 }
 
 float Field::single(double lo, double hi, bool lo_open) const {
     const float f = float(number(lo, hi, lo_open));
-    if (lo_open && !(double(f) > lo)) {
-        std::ostringstream os;
-        os << "must be in (" << lo << ", " << hi << "], got " << shown_as(f);
-        fail(os.str());
-    }
+    if (lo_open && !(double(f) > lo)) fail(range_message(lo, hi, lo_open, shown_as(f)));
     return f;
 }
 
