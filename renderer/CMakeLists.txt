@@ -53,6 +53,7 @@ add_library(glanz_core STATIC
   scene/spectral_scene.cpp
   scene/textures.cpp
   scene/transform.cpp
+  scene/value_origin.cpp
   shading/flat.cpp
   shading/gouraud.cpp
   shading/packet_triangles.cpp

@@ -582,7 +582,8 @@ TEST(Cli, InfoChecksTheOutputItIsGiven) {
     // A target error that the render would refuse of the scene, info refuses.
     const CliResult spectral = run_glanz("info " + quoted(w.scene) + " --target-error 0.1 --set 'color={\"mode\": \"spectral\"}'");
     EXPECT_EQ(spectral.exit_code, 2) << spectral.err;
-    expect_contains(spectral.err, "image.target_error: not supported in spectral mode");
+    expect_contains(spectral.err, "error: --target-error 0.1, --set color={\"mode\": \"spectral\"} on " + w.scene.string() +
+                                      ": image.target_error: not supported in spectral mode");
     EXPECT_EQ(run_glanz("info " + quoted(w.scene) + " --target-error 0.1").exit_code, 0);
 }
 
@@ -1025,13 +1026,25 @@ TEST(Cli, ErrorsInOptionValuesNameTheOption) {
         // The entries and members an option creates are its own.
         {"--set 'lights[3].intensity=1'", "glanz: error: --set lights[3].intensity=1 on " + s + ": lights[3]: missing required key \"type\"\n"},
         {"--set a.b.c=1", "glanz: error: --set a.b.c=1 on " + s + ": a: unknown key (expected one of: "},
+        // An error of two values names the options that set either.
+        {"--set camera.target=[0,1.5,5]", "glanz: error: --set camera.target=[0,1.5,5] on " + s + ": camera: eye and target must differ\n"},
+        {"--set 'output.aovs=[\"window_depth\"]'",
+         "glanz: error: --set output.aovs=[\"window_depth\"] on " + s + ": camera: the window_depth AOV needs camera.near (and camera.far)\n"},
+        {"--set camera.near=5 --set camera.far=2",
+         "glanz: error: --set camera.far=2, --set camera.near=5 on " + s + ": camera.far: must be greater than camera.near (5), got 2\n"},
     };
     for (const Case& c : cases) {
         const CliResult r = run_glanz("info " + quoted(w.scene) + " " + c.args);
         EXPECT_EQ(r.exit_code, 2) << c.args;
         EXPECT_EQ(r.err.substr(0, c.message.size()), c.message) << c.args;
     }
-    // The file's own error, with an unrelated --set.
+    // A check after loading names the option too.
+    const CliResult region = run_glanz("render " + quoted(w.scene) + " -o " + quoted(w.dir / "part.exr") +
+                                       " --region 0,0,4,4 --target-error 0.05");
+    EXPECT_EQ(region.exit_code, 2);
+    EXPECT_EQ(region.err, "glanz: error: --region: not supported with a target error (--target-error 0.05 on " + s +
+                              ": image.target_error): the rounds stop on the whole image's error\n");
+        // The file's own error, with an unrelated --set.
     const fs::path bad = w.write("cutoff.json", R"({"lights": [{"type": "spot", "position": [0, 4, 0], "direction": [0, -1, 0], "cutoff": 120}]})");
     const CliResult r = run_glanz("info " + quoted(bad) + " --set image.width=8 --spp 4 --shading flat");
     EXPECT_EQ(r.exit_code, 2);

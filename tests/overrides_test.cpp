@@ -1,7 +1,9 @@
 // --set paths: both spellings (lights[1].cutoff and lights.1.cutoff, and
 // mixed), appending at index = length, and the errors; the origins that
 // make an error name the option.
+#include "scene/json_fields.h"
 #include "scene/overrides.h"
+#include "scene/value_origin.h"
 
 #include <gtest/gtest.h>
 
@@ -103,6 +105,45 @@ TEST(Overrides, OriginsHoldTheirPathAndWhatIsBelowIt) {
         EXPECT_EQ(message("lights"), "scene.json: lights: bad");
     }
     EXPECT_EQ(message("lights[1].cutoff"), "scene.json: lights[1].cutoff: bad");  // the scope ended
+}
+
+// An error that two values share (eye and target) names every option that
+// set one of them, each once, and only those.
+TEST(Overrides, ASharedErrorNamesTheOptionsOfEachValue) {
+    const std::string file = "scene.json";
+    const Json camera = Json::parse(R"({"eye": [0, 1, 0], "target": [0, 1, 0], "fovy": 40})");
+    auto message = [&](auto&& fail) {
+        try {
+            fail();
+        } catch (const FieldError& e) {
+            return std::string(e.what());
+        }
+        return std::string("(no error)");
+    };
+    auto on_camera = [&] {
+        Object o(Field{camera, "camera", file});
+        o.fail_on({"eye", "target"}, "eye and target must differ");
+    };
+    auto on_far = [&] { Field{camera, "camera.far", file}.fail_with({"camera.near"}, "must exceed near"); };
+    EXPECT_EQ(message(on_camera), "scene.json: camera: eye and target must differ");
+    {
+        const ValueOrigins scope({{"camera.fovy", "--set camera.fovy=30"}, {"camera.target", "--set camera.target=[0,1,0]"}});
+        EXPECT_EQ(message(on_camera), "--set camera.target=[0,1,0] on scene.json: camera: eye and target must differ");
+        EXPECT_EQ(message(on_far), "scene.json: camera.far: must exceed near");
+    }
+    {
+        const ValueOrigins scope({{"camera", "--set camera={...}"}, {"camera.near", "--set camera.near=5"},
+                                  {"camera.eye", "--set camera.eye=[0,1,0]"}});
+        // The object's own option first, then the members' in the order asked.
+        EXPECT_EQ(message(on_camera),
+                  "--set camera={...}, --set camera.eye=[0,1,0] on scene.json: camera: eye and target must differ");
+        EXPECT_EQ(message(on_far), "--set camera={...}, --set camera.near=5 on scene.json: camera.far: must exceed near");
+    }
+    // After loading, from the origins a Scene keeps.
+    const std::vector<ValueOrigin> kept = {{"image.target_error", "--target-error 0.01"}, {"shading", "--shading flat"}};
+    EXPECT_EQ(value_place(kept, file, "image.target_error", {"shading", "color"}),
+              "--target-error 0.01, --shading flat on scene.json: image.target_error");
+    EXPECT_EQ(value_place(kept, file, "output.aovs", {"color"}), "scene.json: output.aovs");
 }
 
 // Only the Python module can pass a NUL byte: the message shows it as \0

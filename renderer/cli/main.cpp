@@ -316,7 +316,7 @@ bool parse_scene_option(ArgReader& a, glanz::LoadOptions& load) {
         // !(e > 0) also catches NaN.
         if (used == 0 || used != v.size() || !(e > 0) || !(e <= 1))
             a.fail("--target-error: expected a relative error in (0, 1], got \"" + v + "\"");
-        load.overrides.push_back("image.target_error=" + v);
+        load.target_error = e;
     } else if (a.is("--camera")) {
         load.camera = std::string(a.value());
     } else if (a.is("--seed")) {

@@ -65,11 +65,14 @@ private:
 }  // namespace
 
 void check_error_supported(const Scene& scene, const Plan& plan) {
-    const std::string what = plan.adaptive ? "image.target_error" : "output.aovs: error";
+    // The options that set either value of a clash are named (value_place).
+    const std::string what = plan.adaptive ? "image.target_error" : "output.aovs";
+    const std::string shown = plan.adaptive ? "" : ": error";
     if (scene.spectral)
-        throw InputError(scene.path + ": " + what + ": not supported in spectral mode (the estimate is of RGB batches)");
+        throw InputError(value_place(scene.origins, scene.path, what, {"color"}) + shown +
+                         ": not supported in spectral mode (the estimate is of RGB batches)");
     if (plan.vertex_lighting && plan.area_lights > 0)
-        throw InputError(scene.path + ": " + what +
+        throw InputError(value_place(scene.origins, scene.path, what, {"shading"}) + shown +
                          ": not supported with area lights on flat or Gouraud shaded meshes (a vertex's light samples "
                          "are shared by every batch)");
 }

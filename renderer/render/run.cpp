@@ -154,8 +154,9 @@ void run_render(const RunConfig& c) {
     if (c.region) check_region(*c.region, scene.image.width, scene.image.height);
     check_output(c.output, scene.output);  // what the format can hold of what the scene asks for
     if (c.region && scene.image.target_error > 0)
-        throw InputError("--region: not supported with a target error (" + c.scene.string() +
-                         ": image.target_error): the rounds stop on the whole image's error");
+        throw InputError("--region: not supported with a target error (" +
+                         value_place(scene.origins, scene.path, "image.target_error") +
+                         "): the rounds stop on the whole image's error");
     check_written_files(c, scene);  // once the files the scene reads are known
     const Plan plan = make_plan(scene);
     if (renders_batches(plan)) check_error_supported(scene, plan);

@@ -25,27 +25,20 @@ ValueOrigins::ValueOrigins(std::vector<ValueOrigin> origins) : origins_(std::mov
 
 ValueOrigins::~ValueOrigins() { current_origins = outer_; }
 
-const ValueOrigin* ValueOrigins::of(const std::string& path) {
-    if (!current_origins) return nullptr;
-    const ValueOrigin* best = nullptr;
-    for (const ValueOrigin& o : current_origins->origins_) {
-        // A prefix at a boundary of components: lights[1] holds lights[1].cutoff, not lights[10].
-        const bool holds = path.compare(0, o.path.size(), o.path) == 0 &&
-                           (path.size() == o.path.size() || path[o.path.size()] == '.' || path[o.path.size()] == '[' ||
-                            o.path.empty());
-        if (holds && (!best || o.path.size() >= best->path.size())) best = &o;
-    }
-    return best;
+const std::vector<ValueOrigin>& ValueOrigins::current() {
+    static const std::vector<ValueOrigin> none;
+    return current_origins ? current_origins->origins_ : none;
 }
 
-std::string Field::where() const {
-    const std::string shown_path = path.empty() ? std::string("(top level)") : path;
-    const ValueOrigin* o = ValueOrigins::of(path);
-    if (!o) return file + ": " + shown_path;
-    return o->option + " on " + file + ": " + shown_path;
-}
+const ValueOrigin* ValueOrigins::of(const std::string& path) { return origin_of(current(), path); }
+
+std::string Field::where() const { return value_place(ValueOrigins::current(), file, path); }
 
 void Field::fail(const std::string& what) const { throw FieldError(where() + ": " + what, file, path); }
+
+void Field::fail_with(std::initializer_list<std::string> others, const std::string& what) const {
+    throw FieldError(value_place(ValueOrigins::current(), file, path, others) + ": " + what, file, path);
+}
 
 std::string Field::shown() const {
     std::string s = value.dump(-1, ' ', false, Json::error_handler_t::replace);
@@ -184,6 +177,12 @@ Field Object::operator[](const std::string& key) {
     used_.insert(key);
     asked_.insert(key);
     return Field{j_.at(key), join_path(path_, key), file_};
+}
+
+void Object::fail_on(std::initializer_list<std::string_view> keys, const std::string& what) const {
+    std::vector<std::string> paths;
+    for (std::string_view k : keys) paths.push_back(join_path(path_, std::string(k)));
+    throw FieldError(value_place(ValueOrigins::current(), file_, path_, paths) + ": " + what, file_, path_);
 }
 
 void Object::finish() const {

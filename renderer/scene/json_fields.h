@@ -7,6 +7,7 @@
 #include "core/color.h"
 #include "core/error.h"
 #include "core/math.h"
+#include "scene/value_origin.h"
 
 #include <nlohmann/json.hpp>
 
@@ -32,14 +33,6 @@ struct FieldError : InputError {
     using InputError::InputError;
 };
 
-// A value that a command-line option put into the scene (--set, --spp,
-// --shading). An error at `path` or below it is the option's, not the
-// file's, and its message names the option.
-struct ValueOrigin {
-    std::string path;    // as Field::path spells it: lights[1].cutoff
-    std::string option;  // --set lights[1].cutoff=200
-};
-
 // The origins of the values read on this thread while it lives (the loader
 // holds one per scene). Kept beside the Fields rather than in them, so that
 // every Field made anywhere in the loader reports its origin.
@@ -52,6 +45,7 @@ public:
     // The option that set `path` or a value that contains it (the most
     // specific, then the last given); null when the file did.
     static const ValueOrigin* of(const std::string& path);
+    static const std::vector<ValueOrigin>& current();  // empty outside a loader
 
 private:
     std::vector<ValueOrigin> origins_;
@@ -67,6 +61,9 @@ struct Field {
     // "--set lights.1.cutoff=200 on scene.json: lights[1].cutoff".
     std::string where() const;
     [[noreturn]] void fail(const std::string& what) const;  // throws FieldError
+    // fail(what) for an error that this value shares with the values at
+    // `others` (eye and target): the options that set any of them are named.
+    [[noreturn]] void fail_with(std::initializer_list<std::string> others, const std::string& what) const;
     std::string shown() const;  // the value, shortened, for messages
 
     double number() const;  // finite
@@ -97,6 +94,9 @@ public:
     const std::string& path() const { return path_; }
     const std::string& file() const { return file_; }
     Field self() const { return Field{j_, path_, file_}; }
+    // An error of the members `keys` together, at this object: the options
+    // that set any of them are named.
+    [[noreturn]] void fail_on(std::initializer_list<std::string_view> keys, const std::string& what) const;
     // Rejects every key that no one asked for, naming the keys that would fit.
     void finish() const;
 

@@ -15,6 +15,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <iomanip>
 #include <cmath>
 #include <fstream>
@@ -84,13 +85,14 @@ Camera read_camera(Object o) {
         if (c.near > 0 && !(c.far > c.near)) {
             std::ostringstream near;
             near << std::setprecision(9) << c.near;
-            f.fail("must be greater than camera.near (" + near.str() + "), got " + f.shown_as(c.far));
+            f.fail_with({join_path(o.path(), "near")},
+                        "must be greater than camera.near (" + near.str() + "), got " + f.shown_as(c.far));
         }
     }
     const vec3 f = c.target - c.eye;
-    if (normalize_or(f, vec3(0.f)) == vec3(0.f)) o.self().fail("eye and target must differ");
+    if (normalize_or(f, vec3(0.f)) == vec3(0.f)) o.fail_on({"eye", "target"}, "eye and target must differ");
     if (glm::length(glm::cross(glm::normalize(f), c.up)) < 1e-6f)
-        o.self().fail("up must not be parallel to the view direction");
+        o.fail_on({"eye", "target", "up"}, "up must not be parallel to the view direction");
     o.finish();
     return c;
 }
@@ -100,7 +102,7 @@ ImageSettings read_image(Object o, const ColorReader& cr) {
     if (o.has("width")) im.width = o["width"].integer(1, max_image_side);
     if (o.has("height")) im.height = o["height"].integer(1, max_image_side);
     if (long(im.width) * im.height > max_image_pixels)
-        o.self().fail("width·height = " + std::to_string(long(im.width) * im.height) + " pixels exceeds the limit of " +
+        o.fail_on({"width", "height"}, "width·height = " + std::to_string(long(im.width) * im.height) + " pixels exceeds the limit of " +
                       std::to_string(max_image_pixels));
     if (o.has("spp")) {
         Field f = o["spp"];
@@ -152,9 +154,9 @@ void check_window_depth(const Scene& scene, Object& top) {
     if (std::find(aovs.begin(), aovs.end(), Aov::window_depth) == aovs.end()) return;
     const Camera& c = scene.camera;
     const Field at = top.has("camera") ? top["camera"] : top.self();
-    if (!(c.near > 0)) at.fail("the window_depth AOV needs camera.near (and camera.far)");
+    if (!(c.near > 0)) at.fail_with({"output.aovs"}, "the window_depth AOV needs camera.near (and camera.far)");
     if (c.type == CameraType::orthographic && std::isinf(c.far))
-        at.fail("the window_depth AOV of an orthographic camera needs camera.far");
+        at.fail_with({"output.aovs"}, "the window_depth AOV of an orthographic camera needs camera.far");
 }
 
 // ---- shading ---------------------------------------------------------------
@@ -269,7 +271,8 @@ AreaLight read_area_light(Object& o, const std::string& type, const std::filesys
                           const ColorReader& cr, Spectrum& spectrum, MeshImportCache& imports, const dvec3& origin) {
     AreaLightParams p;
     const bool by_i = o.has("intensity"), by_l = o.has("radiance");
-    if (by_i == by_l) o.self().fail("give exactly one of \"intensity\" (I, with L = I/A) and \"radiance\" (L)");
+    if (by_i == by_l)
+        o.fail_on({"intensity", "radiance"}, "give exactly one of \"intensity\" (I, with L = I/A) and \"radiance\" (L)");
     p.by_intensity = by_i;
     SpectralColor emission = cr.read(o[by_i ? "intensity" : "radiance"], SpectrumRole::emission);
     p.emission = emission.rgb;
@@ -288,7 +291,7 @@ AreaLight read_area_light(Object& o, const std::string& type, const std::filesys
             f.fail("must be true, false or \"unbiased\"");
         // Only an exact unshadowed integral makes agreeing samples final.
         if (p.adaptive != AreaAdaptive::off && p.sampling != AreaSampling::analytic)
-            f.fail("needs \"sampling\": \"analytic\", whose unshadowed integral is exact; other strategies "
+            f.fail_with({join_path(o.path(), "sampling")}, "needs \"sampling\": \"analytic\", whose unshadowed integral is exact; other strategies "
                    "estimate it from every sample");
     }
     if (o.has("pilot")) p.pilot = o["pilot"].integer(1, max_area_samples);
@@ -674,7 +677,7 @@ struct Loader {
         Camera c;
         if (o.has("viewer")) c.viewer = Viewer(1 + o["viewer"].choice({"local", "infinite"}));
         const bool by_name = o.has("name"), by_index = o.has("index");
-        if (by_name && by_index) o.self().fail("give at most one of \"name\" and \"index\"");
+        if (by_name && by_index) o.fail_on({"name", "index"}, "give at most one of \"name\" and \"index\"");
         std::string known;
         for (const GltfCamera& gc : g.cameras)
             known += (known.empty() ? "" : ", ") + std::to_string(gc.index) + " " + quoted_or_unnamed(gc.name) +
@@ -961,6 +964,12 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
         j["image"]["spp"] = *options.spp;
         origins.push_back({"image.spp", "--spp " + std::to_string(*options.spp)});
     }
+    if (options.target_error && j.is_object() && (!j.contains("image") || j["image"].is_object())) {
+        j["image"]["target_error"] = *options.target_error;
+        char text[32];
+        const auto end = std::to_chars(text, text + sizeof text, *options.target_error).ptr;  // shortest: 0.01
+        origins.push_back({"image.target_error", "--target-error " + std::string(text, end)});
+    }
     if (options.shading) {
         // --shading replaces the algorithm everywhere, options stay as written.
         static const char* names[] = {"flat", "gouraud", "phong"};
@@ -993,10 +1002,10 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
         else c["name"] = v;
         origins.push_back({digits ? "camera.index" : "camera.name", "--camera " + v});
     }
-    const ValueOrigins scope(std::move(origins));
-
     Scene scene;
     scene.path = label;
+    scene.origins = origins;
+    const ValueOrigins scope(std::move(origins));
     try {
         scene.settings_json = j.dump();
     } catch (const Json::type_error&) {

@@ -14,9 +14,11 @@ namespace glanz {
 
 struct LoadOptions {
     std::vector<std::string> overrides;  // --set KEY=VALUE, in order
-    // --spp and --shading, applied after the overrides. Errors in the values
-    // that these options set name the option, not the file.
+    // --spp, --target-error and --shading, applied after the overrides.
+    // Errors in the values that these options set name the option, not the
+    // file.
     std::optional<int> spp;                   // --spp: image.spp
+    std::optional<double> target_error;       // --target-error: image.target_error
     std::optional<ShadingAlgorithm> shading;  // --shading: every object's algorithm
     // --camera NAME|INDEX: the glTF camera of a scene whose camera is
     // {"gltf": FILE} (a glTF file given as the scene is one): all digits is

@@ -6,6 +6,7 @@
 #include "scene/camera.h"
 #include "scene/light.h"
 #include "scene/material.h"
+#include "scene/value_origin.h"
 
 #include <cstdint>
 #include <memory>
@@ -123,6 +124,9 @@ inline constexpr std::string_view triangle_test_names[] = {"robust", "watertight
 struct Scene {
     std::string path;           // the scene file, for messages and metadata
     std::string settings_json;  // the effective scene after --set overrides
+    // The values that options set, for the messages of checks made after
+    // loading (value_place).
+    std::vector<ValueOrigin> origins;
     // Every position in the Scene (camera, meshes, spheres, lights) is
     // relative to this world point; world = origin + p, in double. The
     // loader puts it at the camera's eye, so that float coordinates keep

@@ -130,7 +130,8 @@ std::optional<SpectralScene> read_color_mode(const Field& f) {
     if (o.has("wavelengths")) {
         Object w(o["wavelengths"]);
         const bool bins = w.has("bins"), strat = w.has("stratified");
-        if (bins == strat) w.self().fail("give exactly one of \"bins\" (5 or 10 nm) and \"stratified\" (a count)");
+        if (bins == strat)
+            w.fail_on({"bins", "stratified"}, "give exactly one of \"bins\" (5 or 10 nm) and \"stratified\" (a count)");
         if (bins) {
             Field b = w["bins"];
             const double step = b.number();
