@@ -275,6 +275,34 @@ TEST(GltfCheck, LeavesOtherFormatsAndValidFilesAlone) {
 }
 
 
+// ---- indices that Assimp mends in its log -----------------------------------
+
+std::string import_error(const fs::path& f, bool isolated);
+
+// Assimp's OFF reader puts the last vertex in place of an index past the end
+// and says so only in its log: the file is refused, in-process and through
+// the helper, and a valid OFF file still imports.
+TEST(AssimpIndexLog, AnIndexPastTheVerticesIsAnInputError) {
+    TempDir dir;
+    write_text(dir / "bad.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n3 1 3 99\n");
+    write_text(dir / "tri.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+    for (bool isolated : {false, true}) {
+        EXPECT_EQ(import_error(dir / "bad.off", isolated),
+                  where + ": mesh " + (dir / "bad.off").string() + ": Assimp: OFF: Vertex index is out of range")
+            << isolated;
+        const ImportedFile ok = import_mesh_file(dir / "tri.off", where, {.isolated = isolated});
+        ASSERT_EQ(ok.meshes.size(), 1u);
+        EXPECT_EQ(ok.meshes[0].mesh.triangles.size(), 1u);
+    }
+    // The errors about other indices: bones, materials, clips, channels.
+    EXPECT_TRUE(is_assimp_index_error("Error, T0: DXF: invalid vertex index, indices are one-based."));
+    EXPECT_TRUE(is_assimp_index_error("LWOB: face index is out of range"));
+    EXPECT_FALSE(is_assimp_index_error("[SMD/VTA] Bone index overflow. The bone index will be ignored"));
+    EXPECT_FALSE(is_assimp_index_error("AC3D: material index is out of range"));
+    EXPECT_FALSE(is_assimp_index_error("Mapping channel has an invalid index. Skipping UV channel"));
+    EXPECT_FALSE(is_assimp_index_error("3DS: Skipping FOV animation track. This is not supported"));
+}
+
 // ---- formats that make geometry from a parameter --------------------------------
 
 // The message of the import's InputError, in-process and through the helper

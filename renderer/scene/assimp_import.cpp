@@ -3,7 +3,9 @@
 #include "core/error.h"
 #include "scene/gltf_check.h"
 
+#include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>
+#include <assimp/LogStream.hpp>
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -14,6 +16,7 @@
 #include <cstring>
 #include <functional>
 #include <fstream>
+#include <mutex>
 #include <set>
 #include <sstream>
 
@@ -204,6 +207,54 @@ void check_expansion(const std::filesystem::path& file, const std::string& ext,
     }
 }
 
+// Some of Assimp's readers replace or drop a vertex or face index that is
+// out of range and say so only in their log: the OFF reader puts the last
+// vertex in place of one past the end, and the DXF, LWO, MD2, ASE and
+// IrrMesh readers drop or clamp theirs. Such a file is refused, as glanz's
+// own OBJ, PLY and glTF readers refuse it. Errors about other indices
+// (bones, materials, clips, UV channels) change nothing glanz renders.
+thread_local std::vector<std::string>* index_errors = nullptr;
+
+}  // namespace
+
+bool is_assimp_index_error(std::string m) {
+    std::transform(m.begin(), m.end(), m.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
+    auto has = [&](const char* w) { return m.find(w) != std::string::npos; };
+    if (!has("index") || !(has("range") || has("invalid") || has("bounds") || has("outside"))) return false;
+    return !(has("bone") || has("material") || has("clip") || has("channel") || has("surface"));
+}
+
+namespace {
+
+struct IndexErrorStream : Assimp::LogStream {
+    void write(const char* message) override {
+        if (!index_errors || !is_assimp_index_error(message)) return;
+        // "Error, T0: OFF: Vertex index is out of range\n": the reader's words.
+        std::string m(message);
+        if (const auto at = m.find(": "); m.rfind("Error", 0) == 0 && at != std::string::npos) m.erase(0, at + 2);
+        while (!m.empty() && (m.back() == '\n' || m.back() == '\r')) m.pop_back();
+        index_errors->push_back(m);
+    }
+};
+
+// Collects the index errors that Assimp logs on this thread while it lives.
+class IndexErrors {
+public:
+    IndexErrors() {
+        static std::once_flag once;
+        std::call_once(once, [] {
+            // No file and no console: only the stream below listens.
+            if (Assimp::DefaultLogger::isNullLogger()) Assimp::DefaultLogger::create("", Assimp::Logger::NORMAL, 0);
+            Assimp::DefaultLogger::get()->attachStream(new IndexErrorStream, Assimp::Logger::Err);
+        });
+        index_errors = &errors;
+    }
+    ~IndexErrors() { index_errors = nullptr; }
+    IndexErrors(const IndexErrors&) = delete;
+    IndexErrors& operator=(const IndexErrors&) = delete;
+    std::vector<std::string> errors;
+};
+
 }  // namespace
 
 ImportedFile import_with_assimp(const std::filesystem::path& file, const std::string& where) {
@@ -224,12 +275,16 @@ ImportedFile import_with_assimp(const std::filesystem::path& file, const std::st
     //   after dropping the non-finite triangles (weld_vertices);
     // - no normal generation: the scene chooses its normals.
     const unsigned flags = aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure;
+    IndexErrors index_log;
     const aiScene* s = importer.ReadFile(file.string(), flags);
     // Assimp turns an exception into its error text: out of memory (the
     // helper's limit) is told apart, for the helper to report it as such.
     if (!s && std::string(importer.GetErrorString()) == std::bad_alloc().what()) throw std::bad_alloc();
     if (!s) fail("cannot import mesh " + file.string() + ": " + importer.GetErrorString());
     if (s->mFlags & AI_SCENE_FLAGS_INCOMPLETE) fail("mesh file is incomplete: " + file.string());
+    if (!index_log.errors.empty())
+        fail("mesh " + file.string() + ": Assimp: " + index_log.errors[0] +
+             (index_log.errors.size() > 1 ? " (and " + std::to_string(index_log.errors.size() - 1) + " more)" : ""));
 
     ImportedFile out;
     const std::string prefix = file.filename().string() + ":";

@@ -89,6 +89,9 @@ ImportedFile import_mesh_file(const std::filesystem::path& file, const std::stri
 // and null in the glanz executable, which imports such files only in the
 // helper, so that its start-up does not load Assimp.
 [[gnu::weak]] ImportedFile import_with_assimp(const std::filesystem::path& file, const std::string& where);
+// Whether a message of Assimp's log says that a reader replaced or dropped a
+// vertex or face index (import_with_assimp refuses the file then).
+bool is_assimp_index_error(std::string message);
 
 // Merges vertices with bit-identical position, normal and texture
 // coordinates and drops those no triangle uses, so that averaged normals see
