@@ -188,6 +188,31 @@ TEST(RenderAnalytic, PointLightAbovePlaneInverseSquare) {
     });
 }
 
+// A floor whose edges pass 4.3e9, where the squared length of their cross
+// product passes the float range: its normal is still found, so a light
+// from behind the view plane lights every pixel of it, with its shadow
+// rays on. Before, the floor fell back to the viewer's direction as its
+// normal, and such a light left it black.
+TEST(RenderAnalytic, HugeTrianglesKeepTheirNormal) {
+    for (double edge : {4e9, 4.4e9, 1e12, 1e15}) {
+        Json j = Json::parse(R"({"camera": {"eye": [0, 1, 3], "target": [0, 0, 0], "fovy": 40},
+            "image": {"width": 32, "height": 24}, "materials": {"m": {"diffuse": 1}},
+            "lights": [{"type": "directional", "direction": [0, -1, 3]}]})");
+        j["objects"] = {{{"shape", "quad"}, {"corner", {-edge / 2, 0, edge / 2}}, {"edge1", {edge, 0, 0}},
+                         {"edge2", {0, 0, -edge}}, {"material", "m"}}};
+        const Film film = render_scene(scene_from_json(j.dump()));
+        int lit = 0;
+        for (int y = 0; y < film.height; ++y)
+            for (int x = 0; x < film.width; ++x) {
+                const Color c = film.color[film.index(x, y)];
+                if (c.r == 0) continue;  // the sky above the horizon
+                ++lit;
+                EXPECT_NEAR(c.r, 1 / std::sqrt(10.0), 1e-6) << edge << " at " << x << ", " << y;
+            }
+        EXPECT_GT(lit, 32 * 24 / 2) << edge;
+    }
+}
+
 TEST(RenderAnalytic, StratifiedSamplesAreBoxFiltered) {
     // spp 4 without jitter: the pixel is the mean of the 2×2 strata centres,
     // (x + 1/4 or 3/4, y + 1/4 or 3/4).

@@ -27,13 +27,30 @@ inline bool is_finite(const vec3& v) {
 // c ? a : b per component: a select, not a branch, so that lane loops vectorise.
 inline vec3 select(bool c, const vec3& a, const vec3& b) { return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z}; }
 
+// v scaled by a power of two (exactly, the same direction) where its
+// squared length would pass the float range: a cross product of edges
+// longer than about 4e9 does. The result's squared length is finite for
+// every finite v.
+inline vec3 squarable(const vec3& v) {
+    const bool big = !(glm::dot(v, v) <= std::numeric_limits<float>::max());
+    return select(big, v * 0x1p-64f, v);
+}
+
 // Normalises v, or returns `fallback` when v has no usable direction (zero,
 // denormal under FTZ, or non-finite). Callers decide what a missing direction
 // means; nothing downstream ever sees a NaN.
 inline vec3 normalize_or(const vec3& v, const vec3& fallback) {
-    const float len2 = glm::dot(v, v);
+    const vec3 w = squarable(v);
+    const float len2 = glm::dot(w, w);
     const bool usable = len2 > std::numeric_limits<float>::min() && len2 <= std::numeric_limits<float>::max();
-    return select(usable, v / std::sqrt(len2), fallback);
+    return select(usable, w / std::sqrt(len2), fallback);
+}
+
+// |v| where it is a float (glm::length overflows from about 1.8e19 on).
+inline float length_of(const vec3& v) {
+    const vec3 w = squarable(v);
+    const bool scaled = w != v;
+    return std::sqrt(glm::dot(w, w)) * (scaled ? 0x1p64f : 1.f);
 }
 
 // Mirror direction of l about n (both unit, l pointing away from the surface):

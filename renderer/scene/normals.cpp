@@ -10,7 +10,7 @@ namespace {
 // Interior angle at corner a of triangle (a, b, c), robust for slivers.
 float corner_angle(const vec3& a, const vec3& b, const vec3& c) {
     const vec3 u = b - a, v = c - a;
-    return std::atan2(glm::length(glm::cross(u, v)), glm::dot(u, v));
+    return std::atan2(length_of(glm::cross(u, v)), glm::dot(u, v));
 }
 
 // A weighted sum of unit normals is taken as cancelled when it is this small
@@ -34,7 +34,7 @@ std::vector<vec3> summed_normals(const Mesh& m, NormalWeighting w, std::vector<v
         for (int k = 0; k < 3; ++k) {
             const unsigned i = t[k];
             float weight = 1.f;
-            if (w == NormalWeighting::area) weight = 0.5f * glm::length(raw);
+            if (w == NormalWeighting::area) weight = 0.5f * length_of(raw);
             if (w == NormalWeighting::angle)
                 weight = corner_angle(m.positions[i], m.positions[t[(k + 1) % 3]], m.positions[t[(k + 2) % 3]]);
             sum[i] += weight * unit;
@@ -65,7 +65,7 @@ void average_normals(Mesh& m, NormalWeighting w, float crease_degrees) {
     for (std::size_t t = 0; t < nt; ++t) {
         const vec3 raw = face_normal_raw(m, m.triangles[t]);
         unit[t] = normalize_or(raw, vec3(0.f));
-        area[t] = 0.5f * glm::length(raw);
+        area[t] = 0.5f * length_of(raw);
     }
     // The corners around each vertex, as (triangle, corner) in triangle order.
     std::vector<std::size_t> start(nv + 1, 0);

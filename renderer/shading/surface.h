@@ -41,7 +41,7 @@ struct TriangleNormal {
     bool has;
 };
 [[gnu::always_inline]] inline TriangleNormal triangle_normal(const vec3& v0, const vec3& v1, const vec3& v2) {
-    const vec3 c = glm::cross(v1 - v0, v2 - v0);
+    const vec3 c = squarable(glm::cross(v1 - v0, v2 - v0));  // edges past 4e9 overflow c·c
     const float c2 = glm::dot(c, c);
     return {c * (1.f / std::sqrt(c2)), c2 > std::numeric_limits<float>::min() && c2 <= std::numeric_limits<float>::max()};
 }
