@@ -161,6 +161,7 @@ struct PyResult {
 
     void save(const std::filesystem::path& path) const {
         glanz::check_output(path, scene->output);
+        glanz::check_written_files(*scene, path);
         py::gil_scoped_release release;
         glanz::write_rendered(*film, *scene, path);
     }

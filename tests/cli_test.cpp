@@ -848,6 +848,11 @@ TEST(Cli, OutputsMayNotReplaceAFileTheCommandReadsOrWrites) {
                   "-o " + out.string() + ": the AOV file " + normal.string() + ": is the texture file " + normal.string()},
              Case{render + "-o " + quoted(out) + " --set 'output.aovs=[\"albedo\"]' --stats " + quoted(albedo),
                   "--stats " + albedo.string() + ": is the AOV file " + albedo.string() + " of -o " + out.string()},
+             // info -o refuses what render would (a farm asks it first).
+             Case{"info " + quoted(textured) + " -o " + quoted(tex), "-o " + tex.string() + reads_tex},
+             // glanz ies against its own IES file.
+             Case{"ies " + quoted(tex) + " -o " + quoted(w.dir / "alias.png"),
+                  "-o " + (w.dir / "alias.png").string() + ": is the IES file " + tex.string()},
          }) {
         const CliResult r = run_glanz(c.args);
         EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.err;

@@ -2,6 +2,7 @@
 #include "core/error.h"
 #include "scene/ies.h"
 #include "render/compare.h"
+#include "core/atomic_file.h"
 #include "render/ies_plot.h"
 #include "render/image_output.h"
 #include "render/merge.h"
@@ -355,8 +356,10 @@ int run_ies(int argc, char** argv) {
     if (file.empty()) a.fail("missing FILE.ies");
     // Without -o the plot goes to the current directory, not beside the
     // file, whose folder may not be writable (/usr/share/...).
+    const std::string option = plot.empty() ? "the default plot" : "-o " + plot;
     if (plot.empty()) plot = std::filesystem::path(file).stem().string() + "_polar.png";
     if (glanz::check_output_path(plot) != glanz::ImageFormat::png) throw UsageError{"the plot is written as PNG: " + plot, "ies"};
+    glanz::check_writes({{plot, "the plot " + plot, option}}, {{file, "the IES file " + file, ""}});
     const glanz::IesProfile profile = glanz::load_ies(file);
     std::fputs(glanz::ies_summary(profile).c_str(), stdout);
     glanz::write_ies_polar_plot(profile, plot);

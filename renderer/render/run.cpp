@@ -37,29 +37,6 @@ std::string options_json(const RunConfig& c, const Scene& scene) {
     return j.dump();
 }
 
-// No file a run writes (the image, its AOV files, the stats file) may be a
-// file it reads (its scene, the files the scene reads, the command's other
-// scenes) or another that it writes. Checked once the scene is loaded, before
-// anything is rendered or written; "-" as the stats file is standard output.
-void check_written_files(const RunConfig& c, const Scene& scene) {
-    std::vector<CommandFile> writes;
-    const std::vector<std::filesystem::path> images = image_files(c.output, scene.output);
-    writes.push_back({images[0], "the -o image " + images[0].string(), "-o " + images[0].string()});
-    for (std::size_t i = 1; i < images.size(); ++i)
-        writes.push_back({images[i], "the AOV file " + images[i].string() + " of -o " + c.output.string(),
-                          "-o " + c.output.string() + ": the AOV file " + images[i].string()});
-    if (c.stats && *c.stats != "-") {
-        (void)resolve_output_target(*c.stats);  // a missing directory, a FIFO or a device
-        writes.push_back({*c.stats, "the --stats file " + c.stats->string(), "--stats " + c.stats->string()});
-    }
-    std::vector<CommandFile> reads{{c.scene, "the scene file " + c.scene.string(), ""}};
-    for (const Scene::InputFile& in : scene.inputs)
-        reads.push_back({in.path, "the " + in.kind + " " + in.path + " that the scene reads (" + in.where + ")", ""});
-    for (const std::filesystem::path& other : c.other_scenes)
-        reads.push_back({other, "the scene file " + other.string() + ", which this command renders too", ""});
-    check_writes(writes, reads);
-}
-
 }  // namespace
 
 void write_stats_file(const std::filesystem::path& path, const std::string& text) {
@@ -157,7 +134,7 @@ void run_render(const RunConfig& c) {
         throw InputError("--region: not supported with a target error (" +
                          value_place(scene.origins, scene.path, "image.target_error") +
                          "): the rounds stop on the whole image's error");
-    check_written_files(c, scene);  // once the files the scene reads are known
+    check_written_files(scene, c.output, c.stats, c.other_scenes);  // once the files the scene reads are known
     const Plan plan = make_plan(scene);
     if (renders_batches(plan)) check_error_supported(scene, plan);
     const double load = seconds_since(t0);
@@ -189,10 +166,34 @@ void run_render(const RunConfig& c) {
     if (c.stats) write_stats_file(*c.stats, stats_json(t, r.stats, scene, r.threads, error).dump(2) + "\n");
 }
 
+void check_written_files(const Scene& scene, const std::filesystem::path& output,
+                         const std::optional<std::filesystem::path>& stats,
+                         const std::vector<std::filesystem::path>& other_scenes) {
+    std::vector<CommandFile> writes;
+    const std::vector<std::filesystem::path> images = image_files(output, scene.output);
+    writes.push_back({images[0], "the -o image " + images[0].string(), "-o " + images[0].string()});
+    for (std::size_t i = 1; i < images.size(); ++i)
+        writes.push_back({images[i], "the AOV file " + images[i].string() + " of -o " + output.string(),
+                          "-o " + output.string() + ": the AOV file " + images[i].string()});
+    if (stats && *stats != "-") {
+        (void)resolve_output_target(*stats);  // a missing directory, a FIFO or a device
+        writes.push_back({*stats, "the --stats file " + stats->string(), "--stats " + stats->string()});
+    }
+    std::vector<CommandFile> reads{{scene.path, "the scene file " + scene.path, ""}};
+    for (const Scene::InputFile& in : scene.inputs)
+        reads.push_back({in.path, "the " + in.kind + " " + in.path + " that the scene reads (" + in.where + ")", ""});
+    for (const std::filesystem::path& other : other_scenes)
+        reads.push_back({other, "the scene file " + other.string() + ", which this command renders too", ""});
+    check_writes(writes, reads);
+}
+
 std::string run_info(const std::filesystem::path& path, const LoadOptions& options,
                      const std::optional<std::filesystem::path>& output, bool json) {
     const Scene scene = load_scene(path, options);
-    if (output) check_output(*output, scene.output);
+    if (output) {
+        check_output(*output, scene.output);
+        check_written_files(scene, *output);
+    }
     const Plan plan = make_plan(scene);
     // What a render would refuse of this scene, info refuses too (a farm
     // asks it before it submits).

@@ -68,6 +68,16 @@ void write_rendered(const Film& film, const Scene& scene, const std::filesystem:
                     const std::string& options = "{}",
                     const nlohmann::ordered_json& stats = nlohmann::ordered_json::object(), bool part = false);
 
+// No file that a render of `scene` writes (the image at `output`, its AOV
+// files, the `stats` file; "-" is standard output) may be a file that it
+// reads (the scene file, the files the scene reads, the command's
+// `other_scenes`) or another that it writes: InputError naming both
+// (check_writes). Checked before anything is rendered or written, by
+// render, by info -o and by the Python module's save.
+void check_written_files(const Scene& scene, const std::filesystem::path& output,
+                         const std::optional<std::filesystem::path>& stats = std::nullopt,
+                         const std::vector<std::filesystem::path>& other_scenes = {});
+
 // Throws InputError for bad input, a full disk or an unwritable place;
 // other exceptions are internal failures.
 void run_render(const RunConfig& config);

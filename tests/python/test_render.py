@@ -1,5 +1,6 @@
 """The render call: threads, the GIL, Ctrl-C, progress, results, writers."""
 import gc
+import json
 import signal
 import threading
 import time
@@ -189,6 +190,18 @@ def test_save_png_and_errors(tmp_path):
     with pytest.raises(glanz.InputError):
         r.save(str(tmp_path / "no_dir" / "x.exr"))
     assert sorted(p.name for p in tmp_path.iterdir() if p.suffix in (".png", ".exr")) == ["cli.png", "py.png"]
+    # As `glanz render -o`: no save replaces a file the scene reads.
+    (tmp_path / "textured.json").write_text(json.dumps({
+        "camera": {"eye": [0, 0, 3], "target": [0, 0, 0]}, "image": {"width": 8, "height": 6},
+        "materials": {"t": {"diffuse_texture": "py.png"}},
+        "objects": [{"shape": "quad", "corner": [-1, -1, 0], "edge1": [2, 0, 0], "edge2": [0, 2, 0], "material": "t"}],
+        "lights": [{"type": "ambient", "intensity": 1}]}))
+    texture = (tmp_path / "py.png").read_bytes()
+    textured = glanz.render(glanz.Scene.load(str(tmp_path / "textured.json")))
+    with pytest.raises(glanz.InputError) as e:
+        textured.save(str(tmp_path / "py.png"))
+    assert "is the texture file " + str(tmp_path / "py.png") + " that the scene reads" in str(e.value)
+    assert (tmp_path / "py.png").read_bytes() == texture
     with pytest.raises(glanz.InputError) as e:
         glanz.render(s, spp=3)
     assert e.value.path == "image.spp"
