@@ -668,10 +668,31 @@ TEST(SceneLoaderErrors, DirectoryGivenAsAFileSaysSo) {
     fs::create_directory(s.dir / "lamp.ies");
     EXPECT_NE(s.error().find("lights[0].ies: " + (s.dir / "lamp.ies").string() + ": the IES file is a directory"), std::string::npos)
         << s.error();
+    BadScene t(R"({"materials": {"t": {"diffuse_texture": "tex.png"}},
+                   "objects": [{"shape": "quad", "corner": [0, 0, 0], "edge1": [1, 0, 0], "edge2": [0, 1, 0], "material": "t"}]})");
+    fs::create_directory(t.dir / "tex.png");
+    EXPECT_NE(t.error().find("material t: the diffuse texture is a directory: " + (t.dir / "tex.png").string()), std::string::npos)
+        << t.error();
     const TempDir dir;
     fs::create_directory(dir / "scene.json");
     const std::string msg = input_error_of([&] { (void)load_scene(dir / "scene.json"); });
     EXPECT_EQ(msg, (dir / "scene.json").string() + ": the scene file is a directory");
+}
+
+// An emitter's own checks are at the member they refuse, with the value as
+// the light has it; an unknown light type lists every type.
+TEST(SceneLoaderErrors, AreaLightErrorsNameTheirMember) {
+    BadScene normal(R"({"lights": [{"type": "disk", "center": [0, 1, 0], "normal": [0, 0, 0], "radius": 1, "intensity": 1}]})");
+    EXPECT_NE(normal.error().find("scene.json: lights[0].normal: must not be zero, got [0, 0, 0]"), std::string::npos)
+        << normal.error();
+    BadScene tiny(R"({"lights": [{"type": "disk", "center": [0, 1, 0], "normal": [0, 1, 0], "radius": 1e-6, "intensity": 3e38}]})");
+    EXPECT_NE(tiny.error().find("lights[0].intensity: the radiance I / A overflows (area 3.14159e-12)"), std::string::npos)
+        << tiny.error();
+    BadScene laser(R"({"lights": [{"type": "laser"}]})");
+    EXPECT_NE(laser.error().find("lights[0].type: must be one of ambient, point, directional, spot, goniometric, quad, disk, "
+                                 "triangle, mesh, gltf, got \"laser\""),
+              std::string::npos)
+        << laser.error();
 }
 
 // fovy: one range, (0, 180) degrees as the docs give it, in every message,

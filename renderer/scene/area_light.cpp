@@ -19,6 +19,12 @@ std::string show(const dvec3& v) {
     return s.str();
 }
 
+std::string show(double x) {
+    std::ostringstream s;
+    s << x;  // 1e-12, not 0.000000
+    return s.str();
+}
+
 bool finite(const dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 void check_point(const dvec3& v, const char* key) {
@@ -44,7 +50,7 @@ void apply_params(AreaLight& light, const AreaLightParams& params) {
                          std::to_string(params.samples));
     light.radiance = params.by_intensity ? e * float(1.0 / light.area) : e;
     if (!is_finite(light.radiance) || (params.by_intensity && 1.0 / light.area > std::numeric_limits<float>::max()))
-        throw InputError("intensity: the radiance I / A overflows (area " + std::to_string(light.area) + ")");
+        throw InputError("intensity: the radiance I / A overflows (area " + show(light.area) + ")");
     light.two_sided = params.two_sided;
     light.samples = params.samples;
     light.sampling = params.sampling;

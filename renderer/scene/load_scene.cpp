@@ -340,6 +340,10 @@ AreaLight read_area_light(Object& o, const std::string& type, const std::filesys
         const std::string what = e.what();
         // Errors of the mesh import already name the file and path.
         if (!import_where.empty() && what.rfind(import_where, 0) == 0) throw;
+        // The emitter's own checks begin with the member they refuse
+        // ("normal: must not be zero"): the error is at that member.
+        if (const auto colon = what.find(": "); colon != std::string::npos && o.has(what.substr(0, colon)))
+            o[what.substr(0, colon)].fail(what.substr(colon + 2));
         where.fail(what);
     }
 }
@@ -443,7 +447,8 @@ Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible,
         const AreaLight& al = std::get<AreaLight>(light);
         if (cr.spectral && o.has("intensity")) spectrum = scale_spectrum(spectrum, 1.0 / al.area);
     } else {
-        o["type"].fail("must be one of ambient, point, directional, spot, goniometric, got \"" + type + "\"");
+        o["type"].fail("must be one of ambient, point, directional, spot, goniometric, quad, disk, triangle, mesh, gltf, "
+                       "got \"" + type + "\"");
     }
     o.finish();
     return light;

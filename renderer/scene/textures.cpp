@@ -19,6 +19,7 @@ void check_textures(Scene& scene) {
         if (!m.diffuse_texture_bytes) {  // an embedded image is no file of its own
             scene.inputs.push_back({"texture file", where, file});
             std::error_code ec;
+            if (std::filesystem::is_directory(file, ec)) throw InputError(where + ": the diffuse texture is a directory: " + file);
             if (!std::filesystem::is_regular_file(file, ec)) throw InputError(where + ": diffuse texture file not found: " + file);
         }
         ImagePlugin::TextureHeader spec;
