@@ -1,6 +1,7 @@
 // The Python module `glanz`: the scene, --set, the render and its writers of
 // the command line (render/run.h), on scenes held in memory.
 #include "core/error.h"
+#include "render/error.h"
 #include "render/image_output.h"
 #include "render/progress.h"
 #include "render/plan_info.h"
@@ -86,7 +87,10 @@ struct PyScene {
         const auto t0 = Clock::now();
         naming(label, [&] {
             auto s = std::make_shared<const glanz::Scene>(glanz::load_scene_json(json, label, base));
-            plan = std::make_shared<const glanz::Plan>(glanz::make_plan(*s));
+            auto p = std::make_shared<const glanz::Plan>(glanz::make_plan(*s));
+            // What a render would refuse of the scene, as `glanz info` does.
+            if (glanz::renders_batches(*p)) glanz::check_error_supported(*s, *p);
+            plan = std::move(p);
             scene = std::move(s);
         });
         load_seconds = std::chrono::duration<double>(Clock::now() - t0).count();

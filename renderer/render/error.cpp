@@ -70,11 +70,13 @@ void check_error_supported(const Scene& scene, const Plan& plan) {
     const std::string shown = plan.adaptive ? "" : ": error";
     if (scene.spectral)
         throw InputError(value_place(scene.origins, scene.path, what, {"color"}) + shown +
-                         ": not supported in spectral mode (the estimate is of RGB batches)");
+                             ": not supported in spectral mode (the estimate is of RGB batches)",
+                         scene.path, what);
     if (plan.vertex_lighting && plan.area_lights > 0)
         throw InputError(value_place(scene.origins, scene.path, what, {"shading"}) + shown +
-                         ": not supported with area lights on flat or Gouraud shaded meshes (a vertex's light samples "
-                         "are shared by every batch)");
+                             ": not supported with area lights on flat or Gouraud shaded meshes (a vertex's light "
+                             "samples are shared by every batch)",
+                         scene.path, what);
 }
 
 namespace {

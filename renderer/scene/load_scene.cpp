@@ -1128,6 +1128,9 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
 }
 
 Json read_scene_file(const std::filesystem::path& file) {
+    // A glTF file where a scene is expected is the scene of its meshes, its
+    // first camera and its lights (docs/gltf.md).
+    if (is_gltf_path(file)) return gltf_scene_json(file);
     const std::string text = read_text_file(file, "scene file", max_scene_file_bytes);
     // A key given twice in one object would silently keep the last value:
     // as much a typo as an unknown key, so it is an error too.
@@ -1142,9 +1145,6 @@ Json gltf_scene_json(const std::filesystem::path& file) {
 }
 
 Scene load_scene(const std::filesystem::path& file, const LoadOptions& options) {
-    // A glTF file where a scene is expected is the scene of its meshes, its
-    // first camera and its lights (docs/gltf.md).
-    if (is_gltf_path(file)) return load_scene_json(gltf_scene_json(file), file.string(), file.parent_path(), options);
     return load_scene_json(read_scene_file(file), file.string(), file.parent_path(), options);
 }
 

@@ -33,7 +33,8 @@ struct LoadOptions {
 Scene load_scene(const std::filesystem::path& file, const LoadOptions& options = {});
 
 // The scene file's JSON as load_scene reads it (size limit, duplicate keys,
-// depth), for callers that keep it to change and load again.
+// depth), for callers that keep it to change and load again; for a glTF
+// file, gltf_scene_json's.
 Json read_scene_file(const std::filesystem::path& file);
 
 // The scene that a glTF file given as the scene stands for: its meshes, its

@@ -4,6 +4,7 @@ import json
 import signal
 import threading
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -235,3 +236,28 @@ def test_target_error_renders_in_rounds_and_bad_values_raise():
         with pytest.raises(glanz.InputError) as e:
             glanz.render(s, target_error=bad)
         assert e.value.path == "image.target_error"
+    # What the render would refuse, set refuses at once, as `glanz info`
+    # does, and the scene stays as it was.
+    s.set("image.target_error", 0.1)
+    with pytest.raises(glanz.InputError) as e:
+        s.set("color", "spectral")
+    assert "image.target_error: not supported in spectral mode" in str(e.value)
+    assert e.value.path == "image.target_error" and e.value.file == OCCLUDER
+    assert "color" not in s.json
+
+
+GLTF_CAMERAS = Path("/usr/share/assimp/models/glTF2/cameras/Cameras.gltf")
+
+
+@pytest.mark.skipif(not GLTF_CAMERAS.exists(), reason="assimp-testmodels is not installed")
+def test_a_gltf_file_loads_as_the_scene_the_cli_makes_of_it(tmp_path):
+    # A glTF file given as the scene: its meshes, first camera and lights,
+    # as `glanz render FILE.gltf` reads it (docs/gltf.md).
+    sets = ["image.width=32", "image.height=24"]
+    cli_render(GLTF_CAMERAS, tmp_path / "cli.png", sets)
+    s = glanz.Scene.load(str(GLTF_CAMERAS))
+    for kv in sets:
+        k, v = kv.split("=")
+        s.set(k, int(v))
+    glanz.render(s).save(str(tmp_path / "py.png"))
+    assert (tmp_path / "py.png").read_bytes() == (tmp_path / "cli.png").read_bytes()
