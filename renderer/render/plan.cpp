@@ -30,7 +30,7 @@ Plan make_plan(const Scene& s) {
         if (std::holds_alternative<GoniometricLight>(l)) ++p.goniometric_lights;
         if (const auto* al = std::get_if<AreaLight>(&l)) {
             ++p.area_lights;
-            p.area_samples += al->samples;
+            p.area_samples += samples_taken(*al);
         }
         any_shadow_light = any_shadow_light || casts_shadows(l);
     }

@@ -13,7 +13,7 @@ namespace glanz {
 struct Plan {
     std::size_t triangles = 0, vertices = 0, meshes = 0, exact_spheres = 0;
     int ambient_lights = 0, point_lights = 0, directional_lights = 0, spot_lights = 0, goniometric_lights = 0, area_lights = 0;
-    int area_samples = 0;          // Σ samples per shading point over the area lights
+    int area_samples = 0;          // Σ samples a shading point takes over the area lights (samples_taken)
     Color ambient{0.f};           // Σ Ia over the ambient lights
     bool shadows = false;         // some shadow ray can be traced
     bool specular = false;        // some surface has rs > 0

@@ -67,8 +67,7 @@ ordered_json area_lights_json(const Scene& s) {
         ordered_json j = {{"light", i}, {"shape", shape_names[a->shape.index()]}, {"sampling", area_sampling_names[int(a->sampling)]},
                   {"samples", a->samples}};
         if (a->sampling == AreaSampling::stratified) {
-            const int m = int(std::ceil(std::sqrt(double(a->samples)) - 1e-9));
-            j["grid"] = m;  // taken as m × m
+            j["grid"] = stratified_grid(a->samples);  // taken as m × m
         }
         j["shadows"] = a->shadows;
         list.push_back(j);

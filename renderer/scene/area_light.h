@@ -16,6 +16,7 @@
 #include "core/color.h"
 #include "core/math.h"
 
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -80,6 +81,13 @@ struct AreaLight {
     int pilot = default_area_pilot;                  // in [1, samples]
     bool shadows = true;
 };
+
+// The side m of the m × m grid that stratified sampling takes for `samples`
+// (rounded up to a square), and the samples a shading point takes.
+inline int stratified_grid(int samples) { return int(std::ceil(std::sqrt(double(samples)))); }
+inline int samples_taken(const AreaLight& l) {
+    return l.sampling == AreaSampling::stratified ? stratified_grid(l.samples) * stratified_grid(l.samples) : l.samples;
+}
 
 // What the scene file gives besides the geometry. Exactly one of intensity
 // and radiance is meant; `by_intensity` says which `emission` is.

@@ -152,8 +152,6 @@ std::optional<SpectralScene> read_color_mode(const Field& f) {
         ss.white_balance_name = g.string();
         if (ss.white_balance_name != "none")
             ss.white_balance = at_field(g, [&] { return make_cie_illuminant(ss.white_balance_name); });
-    } else {
-        ss.white_balance_name = "none";
     }
     o.finish();
     return ss;

@@ -42,7 +42,7 @@ struct SpectralScene {
     WavelengthSampling wavelengths;
     // The illuminant whose white is mapped to sRGB white (Bradford), or none.
     std::optional<Spectrum> white_balance;
-    std::string white_balance_name;  // "none" or the illuminant's name
+    std::string white_balance_name = "none";  // or the illuminant's name
     std::vector<SpectralMaterial> materials;  // index = Scene::materials
     // index = Scene::lights: the spectrum of the light's one colour, i.e.
     // the intensity (ambient, point, directional, spot), the scale

@@ -60,6 +60,14 @@ def test_set_every_kind_of_value():
     info = glanz.info(s)
     assert info["image"]["width"] == 320 and info["image"]["height"] == 200
     assert info["lights"]["area_samples"] == 9
+    # Stratified takes 10 samples as a 4 × 4 grid: 16 a shading point.
+    s.set("lights.1.sampling", "stratified")
+    s.set("lights.1.samples", 10)
+    info = glanz.info(s)
+    assert info["lights"]["area_samples"] == 16 and info["area_lights"][0]["grid"] == 4
+    # The string form of spectral mode has the default white balance.
+    s.set("color", "spectral")
+    assert glanz.info(s)["color"]["white_balance"] == "none"
 
 
 def test_set_renders_as_cli_set(tmp_path):
