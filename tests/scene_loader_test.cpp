@@ -711,4 +711,9 @@ TEST(SceneLoaderErrors, ScaleStatesItsLowerBound) {
         expect_error(std::string(R"({"objects": [{"shape": "sphere", "scale": )") + v + "}]}",
                      {"objects[0].scale", "must have every factor of magnitude above 1e-30"});
     EXPECT_EQ(scene_from_json(R"({"objects": [{"shape": "sphere", "scale": 2e-30}]})").meshes.size(), 1u);
+    // A number has the range of a vector's components, and a mesh light's
+    // scale the same rules.
+    expect_error(R"({"objects": [{"shape": "sphere", "scale": 1e300}]})", {"objects[0].scale", "must be in [-1e+15, 1e+15]"});
+    expect_error(R"({"lights": [{"type": "mesh", "file": "x.obj", "intensity": 1, "scale": 0}]})",
+                 {"lights[0].scale", "must have every factor of magnitude above 1e-30"});
 }

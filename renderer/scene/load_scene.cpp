@@ -248,6 +248,15 @@ Material read_material(Object o, const std::string& name, const ColorReader& cr)
 // 0; the cone of Θ = 90° is the whole front hemisphere, so make its edge exact.
 float spot_cos(double degrees) { return degrees == 90 ? 0.f : float(std::cos(degrees * M_PI / 180)); }
 
+// An object's or a mesh light's "scale": a number or three, each factor's
+// magnitude in (1e-30, 1e15], the range of a vector's components.
+vec3 read_scale(const Field& f) {
+    const vec3 s = f.value.is_number() ? vec3(float(f.number(-max_coordinate, max_coordinate))) : f.vector();
+    for (int i = 0; i < 3; ++i)
+        if (!(std::abs(s[i]) > 1e-30f)) f.fail("must have every factor of magnitude above 1e-30, got " + f.shown());
+    return s;
+}
+
 Falloff read_falloff(const Field& f) {
     Falloff fo;
     if (f.value.is_string()) {
@@ -317,10 +326,7 @@ AreaLight read_area_light(Object& o, const std::string& type, const std::filesys
         Transform t;
         if (o.has("translate")) t.translate = o["translate"].vector();
         if (o.has("rotate")) t.rotate = o["rotate"].vector();
-        if (o.has("scale")) {
-            Field sf = o["scale"];
-            t.scale = sf.value.is_number() ? vec3(float(sf.number())) : sf.vector();
-        }
+        if (o.has("scale")) t.scale = read_scale(o["scale"]);
         cr.note("mesh file", file, base_dir / file.string());
         import_where = file.where();
         const ImportedFile& imp = imports.get(base_dir / file.string(), import_where);
@@ -473,13 +479,7 @@ ObjectCommon read_common(Object& o, const std::map<std::string, int>& materials)
     ObjectCommon c;
     if (o.has("translate")) c.transform.translate = o["translate"].vector();
     if (o.has("rotate")) c.transform.rotate = o["rotate"].vector();
-    if (o.has("scale")) {
-        Field f = o["scale"];
-        c.transform.scale = f.value.is_number() ? vec3(float(f.number())) : f.vector();
-        for (int i = 0; i < 3; ++i)
-            if (!(std::abs(c.transform.scale[i]) > 1e-30f))
-                f.fail("must have every factor of magnitude above 1e-30, got " + f.shown());
-    }
+    if (o.has("scale")) c.transform.scale = read_scale(o["scale"]);
     if (o.has("normals")) c.normals = NormalSource(o["normals"].choice({"file", "average", "face"}));
     if (o.has("weighting")) c.weighting = NormalWeighting(o["weighting"].choice({"uniform", "area", "angle"}));
     if (o.has("crease")) {
