@@ -1,8 +1,8 @@
 // The glanz command line: argument parsing only; the work is in the library.
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "scene/ies.h"
 #include "render/compare.h"
-#include "core/atomic_file.h"
 #include "render/ies_plot.h"
 #include "render/image_output.h"
 #include "render/merge.h"

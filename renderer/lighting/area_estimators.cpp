@@ -152,7 +152,7 @@ void eval_shape(const AreaLight& light, const Shape& shape, const ShadeLanesN<N>
     const AreaSampling kind = analytic ? AreaSampling::sobol : light.sampling;
     const bool by_solid_angle = kind == AreaSampling::solid_angle || kind == AreaSampling::sobol;
     const int grid = stratified_grid(light.samples);
-    const int count = kind == AreaSampling::stratified ? grid * grid : light.samples;
+    const int count = samples_taken(light);
     // Sample i of every lane at once (lane loops, vector code): Sobol point
     // i of each lane's scramble, or a uniform point, jittered within cell i
     // of the grid when stratified.

@@ -36,7 +36,7 @@ std::string Field::where() const { return value_place(ValueOrigins::current(), f
 
 void Field::fail(const std::string& what) const { throw FieldError(where() + ": " + what, file, path); }
 
-void Field::fail_with(std::initializer_list<std::string> others, const std::string& what) const {
+void Field::fail_with(const std::vector<std::string>& others, const std::string& what) const {
     throw FieldError(value_place(ValueOrigins::current(), file, path, others) + ": " + what, file, path);
 }
 
@@ -182,7 +182,7 @@ Field Object::operator[](const std::string& key) {
 void Object::fail_on(std::initializer_list<std::string_view> keys, const std::string& what) const {
     std::vector<std::string> paths;
     for (std::string_view k : keys) paths.push_back(join_path(path_, std::string(k)));
-    throw FieldError(value_place(ValueOrigins::current(), file_, path_, paths) + ": " + what, file_, path_);
+    self().fail_with(paths, what);
 }
 
 void Object::finish() const {

@@ -63,7 +63,7 @@ struct Field {
     [[noreturn]] void fail(const std::string& what) const;  // throws FieldError
     // fail(what) for an error that this value shares with the values at
     // `others` (eye and target): the options that set any of them are named.
-    [[noreturn]] void fail_with(std::initializer_list<std::string> others, const std::string& what) const;
+    [[noreturn]] void fail_with(const std::vector<std::string>& others, const std::string& what) const;
     std::string shown() const;  // the value, shortened, for messages
 
     double number() const;  // finite

@@ -965,11 +965,12 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
         }
     }
     // Where image is not an object, reading it reports that.
-    if (options.spp && j.is_object() && (!j.contains("image") || j["image"].is_object())) {
+    const bool image_object = j.is_object() && (!j.contains("image") || j["image"].is_object());
+    if (options.spp && image_object) {
         j["image"]["spp"] = *options.spp;
         origins.push_back({"image.spp", "--spp " + std::to_string(*options.spp)});
     }
-    if (options.target_error && j.is_object() && (!j.contains("image") || j["image"].is_object())) {
+    if (options.target_error && image_object) {
         j["image"]["target_error"] = *options.target_error;
         char text[32];
         const auto end = std::to_chars(text, text + sizeof text, *options.target_error).ptr;  // shortest: 0.01
