@@ -41,10 +41,10 @@ void expect_lanes_match_points(const MeshHit* hits, const RayHitPacket& rh) {
     // passes them, and without them (lane by lane): the same bits.
     PacketTriangles tris;
     const PacketTriangles* few = find_triangles(hits, tris) ? &tris : nullptr;
-    make_mesh_lanes(hits, few, rh, lanes);
+    make_mesh_lanes(hits, few, rh, true, lanes);
     make_mesh_sides(hits, few, rh, sides);  // only the sides, for vertex colours
     ShadeLanes lane_by_lane, sides_by_lane;
-    make_mesh_lanes(hits, nullptr, rh, lane_by_lane);
+    make_mesh_lanes(hits, nullptr, rh, true, lane_by_lane);
     make_mesh_sides(hits, nullptr, rh, sides_by_lane);
     for (int i = 0; i < W; ++i) {
         if (!hits[i].mesh) continue;
@@ -64,7 +64,7 @@ void expect_lanes_match_points(const MeshHit* hits, const RayHitPacket& rh) {
         const Mesh& m = *hits[i].mesh;
         ShadePoint sp;
         bool bk = false;
-        make_shade_point_on_mesh(m, m.triangles[hits[i].prim], rh.hit.u[i], rh.hit.v[i], rh.ray.direction(i), mat,
+        make_shade_point_on_mesh(m, m.triangles[hits[i].prim], rh.hit.u[i], rh.hit.v[i], rh.ray.origin(i), rh.ray.direction(i), mat,
                                  hits[i].normalize_normal, sp, bk);
         EXPECT_TRUE(same_bits(lanes.p[i], sp.p)) << "lane " << i;
         EXPECT_TRUE(same_bits(lanes.p_error[i], sp.p_error)) << "lane " << i;
@@ -155,6 +155,34 @@ TEST(MeshLanes, PacketsOnFewTrianglesEqualPointByPoint) {
         expect_lanes_match_points(hits, rh);
     }
     for (int d = 1; d <= 5; ++d) EXPECT_GT(seen[d], 0) << d << " distinct triangles never drawn";
+}
+
+// Rays that start just short of their hit, so that the triangles are wide
+// for them and the hit is found again on the triangle's plane
+// (core/hit_point.h): on few triangles (planes per triangle) and on many
+// (per lane), with misses.
+TEST(MeshLanes, WideTrianglesEqualPointByPoint) {
+    std::mt19937 rng(17);
+    const Mesh a = random_mesh(rng, true, true);
+    const Mesh* meshes[] = {&a, nullptr};
+    int wide = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+        MeshHit hits[W];
+        RayHitPacket rh;
+        random_packet(rng, meshes, [&](int) { return rng() % 6 == 0 ? 1 : 0; }, hits, rh, trial % 2 ? 2u : ~0u);
+        for (int i = 0; i < W; ++i) {
+            if (!hits[i].mesh) continue;
+            const uvec3 t = a.triangles[hits[i].prim];
+            const float u = rh.hit.u[i], v = rh.hit.v[i];
+            const vec3 p = (1 - u - v) * a.positions[t.x] + u * a.positions[t.y] + v * a.positions[t.z];
+            const vec3 d = rh.ray.direction(i);
+            const vec3 o = p - 0.05f * d;
+            rh.ray.set(i, o, d, 0.f, 1.f);
+            wide += is_wide(a.positions[t.x], a.positions[t.y], a.positions[t.z], p, o);
+        }
+        expect_lanes_match_points(hits, rh);
+    }
+    EXPECT_GT(wide, 200 * W / 2);
 }
 
 }  // namespace

@@ -213,6 +213,63 @@ TEST(RenderAnalytic, HugeTrianglesKeepTheirNormal) {
     }
 }
 
+// plane_scene's floor made ±half wide about the origin and tilted by `slope`
+// in x and z, with the AOVs of the hit.
+Scene wide_floor_scene(double half, double slope) {
+    Json j = Json::parse(plane_scene);
+    const dvec3 e1 = 2 * half * dvec3(1, slope, 0), e2 = 2 * half * dvec3(0, slope, -1), corner = -(e1 + e2) / 2.0;
+    j["objects"][0]["corner"] = {corner.x, corner.y, corner.z};
+    j["objects"][0]["edge1"] = {e1.x, e1.y, e1.z};
+    j["objects"][0]["edge2"] = {e2.x, e2.y, e2.z};
+    j["output"]["aovs"] = {"position", "depth"};
+    return scene_from_json(j.dump());
+}
+
+// A floor far larger than its distance from the eye is lit at the ray's
+// hit: the point, its light and its depth are those of the closed form at
+// every size and tilt, as for the floor of ±10. Before, the point was
+// Embree's barycentric one, which moves within the plane by ε times the
+// vertices' magnitude: 0.14 % of the light at ±1e4, 10 % at ±1e6, 165 % at
+// ±1e7. The closed form is that of the plane of the vertices the renderer
+// holds, in double.
+TEST(RenderAnalytic, WideFloorsAreLitAtTheRaysHit) {
+    struct Case {
+        double half, slope;
+    };
+    for (const Case c : {Case{10, 0}, Case{1e4, 0}, Case{1e6, 0}, Case{1e7, 0}, Case{1e9, 0}, Case{1e12, 0},
+                         Case{10, 0.1}, Case{1e4, 0.1}, Case{1e6, 0.1}}) {
+        const Scene scene = wide_floor_scene(c.half, c.slope);
+        const Film film = render_scene(scene);
+        const dvec3 L(0.5, 2, -0.3), I(10, 20, 30), rd(0.7, 0.6, 0.5);
+        const Camera cam = world_camera(scene);
+        const dvec3 eye(cam.eye), forward = glm::normalize(dvec3(cam.target) - eye);
+        const Mesh& m = scene.meshes[0];
+        const dvec3 v0 = scene.origin + dvec3(m.positions[m.triangles[0].x]),
+                    v1 = scene.origin + dvec3(m.positions[m.triangles[0].y]),
+                    v2 = scene.origin + dvec3(m.positions[m.triangles[0].z]);
+        dvec3 n = glm::normalize(glm::cross(v1 - v0, v2 - v0));
+        if (glm::dot(n, eye - v0) < 0) n = -n;
+        ASSERT_GT(glm::dot(n, L - v0), 0);
+        double worst = 0;
+        for (int y = 0; y < film.height; ++y)
+            for (int x = 0; x < film.width; ++x) {
+                const GlRay ray = gl_ray(cam, film.width, film.height, x + 0.5, y + 0.5);
+                const double t = glm::dot(n, v0 - ray.origin) / glm::dot(n, ray.dir);
+                const dvec3 p = ray.origin + t * ray.dir;
+                ASSERT_GT(t, 0);
+                ASSERT_LT(glm::length(p), 20) << "the floor must fill the image";
+                const std::size_t k = film.index(x, y);
+                const dvec3 v = L - p;
+                const double d = glm::length(v);
+                expect_pixel(film.color[k], rd * I * glm::dot(n, v) / (d * d * d), 1e-5, 0, x, y);
+                worst = std::max(worst, glm::length(dvec3(film.position[k]) - p));
+                EXPECT_NEAR(film.depth[k], glm::dot(p - eye, forward), 1e-5) << c.half << " at " << x << ", " << y;
+            }
+        // The floor's points are within 20 of the eye: a few float roundings.
+        EXPECT_LT(worst, 1e-5) << c.half << ", slope " << c.slope;
+    }
+}
+
 TEST(RenderAnalytic, StratifiedSamplesAreBoxFiltered) {
     // spp 4 without jitter: the pixel is the mean of the 2×2 strata centres,
     // (x + 1/4 or 3/4, y + 1/4 or 3/4).
@@ -635,7 +692,10 @@ TEST(RenderAnalytic, LightAtTheShadedPointGivesAmbientOnly) {
         Scene scene = scene_from_json(text, lo);
         const int px = 13, py = 9;
         const vec3 q = render_scene(scene).position[std::size_t(py) * 32 + px];
-        ASSERT_EQ(q.y, 0.f);  // on the quad (its vertices have y = 0)
+        // On the quad (its vertices have y = 0), to a rounding of the eye's
+        // height: scenes are centred on the eye, and this floor is wide
+        // for it, so q is the ray's point on its plane (core/hit_point.h).
+        ASSERT_NEAR(q.y, 0.f, 4 * 0x1p-23f);
         auto place_lights = [&](const vec3& at) {
             for (int j = 1; j <= 3; ++j)
                 std::visit([&](auto& l) {

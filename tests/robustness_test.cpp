@@ -124,8 +124,8 @@ bool first_hit(const Scene& scene, const Accel& accel, const vec3& o, const vec3
     }
     const Mesh& m = scene.meshes[g.index];
     bool back = false;
-    sp = shade_point_on_mesh(m, m.triangles[rh.hit.primID[0]], rh.hit.u[0], rh.hit.v[0], d, scene.materials[m.material],
-                             true, back);
+    sp = shade_point_on_mesh(m, m.triangles[rh.hit.primID[0]], rh.hit.u[0], rh.hit.v[0], o, d,
+                             scene.materials[m.material], true, back);
     return true;
 }
 
@@ -374,7 +374,8 @@ TEST(CoplanarGrid, NoOcclusionByNeighboursNearSharedEdges) {
         const Accel accel(scene);
         const Mesh& m = scene.meshes[0];
         // Points on every triangle: its vertices, edge midpoints, points a
-        // hair inside its edges and the centroid, with the (u, v) Embree reports.
+        // hair inside its edges and the centroid, with the (u, v) Embree
+        // reports for a ray from c.size above.
         const float h = 1e-6f;
         const vec2 uvs[] = {{0, 0}, {1, 0}, {0, 1}, {0.5f, 0}, {0.5f, 0.5f}, {0, 0.5f},
                             {0.5f, h}, {h, 0.5f}, {0.5f - h, 0.5f - h}, {1.f / 3, 1.f / 3}};
@@ -383,7 +384,9 @@ TEST(CoplanarGrid, NoOcclusionByNeighboursNearSharedEdges) {
         for (const uvec3& t : m.triangles)
             for (const vec2& uv : uvs) {
                 bool back = false;
-                pts.push_back(shade_point_on_mesh(m, t, uv.x, uv.y, view, scene.materials[0], true, back));
+                const vec3 p = (1 - uv.x - uv.y) * m.positions[t.x] + uv.x * m.positions[t.y] + uv.y * m.positions[t.z];
+                pts.push_back(
+                    shade_point_on_mesh(m, t, uv.x, uv.y, p + c.size * n, view, scene.materials[0], true, back));
                 ASSERT_FALSE(back);
             }
         const std::vector<Color> with = light_points(scene, accel, pts, true);

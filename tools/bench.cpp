@@ -16,7 +16,7 @@
 #include "accel/accel.h"
 #include "core/error.h"
 #include "core/fp_mode.h"
-#include "core/ray_offset.h"
+#include "core/hit_point.h"
 #include "scene/camera.h"
 #include "render/plan.h"
 #include "render/render.h"
@@ -74,16 +74,17 @@ struct RawScene {
 // traces none. This mirrors shade_point_on_mesh + eval_lighting for a point
 // light: the barycentric point and its error bound, the viewer-side normals,
 // the offset origin, and tfar just short of the light.
-bool shadow_ray(const RawScene& rs, unsigned geom_id, unsigned prim_id, float u, float v, const vec3& d,
-                vec3& org, vec3& dir, float& tfar) {
+bool shadow_ray(const RawScene& rs, unsigned geom_id, unsigned prim_id, float u, float v, const vec3& o,
+                const vec3& d, vec3& org, vec3& dir, float& tfar) {
     const Mesh& m = rs.src->meshes[rs.accel->geometry(geom_id).index];
     const uvec3 t = m.triangles[prim_id];
     const vec3& v0 = m.positions[t.x];
     const vec3& v1 = m.positions[t.y];
     const vec3& v2 = m.positions[t.z];
     const float b0 = 1.f - u - v;
-    const vec3 p = b0 * v0 + u * v1 + v * v2;
-    const vec3 p_error = barycentric_error(v0, v1, v2, b0, u, v);
+    HitPoint hp = barycentric_hit_point(v0, v1, v2, u, v);
+    if (is_wide(v0, v1, v2, hp.p, o)) hp = plane_hit_point(triangle_plane(v0, v1, v2), hp, o, d);
+    const vec3 p = hp.p, p_error = hp.p_error;
     vec3 ng = normalize_or(glm::cross(v1 - v0, v2 - v0), -glm::normalize(d));
     vec3 n = normalize_or(b0 * m.normals[t.x] + u * m.normals[t.y] + v * m.normals[t.z], ng);
     const vec3 e = normalize_or(-d, vec3(0, 0, 1));
@@ -146,7 +147,7 @@ Counts raw_single(const RawScene& rs) {
                 if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
                 vec3 so, sd;
                 float tfar;
-                if (!shadow_ray(rs, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, d, so, sd, tfar)) continue;
+                if (!shadow_ray(rs, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, o, d, so, sd, tfar)) continue;
                 RTCRay r;
                 r.org_x = so.x; r.org_y = so.y; r.org_z = so.z; r.tnear = 0;
                 r.dir_x = sd.x; r.dir_y = sd.y; r.dir_z = sd.z; r.time = 0;
@@ -215,8 +216,10 @@ Counts raw_packets(const RawScene& rs) {
                     vec3 so(0.f), sd(0, 0, 1);
                     float tfar = 0;
                     if (valid[i] && rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) {
+                        const vec3 o(rh.ray.org_x[i], rh.ray.org_y[i], rh.ray.org_z[i]);
                         const vec3 d(rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i]);
-                        if (shadow_ray(rs, rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i], d, so, sd, tfar)) {
+                        if (shadow_ray(rs, rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i], o, d, so, sd,
+                                       tfar)) {
                             svalid[i] = -1;
                             any = true;
                         }

@@ -37,11 +37,6 @@ inline float step_up(float x) {
     return r;
 }
 
-// Error of p = b0·v0 + b1·v1 + b2·v2 computed in float (barycentric interpolation).
-inline vec3 barycentric_error(const vec3& v0, const vec3& v1, const vec3& v2, float b0, float b1, float b2) {
-    return gamma_bound(7) * (glm::abs(b0 * v0) + glm::abs(b1 * v1) + glm::abs(b2 * v2));
-}
-
 // Origin for a ray leaving p (with error bound p_error) on the side of the
 // geometric normal n that direction w points to.
 inline vec3 offset_ray_origin(const vec3& p, const vec3& p_error, const vec3& n, const vec3& w) {

@@ -107,6 +107,16 @@ Accel::Options accel_options(const Scene& s) {
     return {};
 }
 
+std::optional<Bounds> mesh_bounds(const Mesh& m) {
+    if (m.positions.empty()) return std::nullopt;
+    vec3 lo = m.positions[0], hi = lo;
+    for (const vec3& p : m.positions) {
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    return Bounds{dvec3(lo), dvec3(hi)};
+}
+
 std::optional<Bounds> world_bounds(const Scene& s) {
     std::optional<Bounds> b;
     auto add = [&](const dvec3& lo, const dvec3& hi) {
@@ -115,7 +125,7 @@ std::optional<Bounds> world_bounds(const Scene& s) {
         b->max = glm::max(b->max, hi);
     };
     for (const Mesh& m : s.meshes)
-        for (const vec3& p : m.positions) add(s.origin + dvec3(p), s.origin + dvec3(p));
+        if (const std::optional<Bounds> mb = mesh_bounds(m)) add(s.origin + mb->min, s.origin + mb->max);
     for (const Sphere& sp : s.spheres) {
         const dvec3 c = s.origin + dvec3(sp.center);
         add(c - double(sp.radius), c + double(sp.radius));

@@ -46,4 +46,8 @@ struct Bounds {
 // none for a scene without geometry.
 std::optional<Bounds> world_bounds(const Scene& scene);
 
+// The box around a mesh's vertices, in the scene's coordinates; none for a
+// mesh without any.
+std::optional<Bounds> mesh_bounds(const Mesh& m);
+
 }  // namespace glanz

@@ -31,6 +31,7 @@ struct Frame {
     CameraFrame camera;
     ShadeFrame shade;
     std::vector<const Mesh*> mesh_of;  // by Embree geometry id; null for the spheres
+    std::vector<std::uint8_t> may_be_wide;  // ShadeFrame::may_be_wide
     int strata = 1;  // n, with spp = n·n
     bool jitter = false;
     std::uint32_t seed_key = 0;  // core/sequence.h
@@ -378,7 +379,7 @@ void render_tile(const Frame& f, const PixelWindow& window, Film& film, int tx, 
 
 Film render(const Scene& scene, const Accel& accel, const Plan& plan, const RenderOptions& options, RenderStats& stats) {
     const RenderFpMode fp_mode;
-    Frame f{scene, accel, plan, make_camera_frame(scene.camera, scene.image.width, scene.image.height), {}, {}};
+    Frame f{scene, accel, plan, make_camera_frame(scene.camera, scene.image.width, scene.image.height), {}, {}, {}};
     LightingContext& lighting = f.shade.lighting;
     lighting.lights = scene.lights;
     // A batch takes its own number of each area light's samples.
@@ -414,7 +415,12 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
 
     for (unsigned g = 0; g < accel.geometry_count(); ++g) {
         const GeometryRef& ref = accel.geometry(g);
-        f.mesh_of.push_back(ref.kind == GeometryRef::Kind::mesh ? &scene.meshes[ref.index] : nullptr);
+        const Mesh* m = ref.kind == GeometryRef::Kind::mesh ? &scene.meshes[ref.index] : nullptr;
+        f.mesh_of.push_back(m);
+        // An orthographic camera's rays start all over its view plane.
+        const std::optional<Bounds> b = m ? mesh_bounds(*m) : std::nullopt;
+        f.may_be_wide.push_back(b && (f.camera.type == CameraType::orthographic ||
+                                      may_be_wide(vec3(b->min), vec3(b->max), f.camera.eye)));
     }
     // A spectral frame lights its vertices per sample (shading/vertex_lighting.h).
     VertexCache vertex_cache(scene, lighting, f.camera,
@@ -424,6 +430,7 @@ Film render(const Scene& scene, const Accel& accel, const Plan& plan, const Rend
     sf.camera = f.camera;
     sf.vertex_cache = &vertex_cache;
     sf.mesh_of = f.mesh_of;
+    sf.may_be_wide = f.may_be_wide;
     sf.shadows = plan.shadows;
     sf.per_pixel_lighting = plan.per_pixel_lighting;
     sf.aovs = plan.aov_depth || plan.aov_normal || plan.aov_position || plan.aov_albedo || plan.aov_object ||

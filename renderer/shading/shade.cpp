@@ -16,7 +16,7 @@ void prepare_packet(const ShadeFrame& f, const PacketHits& h, PacketGeometry<N>&
     constexpr int W = packet_width;
     const RayHitPacket& rh = *h.rh;
     // The mesh hits first, all lanes at once.
-    bool any_mesh = false;
+    bool any_mesh = false, wide = false;
     // Whether a lane reads its hit's geometry: lit per pixel, flat at the
     // centroid, an AOV or a texel. Else (vertex colours, emitters, the
     // background) the lanes need only their side, in RGB.
@@ -26,6 +26,7 @@ void prepare_packet(const ShadeFrame& f, const PacketHits& h, PacketGeometry<N>&
         const Mesh* m = h.valid[i] && g != invalid_id ? f.mesh_of[g] : nullptr;
         out.hits[i] = {m, rh.hit.primID[i], m && (m->shading.algorithm != ShadingAlgorithm::phong || m->shading.normalize)};
         any_mesh |= m != nullptr;
+        wide |= m && f.may_be_wide[g];
         geometry |= m && m->shading.algorithm == ShadingAlgorithm::flat && m->shading.flat_at == FlatAt::centroid;
     }
     // The hits' distinct triangles once, for the geometry and the shading.
@@ -38,7 +39,7 @@ void prepare_packet(const ShadeFrame& f, const PacketHits& h, PacketGeometry<N>&
         }
     }
     // The mesh frames fill every lane's geometry, else it is cleared.
-    if (any_mesh) make_mesh_lanes(out.hits, out.few_triangles(), rh, out.lanes);
+    if (any_mesh) make_mesh_lanes(out.hits, out.few_triangles(), rh, wide, out.lanes);
     else clear_lanes(out.lanes);
 }
 
@@ -332,7 +333,6 @@ void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, const 
         }
         const vec3 d = rh.ray.direction(i);
         res[i].hit = true;
-        if (f.aovs) res[i].depth = rh.ray.tfar[i] * glm::dot(d, f.camera.forward);
         const Material* material = nullptr;
         Color albedo(1.f);  // the texture's share of the albedo
         if (!hits[i].mesh) {
@@ -401,6 +401,9 @@ void shade(const ShadeFrame& f, const PacketHits& h, const MeshHit* hits, const 
             }
         }
         if (f.aovs) {
+            // From the point, not Embree's t: on a large triangle the point
+            // is the better of the two (core/hit_point.h).
+            res[i].depth = glm::dot(lanes.p[i] - rh.ray.origin(i), f.camera.forward);
             res[i].normal = lanes.n[i];
             res[i].position = lanes.p[i];
             res[i].albedo = material ? (f.textures ? material->diffuse * albedo : material->diffuse) : Color(0.f);

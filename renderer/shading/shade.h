@@ -31,6 +31,9 @@ struct ShadeFrame {
     LightingContext lighting;
     VertexCache* vertex_cache = nullptr;
     std::span<const Mesh* const> mesh_of;  // by Embree geometry id; null for the spheres
+    // By Embree geometry id: whether a mesh may have a triangle that is wide
+    // for the camera's rays (core/hit_point.h), so that its hits are tested.
+    std::span<const std::uint8_t> may_be_wide;
     bool shadows = false;                 // the plan traces shadow rays at all
     bool per_pixel_lighting = false;      // some surface is Phong shaded or exact
     bool aovs = false;                    // any per-pixel AOV besides the lights layers

@@ -42,10 +42,16 @@ vec3 lift_shadow_origin(const Mesh& m, const uvec3& t, float u, float v, const v
 
 }  // namespace
 
-void make_shade_point_on_mesh(const Mesh& m, const uvec3& t, float u, float v, const vec3& d, const Material& mat,
-                              bool normalize_normal, ShadePoint& sp, bool& back_face) {
-    sp = eval_mesh_hit(m.positions[t.x], m.positions[t.y], m.positions[t.z], m.normals[t.x], m.normals[t.y],
-                       m.normals[t.z], u, v, d, normalize_normal, m.two_sided);
+void make_shade_point_on_mesh(const Mesh& m, const uvec3& t, float u, float v, const vec3& o, const vec3& d,
+                              const Material& mat, bool normalize_normal, ShadePoint& sp, bool& back_face) {
+    const vec3 &v0 = m.positions[t.x], &v1 = m.positions[t.y], &v2 = m.positions[t.z];
+    sp = eval_mesh_hit(v0, v1, v2, m.normals[t.x], m.normals[t.y], m.normals[t.z], u, v, d, normalize_normal,
+                       m.two_sided);
+    if (is_wide(v0, v1, v2, sp.p, o)) {
+        const HitPoint hp = plane_hit_point(triangle_plane(v0, v1, v2), {sp.p, sp.p_error}, o, d);
+        sp.p = sp.p_shadow = hp.p;
+        sp.p_error = hp.p_error;
+    }
     back_face = sp.back != 0;
     sp.material = &mat;  // the caller names the pixel sample
     sp.lifted = m.terminator_offset;
@@ -108,6 +114,56 @@ void gather_triangles(const MeshHit* hits, const PacketTriangles* few, Vec3Lanes
     }
 }
 
+// Each lane's triangle_plane, one array per field.
+struct PlaneLanes {
+    Vec3Lanes n;
+    float c[packet_width];
+    int has[packet_width];
+
+    TrianglePlane operator[](int i) const { return {n[i], c[i], has[i] != 0}; }
+};
+
+// Each lane's triangle_plane, from the gathered vertices v: once per
+// distinct triangle where the packet has few (it is found in double).
+void triangle_planes(const PacketTriangles* few, const Vec3Lanes* v, PlaneLanes& out) {
+    if (!few) {
+        for (int i = 0; i < packet_width; ++i) {
+            const TrianglePlane pl = triangle_plane(v[0][i], v[1][i], v[2][i]);
+            out.n.set(i, pl.n);
+            out.c[i] = pl.c;
+            out.has[i] = pl.has;
+        }
+        return;
+    }
+    const PacketTriangles& tris = *few;
+    constexpr int K = PacketTriangles::most;
+    float nx[K] = {}, ny[K] = {}, nz[K] = {}, c[K] = {};  // count ≥ 1, which the compiler cannot see
+    int has[K] = {};
+    // The packets of a frame that need planes mostly lie on the same few
+    // wide triangles: the last ones found, by their vertices (a plane is
+    // a function of them alone, whatever scene they belong to).
+    struct Cached {
+        vec3 v[3] = {vec3(0.f), vec3(0.f), vec3(0.f)};
+        TrianglePlane plane = triangle_plane(vec3(0.f), vec3(0.f), vec3(0.f));
+    };
+    thread_local Cached cache[8];
+    for (int j = 0; j < tris.count; ++j) {
+        const Mesh& m = *tris.mesh[j];
+        const uvec3 t = m.triangles[tris.prim[j]];
+        const vec3 &a0 = m.positions[t.x], &a1 = m.positions[t.y], &a2 = m.positions[t.z];
+        Cached& e = cache[tris.prim[j] & 7];
+        if (e.v[0] != a0 || e.v[1] != a1 || e.v[2] != a2) e = {{a0, a1, a2}, triangle_plane(a0, a1, a2)};
+        const TrianglePlane& pl = e.plane;
+        nx[j] = pl.n.x, ny[j] = pl.n.y, nz[j] = pl.n.z, c[j] = pl.c;
+        has[j] = pl.has;
+    }
+    spread(nx, tris.slot, tris.count, out.n.x);
+    spread(ny, tris.slot, tris.count, out.n.y);
+    spread(nz, tris.slot, tris.count, out.n.z);
+    spread(c, tris.slot, tris.count, out.c);
+    spread(has, tris.slot, tris.count, out.has);
+}
+
 // Whether some lane of the packet has a mesh hit.
 bool any_mesh_hit(const MeshHit* hits) {
     bool any = false;
@@ -118,7 +174,8 @@ bool any_mesh_hit(const MeshHit* hits) {
 }  // namespace
 
 template <int N>
-void make_mesh_lanes(const MeshHit* hits, const PacketTriangles* few, const RayHitPacket& rh, ShadeLanesN<N>& lanes) {
+void make_mesh_lanes(const MeshHit* hits, const PacketTriangles* few, const RayHitPacket& rh, bool may_be_wide,
+                     ShadeLanesN<N>& lanes) {
     constexpr int W = packet_width;
     if (!any_mesh_hit(hits)) return clear_lanes(lanes);
 
@@ -146,6 +203,25 @@ void make_mesh_lanes(const MeshHit* hits, const PacketTriangles* few, const RayH
         set_lane_point(lanes, i,
                        eval_mesh_hit(v0[i], v1[i], v2[i], n0[i], n1[i], n2[i], u[i], v[i], d[i], normalize[i],
                                      two_sided[i]));
+    }
+    // A wide triangle's hit found again (core/hit_point.h): rare, so a
+    // test a lane and a second loop only for a packet that has one.
+    int wide[W];
+    bool any_wide = false;
+    if (may_be_wide) {
+        for (int i = 0; i < W; ++i) wide[i] = is_wide(v0[i], v1[i], v2[i], lanes.p[i], rh.ray.origin(i));
+        for (int i = 0; i < W; ++i) any_wide |= wide[i] != 0;
+    }
+    if (any_wide) {
+        PlaneLanes planes;
+        triangle_planes(few, vs, planes);
+        for (int i = 0; i < W; ++i) {
+            const HitPoint hp = plane_hit_point(planes[i], {lanes.p[i], lanes.p_error[i]}, rh.ray.origin(i), d[i]);
+            const vec3 p = select(wide[i] != 0, hp.p, lanes.p[i]);
+            lanes.p.set(i, p);
+            lanes.p_shadow.set(i, p);
+            lanes.p_error.set(i, select(wide[i] != 0, hp.p_error, lanes.p_error[i]));
+        }
     }
     if (!any_lift) return;
     // From the gathered vertices, every lane, kept where the mesh lifts.
@@ -193,7 +269,8 @@ void make_mesh_sides(const MeshHit* hits, const PacketTriangles* few, const RayH
 }
 
 #define GLANZ_INSTANTIATE(N) \
-    template void make_mesh_lanes<N>(const MeshHit*, const PacketTriangles*, const RayHitPacket&, ShadeLanesN<N>&);
+    template void make_mesh_lanes<N>(const MeshHit*, const PacketTriangles*, const RayHitPacket&, bool, \
+                                     ShadeLanesN<N>&);
 GLANZ_FOR_CHANNEL_COUNTS(GLANZ_INSTANTIATE)
 #undef GLANZ_INSTANTIATE
 

@@ -1,7 +1,7 @@
 #pragma once
 // From a ray hit to the point the lighting model needs: position (with its
 // error bound), geometric and shading normals, viewer direction.
-#include "core/ray_offset.h"
+#include "core/hit_point.h"
 #include "lighting/direct_lighting.h"
 #include "lighting/shade_lanes.h"
 #include "scene/camera.h"
@@ -15,15 +15,6 @@ namespace glanz {
 // two-sided lighting off. Returns true when the viewer sees the back face.
 bool orient_to_viewer(bool two_sided, const vec3& view, vec3& ng, vec3& n);
 
-// The geometry of a hit on the triangle (v0, v1, v2) with vertex normals
-// (n0, n1, n2) at Embree's (u, v), seen along ray direction d: the
-// barycentric point and its error bound, the viewer direction, the
-// geometric normal (the viewer direction for a sliver whose normal is lost)
-// and the interpolated shading normal, both flipped towards the viewer on a
-// two-sided surface seen from behind (`back`); shadow rays start at p. The
-// material and the pixel sample are the caller's. Selects, no branches: one
-// function for the point-by-point path and the lane loop of make_mesh_lanes
-// (always inlined: a call in that loop would keep it scalar).
 // The viewer direction e of ray direction d, the unit geometric normal ng of
 // the triangle (v0, v1, v2) (e for a sliver whose normal is lost), and
 // whether the viewer sees its back (ng·e < 0), before any flip. Shared by
@@ -57,15 +48,24 @@ struct TriangleNormal {
     return mesh_facing(triangle_normal(v0, v1, v2), d);
 }
 
+// The geometry of a hit on the triangle (v0, v1, v2) with vertex normals
+// (n0, n1, n2) at Embree's (u, v), seen along ray direction d: the
+// barycentric point and its error bound (a wide triangle's callers find it
+// again: core/hit_point.h), the viewer direction, the geometric
+// normal (the viewer direction for a sliver whose normal is lost) and the
+// interpolated shading normal, both flipped towards the viewer on a
+// two-sided surface seen from behind (`back`); shadow rays start at p. The
+// material and the pixel sample are the caller's. Selects, no branches: one
+// function for the point-by-point path and the lane loop of make_mesh_lanes
+// (always inlined: a call in that loop would keep it scalar).
 [[gnu::always_inline]] inline ShadePoint eval_mesh_hit(const vec3& v0, const vec3& v1, const vec3& v2, const vec3& n0,
                                                         const vec3& n1, const vec3& n2, float u, float v,
                                                         const vec3& d, bool normalize_normal, bool two_sided) {
     ShadePoint f;
     const float b0 = 1.f - u - v;
-    // The barycentric point lies on the triangle's plane up to a small,
-    // bounded rounding error; o + t·d would be off by far more.
-    f.p = b0 * v0 + u * v1 + v * v2;
-    f.p_error = barycentric_error(v0, v1, v2, b0, u, v);
+    const HitPoint hp = barycentric_hit_point(v0, v1, v2, u, v);
+    f.p = hp.p;
+    f.p_error = hp.p_error;
     const MeshFacing facing = mesh_facing(v0, v1, v2, d);
     f.e = facing.e;
     const vec3 ng = facing.ng;
@@ -101,10 +101,12 @@ struct PacketTriangles;  // packet_triangles.h
 // written, those without a mesh hit with a harmless finite frame that the
 // caller overwrites or leaves inactive; materials, pixels and the active
 // flags are the caller's. `few`: the packet's distinct triangles where it
-// has few (find_triangles, packet_triangles.h), else null. Instantiated for
-// every GLANZ_FOR_CHANNEL_COUNTS.
+// has few (find_triangles, packet_triangles.h), else null. `may_be_wide`:
+// some hit's mesh may have a wide triangle (core/hit_point.h), else no hit
+// is tested. Instantiated for every GLANZ_FOR_CHANNEL_COUNTS.
 template <int N>
-void make_mesh_lanes(const MeshHit* hits, const PacketTriangles* few, const RayHitPacket& rh, ShadeLanesN<N>& lanes);
+void make_mesh_lanes(const MeshHit* hits, const PacketTriangles* few, const RayHitPacket& rh, bool may_be_wide,
+                     ShadeLanesN<N>& lanes);
 
 // Only lanes.back of the mesh hits (as make_mesh_lanes computes it), for a
 // packet whose hits read nothing else of their geometry: vertex colours
@@ -112,16 +114,16 @@ void make_mesh_lanes(const MeshHit* hits, const PacketTriangles* few, const RayH
 // left unwritten. RGB frames (the vertex cache is RGB only).
 void make_mesh_sides(const MeshHit* hits, const PacketTriangles* few, const RayHitPacket& rh, ShadeLanes& lanes);
 
-// A hit on triangle t of mesh m at Embree's (u, v), seen along ray direction d,
+// A hit of the ray o + t·d on triangle t of mesh m at Embree's (u, v),
 // written into `sp` (in place: this is the hot path of every pixel).
-void make_shade_point_on_mesh(const Mesh& m, const uvec3& t, float u, float v, const vec3& d, const Material& mat,
-                              bool normalize_normal, ShadePoint& sp, bool& back_face);
+void make_shade_point_on_mesh(const Mesh& m, const uvec3& t, float u, float v, const vec3& o, const vec3& d,
+                              const Material& mat, bool normalize_normal, ShadePoint& sp, bool& back_face);
 
 // The same, returned by value, for callers off the hot path.
-inline ShadePoint shade_point_on_mesh(const Mesh& m, const uvec3& t, float u, float v, const vec3& d,
+inline ShadePoint shade_point_on_mesh(const Mesh& m, const uvec3& t, float u, float v, const vec3& o, const vec3& d,
                                       const Material& mat, bool normalize_normal, bool& back_face) {
     ShadePoint sp;
-    make_shade_point_on_mesh(m, t, u, v, d, mat, normalize_normal, sp, back_face);
+    make_shade_point_on_mesh(m, t, u, v, o, d, mat, normalize_normal, sp, back_face);
     return sp;
 }
 
