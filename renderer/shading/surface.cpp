@@ -204,8 +204,10 @@ void make_mesh_lanes(const MeshHit* hits, const PacketTriangles* few, const RayH
                        eval_mesh_hit(v0[i], v1[i], v2[i], n0[i], n1[i], n2[i], u[i], v[i], d[i], normalize[i],
                                      two_sided[i]));
     }
-    // A wide triangle's hit found again (core/hit_point.h): rare, so a
-    // test a lane and a second loop only for a packet that has one.
+    // A wide triangle's hit found again (core/hit_point.h): a test a lane
+    // where some hit's mesh may have one, and a second loop only for a
+    // packet with a wide hit. The same as make_shade_point_on_mesh, which
+    // tests every hit: may_be_wide only skips meshes where none can be.
     int wide[W];
     bool any_wide = false;
     if (may_be_wide) {
