@@ -121,12 +121,12 @@ TEST(Conventions, GltfPresetGivesGltfsDefaults) {
     for (int j = 0; j < 4; ++j) EXPECT_TRUE(casts_shadows(s.lights[j])) << j;
     // The spot without cone keys: outer π/4, inner 0, smooth.
     const SpotLight& sp = std::get<SpotLight>(s.lights[4]);
-    EXPECT_FLOAT_EQ(sp.cos_cutoff, float(std::cos(pi / 4)));
+    EXPECT_FLOAT_EQ(sp.cutoff_versine, float(1 - std::cos(pi / 4)));
     EXPECT_TRUE(sp.smooth_cone);
     EXPECT_EQ(sp.cos_inner, 1.f);
     // The spot with a cutoff keeps it, inner 0 below it.
     const SpotLight& sp30 = std::get<SpotLight>(s.lights[1]);
-    EXPECT_FLOAT_EQ(sp30.cos_cutoff, float(std::cos(pi / 6)));
+    EXPECT_FLOAT_EQ(sp30.cutoff_versine, float(1 - std::cos(pi / 6)));
     EXPECT_TRUE(sp30.smooth_cone);
 }
 
@@ -146,7 +146,8 @@ TEST(Conventions, ExplicitValuesWinOverTheGltfPreset) {
     EXPECT_FALSE(casts_shadows(s.lights[0]));
     ASSERT_EQ(s.lights.size(), 6u);
     EXPECT_FLOAT_EQ(std::get<SpotLight>(s.lights[4]).cos_inner, float(std::cos(10 * 3.14159265358979323846 / 180)));
-    EXPECT_FLOAT_EQ(std::get<SpotLight>(s.lights[4]).cos_cutoff, float(std::cos(20 * 3.14159265358979323846 / 180)));
+    EXPECT_FLOAT_EQ(std::get<SpotLight>(s.lights[4]).cutoff_versine,
+                    float(1 - std::cos(20 * 3.14159265358979323846 / 180)));
     EXPECT_EQ(std::get<AmbientLight>(s.lights[5]).intensity, Color(0.05f));
     // "over_pi" on its own, in the default preset: rd = diffuse/π, ra = ambient/π.
     const Scene g = scene_from_json(R"({"materials": {"m": {"diffuse": 0.5, "ambient": 0.25, "over_pi": true}},

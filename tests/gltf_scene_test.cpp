@@ -424,7 +424,7 @@ TEST(GltfScene, KhrLightsBecomeGlanzLights) {
     const auto& sp = std::get<SpotLight>(s.lights[1]);
     EXPECT_TRUE(sp.smooth_cone);
     EXPECT_FLOAT_EQ(sp.cos_inner, float(std::cos(0.2)));
-    EXPECT_FLOAT_EQ(sp.cos_cutoff, float(std::cos(0.6)));
+    EXPECT_FLOAT_EQ(sp.cutoff_versine, float(1 - std::cos(0.6)));
     EXPECT_EQ(sp.exponent, 0.f);
     EXPECT_EQ(sp.range, 0.f);
     // −90° about x takes the child's (0, 0, 1) to (0, 1, 0) and −z to −y.

@@ -207,26 +207,73 @@ TEST(LightingModel, LobePowerIsFiniteAndInUnitRange) {
 
 // ---- the spot law ---------------------------------------------------------------
 
+// spot_factor takes x = 1 − cos α and the cone's 1 − cos Θ.
 TEST(SpotLaw, ZeroOutsideCosPowerInsideEdgeCountsAsInside) {
-    const float cos_cutoff = 0.75f;
-    EXPECT_EQ(spot_factor(0.75f, cos_cutoff, 8), float(std::pow(0.75, 8)));  // cos α = cos Θ: inside
-    EXPECT_EQ(spot_factor(0.75f, cos_cutoff, 0), 1.f);
-    EXPECT_EQ(spot_factor(std::nextafter(0.75f, 0.f), cos_cutoff, 8), 0.f);  // just outside
-    EXPECT_EQ(spot_factor(0.5f, cos_cutoff, 0), 0.f);
-    EXPECT_EQ(spot_factor(-1.f, cos_cutoff, 2), 0.f);
-    EXPECT_NEAR(spot_factor(0.9f, cos_cutoff, 8), std::pow(0.9, 8), 1e-7);
-    EXPECT_EQ(spot_factor(1.f, cos_cutoff, 8), 1.f);
+    const float cutoff = 0.25f;  // cos Θ = 0.75
+    EXPECT_NEAR(spot_factor(0.25f, cutoff, 8), std::pow(0.75, 8), 1e-7);  // cos α = cos Θ: inside
+    EXPECT_EQ(spot_factor(0.25f, cutoff, 0), 1.f);
+    EXPECT_EQ(spot_factor(std::nextafter(0.25f, 1.f), cutoff, 8), 0.f);  // just outside
+    EXPECT_EQ(spot_factor(0.5f, cutoff, 0), 0.f);
+    EXPECT_EQ(spot_factor(2.f, cutoff, 2), 0.f);
+    EXPECT_NEAR(spot_factor(0.1f, cutoff, 8), std::pow(0.9, 8), 1e-7);
+    EXPECT_EQ(spot_factor(0.f, cutoff, 8), 1.f);
     // Θ = 90°: the whole front hemisphere, the edge cos α = 0 inside.
-    EXPECT_EQ(spot_factor(0.f, 0.f, 0), 1.f);
-    EXPECT_EQ(spot_factor(0.f, 0.f, 3), 0.f);
-    EXPECT_EQ(spot_factor(-1e-7f, 0.f, 0), 0.f);
+    EXPECT_EQ(spot_factor(1.f, 1.f, 0), 1.f);
+    EXPECT_EQ(spot_factor(1.f, 1.f, 3), 0.f);
+    EXPECT_EQ(spot_factor(std::nextafter(1.f, 2.f), 1.f, 0), 0.f);
+}
+
+// cosⁿα for an exponent of 1e5 and 1e6 near the axis, where cos α in float
+// is 1 and cosⁿα still falls from 1 to 0: against the closed form in
+// double, to a few float roundings of the exponent's argument.
+TEST(SpotLaw, LargeExponentsFallSmoothlyNearTheAxis) {
+    SpotLight s;
+    s.position = {0, 0, 0};
+    s.direction = {0, -1, 0};
+    s.cutoff_versine = spot_versine(10);
+    s.falloff.kind = Falloff::Kind::none;
+    s.intensity = Color(1.f);
+    for (float n : {1e5f, 1e6f}) {
+        s.exponent = n;
+        int falling = 0;
+        for (double deg = 0; deg <= 0.5; deg += 0.001) {
+            const double a = deg * M_PI / 180;
+            const vec3 p(float(std::sin(a)), -float(std::cos(a)), 0.f);
+            LightSample ls;
+            ASSERT_TRUE(sample_light(s, p, ls)) << deg;
+            // The angle the float point stands at, in double.
+            const dvec3 l = glm::normalize(-dvec3(p));
+            const double want = std::pow(glm::dot(-l, dvec3(0, -1, 0)), double(n));
+            EXPECT_NEAR(ls.intensity.r, want, 2e-6 + 1e-4 * want) << n << " at " << deg << "°";
+            falling += want > 0.01 && want < 0.99;
+        }
+        EXPECT_GT(falling, 10) << n;
+    }
+}
+
+// A cone of 0.01° holds the points within it and no other: cos Θ in float
+// is 1 there, and its cone was every point whose cos α rounds to 1 (0.02°).
+TEST(SpotLaw, NarrowConesAreHonoured) {
+    for (double cutoff : {0.01, 1e-4}) {
+        SpotLight s;
+        s.position = {0, 0, 0};
+        s.direction = {0, -1, 0};
+        s.cutoff_versine = spot_versine(cutoff);
+        s.falloff.kind = Falloff::Kind::none;
+        for (double f : {0.0, 0.5, 0.98, 1.02, 1.5, 3.0}) {
+            const double a = f * cutoff * M_PI / 180;
+            const vec3 p(float(std::sin(a)), -float(std::cos(a)), 0.f);
+            LightSample ls;
+            EXPECT_EQ(sample_light(s, p, ls), f < 1) << cutoff << "° at " << f << " of it";
+        }
+    }
 }
 
 TEST(SpotLaw, SampleLightAppliesConeExponentAndFalloff) {
     SpotLight s;
     s.position = {0, 4, 0};
     s.direction = {0, -1, 0};
-    s.cos_cutoff = float(std::cos(30 * M_PI / 180));
+    s.cutoff_versine = spot_versine(30);
     s.exponent = 8;
     s.intensity = Color(20, 10, 5);
     const Light light = s;
@@ -251,9 +298,9 @@ TEST(SpotLaw, SampleLightAppliesConeExponentAndFalloff) {
 }
 
 TEST(SpotLaw, ConeEdgeAtExactlyRepresentableAngle) {
-    // Light at the origin, axis −y, p = (3, −4, 0): −l·axis = 4/5 = 0.8 in
-    // float exactly as the cutoff's cosine is computed here, so the point is on
-    // the edge and must count as inside.
+    // Light at the origin, axis −y, p = (3, −4, 0): 1 − cos α as the
+    // renderer computes it is the cutoff, so the point is on the edge and
+    // must count as inside.
     SpotLight s;
     s.position = {0, 0, 0};
     s.direction = {0, -1, 0};
@@ -262,11 +309,11 @@ TEST(SpotLaw, ConeEdgeAtExactlyRepresentableAngle) {
     s.falloff.kind = Falloff::Kind::none;
     const vec3 p(3, -4, 0);
     const vec3 l = (s.position - p) / 5.f;
-    s.cos_cutoff = glm::dot(-l, s.direction);
+    s.cutoff_versine = versine_between(-l, s.direction);
     LightSample ls;
     ASSERT_TRUE(sample_light(s, p, ls));
     EXPECT_NEAR(ls.intensity.r, 25 * 0.64, 1e-5);
-    s.cos_cutoff = std::nextafter(s.cos_cutoff, 1.f);
+    s.cutoff_versine = std::nextafter(s.cutoff_versine, 0.f);
     EXPECT_FALSE(sample_light(s, p, ls));
 }
 
@@ -384,7 +431,7 @@ bool ref_light(const Light& light, const dvec3& p, dvec3& l, dvec3& I) {
         const double d = glm::length(v);
         l = v / d;
         const double cos_alpha = glm::dot(-l, glm::normalize(dvec3(sl->direction)));
-        if (cos_alpha < sl->cos_cutoff) return false;
+        if (1 - cos_alpha > sl->cutoff_versine) return false;
         I = to_d(sl->intensity) * std::pow(cos_alpha, double(sl->exponent)) * falloff(sl->falloff, d);
         return true;
     }
@@ -469,7 +516,7 @@ struct LightingFixture {
         SpotLight sl;
         sl.position = {-1, 2.5f, 0};
         sl.direction = glm::normalize(vec3(0.4f, -1, 0));
-        sl.cos_cutoff = float(std::cos(26 * M_PI / 180));  // lanes 0, 1, 13 and 15 outside
+        sl.cutoff_versine = spot_versine(26);  // lanes 0, 1, 13 and 15 outside
         sl.exponent = 2.5f;
         sl.intensity = Color(6, 9, 3);
         sl.falloff = Falloff{Falloff::Kind::polynomial, 0.5f, 0.25f, 0.5f};
@@ -564,8 +611,8 @@ TEST(LightingModel, FixtureCoversTheCasesAwayFromTheirEdges) {
             if (const auto* sl = std::get_if<SpotLight>(&light)) {
                 const dvec3 v = glm::normalize(dvec3(sl->position) - dvec3(sp.p));
                 const double ca = glm::dot(-v, dvec3(sl->direction));
-                ASSERT_GT(std::abs(ca - sl->cos_cutoff), 1e-3) << i;
-                ++(ca < sl->cos_cutoff ? outside_cone : inside_cone);
+                ASSERT_GT(std::abs(1 - ca - sl->cutoff_versine), 1e-3) << i;
+                ++(1 - ca > sl->cutoff_versine ? outside_cone : inside_cone);
             }
             if (!ref_light(light, dvec3(sp.p), l, I)) continue;
             const dvec3 n(sp.n), e(sp.e);
@@ -660,7 +707,7 @@ TEST(LightingModel, EvalLightingAtTheLightsPositionIsAmbientOnly) {
     pl_none.falloff.kind = Falloff::Kind::none;
     SpotLight sl;
     sl.position = q;
-    sl.cos_cutoff = 0;
+    sl.cutoff_versine = 1;
     GoniometricLight gl = std::get<GoniometricLight>(f.scene.lights[4]);
     gl.position = q;
     f.scene.lights = {pl, AmbientLight{f.ambient}, pl_none, sl, gl};

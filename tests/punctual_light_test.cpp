@@ -33,7 +33,7 @@ TEST(PunctualLight, SpotConeMatchesTheClosedForm) {
     SpotLight sl;
     sl.position = vec3(0.f);
     sl.direction = vec3(0, -1, 0);
-    sl.cos_cutoff = float(std::cos(outer));
+    sl.cutoff_versine = float(1 - std::cos(outer));
     sl.smooth_cone = true;
     sl.cos_inner = float(std::cos(inner));
     sl.intensity = Color(7.f);

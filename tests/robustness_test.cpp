@@ -669,7 +669,7 @@ TEST(DegenerateLights, SpotConeEdgeIsDeterministicAndFinite) {
             SpotLight s;
             s.position = vec3(0.f);
             s.direction = {0, 1, 0};
-            s.cos_cutoff = 0;
+            s.cutoff_versine = 1;
             s.exponent = n;
             LightSample ls;
             const bool lit = sample_light(s, vec3(2, z, 0), ls);

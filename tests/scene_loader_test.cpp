@@ -95,7 +95,7 @@ TEST(SceneLoaderErrors, SpotCutoffOutOfRange) {
     expect_error(spot + "-10}]}", {"lights[0].cutoff"});
     // 90 is the largest allowed cone: the whole hemisphere.
     const Scene s = scene_from_json(spot + "90}]}");
-    EXPECT_EQ(std::get<SpotLight>(s.lights[0]).cos_cutoff, 0.f);
+    EXPECT_EQ(std::get<SpotLight>(s.lights[0]).cutoff_versine, 1.f);
 }
 
 TEST(SceneLoaderErrors, ZeroLengthDirection) {
@@ -318,7 +318,7 @@ TEST(SceneDefaults, SceneWideDefaults) {
     const SpotLight& sl = std::get<SpotLight>(s.lights[1]);
     EXPECT_EQ(sl.falloff.kind, Falloff::Kind::inverse_square);
     EXPECT_TRUE(sl.shadows);
-    EXPECT_NEAR(sl.cos_cutoff, std::cos(20 * M_PI / 180), 1e-7);
+    EXPECT_NEAR(sl.cutoff_versine, 1 - std::cos(20 * M_PI / 180), 1e-8);
     EXPECT_FALSE(std::get<DirectionalLight>(s.lights[2]).shadows);
 }
 

@@ -24,13 +24,24 @@ struct LightSample {
     bool shadows = false;
 };
 
-// The lecture's spot factor for cos α: 0 outside the cone, cosⁿα inside.
-inline float spot_factor(float cos_alpha, float cos_cutoff, float exponent) {
-    if (cos_alpha < cos_cutoff) return 0.f;
-    // Inside the cone cos α ≥ cos Θ ≥ 0 (Θ ≤ 90°). At cos α = 0 (only with
+// 1 − cos α between the unit vectors a and b, as |a − b|²/2: good to a
+// rounding of itself however small α is, where 1 − a·b is 0 for every α
+// below 3e-4 (0.02°).
+inline float versine_between(const vec3& a, const vec3& b) {
+    const vec3 d = a - b;
+    return 0.5f * glm::dot(d, d);
+}
+
+// The lecture's spot factor for x = 1 − cos α: 0 outside the cone
+// (x > 1 − cos Θ), cosⁿα inside, as (1 − x)ⁿ = exp(n·log1p(−x)). cos α
+// rounded to float before a power of 1e5 would give steps (a plateau of 1
+// where the truth falls to 0.92).
+inline float spot_factor(float x, float cutoff_versine, float exponent) {
+    if (x > cutoff_versine) return 0.f;
+    // Inside the cone x ≤ 1 − cos Θ ≤ 1 (Θ ≤ 90°). At x = 1 (only with
     // Θ = 90°) the edge gets 0ⁿ, and 1 for n = 0, the limit from inside.
     if (exponent == 0.f) return 1.f;
-    return std::pow(cos_alpha, exponent);
+    return std::exp(exponent * std::log1p(-x));
 }
 
 // KHR_lights_punctual's recommended angular attenuation between the inner
@@ -98,9 +109,9 @@ inline bool sample_light(const DirectionalLight& dl, const vec3&, LightSample& o
 
 inline bool sample_light(const SpotLight& sl, const vec3& p, LightSample& out) {
     if (!direction_towards(sl.position, p, out.l, out.distance)) return false;
-    const float cos_alpha = glm::dot(-out.l, sl.direction);
-    float s = spot_factor(cos_alpha, sl.cos_cutoff, sl.exponent);
-    if (sl.smooth_cone) s *= spot_cone(cos_alpha, sl.cos_inner, sl.cos_cutoff);
+    const float x = versine_between(-out.l, sl.direction);
+    float s = spot_factor(x, sl.cutoff_versine, sl.exponent);
+    if (sl.smooth_cone) s *= spot_cone(1.f - x, sl.cos_inner, 1.f - sl.cutoff_versine);
     if (s == 0.f) return false;
     out.factor = s * eval_falloff(sl.falloff, out.distance) * range_window(out.distance, inverse_range(sl.range));
     if (out.factor == 0.f) return false;

@@ -5,6 +5,7 @@
 #include "scene/area_light.h"
 #include "scene/ies.h"
 
+#include <cmath>
 #include <memory>
 #include <optional>
 
@@ -52,10 +53,17 @@ struct DirectionalLight {
 // With `smooth_cone` it is also multiplied by KHR_lights_punctual's cone
 // between an inner angle and Θ (the outer one): see spot_cone in
 // lighting/light_sample.h. `range` as for PointLight.
+// 1 − cos Θ for a cone of Θ degrees, as 2·sin²(Θ/2) in double: cos Θ in
+// float is 1 for every Θ below 0.024°.
+inline float spot_versine(double degrees) {
+    const double s = std::sin(degrees * (3.14159265358979323846 / 360));
+    return degrees == 90 ? 1.f : float(2 * s * s);
+}
+
 struct SpotLight {
     vec3 position{0.f};
     vec3 direction{0, -1, 0};  // unit cone axis
-    float cos_cutoff = 0.f;    // cos Θ
+    float cutoff_versine = 1;  // 1 − cos Θ (spot_versine), which keeps a cone of 1e-5° apart from a ray
     float exponent = 0;        // n
     bool smooth_cone = false;
     float cos_inner = 1.f;     // cos of the inner angle, with smooth_cone

@@ -409,7 +409,7 @@ Light read_light(Object o, const std::filesystem::path& base_dir, bool& visible,
         l.position = position();
         l.direction = o["direction"].direction();
         const double cutoff = o["cutoff"].number(0, 90, true);
-        l.cos_cutoff = spot_cos(cutoff);
+        l.cutoff_versine = spot_versine(cutoff);
         l.exponent = o.has("exponent") ? float(o["exponent"].number(0, 1e6)) : 0.f;
         // KHR_lights_punctual's smooth cone from `inner` out to the cutoff.
         if (o.has("inner")) {
@@ -807,7 +807,7 @@ struct Loader {
                 l.position = place(gl.position);
                 l.direction = glm::normalize(vec3(gl.direction));
                 // Through degrees, as a scene file's spot is read.
-                l.cos_cutoff = spot_cos(gl.outer * 180 / M_PI);
+                l.cutoff_versine = spot_versine(gl.outer * 180 / M_PI);
                 l.smooth_cone = true;
                 l.cos_inner = spot_cos(gl.inner * 180 / M_PI);
                 l.intensity = intensity;
