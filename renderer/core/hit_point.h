@@ -48,7 +48,8 @@ inline float max_abs(const vec3& v) {
 // Whether the triangle (v0, v1, v2) is wide for its hit p seen from o: its
 // edges together longer than 8 times the distance (in the largest
 // coordinate), where the barycentric point may be off by more than about
-// 10 roundings of the distance. Rare, so its cost is a test a lane.
+// 10 roundings of the distance. Tested a lane at a time, on the meshes
+// that may_be_wide lets through.
 [[gnu::always_inline]] inline bool is_wide(const vec3& v0, const vec3& v1, const vec3& v2, const vec3& p,
                                            const vec3& o) {
     return max_abs(v1 - v0) + max_abs(v2 - v0) > 8.f * max_abs(p - o);
