@@ -557,6 +557,47 @@ TEST(GltfScene, BadInputIsAnInputErrorNamingIt) {
     }
 }
 
+// A glTF file given as the scene is the place of its own problems: the
+// scene made of it (gltf_scene_json) has no fields the user wrote, so a
+// message names the file and the place in it, as a scene file's does. The
+// same file named by a scene file's field keeps that field in front.
+TEST(GltfScene, AFileGivenAsTheSceneIsThePlaceOfItsProblems) {
+    TempDir dir;
+    GltfWriter w;
+    w.node({{"mesh", add_floor_mesh(w, -1)}});
+    w.node({{"mesh", 5}});
+    const fs::path f = w.write(dir.path(), "nomesh");
+    const std::string what = "nodes[1].mesh: refers to meshes[5], which does not exist";
+    const CliResult r = run_glanz("render " + quoted(f) + " -o " + quoted(dir / "out.exr") + " --quiet");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err, "glanz: error: " + f.string() + ": " + what + "\n");
+    for (const char* field : {"camera", "objects", "lights"}) {
+        SCOPED_TRACE(field);
+        const fs::path json = dir / "scene.json";
+        const std::string name = f.filename().string();
+        const std::string scene = std::string(field) == "camera" ? R"({"camera": {"gltf": ")" + name + R"("}})"
+                                  : std::string(field) == "objects"
+                                      ? R"({"objects": [{"shape": "gltf", "file": ")" + name + R"("}]})"
+                                      : R"({"lights": [{"type": "gltf", "file": ")" + name + R"("}]})";
+        write_text(json, scene);
+        const std::string at = std::string(field) == "camera" ? "camera.gltf" : std::string(field) + "[0].file";
+        const CliResult j = run_glanz("render " + quoted(json) + " -o " + quoted(dir / "out.exr") + " --quiet");
+        EXPECT_EQ(j.exit_code, 2);
+        EXPECT_EQ(j.err, "glanz: error: " + json.string() + ": " + at + ": glTF " + f.string() + ": " + what + "\n");
+    }
+    // The file's own warnings, and one that a missing scene file gets.
+    const std::string e = (dir / "empty.gltf").string();
+    write_text(e, R"({"asset": {"version": "2.0"}})");
+    const Scene s = load_scene(e, in_process());
+    EXPECT_TRUE(has_warning(s, e + ": the file has no camera and no triangles: glanz's default camera is used")) << all_warnings(s);
+    EXPECT_TRUE(has_warning(s, e + ": the file has no KHR_lights_punctual lights: a directional light of intensity π "
+                               "along the view direction is used"))
+        << all_warnings(s);
+    const CliResult m = run_glanz("render " + quoted(dir / "none.gltf") + " -o " + quoted(dir / "out.exr") + " --quiet");
+    EXPECT_EQ(m.exit_code, 2);
+    EXPECT_EQ(m.err, "glanz: error: " + (dir / "none.gltf").string() + ": scene file not found\n");
+}
+
 // A texture, image or sampler reference past its array is an input error
 // naming the file and the JSON path, as a material's is, whether glanz
 // applies the map or not; the same file with the references in range loads.
@@ -567,7 +608,7 @@ TEST(GltfScene, TextureReferencesPastTheirArraysAreInputErrors) {
         const fs::path f = w.write(dir.path(), name);
         const CliResult r = run_glanz("render " + quoted(f) + " -o " + quoted(dir / "out.exr") + " --quiet --set image.width=8");
         EXPECT_EQ(r.exit_code, 2) << r.err;
-        EXPECT_NE(r.err.find("glTF " + f.string() + ": " + part), std::string::npos) << r.err;
+        EXPECT_EQ(r.err, "glanz: error: " + f.string() + ": " + part + "\n");
     };
     GltfWriter w;
     w.node({{"mesh", add_floor_mesh(w, 0)}});

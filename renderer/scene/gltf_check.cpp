@@ -1,6 +1,7 @@
 #include "scene/gltf_check.h"
 
 #include "core/error.h"
+#include "scene/file_place.h"
 
 #include <nlohmann/json.hpp>
 
@@ -324,7 +325,6 @@ std::uint32_t le32(const char* p) {
 }  // namespace
 
 void check_gltf(const std::filesystem::path& file, const std::string& where) {
-    const Fail fail{where};
     std::error_code ec;
     const std::uint64_t size = std::filesystem::file_size(file, ec);
     if (ec) return;
@@ -335,16 +335,16 @@ void check_gltf(const std::filesystem::path& file, const std::string& where) {
     in.clear();
     Gltf g;
     g.name = file.string();
-    g.fail = Fail{where + ": glTF " + g.name};
+    g.fail = Fail{file_place(where, "glTF", g.name)};
     std::uint64_t bin_offset = 0, bin_size = 0;
     const bool glb = got >= 4 && std::memcmp(head, "glTF", 4) == 0;
     std::string text;
     if (glb) {
         // Header (magic, version, length), then chunks of (length, type, data).
         if (got < 20 || le32(head + 4) != 2) return;  // glTF 1.0 binary: Assimp's other reader
-        if (std::memcmp(head + 16, "JSON", 4) != 0) fail("glTF " + g.name + ": no JSON chunk after the header");
+        if (std::memcmp(head + 16, "JSON", 4) != 0) g.fail("no JSON chunk after the header");
         const std::uint64_t json_length = le32(head + 12);
-        if (20 + json_length > size) fail("glTF " + g.name + ": the JSON chunk runs past the end of the file");
+        if (20 + json_length > size) g.fail("the JSON chunk runs past the end of the file");
         text.resize(json_length);
         in.seekg(20);
         in.read(text.data(), std::streamsize(json_length));
@@ -367,7 +367,7 @@ void check_gltf(const std::filesystem::path& file, const std::string& where) {
     text.clear();
     text.shrink_to_fit();
     if (g.json.is_discarded() || !g.json.is_object()) {
-        if (glb) fail("glTF " + g.name + ": the JSON chunk is not valid JSON");
+        if (glb) g.fail("the JSON chunk is not valid JSON");
         return;  // Assimp's reader has its own errors for broken JSON
     }
     // glTF 1.0 keeps its objects in dictionaries; only 2.0 is checked.

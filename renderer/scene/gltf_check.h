@@ -16,7 +16,8 @@
 
 namespace glanz {
 
-// Throws InputError(where + ": glTF <file>: <JSON path>: <what is wrong>").
+// Throws InputError(file_place(where, "glTF", file) + ": <JSON path>: <what
+// is wrong>"), scene/file_place.h.
 void check_gltf(const std::filesystem::path& file, const std::string& where);
 
 }  // namespace glanz

@@ -1,6 +1,7 @@
 #include "scene/gltf_import.h"
 
 #include "core/error.h"
+#include "scene/file_place.h"
 #include "scene/gltf_check.h"
 #include "scene/gltf_draco.h"
 #include "scene/json_fields.h"
@@ -60,7 +61,7 @@ struct Reader {
     std::string where, name;
 
     [[noreturn]] void fail(const std::string& path, const std::string& what) const {
-        throw InputError(where + ": glTF " + name + ": " + path + ": " + what);
+        throw InputError(file_place(where, "glTF", name) + ": " + path + ": " + what);
     }
 
     template <class T>
@@ -250,7 +251,7 @@ struct Import {
             }
             it = draco.emplace(std::make_pair(mesh_index, p),
                                decode_draco(bytes, bv.byteLength, ids, ids.count(texcoord) ? texcoord : "", max_scene_triangles * 3,
-                                            max_scene_triangles, r.where + ": glTF " + r.name + ": " + dpath))
+                                            max_scene_triangles, file_place(r.where, "glTF", r.name) + ": " + dpath))
                      .first;
             const DracoPrimitive& d = it->second;
             auto agree = [&](int accessor, const std::string& from, std::size_t want, const char* what) {
@@ -721,7 +722,7 @@ ImportedFile import_gltf_in_process(const std::filesystem::path& file, const std
     bool ok;
     if (strip_draco_indices(file, glb, bytes, draco_indices)) {
         const std::string dir = tinygltf::GetBaseDir(file.string());
-        if (bytes.size() > 0xffffffffu) throw InputError(where + ": glTF " + file.string() + ": is larger than 4 GiB");
+        if (bytes.size() > 0xffffffffu) throw InputError(file_place(where, "glTF", file.string()) + ": is larger than 4 GiB");
         ok = glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
                                                unsigned(bytes.size()), dir)
                  : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), dir);
@@ -734,7 +735,7 @@ ImportedFile import_gltf_in_process(const std::filesystem::path& file, const std
     const Reader r{model, where, file.string()};
     if (!ok) {
         while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
-        throw InputError(where + ": glTF " + file.string() + ": " + (err.empty() ? "tinygltf cannot read it" : err));
+        throw InputError(file_place(where, "glTF", file.string()) + ": " + (err.empty() ? "tinygltf cannot read it" : err));
     }
     Import im{r, {}, {}, {}, {}, {}, {}};
     im.draco_indices = std::move(draco_indices);

@@ -47,8 +47,9 @@ struct GltfContent {
 
 bool is_gltf_path(const std::filesystem::path& file);  // .gltf or .glb, in any case
 
-// Reads the file in this process. Throws InputError(where + ": glTF <file>:
-// <JSON path>: <what>") for files glanz or tinygltf reject.
+// Reads the file in this process. Throws InputError(file_place(where,
+// "glTF", file) + ": <JSON path>: <what>") for files glanz or tinygltf
+// reject (scene/file_place.h).
 ImportedFile import_gltf_in_process(const std::filesystem::path& file, const std::string& where);
 
 GltfContent gltf_content(const ImportedFile& f);

@@ -1,6 +1,7 @@
 #include "scene/isolated_import.h"
 
 #include "core/error.h"
+#include "scene/file_place.h"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -264,7 +265,7 @@ std::string import_helper_path() {
 
 std::optional<ImportedFile> run_isolated(const std::vector<std::string>& command, const std::string& where,
                                          const std::string& file, double timeout_seconds) {
-    const std::string prefix = where + ": " + file + ": the mesh importer ";
+    const std::string prefix = file_place(where, "", file) + ": the mesh importer ";
     int fds[2];
     // O_CLOEXEC: no program started meanwhile, the helper included, may
     // hold the write end open, or the parent would never see end of file.

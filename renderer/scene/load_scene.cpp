@@ -2,6 +2,7 @@
 
 #include "core/text_file.h"
 #include "scene/conventions.h"
+#include "scene/file_place.h"
 #include "scene/gltf_import.h"
 #include "scene/json_text.h"
 #include "scene/mesh_import.h"
@@ -661,14 +662,30 @@ struct Loader {
 
     // ---- glTF cameras and lights (docs/gltf.md) ----
 
-    // A glTF file named by `f`, read once per scene, its warnings once.
-    GltfContent gltf_file(const Field& f, const ImportedFile*& imp) {
+    // Where a problem of the file that `f` names is: at f, or for a glTF
+    // file given as the scene, in the file alone. Its scene is made up
+    // (gltf_scene_json): no field of it is a place the user wrote.
+    bool is_scene_file(const std::filesystem::path& path) const {
+        return is_gltf_path(file) && path == std::filesystem::path(file);
+    }
+    std::string place_of(const Field& f, const std::filesystem::path& path) const {
+        return is_scene_file(path) ? file : f.where();
+    }
+    // What a glTF file says of itself, once per file.
+    void warn_file(const std::string& place, const std::filesystem::path& path, const std::vector<std::string>& warnings) {
+        if (!warned_gltf.insert(path.string()).second) return;
+        for (const std::string& w : warnings) scene.warnings.push_back(file_place(place, "", path.string()) + ": " + w);
+    }
+
+    // A glTF file named by `f`, read once per scene, its warnings once;
+    // `place`: place_of.
+    GltfContent gltf_file(const Field& f, const ImportedFile*& imp, std::string& place) {
         const std::filesystem::path path = base_dir / f.string();
+        place = place_of(f, path);
         scene.inputs.push_back({"glTF file", file + ": " + f.path, path.string()});
-        imp = &imports.get(path, f.where(), MeshReader::gltf);
+        imp = &imports.get(path, place, MeshReader::gltf);
         GltfContent g = gltf_content(*imp);
-        if (warned_gltf.insert(path.string()).second)
-            for (const std::string& w : g.warnings) scene.warnings.push_back(f.where() + ": " + path.string() + ": " + w);
+        warn_file(place, path, g.warnings);
         return g;
     }
 
@@ -678,7 +695,8 @@ struct Loader {
     Camera read_gltf_camera(Object o, std::optional<double>& aspect) {
         Field f = o["gltf"];
         const ImportedFile* imp = nullptr;
-        const GltfContent g = gltf_file(f, imp);
+        std::string place;
+        const GltfContent g = gltf_file(f, imp, place);
         Camera c;
         if (o.has("viewer")) c.viewer = Viewer(1 + o["viewer"].choice({"local", "infinite"}));
         const bool by_name = o.has("name"), by_index = o.has("index");
@@ -709,7 +727,7 @@ struct Loader {
             chosen = &g.cameras.front();
         }
         o.finish();
-        if (!chosen) return default_gltf_camera(*imp, f, c);
+        if (!chosen) return default_gltf_camera(*imp, place, c);
         const GltfCamera& gc = *chosen;
         c.eye = vec3(gc.eye);
         // A target as far as the eye is from the origin: the view direction
@@ -721,7 +739,7 @@ struct Loader {
             c.height = float(2 * std::abs(gc.ymag));
             aspect = std::abs(gc.xmag / gc.ymag);
             if (gc.xmag < 0 || gc.ymag < 0)
-                scene.warnings.push_back(f.where() + ": camera " + std::to_string(gc.index) +
+                scene.warnings.push_back(place + ": camera " + std::to_string(gc.index) +
                                          ": a negative xmag or ymag is taken by its magnitude");
         } else {
             c.type = CameraType::perspective;
@@ -736,14 +754,16 @@ struct Loader {
         }
         if (normalize_or(c.target - c.eye, vec3(0.f)) == vec3(0.f) ||
             glm::length(glm::cross(glm::normalize(c.target - c.eye), c.up)) < 1e-6f)
-            f.fail("camera " + std::to_string(gc.index) + ": its node's transform leaves no usable view direction and up");
+            throw FieldError(place + ": camera " + std::to_string(gc.index) +
+                                 ": its node's transform leaves no usable view direction and up",
+                             file, place == file ? "" : f.path);
         return c;
     }
 
     // No camera in the file: look along −z at the centre of the meshes'
     // bounding box, from far enough that their bounding sphere fills the
     // smaller of the two fields of view (45° vertical).
-    Camera default_gltf_camera(const ImportedFile& imp, const Field& f, Camera c) {
+    Camera default_gltf_camera(const ImportedFile& imp, const std::string& place, Camera c) {
         glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
         for (const ImportedMesh& im : imp.meshes)
             for (const uvec3& t : im.mesh.triangles)
@@ -752,7 +772,7 @@ struct Loader {
                     hi = glm::max(hi, dvec3(im.mesh.positions[t[k]]));
                 }
         if (lo.x > hi.x) {
-            scene.warnings.push_back(f.where() + ": the file has no camera and no triangles: glanz's default camera is used");
+            scene.warnings.push_back(place + ": the file has no camera and no triangles: glanz's default camera is used");
             return c;
         }
         const glm::dvec3 centre = (lo + hi) / 2.0;
@@ -766,7 +786,7 @@ struct Loader {
         c.target = vec3(centre);
         c.up = vec3(0, 1, 0);
         if (c.eye == c.target) c.eye.z = std::nextafter(c.target.z, std::numeric_limits<float>::max());
-        scene.warnings.push_back(f.where() + ": the file has no camera: looking along -z at the centre of its bounding box (" +
+        scene.warnings.push_back(place + ": the file has no camera: looking along -z at the centre of its bounding box (" +
                                  std::to_string(centre.x) + ", " + std::to_string(centre.y) + ", " + std::to_string(centre.z) +
                                  ") from distance " + std::to_string(dist) + ", fovy 45");
         return c;
@@ -780,7 +800,8 @@ struct Loader {
         const bool shadows = o.has("shadows") ? o["shadows"].boolean() : true;
         o.finish();
         const ImportedFile* imp = nullptr;
-        const GltfContent g = gltf_file(f, imp);
+        std::string at;
+        const GltfContent g = gltf_file(f, imp, at);
         auto add = [&](const Light& l, const Color& intensity) {
             scene.lights.push_back(l);
             if (spectral) spectral->lights.push_back(make_rgb_spectrum(intensity, SpectrumRole::emission));
@@ -823,7 +844,7 @@ struct Loader {
             l.intensity = Color(float(M_PI));
             l.shadows = shadows;
             add(l, l.intensity);
-            scene.warnings.push_back(f.where() + ": the file has no KHR_lights_punctual lights: a directional light of " +
+            scene.warnings.push_back(at + ": the file has no KHR_lights_punctual lights: a directional light of " +
                                      "intensity π along the view direction is used");
         }
     }
@@ -870,7 +891,7 @@ struct Loader {
         }
         // Once per file: another object with the same file adds nothing to know.
         if (!textures.empty() && warned_textures.insert(path.string()).second)
-            scene.warnings.push_back(where + ": " + path.string() +
+            scene.warnings.push_back(file_place(where, "", path.string()) +
                                      ": texture maps are not applied (glanz applies diffuse colour maps only): " +
                                      textures);
     }
@@ -935,15 +956,16 @@ struct Loader {
             const std::filesystem::path path = base_dir / f.string();
             const bool gltf = shape == "gltf";
             scene.inputs.push_back({gltf ? "glTF file" : "mesh file", file + ": " + f.path, path.string()});
-            const ImportedFile& imp = imports.get(path, f.where(), gltf ? MeshReader::gltf : MeshReader::assimp);
+            const std::string place = place_of(f, path);
+            const ImportedFile& imp = imports.get(path, place, gltf ? MeshReader::gltf : MeshReader::assimp);
             std::optional<GltfContent> content;
             if (gltf) {
                 content = gltf_content(imp);
                 // Once per file, as the texture maps below.
-                if (warned_gltf.insert(path.string()).second)
-                    for (const std::string& w : content->warnings) scene.warnings.push_back(where + ": " + path.string() + ": " + w);
+                warn_file(is_scene_file(path) ? file : where, path, content->warnings);
             }
-            add_imported(imp, c, material, where, path, content ? &content->two_sided : nullptr, o.has("two_sided"));
+            add_imported(imp, c, material, is_scene_file(path) ? file : where, path,
+                         content ? &content->two_sided : nullptr, o.has("two_sided"));
         } else {
             o["shape"].fail("must be one of sphere, quad, box, mesh, gltf, got \"" + shape + "\"");
         }
@@ -1131,7 +1153,10 @@ Scene load_scene_json(Json j, const std::string& label, const std::filesystem::p
 Json read_scene_file(const std::filesystem::path& file) {
     // A glTF file where a scene is expected is the scene of its meshes, its
     // first camera and its lights (docs/gltf.md).
-    if (is_gltf_path(file)) return gltf_scene_json(file);
+    if (is_gltf_path(file)) {
+        check_input_file(file, "scene file");
+        return gltf_scene_json(file);
+    }
     const std::string text = read_text_file(file, "scene file", max_scene_file_bytes);
     // A key given twice in one object would silently keep the last value:
     // as much a typo as an unknown key, so it is an error too.
