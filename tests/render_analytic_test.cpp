@@ -270,6 +270,47 @@ TEST(RenderAnalytic, WideFloorsAreLitAtTheRaysHit) {
     }
 }
 
+// A room's wall meeting its ceiling, seen from a camera centred on the
+// room: the rays of the diagonal pixels pass through the edge itself
+// (exactly, in real numbers). A hit there may lie past the edge by its
+// rounding, and a shadow ray from it met the ceiling at t ≈ 0: before, 84
+// of these pixels were dark. With the light in the room each is the closed
+// form of the surface it hit (its normal AOV says which); with the light
+// above the ceiling each is dark, so the edge leaks no light either.
+TEST(RenderAnalytic, ConcaveEdgesAreLitFromInsideOnly) {
+    for (const double light_y : {1.8, 2.5}) {
+        SCOPED_TRACE(light_y);
+        Json j = Json::parse(R"({"camera": {"eye": [0, 1, 3.9], "target": [0, 1, 0], "fovy": 39},
+            "image": {"width": 512, "height": 512}, "materials": {"m": {"diffuse": [0.7, 0.6, 0.5]}},
+            "objects": [
+              {"shape": "quad", "corner": [-1, 0, 1], "edge1": [0, 0, -2], "edge2": [0, 2, 0], "material": "m", "two_sided": false},
+              {"shape": "quad", "corner": [-1, 2, -1], "edge1": [2, 0, 0], "edge2": [0, 0, 2], "material": "m", "two_sided": false}],
+            "output": {"aovs": ["normal"]}})");
+        j["lights"] = {{{"type", "point"}, {"position", {0, light_y, 0}}, {"intensity", {10, 20, 30}}}};
+        const Scene scene = scene_from_json(j.dump());
+        const Film film = render_scene(scene);
+        const Camera cam = world_camera(scene);
+        const dvec3 L(0, light_y, 0), I(10, 20, 30), rd(0.7, 0.6, 0.5);
+        int on_edge = 0;
+        for (int x = 0; x < film.width / 2; ++x) {
+            const GlRay ray = gl_ray(cam, film.width, film.height, x + 0.5, x + 0.5);
+            const double t = (-1 - ray.origin.x) / ray.dir.x;  // where it meets x = −1, and y = 2
+            const dvec3 p = ray.origin + t * ray.dir;
+            ASSERT_NEAR(p.y, 2, 1e-12) << x;
+            if (p.z < -1 || p.z > 1) continue;  // past the room's front or back
+            ++on_edge;
+            const std::size_t k = film.index(x, x);
+            const dvec3 n(film.normal[k]);
+            ASSERT_NEAR(std::max(n.x, -n.y), 1, 1e-6) << "the wall's or the ceiling's normal at " << x;
+            const dvec3 v = L - p;
+            const double d = glm::length(v);
+            const dvec3 want = light_y < 2 ? rd * I * std::max(0.0, glm::dot(n, v)) / (d * d * d) : dvec3(0.0);
+            expect_pixel(film.color[k], want, 1e-5, 0, x, x);
+        }
+        EXPECT_GT(on_edge, 90);
+    }
+}
+
 TEST(RenderAnalytic, StratifiedSamplesAreBoxFiltered) {
     // spp 4 without jitter: the pixel is the mean of the 2×2 strata centres,
     // (x + 1/4 or 3/4, y + 1/4 or 3/4).

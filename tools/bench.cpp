@@ -73,7 +73,8 @@ struct RawScene {
 // The shadow ray glanz traces from a hit on a mesh, or false where glanz
 // traces none. This mirrors shade_point_on_mesh + eval_lighting for a point
 // light: the barycentric point and its error bound, the viewer-side normals,
-// the offset origin, and tfar just short of the light.
+// the origin moved into the triangle and offset, and tfar just short of the
+// light.
 bool shadow_ray(const RawScene& rs, unsigned geom_id, unsigned prim_id, float u, float v, const vec3& o,
                 const vec3& d, vec3& org, vec3& dir, float& tfar) {
     const Mesh& m = rs.src->meshes[rs.accel->geometry(geom_id).index];
@@ -97,7 +98,7 @@ bool shadow_ray(const RawScene& rs, unsigned geom_id, unsigned prim_id, float u,
     const vec3 l = to_light / dist;
     if (!(glm::dot(ng, l) > 0)) return false;
     if (rs.rule == ShadowRule::glanz && !(glm::dot(n, l) > 0)) return false;
-    org = offset_ray_origin(p, p_error, ng, l);
+    org = offset_ray_origin(into_triangle(p, p_error, v0, v1, v2), p_error, ng, l);
     dir = l;
     tfar = glm::length(p + l * dist - org) * (1 - 1e-6f);
     return true;

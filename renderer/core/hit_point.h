@@ -45,6 +45,24 @@ inline float max_abs(const vec3& v) {
     return std::max(a.x, std::max(a.y, a.z));
 }
 
+// Where shadow rays from the hit p (error bound p_error) on the triangle
+// (v0, v1, v2) start: p moved towards the triangle's centroid, along the
+// surface, by 4 times its largest error. A hit on an edge may lie
+// past the edge by its error; where another surface meets the triangle
+// there (a wall under a ceiling: a concave corner), a shadow ray from p
+// meets that surface at t ≈ 0 and the point counts as shadowed, along the
+// whole edge where pixel centres fall on it (a camera centred on a box).
+// From inside the triangle the ray meets the other surface only where the
+// light lies behind it, as it does for the triangle's points near the edge.
+// Never past the centroid. Selects, no branches.
+[[gnu::always_inline]] inline vec3 into_triangle(const vec3& p, const vec3& p_error, const vec3& v0, const vec3& v1,
+                                                 const vec3& v2) {
+    const vec3 to_centre = (v0 + v1 + v2) * (1.f / 3.f) - p;
+    const float len = std::sqrt(glm::dot(to_centre, to_centre));
+    const float step = 4.f * max_abs(p_error);
+    return p + (len > step ? step / len : len > 0.f ? 1.f : 0.f) * to_centre;
+}
+
 // Whether the triangle (v0, v1, v2) is wide for its hit p seen from o: its
 // edges together longer than 8 times the distance (in the largest
 // coordinate), where the barycentric point may be off by more than about

@@ -49,13 +49,14 @@ void make_shade_point_on_mesh(const Mesh& m, const uvec3& t, float u, float v, c
                        m.two_sided);
     if (is_wide(v0, v1, v2, sp.p, o)) {
         const HitPoint hp = plane_hit_point(triangle_plane(v0, v1, v2), {sp.p, sp.p_error}, o, d);
-        sp.p = sp.p_shadow = hp.p;
+        sp.p = hp.p;
         sp.p_error = hp.p_error;
+        sp.p_shadow = into_triangle(hp.p, hp.p_error, v0, v1, v2);
     }
     back_face = sp.back != 0;
     sp.material = &mat;  // the caller names the pixel sample
     sp.lifted = m.terminator_offset;
-    if (m.terminator_offset) sp.p_shadow = lift_shadow_origin(m, t, u, v, sp.p, back_face && m.two_sided);
+    if (m.terminator_offset) sp.p_shadow = lift_shadow_origin(m, t, u, v, sp.p_shadow, back_face && m.two_sided);
 }
 
 namespace {
@@ -219,17 +220,17 @@ void make_mesh_lanes(const MeshHit* hits, const PacketTriangles* few, const RayH
         triangle_planes(few, vs, planes);
         for (int i = 0; i < W; ++i) {
             const HitPoint hp = plane_hit_point(planes[i], {lanes.p[i], lanes.p_error[i]}, rh.ray.origin(i), d[i]);
-            const vec3 p = select(wide[i] != 0, hp.p, lanes.p[i]);
-            lanes.p.set(i, p);
-            lanes.p_shadow.set(i, p);
-            lanes.p_error.set(i, select(wide[i] != 0, hp.p_error, lanes.p_error[i]));
+            const bool w = wide[i] != 0;
+            lanes.p.set(i, select(w, hp.p, lanes.p[i]));
+            lanes.p_shadow.set(i, select(w, into_triangle(hp.p, hp.p_error, v0[i], v1[i], v2[i]), lanes.p_shadow[i]));
+            lanes.p_error.set(i, select(w, hp.p_error, lanes.p_error[i]));
         }
     }
     if (!any_lift) return;
     // From the gathered vertices, every lane, kept where the mesh lifts.
     for (int i = 0; i < W; ++i) {
         const vec3 vi[3] = {v0[i], v1[i], v2[i]}, ni[3] = {n0[i], n1[i], n2[i]};
-        const vec3 p = lanes.p[i];
+        const vec3 p = lanes.p_shadow[i];
         const vec3 lifted = lift_shadow_origin(vi, ni, u[i], v[i], p, (lanes.back[i] != 0) & (two_sided[i] != 0));
         lanes.p_shadow.set(i, select(lift[i] != 0, lifted, p));
         lanes.lifted[i] = lift[i];

@@ -54,7 +54,8 @@ struct TriangleNormal {
 // again: core/hit_point.h), the viewer direction, the geometric
 // normal (the viewer direction for a sliver whose normal is lost) and the
 // interpolated shading normal, both flipped towards the viewer on a
-// two-sided surface seen from behind (`back`); shadow rays start at p. The
+// two-sided surface seen from behind (`back`); shadow rays start at p moved
+// into the triangle (into_triangle). The
 // material and the pixel sample are the caller's. Selects, no branches: one
 // function for the point-by-point path and the lane loop of make_mesh_lanes
 // (always inlined: a call in that loop would keep it scalar).
@@ -80,7 +81,7 @@ struct TriangleNormal {
     const bool flip = back & two_sided;
     f.ng = select(flip, -ng, ng);
     f.n = select(flip, -n, n);
-    f.p_shadow = f.p;
+    f.p_shadow = into_triangle(f.p, f.p_error, v0, v1, v2);
     return f;
 }
 
