@@ -54,6 +54,7 @@ add_library(glanz_core STATIC
   scene/textures.cpp
   scene/transform.cpp
   scene/value_origin.cpp
+  scene/vertex_shadow_starts.cpp
   shading/flat.cpp
   shading/gouraud.cpp
   shading/packet_triangles.cpp

@@ -556,5 +556,54 @@ TEST(Gouraud, VerticesLitTogetherEqualVerticesLitAlone) {
     EXPECT_EQ(together.evaluations(), 2u * n);
 }
 
+// A Gouraud box standing on a floor, with vertex_shadows: the bottom
+// corners of its faces lie on the floor, and a shadow ray from the corner
+// itself met the floor at t = 0 (scene/vertex_shadow_starts.h). With the
+// light above, every pixel of the face towards the camera lies between its
+// four corners' unshadowed closed forms (before, its bottom corners counted
+// as shadowed and the face darkened towards them: 1066 failed checks); with
+// the light below the floor, the floor shadows all four and the face is
+// black.
+TEST(Gouraud, VertexShadowsOfABoxOnAFloorAreThoseOfItsFaces) {
+    for (const double light_y : {3.0, -3.0}) {
+        SCOPED_TRACE(light_y);
+        Json j = Json::parse(R"({"image": {"width": 64, "height": 64},
+            "camera": {"type": "orthographic", "eye": [0, 0.5, 5], "target": [0, 0.5, 0], "height": 1.2},
+            "materials": {"m": {"diffuse": 0.8}},
+            "objects": [
+              {"shape": "box", "min": [-0.5, 0, -0.5], "max": [0.5, 1, 0.5], "material": "m",
+               "shading": {"algorithm": "gouraud", "vertex_shadows": true}},
+              {"shape": "quad", "corner": [-5, 0, 5], "edge1": [10, 0, 0], "edge2": [0, 0, -10], "material": "m",
+               "two_sided": false}]})");
+        j["lights"] = {{{"type", "point"}, {"position", {0.3, light_y, 2}}, {"intensity", 10}}};
+        const Film f = render_scene(scene_from_json(j.dump()));
+        const dvec3 L(0.3, light_y, 2);
+        double lo = 1e30, hi = 0;
+        for (double x : {-0.5, 0.5})
+            for (double y : {0.0, 1.0}) {
+                const dvec3 v = L - dvec3(x, y, 0.5);
+                const double d = glm::length(v), lit = 0.8 * 10 * (v.z / d) / (d * d);
+                lo = std::min(lo, lit);
+                hi = std::max(hi, lit);
+            }
+        ASSERT_GT(lo, 0.1);
+        int checked = 0;
+        for (int py = 0; py < f.height; ++py)
+            for (int px = 0; px < f.width; ++px) {
+                const double x = (px + 0.5 - 32) / 64 * 1.2, y = 0.5 + (32 - py - 0.5) / 64 * 1.2;
+                if (std::abs(x) > 0.48 || y < 0.02 || y > 0.98) continue;  // the face, away from its edges
+                const float c = f.color[f.index(px, py)].r;
+                ++checked;
+                if (light_y > 0) {
+                    EXPECT_GE(c, lo * (1 - 1e-5)) << px << "," << py;
+                    EXPECT_LE(c, hi * (1 + 1e-5)) << px << "," << py;
+                } else {
+                    EXPECT_EQ(c, 0.f) << px << "," << py;
+                }
+            }
+        EXPECT_GT(checked, 2000);
+    }
+}
+
 }  // namespace
 }  // namespace glanz::test

@@ -70,7 +70,8 @@ Plan make_plan(const Scene& s) {
     // /usr/bin/time (docs/performance.md): the process itself (libraries,
     // threads, a trivial scene: 14 MiB, and 2 MiB for the EXR plugin, counted
     // always, as the scene does not know its output), the meshes in our
-    // arrays (positions and normals, indices; Embree reads them in place),
+    // arrays (positions and normals, indices, Gouraud's vertex shadow
+    // starts; Embree reads them in place),
     // the BVH at the peak of its build (94 bytes per triangle for Embree's
     // triangles, 32 in a compact BVH from compact_bvh_triangles on, 136 for
     // the watertight test's user geometry with its padded boxes), the image
@@ -88,7 +89,9 @@ Plan make_plan(const Scene& s) {
     const std::size_t bvh = watertight ? 136 : p.triangles >= compact_bvh_triangles ? 32 : 94;
     p.textures = std::any_of(s.materials.begin(), s.materials.end(),
                              [](const Material& m) { return !m.diffuse_texture.empty(); });
-    p.memory_bytes = (std::size_t(16) << 20) + p.vertices * 24 + p.triangles * 12 + p.triangles * bvh +
+    std::size_t shadow_starts = 0;  // Gouraud vertex_shadows: a start per vertex
+    for (const Mesh& m : s.meshes) shadow_starts += m.shadow_starts.size();
+    p.memory_bytes = (std::size_t(16) << 20) + p.vertices * 24 + shadow_starts * 12 + p.triangles * 12 + p.triangles * bvh +
                      (p.textures ? image_plugin_bytes : 0) + pixels * layers * 4 * 9 / 4;
     // A spectral frame lights its vertices per sample, without the cache (render.cpp).
     if (p.vertex_lighting && !s.spectral) p.memory_bytes += vertex_cache_bytes(s, p.aov_lights);

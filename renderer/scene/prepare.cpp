@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "scene/json_fields.h"
 #include "scene/normals.h"
+#include "scene/vertex_shadow_starts.h"
 
 #include <cmath>
 #include <string>
@@ -95,6 +96,10 @@ void prepare(Scene& scene, const PrepareLimits& limits) {
             throw InputError(label + ": the scene would have " + std::to_string(triangles) +
                              " triangles, more than the limit of " + std::to_string(limits.max_triangles));
         if (!m.prepared) finish_mesh(m, label, scene.warnings);
+        if (m.shading.algorithm == ShadingAlgorithm::gouraud && m.shading.vertex_shadows)
+            m.shadow_starts = vertex_shadow_starts(m);
+        else
+            m.shadow_starts.clear();
         // Embree reads a vertex 16 bytes at a time: room after the last one
         // lets the BVH use the positions in place instead of a copy (accel.cpp).
         if (m.positions.capacity() == m.positions.size()) m.positions.reserve(m.positions.size() + 1);

@@ -100,6 +100,9 @@ struct Mesh {
     // terminators on coarse meshes with smooth normals. The loader sets it
     // for smooth-shaded objects unless they say "terminator": "none".
     bool terminator_offset = false;
+    // Gouraud with vertex_shadows: where each vertex's shadow rays start
+    // (scene/vertex_shadow_starts.h; prepare() makes them). Else empty.
+    std::vector<vec3> shadow_starts;
     // ≥ 0: this mesh is the visible surface of area light `emitter` (an index
     // into Scene::lights); the camera sees its radiance, nothing lights it.
     int emitter = -1;

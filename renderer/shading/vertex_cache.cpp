@@ -147,7 +147,7 @@ ShadePoint vertex_point(const Scene& scene, const CameraFrame& camera, int mesh,
     sp.n = back ? -m.normals[v] : m.normals[v];
     sp.ng = sp.n;
     sp.e = view_vector(camera, sp.p);
-    sp.p_shadow = sp.p;
+    sp.p_shadow = m.shadow_starts.empty() ? sp.p : m.shadow_starts[v];
     sp.lifted = false;
     sp.raw_normal = !m.normalize;
     sp.material = &scene.materials[side_material(m.material, m.back_material, m.two_sided, back)];

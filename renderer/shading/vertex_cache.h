@@ -33,7 +33,8 @@ struct VertexCacheOptions {
 std::size_t vertex_cache_bytes(const Scene& scene, bool light_shares);
 
 // Vertex v of mesh `mesh` as a shade point: its position and normal
-// (negated for the back side), viewed from the vertex.
+// (negated for the back side), viewed from the vertex; its shadow rays
+// start at the mesh's shadow_starts where it has them.
 ShadePoint vertex_point(const Scene& scene, const CameraFrame& camera, int mesh, unsigned v, bool back);
 
 // Whether the vertices of m trace shadow rays in a frame that has them.
