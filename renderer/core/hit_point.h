@@ -40,7 +40,7 @@ struct HitPoint {
 }
 
 // The largest |component| of v.
-inline float max_abs(const vec3& v) {
+[[gnu::always_inline]] inline float max_abs(const vec3& v) {
     const vec3 a = glm::abs(v);
     return std::max(a.x, std::max(a.y, a.z));
 }
@@ -60,7 +60,8 @@ inline float max_abs(const vec3& v) {
     const vec3 to_centre = (v0 + v1 + v2) * (1.f / 3.f) - p;
     const float len = std::sqrt(glm::dot(to_centre, to_centre));
     const float step = 4.f * max_abs(p_error);
-    return p + (len > step ? step / len : len > 0.f ? 1.f : 0.f) * to_centre;
+    const float s = std::min(step, len) / len;  // 1: to the centroid; NaN where len is 0
+    return p + (s >= 0.f ? s : 0.f) * to_centre;
 }
 
 // Whether the triangle (v0, v1, v2) is wide for its hit p seen from o: its

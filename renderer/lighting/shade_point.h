@@ -32,8 +32,10 @@ struct ShadeFields {
 };
 
 // f(a.field, b.field) for every field of ShadeFields, in declaration order.
+// Always inlined: set_lane_point runs it in lane loops, which a call keeps
+// scalar.
 template <class A, class B, class F>
-void zip_fields(A& a, B& b, F&& f) {
+[[gnu::always_inline]] inline void zip_fields(A& a, B& b, F&& f) {
     f(a.p, b.p);
     f(a.p_error, b.p_error);
     f(a.ng, b.ng);

@@ -124,6 +124,27 @@ struct PlaneLanes {
     TrianglePlane operator[](int i) const { return {n[i], c[i], has[i] != 0}; }
 };
 
+// The plane of the triangle (a0, a1, a2). The packets of a frame that need
+// planes mostly lie on the same few wide triangles: the last ones found,
+// by their vertices (a plane is a function of them alone, whatever scene
+// they belong to), keyed by the primitive's index.
+struct CachedPlane {
+    vec3 v[3];
+    TrianglePlane plane;
+};
+// A miss, out of line: inlined, the compiler computes the plane before the
+// test, on every call.
+[[gnu::noinline, gnu::cold]] void find_plane(CachedPlane& e, const vec3& a0, const vec3& a1, const vec3& a2) {
+    e = {{a0, a1, a2}, triangle_plane(a0, a1, a2)};
+}
+const TrianglePlane& cached_plane(unsigned prim, const vec3& a0, const vec3& a1, const vec3& a2) {
+    // Zeros: the plane of the zero triangle, which has none (has false).
+    thread_local CachedPlane cache[8] = {};
+    CachedPlane& e = cache[prim & 7];
+    if (e.v[0] != a0 || e.v[1] != a1 || e.v[2] != a2) find_plane(e, a0, a1, a2);
+    return e.plane;
+}
+
 // Each lane's triangle_plane, from the gathered vertices v: once per
 // distinct triangle where the packet has few (it is found in double).
 void triangle_planes(const PacketTriangles* few, const Vec3Lanes* v, PlaneLanes& out) {
@@ -140,21 +161,10 @@ void triangle_planes(const PacketTriangles* few, const Vec3Lanes* v, PlaneLanes&
     constexpr int K = PacketTriangles::most;
     float nx[K] = {}, ny[K] = {}, nz[K] = {}, c[K] = {};  // count ≥ 1, which the compiler cannot see
     int has[K] = {};
-    // The packets of a frame that need planes mostly lie on the same few
-    // wide triangles: the last ones found, by their vertices (a plane is
-    // a function of them alone, whatever scene they belong to).
-    struct Cached {
-        vec3 v[3] = {vec3(0.f), vec3(0.f), vec3(0.f)};
-        TrianglePlane plane = triangle_plane(vec3(0.f), vec3(0.f), vec3(0.f));
-    };
-    thread_local Cached cache[8];
     for (int j = 0; j < tris.count; ++j) {
         const Mesh& m = *tris.mesh[j];
         const uvec3 t = m.triangles[tris.prim[j]];
-        const vec3 &a0 = m.positions[t.x], &a1 = m.positions[t.y], &a2 = m.positions[t.z];
-        Cached& e = cache[tris.prim[j] & 7];
-        if (e.v[0] != a0 || e.v[1] != a1 || e.v[2] != a2) e = {{a0, a1, a2}, triangle_plane(a0, a1, a2)};
-        const TrianglePlane& pl = e.plane;
+        const TrianglePlane& pl = cached_plane(tris.prim[j], m.positions[t.x], m.positions[t.y], m.positions[t.z]);
         nx[j] = pl.n.x, ny[j] = pl.n.y, nz[j] = pl.n.z, c[j] = pl.c;
         has[j] = pl.has;
     }
@@ -172,23 +182,69 @@ bool any_mesh_hit(const MeshHit* hits) {
     return any;
 }
 
-}  // namespace
+// The lanes' triangles, gathered lane by lane (gather_triangles): v[k][i]
+// and n[k][i], vertex k and its normal at lane i.
+struct LaneTriangles {
+    Vec3Lanes v[3], n[3];
+    void fill(const MeshHit* hits, const PacketTriangles* few, int* two_sided, int* lift) {
+        gather_triangles(hits, few, v, n, two_sided, lift);
+    }
+    void planes(const PacketTriangles* few, PlaneLanes& out) const { triangle_planes(few, v, out); }
+};
 
-template <int N>
-void make_mesh_lanes(const MeshHit* hits, const PacketTriangles* few, const RayHitPacket& rh, bool may_be_wide,
-                     ShadeLanesN<N>& lanes) {
+// The same vector at every lane.
+struct SameLanes {
+    float x, y, z;  // floats, not a vec3: a lane loop reads them as scalars (a vec3 copy keeps it scalar)
+    [[gnu::always_inline]] vec3 operator[](int) const { return vec3(x, y, z); }
+};
+
+// One triangle for every lane, a packet on one triangle as most coherent
+// packets are: the lane loops see the same vertices in every lane, and the
+// compiler computes what is per triangle (its normal) once, outside them.
+struct OneTriangle {
+    SameLanes v[3], n[3];
+    unsigned prim;
+    // From few, which lists one triangle.
+    void fill(const MeshHit*, const PacketTriangles* few, int* two_sided, int* lift) {
+        const Mesh& m = *few->mesh[0];
+        prim = few->prim[0];
+        const uvec3 t = m.triangles[prim];
+        for (int k = 0; k < 3; ++k) {
+            const vec3 p = m.positions[t[k]], q = m.normals[t[k]];
+            v[k] = {p.x, p.y, p.z};
+            n[k] = {q.x, q.y, q.z};
+        }
+        for (int i = 0; i < packet_width; ++i) {
+            two_sided[i] = m.two_sided;
+            lift[i] = m.terminator_offset;
+        }
+    }
+    void planes(const PacketTriangles*, PlaneLanes& out) const {
+        const TrianglePlane& pl = cached_plane(prim, v[0][0], v[1][0], v[2][0]);
+        for (int i = 0; i < packet_width; ++i) {
+            out.n.set(i, pl.n);
+            out.c[i] = pl.c;
+            out.has[i] = pl.has;
+        }
+    }
+};
+
+// make_mesh_lanes with the lanes' triangles as Triangles (LaneTriangles or
+// OneTriangle) holds them. Locals only: the loops' stores into `lanes`
+// cannot alias what they read, or they would not vectorise.
+template <int N, class Triangles>
+void mesh_lanes(const MeshHit* hits, const PacketTriangles* few, const RayHitPacket& rh, bool may_be_wide,
+                ShadeLanesN<N>& lanes) {
     constexpr int W = packet_width;
-    if (!any_mesh_hit(hits)) return clear_lanes(lanes);
-
-    // The vertices and normals of each lane's triangle, then one loop that
-    // computes every lane's frame with SIMD instructions. A lane without a
-    // mesh hit takes some triangle of the packet at u = v = 1/4: a finite
-    // frame, and no branch in the loop.
-    Vec3Lanes vs[3], ns[3], d;
+    Triangles tri;
+    int two_sided[W], lift[W];
+    tri.fill(hits, few, two_sided, lift);
+    // One loop that computes every lane's frame with SIMD instructions. A
+    // lane without a mesh hit takes some triangle of the packet at
+    // u = v = 1/4: a finite frame, and no branch in the loop.
+    Vec3Lanes d;
     float u[W], v[W];
-    int normalize[W], two_sided[W], lift[W];
-    gather_triangles(hits, few, vs, ns, two_sided, lift);
-    const Vec3Lanes &v0 = vs[0], &v1 = vs[1], &v2 = vs[2], &n0 = ns[0], &n1 = ns[1], &n2 = ns[2];
+    int normalize[W];
     for (int i = 0; i < W; ++i) {
         const bool hit = hits[i].mesh != nullptr;
         d.set(i, rh.ray.direction(i));
@@ -202,8 +258,8 @@ void make_mesh_lanes(const MeshHit* hits, const PacketTriangles* few, const RayH
     for (int i = 0; i < W; ++i) any_lift |= lift[i] != 0;
     for (int i = 0; i < W; ++i) {
         set_lane_point(lanes, i,
-                       eval_mesh_hit(v0[i], v1[i], v2[i], n0[i], n1[i], n2[i], u[i], v[i], d[i], normalize[i],
-                                     two_sided[i]));
+                       eval_mesh_hit(tri.v[0][i], tri.v[1][i], tri.v[2][i], tri.n[0][i],
+                                     tri.n[1][i], tri.n[2][i], u[i], v[i], d[i], normalize[i], two_sided[i]));
     }
     // A wide triangle's hit found again (core/hit_point.h): a test a lane
     // where some hit's mesh may have one, and a second loop only for a
@@ -212,29 +268,43 @@ void make_mesh_lanes(const MeshHit* hits, const PacketTriangles* few, const RayH
     int wide[W];
     bool any_wide = false;
     if (may_be_wide) {
-        for (int i = 0; i < W; ++i) wide[i] = is_wide(v0[i], v1[i], v2[i], lanes.p[i], rh.ray.origin(i));
+        for (int i = 0; i < W; ++i)
+            wide[i] = is_wide(tri.v[0][i], tri.v[1][i], tri.v[2][i], lanes.p[i], rh.ray.origin(i));
         for (int i = 0; i < W; ++i) any_wide |= wide[i] != 0;
     }
     if (any_wide) {
         PlaneLanes planes;
-        triangle_planes(few, vs, planes);
+        tri.planes(few, planes);
         for (int i = 0; i < W; ++i) {
             const HitPoint hp = plane_hit_point(planes[i], {lanes.p[i], lanes.p_error[i]}, rh.ray.origin(i), d[i]);
             const bool w = wide[i] != 0;
             lanes.p.set(i, select(w, hp.p, lanes.p[i]));
-            lanes.p_shadow.set(i, select(w, into_triangle(hp.p, hp.p_error, v0[i], v1[i], v2[i]), lanes.p_shadow[i]));
+            lanes.p_shadow.set(
+                i, select(w, into_triangle(hp.p, hp.p_error, tri.v[0][i], tri.v[1][i], tri.v[2][i]),
+                          lanes.p_shadow[i]));
             lanes.p_error.set(i, select(w, hp.p_error, lanes.p_error[i]));
         }
     }
     if (!any_lift) return;
-    // From the gathered vertices, every lane, kept where the mesh lifts.
+    // Every lane, kept where the mesh lifts.
     for (int i = 0; i < W; ++i) {
-        const vec3 vi[3] = {v0[i], v1[i], v2[i]}, ni[3] = {n0[i], n1[i], n2[i]};
+        const vec3 vi[3] = {tri.v[0][i], tri.v[1][i], tri.v[2][i]};
+        const vec3 ni[3] = {tri.n[0][i], tri.n[1][i], tri.n[2][i]};
         const vec3 p = lanes.p_shadow[i];
         const vec3 lifted = lift_shadow_origin(vi, ni, u[i], v[i], p, (lanes.back[i] != 0) & (two_sided[i] != 0));
         lanes.p_shadow.set(i, select(lift[i] != 0, lifted, p));
         lanes.lifted[i] = lift[i];
     }
+}
+
+}  // namespace
+
+template <int N>
+void make_mesh_lanes(const MeshHit* hits, const PacketTriangles* few, const RayHitPacket& rh, bool may_be_wide,
+                     ShadeLanesN<N>& lanes) {
+    if (!any_mesh_hit(hits)) return clear_lanes(lanes);
+    if (few && few->count == 1) return mesh_lanes<N, OneTriangle>(hits, few, rh, may_be_wide, lanes);
+    mesh_lanes<N, LaneTriangles>(hits, few, rh, may_be_wide, lanes);
 }
 
 void make_mesh_sides(const MeshHit* hits, const PacketTriangles* few, const RayHitPacket& rh, ShadeLanes& lanes) {
