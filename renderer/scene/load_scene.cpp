@@ -677,13 +677,27 @@ struct Loader {
         for (const std::string& w : warnings) scene.warnings.push_back(file_place(place, "", path.string()) + ": " + w);
     }
 
+    // The file that `f` names at `path`, imported once per scene. A problem
+    // inside it is an InputError at `place` (place_of), which also names
+    // the field as its file and path (none for a glTF file given as the
+    // scene), as a field's own error does.
+    const ImportedFile& import_file(const Field& f, const std::filesystem::path& path, const std::string& place,
+                                    MeshReader reader) {
+        try {
+            return imports.get(path, place, reader);
+        } catch (const InputError& e) {
+            if (!e.file.empty() || !e.path.empty()) throw;
+            throw InputError(e.what(), file, is_scene_file(path) ? "" : f.path);
+        }
+    }
+
     // A glTF file named by `f`, read once per scene, its warnings once;
     // `place`: place_of.
     GltfContent gltf_file(const Field& f, const ImportedFile*& imp, std::string& place) {
         const std::filesystem::path path = base_dir / f.string();
         place = place_of(f, path);
         scene.inputs.push_back({"glTF file", file + ": " + f.path, path.string()});
-        imp = &imports.get(path, place, MeshReader::gltf);
+        imp = &import_file(f, path, place, MeshReader::gltf);
         GltfContent g = gltf_content(*imp);
         warn_file(place, path, g.warnings);
         return g;
@@ -957,7 +971,7 @@ struct Loader {
             const bool gltf = shape == "gltf";
             scene.inputs.push_back({gltf ? "glTF file" : "mesh file", file + ": " + f.path, path.string()});
             const std::string place = place_of(f, path);
-            const ImportedFile& imp = imports.get(path, place, gltf ? MeshReader::gltf : MeshReader::assimp);
+            const ImportedFile& imp = import_file(f, path, place, gltf ? MeshReader::gltf : MeshReader::assimp);
             std::optional<GltfContent> content;
             if (gltf) {
                 content = gltf_content(imp);
