@@ -85,10 +85,11 @@ ImportedFile import_mesh_file(const std::filesystem::path& file, const std::stri
                               const MeshImportParams& params, MeshReader reader) {
     // The cheap checks stay in this process: no helper for a missing file.
     auto fail = [&](const std::string& what) { throw InputError(where + ": " + what); };
+    const std::string kind = reader == MeshReader::gltf ? "glTF file" : "mesh file";
     std::error_code ec;
-    if (std::filesystem::is_directory(file, ec)) fail("the mesh file is a directory: " + file.string());
-    if (!std::filesystem::is_regular_file(file, ec)) fail("mesh file not found: " + file.string());
-    if (!std::ifstream(file).good()) fail("mesh file not readable: " + file.string());
+    if (std::filesystem::is_directory(file, ec)) fail("the " + kind + " is a directory: " + file.string());
+    if (!std::filesystem::is_regular_file(file, ec)) fail(kind + " not found: " + file.string());
+    if (!std::ifstream(file).good()) fail(kind + " not readable: " + file.string());
     ++imports_started;
     // glanz's own PLY reader is bounded code that checks what it reads: it
     // runs here, without the helper (scene/ply_reader.h).

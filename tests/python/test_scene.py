@@ -151,13 +151,13 @@ def test_bad_scene_file_and_dict():
 def test_errors_inside_a_named_file_name_its_field(tmp_path):
     # A mesh or glTF file's own problem is at the field that names it; a
     # glTF file given as the scene has no such field: the file alone.
-    for scene, path in (({"objects": [{"shape": "mesh", "file": "none.obj"}]}, "objects[0].file"),
-                        ({"camera": {"gltf": "none.gltf"}}, "camera.gltf"),
-                        ({"lights": [{"type": "gltf", "file": "none.gltf"}]}, "lights[0].file")):
+    for scene, path, kind in (({"objects": [{"shape": "mesh", "file": "none.obj"}]}, "objects[0].file", "mesh"),
+                              ({"camera": {"gltf": "none.gltf"}}, "camera.gltf", "glTF"),
+                              ({"lights": [{"type": "gltf", "file": "none.gltf"}]}, "lights[0].file", "glTF")):
         with pytest.raises(glanz.InputError) as e:
             glanz.Scene(scene, base=str(tmp_path))
         assert e.value.file == "<dict>" and e.value.path == path, str(e.value)
-        assert str(e.value).startswith("<dict>: " + path + ": mesh file not found: ")
+        assert str(e.value).startswith("<dict>: " + path + ": " + kind + " file not found: ")
     bad = tmp_path / "bad.gltf"
     bad.write_text('{"asset": {"version": "2.0"}, "nodes": [{"mesh": 5}], "scenes": [{"nodes": [0]}]}')
     with pytest.raises(glanz.InputError) as e:
