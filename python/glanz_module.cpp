@@ -82,6 +82,21 @@ struct PyScene {
     std::shared_ptr<const glanz::Plan> plan;
     double load_seconds = 0;
 
+    // pybind11 before 3.0 lets Scene.__new__(Scene) make a wrapper whose
+    // value was never constructed, and hands that storage to the first
+    // method called on it (pybind11 issue 6153): a crash. Storage from here
+    // holds an empty PyScene, which render and info refuse (made()); the
+    // constructors build over it, as an empty PyScene owns no memory.
+    static void* operator new(std::size_t size) {
+        void* p = ::operator new(size);
+        return ::new (p) PyScene();
+    }
+    static void operator delete(void* p) { ::operator delete(p); }
+    const PyScene& made() const {
+        if (!scene) throw py::type_error("glanz.Scene: this one was made by Scene.__new__ without __init__: it holds no scene");
+        return *this;
+    }
+
     // Loads `json` as the CLI loads its file after the overrides.
     void load() {
         const auto t0 = Clock::now();
@@ -188,7 +203,7 @@ PyResult render(const PyScene& source, std::optional<int> spp, int threads, std:
     if (threads < 0 || threads > 4096) throw py::value_error("render: threads must be in [0, 4096]");
     // The render's own scene and plan: the GIL is released while it runs,
     // and another thread, or the progress callable, may set `source`.
-    std::shared_ptr<const glanz::Scene> held = source.scene;
+    std::shared_ptr<const glanz::Scene> held = source.made().scene;
     std::shared_ptr<const glanz::Plan> plan = source.plan;
     double load_seconds = source.load_seconds;
     if (spp || seed || target_error) {
@@ -339,6 +354,6 @@ PYBIND11_MODULE(glanz, m) {
           "image.target_error for this render; threads 0: all "
           "cores). The GIL is released while it runs; Ctrl-C stops it within a tile and raises KeyboardInterrupt. "
           "progress: True for the CLI's bar on stderr, or a callable (done, total) in tiles, called from this thread.");
-    m.def("info", [](const PyScene& s) { return to_python(glanz::info_json(*s.scene, *s.plan)); }, "scene"_a,
+    m.def("info", [](const PyScene& s) { return to_python(glanz::info_json(*s.made().scene, *s.plan)); }, "scene"_a,
           "The plan that `glanz info` prints, as a dict.");
 }

@@ -166,6 +166,20 @@ def test_errors_inside_a_named_file_name_its_field(tmp_path):
     assert str(e.value) == str(bad) + ": nodes[0].mesh: refers to meshes[5], which does not exist"
 
 
+def test_a_scene_made_by_new_alone_is_refused():
+    # Scene.__new__ without __init__ holds no scene: a TypeError, not a
+    # crash, however many are made (their storage is reused).
+    for _ in range(64):
+        s = glanz.Scene.__new__(glanz.Scene)
+        assert s.json is None and s.file == ""
+        for call in (lambda: glanz.render(s), lambda: glanz.info(s), lambda: glanz.render(s, spp=4)):
+            with pytest.raises(TypeError, match="Scene.__new__ without __init__"):
+                call()
+        with pytest.raises(glanz.InputError):
+            s.set("image.width", 8)
+    glanz.render(small(glanz.Scene.load(OCCLUDER)))
+
+
 def test_info_is_the_plan_glanz_info_prints():
     import subprocess
     from conftest import GLANZ_EXE
