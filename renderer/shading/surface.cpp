@@ -203,12 +203,10 @@ struct SameLanes {
 // compiler computes what is per triangle (its normal) once, outside them.
 struct OneTriangle {
     SameLanes v[3], n[3];
-    unsigned prim;
     // From few, which lists one triangle.
     void fill(const MeshHit*, const PacketTriangles* few, int* two_sided, int* lift) {
         const Mesh& m = *few->mesh[0];
-        prim = few->prim[0];
-        const uvec3 t = m.triangles[prim];
+        const uvec3 t = m.triangles[few->prim[0]];
         for (int k = 0; k < 3; ++k) {
             const vec3 p = m.positions[t[k]], q = m.normals[t[k]];
             v[k] = {p.x, p.y, p.z};
@@ -219,14 +217,8 @@ struct OneTriangle {
             lift[i] = m.terminator_offset;
         }
     }
-    void planes(const PacketTriangles*, PlaneLanes& out) const {
-        const TrianglePlane& pl = cached_plane(prim, v[0][0], v[1][0], v[2][0]);
-        for (int i = 0; i < packet_width; ++i) {
-            out.n.set(i, pl.n);
-            out.c[i] = pl.c;
-            out.has[i] = pl.has;
-        }
-    }
+    // triangle_planes reads a packet's triangles from `few` alone.
+    void planes(const PacketTriangles* few, PlaneLanes& out) const { triangle_planes(few, nullptr, out); }
 };
 
 // make_mesh_lanes with the lanes' triangles as Triangles (LaneTriangles or
