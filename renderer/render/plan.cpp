@@ -43,7 +43,7 @@ Plan make_plan(const Scene& s) {
         if (m.shading.algorithm == ShadingAlgorithm::phong) p.per_pixel_lighting = true;
         else p.vertex_lighting = true;
         // Flat shading at the centroid is lit per pixel, without shadows.
-        if (m.shading.algorithm == ShadingAlgorithm::gouraud && m.shading.vertex_shadows) vertex_shadows = true;
+        if (traces_vertex_shadows(m.shading)) vertex_shadows = true;
     }
     for (const Sphere& sp : s.spheres) {
         uses(sp.material);

@@ -96,7 +96,7 @@ void prepare(Scene& scene, const PrepareLimits& limits) {
             throw InputError(label + ": the scene would have " + std::to_string(triangles) +
                              " triangles, more than the limit of " + std::to_string(limits.max_triangles));
         if (!m.prepared) finish_mesh(m, label, scene.warnings);
-        if (m.shading.algorithm == ShadingAlgorithm::gouraud && m.shading.vertex_shadows)
+        if (traces_vertex_shadows(m.shading))
             m.shadow_starts = vertex_shadow_starts(m);
         else
             m.shadow_starts.clear();

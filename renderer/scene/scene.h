@@ -67,6 +67,11 @@ struct Shading {
     bool normalize = true;
 };
 
+// Whether Gouraud shading traces shadow rays from the vertices.
+inline bool traces_vertex_shadows(const Shading& s) {
+    return s.algorithm == ShadingAlgorithm::gouraud && s.vertex_shadows;
+}
+
 // How prepare() (scene/prepare.h) makes a mesh's vertex normals: keep the
 // file's (repairing unusable ones), average the faces', or one per face.
 enum class NormalSource { file, average, face };

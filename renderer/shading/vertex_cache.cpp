@@ -157,7 +157,7 @@ ShadePoint vertex_point(const Scene& scene, const CameraFrame& camera, int mesh,
 }
 
 bool vertex_shadows(const Mesh& m, bool frame_shadows) {
-    return m.shading.algorithm == ShadingAlgorithm::gouraud && m.shading.vertex_shadows && frame_shadows;
+    return traces_vertex_shadows(m.shading) && frame_shadows;
 }
 
 void VertexCache::light(int mesh, const unsigned* v, int count, int s) {
