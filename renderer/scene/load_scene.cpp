@@ -671,6 +671,8 @@ struct Loader {
     std::string place_of(const Field& f, const std::filesystem::path& path) const {
         return is_scene_file(path) ? file : f.where();
     }
+    // The JSON path an error at `place` (place_of) gives beside its message.
+    std::string path_of(const Field& f, const std::string& place) const { return place == file ? "" : f.path; }
     // What a glTF file says of itself, once per file.
     void warn_file(const std::string& place, const std::filesystem::path& path, const std::vector<std::string>& warnings) {
         if (!warned_gltf.insert(path.string()).second) return;
@@ -687,7 +689,7 @@ struct Loader {
             return imports.get(path, place, reader);
         } catch (const InputError& e) {
             if (!e.file.empty() || !e.path.empty()) throw;
-            throw InputError(e.what(), file, is_scene_file(path) ? "" : f.path);
+            throw InputError(e.what(), file, path_of(f, place));
         }
     }
 
@@ -770,7 +772,7 @@ struct Loader {
             glm::length(glm::cross(glm::normalize(c.target - c.eye), c.up)) < 1e-6f)
             throw FieldError(place + ": camera " + std::to_string(gc.index) +
                                  ": its node's transform leaves no usable view direction and up",
-                             file, place == file ? "" : f.path);
+                             file, path_of(f, place));
         return c;
     }
 
